@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# The one entry point: `bash scripts/run.sh main` or `bash scripts/run.sh test`, from any folder.
+#
+# Sets up a fresh Debian 12 machine that has only python3 (as root): python3-venv if `python3 -m venv`
+# cannot make a venv, the Debian libraries for off-screen MuJoCo rendering (EGL), a venv in .venv with a
+# NON-editable `pip install ".[test]"` of this repo, then runs the job:
+#   main  the main job (the command in MAIN_CMD below)
+#   test  ruff, mypy (strict on storm_core) and pytest, run from a temporary folder so that the tests
+#         import the installed packages, not the source tree
+set -euo pipefail
+
+REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+VENV="$REPO/.venv"
+PYTHON="${PYTHON:-python3}"
+MAIN_CMD=(storm report)   # The main job; later `storm demo`.
+RENDER_DEBS=(libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0)
+
+log() { printf '[run.sh] %s\n' "$*" >&2; }
+die() { printf '[run.sh] error: %s\n' "$*" >&2; exit 1; }
+
+usage() {
+  cat >&2 <<USAGE
+usage: bash scripts/run.sh {main|test}
+  main  set up and run the main job (${MAIN_CMD[*]})
+  test  set up and run the checks: ruff, mypy, pytest
+USAGE
+}
+
+APT_UPDATED=0
+apt_install() {
+  # apt_install PKG...: install Debian packages as root; return 1 if that cannot be done here.
+  if ! command -v apt-get >/dev/null 2>&1; then
+    log "apt-get not found (not Debian?); please install by hand: $*"
+    return 1
+  fi
+  if [[ "$(id -u)" -ne 0 ]]; then
+    log "not root, so cannot install Debian packages; please run: sudo apt-get install -y $*"
+    return 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  if [[ "$APT_UPDATED" -eq 0 ]]; then
+    log "apt-get update"
+    apt-get update -qq
+    APT_UPDATED=1
+  fi
+  log "apt-get install $*"
+  apt-get install -y -qq --no-install-recommends "$@" >/dev/null
+}
+
+deb_installed() {
+  dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed'
+}
+
+ensure_render_libs() {
+  if ! command -v dpkg-query >/dev/null 2>&1; then
+    log "dpkg-query not found; skipping the check for off-screen rendering libraries (${RENDER_DEBS[*]})"
+    return 0
+  fi
+  local missing=() deb
+  for deb in "${RENDER_DEBS[@]}"; do
+    deb_installed "$deb" || missing+=("$deb")
+  done
+  if [[ ${#missing[@]} -gt 0 ]]; then
+    apt_install "${missing[@]}" || log "continuing without ${missing[*]}: off-screen rendering may fail"
+  fi
+}
+
+venv_ok() { [[ -x "$VENV/bin/python" ]] && "$VENV/bin/python" -m pip --version >/dev/null 2>&1; }
+
+ensure_venv() {
+  venv_ok && return 0
+  command -v "$PYTHON" >/dev/null 2>&1 || die "$PYTHON not found"
+  rm -rf "$VENV"
+  log "creating $VENV"
+  if ! "$PYTHON" -m venv "$VENV" >/dev/null 2>&1; then
+    # Debian ships venv's pip bootstrap (ensurepip) separately, in python3-venv.
+    rm -rf "$VENV"
+    apt_install python3-venv || die "'$PYTHON -m venv' failed and python3-venv cannot be installed"
+    "$PYTHON" -m venv "$VENV" || die "'$PYTHON -m venv $VENV' failed"
+  fi
+  venv_ok || die "the venv at $VENV has no working pip"
+}
+
+install_project() {
+  log "installing storm-sim[test] into $VENV (non-editable)"
+  "$VENV/bin/python" -m pip install -q --upgrade pip
+  # A stale build/ could put deleted files into the wheel.
+  rm -rf "$REPO/build" "$REPO"/*.egg-info
+  # pip rebuilds and reinstalls a local folder every time, even at the same version.
+  "$VENV/bin/python" -m pip install -q "$REPO[test]"
+  rm -rf "$REPO/build" "$REPO"/*.egg-info
+}
+
+run_main() {
+  "${MAIN_CMD[@]}"
+}
+
+run_tests() {
+  log "ruff check"
+  (cd "$REPO" && ruff check .)
+  log "mypy (strict on storm_core)"
+  (cd "$REPO" && mypy storm_core storm_sim)
+  log "pytest (installed packages, from a temporary folder)"
+  local work
+  work="$(mktemp -d)"
+  # shellcheck disable=SC2064  # Expand $work now.
+  trap "rm -rf '$work'" EXIT
+  (cd "$work" && python -m pytest -q -p no:cacheprovider -c "$REPO/pyproject.toml" --rootdir "$REPO" \
+    "$REPO/tests")
+}
+
+main() {
+  if [[ $# -ne 1 ]]; then usage; exit 2; fi
+  local job="$1"
+  case "$job" in
+    main|test) ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage; exit 2 ;;
+  esac
+  ensure_venv
+  ensure_render_libs
+  install_project
+  export MUJOCO_GL="${MUJOCO_GL:-egl}"
+  export PATH="$VENV/bin:$PATH"
+  case "$job" in
+    main) run_main ;;
+    test) run_tests ;;
+  esac
+}
+
+main "$@"

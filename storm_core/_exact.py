@@ -1,0 +1,99 @@
+"""Exact reciprocal screw systems with sympy (rational or symbolic Plücker coordinates).
+
+The reciprocal system of the rows of ``A`` is the null space of ``A Δ`` (eqs. 6-8). sympy
+computes it by fraction-free elimination; with symbols in ``A`` the answer holds for
+*generic* values of the symbols, and :class:`ExactReciprocal` lists the factors whose
+vanishing the elimination divided by (the configurations where the answer may change).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+import sympy
+
+from ._convention import SWAP
+from ._validate import FloatArray
+
+
+@dataclass(frozen=True)
+class ExactReciprocal:
+    """Exact reciprocal basis ``basis (6 - order, 6)`` (a sympy Matrix, polynomial rows)."""
+
+    basis: Any
+    order: int
+    divided_by: tuple[Any, ...] = field(default=())
+
+    def as_float(self) -> FloatArray:
+        """The basis as floats; only for numeric (symbol-free) results."""
+        if self.basis.free_symbols:
+            raise ValueError("basis: has free symbols; substitute values before converting to float")
+        out: FloatArray = np.array(self.basis.tolist(), dtype=float).reshape(-1, 6)
+        return out
+
+
+def rational(value: float) -> sympy.Rational:
+    """The float as a rational: the simple fraction it rounds (denominator ≤ 10⁶) if there is one,
+    else its exact binary value. So ``0.1`` becomes ``1/10`` and ``1/3`` survives a float round trip."""
+    if not math.isfinite(value):
+        raise ValueError(f"coords: cannot make a rational of {value!r}")
+    exact = Fraction(value)
+    simple = exact.limit_denominator(10**6)
+    if abs(float(simple) - value) <= 2.0 * np.finfo(float).eps * abs(value):
+        exact = simple
+    return sympy.Rational(exact.numerator, exact.denominator)
+
+
+def _entry(x: Any) -> Any:
+    return rational(float(x)) if isinstance(x, (float, np.floating)) else sympy.sympify(x)
+
+
+def as_sympy_rows(rows: Any) -> Any:
+    """``rows`` (a sympy Matrix, nested lists or an array of shape ``(k, 6)``) as a sympy Matrix."""
+    if isinstance(rows, sympy.MatrixBase):
+        mat = sympy.Matrix(rows)
+    else:
+        arr = np.asarray(rows, dtype=object)
+        if arr.ndim != 2 or arr.shape[1] != 6:
+            if arr.size == 0:
+                return sympy.zeros(0, 6)
+            raise ValueError(f"rows: expected shape (k, 6), got {arr.shape}")
+        mat = sympy.Matrix([[_entry(x) for x in r] for r in arr])
+    if mat.cols != 6:
+        raise ValueError(f"rows: expected 6 columns, got {mat.cols}")
+    return mat
+
+
+def exact_reciprocal(rows: Any) -> ExactReciprocal:
+    """Exact basis of the screws reciprocal to the rows of ``rows`` (shape ``(k, 6)``).
+
+    Each basis row is a screw ``x`` with ``a ∘ x = 0`` for every row ``a`` (eq. 8), with
+    denominators cleared and common factors removed.
+    """
+    mat = as_sympy_rows(rows)
+    if mat.rows == 0:
+        return ExactReciprocal(sympy.eye(6), 0)
+    swapped = mat[:, list(SWAP)]
+    reduced, pivots = swapped.rref(simplify=True)
+    order = len(pivots)
+    divided: set[Any] = set()
+    out = []
+    for vec in swapped.nullspace(simplify=True):
+        vec = sympy.Matrix([sympy.cancel(sympy.together(e)) for e in vec])
+        dens = [sympy.fraction(e)[1] for e in vec]
+        lcm = sympy.lcm_list(dens) if dens else sympy.Integer(1)
+        for fac in sympy.factor_list(lcm)[1]:
+            if fac[0].free_symbols:
+                divided.add(fac[0])
+        vec = sympy.Matrix([sympy.expand(sympy.cancel(e * lcm)) for e in vec])
+        content = sympy.gcd_list(list(vec))
+        if content not in (0, 1):
+            vec = sympy.Matrix([sympy.cancel(e / content) for e in vec])
+        out.append(vec.T)
+    basis = sympy.Matrix.vstack(*out) if out else sympy.zeros(0, 6)
+    del reduced
+    return ExactReciprocal(basis, order, tuple(sorted(divided, key=sympy.default_sort_key)))
