@@ -12,7 +12,7 @@ set -euo pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="$REPO/.venv"
 PYTHON="${PYTHON:-python3}"
-MAIN_CMD=(storm report)   # The main job; later `storm demo`.
+MAIN_CMD=(storm demo --out "$REPO/demo-output")   # The main job: the demo page, demo-output/index.html.
 RENDER_DEBS=(libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0)
 
 log() { printf '[run.sh] %s\n' "$*" >&2; }

@@ -8,6 +8,7 @@ vanishing the elimination divided by (the configurations where the answer may ch
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -62,10 +63,26 @@ def as_sympy_rows(rows: Any) -> Any:
             if arr.size == 0:
                 return sympy.zeros(0, 6)
             raise ValueError(f"rows: expected shape (k, 6), got {arr.shape}")
+        if arr.shape[0] == 0:
+            return sympy.zeros(0, 6)
         mat = sympy.Matrix([[_entry(x) for x in r] for r in arr])
     if mat.cols != 6:
         raise ValueError(f"rows: expected 6 columns, got {mat.cols}")
     return mat
+
+
+def _rank_drops(mat: Any, order: int) -> set[Any]:
+    """Factors whose vanishing makes every ``order × order`` minor vanish (the order drops there)."""
+    if order == 0 or not mat.free_symbols:
+        return set()
+    minors = []
+    for rows in itertools.combinations(range(mat.rows), order):
+        for cols in itertools.combinations(range(mat.cols), order):
+            det = sympy.expand(mat.extract(list(rows), list(cols)).det())
+            if det != 0:
+                minors.append(det)
+    common = sympy.gcd_list(minors) if minors else sympy.Integer(1)
+    return {fac for fac, _ in sympy.factor_list(common)[1] if fac.free_symbols}
 
 
 def exact_reciprocal(rows: Any) -> ExactReciprocal:
@@ -96,4 +113,5 @@ def exact_reciprocal(rows: Any) -> ExactReciprocal:
         out.append(vec.T)
     basis = sympy.Matrix.vstack(*out) if out else sympy.zeros(0, 6)
     del reduced
+    divided.update(_rank_drops(swapped, order))
     return ExactReciprocal(basis, order, tuple(sorted(divided, key=sympy.default_sort_key)))

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._screw import SCREW_RTOL, Screw
+from ._screw import ROUNDING_FLOOR, SCREW_RTOL, Screw
 from ._validate import check_tolerance
 
 
@@ -93,7 +93,9 @@ def geometric_reciprocity(a: Screw, b: Screw, tol: float = SCREW_RTOL) -> Recipr
         return Reciprocity.ZERO_PERPENDICULAR_INFINITE if zero else Reciprocity.FINITE_PERPENDICULAR_INFINITE
     scale = abs(g.pitch_a) + abs(g.pitch_b) + abs(g.distance)
     scale += float(np.linalg.norm(a.point) + np.linalg.norm(b.point))  # rounding of the coordinates
-    if abs(g.virtual_coefficient) > t * max(scale, 1e-300):
+    # accuracy of the unit screws' coordinates, as in is_reciprocal: ROUNDING_FLOOR |a||b|
+    rounding = ROUNDING_FLOOR * math.hypot(1.0, scale)
+    if abs(g.virtual_coefficient) > t * scale + rounding:
         return Reciprocity.NOT_RECIPROCAL
     if abs(g.pitch_a) <= t * scale and abs(g.pitch_b) <= t * scale:
         return Reciprocity.COPLANAR_ZERO_PITCH

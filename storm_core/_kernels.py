@@ -4,13 +4,20 @@ Both kernels take ``B = X̂ Δ`` of shape ``(N, k, 6)`` — the normalized screw
 halves swapped by the elliptic polar operator (eq. 6) — and return, for each of the N
 systems, a basis of the null space of ``B`` (the reciprocal screws, eq. 8) in the first
 ``6 - order`` rows of an ``(N, 6, 6)`` array, the other rows zero. No Python loop runs
-over N: the loops are over the six coordinates and the k screws only.
+over N: the batch is cut into chunks of ``CHUNK`` systems that stay in cache, and inside a
+chunk the loops are over the six coordinates and the k screws only.
+
+The cofactor kernel works on systems stored by columns (:func:`cofactor_columns`): ``(k, 6, n)``,
+one contiguous array of ``n`` numbers per coordinate of each screw, so that every step of the
+exterior-product recursion is a handful of contiguous vector operations.
 """
 
 from __future__ import annotations
 
 import itertools
-from functools import lru_cache
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 import numpy.typing as npt
@@ -19,6 +26,13 @@ from ._validate import FloatArray
 
 IntArray = npt.NDArray[np.int64]
 BoolArray = npt.NDArray[np.bool_]
+
+#: Systems per chunk: big enough that a vector operation's fixed cost is small, small enough
+#: that a chunk's working set (a few dozen arrays of ``CHUNK`` floats) stays in cache.
+CHUNK = 8192
+
+#: Unnormalized exterior products smaller than this are rescaled (no underflow for tiny ``tol``).
+_TINY = 1e-150
 
 
 def svd_kernel(b: FloatArray, tol: float) -> tuple[FloatArray, IntArray, FloatArray, FloatArray]:
@@ -30,30 +44,49 @@ def svd_kernel(b: FloatArray, tol: float) -> tuple[FloatArray, IntArray, FloatAr
     n_sys, k = b.shape[0], b.shape[1]
     if k == 0:
         return _identity_null(n_sys), np.zeros(n_sys, np.int64), np.full(n_sys, np.inf), np.zeros(n_sys)
+    null = np.zeros((n_sys, 6, 6))
+    order = np.empty(n_sys, np.int64)
+    kept = np.empty(n_sys)
+    dropped = np.empty(n_sys)
+    for a in range(0, n_sys, CHUNK):
+        part = slice(a, min(a + CHUNK, n_sys))
+        _svd_chunk(b[part], tol, null[part], order[part], kept[part], dropped[part])
+    return null, order, kept, dropped
+
+
+def _svd_chunk(
+    b: FloatArray, tol: float, null: FloatArray, order: IntArray, kept: FloatArray, dropped: FloatArray
+) -> None:
+    """:func:`svd_kernel` on one chunk, written into the given output views."""
     _, sv, vh = np.linalg.svd(b, full_matrices=True)
     smax = sv[:, :1]
     rel = sv / np.where(smax > 0.0, smax, 1.0)
     rel = np.where(smax > 0.0, rel, 0.0)
-    order = np.sum(rel > tol, axis=1).astype(np.int64)
+    order[:] = np.sum(rel > tol, axis=1)
     cols = np.arange(sv.shape[1])
-    kept = np.where(cols[None, :] < order[:, None], rel, np.inf).min(axis=1)
-    dropped = np.where(cols[None, :] >= order[:, None], rel, 0.0).max(axis=1)
+    below = cols[None, :] >= order[:, None]
+    kept[:] = np.where(below, np.inf, rel).min(axis=1)
+    dropped[:] = np.where(below, rel, 0.0).max(axis=1)
+    lo = int(order.min())
+    if lo == int(order.max()):  # one order: the null space is a slice of Vᵀ
+        null[:, : 6 - lo] = vh[:, lo:]
+        return
     rows = np.arange(6)[None, :] + order[:, None]
     valid = rows < 6
-    null = np.take_along_axis(vh, np.minimum(rows, 5)[:, :, None], axis=1) * valid[:, :, None]
-    return null, order, kept, dropped
+    null[:] = np.take_along_axis(vh, np.minimum(rows, 5)[:, :, None], axis=1) * valid[:, :, None]
 
 
 def _identity_null(n_sys: int) -> FloatArray:
-    return np.broadcast_to(np.eye(6), (n_sys, 6, 6)).copy()
+    out: FloatArray = np.broadcast_to(np.eye(6), (n_sys, 6, 6)).copy()
+    return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def _combos(m: int) -> tuple[tuple[int, ...], ...]:
     return tuple(itertools.combinations(range(6), m))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _wedge_tables(m: int) -> tuple[IntArray, IntArray, FloatArray]:
     """Index tables for ``W ∧ v`` from grade ``m`` to ``m + 1``.
 
@@ -68,14 +101,50 @@ def _wedge_tables(m: int) -> tuple[IntArray, IntArray, FloatArray]:
     return iw, iv, sg
 
 
+@cache
+def _wedge_terms(m: int) -> tuple[tuple[tuple[int, int, bool], ...], ...]:
+    """:func:`_wedge_tables` as ``(w index, v index, sign > 0)`` per target, a positive term first."""
+    iw, iv, sg = _wedge_tables(m)
+    out = []
+    for s in range(iw.shape[0]):
+        terms = [(int(iw[s, i]), int(iv[s, i]), bool(sg[s, i] > 0)) for i in range(m, -1, -1)]
+        out.append(tuple(terms))
+    return tuple(out)
+
+
 def wedge(w: FloatArray, v: FloatArray, m: int) -> FloatArray:
     """Exterior product of grade-``m`` coordinates ``w (N, C(6,m))`` with vectors ``v (N, 6)``."""
-    iw, iv, sg = _wedge_tables(m)
-    out: FloatArray = np.einsum("nij,ij->ni", w[:, iw] * v[:, iv], sg)
+    out: FloatArray = _wedge_columns(np.ascontiguousarray(w.T), np.ascontiguousarray(v.T), m).T
     return out
 
 
-@lru_cache(maxsize=None)
+def _wedge_columns(w: FloatArray, v: FloatArray, m: int) -> FloatArray:
+    """``w ∧ v`` by columns: ``w (C(6,m), n)``, ``v (6, n)`` → ``(C(6,m+1), n)``.
+
+    Each of the ``(m+1) C(6,m+1)`` products is one contiguous vector operation.
+    """
+    if m == 0:
+        first: FloatArray = v * w[0]
+        return first
+    terms = _wedge_terms(m)
+    n = w.shape[1]
+    out = np.empty((len(terms), n))
+    tmp = np.empty(n)
+    wr: Sequence[FloatArray] = list(w)
+    vr: Sequence[FloatArray] = list(v)
+    for target, row in zip(terms, out, strict=True):
+        a, j, _ = target[0]
+        np.multiply(wr[a], vr[j], out=row)
+        for a, j, positive in target[1:]:
+            np.multiply(wr[a], vr[j], out=tmp)
+            if positive:
+                row += tmp
+            else:
+                row -= tmp
+    return out
+
+
+@cache
 def _cofactor_tables(n: int) -> tuple[IntArray, FloatArray]:
     """For every pivot n-subset P: where the null vectors' entries come from (Dai-Jones).
 
@@ -99,6 +168,138 @@ def _cofactor_tables(n: int) -> tuple[IntArray, FloatArray]:
     return idx, sgn
 
 
+@dataclass(frozen=True)
+class NullGroup:
+    """Systems of one chunk that share a grade: ``null (6 - grade, 6, len)`` by columns.
+
+    ``index`` lists the systems' places in the chunk (``None``: all of them, in order).
+    """
+
+    grade: int
+    index: IntArray | None
+    null: FloatArray
+
+
+@dataclass
+class _Span:
+    """Systems of one grade during the recursion: ``w (C(6,grade), len)`` and its norm ``(len,)``."""
+
+    index: IntArray | None
+    w: FloatArray
+    norm: FloatArray
+
+    def positions(self, n: int) -> IntArray:
+        out: IntArray = np.arange(n) if self.index is None else self.index
+        return out
+
+
+def _merge(spans: dict[int, _Span], grade: int, span: _Span, n: int) -> None:
+    old = spans.get(grade)
+    if old is None:
+        spans[grade] = span
+        return
+    spans[grade] = _Span(
+        np.concatenate([old.positions(n), span.positions(n)]),
+        np.concatenate([old.w, span.w], axis=1),
+        np.concatenate([old.norm, span.norm]),
+    )
+
+
+def cofactor_columns(
+    b: FloatArray, tol: float
+) -> tuple[list[NullGroup], IntArray, FloatArray, FloatArray, BoolArray]:
+    """:func:`cofactor_kernel` on systems stored by columns, ``b (k, 6, n)``.
+
+    Returns ``(groups, order (n,), kept (n,), dropped (n,), kept_mask (k, n))``; the null
+    vectors are in ``groups``, one :class:`NullGroup` per grade present. When every system
+    keeps every screw (the generic case) there is one group and no masking or gathering.
+    """
+    k, n = b.shape[0], b.shape[2]
+    kept = np.full(n, np.inf)
+    dropped = np.zeros(n)
+    mask = np.zeros((k, n), bool)
+    spans: dict[int, _Span] = {0: _Span(None, np.ones((1, n)), np.ones(n))}
+    for i in range(k):
+        after: dict[int, _Span] = {}
+        for grade, span in spans.items():
+            if grade == 6:  # nothing is independent of a 6-system
+                _merge(after, grade, span, n)
+                continue
+            idx = span.index
+            v = b[i] if idx is None else b[i][:, idx]
+            cand = _wedge_columns(span.w, v, grade)
+            cnorm = np.sqrt(np.einsum("ij,ij->j", cand, cand))
+            dist = cnorm if grade == 0 else cnorm / span.norm
+            keep = dist > tol
+            n_keep = int(np.count_nonzero(keep))
+            if n_keep == keep.shape[0]:  # the generic case: every system keeps the screw
+                if idx is None:
+                    mask[i] = True
+                    np.minimum(kept, dist, out=kept)
+                else:
+                    mask[i, idx] = True
+                    kept[idx] = np.minimum(kept[idx], dist)
+                up = _Span(idx, cand, cnorm)
+            else:
+                pos = span.positions(n)
+                mask[i, pos] = keep
+                kept[pos] = np.minimum(kept[pos], np.where(keep, dist, np.inf))
+                dropped[pos] = np.maximum(dropped[pos], np.where(keep, 0.0, dist))
+                if n_keep == 0:
+                    _merge(after, grade, span, n)
+                    continue
+                stay = ~keep
+                _merge(after, grade, _Span(pos[stay], span.w[:, stay], span.norm[stay]), n)
+                up = _Span(pos[keep], cand[:, keep], cnorm[keep])
+            if up.norm.size and float(up.norm.min()) < _TINY:
+                up = _Span(up.index, up.w / up.norm, np.ones_like(up.norm))
+            _merge(after, grade + 1, up, n)
+        spans = after
+    order = np.empty(n, np.int64)
+    groups = []
+    for grade, span in sorted(spans.items()):
+        order[span.positions(n)] = grade
+        groups.append(NullGroup(grade, span.index, _null_from_minors(span.w, span.norm, grade)))
+    return groups, order, kept, dropped, mask
+
+
+def _null_from_minors(w: FloatArray, norm: FloatArray, grade: int) -> FloatArray:
+    """Unit null vectors ``(6 - grade, 6, n)`` from the minors ``w (C(6,grade), n)`` (eqs. 10-14).
+
+    The pivot column set ``P`` is the grade-subset with the largest minor; for a 5-system the
+    one vector is the six signed 5 × 5 minors (the generalized cross product), whatever ``P``.
+    """
+    n = w.shape[1]
+    if grade == 0:
+        eye: FloatArray = np.broadcast_to(np.eye(6)[:, :, None], (6, 6, n)).copy()
+        return eye
+    if grade == 6:
+        return np.zeros((0, 6, n))
+    if grade == 5:
+        # y_i = (-1)^i W_{J∖i} with J = {0..5}; combination j of five columns leaves out 5 - j.
+        vec = w[::-1] * (1.0 / norm)
+        vec[1::2] *= -1.0
+        return vec[None]
+    table = _signed_tables(grade) * n
+    pivot = np.argmax(np.abs(w), axis=0)
+    wext = np.concatenate([w, np.zeros((1, n)), -w]).ravel()
+    flat = table[pivot].transpose(1, 2, 0) + np.arange(n)
+    vals: FloatArray = wext[flat]
+    scale = np.einsum("tjn,tjn->tn", vals, vals)
+    np.sqrt(scale, out=scale)
+    np.divide(1.0, scale, out=scale)
+    vals *= scale[:, None, :]
+    return vals
+
+
+@cache
+def _signed_tables(n: int) -> IntArray:
+    """:func:`_cofactor_tables` as one index into the rows ``[W; 0; -W]`` (sign folded in)."""
+    idx, sgn = _cofactor_tables(n)
+    out: IntArray = np.where(sgn < 0.0, idx + len(_combos(n)) + 1, idx)
+    return out
+
+
 def cofactor_kernel(
     b: FloatArray, tol: float
 ) -> tuple[FloatArray, IntArray, FloatArray, FloatArray, BoolArray]:
@@ -116,56 +317,20 @@ def cofactor_kernel(
     Returns ``(null, order, kept, dropped, kept_mask)``, ``kept_mask`` of shape ``(N, k)``.
     """
     n_sys, k = b.shape[0], b.shape[1]
-    grade = np.zeros(n_sys, np.int64)
-    blocks: list[FloatArray] = [np.ones((n_sys, 1))] + [np.zeros((n_sys, len(_combos(m)))) for m in range(1, 7)]
-    kept_mask = np.zeros((n_sys, k), bool)
-    kept = np.full(n_sys, np.inf)
-    dropped = np.zeros(n_sys)
-    for i in range(k):
-        v = b[:, i, :]
-        before = grade.copy()
-        for m in range(min(i, 5), -1, -1):
-            sel = before == m
-            if not sel.any():
-                continue
-            everyone = bool(sel.all())
-            wm = blocks[m] if everyone else blocks[m][sel]
-            vm = v if everyone else v[sel]
-            cand = wedge(wm, vm, m)
-            dist = np.linalg.norm(cand, axis=1)
-            keep = dist > tol
-            safe = np.where(keep, dist, 1.0)[:, None]
-            if everyone:
-                blocks[m + 1] = np.where(keep[:, None], cand / safe, blocks[m + 1])
-                kept = np.where(keep, np.minimum(kept, dist), kept)
-                dropped = np.where(keep, dropped, np.maximum(dropped, dist))
-                kept_mask[:, i] = keep
-                grade = grade + keep
-            else:
-                where = np.flatnonzero(sel)
-                up = where[keep]
-                blocks[m + 1][up] = (cand / safe)[keep]
-                kept[where] = np.where(keep, np.minimum(kept[where], dist), kept[where])
-                dropped[where] = np.where(keep, dropped[where], np.maximum(dropped[where], dist))
-                kept_mask[up, i] = True
-                grade[up] += 1
     null = np.zeros((n_sys, 6, 6))
-    for n in range(7):
-        sel = grade == n
-        if not sel.any():
-            continue
-        if n == 6:
-            continue
-        everyone = bool(sel.all())
-        w = blocks[n] if everyone else blocks[n][sel]
-        pivot = np.argmax(np.abs(w), axis=1)
-        idx, sgn = _cofactor_tables(n)
-        wpad = np.concatenate([w, np.zeros((w.shape[0], 1))], axis=1)
-        rows = np.take_along_axis(wpad[:, None, :], idx[pivot].reshape(len(pivot), 1, -1), axis=2)
-        vec = rows.reshape(len(pivot), 6 - n, 6) * sgn[pivot]
-        vec /= np.linalg.norm(vec, axis=2, keepdims=True)
-        if everyone:
-            null[:, : 6 - n] = vec
-        else:
-            null[np.flatnonzero(sel), : 6 - n] = vec
-    return null, grade, kept, dropped, kept_mask
+    order = np.empty(n_sys, np.int64)
+    kept = np.empty(n_sys)
+    dropped = np.empty(n_sys)
+    kept_mask = np.empty((n_sys, k), bool)
+    for a in range(0, n_sys, CHUNK):
+        stop = min(a + CHUNK, n_sys)
+        cols = np.ascontiguousarray(b[a:stop].transpose(1, 2, 0))
+        groups, order[a:stop], kept[a:stop], dropped[a:stop], mask = cofactor_columns(cols, tol)
+        kept_mask[a:stop] = mask.T
+        for group in groups:
+            c = 6 - group.grade
+            if group.index is None:
+                null[a:stop, :c] = group.null.transpose(2, 0, 1)
+            else:
+                null[a + group.index, :c] = group.null.transpose(2, 0, 1)
+    return null, order, kept, dropped, kept_mask

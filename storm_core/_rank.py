@@ -6,8 +6,8 @@ length. Every rank decision is therefore taken on *normalized* coordinates:
 1. translate to the centroid ``c`` of the axes' points nearest the origin (eq. 2), so the
    decision does not depend on where the world origin is;
 2. divide the moment parts by a characteristic length ``L``, the RMS of ``|s0|/|s|`` over
-   the screws of finite pitch (``L = 1`` if there are none or all are zero), so that the
-   decision does not depend on the length unit;
+   the screws of finite pitch, so that the decision does not depend on the length unit; an
+   ``L`` at rounding level (see :func:`length_scale`) is replaced by the coordinates' own length;
 3. scale each screw to unit norm (a screw's amplitude carries no geometry).
 
 The map ``x ↦ x̂`` is linear, invertible, and preserves reciprocity up to the factor ``L``
@@ -19,6 +19,7 @@ A singular value ``σ`` of the normalized matrix is *kept* when ``σ > tol · σ
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +28,28 @@ from ._validate import FloatArray
 
 #: Default relative tolerance of rank decisions on normalized coordinates (see module doc).
 DEFAULT_RTOL = 1e-9
+
+#: A length scale below this fraction of the coordinates' own lengths (``|s0|/|s|``, ``|c|``) is
+#: rounding noise; see :func:`length_scale`.
+LENGTH_NOISE = 1e-12
+
+#: Lengths below this, in the coordinates' own unit (a micrometre when they are in metres), are
+#: rounding noise too: axes that all meet within it of the origin count as concurrent there.
+ABSOLUTE_LENGTH_NOISE = 1e-6
+
+
+def length_scale(length2: FloatArray, own2: FloatArray) -> FloatArray:
+    """The characteristic length ``L`` from its square ``length2`` (RMS of ``|s0 − c × s|/|s|``).
+
+    ``own2`` is the square of the coordinates' own length (largest ``|s0|/|s|`` or ``|c|``). When
+    ``L`` is at rounding level of those (``LENGTH_NOISE``) or below ``ABSOLUTE_LENGTH_NOISE``, it is
+    noise: dividing by it would blow the noise up to order one, so ``L`` becomes the coordinates'
+    own length (at least 1), against which the noise is negligible.
+    """
+    own = np.maximum(np.sqrt(own2), 1.0)
+    real = (length2 > own2 * LENGTH_NOISE**2) & (length2 > ABSOLUTE_LENGTH_NOISE**2)
+    out: FloatArray = np.where(real, np.sqrt(length2), own)
+    return out
 
 #: A decision is flagged near-singular when a kept or dropped value is within this factor of ``tol``.
 NEAR_SINGULAR_FACTOR = 1e3
@@ -63,23 +86,150 @@ class RankDecision:
         )
 
 
+# The column helpers below accumulate in place (``t += u``) rather than writing ``a * b + c * d``:
+# numpy's check for reusable temporaries costs more than the arithmetic on arrays of this size.
+
+
+def _cross(a: Sequence[FloatArray] | FloatArray, b: Sequence[FloatArray] | FloatArray) -> list[FloatArray]:
+    """``a × b`` of 3-vectors stored as three coordinate arrays (broadcasting)."""
+    out = []
+    for i, j in ((1, 2), (2, 0), (0, 1)):
+        t = a[i] * b[j]
+        t -= a[j] * b[i]
+        out.append(t)
+    return out
+
+
+def _dot(a: Sequence[FloatArray] | FloatArray, b: Sequence[FloatArray] | FloatArray) -> FloatArray:
+    """``Σ_j a_j b_j`` over coordinate arrays."""
+    t = a[0] * b[0]
+    for j in range(1, len(a)):
+        t += a[j] * b[j]
+    return t
+
+
+def normalized_columns(x: FloatArray, swap: bool = False) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Normalization of systems stored by columns: ``x (k, 6, n)`` is ``n`` systems of ``k`` screws.
+
+    Returns the centre ``(3, n)``, the length scale ``(n,)`` and ``x̂ (k, 6, n)`` with unit rows
+    (zero rows stay zero), its halves swapped (``x̂ Δ``, eq. 6) when ``swap``. Every operation is
+    on contiguous ``(k, n)`` blocks, so a batch costs a few dozen vector operations.
+    """
+    k, n = x.shape[0], x.shape[2]
+    s = [x[:, 0], x[:, 1], x[:, 2]]
+    s0 = [x[:, 3], x[:, 4], x[:, 5]]
+    ss = _dot(s, s)
+    s0s0 = _dot(s0, s0)
+    finite = ss > 1e-24 * s0s0  # direction part not negligible against the moment part (so ss > 0)
+    everywhere = bool(finite.all())
+    if everywhere:
+        inv = 1.0 / ss
+        denom = np.full(n, 1.0 / max(k, 1))
+    else:
+        inv = np.where(finite, 1.0 / np.where(finite, ss, 1.0), 0.0)
+        denom = 1.0 / np.maximum(finite.sum(axis=0), 1.0)
+    centre = np.empty((3, n))
+    for j, p in enumerate(_cross(s, s0)):  # points nearest the origin (eq. 2), times |s|²
+        p *= inv
+        np.multiply(p.sum(axis=0), denom, out=centre[j])
+    shifted = _cross(centre, s)
+    for j in range(3):
+        np.subtract(s0[j], shifted[j], out=shifted[j])
+    mm = _dot(shifted, shifted)
+    length2 = (mm * inv).sum(axis=0)
+    length2 *= denom
+    # A length at rounding level of the coordinates is noise (say, concurrent axes far from the
+    # origin): it counts as zero, else dividing by it would blow the noise up to order one.
+    s0s0 *= inv
+    noise2 = s0s0.max(axis=0, initial=0.0)
+    np.maximum(noise2, _dot(centre, centre), out=noise2)
+    length = length_scale(length2, noise2)
+    scale = 1.0 / length
+    # |x̂|² = |s|² + |s0 - c × s|² / L²
+    mm *= scale * scale
+    mm += ss
+    if everywhere or bool((mm > 0.0).all()):  # |x̂|² ≥ |s|² > 0
+        unit = np.sqrt(mm)
+        np.divide(1.0, unit, out=unit)
+    else:
+        unit = np.where(mm > 0.0, 1.0 / np.sqrt(np.where(mm > 0.0, mm, 1.0)), 1.0)
+    hat = np.empty((k, 6, n))
+    first, second = (3, 0) if swap else (0, 3)
+    for j in range(3):
+        np.multiply(s[j], unit, out=hat[:, first + j])
+    unit *= scale
+    for j in range(3):
+        np.multiply(shifted[j], unit, out=hat[:, second + j])
+    return centre, length, hat
+
+
+def restored_columns(
+    null: FloatArray, centre: FloatArray, length: FloatArray, out: FloatArray | None = None
+) -> FloatArray:
+    """``unit_screws(from_normalized(clean_normalized(null)))`` for screws stored by columns.
+
+    ``null (c, 6, n)`` holds ``c`` normalized screws of each of ``n`` systems, ``centre (3, n)``
+    and ``length (n,)`` come from :func:`normalized_columns`; zero screws stay zero. The result
+    is written into ``out`` (any ``(c, 6, n)`` view, say of an ``(n, c, 6)`` array) when given.
+    """
+    res = np.abs(null)
+    hat = np.where(res < HAT_ZERO, 0.0, null)
+    s = [hat[:, 0], hat[:, 1], hat[:, 2]]
+    eps = np.finfo(float).eps
+    # rounding of the map back: 8 eps (|c||ŝ| + L|m̂|), as in restored_rows
+    c = [centre[0], centre[1], centre[2]]
+    m_hat = [hat[:, 3], hat[:, 4], hat[:, 5]]
+    rounding = np.sqrt(_dot(s, s)) * np.sqrt(_dot(c, c))
+    rounding += np.sqrt(_dot(m_hat, m_hat)) * length
+    rounding *= 8 * eps
+    for j, m in enumerate(_cross(centre, s)):
+        hat[:, 3 + j] *= length
+        hat[:, 3 + j] += m
+    np.abs(hat, out=res)
+    big = np.maximum(res[:, 0], res[:, 1])
+    for j in range(2, 6):
+        np.maximum(big, res[:, j], out=big)
+    big *= 4 * eps
+    np.maximum(big, rounding, out=big)
+    np.copyto(hat, 0.0, where=res <= big[:, None])
+    sn = _dot(s, s)
+    mn = _dot([hat[:, 3], hat[:, 4], hat[:, 5]], [hat[:, 3], hat[:, 4], hat[:, 5]])
+    scale = np.where(sn > 0.0, sn, np.where(mn > 0.0, mn, 1.0))
+    np.sqrt(scale, out=scale)
+    np.divide(1.0, scale, out=scale)
+    if out is None:
+        out = np.empty_like(hat)
+    np.multiply(hat, scale[:, None], out=out)
+    return out
+
+
+def restored_rows(null: FloatArray, centre: FloatArray, length: FloatArray) -> FloatArray:
+    """Normalized screws ``null (..., c, 6)`` mapped back to world coordinates as unit screws.
+
+    ``[ŝ; L m̂ + c × ŝ]`` (inverse of :func:`to_normalized`) with ``centre (..., 3)`` and
+    ``length (...,)``; entries at the rounding level of that map (``8 eps (|c||ŝ| + L|m̂|)``, or
+    ``4 eps`` of the row's largest entry) are set to zero, then :func:`unit_screws` scaling.
+    """
+    hat = np.where(np.abs(null) < HAT_ZERO, 0.0, null)
+    s = hat[..., :3]
+    moment = hat[..., 3:] * length[..., None, None] + np.cross(centre[..., None, :], s)
+    real = np.concatenate([s, moment], axis=-1)
+    eps = np.finfo(float).eps
+    rounding = 8 * eps * (
+        np.linalg.norm(centre, axis=-1)[..., None] * np.linalg.norm(s, axis=-1)
+        + length[..., None] * np.linalg.norm(hat[..., 3:], axis=-1)
+    )
+    limit = np.maximum(4 * eps * np.abs(real).max(axis=-1), rounding)
+    real = np.where(np.abs(real) <= limit[..., None], 0.0, real)
+    return unit_screws(real)
+
+
 def normalization(rows: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Centre ``(N, 3)`` and length scale ``(N,)`` of each system ``rows (N, k, 6)``."""
-    s, s0 = rows[..., :3], rows[..., 3:]
-    ss = np.einsum("...i,...i->...", s, s)
-    s0s0 = np.einsum("...i,...i->...", s0, s0)
-    finite = ss > (1e-24 * s0s0)  # direction part not negligible against the moment part
-    finite &= ss > 0.0
-    w = finite.astype(float)
-    count = w.sum(axis=-1)
-    safe = np.where(finite, ss, 1.0)
-    points = np.cross(s, s0) / safe[..., None]
-    centre = (points * w[..., None]).sum(axis=-2) / np.maximum(count, 1.0)[..., None]
-    shifted = s0 - np.cross(centre[..., None, :], s)
-    ratio2 = np.where(finite, np.einsum("...i,...i->...", shifted, shifted) / safe, 0.0)
-    length = np.sqrt(ratio2.sum(axis=-1) / np.maximum(count, 1.0))
-    length = np.where(length > 0.0, length, 1.0)
-    return centre, length
+    """Centre ``(..., 3)`` and length scale ``(...,)`` of each system ``rows (..., k, 6)``."""
+    lead, k = rows.shape[:-2], rows.shape[-2]
+    flat = rows.reshape(math.prod(lead), k, 6)
+    centre, length, _ = normalized_columns(np.ascontiguousarray(flat.transpose(1, 2, 0)))
+    return centre.T.reshape(*lead, 3), length.reshape(lead)
 
 
 def to_normalized(rows: FloatArray, centre: FloatArray, length: FloatArray) -> FloatArray:

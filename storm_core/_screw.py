@@ -20,6 +20,9 @@ from ._validate import FloatArray, as_float_array, as_vector3, check_pitch, chec
 #: Default relative tolerance of single-screw decisions (infinite pitch, reciprocity).
 SCREW_RTOL = 1e-9
 
+#: Relative accuracy of computed coordinates (64 eps): the floor of reciprocity decisions.
+ROUNDING_FLOOR = 64 * float(np.finfo(float).eps)
+
 S = TypeVar("S", bound="Screw")
 
 
@@ -52,13 +55,8 @@ def skew(v: npt.ArrayLike) -> FloatArray:
     return out
 
 
-def adjoint(rotation: npt.ArrayLike, translation: npt.ArrayLike) -> FloatArray:
-    """The 6x6 adjoint ``[[R, 0], [[p]× R, R]]`` of the rigid displacement ``(R, p)``.
-
-    It maps Plücker coordinates ``[s; s0]`` of a screw to those of the displaced screw
-    (rotate by ``R``, then translate by ``p``): ``s' = R s``, ``s0' = R s0 + p × R s``.
-    Shapes: ``rotation (..., 3, 3)``, ``translation (..., 3)``.
-    """
+def _rotation(rotation: npt.ArrayLike) -> FloatArray:
+    """``rotation`` as a float array ``(..., 3, 3)`` of proper rotation matrices (else ValueError)."""
     rot = as_float_array(rotation, "rotation")
     if rot.shape[-2:] != (3, 3):
         raise ValueError(f"rotation: expected shape (..., 3, 3), got {rot.shape}")
@@ -66,6 +64,17 @@ def adjoint(rotation: npt.ArrayLike, translation: npt.ArrayLike) -> FloatArray:
         np.linalg.det(rot) < 0
     ):
         raise ValueError("rotation: not a proper rotation matrix (R Rᵀ = I, det R = 1)")
+    return rot
+
+
+def adjoint(rotation: npt.ArrayLike, translation: npt.ArrayLike) -> FloatArray:
+    """The 6x6 adjoint ``[[R, 0], [[p]× R, R]]`` of the rigid displacement ``(R, p)``.
+
+    It maps Plücker coordinates ``[s; s0]`` of a screw to those of the displaced screw
+    (rotate by ``R``, then translate by ``p``): ``s' = R s``, ``s0' = R s0 + p × R s``.
+    Shapes: ``rotation (..., 3, 3)``, ``translation (..., 3)``.
+    """
+    rot = _rotation(rotation)
     p = as_vector3(translation, "translation")
     shape = np.broadcast_shapes(rot.shape[:-2], p.shape[:-1])
     out = np.zeros((*shape, 6, 6))
@@ -224,8 +233,9 @@ class Screw:
         scale = 1.0 + np.linalg.norm(np.nan_to_num(self.point), axis=-1)
         table = np.array([ScrewKind.ZERO, ScrewKind.FINITE, ScrewKind.INFINITE], dtype=object)
         code = np.where(np.isinf(h), 2, np.where(np.abs(h) <= SCREW_RTOL * scale, 0, 1))
-        kinds = table[code]
-        return kinds.item() if kinds.ndim == 0 else kinds
+        if code.ndim == 0:
+            return table[int(code)]
+        return table[code]
 
     def normalized(self: S) -> S:
         """The unit screw on the same axis: ``|s| = 1``, or ``|s0| = 1`` for infinite pitch."""
@@ -273,7 +283,7 @@ class Screw:
 
         ``s' = Rᵀ s``, ``s0' = Rᵀ (s0 − o × s)``: the inverse of :meth:`displaced`.
         """
-        rot = as_float_array(rotation, "rotation")
+        rot = _rotation(rotation)
         o = as_vector3(origin, "origin")
         rt = np.swapaxes(rot, -1, -2)
         shifted = np.concatenate(
@@ -326,14 +336,18 @@ def reciprocal_product(a: Screw | npt.ArrayLike, b: Screw | npt.ArrayLike) -> An
 def is_reciprocal(a: Screw | npt.ArrayLike, b: Screw | npt.ArrayLike, tol: float = SCREW_RTOL) -> Any:
     """Whether ``a ∘ b = 0`` relative to the size of its terms (amplitude- and unit-free).
 
-    ``|a ∘ b| <= tol · (|a_s||b_s0| + |a_s0||b_s|)``; two infinite-pitch screws are always
-    reciprocal (Table II).
+    ``|a ∘ b| <= tol · (|a_s||b_s0| + |a_s0||b_s|) + ROUNDING_FLOOR |a||b|`` — the last term is
+    the accuracy of coordinates that came out of a factorization (an SVD, a frame change), which
+    matters when the axes pass near the origin and the terms themselves are small;
+    two screws of infinite pitch (``|s| <= SCREW_RTOL |s0|``, as :attr:`Screw.pitch` decides)
+    are always reciprocal (Table II).
     """
     t = check_tolerance(tol)
     ca, cb = _coords(a, "a"), _coords(b, "b")
     v = np.abs(reciprocal_product_array(ca, cb))
-    scale = np.linalg.norm(ca[..., :3], axis=-1) * np.linalg.norm(cb[..., 3:], axis=-1) + np.linalg.norm(
-        ca[..., 3:], axis=-1
-    ) * np.linalg.norm(cb[..., :3], axis=-1)
-    out = v <= t * scale
+    sa, s0a = np.linalg.norm(ca[..., :3], axis=-1), np.linalg.norm(ca[..., 3:], axis=-1)
+    sb, s0b = np.linalg.norm(cb[..., :3], axis=-1), np.linalg.norm(cb[..., 3:], axis=-1)
+    rounding = ROUNDING_FLOOR * np.hypot(sa, s0a) * np.hypot(sb, s0b)
+    both_infinite = (sa <= SCREW_RTOL * s0a) & (sb <= SCREW_RTOL * s0b)
+    out = (v <= t * (sa * s0b + s0a * sb) + rounding) | both_infinite
     return bool(out) if np.ndim(out) == 0 else out

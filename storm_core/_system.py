@@ -12,13 +12,14 @@ import numpy.typing as npt
 
 from ._convention import SWAP
 from ._exact import exact_reciprocal
-from ._kernels import BoolArray, IntArray, cofactor_kernel, svd_kernel
+from ._kernels import CHUNK, BoolArray, IntArray, cofactor_columns, cofactor_kernel, svd_kernel
 from ._rank import (
     DEFAULT_RTOL,
     RankDecision,
-    clean_normalized,
-    from_normalized,
     normalization,
+    normalized_columns,
+    restored_columns,
+    restored_rows,
     to_normalized,
     unit_rows,
     unit_screws,
@@ -215,11 +216,11 @@ class ScrewSystem:
             return self._with(unit_screws(exact.as_float()), role)
         if method == "svd":
             null_hat, _, centre, length = self._svd
-            rows = from_normalized(clean_normalized(null_hat)[None], centre, length)[0]
+            rows = restored_rows(null_hat[None], centre, length)[0]
         else:
             batch = batch_reciprocal(self.coords[None], method="cofactor", tol=self.tol)
             rows = batch.coords[0, : batch.counts[0]]
-        return self._with(unit_screws(rows), role)
+        return self._with(rows, role)
 
     def __len__(self) -> int:
         return self.order
@@ -234,6 +235,8 @@ class ScrewSystem:
 def _other_rows(other: object) -> tuple[FloatArray, Role]:
     if isinstance(other, ScrewSystem):
         return other.coords, other.role
+    if isinstance(other, (list, tuple)) and not any(isinstance(s, Screw) for s in other):
+        other = as_float_array(other, "screw")
     if isinstance(other, np.ndarray) and other.ndim == 1:
         other = other[None]
     return _rows_of(other, "screw")
@@ -310,13 +313,27 @@ def batch_reciprocal(
     arr = as_float_array(screws, "screws")
     if arr.ndim != 3 or arr.shape[2] != 6:
         raise ValueError(f"screws: expected shape (N, k, 6), got {arr.shape}")
-    centre, length = normalization(arr)
-    hat = unit_rows(to_normalized(arr, centre, length))[..., SWAP]
-    if method == "svd":
-        null, order, kept, dropped = svd_kernel(hat, t)
-    else:
-        null, order, kept, dropped, _ = cofactor_kernel(hat, t)
-    rows = from_normalized(clean_normalized(null), centre, length)
-    valid = np.arange(6)[None, :] < (6 - order)[:, None]
-    rows = np.where(valid[:, :, None], unit_screws(rows), 0.0)
-    return BatchReciprocal(rows, order, kept, dropped, t, method)
+    n_sys = arr.shape[0]
+    coords = np.zeros((n_sys, 6, 6))
+    order = np.empty(n_sys, np.int64)
+    kept = np.empty(n_sys)
+    dropped = np.empty(n_sys)
+    for a in range(0, n_sys, CHUNK):  # chunks that stay in cache; no loop over systems
+        stop = min(a + CHUNK, n_sys)
+        cols = np.ascontiguousarray(arr[a:stop].transpose(1, 2, 0))
+        centre, length, hat = normalized_columns(cols, swap=True)
+        if method == "svd":
+            null, order[a:stop], kept[a:stop], dropped[a:stop] = svd_kernel(hat.transpose(2, 0, 1), t)
+            c = 6 - int(order[a:stop].min())
+            view = coords[a:stop, :c].transpose(1, 2, 0)
+            restored_columns(null[:, :c].transpose(1, 2, 0), centre, length, out=view)
+            continue
+        groups, order[a:stop], kept[a:stop], dropped[a:stop], _ = cofactor_columns(hat, t)
+        for group in groups:
+            c = 6 - group.grade
+            if group.index is None:
+                restored_columns(group.null, centre, length, out=coords[a:stop, :c].transpose(1, 2, 0))
+            else:
+                rows = restored_columns(group.null, centre[:, group.index], length[group.index])
+                coords[a + group.index, :c] = rows.transpose(2, 0, 1)
+    return BatchReciprocal(coords, order, kept, dropped, t, method)

@@ -58,6 +58,231 @@ def _report(args: argparse.Namespace) -> int:
     return 0
 
 
+@subcommand("list", help="list the registered mechanism models, one line each")
+def _list(args: argparse.Namespace) -> int:
+    from storm_core._files import registered_models  # Lazy: keep `storm --help` fast.
+
+    models = registered_models()
+    if not models:
+        print("no registered models")
+        return 0
+    width = max(len(name) for name, _ in models)
+    for name, description in models:
+        print(f"{name:<{width}}  {description}".rstrip())
+    return 0
+
+
+def _configure_analyze(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("model", metavar="NAME|FILE",
+                        help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
+    parser.add_argument("--json", action="store_true", help="print the whole analysis as JSON, not text")
+    parser.add_argument("--csv", metavar="FILE", help="also write one CSV row per screw to FILE")
+    parser.add_argument("--method", choices=("svd", "cofactor", "exact"), default="svd",
+                        help="how reciprocal screw systems are computed (default: svd)")
+    parser.add_argument("--space", choices=("spatial", "planar", "spherical"), default=None,
+                        help="space of the CGK count: lambda = 6 spatial, 3 planar or spherical "
+                             "(default: the registered model's space, else spatial)")
+
+
+@subcommand("analyze", help="analyze a mechanism: constraint and freedom systems, DOF, motion type, CGK",
+            configure=_configure_analyze)
+def _analyze(args: argparse.Namespace) -> int:
+    # Lazy: keep `storm --help` fast.
+    from storm_core import analysis_json, analyze, open_mechanism, write_csv
+    from storm_core._files import registered_space
+
+    mechanism = open_mechanism(args.model)
+    space = args.space or registered_space(args.model) or "spatial"
+    analysis = analyze(mechanism, method=args.method, space=space)  # type: ignore[arg-type]  # argparse choices
+    if args.csv:
+        write_csv(analysis, args.csv)
+    print(analysis_json(analysis) if args.json else analysis.report(), end="" if args.json else "\n")
+    return 0
+
+
+# ---- render, video, demo (issue 5) ----------------------------------------------------------------
+def _size(text: str, name: str = "size") -> tuple[int, int]:
+    """``"WxH"`` -> ``(W, H)``, both positive integers."""
+    parts = text.lower().split("x")
+    try:
+        width, height = (int(p) for p in parts)
+    except ValueError:
+        raise ValueError(f"{name}: expected WIDTHxHEIGHT in pixels (e.g. 480x360), got {text!r}") from None
+    if width <= 0 or height <= 0 or width > 8192 or height > 8192:
+        raise ValueError(f"{name}: width and height must be in 1..8192 pixels, got {text!r}")
+    return width, height
+
+
+def _output(path: str, suffix: str) -> str:
+    from pathlib import Path
+
+    out = Path(path)
+    if out.suffix.lower() != suffix:
+        raise ValueError(f"output: {path!r} is not a {suffix} file")
+    if not out.parent.is_dir():
+        raise FileNotFoundError(f"output: folder {str(out.parent)!r} does not exist")
+    return path
+
+
+def _rendering(run: Run) -> Run:
+    """Report a missing off-screen OpenGL backend like the other errors: one line, exit code 2."""
+
+    def wrapped(args: argparse.Namespace) -> int:
+        from storm_sim._gl import RenderBackendError
+
+        try:
+            return run(args)
+        except RenderBackendError as error:
+            print(f"{PROG}: error: {error}", file=sys.stderr)
+            return EXIT_USAGE
+
+    return wrapped
+
+
+def _model_arguments(parser: argparse.ArgumentParser, suffix: str, size: str) -> None:
+    parser.add_argument("model", metavar="NAME|FILE",
+                        help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
+    parser.add_argument("-o", "--output", metavar=f"FILE{suffix}", required=True,
+                        help=f"the {suffix} file to write")
+    parser.add_argument("--camera", metavar="CAM", default=None,
+                        help="AZ,EL[,DIST] (degrees, degrees, multiples of the model size) or a camera name "
+                             "of the MuJoCo model (default: a view framing the model)")
+    parser.add_argument("--size", metavar="WxH", default=size, help=f"image size in pixels (default {size})")
+
+
+def _configure_render(parser: argparse.ArgumentParser) -> None:
+    _model_arguments(parser, ".png", "640x480")
+
+
+@subcommand("render", help="render a still of a mechanism with its leg constraint wrenches and platform "
+                           "twists", configure=_configure_render)
+@_rendering
+def _render(args: argparse.Namespace) -> int:
+    size = _size(args.size)
+    out = _output(args.output, ".png")
+    # Lazy: keep `storm --help` fast.
+    from storm_core import open_mechanism
+    from storm_core._files import registered_space
+    from storm_sim._scenes import parse_camera
+
+    camera = parse_camera(args.camera)
+    mechanism = open_mechanism(args.model)
+    from storm_sim._mjcf import build_sim
+    from storm_sim._scenes import render_mechanism
+
+    sim = build_sim(mechanism)
+    render_mechanism(sim, out, size=size, camera=camera, space=registered_space(args.model) or "spatial")
+    print(f"wrote {out} ({size[0]}x{size[1]})")
+    return 0
+
+
+def _configure_video(parser: argparse.ArgumentParser) -> None:
+    _model_arguments(parser, ".mp4", "480x360")
+    parser.add_argument("--seconds", type=float, default=3.0, help="simulated seconds (default 3)")
+    parser.add_argument("--fps", type=float, default=20.0, help="frames per second (default 20)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the random actuation (default 0)")
+
+
+@subcommand("video", help="simulate a mechanism under random actuation and render an MP4 with its screw "
+                          "systems recomputed from the simulated state at every frame",
+            configure=_configure_video)
+@_rendering
+def _video(args: argparse.Namespace) -> int:
+    import math
+
+    size = _size(args.size)
+    if size[0] % 2 or size[1] % 2:
+        raise ValueError(f"size: width and height must be even for H.264 video, got {args.size!r}")
+    if not (math.isfinite(args.seconds) and 0 < args.seconds <= 3600):
+        raise ValueError(f"seconds: must be in (0, 3600], got {args.seconds!r}")
+    if not (math.isfinite(args.fps) and 0 < args.fps <= 240):
+        raise ValueError(f"fps: must be in (0, 240], got {args.fps!r}")
+    out = _output(args.output, ".mp4")
+    from storm_core import open_mechanism
+    from storm_core._files import registered_space
+    from storm_sim._scenes import parse_camera
+
+    camera = parse_camera(args.camera)
+    mechanism = open_mechanism(args.model)
+    from storm_sim._mjcf import build_sim
+    from storm_sim._scenes import simulate_video
+
+    sim = build_sim(mechanism)
+    video = simulate_video(sim, out, seconds=args.seconds, fps=args.fps, size=size, camera=camera,
+                           seed=args.seed, space=registered_space(args.model) or "spatial")
+    stale = f", {video.stale} frames drew the previous overlays" if video.stale else ""
+    print(f"wrote {out} ({video.frames} frames, {video.size[0]}x{video.size[1]}, {video.fps:g} fps) in "
+          f"{video.seconds:.1f} s; overlays recomputed from the simulated state at every frame "
+          f"({1e3 * video.analysis_seconds / max(video.frames, 1):.1f} ms/frame){stale}")
+    return 0
+
+
+def _configure_demo(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", metavar="DIR", default="demo-output",
+                        help="folder to write into (default demo-output; created if needed)")
+    parser.add_argument("--quick", action="store_true",
+                        help="smaller images, shorter videos and validation runs")
+
+
+@subcommand("demo", help="analyse, validate and render the paper's headline mechanisms into one folder "
+                         "with an index.html", configure=_configure_demo)
+@_rendering
+def _demo(args: argparse.Namespace) -> int:
+    from storm_sim._demo import run_demo
+
+    result = run_demo(args.out, quick=args.quick, log=sys.stderr)
+    print(f"wrote {result.index} ({len(result.files)} files) in {result.timings['total']:.1f} s")
+    return 0
+
+
+def _configure_validate(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("model", metavar="NAME|FILE", nargs="?",
+                        help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
+    parser.add_argument("--all", action="store_true", help="validate every registered model")
+    parser.add_argument("--seconds", type=float, default=2.0, metavar="S",
+                        help="simulated seconds per seed (default: 2)")
+    parser.add_argument("--seeds", type=int, default=2, metavar="K",
+                        help="number of random seeds (default: 2)")
+    parser.add_argument("--json", metavar="FILE", help="also write every check's figures to FILE as JSON")
+
+
+@subcommand("validate", help="check the screw analysis against MuJoCo: freedoms, span, work, closure, cables",
+            configure=_configure_validate)
+def _validate(args: argparse.Namespace) -> int:
+    # Lazy: keep `storm --help` fast (MuJoCo is imported here).
+    import json
+    import math
+
+    from storm_core import library_names, open_mechanism
+    from storm_sim._motion import Excitation
+    from storm_sim._validation import summary_table, validate
+
+    if args.all == (args.model is not None):
+        raise ValueError("model: give either NAME|FILE or --all")
+    if not (math.isfinite(args.seconds) and args.seconds > 0):
+        raise ValueError(f"--seconds: must be a positive number of seconds, got {args.seconds!r}")
+    if args.seeds < 1:
+        raise ValueError(f"--seeds: must be at least 1, got {args.seeds}")
+    targets = list(library_names()) if args.all else [args.model]
+    excitation = Excitation(seconds=args.seconds, seeds=tuple(range(args.seeds)))
+    results = []
+    for target in targets:
+        mechanism = open_mechanism(target)
+        result = validate(mechanism, excitation, name=str(target))
+        print(result.report(), flush=True)
+        results.append(result)
+    if len(results) > 1:
+        failed = [r.name for r in results if not r.passed]
+        print("\n" + summary_table(results))
+        print(f"{len(results) - len(failed)}/{len(results)} models agree"
+              + (f"; disagree: {', '.join(failed)}" if failed else ""))
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as handle:
+            json.dump([r.to_dict() for r in results], handle, indent=2, default=float)
+            handle.write("\n")
+    return 0 if all(r.passed for r in results) else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every registered subcommand."""
     parser = argparse.ArgumentParser(

@@ -1,0 +1,879 @@
+"""Mobility and constraint analysis of mechanisms by reciprocal screw systems (STORM Sec. II-E, III).
+
+For each leg: the twist system is spanned by its joint screws at ``q`` (a sub-loop contributes
+the intersection of its branches' twist systems), the constraint wrench system is its
+reciprocal. The platform constraint system is the span of the leg constraint systems and the
+platform twist system (its freedoms) is the reciprocal of that (Algorithm 1, line 22). With
+the actuated joints locked the same construction, on the unactuated screws only, gives the
+actuation wrenches (Fig. 8) and decides whether the mechanism is then rigid.
+
+Every step works on stacked arrays ``(N, k, 6)`` with the reciprocal kernels of
+:mod:`storm_core._kernels` on scale-normalized coordinates (:mod:`storm_core._rank`), so one
+configuration and N configurations run the same code and no Python loop runs over N.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+import sympy
+
+from ._describe import ScrewDescription, describe_quotient, describe_system
+from ._exact import exact_reciprocal
+from ._kinematics import IntArray, closure_error
+from ._mechanism import Mechanism
+from ._rank import DEFAULT_RTOL, RankDecision, length_scale, restored_rows, unit_screws
+from ._system import ScrewSystem, batch_reciprocal
+from ._validate import FloatArray, as_float_array, check_tolerance
+
+BoolArray = npt.NDArray[np.bool_]
+Method = Literal["svd", "cofactor", "exact"]
+Space = Literal["spatial", "planar", "spherical"]
+_LAMBDA = {"spatial": 6, "planar": 3, "spherical": 3}
+
+#: Largest closure error (radians / metres) accepted by :func:`analyze` before it refuses ``q``.
+CLOSURE_TOL = 1e-7
+
+
+# ---- stacked reciprocal systems ---------------------------------------------------------------
+@dataclass(frozen=True)
+class _Recip:
+    rows: FloatArray  # (M, 6, 6) reciprocal screws (unit), first 6 - order rows valid, rest zero
+    order: IntArray  # (M,) order of the input systems
+    kept: FloatArray  # (M,)
+    dropped: FloatArray  # (M,)
+
+
+#: Pure couples (wrenches [0; m]): stacked onto a constraint system C, the order of the span
+#: grows by the rank of the rotation parts of C's reciprocal twist system T, because
+#: T ∩ {pure translations} is the reciprocal of span(C, couples).
+_COUPLES: FloatArray = np.concatenate([np.zeros((3, 3)), np.eye(3)], axis=1)
+
+
+def _recip(rows: FloatArray, method: str, tol: float) -> _Recip:
+    """Reciprocal systems of ``rows (M, k, 6)`` (zero rows allowed) by ``method``.
+
+    "svd" and "cofactor" go through :func:`storm_core.batch_reciprocal` (one call for all M
+    systems); "exact" through :func:`storm_core.exact_reciprocal`, one system at a time.
+    """
+    m = rows.shape[0]
+    if method == "exact":
+        numeric = _recip(rows, "svd", tol).order if rows.shape[1] else np.zeros(m, np.int64)
+        out = np.zeros((m, 6, 6))
+        order = np.zeros(m, np.int64)
+        for i in range(m):
+            r = rows[i]
+            big = np.max(np.abs(r), axis=-1, keepdims=True) if r.size else np.zeros((0, 1))
+            r = np.where(np.abs(r) <= 64 * np.finfo(float).eps * np.maximum(big, 1.0), 0.0, r)
+            r = r[np.any(r != 0.0, axis=1)]
+            if r.shape[0] == 0:  # the 0-system: its reciprocal is everything
+                out[i] = np.eye(6)
+                continue
+            ex = exact_reciprocal(r)
+            if ex.order != numeric[i]:
+                raise ValueError(
+                    f"method: the exact rank {ex.order} of a screw system differs from its numeric rank "
+                    f"{int(numeric[i])}: the coordinates are not exact (use method='svd' or 'cofactor')"
+                )
+            order[i] = ex.order
+            # orthogonalize exactly before rounding: a row-echelon basis can be badly conditioned
+            basis = (
+                np.array(
+                    sympy.Matrix.vstack(
+                        *sympy.GramSchmidt([ex.basis.row(j) for j in range(ex.basis.rows)])
+                    ).tolist(),
+                    dtype=float,
+                ).reshape(-1, 6)
+                if ex.basis.rows
+                else np.zeros((0, 6))
+            )
+            out[i, : basis.shape[0]] = unit_screws(basis) if basis.size else basis
+        return _Recip(out, order, np.full(m, np.inf), np.zeros(m))
+    if rows.shape[1] == 0:
+        rows = np.zeros((m, 1, 6))
+    if method == "svd" and rows.shape[0] * rows.shape[1] <= SMALL_ROWS:
+        return _svd_small(rows, tol)
+    res = batch_reciprocal(rows, method=method, tol=tol)  # type: ignore[arg-type]
+    return _Recip(res.coords, res.orders, res.smallest_kept, res.largest_dropped)
+
+
+#: Up to this many stacked rows the "svd" method runs :func:`_svd_small` (fewer, larger numpy
+#: operations in row layout); above, :func:`storm_core.batch_reciprocal` (column layout, chunked).
+SMALL_ROWS = 4096
+_EPS4 = 4 * np.finfo(float).eps
+_COLS = np.arange(6)[None, :]
+#: The Levi-Civita symbol: ``(a × b)_i = ε_ijk a_j b_k``.
+_LEVI = np.zeros((3, 3, 3))
+_LEVI[0, 1, 2] = _LEVI[1, 2, 0] = _LEVI[2, 0, 1] = 1.0
+_LEVI[0, 2, 1] = _LEVI[2, 1, 0] = _LEVI[1, 0, 2] = -1.0
+
+
+def _svd_small(rows: FloatArray, tol: float) -> _Recip:
+    """:func:`storm_core.batch_reciprocal` with ``method="svd"``, the same decisions, for small stacks.
+
+    Normalization of :func:`storm_core._rank.normalized_columns` (centre of the axes' points,
+    RMS moment length ``L`` unless at rounding level, unit rows), swapped halves, SVD, kept
+    when ``σ > tol σ_max``; the null vectors mapped back as in ``restored_columns``.
+    """
+    s, s0 = rows[..., :3], rows[..., 3:]
+    ss = np.einsum("mki,mki->mk", s, s)
+    s0s0 = np.einsum("mki,mki->mk", s0, s0)
+    finite = (ss > 1e-24 * s0s0) & (ss > 0.0)
+    inv = np.divide(1.0, ss, out=np.zeros_like(ss), where=finite)
+    denom = 1.0 / np.maximum(finite.sum(axis=1), 1)
+    # centre: mean of the points s × s0 / |s|² of the finite-pitch axes (eq. 2)
+    centre = np.einsum("ijk,mlj,mlk,ml->mi", _LEVI, s, s0, inv) * denom[:, None]
+    shifted = s0 - np.einsum("ijk,mj,mlk->mli", _LEVI, centre, s)
+    mm = np.einsum("mki,mki->mk", shifted, shifted)
+    length2 = np.einsum("mk,mk->m", mm, inv) * denom
+    own2 = np.maximum((s0s0 * inv).max(axis=1), np.einsum("mi,mi->m", centre, centre))
+    length = length_scale(length2, own2)
+    hat = np.concatenate([shifted / length[:, None, None], s], axis=2)  # swapped: x̂ Δ
+    norm = np.sqrt(np.einsum("mki,mki->mk", hat, hat))
+    hat /= np.where(norm > 0.0, norm, 1.0)[..., None]
+    _, sv, vh = np.linalg.svd(hat, full_matrices=True)
+    smax = sv[:, :1]
+    rel = np.divide(sv, smax, out=np.zeros_like(sv), where=smax > 0.0)
+    order = np.sum(rel > tol, axis=1)
+    below = _COLS[:, : sv.shape[1]] >= order[:, None]
+    kept = np.where(below, np.inf, rel).min(axis=1)
+    dropped = np.where(below, rel, 0.0).max(axis=1, initial=0.0)
+    lo, hi = int(order.min()), int(order.max())
+    if lo == hi:  # one order for all: the null spaces are a slice of Vᵀ
+        null = np.zeros((rows.shape[0], 6, 6))
+        null[:, : 6 - lo] = vh[:, lo:]
+    else:
+        idx = _COLS + order[:, None]
+        null = np.take_along_axis(vh, np.minimum(idx, 5)[:, :, None], axis=1) * (idx < 6)[:, :, None]
+    real = restored_rows(null, centre, length)
+    return _Recip(real, order.astype(np.int64), kept, dropped)
+
+
+def _valid_rows(counts: IntArray) -> IntArray:
+    """Row indices ``6 l + j`` for ``j < counts[l]``: the valid rows of stacked ``(L, 6)`` systems."""
+    out: IntArray = np.array([6 * leg + j for leg, c in enumerate(counts) for j in range(int(c))], np.int64)
+    return out
+
+
+def _pad(blocks: list[FloatArray], n: int) -> FloatArray:
+    """Stack systems ``(N, k_i, 6)`` into ``(N, len(blocks), max k, 6)`` padded with zero rows."""
+    kmax = max([b.shape[1] for b in blocks] + [1])
+    out = np.zeros((n, len(blocks), kmax, 6))
+    for i, b in enumerate(blocks):
+        out[:, i, : b.shape[1]] = b
+    return out
+
+
+@dataclass(frozen=True)
+class _Raw:
+    """Arrays of one analysis run over N configurations (all leading axes N)."""
+
+    screws: FloatArray  # (N, K, 6)
+    points: FloatArray  # (N, J, 3) joint points
+    closure: FloatArray  # (N,)
+    leg_rows: FloatArray  # (N, L, k, 6) leg twist generators
+    leg_order: IntArray  # (N, L) order of the leg twist systems
+    leg_con: FloatArray  # (N, L, 6, 6) leg constraint wrenches (first 6 - order rows)
+    leg_kept: FloatArray  # (N, L)
+    leg_dropped: FloatArray  # (N, L)
+    leg_locked_order: IntArray  # (N, L) order of the leg twist systems with actuators locked
+    leg_act: FloatArray  # (N, L, 6, 6) wrenches reciprocal to the unactuated screws
+    leg_idle: IntArray  # (N, L)
+    plat_con_order: IntArray  # (N,)
+    plat_twists: FloatArray  # (N, 6, 6) first 6 - plat_con_order rows
+    plat_kept: FloatArray
+    plat_dropped: FloatArray
+    rotations: IntArray  # (N,)
+    locked_order: IntArray  # (N,) order of the locked platform/end-effector twist system
+    locked_twists: FloatArray  # (N, 6, 6)
+    locked_kept: FloatArray
+    locked_dropped: FloatArray
+    ee_rows: FloatArray  # (N, k, 6) end-effector twist generators
+    ee_order: IntArray  # (N,)
+    ee_rotations: IntArray  # (N,)
+
+
+def _run(
+    mech: Mechanism, q: FloatArray, method: str, tol: float, points: bool = True, locked: bool = True
+) -> _Raw:
+    """The analysis arrays for configurations ``q (N, nq)``; ``locked`` adds the systems with the
+    actuated joints locked (actuation), ``points`` the joint points (for descriptions)."""
+    prog = mech.program
+    n = q.shape[0]
+    if q.any() and not points:  # batches: poses stored by columns
+        gc = prog.poses_by_columns(q)
+        screws = prog.screws_by_columns(gc)
+        pts = np.zeros((n, 0, 3))
+        closure = closure_error(prog.residual_by_columns(gc))
+    elif q.any():
+        g = prog.poses(q)
+        screws = prog.screws_at(g)
+        pts = prog.joint_points(g)
+        closure = closure_error(prog.residual(g))
+    else:  # the reference configuration: the screws as given, the loops closed by construction
+        screws = np.broadcast_to(prog.screws, (n, *prog.screws.shape))
+        pts = np.broadcast_to(prog.points, (n, *prog.points.shape))
+        closure = np.zeros(n)
+    gp = mech.gather_plan
+    n_legs = gp.leg_joints.shape[0]
+    ext = np.concatenate([screws, np.zeros((n, 1, 6))], axis=1)
+    m = 2 if locked else 1  # free systems, then (if locked) the same with the actuators locked
+
+    # sub-loops: intersection of the branch twist systems, all at once:
+    # ∩_b T_b = reciprocal of span_b(reciprocal T_b)
+    ns, nb = gp.sub_leg.shape[0], gp.branch_len.shape[0]
+    sub_order = np.zeros((n, ns), np.int64)
+    branch_rank = np.zeros((n, nb), np.int64)
+    if ns:
+        rb = _recip(ext[:, gp.branches[: m * nb]].reshape(n * m * nb, -1, 6), method, tol)
+        branch_rank = rb.order.reshape(n, m * nb)[:, :nb]
+        brows = np.zeros((n, 2 * nb * 6 + 1, 6))
+        brows[:, : m * nb * 6] = rb.rows.reshape(n, m * nb * 6, 6)
+        rs = _recip(brows[:, gp.subs[:: 2 // m]].reshape(n * m * ns, -1, 6), method, tol)
+        sub_order = (6 - rs.order).reshape(n, m * ns)[:, ::m]  # order of the intersection
+        subs = np.zeros((n, ns, 2, 6, 6))
+        subs[:, :, :m] = rs.rows.reshape(n, ns, m, 6, 6)
+        ext = np.concatenate([ext, subs.reshape(n, ns * 12, 6)], axis=1)
+
+    # legs: twist systems -> constraint systems (and, locked, the actuation-reciprocal systems)
+    both_legs = ext[:, gp.legs[: m * n_legs]]
+    rl = _recip(both_legs.reshape(n * m * n_legs, -1, 6), method, tol)
+    lrows = rl.rows.reshape(n, m * n_legs, 6, 6)
+    lorder = rl.order.reshape(n, m * n_legs)
+    leg_con = lrows[:, :n_legs]
+    leg_order = lorder[:, :n_legs]
+    leg_act = lrows[:, n_legs:] if locked else np.zeros((n, n_legs, 6, 6))
+    leg_locked_order = lorder[:, n_legs:] if locked else np.full((n, n_legs), 6, np.int64)
+
+    # platform: reciprocal of the span of the leg constraints, of the constraints with the three
+    # couples (rotations) and, locked, of the leg actuation-reciprocal systems; each leg gives only
+    # as many rows as its largest system in the batch has
+    con_rows = leg_con.reshape(n, 6 * n_legs, 6)[:, _valid_rows(6 - leg_order.min(axis=0))]
+    act_rows = leg_act.reshape(n, 6 * n_legs, 6)[:, _valid_rows(6 - leg_locked_order.min(axis=0))]
+    k = max(con_rows.shape[1] + 3, act_rows.shape[1], 1)
+    plat = np.zeros((n, m + 1, k, 6))
+    plat[:, 0, : con_rows.shape[1]] = con_rows
+    plat[:, 1, : con_rows.shape[1]] = con_rows
+    plat[:, 1, con_rows.shape[1] : con_rows.shape[1] + 3] = _COUPLES
+    if locked:
+        plat[:, 2, : act_rows.shape[1]] = act_rows
+    rp = _recip(plat.reshape((m + 1) * n, k, 6), method, tol)
+    prow = rp.rows.reshape(n, m + 1, 6, 6)
+    porder = rp.order.reshape(n, m + 1)
+    pkept = rp.kept.reshape(n, m + 1)
+    pdropped = rp.dropped.reshape(n, m + 1)
+    plat_twists = prow[:, 0]
+    rotations = porder[:, 1] - porder[:, 0]
+    locked_order = np.zeros(n, np.int64)
+    locked_twists = np.zeros((n, 6, 6))
+    lk, ld = np.full(n, np.inf), np.zeros(n)
+
+    # end effector: the platform twists spanned with the carried chain's screws (hybrid)
+    if mech.carried:
+        n_car = sum(j.dof for j in mech.carried)
+        carried_steps = np.arange(prog.n_steps - n_car, prog.n_steps)
+        carried_act = np.array([a for j in mech.carried for a in j.actuated], bool)
+        ee_rows = np.concatenate([plat_twists, screws[:, carried_steps]], axis=1)
+        blocks = [ee_rows]
+        if locked:
+            blocks.append(np.concatenate([prow[:, 2], screws[:, carried_steps[~carried_act]]], axis=1))
+        re = _recip(_pad(blocks, n).reshape(m * n, -1, 6), method, tol)
+        ee_con = re.rows.reshape(n, m, 6, 6)
+        ee_order = re.order.reshape(n, m)[:, 0]
+        second = np.zeros((n, m, 9, 6))
+        second[:, 0, :6] = ee_con[:, 0]
+        second[:, 0, 6:] = _COUPLES
+        if locked:
+            locked_order = re.order.reshape(n, 2)[:, 1]
+            lk, ld = re.kept.reshape(n, 2)[:, 1], re.dropped.reshape(n, 2)[:, 1]
+            second[:, 1, :6] = ee_con[:, 1]
+        rf = _recip(second.reshape(m * n, 9, 6), method, tol)
+        ee_rotations = rf.order.reshape(n, m)[:, 0] - (6 - ee_order)
+        if locked:
+            locked_twists = rf.rows.reshape(n, 2, 6, 6)[:, 1]
+    else:
+        ee_rows = plat_twists
+        ee_order = 6 - porder[:, 0]
+        ee_rotations = rotations
+        if locked:
+            locked_order = 6 - porder[:, 2]
+            locked_twists = prow[:, 2]
+            lk, ld = pkept[:, 2], pdropped[:, 2]
+
+    # idle freedoms per leg: joint-space motions that do not move the platform
+    idle = gp.leg_joints + sub_order @ gp.sub_leg + (gp.branch_len - branch_rank) @ gp.branch_leg - leg_order
+
+    return _Raw(
+        screws,
+        pts,
+        closure,
+        both_legs[:, :n_legs],
+        leg_order,
+        leg_con,
+        rl.kept.reshape(n, -1)[:, :n_legs],
+        rl.dropped.reshape(n, -1)[:, :n_legs],
+        leg_locked_order,
+        leg_act,
+        idle,
+        porder[:, 0],
+        plat_twists,
+        pkept[:, 0],
+        pdropped[:, 0],
+        rotations,
+        locked_order,
+        locked_twists,
+        lk,
+        ld,
+        ee_rows,
+        ee_order,
+        ee_rotations,
+    )
+
+
+def motion_type(translations: int, rotations: int) -> str:
+    """``"nTmR"`` with the zero part left out, ``"0"`` when rigid (preamble convention)."""
+    parts = (f"{translations}T" if translations else "") + (f"{rotations}R" if rotations else "")
+    return parts or "0"
+
+
+def _check(mech: object, method: str, tol: float, space: str, allowed: tuple[str, ...]) -> float:
+    if not isinstance(mech, Mechanism):
+        raise ValueError(f"mechanism: expected a Mechanism, got {type(mech).__name__}")
+    if method not in allowed:
+        raise ValueError(f"method: must be one of {', '.join(allowed)}, got {method!r}")
+    if space not in _LAMBDA:
+        raise ValueError(f"space: must be one of {', '.join(_LAMBDA)}, got {space!r}")
+    return check_tolerance(tol)
+
+
+def cgk_count(mech: Mechanism, space: str = "spatial") -> int:
+    """Chebychev-Grübler-Kutzbach count ``λ (n_links − 1 − n_joints) + Σ f_i`` (λ = 6; 3 planar/spherical)."""
+    lam = _LAMBDA[space]
+    return lam * (mech.n_links - 1 - mech.n_joints) + sum(j.dof for j in mech.joints)
+
+
+# ---- results -----------------------------------------------------------------------------------
+class _Locked:
+    """The systems with the actuated joints locked, for one configuration, computed on first use."""
+
+    def __init__(self, mech: Mechanism, q: FloatArray, method: str, tol: float, ee_dof: int) -> None:
+        self.mech, self.q, self.method, self.tol, self.ee_dof = mech, q, method, tol, ee_dof
+
+    @cached_property
+    def raw(self) -> _Raw:
+        return _run(self.mech, self.q, self.method, self.tol, points=False, locked=True)
+
+    def leg_rows(self, i: int) -> FloatArray:
+        out: FloatArray = self.raw.leg_act[0, i, : 6 - int(self.raw.leg_locked_order[0, i])]
+        return out
+
+    def actuation(self) -> ActuationAnalysis:
+        raw, mech, t = self.raw, self.mech, self.tol
+        n_act = int(mech.actuated_indices.size)
+        locked = int(raw.locked_order[0])
+        wrench_rows = np.concatenate([self.leg_rows(i) for i in range(len(mech.legs))])
+        rank = locked if mech.carried else 6 - locked
+        decision = _decision(rank, t, raw.locked_kept[0], raw.locked_dropped[0], self.method)
+        return ActuationAnalysis(
+            n_act,
+            locked,
+            locked == 0,
+            locked > 0 and n_act >= self.ee_dof,
+            decision,
+            raw.locked_twists[0, :locked],
+            wrench_rows,
+            t,
+        )
+
+
+@dataclass(frozen=True, repr=False)
+class LegAnalysis:
+    """One leg at one configuration: its twist system, constraint wrench system and actuation wrenches.
+
+    ``freedoms``: joint-space coordinates of the leg; ``idle``: leg motions not seen by the platform.
+    Systems are built on first access; descriptions use the readable basis of :mod:`storm_core._describe`.
+    """
+
+    index: int
+    name: str
+    freedoms: int
+    idle: int
+    twist_rows: FloatArray  # (k, 6) generators
+    constraint_rows: FloatArray  # (6 - order, 6)
+    decision: RankDecision
+    tol: float
+    points: FloatArray  # (n_joints_of_leg, 3) at q
+    locked: _Locked
+
+    def __repr__(self) -> str:
+        return (
+            f"LegAnalysis({self.name!r}: {self.twist_rows.shape[0]} generators, "
+            f"{self.constraint_rows.shape[0]}-system of constraints)"
+        )
+
+    @property
+    def actuation_rows(self) -> FloatArray:
+        """``(6 − locked order, 6)``: wrenches reciprocal to the unactuated screws (computed on demand)."""
+        return self.locked.leg_rows(self.index)
+
+    @property
+    def ref(self) -> FloatArray:
+        """Reference point of the descriptions: the centroid of the leg's joint points at q (``(3,)``)."""
+        out: FloatArray = self.points.mean(axis=0)
+        return out
+
+    @cached_property
+    def twists(self) -> ScrewSystem:
+        """The leg twist system (span of its joint screws; sub-loops by intersection)."""
+        return ScrewSystem(self.twist_rows[np.any(self.twist_rows != 0, axis=1)], "twist", self.tol)
+
+    @cached_property
+    def constraints(self) -> ScrewSystem:
+        """The leg constraint wrench system (reciprocal of :attr:`twists`), in the readable basis."""
+        rows = np.array([d.coords for d in self.constraint_descriptions]).reshape(-1, 6)
+        return ScrewSystem(rows, "wrench", self.tol)
+
+    @cached_property
+    def constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
+        """Each constraint wrench in words and numbers ("force through … along …", "couple about …")."""
+        return describe_system(self.constraint_rows, "wrench", self.ref)
+
+    @cached_property
+    def twist_descriptions(self) -> tuple[ScrewDescription, ...]:
+        """A readable basis of the leg twist system, described."""
+        return describe_system(self.twist_rows, "twist", self.ref)
+
+    @cached_property
+    def actuation_descriptions(self) -> tuple[ScrewDescription, ...]:
+        """Actuation wrenches (Fig. 8): reciprocal to the leg's unactuated screws, not to the actuated ones
+        (a readable basis of that system modulo the constraint system)."""
+        return describe_quotient(self.actuation_rows, self.constraint_rows, "wrench", self.ref)
+
+    @cached_property
+    def actuation_wrenches(self) -> ScrewSystem:
+        """The actuation wrenches as a system (empty when the leg has no actuated joint)."""
+        rows = np.array([d.coords for d in self.actuation_descriptions]).reshape(-1, 6)
+        return ScrewSystem(rows, "wrench", self.tol)
+
+
+@dataclass(frozen=True)
+class ActuationAnalysis:
+    """The mechanism with its actuated joints locked.
+
+    ``locked_dof``: order of the platform (end-effector) twist system left; ``rigid``: it is 0;
+    ``singular``: an actuation singularity — at least as many actuated freedoms as the DOF, yet not
+    rigid; ``n_actuated``: actuated coordinates; ``decision``: the rank decision with its margin.
+    """
+
+    n_actuated: int
+    locked_dof: int
+    rigid: bool
+    singular: bool
+    decision: RankDecision
+    locked_rows: FloatArray
+    wrench_rows: FloatArray
+    tol: float
+
+    @cached_property
+    def locked_twists(self) -> ScrewSystem:
+        """Platform (end-effector) twists left with the actuators locked."""
+        return ScrewSystem(self.locked_rows, "twist", self.tol)
+
+    @cached_property
+    def wrenches(self) -> ScrewSystem:
+        """All legs' actuation wrenches together."""
+        return ScrewSystem(self.wrench_rows, "wrench", self.tol)
+
+
+@dataclass(frozen=True, repr=False)
+class Analysis:
+    """Mobility and constraint analysis of a mechanism at one configuration (see :func:`analyze`)."""
+
+    mechanism: Mechanism
+    q: FloatArray
+    method: str
+    tol: float
+    space: str
+    legs: tuple[LegAnalysis, ...]
+    dof: int
+    rotations: int
+    translations: int
+    motion_type: str
+    redundant_constraints: int
+    mobility: int
+    idle_dof: int
+    cgk: int
+    cgk_disagrees: bool
+    end_effector_dof: int
+    end_effector_motion_type: str
+    platform_decision: RankDecision
+    locked: _Locked
+    closure_error: float
+    plat_rows: FloatArray
+    plat_con_rows: FloatArray
+    ee_rows: FloatArray
+    points: FloatArray  # (J, 3) joint points at q
+
+    @property
+    def ref(self) -> FloatArray:
+        """Reference point of the platform descriptions: the centroid of all joint points at q (``(3,)``)."""
+        out: FloatArray = self.points.mean(axis=0)
+        return out
+
+    def __repr__(self) -> str:
+        return (
+            f"Analysis({self.mechanism.name or self.mechanism.topology!r}: DOF {self.dof} "
+            f"({self.motion_type}), cgk {self.cgk}, method {self.method!r})"
+        )
+
+    def __str__(self) -> str:
+        return self.report()
+
+    @cached_property
+    def actuation(self) -> ActuationAnalysis:
+        """The mechanism with its actuated joints locked (computed on first access)."""
+        return self.locked.actuation()
+
+    @cached_property
+    def platform_twists(self) -> ScrewSystem:
+        """The platform freedom system (reciprocal of the platform constraints), readable basis."""
+        rows = np.array([d.coords for d in self.platform_twist_descriptions]).reshape(-1, 6)
+        return ScrewSystem(rows, "twist", self.tol)
+
+    @cached_property
+    def platform_constraints(self) -> ScrewSystem:
+        """Span of the leg constraint systems, readable basis."""
+        rows = np.array([d.coords for d in self.platform_constraint_descriptions]).reshape(-1, 6)
+        return ScrewSystem(rows, "wrench", self.tol)
+
+    @cached_property
+    def platform_twist_descriptions(self) -> tuple[ScrewDescription, ...]:
+        """The platform freedoms in words and numbers."""
+        return describe_system(self.plat_rows, "twist", self.ref)
+
+    @cached_property
+    def platform_constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
+        """The platform constraint wrenches in words and numbers."""
+        return describe_system(self.plat_con_rows, "wrench", self.ref)
+
+    @cached_property
+    def end_effector_twists(self) -> ScrewSystem:
+        """Hybrid: platform twists spanned with the carried chain's twists; else the platform twists."""
+        if not self.mechanism.carried:
+            return self.platform_twists
+        rows = np.array([d.coords for d in describe_system(self.ee_rows, "twist", self.ref)]).reshape(-1, 6)
+        return ScrewSystem(rows, "twist", self.tol)
+
+    @property
+    def near_singular(self) -> bool:
+        """True when the platform or a leg order decision is within a factor 1000 of ``tol``."""
+        return self.platform_decision.near_singular or any(leg.decision.near_singular for leg in self.legs)
+
+    @cached_property
+    def generic_dof(self) -> int:
+        """DOF at nearby closed configurations (random perturbations of ``q``, closed again; the smallest)."""
+        rng = np.random.default_rng(12345)
+        qs = self.q[None] + 1e-3 * rng.standard_normal((8, self.q.size))
+        mech = self.mechanism
+        closed = mech.close(qs, fixed=[], tol=1e-12, max_iter=60)
+        ok = closed.converged
+        if not ok.any():
+            return self.dof
+        batch = analyze_batch(mech, closed.q[ok], tol=self.tol, space=self.space)  # type: ignore[arg-type]
+        return int(batch.dof.min())
+
+    @property
+    def constraint_singular(self) -> bool:
+        """A constraint singularity: the DOF here differs from the DOF at nearby configurations."""
+        return self.dof != self.generic_dof
+
+    def report(self) -> str:
+        """A readable text report (per leg constraints, platform freedoms, counts, actuation)."""
+        m = self.mechanism
+        lines = [
+            f"{m.topology} mechanism {m.name!r}: DOF {self.dof} ({self.motion_type}), "
+            f"mobility {self.mobility}, idle {self.idle_dof}, "
+            f"redundant constraints {self.redundant_constraints}",
+            f"CGK ({self.space}) {self.cgk}"
+            + (" — disagrees with the screw analysis" if self.cgk_disagrees else " — agrees"),
+            f"platform constraints: {self.platform_decision}",
+        ]
+        for leg in self.legs:
+            lines.append(
+                f"leg {leg.name}: {leg.twists.order}-system of twists, "
+                f"{len(leg.constraint_descriptions)}-system of constraint wrenches"
+            )
+            lines.extend(f"  constraint: {d.text}" for d in leg.constraint_descriptions)
+            lines.extend(f"  actuation:  {d.text}" for d in leg.actuation_descriptions)
+        lines.append(f"platform constraints ({len(self.platform_constraint_descriptions)}):")
+        lines.extend(f"  {d.text}" for d in self.platform_constraint_descriptions)
+        lines.append(f"platform freedoms ({self.dof}):")
+        lines.extend(f"  {d.text}" for d in self.platform_twist_descriptions)
+        if m.carried:
+            lines.append(f"end effector: DOF {self.end_effector_dof} ({self.end_effector_motion_type})")
+        a = self.actuation
+        state = (
+            "rigid"
+            if a.rigid
+            else f"{a.locked_dof} DOF left" + (" (ACTUATION SINGULARITY)" if a.singular else "")
+        )
+        lines.append(f"actuators locked ({a.n_actuated} actuated): {state}")
+        return "\n".join(lines)
+
+
+def _decision(order: int, tol: float, kept: float, dropped: float, method: str) -> RankDecision:
+    return RankDecision(int(order), tol, float(kept), float(dropped), 1.0, method)
+
+
+def _q_batch(mech: Mechanism, q: npt.ArrayLike | None, name: str) -> FloatArray:
+    if q is None:
+        return np.zeros((1, mech.nq))
+    arr = as_float_array(q, name)
+    if arr.ndim == 1:
+        arr = arr[None]
+    if arr.ndim != 2 or arr.shape[1] != mech.nq:
+        raise ValueError(f"{name}: expected shape ({mech.nq},) or (N, {mech.nq}), got {arr.shape}")
+    return arr
+
+
+def analyze(
+    mechanism: Mechanism,
+    q: npt.ArrayLike | None = None,
+    *,
+    method: Method = "svd",
+    tol: float = DEFAULT_RTOL,
+    space: Space = "spatial",
+) -> Analysis:
+    """Mobility, constraints and actuation of ``mechanism`` at configuration ``q (nq,)`` (default: reference).
+
+    ``method``: how reciprocal systems are computed ("svd", "cofactor" — Algorithm 1 — or "exact", sympy on
+    the rationals the coordinates stand for); ``tol``: relative tolerance of every rank decision; ``space``:
+    the CGK variant (λ = 6 spatial, 3 planar or spherical). ``q`` must close the loops (see
+    :meth:`Mechanism.close`). The result does not depend on ``method``.
+    """
+    t = _check(mechanism, method, tol, space, ("svd", "cofactor", "exact"))
+    qq = _q_batch(mechanism, q, "q")
+    if qq.shape[0] != 1:
+        raise ValueError(
+            f"q: expected one configuration ({mechanism.nq},), got {qq.shape}; use analyze_batch"
+        )
+    raw = _run(mechanism, qq, method, t, locked=False)
+    err = float(raw.closure[0])
+    if err > CLOSURE_TOL:
+        raise ValueError(
+            f"q: the loops do not close (error {err:.3e}); solve them first with mechanism.close(q)"
+        )
+    ee_dof = int(raw.ee_order[0])
+    lazy = _Locked(mechanism, qq, method, t, ee_dof)
+    legs = []
+    plans = mechanism.leg_plans
+    for i, leg in enumerate(mechanism.legs):
+        rows = raw.leg_rows[0, i]
+        rows = rows[np.any(rows != 0, axis=1)]
+        ncon = 6 - int(raw.leg_order[0, i])
+        plan = plans[i]
+        freedoms = len(plan.joints) + sum(len(b) for sub in plan.subloops for b in sub)
+        legs.append(
+            LegAnalysis(
+                i,
+                leg.name,
+                freedoms,
+                int(raw.leg_idle[0, i]),
+                rows,
+                raw.leg_con[0, i, :ncon],
+                _decision(int(raw.leg_order[0, i]), t, raw.leg_kept[0, i], raw.leg_dropped[0, i], method),
+                t,
+                raw.points[0, list(plan.joint_ids)],
+                lazy,
+            )
+        )
+    dof = 6 - int(raw.plat_con_order[0])
+    rotations = int(raw.rotations[0])
+    mobility = dof + int(raw.leg_idle[0].sum()) + sum(j.dof for j in mechanism.carried)
+    cgk = cgk_count(mechanism, space)
+    return Analysis(
+        mechanism,
+        qq[0],
+        method,
+        t,
+        space,
+        tuple(legs),
+        dof,
+        rotations,
+        dof - rotations,
+        motion_type(dof - rotations, rotations),
+        int((6 - raw.leg_order[0]).sum()) - int(raw.plat_con_order[0]),
+        mobility,
+        mobility - ee_dof,
+        cgk,
+        cgk != mobility,
+        ee_dof,
+        motion_type(ee_dof - int(raw.ee_rotations[0]), int(raw.ee_rotations[0])),
+        _decision(int(raw.plat_con_order[0]), t, raw.plat_kept[0], raw.plat_dropped[0], method),
+        lazy,
+        err,
+        raw.plat_twists[0, :dof],
+        raw.leg_con[0].reshape(-1, 6)[np.any(raw.leg_con[0].reshape(-1, 6) != 0, axis=1)],
+        raw.ee_rows[0],
+        raw.points[0],
+    )
+
+
+#: Configurations per block of :func:`analyze_batch` (arrays of a block stay in cache).
+BATCH_CHUNK = 2048
+
+
+@dataclass(frozen=True)
+class _BatchRaw:
+    plat_con_order: IntArray
+    rotations: IntArray
+    leg_order: IntArray
+    leg_idle: IntArray
+    ee_order: IntArray
+    locked_order: IntArray
+    plat_kept: FloatArray
+    plat_dropped: FloatArray
+    leg_kept: FloatArray
+    leg_dropped: FloatArray
+    closure: FloatArray
+
+
+@dataclass(frozen=True)
+class BatchAnalysis:
+    """:func:`analyze` over N configurations of one mechanism (arrays with leading axis N).
+
+    ``dof``, ``rotations``, ``translations``, ``leg_orders (N, L)`` (leg twist orders),
+    ``redundant_constraints``, ``mobility``, ``idle_dof``, ``locked_dof``, ``actuation_singular``,
+    ``smallest_kept`` / ``largest_dropped`` (margin of the platform constraint order decision),
+    ``near_singular`` (any leg or platform decision within a factor 1000 of ``tol``),
+    ``closure_error``, ``end_effector_dof``.
+    """
+
+    dof: IntArray
+    rotations: IntArray
+    translations: IntArray
+    leg_orders: IntArray
+    redundant_constraints: IntArray
+    mobility: IntArray
+    idle_dof: IntArray
+    locked_dof: IntArray
+    actuation_singular: BoolArray
+    smallest_kept: FloatArray
+    largest_dropped: FloatArray
+    near_singular: BoolArray
+    closure_error: FloatArray
+    end_effector_dof: IntArray
+    tol: float
+
+    def __len__(self) -> int:
+        return int(self.dof.shape[0])
+
+    @property
+    def motion_types(self) -> list[str]:
+        """Motion type of each configuration ("1T2R", ...)."""
+        return [motion_type(int(t), int(r)) for t, r in zip(self.translations, self.rotations, strict=True)]
+
+    @property
+    def motion_type_counts(self) -> dict[str, int]:
+        """How many configurations have each motion type."""
+        return dict(Counter(self.motion_types))
+
+    @property
+    def constraint_singular(self) -> BoolArray:
+        """Configurations whose DOF differs from the most common DOF of the batch."""
+        if self.dof.size == 0:
+            return np.zeros(0, bool)
+        values, counts = np.unique(self.dof, return_counts=True)
+        out: BoolArray = self.dof != values[int(np.argmax(counts))]
+        return out
+
+
+def analyze_batch(
+    mechanism: Mechanism,
+    qs: npt.ArrayLike,
+    *,
+    method: Literal["svd", "cofactor"] = "cofactor",
+    tol: float = DEFAULT_RTOL,
+    space: Space = "spatial",
+    actuation: bool = True,
+) -> BatchAnalysis:
+    """:func:`analyze` for N configurations ``qs (N, nq)`` at once (stacked ``(N, k, 6)`` screw matrices,
+    no Python loop over N; the work runs in blocks of ``BATCH_CHUNK`` configurations that stay in cache).
+
+    ``method`` defaults to "cofactor" (Algorithm 1), whose batched kernel is several times faster than
+    batched SVDs; the results do not depend on it. ``actuation=False`` skips the locked systems
+    (``locked_dof`` and ``actuation_singular`` are then zero / False). Configurations that do not close
+    are analysed as given and reported in ``closure_error``."""
+    t = _check(mechanism, method, tol, space, ("svd", "cofactor"))
+    qq = _q_batch(mechanism, qs, "qs")
+    parts = []
+    for a in range(0, max(qq.shape[0], 1), BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
+        r = _run(mechanism, qq[a : a + BATCH_CHUNK], method, t, points=False, locked=actuation)
+        parts.append(
+            (
+                r.plat_con_order,
+                r.rotations,
+                r.leg_order,
+                r.leg_idle,
+                r.ee_order,
+                r.locked_order,
+                r.plat_kept,
+                r.plat_dropped,
+                r.leg_kept,
+                r.leg_dropped,
+                r.closure,
+            )
+        )
+    (
+        plat_con_order,
+        rotations,
+        leg_order,
+        leg_idle,
+        ee_order,
+        locked_order,
+        plat_kept,
+        plat_dropped,
+        leg_kept,
+        leg_dropped,
+        closure,
+    ) = (np.concatenate(x) for x in zip(*parts, strict=True))
+    raw = _BatchRaw(
+        plat_con_order,
+        rotations,
+        leg_order,
+        leg_idle,
+        ee_order,
+        locked_order,
+        plat_kept,
+        plat_dropped,
+        leg_kept,
+        leg_dropped,
+        closure,
+    )
+    dof = 6 - raw.plat_con_order
+    mobility = dof + raw.leg_idle.sum(axis=1) + sum(j.dof for j in mechanism.carried)
+    near = (raw.plat_kept < 1e3 * t) | (raw.plat_dropped * 1e3 > t)
+    near |= np.any((raw.leg_kept < 1e3 * t) | (raw.leg_dropped * 1e3 > t), axis=1)
+    n_act = int(mechanism.actuated_indices.size)
+    return BatchAnalysis(
+        dof,
+        raw.rotations,
+        dof - raw.rotations,
+        raw.leg_order,
+        (6 - raw.leg_order).sum(axis=1) - raw.plat_con_order,
+        mobility,
+        mobility - raw.ee_order,
+        raw.locked_order,
+        (raw.locked_order > 0) & (n_act >= raw.ee_order),
+        raw.plat_kept,
+        raw.plat_dropped,
+        near,
+        raw.closure,
+        raw.ee_order,
+        t,
+    )

@@ -1,0 +1,91 @@
+"""Mechanism files and registered models by one name: :func:`read_mechanism`, :func:`open_mechanism`."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from ._mechanism import Mechanism
+from ._xml import load_mechanism_xml, parse_xml, read_bytes, tag_name
+
+PathLike = str | os.PathLike[str]
+
+#: File kinds by suffix; other suffixes are told apart by their root element.
+SUFFIXES: dict[str, str] = {".urdf": "urdf", ".sdf": "sdf", ".world": "sdf"}
+ROOTS: dict[str, str] = {"mechanism": "xml", "robot": "urdf", "sdf": "sdf"}
+
+
+def file_kind(path: PathLike) -> str:
+    """``"xml"``, ``"urdf"`` or ``"sdf"``: by the suffix, else by the root element of the file."""
+    p = Path(path)
+    kind = SUFFIXES.get(p.suffix.lower())
+    if kind is not None:
+        return kind
+    data, name = read_bytes(p, "mechanism")
+    root = parse_xml(data, name)
+    tag = str(root.tag)
+    if tag not in ROOTS:
+        raise ValueError(f"{name}: root element <{tag_name(tag)}> is not a mechanism file "
+                         "(expected <mechanism>, <robot> (URDF) or <sdf>)")
+    return ROOTS[tag]
+
+
+def read_mechanism(path: PathLike) -> Mechanism:
+    """The mechanism of a mechanism XML, URDF or SDF file (see ``docs/mechanism-xml.md``)."""
+    kind = file_kind(path)
+    if kind == "xml":
+        return load_mechanism_xml(path)
+    if kind == "urdf":
+        from ._urdf import load_urdf
+
+        return load_urdf(path).mechanism
+    from ._sdf import load_sdf
+
+    return load_sdf(path).mechanism
+
+
+def registered_names() -> tuple[str, ...]:
+    """Names of the registered models (:data:`storm_core._library.LIBRARY`), in registry order."""
+    from ._library import library_names
+
+    return library_names()
+
+
+def registered_models() -> list[tuple[str, str]]:
+    """``(name, one-line description)`` of every registered model, in registry order."""
+    from ._library import LIBRARY
+
+    out = []
+    for entry in LIBRARY:
+        text = entry.description.strip()
+        out.append((entry.name, text.splitlines()[0] if text else ""))
+    return out
+
+
+def registered_space(name: str) -> str | None:
+    """The analysis space ("spatial", "planar", "spherical") of a registered model, else ``None``."""
+    from ._library import LIBRARY
+
+    return LIBRARY[name].expected.space if name in LIBRARY else None
+
+
+def open_mechanism(name_or_path: str | os.PathLike[str]) -> Mechanism:
+    """A registered model by name, or else the mechanism of a file (XML, URDF, SDF).
+
+    An argument that is neither a registered name nor an existing file is a ``FileNotFoundError``
+    naming it and listing the registered names.
+    """
+    text = os.fspath(name_or_path)
+    names = registered_names()
+    if isinstance(name_or_path, str) and text in names:
+        from ._library import load_mechanism
+
+        return load_mechanism(text)
+    if not Path(text).exists():
+        raise FileNotFoundError(f"{text}: no such file and no registered model of that name "
+                                f"(registered models: {', '.join(names)})")
+    return read_mechanism(text)
+
+
+__all__ = ["file_kind", "open_mechanism", "read_mechanism", "registered_models", "registered_names",
+           "registered_space"]

@@ -1,0 +1,453 @@
+"""Product of exponentials and loop closure, batched over configurations.
+
+A mechanism is compiled into a *program*: its elementary 1-DOF screws (at the reference
+configuration) in topological order, each with the coordinate that drives it and its parent
+step (the step before it on the way from the base). The displacement of step ``k`` is
+
+    G_k(q) = G_parent(k)(q) · exp(ξ_k q_coord(k)),          ξ_k(q) = Ad(G_parent(k)(q)) ξ_k,
+
+the product of exponentials (Brockett; Lynch & Park, Modern Robotics, eqs. 4.14 and 5.11).
+Closed loops add *closures*: pairs of steps that end on the same body, whose displacements
+must agree. Every function takes ``q`` of shape ``(..., nq)`` and loops only over the steps
+(grouped by depth), never over configurations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from ._validate import FloatArray
+
+IntArray = npt.NDArray[np.int64]
+
+
+def _skew(v: FloatArray) -> FloatArray:
+    z = np.zeros(v.shape[:-1])
+    out: FloatArray = np.stack(
+        [
+            np.stack([z, -v[..., 2], v[..., 1]], -1),
+            np.stack([v[..., 2], z, -v[..., 0]], -1),
+            np.stack([-v[..., 1], v[..., 0], z], -1),
+        ],
+        -2,
+    )
+    return out
+
+
+def _matvec(m: FloatArray, v: FloatArray) -> FloatArray:
+    """``m @ v`` for stacks of 3x3 matrices and 3-vectors (broadcasting), by columns."""
+    out: FloatArray = m[..., 0] * v[..., 0, None] + m[..., 1] * v[..., 1, None] + m[..., 2] * v[..., 2, None]
+    return out
+
+
+def _matmul(a: FloatArray, b: FloatArray) -> FloatArray:
+    """``a @ b`` for stacks of 3x3 matrices (broadcasting), as three broadcast products."""
+    out: FloatArray = (
+        a[..., :, 0, None] * b[..., None, 0, :]
+        + a[..., :, 1, None] * b[..., None, 1, :]
+        + a[..., :, 2, None] * b[..., None, 2, :]
+    )
+    return out
+
+
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    out: FloatArray = a[..., _C1] * b[..., _C2] - a[..., _C2] * b[..., _C1]
+    return out
+
+
+_C1 = np.array([1, 2, 0])
+_C2 = np.array([2, 0, 1])
+
+
+class Poses(NamedTuple):
+    """Rigid displacements as rotations ``rot (..., 3, 3)`` and translations ``pos (..., 3)``."""
+
+    rot: FloatArray
+    pos: FloatArray
+
+    def matrices(self) -> FloatArray:
+        """The displacements as 4x4 homogeneous matrices ``(..., 4, 4)``."""
+        out = np.zeros((*self.pos.shape[:-1], 4, 4))
+        out[..., :3, :3] = self.rot
+        out[..., :3, 3] = self.pos
+        out[..., 3, 3] = 1.0
+        return out
+
+
+def exp_poses(screws: FloatArray, theta: FloatArray) -> Poses:
+    """``exp(ξ_k θ_k)`` for unit twists ``screws (K, 6)`` and angles ``theta (..., K)``.
+
+    Each twist has ``|ω| = 1`` (revolute, helical) or ``ω = 0, |v| = 1`` (prismatic); Modern
+    Robotics eq. 3.88: ``R = I + sin θ [ω] + (1 − cos θ) [ω]²``,
+    ``p = (I θ + (1 − cos θ) [ω] + (θ − sin θ) [ω]²) v`` (also right for ``ω = 0``).
+    """
+    w, v = screws[:, :3], screws[:, 3:]
+    k = _skew(w)
+    k2 = k @ k
+    kv = np.einsum("kij,kj->ki", k, v)
+    k2v = np.einsum("kij,kj->ki", k2, v)
+    s = np.sin(theta)[..., None]
+    c1 = 1.0 - np.cos(theta)[..., None]
+    rot = s[..., None] * k
+    rot += c1[..., None] * k2
+    rot += np.eye(3)
+    pos = theta[..., None] * v
+    pos += c1 * kv
+    pos += (theta[..., None] - s) * k2v
+    return Poses(rot, pos)
+
+
+def exp_twists(screws: FloatArray, theta: FloatArray) -> FloatArray:
+    """``exp(ξ_k θ_k)`` as 4x4 matrices ``(..., K, 4, 4)`` (see :func:`exp_poses`)."""
+    return exp_poses(screws, theta).matrices()
+
+
+def displace_screws(g: FloatArray | Poses, screws: FloatArray) -> FloatArray:
+    """``Ad(g) ξ``: screws ``(..., 6)`` displaced by ``g`` (4x4 ``(..., 4, 4)`` or :class:`Poses`):
+    ``[R ω; p × R ω + R v]``."""
+    rot, p = (g.rot, g.pos) if isinstance(g, Poses) else (g[..., :3, :3], g[..., :3, 3])
+    w = _matvec(rot, screws[..., :3])
+    v = _matvec(rot, screws[..., 3:]) + _cross(p, w)
+    out: FloatArray = np.concatenate([w, v], axis=-1)
+    return out
+
+
+def chain_screws(screws: FloatArray, q: FloatArray) -> FloatArray:
+    """Screws ``(..., K, 6)`` of a serial chain at ``q (..., K)`` (one coordinate per screw), by POE."""
+    e = exp_twists(screws, q)
+    out = np.empty((*q.shape, 6))
+    g = np.broadcast_to(np.eye(4), (*q.shape[:-1], 4, 4))
+    for i in range(screws.shape[0]):
+        out[..., i, :] = displace_screws(g, np.broadcast_to(screws[i], (*q.shape[:-1], 6)))
+        g = g @ e[..., i, :, :]
+    return out
+
+
+def invert_poses(g: FloatArray) -> FloatArray:
+    """Inverse of rigid 4x4 poses ``(..., 4, 4)``."""
+    rt = np.swapaxes(g[..., :3, :3], -1, -2)
+    out = np.zeros(g.shape)
+    out[..., :3, :3] = rt
+    out[..., :3, 3] = -np.einsum("...ij,...j->...i", rt, g[..., :3, 3])
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def rotation_log(rot: FloatArray) -> FloatArray:
+    """Rotation vectors ``(..., 3)`` of rotations ``(..., 3, 3)`` (axis times angle)."""
+    vee = 0.5 * np.stack(
+        [rot[..., 2, 1] - rot[..., 1, 2], rot[..., 0, 2] - rot[..., 2, 0], rot[..., 1, 0] - rot[..., 0, 1]],
+        -1,
+    )
+    s = np.linalg.norm(vee, axis=-1)
+    c = 0.5 * (np.trace(rot, axis1=-2, axis2=-1) - 1.0)
+    angle = np.arctan2(s, c)
+    factor = np.where(s > 1e-12, angle / np.where(s > 1e-12, s, 1.0), 1.0)
+    out: FloatArray = vee * factor[..., None]
+    return out
+
+
+@dataclass(frozen=True)
+class Program:
+    """A mechanism compiled for batched kinematics.
+
+    ``screws (K, 6)``: reference unit twists of the elementary steps, in topological order;
+    ``coord (K,)``: the coordinate driving each step; ``parent (K,)``: the previous step on the
+    way from the base (``-1`` = the base); ``levels``: step indices grouped by depth;
+    ``closures (P, 2)``: step pairs ending on one body (``-1`` = the base);
+    ``closure_map (2, P, K, nq)``: 1 where a step of the first / second path of a closure is
+    driven by a coordinate (the path's twist Jacobian is ``Σ_k map[., p, k, j] ξ_k(q)``);
+    ``centre (3,)``: the point whose displacement the closure residual measures;
+    ``points (J, 3)`` and ``point_parent (J,)``: a point of each joint and the step whose
+    displacement carries it (``-1``: the base).
+    """
+
+    screws: FloatArray
+    coord: IntArray
+    parent: IntArray
+    levels: tuple[IntArray, ...]
+    closures: IntArray
+    closure_map: FloatArray
+    centre: FloatArray
+    nq: int
+    points: FloatArray
+    point_parent: IntArray
+
+    @classmethod
+    def build(
+        cls,
+        screws: FloatArray,
+        coord: list[int],
+        parent: list[int],
+        closures: list[tuple[int, int]],
+        nq: int,
+        points: FloatArray,
+        point_parent: list[int],
+    ) -> Program:
+        """From the steps in topological order (parents before children)."""
+        k = len(coord)
+        par = np.array(parent, np.int64).reshape(k)
+        depth = np.zeros(k, np.int64)
+        for i in range(k):
+            depth[i] = 0 if par[i] < 0 else depth[par[i]] + 1
+        levels = tuple(np.flatnonzero(depth == d) for d in range(int(depth.max()) + 1 if k else 0))
+        ancestors = np.zeros((k + 1, k))  # row k: the base (no steps)
+        for i in range(k):
+            if par[i] >= 0:
+                ancestors[i] = ancestors[par[i]]
+            ancestors[i, i] = 1.0
+        pairs = np.array(closures, np.int64).reshape(-1, 2)
+        onehot = np.zeros((k, nq))
+        onehot[np.arange(k), np.array(coord, np.int64)] = 1.0
+        mem_a = ancestors[np.where(pairs[:, 0] < 0, k, pairs[:, 0])]
+        mem_b = ancestors[np.where(pairs[:, 1] < 0, k, pairs[:, 1])]
+        common = mem_a * mem_b  # steps shared by both paths cancel exactly
+        cmap = np.stack([mem_a - common, mem_b - common])[:, :, :, None] * onehot[None, None]
+        pts = np.asarray(points, float).reshape(-1, 3)
+        centre = pts.mean(axis=0) if pts.size else np.zeros(3)
+        return cls(
+            np.array(screws, float).reshape(k, 6),
+            np.array(coord, np.int64).reshape(k),
+            par,
+            levels,
+            pairs,
+            cmap,
+            centre,
+            nq,
+            pts,
+            np.array(point_parent, np.int64).reshape(-1),
+        )
+
+    @property
+    def n_steps(self) -> int:
+        """Number of elementary steps K."""
+        return int(self.coord.shape[0])
+
+    def poses(self, q: FloatArray) -> Poses:
+        """``G_k(q)`` of every step, ``(..., K + 1)`` poses; the last entry is the base (identity)."""
+        lead = q.shape[:-1]
+        k = self.n_steps
+        e = exp_poses(self.screws, q[..., self.coord])
+        rot = np.empty((*lead, k + 1, 3, 3))
+        pos = np.empty((*lead, k + 1, 3))
+        rot[..., k, :, :] = np.eye(3)
+        pos[..., k, :] = 0.0
+        par = self._par
+        for lvl in self.levels:
+            pr, pp = rot[..., par[lvl], :, :], pos[..., par[lvl], :]
+            rot[..., lvl, :, :] = _matmul(pr, e.rot[..., lvl, :, :])
+            pos[..., lvl, :] = _matvec(pr, e.pos[..., lvl, :]) + pp
+        return Poses(rot, pos)
+
+    @property
+    def _depth_order(self) -> tuple[IntArray, IntArray, list[tuple[int, int]]]:
+        """Steps in depth order, their parents' indices in that order (base: K), level bounds."""
+        k = self.n_steps
+        order = np.concatenate(self.levels) if self.levels else np.zeros(0, np.int64)
+        where = np.empty(k + 1, np.int64)
+        where[order] = np.arange(k)
+        where[k] = k
+        new_parent = where[self._par[order]]
+        sizes = np.cumsum([0] + [lvl.size for lvl in self.levels])
+        return order, new_parent, [(int(a), int(b)) for a, b in zip(sizes[:-1], sizes[1:], strict=True)]
+
+    @property
+    def _par(self) -> IntArray:
+        out: IntArray = np.where(self.parent < 0, self.n_steps, self.parent)
+        return out
+
+    def poses_by_columns(self, q: FloatArray) -> Poses:
+        """:meth:`poses` for ``q (N, nq)`` stored by columns: ``rot (3, 3, K + 1, N)``, ``pos (3, K + 1, N)``.
+
+        Every operation is on contiguous blocks of N numbers (several times faster for large N).
+        """
+        k, n = self.n_steps, q.shape[0]
+        th = np.ascontiguousarray(q[:, self.coord].T)  # (K, N)
+        sn, c1 = np.sin(th), 1.0 - np.cos(th)
+        w, v = self.screws[:, :3], self.screws[:, 3:]
+        kk = np.moveaxis(_skew(w), 0, -1)  # (3, 3, K)
+        k2 = np.einsum("ijk,jlk->ilk", kk, kk)
+        erot = kk[..., None] * sn + k2[..., None] * c1
+        erot[0, 0] += 1.0
+        erot[1, 1] += 1.0
+        erot[2, 2] += 1.0
+        kv = np.einsum("ijk,kj->ik", kk, v)  # (3, K)
+        k2v = np.einsum("ijk,kj->ik", k2, v)
+        epos = v.T[..., None] * th + kv[..., None] * c1 + k2v[..., None] * (th - sn)
+        # work in depth order, where every level is a contiguous block, and the base last
+        order, new_parent, bounds = self._depth_order
+        erot, epos = erot[:, :, order], epos[:, order]
+        rot = np.empty((3, 3, k + 1, n))
+        pos = np.empty((3, k + 1, n))
+        rot[:, :, k] = np.eye(3)[:, :, None]
+        pos[:, k] = 0.0
+        for lo, hi in bounds:
+            sl = slice(lo, hi)
+            rp, pp = rot[:, :, new_parent[lo:hi]], pos[:, new_parent[lo:hi]]
+            er, ep = erot[:, :, sl], epos[:, sl]
+            for i in range(3):
+                for j in range(3):
+                    out = rot[i, j, sl]
+                    np.multiply(rp[i, 0], er[0, j], out=out)
+                    out += rp[i, 1] * er[1, j]
+                    out += rp[i, 2] * er[2, j]
+                out = pos[i, sl]
+                np.multiply(rp[i, 0], ep[0], out=out)
+                out += rp[i, 1] * ep[1]
+                out += rp[i, 2] * ep[2]
+                out += pp[i]
+        back = np.append(np.argsort(order), k)  # original step -> depth-order index; the base stays last
+        rot, pos = rot[:, :, back], pos[:, back]
+        return Poses(rot, pos)
+
+    def screws_by_columns(self, g: Poses) -> FloatArray:
+        """``(N, K, 6)``: :meth:`screws_at` from the column poses of :meth:`poses_by_columns`."""
+        par = self._par
+        rp, pp = g.rot[:, :, par], g.pos[:, par]  # (3, 3, K, N), (3, K, N)
+        w = (rp * self.screws[:, :3].T[None, :, :, None]).sum(axis=1)
+        v = (rp * self.screws[:, 3:].T[None, :, :, None]).sum(axis=1)
+        v[0] += pp[1] * w[2] - pp[2] * w[1]
+        v[1] += pp[2] * w[0] - pp[0] * w[2]
+        v[2] += pp[0] * w[1] - pp[1] * w[0]
+        out: FloatArray = np.concatenate([w, v]).transpose(2, 1, 0)
+        return out
+
+    def residual_by_columns(self, g: Poses) -> FloatArray:
+        """``(N, P, 6)``: :meth:`residual` from the column poses of :meth:`poses_by_columns`."""
+        k = self.n_steps
+        ends = np.unique(np.where(self.closures < 0, k, self.closures))
+        rows = Poses(np.zeros((g.pos.shape[-1], k + 1, 3, 3)), np.zeros((g.pos.shape[-1], k + 1, 3)))
+        rows.rot[:, ends] = g.rot[:, :, ends].transpose(3, 2, 0, 1)
+        rows.pos[:, ends] = g.pos[:, ends].transpose(2, 1, 0)
+        return self.residual(rows)
+
+    def displacements(self, q: FloatArray) -> FloatArray:
+        """``(..., K + 1, 4, 4)``: ``G_k(q)`` of every step; the last entry is the base (identity)."""
+        return self.poses(q).matrices()
+
+    def screws_at(self, g: Poses) -> FloatArray:
+        """``(..., K, 6)``: ``ξ_k(q) = Ad(G_parent(k)) ξ_k`` from the poses ``g`` of :meth:`poses`."""
+        par = self._par
+        return displace_screws(Poses(g.rot[..., par, :, :], g.pos[..., par, :]), self.screws)
+
+    def joint_points(self, g: Poses) -> FloatArray:
+        """``(..., J, 3)``: the joints' points moved by the poses ``g`` of :meth:`poses`."""
+        par = np.where(self.point_parent < 0, self.n_steps, self.point_parent)
+        out: FloatArray = _matvec(g.rot[..., par, :, :], self.points) + g.pos[..., par, :]
+        return out
+
+    def _relative(self, g: Poses) -> Poses:
+        k = self.n_steps
+        a = np.where(self.closures[:, 0] < 0, k, self.closures[:, 0])
+        b = np.where(self.closures[:, 1] < 0, k, self.closures[:, 1])
+        ra, pa = g.rot[..., a, :, :], g.pos[..., a, :]
+        rbt = np.swapaxes(g.rot[..., b, :, :], -1, -2)
+        rot = _matmul(ra, rbt)
+        return Poses(rot, pa - _matvec(rot, g.pos[..., b, :]))
+
+    def residual(self, g: Poses) -> FloatArray:
+        """``(..., P, 6)``: for each closure ``D = G_a G_b⁻¹``, ``[log R_D; D c − c]`` (zero when closed)."""
+        return self._residual_of(self._relative(g))
+
+    def _residual_of(self, d: Poses) -> FloatArray:
+        c = self.centre
+        moved = _matvec(d.rot, c) + d.pos - c
+        out: FloatArray = np.concatenate([rotation_log(d.rot), moved], axis=-1)
+        return out
+
+    def linearize(self, g: Poses) -> tuple[FloatArray, FloatArray]:
+        """Residual ``(..., P, 6)`` and its Jacobian ``(..., P, 6, nq)`` at the poses ``g``.
+
+        With ``V_a = J_a q̇`` and ``V_b = J_b q̇`` the spatial twists of the two paths, the spatial
+        twist of ``D = G_a G_b⁻¹`` is ``V_D = V_a − Ad(D) V_b``; then ``d(D c) = v_D + ω_D × D c`` and
+        ``d log R_D = J_l⁻¹(φ) ω_D`` (left Jacobian of SO(3); Modern Robotics / Barfoot, eq. 7.77a).
+        """
+        screws_q = self.screws_at(g)
+        d = self._relative(g)
+        r = self._residual_of(d)
+        ja = np.einsum("...kd,pkj->...pjd", screws_q, self.closure_map[0])
+        jb = np.einsum("...kd,pkj->...pjd", screws_q, self.closure_map[1])
+        vd = ja - displace_screws(Poses(d.rot[..., None, :, :], d.pos[..., None, :]), jb)  # (..., P, nq, 6)
+        w, v = vd[..., :3], vd[..., 3:]
+        dc = r[..., 3:] + self.centre  # D c
+        dmoved = v + np.cross(w, dc[..., None, :])
+        phi = r[..., :3]
+        theta = np.linalg.norm(phi, axis=-1)
+        small = theta < 1e-6
+        th = np.where(small, 1.0, theta)
+        coef = np.where(
+            small,
+            1.0 / 12.0,
+            (1.0 / th**2) - (1.0 + np.cos(th)) / (2.0 * th * np.sin(np.where(small, 1.0, th)) + 1e-300),
+        )
+        kphi = _skew(phi)
+        jinv = np.eye(3) - 0.5 * kphi + coef[..., None, None] * (kphi @ kphi)
+        dphi = np.einsum("...ij,...nj->...ni", jinv, w)
+        jac: FloatArray = np.swapaxes(np.concatenate([dphi, dmoved], axis=-1), -1, -2)
+        return r, jac
+
+
+def closure_error(residual: FloatArray) -> FloatArray:
+    """Largest closure error per configuration, ``(...)`` from a residual ``(..., P, 6)``."""
+    if residual.shape[-2] == 0:
+        return np.zeros(residual.shape[:-2])
+    out: FloatArray = np.max(np.abs(residual), axis=(-2, -1))
+    return out
+
+
+def solve_closure(
+    program: Program,
+    q0: FloatArray,
+    free: IntArray,
+    tol: float,
+    max_iter: int,
+) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_], int]:
+    """Damped Gauss-Newton (Levenberg-Marquardt) on the closure residual over the ``free``
+    coordinates, batched over ``q0 (N, nq)``.
+
+    Each step solves ``(JᵀJ + λ I) Δq = −Jᵀ r`` with the exact twist Jacobian of
+    :meth:`Program.linearize`; a step that lowers ``|r|`` is taken and ``λ`` shrinks, otherwise
+    ``λ`` grows (per configuration). With ``λ → 0`` this is the minimum-norm Gauss-Newton step,
+    so redundant or idle coordinates are handled. Converged configurations are not moved.
+    Returns ``(q, error (N,), converged (N,), iterations)``; ``error`` is the largest residual entry.
+    """
+    q = np.array(q0, dtype=float)
+    n = q.shape[0]
+    p = program.closures.shape[0]
+    r = program.residual(program.poses(q)).reshape(n, 6 * p)
+    err = np.max(np.abs(r), axis=1, initial=0.0)
+    if p == 0 or free.size == 0:
+        return q, err, err <= tol, 0
+    cost = np.einsum("ni,ni->n", r, r)
+    lam = np.full(n, 1e-6)
+    eye = np.eye(free.size)
+    it = 0
+    for it in range(1, max_iter + 1):
+        active = np.flatnonzero((err > tol) & (lam < 1e8))  # λ that large: no progress possible
+        if active.size == 0:
+            return q, err, err <= tol, it - 1
+        qa = q[active]
+        ra, jac = program.linearize(program.poses(qa))
+        ra = ra.reshape(active.size, 6 * p)
+        jac = jac.reshape(active.size, 6 * p, program.nq)[:, :, free]
+        jt = np.swapaxes(jac, 1, 2)
+        jtj = jt @ jac
+        damp = lam[active] * (1.0 + np.trace(jtj, axis1=1, axis2=2) / free.size)
+        rhs = -np.einsum("nij,nj->ni", jt, ra)
+        step = np.linalg.solve(jtj + damp[:, None, None] * eye, rhs[..., None])[..., 0]
+        trial = qa.copy()
+        trial[:, free] += step
+        rt = program.residual(program.poses(trial)).reshape(active.size, 6 * p)
+        ct = np.einsum("ni,ni->n", rt, rt)
+        better = ct < cost[active]
+        take = active[better]
+        q[take] = trial[better]
+        cost[take] = ct[better]
+        err[take] = np.max(np.abs(rt[better]), axis=1)
+        lam[take] = np.maximum(lam[take] / 10.0, 1e-12)
+        lam[active[~better]] *= 10.0
+    return q, err, err <= tol, it

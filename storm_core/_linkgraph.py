@@ -1,0 +1,312 @@
+"""From a graph of links and joints (URDF, SDF) to a :class:`~storm_core.Mechanism`.
+
+The importers (:mod:`storm_core._urdf`, :mod:`storm_core._sdf`) read a file into a
+:class:`LinkGraph`: links with their world poses at the reference configuration, a spanning
+tree of joints from the root link (the base), and *loop closures* (joints that close loops).
+:func:`build_mechanism` turns it into a mechanism (rules in ``docs/mechanism-xml.md``):
+
+1. fixed joints merge their child link into its parent (one rigid body);
+2. no loop closure: the tree must be a chain (or ``tip=`` picks the chain from the root to a
+   link) -> :meth:`Mechanism.serial`;
+3. one loop closure and nothing off the loop: a single loop through the base ->
+   :meth:`Mechanism.loop` (platform: the declared platform link, else the middle link);
+4. otherwise a parallel mechanism: every loop closure joins a leg's last link to the platform
+   (declared, or the one link all closures share); leg 1 is the tree path from the base to the
+   platform, each closure adds a leg (tree path to its other link + the closure joint); the links
+   below the platform must form a chain, carried by the platform (hybrid).
+
+Joints traversed against their file direction are inverted (:meth:`Joint.inverse`), so every
+coordinate keeps the meaning it has in the file (child relative to parent).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from ._joint import Joint
+from ._mechanism import Mechanism
+from ._validate import FloatArray
+from ._visuals import LinkVisuals, Visual
+
+
+def rpy_matrix(rpy: npt.ArrayLike) -> FloatArray:
+    """Rotation ``Rz(yaw) Ry(pitch) Rx(roll)`` of fixed-axis roll, pitch, yaw (URDF and SDF ``rpy``)."""
+    r, p, y = (float(x) for x in np.asarray(rpy, dtype=float))
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    out: FloatArray = np.array([
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ])
+    return out
+
+
+def pose_matrix(xyz: npt.ArrayLike, rotation: npt.ArrayLike) -> FloatArray:
+    """4x4 pose from a translation ``(3,)`` and a rotation ``(3, 3)``."""
+    g = np.eye(4)
+    g[:3, :3] = np.asarray(rotation, dtype=float)
+    g[:3, 3] = np.asarray(xyz, dtype=float)
+    return g
+
+
+@dataclass
+class GraphJoint:
+    """A joint of the graph, in world coordinates at the reference: ``kind`` (a Joint type letter or
+    "fixed"), ``parent`` and ``child`` link names, ``point (3,)``, ``axes (k, 3)``, ``pitch``,
+    ``limits`` (per freedom, or ``None``), ``actuated``, and ``where`` (file, line, element)."""
+
+    name: str
+    kind: str
+    parent: str
+    child: str
+    point: FloatArray
+    axes: FloatArray
+    where: str
+    pitch: float = 0.0
+    limits: list[tuple[float, float]] | None = None
+    actuated: bool = False
+
+    def joint(self) -> Joint:
+        """The storm_core joint (a ``ValueError`` names the file element)."""
+        k = self.kind
+        try:
+            if k == "E":
+                return Joint.planar(self.point, self.axes[0], name=self.name, actuated=self.actuated,
+                                    limits=self.limits)
+            if k == "S":
+                return Joint.spherical(self.point, name=self.name, actuated=self.actuated, limits=self.limits)
+            axis2 = self.axes[1] if k == "U" else None
+            return Joint.from_spec(k, point=self.point, axis=self.axes[0], axis2=axis2, pitch=self.pitch,
+                                   name=self.name, actuated=self.actuated, limits=self.limits)
+        except ValueError as exc:
+            raise ValueError(f"{self.where}: {exc}") from None
+
+
+@dataclass
+class GraphLink:
+    """A link: ``pose (4, 4)`` in the world at the reference, its mesh ``visuals``, ``where``."""
+
+    name: str
+    pose: FloatArray
+    where: str
+    visuals: list[Visual] = field(default_factory=list)
+
+
+@dataclass
+class LinkGraph:
+    """A file's kinematic graph: ``links`` by name, the spanning ``tree`` joints from ``root``,
+    the loop ``closures``, an optional declared ``platform`` link, and the ``name`` of the model."""
+
+    filename: str
+    name: str
+    root: str
+    links: dict[str, GraphLink]
+    tree: list[GraphJoint]
+    closures: list[GraphJoint]
+    platform: str | None = None
+    platform_where: str = ""
+
+
+@dataclass(frozen=True)
+class ImportedModel:
+    """An imported file: the ``mechanism``, its link ``visuals`` (by mechanism link name) and
+    ``links``: for each link of the file, the mechanism link it belongs to (fixed joints merge
+    links; links off the chosen chain are left out)."""
+
+    mechanism: Mechanism
+    visuals: LinkVisuals
+    links: dict[str, str]
+
+
+class _Tree:
+    """Bodies (links merged over fixed joints) and the moving tree joints between them."""
+
+    def __init__(self, g: LinkGraph) -> None:
+        self.g = g
+        self.parent_joint = {j.child: j for j in g.tree}
+        self.movable = [j for j in g.tree if j.kind != "fixed"]
+        self.bodies = [g.root] + [j.child for j in self.movable]
+        self.children: dict[str, list[GraphJoint]] = {b: [] for b in self.bodies}
+        for j in self.movable:
+            self.children[self.body(j.parent)].append(j)
+
+    def body(self, link: str) -> str:
+        """The rigid body a link belongs to (fixed joints merged towards the root)."""
+        while link in self.parent_joint and self.parent_joint[link].kind == "fixed":
+            link = self.parent_joint[link].parent
+        return link
+
+    def path(self, b: str) -> list[GraphJoint]:
+        """Moving tree joints from the root to body ``b``."""
+        out: list[GraphJoint] = []
+        while b in self.parent_joint:
+            j = self.parent_joint[b]
+            out.append(j)
+            b = self.body(j.parent)
+        return out[::-1]
+
+    def link_body(self, name: str, what: str) -> str:
+        """The body of a link named in the file (``what``: "tip", "platform")."""
+        g = self.g
+        if name not in g.links:
+            raise ValueError(f"{g.platform_where or g.filename}: {what} {name!r} is not a link of the model "
+                             f"(links: {', '.join(sorted(g.links))})")
+        return self.body(name)
+
+
+def build_mechanism(graph: LinkGraph, tip: str | None = None) -> ImportedModel:
+    """The mechanism of ``graph`` by the rules of the module doc; ``tip`` picks a serial chain."""
+    g = graph
+    t = _Tree(g)
+    for c in g.closures:
+        if c.kind == "fixed":
+            raise ValueError(f"{c.where}: a fixed loop closure is not supported (merge the links instead)")
+        if t.body(c.parent) == t.body(c.child):
+            raise ValueError(f"{c.where}: the loop closure joins link {c.parent!r} to its own rigid body")
+    members = {name: t.body(name) for name in g.links}
+    root = g.root
+    if not g.closures:
+        return _serial(g, t, tip, members)
+    declared = t.link_body(g.platform, "platform") if g.platform is not None else None
+    if declared is not None and declared == root:
+        raise ValueError(f"{g.platform_where}: the platform cannot be the base link {root!r}")
+    if len(g.closures) == 1:
+        c = g.closures[0]
+        pa, pb = t.path(t.body(c.parent)), t.path(t.body(c.child))
+        shared = {id(j) for j in pa} & {id(j) for j in pb}
+        on_cycle = {id(j) for j in pa} | {id(j) for j in pb}
+        off = [j for j in t.movable if id(j) not in on_cycle]
+        if not shared and not off:
+            return _loop(g, t, c, pa, pb, declared, members)
+        if shared and not off:
+            j = next(j for j in pa if id(j) in shared)
+            raise ValueError(f"{c.where}: the loop does not pass through the base {root!r} (joint {j.name!r} "
+                             "is on both sides); a loop inside a chain is not supported")
+    platform = declared
+    if platform is None:
+        common = set.intersection(*({t.body(c.parent), t.body(c.child)} for c in g.closures))
+        common.discard(root)
+        if len(common) != 1:
+            raise ValueError(f"{g.filename}: declare the platform link (<storm:platform link=\"...\"/>): the "
+                             "loop closures do not share exactly one link")
+        platform = common.pop()
+    return _parallel(g, t, platform, members)
+
+
+def _serial(g: LinkGraph, t: _Tree, tip: str | None, members: dict[str, str]) -> ImportedModel:
+    if tip is not None:
+        chain = t.path(t.link_body(tip, "tip"))
+        if not chain:
+            raise ValueError(f"{g.filename}: tip {tip!r} is on the base; a chain needs at least one joint")
+    else:
+        for b in t.bodies:
+            kids = t.children[b]
+            if len(kids) > 1:
+                names = ", ".join(repr(j.name) for j in kids)
+                raise ValueError(f"{g.links[b].where}: link {b!r} has {len(kids)} moving child joints "
+                                 f"({names}): a tree is not a serial chain; pass tip= to pick a chain, or "
+                                 "declare loop closures and a platform")
+        chain = []
+        b = g.root
+        while t.children[b]:
+            chain.append(t.children[b][0])
+            b = chain[-1].child
+        if not chain:
+            raise ValueError(f"{g.filename}: the model has no moving joint")
+    mech = Mechanism.serial([j.joint() for j in chain], name=g.name)
+    link_of_body = {g.root: "base"}
+    for i, j in enumerate(chain):
+        link_of_body[j.child] = f"link{i + 1}"
+    return _finish(g, mech, members, link_of_body)
+
+
+def _loop(g: LinkGraph, t: _Tree, c: GraphJoint, pa: list[GraphJoint], pb: list[GraphJoint],
+          platform: str | None, members: dict[str, str]) -> ImportedModel:
+    """One loop through the base: pa forward, the closure, pb backwards (inverted joints)."""
+    joints = [j.joint() for j in pa] + [c.joint()] + [j.joint().inverse() for j in reversed(pb)]
+    # the body after each joint of the loop; after the last joint the loop is back on the base
+    after = [j.child for j in pa] + [t.body(c.child)] + [t.body(j.parent) for j in reversed(pb)]
+    loop_links = after[:-1]
+    n = len(joints)
+    if n < 2:
+        raise ValueError(f"{c.where}: a loop needs at least two joints")
+    if platform is None:
+        k = n // 2
+    elif platform in loop_links:
+        k = loop_links.index(platform) + 1
+    else:
+        raise ValueError(f"{g.platform_where}: the platform {platform!r} is not a link of the loop "
+                         f"({', '.join(loop_links)})")
+    mech = Mechanism.loop(joints, platform_link=k, name=g.name)
+    link_of_body = {g.root: "base"}
+    for i, b in enumerate(loop_links):
+        link_of_body[b] = f"link{i + 1}"
+    return _finish(g, mech, members, link_of_body)
+
+
+def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) -> ImportedModel:
+    leg0 = t.path(platform)
+    if not leg0:
+        raise ValueError(f"{g.platform_where or g.filename}: the platform {platform!r} is on the base")
+    legs_graph: list[list[tuple[GraphJoint, bool]]] = [[(j, False) for j in leg0]]
+    for c in g.closures:
+        a, b = t.body(c.parent), t.body(c.child)
+        if b == platform:
+            legs_graph.append([(j, False) for j in t.path(a)] + [(c, False)])
+        elif a == platform:
+            legs_graph.append([(j, False) for j in t.path(b)] + [(c, True)])
+        else:
+            raise ValueError(f"{c.where}: the loop closure joins {c.parent!r} and {c.child!r}, neither of "
+                             f"them the platform {platform!r} (each closure must end a leg on the platform)")
+    owner: dict[int, int] = {}
+    for li, leg in enumerate(legs_graph):
+        for j, _ in leg:
+            if id(j) in owner:
+                raise ValueError(f"{j.where}: joint {j.name!r} is on legs {owner[id(j)] + 1} and {li + 1}; "
+                                 "legs that share joints are not supported")
+            owner[id(j)] = li
+    carried: list[GraphJoint] = []
+    b = platform
+    while t.children.get(b):
+        kids = t.children[b]
+        if len(kids) > 1:
+            names = ", ".join(repr(j.name) for j in kids)
+            raise ValueError(f"{g.links[b].where}: link {b!r} carried by the platform has {len(kids)} moving "
+                             f"child joints ({names}); the carried chain must be serial")
+        carried.append(kids[0])
+        b = kids[0].child
+    used = set(owner) | {id(j) for j in carried}
+    for j in t.movable:
+        if id(j) not in used:
+            raise ValueError(f"{j.where}: joint {j.name!r} (to link {j.child!r}) is not on a leg to the "
+                             f"platform {platform!r} nor carried by it")
+    legs = [[j.joint().inverse() if rev else j.joint() for j, rev in leg] for leg in legs_graph]
+    mech = Mechanism.parallel(legs, carried=[j.joint() for j in carried], name=g.name)
+    link_of_body = {g.root: "base", platform: "platform"}
+    for li, leg in enumerate(legs_graph):
+        lname = mech.legs[li].name
+        for e, (j, _) in enumerate(leg[:-1]):
+            link_of_body[j.child] = f"{lname}.link{e + 1}"
+    for m, j in enumerate(carried):
+        link_of_body[j.child] = f"carried.link{m + 1}"
+    return _finish(g, mech, members, link_of_body)
+
+
+def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str],
+            link_of_body: dict[str, str]) -> ImportedModel:
+    names = set(mech.link_names)
+    missing = sorted(set(link_of_body.values()) - names)
+    if missing:  # the naming rules of Mechanism changed
+        raise RuntimeError(f"internal: mechanism links {missing} not in {sorted(names)}")
+    links = {ln: link_of_body[b] for ln, b in members.items() if b in link_of_body}
+    visuals: dict[str, list[Visual]] = {}
+    for ln, mlink in links.items():
+        visuals.setdefault(mlink, []).extend(g.links[ln].visuals)
+    return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links)
+
+
+__all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "build_mechanism", "pose_matrix",
+           "rpy_matrix"]

@@ -1,0 +1,486 @@
+"""Mechanisms read from MuJoCo models this project did not build (an MJCF file, or a URDF MuJoCo compiles).
+
+The model's *current state* becomes the mechanism's reference configuration ``q = 0``: every joint
+is rebuilt from its screw read from the simulated state (``xanchor``, ``xaxis``, as
+:func:`storm_sim.joint_screws` reads them), so :func:`storm_core.analyze` works on the result at
+that state (STORM Sec. II: joint screws from the geometry; here the geometry is the simulation's).
+
+Rules:
+
+1. Links: a body without joints moves with its parent (one link); a ``weld`` equality joins its two
+   bodies into one link. Inactive equalities are ignored.
+2. Joints, in the body's joint order (MuJoCo applies them one after the other, the product of
+   exponentials): hinge -> R, slide -> P, ball -> S (about the world axes through the anchor), free
+   -> P(x) P(y) P(z) then S at the body origin; a hinge and a slide of one body on one axis coupled by
+   a linear joint equality (``slide = c · hinge``, as :func:`storm_sim.build_sim` writes a helical
+   joint) -> one H. A joint equality holding a single joint at a value locks it (left out). Other
+   equalities (couplings of other joints, tendon, flex) raise ``ValueError``.
+3. A ``connect`` equality joins its two links by an S at its anchor.
+4. Without loops the tree must be a chain from the world (``end_body`` picks the chain to a body
+   when it branches): :meth:`Mechanism.serial`, with the two-site spatial tendons from a world site to a
+   chain site as cables.
+5. With loops: the platform is ``platform`` (a body name) or, by default, the link named in most loop
+   closures (ties: the deepest in the kinematic tree, then the second body of the first closure).
+   The legs are the simple paths from the world to the platform, grouped by the links they share;
+   inside a leg, a stretch where its paths differ is a :class:`SubLoop` whose branches are the
+   distinct stretches. Links hanging from the platform as one chain are carried (hybrid); other
+   bodies off every world-platform path do not move the platform and are left out.
+
+Joints traversed from child to parent are inverted (:meth:`Joint.inverse`), so every coordinate
+keeps its MuJoCo meaning (the child body relative to its parent). Actuated joints (a joint
+transmission) are flagged actuated; hinge and slide ranges become limits.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from storm_core import Cable, Joint, Mechanism, SubLoop
+from storm_sim._readouts import joint_screws
+
+#: Two axes count as the same line direction when the sine of their angle is below this.
+PARALLEL_SINE = 1e-9
+#: Most simple world-platform paths enumerated before giving up (a guard against graphs that are
+#: not series-parallel).
+MAX_PATHS = 20000
+
+_HINGE = int(mujoco.mjtJoint.mjJNT_HINGE)
+_SLIDE = int(mujoco.mjtJoint.mjJNT_SLIDE)
+_BALL = int(mujoco.mjtJoint.mjJNT_BALL)
+_FREE = int(mujoco.mjtJoint.mjJNT_FREE)
+
+
+def _name(model: mujoco.MjModel, obj: mujoco.mjtObj, i: int, prefix: str) -> str:
+    return mujoco.mj_id2name(model, obj, i) or f"{prefix}{i}"
+
+
+def model_name(model: mujoco.MjModel) -> str:
+    """The ``<mujoco model="...">`` name (the first entry of ``model.names``)."""
+    raw = bytes(model.names)
+    return raw.split(b"\0", 1)[0].decode("utf-8", "replace")
+
+
+@dataclass
+class _Edge:
+    """Joints between two links: ``a`` (the MuJoCo parent side) to ``b`` (the child side)."""
+
+    a: int
+    b: int
+    joints: list[Joint]
+    what: str
+    body: int = -1  # the MuJoCo body the joints are in (-1: a connect)
+
+
+class _Links:
+    """Union-find over bodies: the rigid links."""
+
+    def __init__(self, n: int) -> None:
+        self.parent = list(range(n))
+
+    def find(self, i: int) -> int:
+        while self.parent[i] != i:
+            self.parent[i] = self.parent[self.parent[i]]
+            i = self.parent[i]
+        return i
+
+    def union(self, i: int, j: int) -> None:
+        ri, rj = self.find(i), self.find(j)
+        if ri != rj:
+            # keep the world (body 0) and lower ids as representatives
+            lo, hi = min(ri, rj), max(ri, rj)
+            self.parent[hi] = lo
+
+
+def _body_joints(model: mujoco.MjModel, data: mujoco.MjData, body: int, helical: dict[int, tuple[int, float]],
+                 locked: set[int], actuated: set[int]) -> list[Joint]:
+    """The storm joints of one body at the current state, in MuJoCo's joint order."""
+    out: list[Joint] = []
+    start, count = int(model.body_jntadr[body]), int(model.body_jntnum[body])
+    partner_of = {s: h for h, (s, _) in helical.items()}
+    for jid in range(start, start + count):
+        if jid in locked or jid in partner_of:
+            continue
+        name = _name(model, mujoco.mjtObj.mjOBJ_JOINT, jid, "joint")
+        jtype = int(model.jnt_type[jid])
+        anchor = np.array(data.xanchor[jid])
+        act = jid in actuated
+        limits = None
+        if bool(model.jnt_limited[jid]) and jtype in (_HINGE, _SLIDE):
+            limits = tuple(float(x) for x in model.jnt_range[jid])
+        screw = joint_screws(model, data, jid).twists
+        if jtype == _HINGE:
+            axis = screw[0, :3]
+            if jid in helical:
+                _, pitch = helical[jid]
+                out.append(Joint.helical(anchor, axis, pitch, name=name, actuated=act, limits=limits))
+            else:
+                out.append(Joint.revolute(anchor, axis, name=name, actuated=act, limits=limits))
+        elif jtype == _SLIDE:
+            out.append(Joint.prismatic(screw[0, 3:], point=anchor, name=name, actuated=act, limits=limits))
+        elif jtype == _BALL:
+            out.append(Joint.spherical(anchor, name=name))
+        else:  # free: translations along the world axes, then the rotations about the body origin
+            origin = np.array(data.xpos[body])
+            out.extend(Joint.prismatic(np.eye(3)[k], point=origin, name=f"{name}.{axis}")
+                       for k, axis in enumerate("xyz"))
+            out.append(Joint.spherical(origin, name=f"{name}.S"))
+    return out
+
+
+def _equalities(model: mujoco.MjModel, data: mujoco.MjData, links: _Links, where: str
+                ) -> tuple[dict[int, tuple[int, float]], set[int], list[tuple[int, int, np.ndarray, str]]]:
+    """Read the active equalities: helical couplings (hinge -> (slide, pitch)), locked joints, connects
+    (body1, body2, world anchor, name); welds are merged into ``links``."""
+    helical: dict[int, tuple[int, float]] = {}
+    locked: set[int] = set()
+    connects: list[tuple[int, int, np.ndarray, str]] = []
+    active = np.asarray(data.eq_active, bool)
+    for i in range(model.neq):
+        if not active[i]:
+            continue
+        etype = int(model.eq_type[i])
+        ename = _name(model, mujoco.mjtObj.mjOBJ_EQUALITY, i, "equality")
+        label = f"{where}: equality {ename!r}"
+        o1, o2 = int(model.eq_obj1id[i]), int(model.eq_obj2id[i])
+        sites = int(model.eq_objtype[i]) == int(mujoco.mjtObj.mjOBJ_SITE)
+        if etype == int(mujoco.mjtEq.mjEQ_WELD):
+            b1 = int(model.site_bodyid[o1]) if sites else o1
+            b2 = int(model.site_bodyid[o2]) if sites else o2
+            links.union(b1, b2)
+        elif etype == int(mujoco.mjtEq.mjEQ_CONNECT):
+            if sites:
+                b1, b2 = int(model.site_bodyid[o1]), int(model.site_bodyid[o2])
+                anchor = np.array(data.site_xpos[o1])
+            else:
+                b1, b2 = o1, o2
+                anchor = data.xpos[b1] + data.xmat[b1].reshape(3, 3) @ model.eq_data[i, 0:3]
+            connects.append((b1, b2, np.array(anchor), ename))
+        elif etype == int(mujoco.mjtEq.mjEQ_JOINT):
+            coef = np.array(model.eq_data[i, 0:5])
+            if o2 < 0:
+                locked.add(o1)
+                continue
+            t1, t2 = int(model.jnt_type[o1]), int(model.jnt_type[o2])
+            same_body = int(model.jnt_bodyid[o1]) == int(model.jnt_bodyid[o2])
+            a1, a2 = np.array(data.xaxis[o1]), np.array(data.xaxis[o2])
+            parallel = float(np.linalg.norm(np.cross(a1, a2))) < PARALLEL_SINE
+            linear = bool(np.all(coef[2:] == 0.0)) and coef[1] != 0.0
+            if not (same_body and parallel and linear and {t1, t2} == {_HINGE, _SLIDE}):
+                raise ValueError(f"{label}: a joint coupling is supported only as a helical joint (a hinge "
+                                 "and a slide of one body on one axis, linearly coupled)")
+            sign = float(np.sign(a1 @ a2))
+            if t1 == _SLIDE:  # slide = c · hinge
+                hinge, slide, pitch = o2, o1, float(coef[1]) * sign
+            else:  # hinge = c · slide  ->  slide = hinge / c
+                hinge, slide, pitch = o1, o2, sign / float(coef[1])
+            helical[hinge] = (slide, pitch)
+        else:
+            raise ValueError(f"{label}: only connect, weld and helical joint equalities are supported")
+    return helical, locked, connects
+
+
+def _build_graph(model: mujoco.MjModel, data: mujoco.MjData, where: str) -> tuple[_Links, list[_Edge]]:
+    links = _Links(model.nbody)
+    for b in range(1, model.nbody):
+        if int(model.body_jntnum[b]) == 0:
+            links.union(b, int(model.body_parentid[b]))
+    helical, locked, connects = _equalities(model, data, links, where)
+    actuated = {int(model.actuator_trnid[k, 0]) for k in range(model.nu)
+                if int(model.actuator_trntype[k]) == int(mujoco.mjtTrn.mjTRN_JOINT)}
+    edges: list[_Edge] = []
+    for b in range(1, model.nbody):
+        if int(model.body_jntnum[b]) == 0:
+            continue
+        a, c = links.find(int(model.body_parentid[b])), links.find(b)
+        joints = _body_joints(model, data, b, helical, locked, actuated)
+        if a == c or not joints:
+            continue  # joints locked by a weld (or by joint equalities) do not move anything
+        edges.append(_Edge(a, c, joints, f"body {_name(model, mujoco.mjtObj.mjOBJ_BODY, b, 'body')!r}", b))
+    used = {j.name for e in edges for j in e.joints}
+    for b1, b2, anchor, ename in connects:
+        a, c = links.find(b1), links.find(b2)
+        if a == c:
+            continue
+        name = ename if ename not in used else f"{ename}:S"
+        used.add(name)
+        edges.append(_Edge(a, c, [Joint.spherical(anchor, name=name)], f"connect {ename!r}"))
+    return links, edges
+
+
+def _depths(edges: list[_Edge], base: int) -> dict[int, int]:
+    """Joint count from the base along tree edges (connects excluded)."""
+    depth = {base: 0}
+    changed = True
+    while changed:
+        changed = False
+        for e in edges:
+            if e.body >= 0 and e.a in depth and e.b not in depth:
+                depth[e.b] = depth[e.a] + len(e.joints)
+                changed = True
+    return depth
+
+
+def _choose_platform(model: mujoco.MjModel, data: mujoco.MjData, links: _Links, edges: list[_Edge],
+                     base: int) -> int:
+    count: dict[int, int] = {}
+    order: list[int] = []
+    for e in edges:
+        if e.body < 0:
+            for n in (e.a, e.b):
+                if n != base:
+                    count[n] = count.get(n, 0) + 1
+            order.append(e.b)
+    for i in range(model.neq):  # welds: links made of bodies from different branches
+        if int(model.eq_type[i]) != int(mujoco.mjtEq.mjEQ_WELD) or not bool(data.eq_active[i]):
+            continue
+        b1 = int(model.eq_obj1id[i])
+        if int(model.eq_objtype[i]) == int(mujoco.mjtObj.mjOBJ_SITE):
+            b1 = int(model.site_bodyid[b1])
+        n = links.find(b1)
+        if n != base:
+            count[n] = count.get(n, 0) + 1
+            order.append(n)
+    if not count:
+        return order[0] if order else base
+    depth = _depths(edges, base)
+    best = max(count.values())
+    tied = [n for n in count if count[n] == best]
+    deepest = max(depth.get(n, 0) for n in tied)
+    tied = [n for n in tied if depth.get(n, 0) == deepest]
+    for n in order:
+        if n in tied:
+            return n
+    return tied[0]
+
+
+def _paths(adj: dict[int, list[tuple[int, bool, int]]], base: int, platform: int, where: str
+           ) -> list[list[tuple[int, bool, int]]]:
+    """Every simple path from ``base`` to ``platform``: lists of (edge, forward, next link)."""
+    out: list[list[tuple[int, bool, int]]] = []
+    stack: list[tuple[int, list[tuple[int, bool, int]], frozenset[int]]] = [(base, [], frozenset([base]))]
+    while stack:
+        node, path, seen = stack.pop()
+        if node == platform:
+            out.append(path)
+            if len(out) > MAX_PATHS:
+                raise ValueError(f"{where}: more than {MAX_PATHS} paths from the world to the platform; the "
+                                 "model is not a mechanism of legs and sub-loops")
+            continue
+        for e, fwd, nxt in adj.get(node, []):
+            if nxt not in seen:
+                stack.append((nxt, [*path, (e, fwd, nxt)], seen | {nxt}))
+    out.sort(key=lambda p: [x[0] for x in p])
+    return out
+
+
+def _edge_joints(edges: list[_Edge], e: int, forward: bool) -> list[Joint]:
+    js = edges[e].joints
+    return list(js) if forward else [j.inverse() for j in reversed(js)]
+
+
+def _leg(edges: list[_Edge], paths: list[list[tuple[int, bool, int]]], base: int, where: str
+         ) -> list[Joint | SubLoop]:
+    """One leg from its paths: joints where the paths agree, sub-loops where they differ."""
+    nodes = [[base] + [x[2] for x in p] for p in paths]
+    common = set.intersection(*(set(n) for n in nodes))
+    order = [n for n in nodes[0] if n in common]
+    for ns in nodes[1:]:
+        if [n for n in ns if n in common] != order:
+            raise ValueError(f"{where}: the paths of a leg pass its shared links in different orders")
+    out: list[Joint | SubLoop] = []
+    for u, v in zip(order[:-1], order[1:], strict=True):
+        segments: list[tuple[tuple[int, bool, int], ...]] = []
+        for p, ns in zip(paths, nodes, strict=True):
+            i, k = ns.index(u), ns.index(v)
+            seg = tuple(p[i:k])
+            if seg not in segments:
+                segments.append(seg)
+        if len(segments) == 1:
+            for e, fwd, _ in segments[0]:
+                out.extend(_edge_joints(edges, e, fwd))
+            continue
+        inner = [{x[2] for x in seg[:-1]} for seg in segments]
+        for a in range(len(inner)):
+            for b in range(a + 1, len(inner)):
+                if inner[a] & inner[b]:
+                    raise ValueError(f"{where}: nested sub-loops (branches sharing links) are not supported")
+        branches = [[j for e, fwd, _ in seg for j in _edge_joints(edges, e, fwd)] for seg in segments]
+        out.append(SubLoop.of(*branches))
+    return out
+
+
+def _chain_from(adj: dict[int, list[tuple[int, bool, int]]], start: int, blocked: set[int], end: int | None,
+                where: str) -> list[tuple[int, bool, int]]:
+    """The serial chain hanging from ``start`` avoiding ``blocked`` links (to ``end`` when given)."""
+    if end is not None:
+        prev: dict[int, tuple[int, tuple[int, bool, int]]] = {}
+        queue, seen = [start], {start}
+        while queue:
+            n = queue.pop(0)
+            for step in adj.get(n, []):
+                nxt = step[2]
+                if nxt not in seen and nxt not in blocked:
+                    seen.add(nxt)
+                    prev[nxt] = (n, step)
+                    queue.append(nxt)
+        if end not in seen:
+            raise ValueError(f"{where}: end_body is not reachable from the platform outside the legs")
+        out: list[tuple[int, bool, int]] = []
+        n = end
+        while n != start:
+            n, step = prev[n][0], prev[n][1]
+            out.append(step)
+        return out[::-1]
+    chain: list[tuple[int, bool, int]] = []
+    n, seen = start, {start}
+    while True:
+        options = [s for s in adj.get(n, []) if s[2] not in seen and s[2] not in blocked]
+        if not options:
+            return chain
+        if len(options) > 1:
+            raise ValueError(f"{where}: the links hanging from link {n} branch (pass end_body= to pick one)")
+        chain.append(options[0])
+        seen.add(options[0][2])
+        n = options[0][2]
+
+
+def _cables(model: mujoco.MjModel, data: mujoco.MjData, links: _Links,
+            link_index: dict[int, int]) -> list[Cable]:
+    """Two-site spatial tendons from a site on the base to a site on a chain link."""
+    out = []
+    for t in range(model.ntendon):
+        adr, num = int(model.tendon_adr[t]), int(model.tendon_num[t])
+        site = int(mujoco.mjtWrap.mjWRAP_SITE)
+        if num != 2 or any(int(model.wrap_type[adr + k]) != site for k in range(2)):
+            continue
+        s1, s2 = int(model.wrap_objid[adr]), int(model.wrap_objid[adr + 1])
+        l1, l2 = links.find(int(model.site_bodyid[s1])), links.find(int(model.site_bodyid[s2]))
+        if link_index.get(l1) == 0 and link_index.get(l2, 0) > 0:
+            anchor, attach, link = s1, s2, link_index[l2]
+        elif link_index.get(l2) == 0 and link_index.get(l1, 0) > 0:
+            anchor, attach, link = s2, s1, link_index[l1]
+        else:
+            continue
+        out.append(Cable(np.array(data.site_xpos[anchor]), np.array(data.site_xpos[attach]), link,
+                         name=_name(model, mujoco.mjtObj.mjOBJ_TENDON, t, "tendon")))
+    return out
+
+
+def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = None, *,
+                          platform: str | None = None, end_body: str | None = None,
+                          name: str | None = None) -> Mechanism:
+    """The mechanism of a MuJoCo model at the state of ``data`` (default: ``qpos0``), by the rules of the
+    module docstring. ``platform`` / ``end_body``: body names (see the rules); ``name``: the mechanism's
+    name (default: the model's). Runs ``mj_kinematics`` on ``data``."""
+    where = f"model {model_name(model) or '(unnamed)'}"
+    if data is None:
+        data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    links, edges = _build_graph(model, data, where)
+    base = links.find(0)
+
+    def body_link(body: str, what: str) -> int:
+        bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+        if bid < 0:
+            raise ValueError(f"{where}: {what}: no body named {body!r}")
+        return links.find(int(bid))
+
+    adj: dict[int, list[tuple[int, bool, int]]] = {}
+    for i, e in enumerate(edges):
+        adj.setdefault(e.a, []).append((i, True, e.b))
+        adj.setdefault(e.b, []).append((i, False, e.a))
+    nodes = {e.a for e in edges} | {e.b for e in edges} | {base}
+    n_cycles = len(edges) - len(nodes) + _components(adj, nodes)
+    mname = model_name(model) if name is None else name
+    end = body_link(end_body, "end_body") if end_body is not None else None
+    if n_cycles == 0:
+        if platform is not None:
+            raise ValueError(f"{where}: platform: the model has no closed loop (a chain has no platform)")
+        chain = _chain_from(adj, base, set(), end, where)
+        if not chain:
+            raise ValueError(f"{where}: the model has no moving joint")
+        joints: list[Joint] = []
+        link_index = {base: 0}
+        for ei, fwd, nxt in chain:
+            joints.extend(_edge_joints(edges, ei, fwd))
+            link_index[nxt] = len(joints)
+        return Mechanism.serial(joints, cables=_cables(model, data, links, link_index), name=mname)
+    if platform is not None:
+        plat = body_link(platform, "platform")
+    else:
+        plat = _choose_platform(model, data, links, edges, base)
+    if plat == base:
+        raise ValueError(f"{where}: platform: the platform cannot be the world (or a body fixed to it)")
+    paths = _paths(adj, base, plat, where)
+    if not paths:
+        raise ValueError(f"{where}: platform: no path of joints from the world to the platform")
+    groups = _Links(len(paths))
+    owner: dict[int, int] = {}
+    for i, p in enumerate(paths):
+        for _, _, n in p[:-1]:
+            if n in owner:
+                groups.union(owner[n], i)
+            else:
+                owner[n] = i
+    legs: dict[int, list[list[tuple[int, bool, int]]]] = {}
+    for i, p in enumerate(paths):
+        legs.setdefault(groups.find(i), []).append(p)
+    built = [_leg(edges, ps, base, where) for _, ps in sorted(legs.items())]
+    on_legs = {n for p in paths for _, _, n in p} | {base}
+    blocked = on_legs - {plat}
+    carried_steps = _chain_from(adj, plat, blocked, end, where) if end != plat else []
+    carried = [j for e, fwd, _ in carried_steps for j in _edge_joints(edges, e, fwd)]
+    return Mechanism.parallel(built, carried=carried, name=mname)
+
+
+def _components(adj: dict[int, list[tuple[int, bool, int]]], nodes: set[int]) -> int:
+    seen: set[int] = set()
+    count = 0
+    for n in nodes:
+        if n in seen:
+            continue
+        count += 1
+        stack = [n]
+        seen.add(n)
+        while stack:
+            k = stack.pop()
+            for _, _, m in adj.get(k, []):
+                if m not in seen:
+                    seen.add(m)
+                    stack.append(m)
+    return count
+
+
+def mechanism_from_file(path: str | os.PathLike[str], *, keyframe: int | str | None = None,
+                        qpos: Sequence[float] | None = None, platform: str | None = None,
+                        end_body: str | None = None) -> Mechanism:
+    """:func:`mechanism_from_mujoco` of an MJCF or URDF file, at ``qpos0``, a keyframe (index or name)
+    or ``qpos``. A file MuJoCo cannot compile raises ``ValueError`` naming it."""
+    p = os.fspath(path)
+    try:
+        model = mujoco.MjModel.from_xml_path(p)
+    except Exception as exc:  # mujoco raises ValueError with the compiler's message
+        raise ValueError(f"{p}: MuJoCo cannot compile the model: {exc}") from None
+    data = mujoco.MjData(model)
+    if keyframe is not None:
+        if isinstance(keyframe, int):
+            kid = keyframe
+        else:
+            kid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, keyframe)
+        if not 0 <= kid < model.nkey:
+            raise ValueError(f"{p}: keyframe: no keyframe {keyframe!r} (the model has {model.nkey})")
+        mujoco.mj_resetDataKeyframe(model, data, kid)
+    if qpos is not None:
+        arr = np.asarray(qpos, dtype=float)
+        if arr.shape != (model.nq,):
+            raise ValueError(f"{p}: qpos: expected {model.nq} numbers, got shape {arr.shape}")
+        data.qpos[:] = arr
+    return mechanism_from_mujoco(model, data, platform=platform, end_body=end_body)
+
+
+__all__ = ["mechanism_from_file", "mechanism_from_mujoco", "model_name"]
