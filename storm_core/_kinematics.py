@@ -20,22 +20,10 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from ._screw import skew
 from ._validate import FloatArray
 
 IntArray = npt.NDArray[np.int64]
-
-
-def _skew(v: FloatArray) -> FloatArray:
-    z = np.zeros(v.shape[:-1])
-    out: FloatArray = np.stack(
-        [
-            np.stack([z, -v[..., 2], v[..., 1]], -1),
-            np.stack([v[..., 2], z, -v[..., 0]], -1),
-            np.stack([-v[..., 1], v[..., 0], z], -1),
-        ],
-        -2,
-    )
-    return out
 
 
 def _matvec(m: FloatArray, v: FloatArray) -> FloatArray:
@@ -86,7 +74,7 @@ def exp_poses(screws: FloatArray, theta: FloatArray) -> Poses:
     ``p = (I θ + (1 − cos θ) [ω] + (θ − sin θ) [ω]²) v`` (also right for ``ω = 0``).
     """
     w, v = screws[:, :3], screws[:, 3:]
-    k = _skew(w)
+    k = skew(w)
     k2 = k @ k
     kv = np.einsum("kij,kj->ki", k, v)
     k2v = np.einsum("kij,kj->ki", k2, v)
@@ -269,7 +257,7 @@ class Program:
         th = np.ascontiguousarray(q[:, self.coord].T)  # (K, N)
         sn, c1 = np.sin(th), 1.0 - np.cos(th)
         w, v = self.screws[:, :3], self.screws[:, 3:]
-        kk = np.moveaxis(_skew(w), 0, -1)  # (3, 3, K)
+        kk = np.moveaxis(skew(w), 0, -1)  # (3, 3, K)
         k2 = np.einsum("ijk,jlk->ilk", kk, kk)
         erot = kk[..., None] * sn + k2[..., None] * c1
         erot[0, 0] += 1.0
@@ -384,7 +372,7 @@ class Program:
             1.0 / 12.0,
             (1.0 / th**2) - (1.0 + np.cos(th)) / (2.0 * th * np.sin(np.where(small, 1.0, th)) + 1e-300),
         )
-        kphi = _skew(phi)
+        kphi = skew(phi)
         jinv = np.eye(3) - 0.5 * kphi + coef[..., None, None] * (kphi @ kphi)
         dphi = np.einsum("...ij,...nj->...ni", jinv, w)
         jac: FloatArray = np.swapaxes(np.concatenate([dphi, dmoved], axis=-1), -1, -2)

@@ -62,11 +62,7 @@ def joint_screws(model: mujoco.MjModel, data: mujoco.MjData, joint: int | str) -
 def body_twist(model: mujoco.MjModel, data: mujoco.MjData, body: int | str) -> Twist:
     """The body's twist ``[ω; v_O]`` at the current state (``v_O``: velocity of the body point at
     the world origin), from the body Jacobian at the origin: ``ω = J_r q̇``, ``v_O = J_p(0) q̇``."""
-    bid = _body_id(model, body)
-    jacp = np.zeros((3, model.nv))
-    jacr = np.zeros((3, model.nv))
-    mujoco.mj_jac(model, data, jacp, jacr, np.zeros(3), bid)
-    return Twist(np.concatenate([jacr @ data.qvel, jacp @ data.qvel]))
+    return Twist(body_twist_jacobian(model, data, body) @ data.qvel)
 
 
 def body_twist_jacobian(model: mujoco.MjModel, data: mujoco.MjData, body: int | str) -> FloatArray:

@@ -19,6 +19,6 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 # regression, not a new random draw); `--hypothesis-profile=explore` draws fresh examples.
 from hypothesis import settings  # noqa: E402
 
-settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
+settings.register_profile("ci", derandomize=True, database=None, deadline=None, print_blob=True)
 settings.register_profile("explore", deadline=None, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))

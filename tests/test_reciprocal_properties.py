@@ -199,9 +199,12 @@ def test_geometric_and_algebraic_reciprocity_agree(case: SystemCase) -> None:
     rec = system_of(case).reciprocal()
     rows = [sc.Screw.from_plucker(r) for r in case.rows]
     recs = [sc.Screw.from_plucker(r) for r in rec.coords]
+    # Across the system and its reciprocal, the geometric decision (eq. 4 from pitches, common
+    # normal and angle) agrees with the algebraic one (eq. 3), pair by pair.
     for a in rows:
         for b in recs:
-            assert sc.geometric_reciprocity(a, b) is not sc.Reciprocity.NOT_RECIPROCAL, (a, b)
+            geometric = sc.geometric_reciprocity(a, b) is not sc.Reciprocity.NOT_RECIPROCAL
+            assert geometric == sc.is_reciprocal(a, b), (a, b)
     # Within the system, the two decisions agree pair by pair (reciprocal or not).
     for i, a in enumerate(rows):
         for b in rows[i + 1 :]:
