@@ -1,65 +1,139 @@
-"""Speed of the mobility analysis: one configuration (``analyze``) and batches (``analyze_batch``).
+"""Issue 3: speed of the mobility analysis of the Exechon and the 3-RPS, on one core.
 
-Usage: ``python bench/bench_analysis.py [N]`` from the repository root (default N = 100000). Prints CPU
-time (``time.process_time``, so other load on the machine counts less) and wall time, for the 3-RPS
-(Hunt 1983) at the reference configuration and at closed configurations.
+Usage: ``python bench/bench_analysis.py [--quick] [N]`` from the repository root (default N = 100000,
+``--quick``: N = 2000). For each model (from the registry: ``load_mechanism("exechon")``, ``"3-rps"``) it
+closes random actuated values, tiles them to N configurations and measures, in the same run:
+
+* ``analyze_batch(m, qs)`` (default method) end to end;
+* the bare batched SVDs of the same matrices: ``np.linalg.svd`` once on each leg screw stack
+  ``mechanism.leg_screws(qs)[l] (N, k_l, 6)`` and once on the platform constraint stack (the leg
+  constraint wrenches stacked, ``(N, Σ (6 − order_l), 6)``) — the baseline of the issue;
+* ``batch_reciprocal(..., method="cofactor")`` on the same stacks (a second baseline);
+* one single-configuration ``analyze(m, q)``.
+
+Prints configs/s, the ratio ``analyze_batch`` time / bare SVD time and PASS/FAIL against the targets
+(>= 100,000 configs/s; ratio <= 3x; single ``analyze`` <= 200 µs). Times are wall times (best of a few
+repeats) with the BLAS/OpenMP thread counts set to 1 before numpy is imported. Exit status 0 whatever the
+figures (a benchmark, not a test).
 """
 
 from __future__ import annotations
 
-import sys
-import time
-from collections.abc import Callable
+import os
 
-import numpy as np
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"  # one core: set before numpy is imported
 
-from storm_core import Joint, Mechanism, analyze, analyze_batch
+import argparse  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from storm_core import Mechanism, analyze, analyze_batch, batch_reciprocal, load_mechanism  # noqa: E402
+
+MODELS = ("exechon", "3-rps")
+TARGET_RATE = 100_000.0  # configurations per second
+TARGET_RATIO = 3.0  # analyze_batch time / bare batched SVD time
+TARGET_SINGLE = 200e-6  # seconds per analyze call
+DISTINCT = 2000  # distinct closed configurations, tiled to N
 
 
-def three_rps() -> Mechanism:
-    legs = []
-    for k in range(3):
-        t = 2 * np.pi * k / 3
-        r = np.array([np.cos(t), np.sin(t), 0.0])
-        b, p = r, 0.5 * r + [0.0, 0.0, 1.0]
-        legs.append([Joint.revolute(b, [-np.sin(t), np.cos(t), 0.0]),
-                     Joint.prismatic(p - b, point=b, actuated=True), Joint.spherical(p)])
-    return Mechanism.parallel(legs, name="3-RPS")
-
-
-def per_call(f: Callable[[], object], n: int) -> tuple[float, float]:
-    """Best of three runs of n calls: (CPU seconds, wall seconds) per call."""
+def best(f: Callable[[], object], repeats: int) -> float:
+    """Best wall time (seconds) of ``repeats`` calls of ``f`` (after one warm-up call)."""
     f()
-    cpu, wall = np.inf, np.inf
-    for _ in range(3):
-        c, w = time.process_time(), time.perf_counter()
-        for _ in range(n):
-            f()
-        cpu = min(cpu, (time.process_time() - c) / n)
-        wall = min(wall, (time.perf_counter() - w) / n)
-    return cpu, wall
+    out = np.inf
+    for _ in range(repeats):
+        t = time.perf_counter()
+        f()
+        out = min(out, time.perf_counter() - t)
+    return float(out)
 
 
-def main() -> None:
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 100_000
-    m = three_rps()
-    q = m.close(m.configuration({"leg1.P2": 0.05, "leg2.P2": -0.02})).q
-    for label, f in (("analyze, reference", lambda: analyze(m)), ("analyze, closed q", lambda: analyze(m, q)),
-                     ("analyze + actuation", lambda: analyze(m, q).actuation)):
-        cpu, wall = per_call(f, 300)
-        print(f"{label:24s} {cpu * 1e6:8.0f} µs CPU  {wall * 1e6:8.0f} µs wall")
+def per_call(f: Callable[[], object], n: int, repeats: int = 3) -> float:
+    """Best over ``repeats`` of the mean wall time of ``n`` calls (seconds per call)."""
+    return best(lambda: [f() for _ in range(n)], repeats) / n
+
+
+def closed_configurations(m: Mechanism, n: int, rng: np.random.Generator) -> np.ndarray:
+    """``(n, nq)`` closed configurations: random actuated values, loops closed, tiled to ``n``."""
+    k = min(DISTINCT, n)
+    q0 = np.zeros((k, m.nq))
+    q0[:, m.actuated_indices] = 0.05 * rng.standard_normal((k, m.actuated_indices.size))
+    c = m.close(q0)
+    good = c.q[c.converged]
+    if good.shape[0] == 0:
+        raise SystemExit(f"{m.name}: no configuration closed")
+    return np.tile(good, (n // good.shape[0] + 1, 1))[:n]
+
+
+def stacks(m: Mechanism, qs: np.ndarray) -> list[np.ndarray]:
+    """The matrices of the analysis: each leg's screw stack ``(N, k_l, 6)`` and the platform constraint
+    stack ``(N, Σ (6 − order_l), 6)`` (the leg constraint wrenches, computed here untimed)."""
+    legs = [np.ascontiguousarray(s) for s in m.leg_screws(qs)]
+    con = []
+    for s in legs:
+        r = batch_reciprocal(s, method="cofactor")
+        con.append(r.coords[:, : 6 - int(r.orders.min())])
+    return [*legs, np.ascontiguousarray(np.concatenate(con, axis=1))]
+
+
+def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> dict[str, float]:
+    m = load_mechanism(name)
+    qs = closed_configurations(m, n, rng)
+    mats = stacks(m, qs)
+    t_batch = best(lambda: analyze_batch(m, qs), repeats)
+    t_svd = best(lambda: [np.linalg.svd(a) for a in mats], repeats)
+    t_cof = best(lambda: [batch_reciprocal(a, method="cofactor") for a in mats], repeats)
+    t_single = per_call(lambda: analyze(m, qs[0]), 200 if n >= 10_000 else 50)
+    res = analyze_batch(m, qs[:DISTINCT])
+    return {
+        "n": n,
+        "batch": t_batch,
+        "svd": t_svd,
+        "cofactor": t_cof,
+        "single": t_single,
+        "shapes": " ".join("x".join(str(d) for d in a.shape[1:]) for a in mats),  # type: ignore[dict-item]
+        "types": ", ".join(f"{k}: {v}" for k, v in res.motion_type_counts.items()),  # type: ignore[dict-item]
+    }
+
+
+def verdict(ok: bool) -> str:
+    return "PASS" if ok else "FAIL"
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("n", nargs="?", type=int, default=None, help="configurations per call (default 100000)")
+    p.add_argument("--quick", action="store_true", help="N = 2000 (smoke run)")
+    args = p.parse_args(argv)
+    n = args.n if args.n is not None else (2000 if args.quick else 100_000)
+    if n < 1:
+        p.error("n: must be at least 1")
+    repeats = 2 if args.quick else 3
     rng = np.random.default_rng(0)
-    q0 = np.zeros((2000, m.nq))
-    q0[:, m.actuated_indices] = 0.05 * rng.standard_normal((2000, 3))
-    qs = np.tile(m.close(q0).q, (n // 2000 + 1, 1))[:n]
-    for method, actuation in (("cofactor", True), ("cofactor", False), ("svd", True)):
-        k = n if method == "cofactor" else max(n // 5, 1)
-        c, w = time.process_time(), time.perf_counter()
-        res = analyze_batch(m, qs[:k], method=method, actuation=actuation)  # type: ignore[arg-type]
-        cpu, wall = time.process_time() - c, time.perf_counter() - w
-        print(f"analyze_batch {method:8s} actuation={actuation!s:5s} N={k:7d}: {k / cpu:9.0f} configs/s CPU, "
-              f"{k / wall:9.0f} configs/s wall  {res.motion_type_counts}")
+    print(f"issue-3 analysis benchmark: N = {n}, one core (OMP/OPENBLAS/MKL_NUM_THREADS=1), numpy "
+          f"{np.__version__}, wall time, best of {repeats}")
+    header = (f"{'model':8s} {'analyze_batch':>14s} {'configs/s':>10s} {'bare SVD':>10s} {'ratio':>6s} "
+              f"{'cofactor':>10s} {'ratio':>6s} {'analyze(q)':>11s}  rate  ratio single")
+    print(header)
+    print("-" * len(header))
+    rows = []
+    for name in MODELS:
+        r = bench_model(name, n, repeats, rng)
+        rows.append((name, r))
+        rate = n / r["batch"]
+        ratio = r["batch"] / r["svd"]
+        print(f"{name:8s} {r['batch'] * 1e3:11.1f} ms {rate:10.0f} {r['svd'] * 1e3:7.1f} ms {ratio:5.2f}x "
+              f"{r['cofactor'] * 1e3:7.1f} ms {r['batch'] / r['cofactor']:5.2f}x {r['single'] * 1e6:8.0f} µs  "
+              f"{verdict(rate >= TARGET_RATE)}  {verdict(ratio <= TARGET_RATIO)}  "
+              f"{verdict(r['single'] <= TARGET_SINGLE)}")
+    print(f"targets: >= {TARGET_RATE:,.0f} configs/s; analyze_batch / bare SVD <= {TARGET_RATIO:g}x; "
+          f"analyze(q) <= {TARGET_SINGLE * 1e6:.0f} µs")
+    for name, r in rows:
+        print(f"{name}: stacks (k x 6 per configuration) {r['shapes']}; motion types {r['types']}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())
