@@ -38,7 +38,7 @@ def worked_examples() -> list[WorkedExample]:
         WorkedExample("spherical joint at (0.3, 0.2, 0.1)", "Table III, spatial concurrent pencil",
                       ScrewSystem.from_screws(sph), "3 forces through the centre"),
         WorkedExample("planar 2R chain", "Fig. 9a", ScrewSystem.from_screws(two_r),
-                      "force along the link, two couples in the plane, the force normal to the plane (4-system)"),
+                      "force along the link, two in-plane couples, the force normal to the plane (4-system)"),
         WorkedExample("planar 3R chain", "Fig. 9b", ScrewSystem.from_screws(three_r),
                       "two couples in the plane and the force normal to it (3-system)"),
         WorkedExample("three prismatic joints", "Table III, three infinite pitches",
