@@ -14,7 +14,9 @@ closes random actuated values, tiles them to N configurations and measures, in t
 Prints configs/s, the ratio ``analyze_batch`` time / bare SVD time and PASS/FAIL against the targets
 (>= 100,000 configs/s; ratio <= 3x; single ``analyze`` <= 200 µs). Times are wall times (best of a few
 repeats) with the BLAS/OpenMP thread counts set to 1 before numpy is imported. Exit status 0 whatever the
-figures (a benchmark, not a test).
+figures (a benchmark, not a test). The three batch measurements are interleaved repeats: run after the
+large SVD outputs are freed, ``analyze_batch`` is measurably slower (allocator state), so each figure is
+the best over the same sequence.
 """
 
 from __future__ import annotations
@@ -82,9 +84,12 @@ def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> di
     m = load_mechanism(name)
     qs = closed_configurations(m, n, rng)
     mats = stacks(m, qs)
-    t_batch = best(lambda: analyze_batch(m, qs), repeats)
-    t_svd = best(lambda: [np.linalg.svd(a) for a in mats], repeats)
-    t_cof = best(lambda: [batch_reciprocal(a, method="cofactor") for a in mats], repeats)
+    # interleaved repeats (best of each), so that the three measurements see the same machine state
+    t_batch = t_svd = t_cof = np.inf
+    for _ in range(repeats):
+        t_batch = min(t_batch, best(lambda: analyze_batch(m, qs), 1))
+        t_svd = min(t_svd, best(lambda: [np.linalg.svd(a) for a in mats], 1))
+        t_cof = min(t_cof, best(lambda: [batch_reciprocal(a, method="cofactor") for a in mats], 1))
     t_single = per_call(lambda: analyze(m, qs[0]), 200 if n >= 10_000 else 50)
     res = analyze_batch(m, qs[:DISTINCT])
     return {
@@ -125,7 +130,8 @@ def main(argv: list[str] | None = None) -> int:
         rate = n / r["batch"]
         ratio = r["batch"] / r["svd"]
         print(f"{name:8s} {r['batch'] * 1e3:11.1f} ms {rate:10.0f} {r['svd'] * 1e3:7.1f} ms {ratio:5.2f}x "
-              f"{r['cofactor'] * 1e3:7.1f} ms {r['batch'] / r['cofactor']:5.2f}x {r['single'] * 1e6:8.0f} µs  "
+              f"{r['cofactor'] * 1e3:7.1f} ms {r['batch'] / r['cofactor']:5.2f}x "
+              f"{r['single'] * 1e6:8.0f} µs  "
               f"{verdict(rate >= TARGET_RATE)}  {verdict(ratio <= TARGET_RATIO)}  "
               f"{verdict(r['single'] <= TARGET_SINGLE)}")
     print(f"targets: >= {TARGET_RATE:,.0f} configs/s; analyze_batch / bare SVD <= {TARGET_RATIO:g}x; "

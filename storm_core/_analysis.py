@@ -25,9 +25,18 @@ import sympy
 
 from ._describe import ScrewDescription, describe_quotient, describe_system
 from ._exact import exact_reciprocal
+from ._kernels import cofactor_columns
 from ._kinematics import IntArray, closure_error
 from ._mechanism import Mechanism
-from ._rank import DEFAULT_RTOL, RankDecision, length_scale, restored_rows, unit_screws
+from ._rank import (
+    DEFAULT_RTOL,
+    RankDecision,
+    length_scale,
+    normalized_columns,
+    restored_columns,
+    restored_rows,
+    unit_screws,
+)
 from ._system import ScrewSystem, batch_reciprocal
 from ._validate import FloatArray, as_float_array, check_tolerance
 
@@ -100,6 +109,78 @@ def _recip(rows: FloatArray, method: str, tol: float) -> _Recip:
         return _svd_small(rows, tol)
     res = batch_reciprocal(rows, method=method, tol=tol)  # type: ignore[arg-type]
     return _Recip(res.coords, res.orders, res.smallest_kept, res.largest_dropped)
+
+
+def _recip_gather(
+    src: FloatArray, index: list[IntArray], method: str, tol: float, need: list[bool] | None = None
+) -> _Recip:
+    """Reciprocal systems of ``src[:, index[b]]`` for each ``b``: ``rows (N, B, 6, 6)``, ``order (N, B)``, ...
+
+    ``need[b]`` False: only the order and margins of system ``b`` are used (with "cofactor" its rows
+    may be left zero).
+
+    The systems with the same number of rows go through one :func:`_recip` call each, so every call
+    holds systems of one structure (no zero padding between them, which would split the cofactor
+    kernel's spans into gathered groups); each system's decision is its own, so the results are those
+    of one padded call.
+    """
+    n, nb = src.shape[0], len(index)
+    rows = np.zeros((n, nb, 6, 6))
+    order = np.zeros((n, nb), np.int64)
+    kept, dropped = np.zeros((n, nb)), np.zeros((n, nb))
+    sizes = np.array([i.size for i in index], np.int64)
+    cols = np.ascontiguousarray(src.transpose(1, 2, 0)) if method == "cofactor" else src
+    for k in np.unique(sizes):  # one call per system size (a handful), not a loop over N
+        sel = np.flatnonzero(sizes == k)
+        idx = np.array([index[b] for b in sel], np.int64).reshape(sel.size, int(k))
+        if method == "cofactor" and k:  # systems by columns, ordered (b, N): no transposes in between
+            g = sel.size
+            sub = cols[idx.T].transpose(0, 2, 1, 3).reshape(int(k), 6, g * n)
+            restore = need is None or any(need[b] for b in sel)
+            c, o, kp, dr = _cofactor_by_columns(sub, tol, restore)
+            if restore:
+                rows[:, sel] = c.reshape(6, 6, g, n).transpose(3, 2, 0, 1)
+            order[:, sel] = o.reshape(g, n).T
+            kept[:, sel] = kp.reshape(g, n).T
+            dropped[:, sel] = dr.reshape(g, n).T
+            continue
+        r = _recip(src[:, idx].reshape(n * sel.size, int(k), 6), method, tol)
+        rows[:, sel] = r.rows.reshape(n, sel.size, 6, 6)
+        order[:, sel] = r.order.reshape(n, sel.size)
+        kept[:, sel] = r.kept.reshape(n, sel.size)
+        dropped[:, sel] = r.dropped.reshape(n, sel.size)
+    return _Recip(rows, order, kept, dropped)
+
+
+def _cofactor_by_columns(
+    cols: FloatArray, tol: float, restore: bool = True
+) -> tuple[FloatArray, IntArray, FloatArray, FloatArray]:
+    """:func:`storm_core.batch_reciprocal` with ``method="cofactor"`` on ``M`` systems stored by columns,
+    ``cols (k, 6, M)``: the reciprocal screws ``(6, 6, M)`` by columns (first ``6 − order`` valid, rest
+    zero; all zero unless ``restore``), ``order``, ``kept``, ``dropped`` (the same normalization, kernel and
+    restoration)."""
+    m = cols.shape[2]
+    out = np.zeros((6, 6, m))
+    centre, length, hat = normalized_columns(cols, swap=True)
+    groups, order, kept, dropped, _ = cofactor_columns(hat, tol)
+    for group in groups if restore else []:
+        c = 6 - group.grade
+        if group.index is None:
+            restored_columns(group.null, centre, length, out=out[:c])
+        else:
+            idx = group.index
+            out[:c, :, idx] = restored_columns(group.null, centre[:, idx], length[idx])
+    return out, order, kept, dropped
+
+
+def _recip_blocks(
+    blocks: list[FloatArray], method: str, tol: float, need: list[bool] | None = None
+) -> _Recip:
+    """:func:`_recip_gather` of systems given as blocks ``(N, k_b, 6)``."""
+    starts = np.cumsum([0] + [b.shape[1] for b in blocks])
+    src = np.concatenate(blocks, axis=1)
+    return _recip_gather(src, [np.arange(a, b) for a, b in zip(starts[:-1], starts[1:], strict=True)],
+                         method, tol, need)
 
 
 #: Up to this many stacked rows the "svd" method runs :func:`_svd_small` (fewer, larger numpy
@@ -199,10 +280,18 @@ class _Raw:
 
 
 def _run(
-    mech: Mechanism, q: FloatArray, method: str, tol: float, points: bool = True, locked: bool = True
+    mech: Mechanism,
+    q: FloatArray,
+    method: str,
+    tol: float,
+    points: bool = True,
+    locked: bool = True,
+    rows: bool = True,
 ) -> _Raw:
     """The analysis arrays for configurations ``q (N, nq)``; ``locked`` adds the systems with the
-    actuated joints locked (actuation), ``points`` the joint points (for descriptions)."""
+    actuated joints locked (actuation), ``points`` the joint points (for descriptions); without
+    ``rows`` (orders and margins only: :func:`analyze_batch`) the platform and end-effector bases
+    ``plat_twists``, ``locked_twists`` may be left zero with method "cofactor"."""
     prog = mech.program
     n = q.shape[0]
     if q.any() and not points:  # batches: poses stored by columns
@@ -223,6 +312,7 @@ def _run(
     n_legs = gp.leg_joints.shape[0]
     ext = np.concatenate([screws, np.zeros((n, 1, 6))], axis=1)
     m = 2 if locked else 1  # free systems, then (if locked) the same with the actuators locked
+    grouped = method == "cofactor"  # one kernel call per system structure (see _recip_gather)
 
     # sub-loops: intersection of the branch twist systems, all at once:
     # ∩_b T_b = reciprocal of span_b(reciprocal T_b)
@@ -242,7 +332,11 @@ def _run(
 
     # legs: twist systems -> constraint systems (and, locked, the actuation-reciprocal systems)
     both_legs = ext[:, gp.legs[: m * n_legs]]
-    rl = _recip(both_legs.reshape(n * m * n_legs, -1, 6), method, tol)
+    if grouped:  # each leg system on its own rows (the structural zero row left out)
+        pad = screws.shape[1]
+        rl = _recip_gather(ext, [r[r != pad] for r in gp.legs[: m * n_legs]], method, tol)
+    else:
+        rl = _recip(both_legs.reshape(n * m * n_legs, -1, 6), method, tol)
     lrows = rl.rows.reshape(n, m * n_legs, 6, 6)
     lorder = rl.order.reshape(n, m * n_legs)
     leg_con = lrows[:, :n_legs]
@@ -255,14 +349,24 @@ def _run(
     # as many rows as its largest system in the batch has
     con_rows = leg_con.reshape(n, 6 * n_legs, 6)[:, _valid_rows(6 - leg_order.min(axis=0))]
     act_rows = leg_act.reshape(n, 6 * n_legs, 6)[:, _valid_rows(6 - leg_locked_order.min(axis=0))]
-    k = max(con_rows.shape[1] + 3, act_rows.shape[1], 1)
-    plat = np.zeros((n, m + 1, k, 6))
-    plat[:, 0, : con_rows.shape[1]] = con_rows
-    plat[:, 1, : con_rows.shape[1]] = con_rows
-    plat[:, 1, con_rows.shape[1] : con_rows.shape[1] + 3] = _COUPLES
-    if locked:
-        plat[:, 2, : act_rows.shape[1]] = act_rows
-    rp = _recip(plat.reshape((m + 1) * n, k, 6), method, tol)
+    if grouped:
+        couples = np.broadcast_to(_COUPLES, (n, 3, 6))
+        c = con_rows.shape[1]
+        index = [np.arange(c), np.arange(c + 3)]
+        if locked:
+            index.append(np.arange(c + 3, c + 3 + act_rows.shape[1]))
+        hybrid = bool(mech.carried)
+        need = [rows or hybrid, False, rows or (hybrid and locked)][: m + 1]
+        rp = _recip_gather(np.concatenate([con_rows, couples, act_rows], axis=1), index, method, tol, need)
+    else:
+        k = max(con_rows.shape[1] + 3, act_rows.shape[1], 1)
+        plat = np.zeros((n, m + 1, k, 6))
+        plat[:, 0, : con_rows.shape[1]] = con_rows
+        plat[:, 1, : con_rows.shape[1]] = con_rows
+        plat[:, 1, con_rows.shape[1] : con_rows.shape[1] + 3] = _COUPLES
+        if locked:
+            plat[:, 2, : act_rows.shape[1]] = act_rows
+        rp = _recip(plat.reshape((m + 1) * n, k, 6), method, tol)
     prow = rp.rows.reshape(n, m + 1, 6, 6)
     porder = rp.order.reshape(n, m + 1)
     pkept = rp.kept.reshape(n, m + 1)
@@ -282,9 +386,14 @@ def _run(
         blocks = [ee_rows]
         if locked:
             blocks.append(np.concatenate([prow[:, 2], screws[:, carried_steps[~carried_act]]], axis=1))
-        re = _recip(_pad(blocks, n).reshape(m * n, -1, 6), method, tol)
+        re = (
+            _recip_blocks(blocks, method, tol, [True, rows][:m])
+            if grouped
+            else _recip(_pad(blocks, n).reshape(m * n, -1, 6), method, tol)
+        )
         ee_con = re.rows.reshape(n, m, 6, 6)
         ee_order = re.order.reshape(n, m)[:, 0]
+        m2 = m if rows or not grouped else 1  # the locked twists are rows only
         second = np.zeros((n, m, 9, 6))
         second[:, 0, :6] = ee_con[:, 0]
         second[:, 0, 6:] = _COUPLES
@@ -292,9 +401,15 @@ def _run(
             locked_order = re.order.reshape(n, 2)[:, 1]
             lk, ld = re.kept.reshape(n, 2)[:, 1], re.dropped.reshape(n, 2)[:, 1]
             second[:, 1, :6] = ee_con[:, 1]
-        rf = _recip(second.reshape(m * n, 9, 6), method, tol)
-        ee_rotations = rf.order.reshape(n, m)[:, 0] - (6 - ee_order)
-        if locked:
+        rf = (
+            _recip_gather(
+                second.reshape(n, m * 9, 6), [np.arange(9), np.arange(9, 15)][:m2], method, tol, [False, rows]
+            )
+            if grouped
+            else _recip(second.reshape(m * n, 9, 6), method, tol)
+        )
+        ee_rotations = rf.order.reshape(n, -1)[:, 0] - (6 - ee_order)
+        if locked and m2 == 2:
             locked_twists = rf.rows.reshape(n, 2, 6, 6)[:, 1]
     else:
         ee_rows = plat_twists
@@ -725,7 +840,7 @@ def analyze(
 
 
 #: Configurations per block of :func:`analyze_batch` (arrays of a block stay in cache).
-BATCH_CHUNK = 2048
+BATCH_CHUNK = 4096
 
 
 @dataclass(frozen=True)
@@ -813,7 +928,7 @@ def analyze_batch(
     qq = _q_batch(mechanism, qs, "qs")
     parts = []
     for a in range(0, max(qq.shape[0], 1), BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
-        r = _run(mechanism, qq[a : a + BATCH_CHUNK], method, t, points=False, locked=actuation)
+        r = _run(mechanism, qq[a : a + BATCH_CHUNK], method, t, points=False, locked=actuation, rows=False)
         parts.append(
             (
                 r.plat_con_order,

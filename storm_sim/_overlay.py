@@ -21,6 +21,7 @@ of a 480-row image; lengths given on an overlay are metres.
 from __future__ import annotations
 
 import enum
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
@@ -145,7 +146,7 @@ class Primitives:
             return self
         mats = self.mats.reshape(-1, 3, 3)
         to_eye = np.asarray(eye, dtype=float) - self.positions
-        away = self.two_sided & (np.einsum("ij,ij->i", mats[:, :, 2], to_eye) < 0.0)
+        away = self.two_sided & (np.vecdot(mats[:, :, 2], to_eye) < 0.0)
         if not np.any(away):
             return self
         flipped = np.array(mats)
@@ -163,33 +164,80 @@ class Primitives:
         return cls(*(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(cls)))
 
 
-def _batch(kind: GeomType, sizes: FloatArray, pos: FloatArray, mats: FloatArray, rgba: FloatArray,
-           two_sided: npt.ArrayLike = False) -> Primitives:
-    n = pos.shape[0]
-    return Primitives(
-        np.full(n, int(kind), np.int32),
-        np.ascontiguousarray(sizes, dtype=float).reshape(n, 3),
-        np.ascontiguousarray(pos, dtype=float).reshape(n, 3),
-        np.ascontiguousarray(mats, dtype=float).reshape(n, 9),
-        np.ascontiguousarray(np.broadcast_to(rgba, (n, 4)), dtype=np.float32),
-        np.array(np.broadcast_to(two_sided, (n,)), dtype=bool),
-    )
+_EYE3 = np.eye(3)
+_LEVI_CIVITA = np.zeros((3, 3, 3))
+_LEVI_CIVITA[[0, 1, 2], [1, 2, 0], [2, 0, 1]] = 1.0
+_LEVI_CIVITA[[0, 2, 1], [2, 1, 0], [1, 0, 2]] = -1.0
+_LINE_CODE, _TRIANGLE_CODE = int(GeomType.LINE), int(GeomType.TRIANGLE)
+
+
+def _assemble(
+    line_a: FloatArray, line_b: FloatArray, line_w: FloatArray, line_rgba: FloatArray,
+    v0: FloatArray, v1: FloatArray, v2: FloatArray, tri_rgba: FloatArray, two_sided: npt.ArrayLike,
+) -> Primitives:
+    """Lines ``line_a -> line_b`` then triangles ``(v0, v1, v2)``, written into one batch (see
+    :func:`lines` and :func:`triangles`); any part may have zero rows."""
+    nl, nt = line_a.shape[0], v0.shape[0]
+    n = nl + nt
+    types = np.empty(n, np.int32)
+    types[:nl] = _LINE_CODE
+    types[nl:] = _TRIANGLE_CODE
+    sizes = np.empty((n, 3))
+    positions = np.empty((n, 3))
+    mats = np.empty((n, 3, 3))
+    rgba = np.empty((n, 4), np.float32)
+    two = np.zeros(n, bool)
+    if nl:
+        d = line_b - line_a
+        length = np.sqrt(np.vecdot(d, d))
+        flat = length == 0.0
+        z = d / np.where(flat, 1.0, length)[:, None]
+        if flat.any():
+            z[flat] = (0.0, 0.0, 1.0)
+        _frames_into(z, mats[:nl])
+        sizes[:nl, 0] = line_w
+        sizes[:nl, 1] = line_w
+        sizes[:nl, 2] = length
+        positions[:nl] = line_a
+        rgba[:nl] = line_rgba
+    if nt:
+        e1, e2 = v1 - v0, v2 - v0
+        tm = mats[nl:]
+        tm[:, :, 0] = e1
+        tm[:, :, 1] = e2
+        tm[:, :, 2] = _unit(_cross(e1, e2))
+        sizes[nl:] = (1.0, 1.0, 0.0)
+        positions[nl:] = v0
+        rgba[nl:] = tri_rgba
+        two[nl:] = two_sided
+    return Primitives(types, sizes, positions, mats.reshape(n, 9), rgba, two)
+
+
+_NONE3 = np.zeros((0, 3))
+_TINY = float(np.finfo(float).tiny)
+_NONE4 = np.zeros((0, 4))
 
 
 def _unit(v: FloatArray) -> FloatArray:
-    n = np.sqrt(np.einsum("...i,...i->...", v, v))[..., None]
-    out: FloatArray = v / np.where(n == 0.0, 1.0, n)
+    # A nonzero norm is at least ~1e-162 (v · v underflows only to zero below that), so the floor
+    # only replaces an exact zero: the zero vector stays zero.
+    out: FloatArray = v / np.maximum(np.sqrt(np.vecdot(v, v)), _TINY)[..., None]
     return out
 
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    """``a × b`` for ``(n, 3)`` arrays (``np.cross`` without its axis bookkeeping, which dominates here)."""
-    a, b = np.broadcast_arrays(a, b)
-    out = np.empty(a.shape)
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    """``a × b`` over the last axis (broadcasting): one contraction with the Levi-Civita symbol
+    (``np.cross``'s axis bookkeeping dominates on 3-vectors)."""
+    out: FloatArray = np.einsum("ijk,...j,...k->...i", _LEVI_CIVITA, a, b)
     return out
+
+
+def _frames_into(z: FloatArray, out: FloatArray) -> None:
+    """Write :func:`frames` of ``z (n, 3)`` into ``out (n, 3, 3)``."""
+    x = _unit(_cross(_EYE3[np.argmin(np.abs(z), axis=-1)], z))
+    out[..., 0] = x
+    out[..., 1] = _cross(z, x)
+    out[..., 2] = z
 
 
 def frames(z: FloatArray) -> FloatArray:
@@ -198,11 +246,8 @@ def frames(z: FloatArray) -> FloatArray:
     The first column is ``unit(a × z)`` with ``a`` the world axis least aligned with ``z``, so
     the frame is a deterministic function of ``z``.
     """
-    helper = np.eye(3)[np.argmin(np.abs(z), axis=-1)]
     out = np.empty((*z.shape, 3))
-    out[..., 0] = x = _unit(_cross(helper, z))
-    out[..., 1] = _cross(z, x)
-    out[..., 2] = z
+    _frames_into(z, out)
     return out
 
 
@@ -211,11 +256,9 @@ def lines(a: FloatArray, b: FloatArray, width: npt.ArrayLike, rgba: FloatArray) 
 
     ``mjGEOM_LINE`` runs from ``pos`` along the frame's z axis for ``size[2]``.
     """
-    d = b - a
-    length = np.sqrt(np.einsum("ij,ij->i", d, d))
-    z = np.where(length[:, None] > 0.0, d / np.where(length == 0.0, 1.0, length)[:, None], [0.0, 0.0, 1.0])
-    w = np.broadcast_to(width, length.shape)
-    return _batch(GeomType.LINE, np.stack([w, w, length], -1), a, frames(z), rgba)
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return _assemble(a, b, np.asarray(width, dtype=float), np.asarray(rgba, dtype=float),
+                     _NONE3, _NONE3, _NONE3, _NONE4, False)
 
 
 def triangles(
@@ -227,28 +270,34 @@ def triangles(
     ``mjGEOM_TRIANGLE`` draws ``(0,0,0), (size0,0,0), (0,size1,0)`` in its frame; with size 1, 1
     and the edges as the first two columns of ``mat`` it lands exactly on the given vertices.
     """
-    e1, e2 = v1 - v0, v2 - v0
-    normal = _unit(_cross(e1, e2))
-    n = v0.shape[0]
-    sizes = np.tile([1.0, 1.0, 0.0], (n, 1))
-    return _batch(GeomType.TRIANGLE, sizes, v0, np.stack([e1, e2, normal], axis=-1), rgba, two_sided)
+    v0, v1, v2 = (np.asarray(v, dtype=float) for v in (v0, v1, v2))
+    return _assemble(_NONE3, _NONE3, np.zeros(0), _NONE4, v0, v1, v2, np.asarray(rgba, dtype=float),
+                     two_sided)
+
+
+# Corners (counter-clockwise about the axis) of a unit square, and the 6 triangles of a closed
+# pyramid over it (vertex 4 the apex): side faces lit outwards, the base backwards.
+_SQUARE = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+_PYRAMID_FACES = np.array([[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4], [0, 2, 1], [0, 3, 2]]).T
 
 
 def _pyramids(
-    base: FloatArray, axis: FloatArray, length: FloatArray, width: float, rgba: FloatArray
+    base: FloatArray, axis: FloatArray, length: FloatArray, width: float, rgba: FloatArray,
+    rot: FloatArray | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Vertices ``(v0, v1, v2)`` and colours of closed square pyramids, 6 triangles each: base
     centre ``base (n, 3)``, unit ``axis (n, 3)`` towards the apex at ``length (n,)``, base side
-    ``width``; side faces ordered to be lit outwards, the base backwards."""
-    rot = frames(axis)
-    h = width / 2.0
-    e1, e2 = h * rot[:, :, 0], h * rot[:, :, 1]
-    c = [base + e1 + e2, base - e1 + e2, base - e1 - e2, base + e1 - e2]  # counter-clockwise about axis
-    apex = base + length[:, None] * axis
-    v0 = np.concatenate([c[0], c[1], c[2], c[3], c[0], c[0]])
-    v1 = np.concatenate([c[1], c[2], c[3], c[0], c[2], c[3]])
-    v2 = np.concatenate([apex, apex, apex, apex, c[1], c[2]])
-    return v0, v1, v2, np.tile(rgba, (6, 1))
+    ``width``; side faces ordered to be lit outwards, the base backwards. Face-major order
+    (all first faces, then all second faces, ...). ``rot``: ``frames(axis)`` if already known."""
+    n = base.shape[0]
+    if rot is None:
+        rot = frames(axis)
+    verts = np.empty((5, n, 3))
+    # corners: base + h (±e1 ±e2), one matmul of the square template with the frames' first columns
+    verts[:4] = base + (rot[:, :, :2] @ ((width / 2.0) * _SQUARE.T)).transpose(2, 0, 1)
+    verts[4] = base + length[:, None] * axis
+    tri = verts[_PYRAMID_FACES].reshape(3, 6 * n, 3)
+    return tri[0], tri[1], tri[2], np.concatenate([rgba] * 6)
 
 
 def pyramids(
@@ -277,6 +326,12 @@ class GlyphRows:
         return cls(*(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(cls)))
 
 
+def _rows_of(value: npt.ArrayLike, k: int) -> FloatArray:
+    """``k`` copies of the vector ``value`` as rows ``(k, m)``."""
+    out: FloatArray = np.array(value, dtype=float)[None].repeat(k, axis=0)
+    return out
+
+
 def _classify(coords: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, npt.NDArray[np.int64]]:
     """Unit directions, axis points (NaN for infinite pitch), pitches and kind codes (0 zero,
     1 finite, 2 infinite pitch) of the rows ``coords (k, 6)``, batched.
@@ -285,16 +340,78 @@ def _classify(coords: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, n
     its tolerance ``SCREW_RTOL``, computed in one pass (tests/test_overlay.py checks they agree).
     """
     s, s0 = coords[:, :3], coords[:, 3:]
-    ss = np.einsum("ij,ij->i", s, s)
-    inf = np.sqrt(ss) <= SCREW_RTOL * np.sqrt(np.einsum("ij,ij->i", s0, s0))
-    safe = np.where(inf, 1.0, ss)
-    pitch = np.where(inf, np.inf, np.einsum("ij,ij->i", s, s0) / safe)
-    point = np.where(inf[:, None], np.nan, _cross(s, s0) / safe[:, None])
-    direction = _unit(np.where(inf[:, None], s0, s))
-    zero = ~inf & (np.abs(np.where(inf, 0.0, pitch)) <= SCREW_RTOL * (1.0 + np.linalg.norm(
-        np.nan_to_num(point), axis=1)))
-    code = np.where(inf, 2, np.where(zero, 0, 1))
+    ss = np.vecdot(s, s)
+    inf = np.sqrt(ss) <= SCREW_RTOL * np.sqrt(np.vecdot(s0, s0))
+    any_inf = bool(inf.any())
+    safe = np.where(inf, 1.0, ss) if any_inf else ss
+    pitch = np.vecdot(s, s0) / safe
+    point = _cross(s, s0) / safe[:, None]
+    zero = np.abs(pitch) <= SCREW_RTOL * (1.0 + np.sqrt(np.vecdot(point, point)))
+    if any_inf:
+        zero &= ~inf
+        pitch[inf] = np.inf
+        point[inf] = np.nan
+        direction = _unit(np.where(inf[:, None], s0, s))
+    else:
+        direction = _unit(s)
+    code: npt.NDArray[np.int64] = np.where(inf, 2, 1 - zero.astype(np.int64))
     return direction, point, pitch, code
+
+
+_Parts = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+               FloatArray, npt.NDArray[np.bool_]]
+"""Lines ``(a, b, width, rgba)`` and triangles ``(v0, v1, v2, rgba, two_sided)`` for :func:`_assemble`."""
+
+
+def _glyph_parts(rows: GlyphRows, style: OverlayStyle, scale: float, pixel_scale: float) -> _Parts:
+    """The lines and triangles of :func:`screw_glyphs`, not yet assembled."""
+    direction, point, pitch, code = _classify(rows.coords)
+    colours = np.array(rows.rgba, dtype=float)
+    finite = code == 1
+    if finite.any():
+        colours[finite, 3] *= style.finite_alpha
+    widths = rows.widths * pixel_scale
+    seg: list[tuple[FloatArray, FloatArray, FloatArray, FloatArray]] = []  # a, b, width, rgba
+    tri: list[tuple[FloatArray, FloatArray, FloatArray, FloatArray, bool]] = []  # v0, v1, v2, rgba, 2-sided
+
+    axial = code < 2
+    n_axial = int(np.count_nonzero(axial))
+    rot = frames(direction)  # one batch for the arcs and the pyramids
+    if n_axial:
+        if n_axial == axial.shape[0]:
+            u, r, half, col = direction, point, rows.lengths / 2.0, colours
+            ref, curved, w, h = rows.reference, rows.curved, widths, pitch
+        else:
+            u, r, half, col = direction[axial], point[axial], rows.lengths[axial] / 2.0, colours[axial]
+            ref, curved, w, h = rows.reference[axial], rows.curved[axial], widths[axial], pitch[axial]
+        centre = r + np.vecdot(ref - r, u)[:, None] * u
+        hu = half[:, None] * u
+        seg.append((centre - hu, centre + hu, w, col))
+        if curved.any():
+            at = (centre + style.arc_position * hu)[curved]
+            arc_rot = rot[axial & rows.curved]
+            arc_a, arc_b, arc_rgba, head = _curved_arrows(at, u[curved], h[curved], col[curved], style, scale,
+                                                          arc_rot)
+            seg.append((arc_a, arc_b, np.full(arc_a.shape[0], style.arc_width * pixel_scale), arc_rgba))
+            tri.append((*head, True))
+
+    if n_axial < axial.shape[0]:
+        inf = ~axial
+        anchor, u, length, col = rows.reference[inf], direction[inf], rows.lengths[inf], colours[inf]
+        tall = np.minimum(style.pyramid_length * scale, length)
+        base = anchor + (length / 2.0 - tall)[:, None] * u
+        seg.append((anchor - (length / 2.0)[:, None] * u, base, widths[inf], col))
+        tri.append((*_pyramids(base, u, tall, style.pyramid_width * scale, col, rot[inf]), False))
+
+    la, lb, lw, lc = (np.concatenate([piece[i] for piece in seg]) for i in range(4))
+    if not tri:
+        return la, lb, lw, lc, _NONE3, _NONE3, _NONE3, _NONE4, np.zeros(0, bool)
+    if len(tri) == 1:
+        v0, v1, v2, tc, flag = tri[0]
+        return la, lb, lw, lc, v0, v1, v2, tc, np.full(v0.shape[0], flag)
+    v0, v1, v2, tc = (np.concatenate([t[i] for t in tri]) for i in range(4))
+    two = np.concatenate([np.full(t[0].shape[0], t[4]) for t in tri])
+    return la, lb, lw, lc, v0, v1, v2, tc, two
 
 
 def screw_glyphs(rows: GlyphRows, style: OverlayStyle, scale: float, pixel_scale: float = 1.0) -> Primitives:
@@ -308,77 +425,70 @@ def screw_glyphs(rows: GlyphRows, style: OverlayStyle, scale: float, pixel_scale
     """
     if rows.coords.shape[0] == 0:
         return Primitives.empty()
-    direction, point, pitch, code = _classify(rows.coords)
-    colours = np.array(rows.rgba, dtype=float)
-    colours[code == 1, 3] *= style.finite_alpha
-    widths = rows.widths * pixel_scale
-    seg: list[tuple[FloatArray, FloatArray, FloatArray, FloatArray]] = []  # a, b, width, rgba
-    tri: list[tuple[FloatArray, FloatArray, FloatArray, FloatArray, bool]] = []  # v0, v1, v2, rgba, 2-sided
-
-    axial = code < 2
-    if np.any(axial):
-        u, r, half = direction[axial], point[axial], rows.lengths[axial] / 2.0
-        col = colours[axial]
-        centre = r + np.einsum("ij,ij->i", rows.reference[axial] - r, u)[:, None] * u
-        seg.append((centre - half[:, None] * u, centre + half[:, None] * u, widths[axial], col))
-        arc = rows.curved[axial]
-        if np.any(arc):
-            at = centre[arc] + (style.arc_position * half[arc])[:, None] * u[arc]
-            arc_seg, head = _curved_arrows(at, u[arc], pitch[axial][arc], col[arc], style, scale)
-            arc_width = np.full(arc_seg[0].shape[0], style.arc_width * pixel_scale)
-            seg.append((arc_seg[0], arc_seg[1], arc_width, arc_seg[2]))
-            tri.append((*head, True))
-
-    inf = ~axial
-    if np.any(inf):
-        anchor, u, length = rows.reference[inf], direction[inf], rows.lengths[inf]
-        tall = np.minimum(style.pyramid_length * scale, length)
-        base = anchor + (length / 2.0 - tall)[:, None] * u
-        seg.append((anchor - (length / 2.0)[:, None] * u, base, widths[inf], colours[inf]))
-        tri.append((*_pyramids(base, u, tall, style.pyramid_width * scale, colours[inf]), False))
-
-    parts = [lines(*(np.concatenate([piece[i] for piece in seg]) for i in range(4)))]
-    if tri:
-        v0, v1, v2, rgba = (np.concatenate([t[i] for t in tri]) for i in range(4))
-        two = np.concatenate([np.full(t[0].shape[0], t[4]) for t in tri])
-        parts.append(triangles(v0, v1, v2, rgba, two))
-    return Primitives.concatenate(parts)
+    return _assemble(*_glyph_parts(rows, style, scale, pixel_scale))
 
 
 def _curved_arrows(
-    centre: FloatArray, u: FloatArray, pitch: FloatArray, rgba: FloatArray, style: OverlayStyle, scale: float
-) -> tuple[tuple[FloatArray, FloatArray, FloatArray], tuple[FloatArray, FloatArray, FloatArray, FloatArray]]:
+    centre: FloatArray, u: FloatArray, pitch: FloatArray, rgba: FloatArray, style: OverlayStyle, scale: float,
+    rot: FloatArray | None = None,
+) -> tuple[FloatArray, FloatArray, FloatArray, tuple[FloatArray, FloatArray, FloatArray, FloatArray]]:
     """Arcs (helices for finite pitch) around the axes ``u`` at ``centre``, ending in a flat
     double arrowhead (one triangle in the arc's plane, one through the axis direction).
 
+    Each arc point is ``centre + ρ (cos φ e1 + sin φ e2) + (advance / angle) φ u``: the glyph is a
+    fixed template in the axis frame (:func:`_arc_glyph_template`) plus the pitch's advance, turned
+    into place by one matrix product per screw.
+    ``rot``: ``frames(u)`` if already known (it is not modified).
     Returns the arc segments ``(a, b, rgba)`` and the arrowhead triangles ``(v0, v1, v2, rgba)``.
     """
     n = style.arc_segments
-    rot = frames(u)
-    e1, e2 = rot[:, :, 0], rot[:, :, 1]
-    phi = np.linspace(0.0, style.arc_angle, n + 1)
-    advance = np.sign(pitch) * np.minimum(np.abs(pitch) * style.arc_angle, style.helix_advance * scale)
-    rho = style.arc_radius * scale
-    rate = advance / style.arc_angle  # axial advance per radian
-    pts = (
-        centre[:, None, :]
-        + rho * (np.cos(phi)[None, :, None] * e1[:, None, :] + np.sin(phi)[None, :, None] * e2[:, None, :])
-        + (rate[:, None] * phi[None, :])[:, :, None] * u[:, None, :]
-    )
-    arc = (pts[:, :-1].reshape(-1, 3), pts[:, 1:].reshape(-1, 3), np.repeat(rgba, n, axis=0))
-    end = style.arc_angle
-    radial = math.cos(end) * e1 + math.sin(end) * e2
-    tangent = _unit(rho * (-math.sin(end) * e1 + math.cos(end) * e2) + rate[:, None] * u)
-    side = _unit(_cross(u, tangent))  # in the arc's plane (radial for a flat arc)
-    side = np.where(np.einsum("ij,ij->i", side, radial)[:, None] < 0.0, -side, side)
-    base = pts[:, -1]
-    tip = base + style.head_length * scale * tangent
-    hw = style.head_width * scale / 2.0
-    head = (np.concatenate([base + hw * side, base + hw * u]),
-            np.concatenate([base - hw * side, base - hw * u]),
-            np.concatenate([tip, tip]),
-            np.tile(rgba, (2, 1)))
-    return arc, head
+    rho, head_len = style.arc_radius * scale, style.head_length * scale
+    const, along = _arc_glyph_template(float(style.arc_angle), n, rho, style.head_width * scale / 2.0)
+    hadv = style.helix_advance * scale
+    rate = np.minimum(np.maximum(pitch * style.arc_angle, -hadv), hadv) / style.arc_angle  # advance / radian
+    local = const + rate[:, None, None] * along  # (k, n + 6, 3) in the frames (e1, e2, u)
+    # The arrow's tip: the end point plus head_len along the unit tangent (-ρ sin, ρ cos, rate) / norm.
+    tangent = np.array([-rho * math.sin(style.arc_angle), rho * math.cos(style.arc_angle), 0.0]) \
+        + rate[:, None] * _EYE3[2]
+    local[:, n + 1] += (head_len / np.sqrt(rho * rho + rate * rate))[:, None] * tangent
+    rot = frames(u) if rot is None else rot
+    pts = centre[:, None, :] + local @ rot.transpose(0, 2, 1)
+    tri = pts[:, _arrowhead_rows(n)].transpose(1, 2, 0, 3).reshape(3, -1, 3)  # (vertex, triangle, 3)
+    head = (tri[0], tri[1], tri[2], np.concatenate([rgba, rgba]))
+    return pts[:, :n].reshape(-1, 3), pts[:, 1:n + 1].reshape(-1, 3), np.repeat(rgba, n, axis=0), head
+
+
+@functools.lru_cache(maxsize=32)
+def _arrowhead_rows(n: int) -> npt.NDArray[np.intp]:
+    """Rows of :func:`_arc_glyph_template` (``n`` segments) making the two arrowhead triangles,
+    ``(end + hw side, end - hw side, tip)`` and ``(end + hw u, end - hw u, tip)``, as ``(3, 2)``."""
+    out = np.array([[n + 2, n + 4], [n + 3, n + 5], [n + 1, n + 1]])
+    out.setflags(write=False)
+    return out
+
+
+@functools.lru_cache(maxsize=32)
+def _arc_glyph_template(angle: float, n: int, rho: float, hw: float) -> tuple[FloatArray, FloatArray]:
+    """The curved arrow in the frame ``(e1, e2, u)`` of its axis, as ``const + rate · along``:
+    rows ``0..n`` the arc points ``(ρ cos φ, ρ sin φ, rate φ)``, ``φ`` evenly over ``[0, angle]``;
+    row ``n + 1`` the end point (the tip before its tangent offset); rows ``n + 2..n + 5`` the end
+    point plus and minus ``hw`` times the radial direction (``u × tangent`` up to sign) and ``u``."""
+    phi = np.linspace(0.0, angle, n + 1)
+    radial = np.array([math.cos(angle), math.sin(angle), 0.0])
+    const = np.zeros((n + 6, 3))
+    const[:n + 1, 0] = rho * np.cos(phi)
+    const[:n + 1, 1] = rho * np.sin(phi)
+    const[n + 1:] = const[n]
+    const[n + 2] += hw * radial
+    const[n + 3] -= hw * radial
+    const[n + 4, 2] += hw
+    const[n + 5, 2] -= hw
+    along = np.zeros((n + 6, 3))
+    along[:n + 1, 2] = phi
+    along[n + 1:, 2] = angle
+    const.setflags(write=False)
+    along.setflags(write=False)
+    return const, along
 
 
 # ---- overlay descriptions -----------------------------------------------------------------------
@@ -404,19 +514,18 @@ def _rgba(value: object, name: str) -> RGBA:
 
 def _point(value: object, name: str) -> FloatArray:
     try:
-        arr = np.asarray(value, dtype=float)
+        out = np.array(value, dtype=float)  # a copy
     except (TypeError, ValueError):
         raise ValueError(f"{name}: must be 3 numbers, got {value!r}") from None
-    if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+    if out.shape != (3,) or not np.isfinite(out).all():
         raise ValueError(f"{name}: must be 3 finite numbers, got {value!r}")
-    out = np.array(arr)
     out.setflags(write=False)
     return out
 
 
 def _direction(value: object, name: str) -> FloatArray:
     arr = _point(value, name)
-    n = float(np.linalg.norm(arr))
+    n = math.sqrt(float(arr @ arr))
     if n == 0.0:
         raise ValueError(f"{name}: zero-length direction")
     out = arr / n
@@ -451,11 +560,11 @@ def _screw_rows(screws: object, role: str | None, name: str) -> tuple[FloatArray
             rows = rows[None]
         if rows.ndim != 2 or rows.shape[1] != 6:
             raise ValueError(f"{name}: expected shape (k, 6), got {rows.shape}")
-    if not np.all(np.isfinite(rows)):
+    if not np.isfinite(rows).all():
         raise ValueError(f"{name}: contains NaN or infinite coordinates")
-    zero = np.flatnonzero(~np.any(rows != 0.0, axis=1))
-    if zero.size:
-        raise ValueError(f"{name}: row {int(zero[0])} is the zero 6-vector (not a screw)")
+    nonzero = (rows != 0.0).any(axis=1)
+    if not nonzero.all():
+        raise ValueError(f"{name}: row {int(np.flatnonzero(~nonzero)[0])} is the zero 6-vector (not a screw)")
     chosen = implied if role is None else role
     if chosen not in ROLES:
         raise ValueError(f"role: must be one of {', '.join(ROLES)}, got {role!r}")
@@ -500,8 +609,8 @@ class ScrewOverlay:
         reference = self.anchor if self.anchor is not None else np.asarray(centre, dtype=float)
         return GlyphRows(
             self.screws,
-            np.tile(self.rgba or style.role_rgba(str(self.role)), (k, 1)),
-            np.tile(reference, (k, 1)),
+            _rows_of(self.rgba or style.role_rgba(str(self.role)), k),
+            _rows_of(reference, k),
             np.full(k, length),
             np.ones(k, bool),
             np.full(k, style.line_width),
@@ -569,18 +678,44 @@ class PlaneOverlay:
 
 def _planes(planes: Sequence[PlaneOverlay], style: OverlayStyle, scale: float) -> Primitives:
     """The squares of ``planes`` as two-sided triangles, two per plane, in one batch."""
+    return triangles(*_plane_triangles(planes, style, scale), two_sided=True)
+
+
+def _plane_triangles(
+    planes: Sequence[PlaneOverlay], style: OverlayStyle, scale: float
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Vertices ``(v0, v1, v2)`` and colours of the two triangles of each plane's square."""
     normals = np.stack([p.normal for p in planes])
-    rot = frames(normals)
-    e1 = np.stack([rot[i, :, 0] if p.u is None else p.u for i, p in enumerate(planes)])
-    e2 = _cross(normals, e1)
-    half = np.array([style.plane_size * scale if p.size is None else p.size for p in planes])[:, None]
+    if all(p.u is None for p in planes):
+        e1 = frames(normals)[:, :, 0]
+    else:
+        rot = frames(normals)
+        e1 = np.stack([rot[i, :, 0] if p.u is None else p.u for i, p in enumerate(planes)])
+    half = np.array([style.plane_size * scale if p.size is None else p.size for p in planes])
+    sides = np.empty((len(planes), 2, 3))  # half e1, half e2
+    sides[:, 0] = e1
+    sides[:, 1] = _cross(normals, e1)
+    sides *= half[:, None, None]
     centre = np.stack([p.point for p in planes])
-    a, b = half * e1, half * e2
+    corners = centre[:, None, :] + _PLANE_CORNERS @ sides  # (n, 4, 3)
+    tri = corners[:, _PLANE_FACES].transpose(2, 1, 0, 3).reshape(3, -1, 3)  # (vertex, triangle, 3)
     rgba = np.array([p.rgba or style.plane_rgba for p in planes])
-    v0 = np.concatenate([centre - a - b, centre - a - b])
-    v1 = np.concatenate([centre + a - b, centre + a + b])
-    v2 = np.concatenate([centre + a + b, centre - a + b])
-    return triangles(v0, v1, v2, np.tile(rgba, (2, 1)), two_sided=True)
+    return tri[0], tri[1], tri[2], np.concatenate([rgba, rgba])
+
+
+# The square p ± a ± b counter-clockwise about the normal, as two triangles (0, 1, 2), (0, 2, 3).
+_PLANE_CORNERS = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+_PLANE_FACES = np.array([[0, 1, 2], [0, 2, 3]])
+
+
+class _CheckedBasis:
+    """Basis rows ``(k, 6)`` built by :class:`PencilOverlay`'s constructors: finite, independent and
+    read-only by construction, so ``__post_init__`` takes them without checking them again."""
+
+    __slots__ = ("rows",)
+
+    def __init__(self, rows: FloatArray) -> None:
+        self.rows = rows
 
 
 @dataclass(frozen=True)
@@ -602,12 +737,17 @@ class PencilOverlay:
     rgba: RGBA | None = None
 
     def __post_init__(self) -> None:
-        rows, role = _screw_rows(self.screws, self.role, "screws")
-        if rows.shape[0] not in (2, 3):
-            raise ValueError(f"screws: a pencil needs 2 screws and a bundle 3, got {rows.shape[0]}")
-        unit = rows / np.linalg.norm(rows, axis=1, keepdims=True)
-        if np.linalg.matrix_rank(unit, tol=1e-9) < rows.shape[0]:
-            raise ValueError("screws: the basis rows are linearly dependent")
+        if isinstance(self.screws, _CheckedBasis):  # built by planar/bundle: valid by construction
+            rows, role = self.screws.rows, self.role
+            if role not in ROLES:
+                raise ValueError(f"role: must be one of {', '.join(ROLES)}, got {role!r}")
+        else:
+            rows, role = _screw_rows(self.screws, self.role, "screws")
+            if rows.shape[0] not in (2, 3):
+                raise ValueError(f"screws: a pencil needs 2 screws and a bundle 3, got {rows.shape[0]}")
+            unit = rows / np.linalg.norm(rows, axis=1, keepdims=True)
+            if np.linalg.matrix_rank(unit, tol=1e-9) < rows.shape[0]:
+                raise ValueError("screws: the basis rows are linearly dependent")
         object.__setattr__(self, "screws", rows)
         object.__setattr__(self, "role", role)
         if self.count is not None and (not isinstance(self.count, int) or isinstance(self.count, bool)
@@ -626,9 +766,12 @@ class PencilOverlay:
         """The planar pencil of zero-pitch lines through ``point`` in the plane normal to ``normal``."""
         p = _point(point, "point")
         n = _direction(normal, "normal")
-        rot = frames(n[None])[0]
-        basis = Screw.from_axis(np.stack([p, p]), rot[:, :2].T, 0.0).coords
-        return cls(basis, role, anchor=p, **kwargs)  # type: ignore[arg-type]
+        d = frames(n[None])[0, :, :2].T  # two orthonormal directions in the plane
+        basis = np.empty((2, 6))  # [d; p × d] (eq. 1, zero pitch), as Screw.from_axis(p, d, 0)
+        basis[:, :3] = d
+        basis[:, 3:] = _cross(p, d)
+        basis.setflags(write=False)
+        return cls(_CheckedBasis(basis), role, anchor=p, **kwargs)  # type: ignore[arg-type]
 
     @classmethod
     def bundle(cls, point: npt.ArrayLike, role: Role = "wrench", **kwargs: object) -> PencilOverlay:
@@ -666,28 +809,15 @@ class PencilOverlay:
         with moments about the anchor divided by ``scale``. A pencil uses ``c = (cos θ, sin θ)``,
         ``θ = iπ/count``; a bundle uses ``count`` near-uniform points of a hemisphere.
         """
-        b = self.screws / np.linalg.norm(self.screws, axis=1, keepdims=True)
-        k = b.shape[0]
+        b = self.screws / np.sqrt(np.vecdot(self.screws, self.screws))[:, None]
         d = b[:, :3]
-        sv = np.linalg.svd(d, compute_uv=False)
-        if sv[-1] > 1e-6 * max(sv[0], 1e-300):
-            metric = d
-        else:
+        uu, s, _ = np.linalg.svd(d, full_matrices=False)
+        if not s[-1] > 1e-6 * max(s[0], 1e-300):
             a = self.anchor if self.anchor is not None else self.common_point(centre)
             metric = np.concatenate([d, (b[:, 3:] - _cross(a, d)) / scale], axis=1)
-        uu, s, _ = np.linalg.svd(metric, full_matrices=False)
+            uu, s, _ = np.linalg.svd(metric, full_matrices=False)
         t = (uu / s[None, :]).T  # rows of t @ metric are orthonormal
-        count = self.member_count(style)
-        if k == 2:
-            theta = np.pi * np.arange(count) / count
-            coeff = np.stack([np.cos(theta), np.sin(theta)], axis=1)
-        else:
-            i = np.arange(count) + 0.5
-            z = 1.0 - i / count  # upper hemisphere, equal-area rings
-            ang = np.pi * (3.0 - math.sqrt(5.0)) * i
-            rr = np.sqrt(1.0 - z * z)
-            coeff = np.stack([rr * np.cos(ang), rr * np.sin(ang), z], axis=1)
-        out: FloatArray = coeff @ t @ b
+        out: FloatArray = _member_coefficients(b.shape[0], self.member_count(style)) @ t @ b
         return out
 
     def glyph_rows(self, style: OverlayStyle, scale: float, centre: FloatArray) -> GlyphRows:
@@ -698,8 +828,8 @@ class PencilOverlay:
         length = self.length if self.length is not None else style.axis_length * scale
         return GlyphRows(
             members,
-            np.tile(self.rgba or style.role_rgba(str(self.role)), (n, 1)),
-            np.tile(anchor, (n, 1)),
+            _rows_of(self.rgba or style.role_rgba(str(self.role)), n),
+            _rows_of(anchor, n),
             np.full(n, length),
             np.zeros(n, bool),
             np.full(n, style.pencil_width),
@@ -710,6 +840,22 @@ class PencilOverlay:
     ) -> Primitives:
         """The shapes of this overlay at scene ``scale`` (metres) around the model ``centre``."""
         return screw_glyphs(self.glyph_rows(style, scale, centre), style, scale, pixel_scale)
+
+
+@functools.lru_cache(maxsize=64)
+def _member_coefficients(k: int, count: int) -> FloatArray:
+    """Unit coefficient vectors ``(count, k)`` of :meth:`PencilOverlay.members` (read-only)."""
+    if k == 2:
+        theta = np.pi * np.arange(count) / count
+        coeff = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    else:
+        i = np.arange(count) + 0.5
+        z = 1.0 - i / count  # upper hemisphere, equal-area rings
+        ang = np.pi * (3.0 - math.sqrt(5.0)) * i
+        rr = np.sqrt(1.0 - z * z)
+        coeff = np.stack([rr * np.cos(ang), rr * np.sin(ang), z], axis=1)
+    coeff.setflags(write=False)
+    return coeff
 
 
 Overlay = ScrewOverlay | PlaneOverlay | PencilOverlay
@@ -738,9 +884,17 @@ def build_primitives(
         else:
             raise ValueError(f"overlays[{i}]: expected ScrewOverlay, PlaneOverlay or PencilOverlay, "
                              f"got {type(item).__name__}")
-    parts = []
-    if rows:
-        parts.append(screw_glyphs(GlyphRows.concatenate(rows), style, scale, pixel_scale))
-    if planes:
-        parts.append(_planes(planes, style, scale))
-    return Primitives.concatenate(parts)
+    if not rows and not planes:
+        return Primitives.empty()
+    glyph_rows = rows[0] if len(rows) == 1 else GlyphRows.concatenate(rows) if rows else None
+    if glyph_rows is None or glyph_rows.coords.shape[0] == 0:
+        la, lb, lw, lc = _NONE3, _NONE3, np.zeros(0), _NONE4
+        v0, v1, v2, tc, two = _NONE3, _NONE3, _NONE3, _NONE4, np.zeros(0, bool)
+    else:
+        la, lb, lw, lc, v0, v1, v2, tc, two = _glyph_parts(glyph_rows, style, scale, pixel_scale)
+    if planes:  # after the screws' triangles, two-sided
+        p0, p1, p2, pc = _plane_triangles(planes, style, scale)
+        v0, v1, v2, tc = np.concatenate([v0, p0]), np.concatenate([v1, p1]), np.concatenate([v2, p2]), \
+            np.concatenate([tc, pc])
+        two = np.concatenate([two, np.ones(p0.shape[0], bool)])
+    return _assemble(la, lb, lw, lc, v0, v1, v2, tc, two)

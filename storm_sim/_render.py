@@ -116,22 +116,22 @@ def write_primitives(
             raise ValueError(f"on_overflow: must be 'raise' or 'truncate', got {on_overflow!r}")
         warnings.warn(message + f"; drew the first {free}, dropped {n - free}", RuntimeWarning, stacklevel=3)
         n = free
-    types, sizes, pos, mats = primitives.types, primitives.sizes, primitives.positions, primitives.mats
-    rgba = single_pass_alpha(primitives.rgba)
+    rgba = single_pass_alpha(primitives.rgba[:n])
     transparent = (rgba[:, 3] < 1.0).tolist()
-    kinds = types.tolist()
     emission, specular = float(style.emission), float(style.specular)
-    geoms = scene.geoms
     init = mujoco.mjv_initGeom
-    for i in range(n):
-        g = geoms[start + i]
-        init(g, kinds[i], sizes[i], pos[i], mats[i], rgba[i])
+    # One pass over the geoms; iterating the arrays yields their rows without per-row indexing.
+    for segid, g, kind, size, pos, mat, colour, see_through in zip(
+        range(start, start + n), scene.geoms[start:start + n], primitives.types.tolist(), primitives.sizes,
+        primitives.positions, primitives.mats, rgba, transparent, strict=False,  # arrays may run past n
+    ):
+        init(g, kind, size, pos, mat, colour)
         g.category = _DECOR
         g.castshadow = 0
         g.emission = emission
         g.specular = specular
-        g.transparent = transparent[i]
-        g.segid = start + i
+        g.transparent = see_through
+        g.segid = segid
     scene.ngeom = start + n
     return n
 
