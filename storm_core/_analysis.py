@@ -37,7 +37,7 @@ from ._rank import (
     restored_rows,
     unit_screws,
 )
-from ._system import ScrewSystem, batch_reciprocal
+from ._system import Role, ScrewSystem, batch_reciprocal
 from ._validate import FloatArray, as_float_array, check_tolerance
 
 BoolArray = npt.NDArray[np.bool_]
@@ -450,6 +450,11 @@ def _run(
     )
 
 
+def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: float) -> ScrewSystem:
+    """The system spanned by described screws (their readable basis, as given)."""
+    return ScrewSystem(np.array([d.coords for d in descriptions]).reshape(-1, 6), role, tol)
+
+
 def motion_type(translations: int, rotations: int) -> str:
     """``"nTmR"`` with the zero part left out, ``"0"`` when rigid (preamble convention)."""
     parts = (f"{translations}T" if translations else "") + (f"{rotations}R" if rotations else "")
@@ -550,8 +555,7 @@ class LegAnalysis:
     @cached_property
     def constraints(self) -> ScrewSystem:
         """The leg constraint wrench system (reciprocal of :attr:`twists`), in the readable basis."""
-        rows = np.array([d.coords for d in self.constraint_descriptions]).reshape(-1, 6)
-        return ScrewSystem(rows, "wrench", self.tol)
+        return _system_of(self.constraint_descriptions, "wrench", self.tol)
 
     @cached_property
     def constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
@@ -572,8 +576,7 @@ class LegAnalysis:
     @cached_property
     def actuation_wrenches(self) -> ScrewSystem:
         """The actuation wrenches as a system (empty when the leg has no actuated joint)."""
-        rows = np.array([d.coords for d in self.actuation_descriptions]).reshape(-1, 6)
-        return ScrewSystem(rows, "wrench", self.tol)
+        return _system_of(self.actuation_descriptions, "wrench", self.tol)
 
 
 @dataclass(frozen=True)
@@ -657,14 +660,12 @@ class Analysis:
     @cached_property
     def platform_twists(self) -> ScrewSystem:
         """The platform freedom system (reciprocal of the platform constraints), readable basis."""
-        rows = np.array([d.coords for d in self.platform_twist_descriptions]).reshape(-1, 6)
-        return ScrewSystem(rows, "twist", self.tol)
+        return _system_of(self.platform_twist_descriptions, "twist", self.tol)
 
     @cached_property
     def platform_constraints(self) -> ScrewSystem:
         """Span of the leg constraint systems, readable basis."""
-        rows = np.array([d.coords for d in self.platform_constraint_descriptions]).reshape(-1, 6)
-        return ScrewSystem(rows, "wrench", self.tol)
+        return _system_of(self.platform_constraint_descriptions, "wrench", self.tol)
 
     @cached_property
     def platform_twist_descriptions(self) -> tuple[ScrewDescription, ...]:
@@ -681,8 +682,7 @@ class Analysis:
         """Hybrid: platform twists spanned with the carried chain's twists; else the platform twists."""
         if not self.mechanism.carried:
             return self.platform_twists
-        rows = np.array([d.coords for d in describe_system(self.ee_rows, "twist", self.ref)]).reshape(-1, 6)
-        return ScrewSystem(rows, "twist", self.tol)
+        return _system_of(describe_system(self.ee_rows, "twist", self.ref), "twist", self.tol)
 
     @property
     def near_singular(self) -> bool:

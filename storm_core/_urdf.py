@@ -122,6 +122,20 @@ def _link_ref(el: Element, tag: str, at: str, links: dict[str, Element]) -> str:
     return name
 
 
+def _named_joint_type(el: Element, at: str, names: set[str]) -> str:
+    """The ``type`` of a ``<joint>`` (or loop closure) whose ``name`` is present and new in ``names``."""
+    name = el.get("name")
+    if not name:
+        raise ValueError(f"{at}: missing attribute 'name'")
+    if name in names:
+        raise ValueError(f"{at}: joint name {name!r} is used twice")
+    names.add(name)
+    jtype = el.get("type")
+    if jtype is None:
+        raise ValueError(f"{at}: missing attribute 'type'")
+    return str(jtype)
+
+
 def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> LinkGraph:
     """The link graph of a URDF file (world poses at the reference, joints, loop closures, meshes)."""
     data, fname = read_bytes(path, "URDF")
@@ -185,15 +199,7 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
     parent_of: dict[str, tuple[str, Element, str]] = {}
     names: set[str] = set()
     for el, at in joints:
-        name = el.get("name")
-        if not name:
-            raise ValueError(f"{at}: missing attribute 'name'")
-        if name in names:
-            raise ValueError(f"{at}: joint name {name!r} is used twice")
-        names.add(name)
-        jtype = el.get("type")
-        if jtype is None:
-            raise ValueError(f"{at}: missing attribute 'type'")
+        jtype = _named_joint_type(el, at, names)
         if jtype == "floating":
             raise ValueError(f"{at}: a floating joint is not supported (a free body is not part of a "
                              "mechanism)")
@@ -260,15 +266,8 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
 
     graph_closures: list[GraphJoint] = []
     for el, at in closures:
-        name = el.get("name")
-        if not name:
-            raise ValueError(f"{at}: missing attribute 'name'")
-        if name in names:
-            raise ValueError(f"{at}: joint name {name!r} is used twice")
-        names.add(name)
-        ctype = el.get("type")
-        if ctype is None:
-            raise ValueError(f"{at}: missing attribute 'type'")
+        ctype = _named_joint_type(el, at, names)
+        name = str(el.get("name"))
         if ctype == "fixed":
             raise ValueError(f"{at}: a fixed loop closure is not supported (merge the links instead)")
         if ctype not in CLOSURE_TYPES:
