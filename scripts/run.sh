@@ -2,8 +2,9 @@
 # The one entry point: `bash scripts/run.sh main` or `bash scripts/run.sh test`, from any folder.
 #
 # Sets up a fresh Debian 12 machine that has only python3 (as root): python3-venv if `python3 -m venv`
-# cannot make a venv, the Debian libraries for off-screen MuJoCo rendering (EGL), a venv in .venv with a
-# NON-editable `pip install ".[test]"` of this repo, then runs the job:
+# cannot make a venv, the Debian libraries for off-screen MuJoCo rendering (EGL), a C compiler and Python's
+# headers (for the compiled kernel storm_core._kernel), a venv in .venv with a NON-editable
+# `pip install ".[test]"` of this repo, then runs the job:
 #   main  the main job (the command in MAIN_CMD below)
 #   test  ruff, mypy (strict on storm_core) and pytest, run from a temporary folder so that the tests
 #         import the installed packages, not the source tree
@@ -65,6 +66,21 @@ ensure_render_libs() {
   fi
 }
 
+ensure_build_tools() {
+  # The compiled kernel (storm_core._kernel, setup.py) needs a C compiler and the headers of the venv's
+  # Python. Without them the install still succeeds (the extension is optional) but a test fails.
+  local include debs=()
+  command -v cc >/dev/null 2>&1 || debs+=(gcc libc6-dev)
+  include="$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["include"])')"
+  if [[ ! -f "$include/Python.h" ]]; then
+    # Debian's python3: its headers are python3.X-dev (python3-dev pulls the matching one).
+    debs+=(python3-dev)
+  fi
+  if [[ ${#debs[@]} -gt 0 ]]; then
+    apt_install "${debs[@]}" || log "continuing without ${debs[*]}: storm_core._kernel will not be built"
+  fi
+}
+
 venv_ok() { [[ -x "$VENV/bin/python" ]] && "$VENV/bin/python" -m pip --version >/dev/null 2>&1; }
 
 ensure_venv() {
@@ -119,6 +135,7 @@ main() {
   esac
   ensure_venv
   ensure_render_libs
+  ensure_build_tools
   install_project
   export MUJOCO_GL="${MUJOCO_GL:-egl}"
   export PATH="$VENV/bin:$PATH"

@@ -20,12 +20,20 @@ is what counts:
 
 Mechanisms with sub-loops, methods other than "svd", or a length scale at the edge of the noise rule
 of :func:`storm_core._rank.length_scale` go through the reference path (:func:`single` returns None).
+
+Two implementations of these steps: :func:`single_numpy` (above) and the compiled kernel
+``storm_core/_kernel.c`` (:func:`single_compiled`: the same steps in one C call, LAPACK's ``dgesdd``
+from scipy as numpy calls it; a few µs instead of ~400), built at install time when a C compiler is
+there. :func:`single` takes the kernel when it is installed. Both give the same orders and margins and
+the same systems; where a null space's canonical basis is not unique (two equal singular values of its
+first halves: a pencil of couples, say) the two LAPACK builds may pick different bases of it.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import ModuleType
 
 import numpy as np
 
@@ -56,6 +64,31 @@ def _private_svd() -> np.ufunc | None:
 
 
 _SVD_F: np.ufunc | None = _private_svd()
+
+_KERNEL: ModuleType | None
+try:  # the compiled kernel, built at install time when a C compiler is there (setup.py: optional)
+    from . import _kernel as _KERNEL
+except ImportError:  # pragma: no cover - an install without a C compiler: numpy does it
+    _KERNEL = None
+_LAPACK_SET = False
+
+
+def kernel_available() -> bool:
+    """Whether the compiled kernel :mod:`storm_core._kernel` is installed (then :func:`single` uses it)."""
+    return _KERNEL is not None
+
+
+def _kernel() -> ModuleType:
+    """The compiled kernel, given scipy's ``dgesdd`` (its documented ``cython_lapack`` pointer table) on
+    first use."""
+    global _LAPACK_SET
+    assert _KERNEL is not None
+    if not _LAPACK_SET:
+        from scipy.linalg import cython_lapack
+
+        _KERNEL.set_lapack(cython_lapack.__pyx_capi__["dgesdd"])
+        _LAPACK_SET = True
+    return _KERNEL
 
 _EPS = float(np.finfo(float).eps)
 _EPS4, _EPS8 = 4 * _EPS, 8 * _EPS
@@ -89,6 +122,7 @@ class SinglePlan:
     n_finite: tuple[int, ...]
     leg_joints: tuple[int, ...]
     carried_dof: int
+    kernel_tables: tuple[IntArray, IntArray, FloatArray]
 
 
 def plan_of(mech: Mechanism) -> SinglePlan | None:
@@ -116,9 +150,26 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
             tuple(int(x) for x in n_finite),
             tuple(len(p.joints) for p in plans),
             sum(j.dof for j in mech.carried),
+            _kernel_tables(mech, index, finite, weight, n_finite),
         )
     memo["single"] = plan
     return plan
+
+
+def _kernel_tables(mech: Mechanism, index: IntArray, finite: FloatArray, weight: FloatArray,
+                   n_finite: FloatArray) -> tuple[IntArray, IntArray, FloatArray]:
+    """The tables of ``_kernel.run``: sizes ``[K, P, L, k, nq]``; integers: the coordinate of each exponential
+    (base row last), the parents, the closure ends (base: K), the leg rows, the finite rows per leg;
+    reals: ``Q``, the reference screws, the closure centre, ``finite``, ``weight`` and the cleaning rules
+    (``HAT_ZERO``, ``LENGTH_NOISE``, ``ABSOLUTE_LENGTH_NOISE``: stated once, in storm_core._rank)."""
+    prog = mech.program
+    table, coord, _, _, par, _ = prog._lean_plan
+    ends = prog._closure_ends
+    sizes = np.array([prog.n_steps, ends.shape[0], index.shape[0], index.shape[1], mech.nq], np.int64)
+    ints = np.concatenate([coord, par, ends.ravel(), index.ravel(), n_finite]).astype(np.int64)
+    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre, finite.ravel(), weight.ravel(),
+                            [HAT_ZERO, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE]])
+    return sizes, np.ascontiguousarray(ints), np.ascontiguousarray(reals, dtype=float)
 
 
 @dataclass(frozen=True)
@@ -251,6 +302,57 @@ def _platform_hat(rows: list[list[float]]) -> tuple[list[list[float]], tuple[flo
 
 
 def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
+    """The analysis arrays of ``mech`` at ``q (nq,)`` (see :func:`single_numpy`): by the compiled kernel
+    (:mod:`storm_core._kernel`) when it is installed, else by numpy."""
+    if _KERNEL is None:
+        return single_numpy(mech, plan, q, tol)
+    return single_compiled(mech, plan, q, tol)
+
+
+def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
+    """:func:`single_numpy` in one call of the compiled kernel (the same steps, in C, with scipy's
+    LAPACK ``dgesdd`` as ``np.linalg.svd`` calls it)."""
+    kernel = _kernel()
+    k1 = mech.program.n_steps + 1
+    n_legs = plan.leg_index.shape[0]
+    screws = np.empty((k1, 6))
+    poses = np.empty((k1, 4, 4))
+    con = np.empty((6 * n_legs, 6))
+    twists = np.empty((6, 6))
+    sizes, ints, reals = plan.kernel_tables
+    qc = np.ascontiguousarray(q, dtype=float)
+    out = kernel.run(sizes, ints, reals, qc, tol, screws, poses, con, twists)
+    status = out[0]
+    if status:
+        if status == 2:
+            raise np.linalg.LinAlgError("SVD did not converge")
+        if status == 3:  # more legs, rows or steps than the kernel's fixed buffers
+            return single_numpy(mech, plan, q, tol)
+        return None
+    _, reference, closure, leg_order, leg_kept, leg_dropped, n_con, p_order, p_kept, p_dropped, rot = out
+    cons = []
+    start = 0
+    for order in leg_order:
+        cons.append(con[start : start + 6 - order])
+        start += 6 - order
+    return Single(
+        screws,
+        None if reference else poses,
+        closure,
+        leg_order,
+        leg_kept,
+        leg_dropped,
+        tuple(cons),
+        p_order,
+        p_kept,
+        p_dropped,
+        twists[: 6 - p_order],
+        con[:n_con],
+        rot,
+    )
+
+
+def single_numpy(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
     """The analysis arrays of ``mech`` at ``q (nq,)`` (no locked systems, no end effector: those are
     computed on first access by the reference path), or None when a leg's length scale is at the edge
     of the noise rule (the reference path decides those)."""

@@ -16,10 +16,12 @@ import re
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from storm_core import LIBRARY, Analysis, Mechanism, analyze, library_names, load_mechanism
+from storm_core import LIBRARY, Analysis, Joint, Mechanism, _single, analyze, library_names, load_mechanism
 from storm_core._analysis import _analysis_of_run, _SingleParts
-from storm_core._single import plan_of
+from storm_core._single import Single, kernel_available, plan_of, single_compiled, single_numpy
 
 TOL = 1e-9
 SINGULAR_IDS = [f"{name}/{case.name}" for name in library_names() for case in LIBRARY.get(name).singular]
@@ -113,6 +115,23 @@ def _assert_same(
             _close_margin(x, y, "report margin")
 
 
+@pytest.fixture(params=["compiled", "numpy"])
+def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """The implementation of the lean path the test runs on: the compiled kernel or numpy."""
+    if request.param == "numpy":
+        monkeypatch.setattr(_single, "_KERNEL", None)
+    else:
+        assert kernel_available(), "storm_core._kernel is not installed"
+    return str(request.param)
+
+
+def test_the_compiled_kernel_is_installed() -> None:
+    # setup.py builds it with the install when a C compiler and Python's headers are there (scripts/run.sh
+    # installs them on Debian); without it analyze is correct but about four times slower (bench/)
+    assert kernel_available(), "storm_core._kernel missing: install gcc and python3-dev, then reinstall"
+    assert _single._KERNEL is not None and _single._KERNEL.__file__.endswith(".so")
+
+
 def _reference(m: Mechanism, q: np.ndarray) -> Analysis:
     return _analysis_of_run(m, q[None], "svd", TOL, "spatial")
 
@@ -131,7 +150,7 @@ def _non_unique_leg_bases(ref: Analysis) -> bool:
 
 
 @pytest.mark.parametrize("name", library_names())
-def test_lean_path_equals_the_reference_on_every_model(name: str) -> None:
+def test_lean_path_equals_the_reference_on_every_model(name: str, backend: str) -> None:
     m = load_mechanism(name)
     lean = plan_of(m) is not None
     # the lean path covers every model without sub-loops (sub-loops take the reference path)
@@ -147,7 +166,7 @@ def test_lean_path_equals_the_reference_on_every_model(name: str) -> None:
         _assert_same(one, by_cofactor, margins=False, texts=False)
 
 
-def test_lean_path_is_taken_for_the_benchmark_models() -> None:
+def test_lean_path_is_taken_for_the_benchmark_models(backend: str) -> None:
     for name in ("exechon", "3-rps"):
         m = load_mechanism(name)
         q = _configurations(m, 1, 2)[-1]
@@ -159,7 +178,7 @@ def test_lean_path_is_taken_for_the_benchmark_models() -> None:
 
 
 @pytest.mark.parametrize("name_case", SINGULAR_IDS, ids=SINGULAR_IDS)
-def test_lean_path_at_the_singular_geometries(name_case: str) -> None:
+def test_lean_path_at_the_singular_geometries(name_case: str, backend: str) -> None:
     name, case_name = name_case.split("/")
     entry = LIBRARY.get(name)
     case = entry.singular_case(case_name)
@@ -173,7 +192,7 @@ def test_lean_path_at_the_singular_geometries(name_case: str) -> None:
     _assert_same(one, ref, plat_margins=not _non_unique_leg_bases(ref))
 
 
-def test_near_singular_3upu_keeps_the_small_margin() -> None:
+def test_near_singular_3upu_keeps_the_small_margin(backend: str) -> None:
     # 1e-7 off equal radii: DOF 3 with a platform margin ~1e-7 (flagged near-singular) on both paths
     m = LIBRARY.get("3-upu").build(base_radius=0.30, platform_radius=0.30 + 1e-7)
     q = np.zeros(m.nq)
@@ -184,7 +203,7 @@ def test_near_singular_3upu_keeps_the_small_margin() -> None:
     _assert_same(one, ref)
 
 
-def test_lean_path_refuses_open_loops_like_the_reference() -> None:
+def test_lean_path_refuses_open_loops_like_the_reference(backend: str) -> None:
     m = load_mechanism("3-rps")
     q = np.zeros(m.nq)
     q[m.actuated_indices[0]] = 0.1  # actuated value changed, loops not closed again
@@ -192,3 +211,96 @@ def test_lean_path_refuses_open_loops_like_the_reference() -> None:
         analyze(m, q)
     with pytest.raises(ValueError, match=r"q: the loops do not close \(error .*\); solve them first"):
         _reference(m, q)
+
+
+def _same_span(a: np.ndarray, b: np.ndarray) -> bool:
+    """Rows ``a`` and ``b`` (unit screws) span the same subspace (rank of the stack = rank of each)."""
+    if a.shape != b.shape:
+        return False
+    if a.size == 0:
+        return True
+    r = np.linalg.matrix_rank
+    return bool(r(a, 1e-9) == r(b, 1e-9) == r(np.concatenate([a, b]), 1e-9))
+
+
+def _assert_same_arrays(c: Single, n: Single) -> None:
+    """The kernel's arrays ``c`` against numpy's ``n`` at one configuration."""
+    assert (c.leg_order, c.plat_order, c.rotations) == (n.leg_order, n.plat_order, n.rotations)
+    np.testing.assert_allclose(c.screws, n.screws, rtol=0, atol=1e-12)
+    assert (c.poses is None) == (n.poses is None)
+    if c.poses is not None and n.poses is not None:
+        np.testing.assert_allclose(c.poses, n.poses, rtol=0, atol=1e-12)
+    assert abs(c.closure - n.closure) <= 1e-13
+    for x, y in zip(c.leg_kept + c.leg_dropped, n.leg_kept + n.leg_dropped, strict=True):
+        _close_margin(x, y, "leg margin")
+    # the platform's margins are singular values of the stacked leg bases: the same when those are unique
+    unique = all(
+        x.shape[0] < 2 or np.all(np.abs(np.diff(np.linalg.svd(x[:, :3], compute_uv=False))) >= 1e-6)
+        for x in n.leg_con
+    )
+    if unique:
+        _close_margin(c.plat_kept, n.plat_kept, "platform kept")
+        _close_margin(c.plat_dropped, n.plat_dropped, "platform dropped")
+    for x, y in zip(c.leg_con, n.leg_con, strict=True):
+        assert _same_span(x, y)
+        # unit screws: |s| = 1, or s = 0 and |s0| = 1 (a couple)
+        s_norm, m_norm = np.linalg.norm(x[:, :3], axis=1), np.linalg.norm(x[:, 3:], axis=1)
+        np.testing.assert_allclose(np.where(s_norm > 0, s_norm, m_norm), 1.0, rtol=0, atol=1e-12)
+    assert _same_span(c.plat_twists, n.plat_twists)
+    assert _same_span(c.plat_con, n.plat_con)
+
+
+LEAN_MODELS = [n for n in library_names() if plan_of(load_mechanism(n)) is not None]
+
+
+@pytest.mark.parametrize("name", LEAN_MODELS)
+def test_kernel_and_numpy_compute_the_same_arrays(name: str) -> None:
+    assert kernel_available()
+    m = load_mechanism(name)
+    plan = plan_of(m)
+    assert plan is not None
+    for q in _configurations(m, 6, 3):
+        c, n = single_compiled(m, plan, q, TOL), single_numpy(m, plan, q, TOL)
+        assert c is not None and n is not None
+        _assert_same_arrays(c, n)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.sampled_from(["exechon", "3-rps", "3-upu", "gough-stewart"]),
+       st.lists(st.floats(-0.3, 0.3), min_size=8, max_size=8))
+def test_kernel_and_numpy_agree_at_random_closed_configurations(name: str, values: list[float]) -> None:
+    m = load_mechanism(name)
+    plan = plan_of(m)
+    assert plan is not None
+    q0 = np.zeros((1, m.nq))
+    q0[0, m.actuated_indices] = values[: m.actuated_indices.size]
+    closed = m.close(q0)
+    if not closed.converged[0]:
+        return
+    q = closed.q[0]
+    c, n = single_compiled(m, plan, q, TOL), single_numpy(m, plan, q, TOL)
+    assert c is not None and n is not None
+    _assert_same_arrays(c, n)
+    # and an open configuration: both report the same closure error (the analysis refuses it)
+    q_open = q.copy()
+    q_open[m.actuated_indices[0]] += 0.05
+    c, n = single_compiled(m, plan, q_open, TOL), single_numpy(m, plan, q_open, TOL)
+    assert c is not None and n is not None
+    assert c.closure > 1e-4 and abs(c.closure - n.closure) <= 1e-12
+
+
+def test_a_leg_at_the_length_noise_edge_takes_the_reference_path() -> None:
+    # a spherical leg at the origin: every axis through the origin, so the leg's moment length is 0 (the
+    # noise rule of length_scale decides, which only the reference path does); hand values: the S leg
+    # leaves the three forces through the origin, the PPP leg the three couples: DOF 0, 3 + 3 constraints
+    m = Mechanism.parallel(legs=[[Joint.spherical((0.0, 0.0, 0.0))],
+                                 [Joint.prismatic((1.0, 0.0, 0.0)), Joint.prismatic((0.0, 1.0, 0.0)),
+                                  Joint.prismatic((0.0, 0.0, 1.0))]])
+    plan = plan_of(m)
+    assert plan is not None
+    q = np.zeros(m.nq)  # rigid: the only closed configuration
+    assert single_numpy(m, plan, q, TOL) is None
+    assert single_compiled(m, plan, q, TOL) is None
+    a = analyze(m, q)
+    assert not isinstance(a.parts, _SingleParts)
+    assert (a.dof, a.motion_type, a.redundant_constraints) == (0, "0", 0)

@@ -1,0 +1,514 @@
+/* storm_core._kernel: the lean single-configuration analysis of storm_core._single in one C call.
+ *
+ * The same computation as storm_core._single.single_numpy (read that first: this file follows it
+ * step by step, with the same formulas in the same order), for one configuration of a mechanism
+ * without sub-loops:
+ *   kinematics   exp(xi^ theta) = [theta, cos, sin, 1] Q per step (Modern Robotics eq. 3.88), the
+ *                products along the tree G_k = G_parent(k) E_k, the screws xi_k = Ad(G_parent(k)) xi_k
+ *                and the largest closure residual entry (Program.lean, Program._closure_error);
+ *   legs         one normalization per leg (storm_core._rank: centre, length scale, unit rows with the
+ *                halves swapped), LAPACK dgesdd (jobz 'A', as numpy.linalg.svd), the rank decision, the
+ *                null space turned by canonical_null's rule, mapped back to unit screws (_restored);
+ *   platform     the same on the stacked leg constraints, and once more with the three couples added
+ *                (the rotation count).
+ * dgesdd is scipy's (scipy.linalg.cython_lapack, its documented function-pointer table), handed over
+ * once by set_lapack(capsule).
+ *
+ * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors.
+ * No numpy headers: arrays arrive through the buffer protocol (C-contiguous float64 / int64).
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <string.h>
+
+typedef void (*dgesdd_fn)(char *jobz, int *m, int *n, double *a, int *lda, double *s, double *u, int *ldu,
+                          double *vt, int *ldvt, double *work, int *lwork, int *iwork, int *info);
+
+static dgesdd_fn dgesdd_ptr = NULL;
+
+#define MAXR 96     /* most rows of a matrix given to the SVD (legs: padded leg length; platform: C + 3) */
+#define MAXK 512    /* most joint steps */
+#define MAXL 32     /* most legs */
+#define MAXP 64     /* most closures */
+#define EPS 2.220446049250313e-16
+
+enum { OK = 0, FALLBACK = 1, NOT_CONVERGED = 2, TOO_LARGE = 3 };
+
+typedef struct {
+    double hat_zero, length_noise, absolute_length_noise;
+} Rules;
+
+/* ---------------------------------------------------------------------------------------------- SVD */
+
+static int lwork_cache[MAXR + 1][7];
+
+/* Singular values s (min(m, n)), V^T (n x n, row-major: numpy's vh) and, if u is not NULL, U (m x m,
+ * row-major) of the row-major m x n matrix a, as np.linalg.svd(a, full_matrices=True). Returns OK or
+ * NOT_CONVERGED. n <= 6, m <= MAXR. */
+static int svd(int m, int n, const double *a, double *s, double *u, double *vh) {
+    double af[MAXR * 6], uf[MAXR * MAXR], vf[36], work_query;
+    static double *work = NULL;
+    static int work_size = 0;
+    int iwork[8 * 6];
+    int lda = m > 1 ? m : 1, ldu = lda, ldvt = n, info = 0, lwork;
+    char jobz = 'A';
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < n; j++) af[i + j * m] = a[i * n + j];
+    lwork = lwork_cache[m][n];
+    if (lwork == 0) {
+        int query = -1;
+        dgesdd_ptr(&jobz, &m, &n, af, &lda, s, uf, &ldu, vf, &ldvt, &work_query, &query, iwork, &info);
+        if (info != 0) return NOT_CONVERGED;
+        lwork = (int)work_query;
+        if (lwork < 1) lwork = 1;
+        lwork_cache[m][n] = lwork;
+    }
+    if (lwork > work_size) {
+        double *grown = (double *)PyMem_RawRealloc(work, sizeof(double) * (size_t)lwork);
+        if (grown == NULL) return NOT_CONVERGED;
+        work = grown;
+        work_size = lwork;
+    }
+    dgesdd_ptr(&jobz, &m, &n, af, &lda, s, uf, &ldu, vf, &ldvt, work, &lwork, iwork, &info);
+    if (info != 0) return NOT_CONVERGED;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) vh[i * n + j] = vf[i + j * n];
+    if (u != NULL)
+        for (int i = 0; i < m; i++)
+            for (int j = 0; j < m; j++) u[i * m + j] = uf[i + j * m];
+    return OK;
+}
+
+/* Order, smallest kept and largest dropped relative singular value of sv[0..count) (descending), as
+ * _svd_small decides them (_single._decide). */
+static int decide(const double *sv, int count, double tol, int *order, double *kept, double *dropped) {
+    double smax = count ? sv[0] : 0.0;
+    if (!(smax > 0.0)) {
+        if (smax != smax) return NOT_CONVERGED;
+        *order = 0;
+        *kept = INFINITY;
+        *dropped = 0.0;
+        return OK;
+    }
+    int o = 0;
+    while (o < count && sv[o] / smax > tol) o++;
+    *order = o;
+    *kept = sv[o - 1] / smax;
+    *dropped = o < count ? sv[o] / smax : 0.0;
+    return OK;
+}
+
+/* canonical_null's turn of a null-space basis null (c x 6, row-major) in place: by U^T, U the left
+ * singular vectors of its first halves, when c >= 2 (_single._turned). */
+static int turn(int c, double *null) {
+    if (c < 2) return OK;
+    double first[6 * 3], sv[3], u[36], vh[9], out[36];
+    for (int i = 0; i < c; i++)
+        for (int j = 0; j < 3; j++) first[i * 3 + j] = null[i * 6 + j];
+    int st = svd(c, 3, first, sv, u, vh);
+    if (st != OK) return st;
+    for (int i = 0; i < (c < 3 ? c : 3); i++)
+        if (!isfinite(sv[i])) return NOT_CONVERGED;
+    for (int i = 0; i < c; i++)
+        for (int j = 0; j < 6; j++) {
+            double acc = 0.0;
+            for (int r = 0; r < c; r++) acc += u[r * c + i] * null[r * 6 + j];
+            out[i * 6 + j] = acc;
+        }
+    memcpy(null, out, sizeof(double) * (size_t)(c * 6));
+    return OK;
+}
+
+/* Normalized null vectors (rows y = [f; m^]) mapped back to world unit screws (_single._restored):
+ * [f; L m^ + c x f], entries below HAT_ZERO cleared first, entries at the rounding of the map or below
+ * 4 eps of the largest cleared after, then unit direction (or unit moment). Writes rows to out. */
+static void restore(int rows, const double *null, const double *c, double length, const Rules *rules,
+                    double *out) {
+    double cx = c[0], cy = c[1], cz = c[2];
+    double csize = sqrt(cx * cx + cy * cy + cz * cz);
+    for (int i = 0; i < rows; i++) {
+        double y[6], row[6], mag[6];
+        for (int j = 0; j < 6; j++) {
+            double v = null[i * 6 + j];
+            y[j] = (v >= rules->hat_zero || v <= -rules->hat_zero) ? v : 0.0;
+        }
+        double a = y[0], b = y[1], d = y[2], e = y[3], f = y[4], g = y[5];
+        row[0] = a;
+        row[1] = b;
+        row[2] = d;
+        row[3] = e * length + (cy * d - cz * b);
+        row[4] = f * length + (cz * a - cx * d);
+        row[5] = g * length + (cx * b - cy * a);
+        double big = 0.0;
+        for (int j = 0; j < 6; j++) {
+            mag[j] = fabs(row[j]);
+            if (mag[j] > big) big = mag[j];
+        }
+        double rounding = csize * sqrt(a * a + b * b + d * d) + length * sqrt(e * e + f * f + g * g);
+        double limit = 4 * EPS * big;
+        if (8 * EPS * rounding > limit) limit = 8 * EPS * rounding;
+        for (int j = 0; j < 6; j++) row[j] = mag[j] > limit ? row[j] : 0.0;
+        double sn = row[0] * row[0] + row[1] * row[1] + row[2] * row[2];
+        double mn = row[3] * row[3] + row[4] * row[4] + row[5] * row[5];
+        double scale = 1.0 / sqrt(sn > 0.0 ? sn : mn > 0.0 ? mn : 1.0);
+        for (int j = 0; j < 6; j++) out[i * 6 + j] = row[j] * scale;
+    }
+}
+
+/* storm_core._rank.length_scale of one system (_single._length). */
+static double length_of(double length2, double own2, const Rules *rules) {
+    if (length2 > own2 * rules->length_noise * rules->length_noise &&
+        length2 > rules->absolute_length_noise * rules->absolute_length_noise)
+        return sqrt(length2);
+    double own = sqrt(own2);
+    return own > 1.0 ? own : 1.0;
+}
+
+/* Normalized rows (halves swapped, unit) of the system rows (n x 6), its centre and length scale
+ * (_single._platform_hat). */
+static void platform_hat(int n, const double *rows, double *hat, double *centre, double *length,
+                         const Rules *rules) {
+    double inv[MAXR], own[MAXR], px = 0.0, py = 0.0, pz = 0.0;
+    int cnt = 0;
+    for (int i = 0; i < n; i++) {
+        const double *r = rows + 6 * i;
+        double sx = r[0], sy = r[1], sz = r[2], mx = r[3], my = r[4], mz = r[5];
+        double ss = sx * sx + sy * sy + sz * sz, s0s0 = mx * mx + my * my + mz * mz;
+        inv[i] = (ss > 1e-24 * s0s0 && ss > 0.0) ? 1.0 / ss : 0.0;
+        if (inv[i] != 0.0) {
+            cnt++;
+            px += (sy * mz - sz * my) * inv[i];
+            py += (sz * mx - sx * mz) * inv[i];
+            pz += (sx * my - sy * mx) * inv[i];
+        }
+        own[i] = s0s0 * inv[i];
+    }
+    double denom = 1.0 / (cnt > 1 ? cnt : 1);
+    double cx = px * denom, cy = py * denom, cz = pz * denom;
+    double length2 = 0.0, own2 = cx * cx + cy * cy + cz * cz;
+    for (int i = 0; i < n; i++) {
+        const double *r = rows + 6 * i;
+        double sx = r[0], sy = r[1], sz = r[2];
+        double hx = r[3] - (cy * sz - cz * sy), hy = r[4] - (cz * sx - cx * sz), hz = r[5] - (cx * sy - cy * sx);
+        length2 += (hx * hx + hy * hy + hz * hz) * inv[i];
+        if (own[i] > own2) own2 = own[i];
+        double *h = hat + 6 * i;
+        h[0] = hx;
+        h[1] = hy;
+        h[2] = hz;
+        h[3] = sx;
+        h[4] = sy;
+        h[5] = sz;
+    }
+    double len = length_of(length2 * denom, own2, rules);
+    for (int i = 0; i < n; i++) {
+        double *h = hat + 6 * i;
+        double hx = h[0] / len, hy = h[1] / len, hz = h[2] / len;
+        double norm = sqrt(hx * hx + hy * hy + hz * hz + h[3] * h[3] + h[4] * h[4] + h[5] * h[5]);
+        norm = norm > 0.0 ? norm : 1.0;
+        h[0] = hx / norm;
+        h[1] = hy / norm;
+        h[2] = hz / norm;
+        h[3] /= norm;
+        h[4] /= norm;
+        h[5] /= norm;
+    }
+    centre[0] = cx;
+    centre[1] = cy;
+    centre[2] = cz;
+    *length = len;
+}
+
+/* -------------------------------------------------------------------------------------- kinematics */
+
+static void matmul4(const double *a, const double *b, double *out) {
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            out[i * 4 + j] = a[i * 4] * b[j] + a[i * 4 + 1] * b[4 + j] + a[i * 4 + 2] * b[8 + j] +
+                             a[i * 4 + 3] * b[12 + j];
+}
+
+/* Largest closure residual entry (Program._closure_error): for each closure (a, b), D = G_a G_b^-1,
+ * the moved centre D c - c and the rotation vector of R_D. */
+static double closure_error(int p, const long long *ends, const double *g, const double *c) {
+    double err = 0.0;
+    for (int k = 0; k < p; k++) {
+        const double *a = g + 16 * ends[2 * k], *b = g + 16 * ends[2 * k + 1];
+        double d[9];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                d[3 * i + j] = a[4 * i] * b[4 * j] + a[4 * i + 1] * b[4 * j + 1] + a[4 * i + 2] * b[4 * j + 2];
+        double ux = c[0] - b[3], uy = c[1] - b[7], uz = c[2] - b[11];
+        double m[3];
+        for (int i = 0; i < 3; i++) m[i] = d[3 * i] * ux + d[3 * i + 1] * uy + d[3 * i + 2] * uz + a[4 * i + 3] - c[i];
+        double vx = 0.5 * (d[7] - d[5]), vy = 0.5 * (d[2] - d[6]), vz = 0.5 * (d[3] - d[1]);
+        double sn = sqrt(vx * vx + vy * vy + vz * vz);
+        double angle = atan2(sn, 0.5 * (d[0] + d[4] + d[8] - 1.0));
+        double factor = sn > 1e-12 ? angle / sn : 1.0;
+        double v = fabs(vx) > fabs(vy) ? fabs(vx) : fabs(vy);
+        v = (fabs(vz) > v ? fabs(vz) : v) * factor;
+        for (int i = 0; i < 3; i++)
+            if (fabs(m[i]) > err) err = fabs(m[i]);
+        if (v > err) err = v;
+    }
+    return err;
+}
+
+/* ----------------------------------------------------------------------------------------- buffers */
+
+typedef struct {
+    Py_buffer view;
+    int held;
+} Buf;
+
+static int get(PyObject *obj, Buf *b, int writable, Py_ssize_t itemsize, Py_ssize_t count, const char *what) {
+    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
+    if (PyObject_GetBuffer(obj, &b->view, flags) != 0) return -1;
+    b->held = 1;
+    if (b->view.itemsize != itemsize || b->view.len < count * itemsize) {
+        PyErr_Format(PyExc_ValueError, "storm_core._kernel: %s: expected at least %zd items of %zd bytes",
+                     what, count, itemsize);
+        return -1;
+    }
+    return 0;
+}
+
+static void release(Buf *bufs, int n) {
+    for (int i = 0; i < n; i++)
+        if (bufs[i].held) PyBuffer_Release(&bufs[i].view);
+}
+
+/* ------------------------------------------------------------------------------------------- entry */
+
+/* run(sizes, ints, reals, q, tol, screws, poses, constraints, twists)
+ *   sizes  int64 [K, P, L, k, nq]
+ *   ints   int64 coord (K + 1) | parent (K; base = K) | closure ends (2P; base = K) | leg_index (L k)
+ *                | n_finite (L)
+ *   reals  float64 Q ((K + 1) 64) | screws at the reference (6K) | centre (3) | finite (L k)
+ *                | weight (L k) | rules [HAT_ZERO, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE]
+ *   q      float64 (nq)
+ *   screws, poses, constraints, twists: float64 outputs ((K + 1) 6, (K + 1) 16, 6 L 6, 36)
+ * Returns (status, reference, closure, leg_order, leg_kept, leg_dropped, n_constraints, plat_order,
+ * plat_kept, plat_dropped, rotations) with status 0 ok, 1 the reference path decides (a length scale at
+ * the noise rule's edge), 2 LAPACK did not converge, 3 sizes beyond this kernel's (numpy does it). */
+static PyObject *run(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_screws, *o_poses, *o_con, *o_tw;
+    double tol;
+    if (!PyArg_ParseTuple(args, "OOOOdOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_screws, &o_poses,
+                          &o_con, &o_tw))
+        return NULL;
+    if (dgesdd_ptr == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "storm_core._kernel: set_lapack(capsule) was not called");
+        return NULL;
+    }
+    Buf b[9];
+    memset(b, 0, sizeof(b));
+    PyObject *result = NULL;
+    if (get(o_sizes, &b[0], 0, 8, 5, "sizes") != 0) goto done;
+    const long long *sizes = (const long long *)b[0].view.buf;
+    int K = (int)sizes[0], P = (int)sizes[1], L = (int)sizes[2], kk = (int)sizes[3], nq = (int)sizes[4];
+    if (K < 0 || K > MAXK || P < 0 || P > MAXP || L < 1 || L > MAXL || kk < 1 || kk > MAXR ||
+        6 * L + 3 > MAXR) {
+        result = Py_BuildValue("(i)", TOO_LARGE);
+        goto done;
+    }
+    if (get(o_ints, &b[1], 0, 8, (K + 1) + K + 2 * P + L * kk + L, "ints") != 0) goto done;
+    if (get(o_reals, &b[2], 0, 8, (K + 1) * 64 + 6 * K + 3 + 2 * L * kk + 3, "reals") != 0) goto done;
+    if (get(o_q, &b[3], 0, 8, nq, "q") != 0) goto done;
+    if (get(o_screws, &b[4], 1, 8, (K + 1) * 6, "screws") != 0) goto done;
+    if (get(o_poses, &b[5], 1, 8, (K + 1) * 16, "poses") != 0) goto done;
+    if (get(o_con, &b[6], 1, 8, 36 * L, "constraints") != 0) goto done;
+    if (get(o_tw, &b[7], 1, 8, 36, "twists") != 0) goto done;
+
+    const long long *coord = (const long long *)b[1].view.buf;
+    const long long *parent = coord + (K + 1);
+    const long long *ends = parent + K;
+    const long long *leg_index = ends + 2 * P;
+    const long long *n_finite = leg_index + L * kk;
+    const double *table = (const double *)b[2].view.buf;
+    const double *screws0 = table + (K + 1) * 64;
+    const double *centre0 = screws0 + 6 * K;
+    const double *finite = centre0 + 3;
+    const double *weight = finite + L * kk;
+    const double *rv = weight + L * kk;
+    Rules rules = {rv[0], rv[1], rv[2]};
+    const double *q = (const double *)b[3].view.buf;
+    double *screws = (double *)b[4].view.buf, *g = (double *)b[5].view.buf;
+    double *con = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf;
+    for (int i = 0; i <= K; i++)
+        if (coord[i] < 0 || coord[i] >= (nq > 0 ? nq : 1)) {
+            PyErr_SetString(PyExc_ValueError, "storm_core._kernel: a coordinate index is out of range");
+            goto done;
+        }
+
+    /* kinematics */
+    int reference = 1;
+    for (int i = 0; i < nq; i++)
+        if (q[i] != 0.0) reference = 0;
+    double closure = 0.0;
+    if (reference) { /* the screws as given, the loops closed by construction */
+        memcpy(screws, screws0, sizeof(double) * (size_t)(6 * K));
+        for (int i = 0; i <= K; i++)
+            for (int j = 0; j < 16; j++) g[16 * i + j] = (j % 5 == 0) ? 1.0 : 0.0;
+    } else {
+        for (int i = 0; i <= K; i++) {
+            double th = nq > 0 ? q[coord[i]] : 0.0, z[4] = {th, cos(th), sin(th), 1.0};
+            const double *t = table + 64 * i;
+            double e[16];
+            for (int j = 0; j < 16; j++) e[j] = z[0] * t[j] + z[1] * t[16 + j] + z[2] * t[32 + j] + z[3] * t[48 + j];
+            if (i < K && parent[i] < K) { /* parents come first: G_parent is final */
+                matmul4(g + 16 * parent[i], e, g + 16 * i);
+            } else {
+                memcpy(g + 16 * i, e, sizeof(e));
+            }
+        }
+        for (int i = 0; i < K; i++) {
+            const double *gp = g + 16 * (parent[i] < K ? parent[i] : K), *x = screws0 + 6 * i;
+            double w[3], v[3];
+            for (int r = 0; r < 3; r++) {
+                w[r] = gp[4 * r] * x[0] + gp[4 * r + 1] * x[1] + gp[4 * r + 2] * x[2];
+                v[r] = gp[4 * r] * x[3] + gp[4 * r + 1] * x[4] + gp[4 * r + 2] * x[5];
+            }
+            double px = gp[3], py = gp[7], pz = gp[11];
+            double *out = screws + 6 * i;
+            out[0] = w[0];
+            out[1] = w[1];
+            out[2] = w[2];
+            out[3] = v[0] + (py * w[2] - pz * w[1]);
+            out[4] = v[1] + (pz * w[0] - px * w[2]);
+            out[5] = v[2] + (px * w[1] - py * w[0]);
+        }
+        closure = closure_error(P, ends, g, centre0);
+    }
+    for (int j = 0; j < 6; j++) screws[6 * K + j] = 0.0;
+
+    /* legs */
+    int leg_order[MAXL], n_con = 0, st;
+    double leg_kept[MAXL], leg_dropped[MAXL];
+    for (int l = 0; l < L; l++) {
+        const long long *idx = leg_index + l * kk;
+        const double *wl = weight + l * kk, *fl = finite + l * kk;
+        double c[3] = {0.0, 0.0, 0.0}, shifted[MAXR * 3], mm[MAXR], hat[MAXR * 6];
+        for (int j = 0; j < kk; j++) {
+            const double *x = screws + 6 * idx[j];
+            c[0] += wl[j] * (x[1] * x[5] - x[2] * x[4]);
+            c[1] += wl[j] * (x[2] * x[3] - x[0] * x[5]);
+            c[2] += wl[j] * (x[0] * x[4] - x[1] * x[3]);
+        }
+        double length2 = 0.0;
+        for (int j = 0; j < kk; j++) {
+            const double *x = screws + 6 * idx[j];
+            double *h = shifted + 3 * j;
+            h[0] = x[3] - (c[1] * x[2] - c[2] * x[1]);
+            h[1] = x[4] - (c[2] * x[0] - c[0] * x[2]);
+            h[2] = x[5] - (c[0] * x[1] - c[1] * x[0]);
+            mm[j] = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
+            length2 += wl[j] * mm[j];
+        }
+        double bound = sqrt((double)n_finite[l] * length2) + sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        bound *= bound;
+        if (!(length2 > bound * rules.length_noise * rules.length_noise &&
+              length2 > rules.absolute_length_noise * rules.absolute_length_noise) || bound > 1e20) {
+            result = Py_BuildValue("(i)", FALLBACK);
+            goto done;
+        }
+        double len = sqrt(length2), inv_length = 1.0 / len;
+        for (int j = 0; j < kk; j++) {
+            const double *x = screws + 6 * idx[j];
+            double norm2 = mm[j] * (inv_length * inv_length) + fl[j];
+            double scale = 1.0 / sqrt(norm2 > 1e-300 ? norm2 : 1e-300), sl = scale * inv_length;
+            for (int r = 0; r < 3; r++) {
+                hat[6 * j + r] = shifted[3 * j + r] * sl;
+                hat[6 * j + 3 + r] = x[r] * scale;
+            }
+        }
+        double sv[6], vh[36];
+        int count = kk < 6 ? kk : 6;
+        if ((st = svd(kk, 6, hat, sv, NULL, vh)) != OK ||
+            (st = decide(sv, count, tol, &leg_order[l], &leg_kept[l], &leg_dropped[l])) != OK) {
+            result = Py_BuildValue("(i)", st);
+            goto done;
+        }
+        int nc = 6 - leg_order[l];
+        if ((st = turn(nc, vh + 6 * leg_order[l])) != OK) {
+            result = Py_BuildValue("(i)", st);
+            goto done;
+        }
+        restore(nc, vh + 6 * leg_order[l], c, len, &rules, con + 6 * n_con);
+        n_con += nc;
+    }
+
+    /* platform: the span of the leg constraints, then with the three couples (rotations) */
+    double pc[3], plength, mat[MAXR * 6], psv[6], pvh[36];
+    int rows = n_con + 3, p_order, second;
+    double p_kept, p_dropped, kept2, dropped2;
+    platform_hat(n_con, con, mat, pc, &plength, &rules);
+    memset(mat + 6 * n_con, 0, sizeof(double) * 18);
+    int pcount = rows < 6 ? rows : 6;
+    if ((st = svd(rows, 6, mat, psv, NULL, pvh)) != OK ||
+        (st = decide(psv, pcount, tol, &p_order, &p_kept, &p_dropped)) != OK) {
+        result = Py_BuildValue("(i)", st);
+        goto done;
+    }
+    double mat2[MAXR * 6], sv2[6], vh2[36];
+    memcpy(mat2, mat, sizeof(double) * (size_t)(6 * n_con));
+    memset(mat2 + 6 * n_con, 0, sizeof(double) * 18);
+    for (int i = 0; i < 3; i++) mat2[6 * (n_con + i) + i] = 1.0; /* the couples [0; e_i], halves swapped */
+    if ((st = svd(rows, 6, mat2, sv2, NULL, vh2)) != OK ||
+        (st = decide(sv2, pcount, tol, &second, &kept2, &dropped2)) != OK) {
+        result = Py_BuildValue("(i)", st);
+        goto done;
+    }
+    int nt = 6 - p_order;
+    if ((st = turn(nt, pvh + 6 * p_order)) != OK) {
+        result = Py_BuildValue("(i)", st);
+        goto done;
+    }
+    restore(nt, pvh + 6 * p_order, pc, plength, &rules, tw);
+
+    PyObject *orders = PyTuple_New(L), *kept = PyTuple_New(L), *dropped = PyTuple_New(L);
+    if (orders == NULL || kept == NULL || dropped == NULL) {
+        Py_XDECREF(orders);
+        Py_XDECREF(kept);
+        Py_XDECREF(dropped);
+        goto done;
+    }
+    for (int l = 0; l < L; l++) {
+        PyTuple_SET_ITEM(orders, l, PyLong_FromLong(leg_order[l]));
+        PyTuple_SET_ITEM(kept, l, PyFloat_FromDouble(leg_kept[l]));
+        PyTuple_SET_ITEM(dropped, l, PyFloat_FromDouble(leg_dropped[l]));
+    }
+    result = Py_BuildValue("(iOdNNNiiddi)", OK, reference ? Py_True : Py_False, closure, orders, kept, dropped,
+                           n_con, p_order, p_kept, p_dropped, second - p_order);
+done:
+    release(b, 9);
+    return result;
+}
+
+static PyObject *set_lapack(PyObject *self, PyObject *capsule) {
+    (void)self;
+    if (!PyCapsule_CheckExact(capsule)) {
+        PyErr_SetString(PyExc_TypeError, "storm_core._kernel.set_lapack: expected the dgesdd capsule");
+        return NULL;
+    }
+    void *ptr = PyCapsule_GetPointer(capsule, PyCapsule_GetName(capsule));
+    if (ptr == NULL) return NULL;
+    memcpy(&dgesdd_ptr, &ptr, sizeof(ptr)); /* POSIX: object and function pointers convert */
+    memset(lwork_cache, 0, sizeof(lwork_cache));
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"run", run, METH_VARARGS, "The lean analysis of one configuration (see storm_core._single)."},
+    {"set_lapack", set_lapack, METH_O, "Use the dgesdd of this capsule (scipy.linalg.cython_lapack)."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_kernel", "The lean single-configuration analysis in C (see storm_core._single).",
+    -1, methods, NULL, NULL, NULL, NULL,
+};
+
+PyMODINIT_FUNC PyInit__kernel(void) { return PyModule_Create(&module); }

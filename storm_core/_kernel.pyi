@@ -1,0 +1,20 @@
+"""Type stub of the compiled kernel (storm_core/_kernel.c): the lean single-configuration analysis."""
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+def set_lapack(capsule: Any, /) -> None: ...
+def run(
+    sizes: npt.NDArray[np.int64],
+    ints: npt.NDArray[np.int64],
+    reals: npt.NDArray[np.float64],
+    q: npt.NDArray[np.float64],
+    tol: float,
+    screws: npt.NDArray[np.float64],
+    poses: npt.NDArray[np.float64],
+    constraints: npt.NDArray[np.float64],
+    twists: npt.NDArray[np.float64],
+    /,
+) -> tuple[Any, ...]: ...
