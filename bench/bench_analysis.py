@@ -14,7 +14,12 @@ closes random actuated values, tiles them to N configurations and measures, in t
   end effector of a hybrid, the locked systems are built on first access, so the figure includes
   building the two platform systems (from their computed rows; their readable bases, the
   descriptions, are built only when read); the time of the call alone is printed after the table, for
-  information).
+  information), by the compiled kernel ``storm_core/_kernel.c`` — and, as its baseline in the same run,
+  by the numpy implementation of the same steps (``storm_core._single.single_numpy``, what an install
+  without a C compiler runs).
+
+The script measures the source tree, so the kernel must be built in place first
+(``python setup.py build_ext --inplace``); it says so when it is not.
 
 Prints configs/s, the ratio ``analyze_batch`` time / bare SVD time and PASS/FAIL against the targets
 (>= 100,000 configs/s; ratio <= 3x; single ``analyze`` <= 200 µs). Times are wall times (best of a few
@@ -44,6 +49,7 @@ _REPO = Path(__file__).resolve().parent.parent
 if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
+import storm_core._single as _single  # noqa: E402
 from storm_core import Mechanism, analyze, analyze_batch, batch_reciprocal, load_mechanism  # noqa: E402
 
 MODELS = ("exechon", "3-rps")
@@ -109,6 +115,12 @@ def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> di
     calls = 200 if n >= 10_000 else 50
     t_single = per_call(single, calls)
     t_call = per_call(lambda: analyze(m, qs[0]), calls)
+    kernel = _single._KERNEL
+    _single._KERNEL = None  # the numpy implementation of the same steps (the baseline)
+    try:
+        t_numpy = per_call(single, calls)
+    finally:
+        _single._KERNEL = kernel
     res = analyze_batch(m, qs[:DISTINCT])
     return {
         "n": n,
@@ -117,6 +129,7 @@ def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> di
         "cofactor": t_cof,
         "single": t_single,
         "call": t_call,
+        "numpy": t_numpy,
         "shapes": " ".join("x".join(str(d) for d in a.shape[1:]) for a in mats),  # type: ignore[dict-item]
         "types": ", ".join(f"{k}: {v}" for k, v in res.motion_type_counts.items()),  # type: ignore[dict-item]
     }
@@ -138,6 +151,11 @@ def main(argv: list[str] | None = None) -> int:
     rng = np.random.default_rng(0)
     print(f"issue-3 analysis benchmark: N = {n}, one core (OMP/OPENBLAS/MKL_NUM_THREADS=1), numpy "
           f"{np.__version__}, wall time, best of {repeats}")
+    if _single.kernel_available():
+        print(f"compiled kernel: {_single._KERNEL.__file__}")  # type: ignore[union-attr]
+    else:
+        print("compiled kernel: NOT BUILT in this tree (python setup.py build_ext --inplace); analyze(q) "
+              "below is the numpy path")
     header = (f"{'model':8s} {'analyze_batch':>14s} {'configs/s':>10s} {'bare SVD':>10s} {'ratio':>6s} "
               f"{'cofactor':>10s} {'ratio':>6s} {'analyze(q)':>11s}  rate  ratio single")
     print(header)
@@ -157,6 +175,9 @@ def main(argv: list[str] | None = None) -> int:
           f"analyze(q) <= {TARGET_SINGLE * 1e6:.0f} µs")
     print("analyze(q) call alone (core numbers; nothing read): "
           + ", ".join(f"{name} {r['call'] * 1e6:.0f} µs" for name, r in rows))
+    print("analyze(q) by the numpy path (no kernel), same run: "
+          + ", ".join(f"{name} {r['numpy'] * 1e6:.0f} µs ({r['numpy'] / r['single']:.1f}x the kernel's)"
+                      for name, r in rows))
     for name, r in rows:
         print(f"{name}: stacks (k x 6 per configuration) {r['shapes']}; motion types {r['types']}")
     return 0

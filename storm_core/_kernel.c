@@ -7,12 +7,12 @@
  *                products along the tree G_k = G_parent(k) E_k, the screws xi_k = Ad(G_parent(k)) xi_k
  *                and the largest closure residual entry (Program.lean, Program._closure_error);
  *   legs         one normalization per leg (storm_core._rank: centre, length scale, unit rows with the
- *                halves swapped), LAPACK dgesdd (jobz 'A', as numpy.linalg.svd), the rank decision, the
+ *                halves swapped), the SVD (one-sided Jacobi, below), the rank decision, the
  *                null space turned by canonical_null's rule, mapped back to unit screws (_restored);
  *   platform     the same on the stacked leg constraints, and once more with the three couples added
  *                (the rotation count).
- * dgesdd is scipy's (scipy.linalg.cython_lapack, its documented function-pointer table), handed over
- * once by set_lapack(capsule).
+ * The SVD is this file's own (one-sided Jacobi: a LAPACK call costs ~6 us on these 6-column matrices,
+ * eight of them most of the analysis); tests/test_single_analysis.py checks it against numpy's.
  *
  * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors.
  * No numpy headers: arrays arrive through the buffer protocol (C-contiguous float64 / int64).
@@ -21,11 +21,6 @@
 #include <Python.h>
 #include <math.h>
 #include <string.h>
-
-typedef void (*dgesdd_fn)(char *jobz, int *m, int *n, double *a, int *lda, double *s, double *u, int *ldu,
-                          double *vt, int *ldvt, double *work, int *lwork, int *iwork, int *info);
-
-static dgesdd_fn dgesdd_ptr = NULL;
 
 #define MAXR 96     /* most rows of a matrix given to the SVD (legs: padded leg length; platform: C + 3) */
 #define MAXK 512    /* most joint steps */
@@ -41,42 +36,83 @@ typedef struct {
 
 /* ---------------------------------------------------------------------------------------------- SVD */
 
-static int lwork_cache[MAXR + 1][7];
+#define MAX_SWEEPS 60
 
-/* Singular values s (min(m, n)), V^T (n x n, row-major: numpy's vh) and, if u is not NULL, U (m x m,
- * row-major) of the row-major m x n matrix a, as np.linalg.svd(a, full_matrices=True). Returns OK or
- * NOT_CONVERGED. n <= 6, m <= MAXR. */
-static int svd(int m, int n, const double *a, double *s, double *u, double *vh) {
-    double af[MAXR * 6], uf[MAXR * MAXR], vf[36], work_query;
-    static double *work = NULL;
-    static int work_size = 0;
-    int iwork[8 * 6];
-    int lda = m > 1 ? m : 1, ldu = lda, ldvt = n, info = 0, lwork;
-    char jobz = 'A';
+/* Singular values s (n of them, descending) and right singular vectors (the rows of vh, n x n row-major:
+ * numpy's vh) of the row-major m x n matrix a (n <= 6, m <= MAXR), by one-sided Jacobi (Hestenes):
+ * plane rotations V of the columns of a until every pair is orthogonal to rounding (|a_p . a_q| <=
+ * m eps |a_p| |a_q|, the rounding of the dot product; columns below 1e-30 |A| count as zero); then A V = U S with S the column norms. When m < n the last n - m values are zero to
+ * rounding (only the first min(m, n) are a matrix's singular values, as LAPACK returns them). Jacobi
+ * computes the small singular values to high relative accuracy (Demmel & Veselic 1992). Returns OK or
+ * NOT_CONVERGED (no convergence in MAX_SWEEPS sweeps, or a non-finite entry). */
+static int svd(int m, int n, const double *a, double *s, double *vh) {
+    double col[6 * MAXR], v[36], norm2[6];
+    int perm[6];
+    double amax = 0.0; /* scaled to entries below 1 (squares neither overflow nor underflow early) */
+    for (int i = 0; i < m * n; i++) {
+        if (!isfinite(a[i])) return NOT_CONVERGED;
+        if (fabs(a[i]) > amax) amax = fabs(a[i]);
+    }
+    int exponent = 0; /* amax = f 2^exponent, f in [0.5, 1): scaling by 2^-exponent is exact */
+    frexp(amax, &exponent);
     for (int i = 0; i < m; i++)
-        for (int j = 0; j < n; j++) af[i + j * m] = a[i * n + j];
-    lwork = lwork_cache[m][n];
-    if (lwork == 0) {
-        int query = -1;
-        dgesdd_ptr(&jobz, &m, &n, af, &lda, s, uf, &ldu, vf, &ldvt, &work_query, &query, iwork, &info);
-        if (info != 0) return NOT_CONVERGED;
-        lwork = (int)work_query;
-        if (lwork < 1) lwork = 1;
-        lwork_cache[m][n] = lwork;
+        for (int j = 0; j < n; j++) col[j * m + i] = ldexp(a[i * n + j], -exponent);
+    for (int i = 0; i < n * n; i++) v[i] = (i % (n + 1) == 0) ? 1.0 : 0.0; /* v[j * n + i]: V[i][j] */
+    /* columns below 1e-30 |A| count as zero: rotations shrink the null columns on and on, into
+     * underflow, where the orthogonality test means nothing */
+    double frob2 = 0.0;
+    for (int i = 0; i < m * n; i++) frob2 += col[i] * col[i];
+    double floor2 = frob2 * 1e-60;
+    int converged = 0;
+    double orthogonal = EPS * (double)m;
+    for (int sweep = 0; sweep < MAX_SWEEPS && !converged; sweep++) {
+        converged = 1;
+        for (int p = 0; p < n - 1; p++)
+            for (int q = p + 1; q < n; q++) {
+                double *x = col + p * m, *y = col + q * m, alpha = 0.0, beta = 0.0, gamma = 0.0;
+                for (int i = 0; i < m; i++) {
+                    alpha += x[i] * x[i];
+                    beta += y[i] * y[i];
+                    gamma += x[i] * y[i];
+                }
+                if (alpha <= floor2 || beta <= floor2 || !(fabs(gamma) > orthogonal * sqrt(alpha) * sqrt(beta)))
+                    continue;
+                converged = 0;
+                double zeta = (beta - alpha) / (2.0 * gamma);
+                double t = (zeta >= 0.0 ? 1.0 : -1.0) / (fabs(zeta) + hypot(1.0, zeta));
+                double c = 1.0 / sqrt(1.0 + t * t), sn = c * t;
+                for (int i = 0; i < m; i++) {
+                    double xi = x[i], yi = y[i];
+                    x[i] = c * xi - sn * yi;
+                    y[i] = sn * xi + c * yi;
+                }
+                double *vp = v + p * n, *vq = v + q * n;
+                for (int i = 0; i < n; i++) {
+                    double xi = vp[i], yi = vq[i];
+                    vp[i] = c * xi - sn * yi;
+                    vq[i] = sn * xi + c * yi;
+                }
+            }
     }
-    if (lwork > work_size) {
-        double *grown = (double *)PyMem_RawRealloc(work, sizeof(double) * (size_t)lwork);
-        if (grown == NULL) return NOT_CONVERGED;
-        work = grown;
-        work_size = lwork;
+    if (!converged) return NOT_CONVERGED;
+    for (int j = 0; j < n; j++) {
+        double acc = 0.0;
+        for (int i = 0; i < m; i++) acc += col[j * m + i] * col[j * m + i];
+        norm2[j] = acc;
+        perm[j] = j;
     }
-    dgesdd_ptr(&jobz, &m, &n, af, &lda, s, uf, &ldu, vf, &ldvt, work, &lwork, iwork, &info);
-    if (info != 0) return NOT_CONVERGED;
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) vh[i * n + j] = vf[i + j * n];
-    if (u != NULL)
-        for (int i = 0; i < m; i++)
-            for (int j = 0; j < m; j++) u[i * m + j] = uf[i + j * m];
+    for (int j = 1; j < n; j++) { /* insertion sort, descending (stable) */
+        int k = perm[j], i = j - 1;
+        while (i >= 0 && norm2[perm[i]] < norm2[k]) {
+            perm[i + 1] = perm[i];
+            i--;
+        }
+        perm[i + 1] = k;
+    }
+    for (int j = 0; j < n; j++) {
+        s[j] = ldexp(sqrt(norm2[perm[j]]), exponent);
+        memcpy(vh + j * n, v + perm[j] * n, sizeof(double) * (size_t)n);
+    }
     return OK;
 }
 
@@ -103,17 +139,15 @@ static int decide(const double *sv, int count, double tol, int *order, double *k
  * singular vectors of its first halves, when c >= 2 (_single._turned). */
 static int turn(int c, double *null) {
     if (c < 2) return OK;
-    double first[6 * 3], sv[3], u[36], vh[9], out[36];
-    for (int i = 0; i < c; i++)
-        for (int j = 0; j < 3; j++) first[i * 3 + j] = null[i * 6 + j];
-    int st = svd(c, 3, first, sv, u, vh);
+    double first_t[3 * 6], sv[6], w[36], out[36];
+    for (int i = 0; i < c; i++) /* the first halves, transposed (3 x c): its right singular vectors are U */
+        for (int j = 0; j < 3; j++) first_t[j * c + i] = null[i * 6 + j];
+    int st = svd(3, c, first_t, sv, w);
     if (st != OK) return st;
-    for (int i = 0; i < (c < 3 ? c : 3); i++)
-        if (!isfinite(sv[i])) return NOT_CONVERGED;
-    for (int i = 0; i < c; i++)
+    for (int i = 0; i < c; i++) /* row i of U^T null: U's column i is w's row i */
         for (int j = 0; j < 6; j++) {
             double acc = 0.0;
-            for (int r = 0; r < c; r++) acc += u[r * c + i] * null[r * 6 + j];
+            for (int r = 0; r < c; r++) acc += w[i * c + r] * null[r * 6 + j];
             out[i * 6 + j] = acc;
         }
     memcpy(null, out, sizeof(double) * (size_t)(c * 6));
@@ -291,7 +325,7 @@ static void release(Buf *bufs, int n) {
  *   screws, poses, constraints, twists: float64 outputs ((K + 1) 6, (K + 1) 16, 6 L 6, 36)
  * Returns (status, reference, closure, leg_order, leg_kept, leg_dropped, n_constraints, plat_order,
  * plat_kept, plat_dropped, rotations) with status 0 ok, 1 the reference path decides (a length scale at
- * the noise rule's edge), 2 LAPACK did not converge, 3 sizes beyond this kernel's (numpy does it). */
+ * the noise rule's edge), 2 the SVD did not converge, 3 sizes beyond this kernel's (numpy does it). */
 static PyObject *run(PyObject *self, PyObject *args) {
     (void)self;
     PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_screws, *o_poses, *o_con, *o_tw;
@@ -299,10 +333,6 @@ static PyObject *run(PyObject *self, PyObject *args) {
     if (!PyArg_ParseTuple(args, "OOOOdOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_screws, &o_poses,
                           &o_con, &o_tw))
         return NULL;
-    if (dgesdd_ptr == NULL) {
-        PyErr_SetString(PyExc_RuntimeError, "storm_core._kernel: set_lapack(capsule) was not called");
-        return NULL;
-    }
     Buf b[9];
     memset(b, 0, sizeof(b));
     PyObject *result = NULL;
@@ -426,7 +456,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
         }
         double sv[6], vh[36];
         int count = kk < 6 ? kk : 6;
-        if ((st = svd(kk, 6, hat, sv, NULL, vh)) != OK ||
+        if ((st = svd(kk, 6, hat, sv, vh)) != OK ||
             (st = decide(sv, count, tol, &leg_order[l], &leg_kept[l], &leg_dropped[l])) != OK) {
             result = Py_BuildValue("(i)", st);
             goto done;
@@ -447,7 +477,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     platform_hat(n_con, con, mat, pc, &plength, &rules);
     memset(mat + 6 * n_con, 0, sizeof(double) * 18);
     int pcount = rows < 6 ? rows : 6;
-    if ((st = svd(rows, 6, mat, psv, NULL, pvh)) != OK ||
+    if ((st = svd(rows, 6, mat, psv, pvh)) != OK ||
         (st = decide(psv, pcount, tol, &p_order, &p_kept, &p_dropped)) != OK) {
         result = Py_BuildValue("(i)", st);
         goto done;
@@ -456,7 +486,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     memcpy(mat2, mat, sizeof(double) * (size_t)(6 * n_con));
     memset(mat2 + 6 * n_con, 0, sizeof(double) * 18);
     for (int i = 0; i < 3; i++) mat2[6 * (n_con + i) + i] = 1.0; /* the couples [0; e_i], halves swapped */
-    if ((st = svd(rows, 6, mat2, sv2, NULL, vh2)) != OK ||
+    if ((st = svd(rows, 6, mat2, sv2, vh2)) != OK ||
         (st = decide(sv2, pcount, tol, &second, &kept2, &dropped2)) != OK) {
         result = Py_BuildValue("(i)", st);
         goto done;
@@ -487,22 +517,31 @@ done:
     return result;
 }
 
-static PyObject *set_lapack(PyObject *self, PyObject *capsule) {
+/* svd(a, m, n, s, vh): the SVD above on the row-major m x n float64 buffer a, into s (n) and vh (n x n);
+ * returns the status (0 ok, 2 not converged). For the tests. */
+static PyObject *svd_py(PyObject *self, PyObject *args) {
     (void)self;
-    if (!PyCapsule_CheckExact(capsule)) {
-        PyErr_SetString(PyExc_TypeError, "storm_core._kernel.set_lapack: expected the dgesdd capsule");
+    PyObject *o_a, *o_s, *o_vh;
+    int m, n;
+    if (!PyArg_ParseTuple(args, "OiiOO", &o_a, &m, &n, &o_s, &o_vh)) return NULL;
+    if (m < 1 || m > MAXR || n < 1 || n > 6) {
+        PyErr_Format(PyExc_ValueError, "storm_core._kernel.svd: shape (%d, %d) outside (1..%d, 1..6)", m, n, MAXR);
         return NULL;
     }
-    void *ptr = PyCapsule_GetPointer(capsule, PyCapsule_GetName(capsule));
-    if (ptr == NULL) return NULL;
-    memcpy(&dgesdd_ptr, &ptr, sizeof(ptr)); /* POSIX: object and function pointers convert */
-    memset(lwork_cache, 0, sizeof(lwork_cache));
-    Py_RETURN_NONE;
+    Buf b[3];
+    memset(b, 0, sizeof(b));
+    PyObject *result = NULL;
+    if (get(o_a, &b[0], 0, 8, (Py_ssize_t)m * n, "a") == 0 && get(o_s, &b[1], 1, 8, n, "s") == 0 &&
+        get(o_vh, &b[2], 1, 8, (Py_ssize_t)n * n, "vh") == 0)
+        result = PyLong_FromLong(svd(m, n, (const double *)b[0].view.buf, (double *)b[1].view.buf,
+                                     (double *)b[2].view.buf));
+    release(b, 3);
+    return result;
 }
 
 static PyMethodDef methods[] = {
     {"run", run, METH_VARARGS, "The lean analysis of one configuration (see storm_core._single)."},
-    {"set_lapack", set_lapack, METH_O, "Use the dgesdd of this capsule (scipy.linalg.cython_lapack)."},
+    {"svd", svd_py, METH_VARARGS, "The kernel's SVD of a row-major matrix (for the tests)."},
     {NULL, NULL, 0, NULL},
 };
 

@@ -5,7 +5,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-def set_lapack(capsule: Any, /) -> None: ...
+def svd(
+    a: npt.NDArray[np.float64], m: int, n: int, s: npt.NDArray[np.float64], vh: npt.NDArray[np.float64], /
+) -> int: ...
 def run(
     sizes: npt.NDArray[np.int64],
     ints: npt.NDArray[np.int64],

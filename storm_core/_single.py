@@ -22,11 +22,12 @@ Mechanisms with sub-loops, methods other than "svd", or a length scale at the ed
 of :func:`storm_core._rank.length_scale` go through the reference path (:func:`single` returns None).
 
 Two implementations of these steps: :func:`single_numpy` (above) and the compiled kernel
-``storm_core/_kernel.c`` (:func:`single_compiled`: the same steps in one C call, LAPACK's ``dgesdd``
-from scipy as numpy calls it; a few µs instead of ~400), built at install time when a C compiler is
-there. :func:`single` takes the kernel when it is installed. Both give the same orders and margins and
-the same systems; where a null space's canonical basis is not unique (two equal singular values of its
-first halves: a pencil of couples, say) the two LAPACK builds may pick different bases of it.
+``storm_core/_kernel.c`` (:func:`single_compiled`: the same steps in one C call, ~30 µs instead of
+~400, with its own SVD, a one-sided Jacobi: :func:`kernel_svd`), built at install time when a C
+compiler is there. :func:`single` takes the kernel when it is installed. Both give the same orders,
+margins and systems; a basis may differ in the signs of its rows and, where a null space's canonical
+basis is not unique (two equal singular values of its first halves: a pencil of couples, say), in the
+choice within it.
 """
 
 from __future__ import annotations
@@ -70,7 +71,6 @@ try:  # the compiled kernel, built at install time when a C compiler is there (s
     from . import _kernel as _KERNEL
 except ImportError:  # pragma: no cover - an install without a C compiler: numpy does it
     _KERNEL = None
-_LAPACK_SET = False
 
 
 def kernel_available() -> bool:
@@ -79,16 +79,21 @@ def kernel_available() -> bool:
 
 
 def _kernel() -> ModuleType:
-    """The compiled kernel, given scipy's ``dgesdd`` (its documented ``cython_lapack`` pointer table) on
-    first use."""
-    global _LAPACK_SET
     assert _KERNEL is not None
-    if not _LAPACK_SET:
-        from scipy.linalg import cython_lapack
-
-        _KERNEL.set_lapack(cython_lapack.__pyx_capi__["dgesdd"])
-        _LAPACK_SET = True
     return _KERNEL
+
+
+def kernel_svd(a: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The compiled kernel's SVD (one-sided Jacobi) of one matrix ``a (m, n)``, ``n ≤ 6``: the singular
+    values ``(n,)`` (descending; the last ``n − m`` zero to rounding when ``m < n``) and ``Vᵀ (n, n)``, as
+    ``np.linalg.svd(a)[1:]`` up to the choice of basis within repeated singular values and signs."""
+    a = np.ascontiguousarray(a, dtype=float)
+    m, n = a.shape
+    s, vh = np.empty(n), np.empty((n, n))
+    if _kernel().svd(a, m, n, s, vh):
+        raise np.linalg.LinAlgError("SVD did not converge")
+    return s, vh
+
 
 _EPS = float(np.finfo(float).eps)
 _EPS4, _EPS8 = 4 * _EPS, 8 * _EPS
@@ -310,8 +315,7 @@ def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Sing
 
 
 def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
-    """:func:`single_numpy` in one call of the compiled kernel (the same steps, in C, with scipy's
-    LAPACK ``dgesdd`` as ``np.linalg.svd`` calls it)."""
+    """:func:`single_numpy` in one call of the compiled kernel (the same steps, in C)."""
     kernel = _kernel()
     k1 = mech.program.n_steps + 1
     n_legs = plan.leg_index.shape[0]

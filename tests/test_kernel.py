@@ -1,0 +1,90 @@
+"""The compiled kernel's own SVD (one-sided Jacobi, storm_core/_kernel.c) against numpy's LAPACK SVD.
+
+The kernel decides every rank of the single-configuration analysis from these singular values and takes
+every null space from these vectors, so they are checked as an SVD: singular values equal to LAPACK's to
+rounding (relative to the largest), ``V`` orthogonal, ``|A v_j| = σ_j``, on random matrices of every shape
+the analysis uses (up to 12 rows here, 6 columns) and on degenerate ones: rank-deficient products, repeated
+rows, repeated singular values (orthogonal matrices), rows at the scale of rounding, zero matrices.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+from storm_core._single import kernel_available, kernel_svd
+
+pytestmark = pytest.mark.skipif(not kernel_available(), reason="storm_core._kernel not built")
+
+_ENTRIES = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
+
+
+def _check(a: np.ndarray) -> None:
+    m, n = a.shape
+    s, vh = kernel_svd(a)
+    ref = np.linalg.svd(a, compute_uv=False)
+    scale = max(float(ref.max(initial=0.0)), 1e-300)
+    k = min(m, n)
+    assert np.all(np.diff(s) <= 0.0), s  # descending
+    np.testing.assert_allclose(s[:k], ref, rtol=0, atol=1e-13 * scale)
+    assert np.all(s[k:] <= 1e-13 * scale)  # m < n: the rest is zero to rounding
+    np.testing.assert_allclose(vh @ vh.T, np.eye(n), rtol=0, atol=1e-13)
+    # |A v_j| = σ_j (A scaled to σ_max = 1 first: numpy's norm squares, which underflows for tiny A)
+    np.testing.assert_allclose(np.linalg.norm((a / scale) @ vh.T, axis=0), s / scale, rtol=0, atol=1e-13)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(1, 12).flatmap(lambda m: st.integers(1, 6).flatmap(
+    lambda n: hnp.arrays(np.float64, (m, n), elements=_ENTRIES))))
+def test_random_matrices(a: np.ndarray) -> None:
+    _check(a)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 12), st.integers(1, 6), st.integers(0, 6), st.integers(0, 2**32 - 1))
+def test_rank_deficient_products(m: int, n: int, r: int, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    r = min(r, m, n)
+    a = rng.standard_normal((m, r)) @ rng.standard_normal((r, n))
+    _check(a)
+    s, vh = kernel_svd(a)
+    # the null space: n - r vectors (rows of vh past the rank) that a maps to zero
+    np.testing.assert_allclose(a @ vh[r:].T, 0.0, atol=1e-12 * max(1.0, float(s[0])))
+
+
+def test_degenerate_matrices() -> None:
+    rng = np.random.default_rng(7)
+    q, _ = np.linalg.qr(rng.standard_normal((6, 6)))
+    row = rng.standard_normal(6)
+    cases = [
+        np.zeros((3, 6)),
+        np.eye(6),
+        q,  # six equal singular values
+        np.tile(row, (5, 1)),  # five copies of one row: rank 1
+        np.vstack([q[:4], 1e-17 * rng.standard_normal((2, 6))]),  # rows at the scale of rounding
+        np.vstack([q[:3], np.zeros((3, 6))]),
+        np.array([[1.0, 0, 0, 0, 0, 0], [1.0, 1e-9, 0, 0, 0, 0]]),  # nearly parallel rows
+        1e-8 * rng.standard_normal((5, 6)),
+        np.zeros((1, 1)),
+    ]
+    for a in cases:
+        _check(a)
+
+
+def test_nearly_parallel_rows_keep_the_small_singular_value() -> None:
+    # [1, 0; 1, d]: σ₁σ₂ = |det| = d, σ₁ ≈ √2, so σ₂ ≈ d/√2: kept to relative accuracy, not to rounding of σ₁
+    d = 1e-9
+    s, _ = kernel_svd(np.array([[1.0, 0.0], [1.0, d]]))
+    assert abs(s[0] * s[1] - d) <= 1e-15 * d * 10
+    assert abs(s[1] - d / np.sqrt(2.0)) <= 1e-6 * d
+
+
+def test_non_finite_entries_raise() -> None:
+    for bad in (np.nan, np.inf):
+        a = np.eye(3)
+        a[1, 2] = bad
+        with pytest.raises(np.linalg.LinAlgError, match="SVD did not converge"):
+            kernel_svd(a)
