@@ -69,15 +69,22 @@ ensure_render_libs() {
 ensure_build_tools() {
   # The compiled kernel (storm_core._kernel, setup.py) needs a C compiler and the headers of the venv's
   # Python. Without them the install still succeeds (the extension is optional) but a test fails.
-  local include debs=()
+  local include deb debs=()
   command -v cc >/dev/null 2>&1 || debs+=(gcc libc6-dev)
   include="$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["include"])')"
   if [[ ! -f "$include/Python.h" ]]; then
     # Debian's python3: its headers are python3.X-dev (python3-dev pulls the matching one).
     debs+=(python3-dev)
   fi
-  if [[ ${#debs[@]} -gt 0 ]]; then
-    apt_install "${debs[@]}" || log "continuing without ${debs[*]}: storm_core._kernel will not be built"
+  if [[ ${#debs[@]} -gt 0 ]] && ! apt_install "${debs[@]}"; then
+    # libc6-dev must match the installed libc6 exactly; a mirror ahead of the image may only resolve
+    # with that version named
+    local libc pinned=()
+    libc="$(dpkg-query -W -f='${Version}' libc6 2>/dev/null || true)"
+    for deb in "${debs[@]}"; do
+      if [[ "$deb" == libc6-dev && -n "$libc" ]]; then pinned+=("libc6-dev=$libc"); else pinned+=("$deb"); fi
+    done
+    apt_install "${pinned[@]}" || log "continuing without ${debs[*]}: storm_core._kernel will not be built"
   fi
 }
 

@@ -120,8 +120,8 @@ def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> 
     """The implementation of the lean path the test runs on: the compiled kernel or numpy."""
     if request.param == "numpy":
         monkeypatch.setattr(_single, "_KERNEL", None)
-    else:
-        assert kernel_available(), "storm_core._kernel is not installed"
+    elif not kernel_available():  # test_the_compiled_kernel_is_installed fails
+        pytest.skip("storm_core._kernel is not installed")
     return str(request.param)
 
 
@@ -253,9 +253,12 @@ def _assert_same_arrays(c: Single, n: Single) -> None:
 LEAN_MODELS = [n for n in library_names() if plan_of(load_mechanism(n)) is not None]
 
 
+_NEEDS_KERNEL = pytest.mark.skipif(not kernel_available(), reason="storm_core._kernel is not installed")
+
+
+@_NEEDS_KERNEL
 @pytest.mark.parametrize("name", LEAN_MODELS)
 def test_kernel_and_numpy_compute_the_same_arrays(name: str) -> None:
-    assert kernel_available()
     m = load_mechanism(name)
     plan = plan_of(m)
     assert plan is not None
@@ -265,6 +268,7 @@ def test_kernel_and_numpy_compute_the_same_arrays(name: str) -> None:
         _assert_same_arrays(c, n)
 
 
+@_NEEDS_KERNEL
 @settings(max_examples=40, deadline=None)
 @given(st.sampled_from(["exechon", "3-rps", "3-upu", "gough-stewart"]),
        st.lists(st.floats(-0.3, 0.3), min_size=8, max_size=8))
@@ -300,7 +304,7 @@ def test_a_leg_at_the_length_noise_edge_takes_the_reference_path() -> None:
     assert plan is not None
     q = np.zeros(m.nq)  # rigid: the only closed configuration
     assert single_numpy(m, plan, q, TOL) is None
-    assert single_compiled(m, plan, q, TOL) is None
+    assert not kernel_available() or single_compiled(m, plan, q, TOL) is None
     a = analyze(m, q)
     assert not isinstance(a.parts, _SingleParts)
     assert (a.dof, a.motion_type, a.redundant_constraints) == (0, "0", 0)
