@@ -1,8 +1,8 @@
 /* storm_core._kernel: the lean single-configuration analysis of storm_core._single in one C call.
  *
  * The same computation as storm_core._single.single_numpy (read that first: this file follows it
- * step by step, with the same formulas in the same order), for one configuration of a mechanism
- * without sub-loops:
+ * step by step, with the same formulas; the tree products run parent first instead of by pointer
+ * doubling), for one configuration of a mechanism without sub-loops:
  *   kinematics   exp(xi^ theta) = [theta, cos, sin, 1] Q per step (Modern Robotics eq. 3.88), the
  *                products along the tree G_k = G_parent(k) E_k, the screws xi_k = Ad(G_parent(k)) xi_k
  *                and the largest closure residual entry (Program.lean, Program._closure_error);
@@ -12,7 +12,8 @@
  *   platform     the same on the stacked leg constraints, and once more with the three couples added
  *                (the rotation count).
  * The SVD is this file's own (one-sided Jacobi: a LAPACK call costs ~6 us on these 6-column matrices,
- * eight of them most of the analysis); tests/test_single_analysis.py checks it against numpy's.
+ * eight of them most of the analysis); tests/test_kernel.py checks it against numpy's, and
+ * tests/test_single_analysis.py the whole against single_numpy and the reference path.
  *
  * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors.
  * No numpy headers: arrays arrive through the buffer protocol (C-contiguous float64 / int64).
@@ -367,11 +368,16 @@ static PyObject *run(PyObject *self, PyObject *args) {
     const double *q = (const double *)b[3].view.buf;
     double *screws = (double *)b[4].view.buf, *g = (double *)b[5].view.buf;
     double *con = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf;
-    for (int i = 0; i <= K; i++)
-        if (coord[i] < 0 || coord[i] >= (nq > 0 ? nq : 1)) {
-            PyErr_SetString(PyExc_ValueError, "storm_core._kernel: a coordinate index is out of range");
-            goto done;
-        }
+    /* the tables come from storm_core._single.plan_of; checked anyway, so that no index reads outside */
+    int bad = 0;
+    for (int i = 0; i <= K; i++) bad |= coord[i] < 0 || coord[i] >= (nq > 0 ? nq : 1);
+    for (int i = 0; i < K; i++) bad |= parent[i] < 0 || parent[i] > K || (parent[i] < K && parent[i] >= i);
+    for (int i = 0; i < 2 * P; i++) bad |= ends[i] < 0 || ends[i] > K;
+    for (int i = 0; i < L * kk; i++) bad |= leg_index[i] < 0 || leg_index[i] > K;
+    if (bad) {
+        PyErr_SetString(PyExc_ValueError, "storm_core._kernel: an index of the tables is out of range");
+        goto done;
+    }
 
     /* kinematics */
     int reference = 1;

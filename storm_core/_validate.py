@@ -18,7 +18,7 @@ def as_float_array(value: object, name: str, last_dim: int | None = None) -> Flo
         raise ValueError(f"{name}: cannot be read as an array of numbers ({exc})") from None
     if last_dim is not None and (arr.ndim == 0 or arr.shape[-1] != last_dim):
         raise ValueError(f"{name}: expected shape (..., {last_dim}), got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         bad = "NaN" if np.any(np.isnan(arr)) else "infinite"
         raise ValueError(f"{name}: contains {bad} coordinates")
     return arr

@@ -88,3 +88,24 @@ def test_non_finite_entries_raise() -> None:
         a[1, 2] = bad
         with pytest.raises(np.linalg.LinAlgError, match="SVD did not converge"):
             kernel_svd(a)
+
+
+def test_tables_out_of_range_are_refused_not_read() -> None:
+    # the kernel checks the plan's indices before it reads through them (no read outside the buffers)
+    from storm_core import load_mechanism
+    from storm_core._single import _kernel, plan_of
+
+    m = load_mechanism("3-rps")
+    plan = plan_of(m)
+    assert plan is not None
+    sizes, ints, reals = plan.kernel_tables
+    k1, n_legs = m.program.n_steps + 1, plan.leg_index.shape[0]
+    out = (np.empty((k1, 6)), np.empty((k1, 4, 4)), np.empty((6 * n_legs, 6)), np.empty((6, 6)))
+    q = np.zeros(m.nq)
+    assert _kernel().run(sizes, ints, reals, q, 1e-9, *out)[0] == 0
+    broken = ints.copy()
+    broken[-1 - n_legs] = 10_000  # the last leg row index
+    with pytest.raises(ValueError, match="out of range"):
+        _kernel().run(sizes, broken, reals, q, 1e-9, *out)
+    with pytest.raises(ValueError, match="expected at least"):
+        _kernel().run(sizes, ints[:5], reals, q, 1e-9, *out)
