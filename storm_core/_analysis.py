@@ -874,13 +874,14 @@ def analyze(
         )
     plan = plan_of(mechanism) if method == "svd" else None
     one = single(mechanism, plan, qq[0], t) if plan is not None else None
-    if plan is None or one is None:  # sub-loops, methods "cofactor" and "exact", a length at noise level
+    if plan is None or one is None:  # methods "cofactor" and "exact"; without the kernel: sub-loops, a
+        # length at noise level
         return _analysis_of_run(mechanism, qq, method, t, space)
     if one.closure > CLOSURE_TOL:
         _refuse(one.closure)
     dof = 6 - one.plat_order
     rotations = one.rotations
-    idle = sum(plan.leg_joints) - sum(one.leg_order)
+    idle = sum(one.leg_idle)
     mobility = dof + idle + plan.carried_dof
     cgk = _cgk_cached(mechanism, space)
     return _assembled(mechanism, qq, method, t, space, dof, rotations,
@@ -1019,14 +1020,15 @@ class _SingleParts(_Parts):
     def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
         one, plan = self.one, self.plan
         rows = one.screws[plan.leg_index[i]]
-        order = one.leg_order[i]
+        if one.subs is not None and plan.leg_subs[i]:  # the joints, then each sub-loop's twist system
+            rows = np.concatenate([rows, *(one.subs[s, : one.sub_order[s]] for s in plan.leg_subs[i])])
         return (
             rows[np.any(rows != 0, axis=1)],
             one.leg_con[i],
-            order,
+            one.leg_order[i],
             one.leg_kept[i],
             one.leg_dropped[i],
-            plan.leg_joints[i] - order,
+            one.leg_idle[i],
         )
 
 

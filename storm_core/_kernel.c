@@ -2,13 +2,17 @@
  *
  * The same computation as storm_core._single.single_numpy (read that first: this file follows it
  * step by step, with the same formulas; the tree products run parent first instead of by pointer
- * doubling), for one configuration of a mechanism without sub-loops:
+ * doubling), for one configuration, and goes further: sub-loops too.
  *   kinematics   exp(xi^ theta) = [theta, cos, sin, 1] Q per step (Modern Robotics eq. 3.88), the
  *                products along the tree G_k = G_parent(k) E_k, the screws xi_k = Ad(G_parent(k)) xi_k
  *                and the largest closure residual entry (Program.lean, Program._closure_error);
- *   legs         one normalization per leg (storm_core._rank: centre, length scale, unit rows with the
- *                halves swapped), the SVD (one-sided Jacobi, below), the rank decision, the
- *                null space turned by canonical_null's rule, mapped back to unit screws (_restored);
+ *   sub-loops    each branch's reciprocal, then the reciprocal of their span: the intersection of
+ *                the branch twist systems (storm_core._analysis._run; the Delta's parallelograms);
+ *   legs         the reciprocal of the joint screws and sub-loop twists: normalized (storm_core._rank:
+ *                centre, length scale, unit rows with the halves swapped, by the general rule of
+ *                _single._platform_hat: length_scale itself, so nothing is handed back), the SVD
+ *                (one-sided Jacobi, below), the rank decision, the null space turned by canonical_null's
+ *                rule, mapped back to unit screws (_restored);
  *   platform     the same on the stacked leg constraints, and once more with the three couples added
  *                (the rotation count).
  * The SVD is this file's own (one-sided Jacobi: a LAPACK call costs ~6 us on these 6-column matrices,
@@ -27,9 +31,10 @@
 #define MAXK 512    /* most joint steps */
 #define MAXL 32     /* most legs */
 #define MAXP 64     /* most closures */
+#define MAXS 64     /* most sub-loops, most sub-loop branches */
 #define EPS 2.220446049250313e-16
 
-enum { OK = 0, FALLBACK = 1, NOT_CONVERGED = 2, TOO_LARGE = 3 };
+enum { OK = 0, NOT_CONVERGED = 2, TOO_LARGE = 3 };
 
 typedef struct {
     double hat_zero, length_noise, absolute_length_noise;
@@ -255,6 +260,29 @@ static void platform_hat(int n, const double *rows, double *hat, double *centre,
     *length = len;
 }
 
+/* The reciprocal system of the n rows (n x 6, zero rows allowed; none: the 0-system) as _recip does it
+ * with method "svd": normalized (platform_hat), decomposed, the order decided, the null space turned
+ * and mapped back; out (6 x 6) gets its 6 - order unit screws, then zero rows. */
+static int reciprocal(int n, const double *rows, double tol, const Rules *rules, int *order, double *kept,
+                      double *dropped, double *out) {
+    static const double zero_row[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (n > MAXR) return TOO_LARGE;
+    if (n == 0) { /* as one zero row */
+        rows = zero_row;
+        n = 1;
+    }
+    double hat[MAXR * 6], c[3], len, sv[6], vh[36];
+    int st;
+    platform_hat(n, rows, hat, c, &len, rules);
+    if ((st = svd(n, 6, hat, sv, vh)) != OK || (st = decide(sv, n < 6 ? n : 6, tol, order, kept, dropped)) != OK)
+        return st;
+    int nc = 6 - *order;
+    if ((st = turn(nc, vh + 6 * *order)) != OK) return st;
+    restore(nc, vh + 6 * *order, c, len, rules, out);
+    memset(out + 6 * nc, 0, sizeof(double) * (size_t)(6 * (6 - nc)));
+    return OK;
+}
+
 /* -------------------------------------------------------------------------------------- kinematics */
 
 static void matmul4(const double *a, const double *b, double *out) {
@@ -316,64 +344,79 @@ static void release(Buf *bufs, int n) {
 
 /* ------------------------------------------------------------------------------------------- entry */
 
-/* run(sizes, ints, reals, q, tol, screws, poses, constraints, twists)
- *   sizes  int64 [K, P, L, k, nq]
- *   ints   int64 coord (K + 1) | parent (K; base = K) | closure ends (2P; base = K) | leg_index (L k)
- *                | n_finite (L)
- *   reals  float64 Q ((K + 1) 64) | screws at the reference (6K) | centre (3) | finite (L k)
- *                | weight (L k) | rules [HAT_ZERO, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE]
+/* run(sizes, ints, reals, q, tol, screws, poses, constraints, twists, subs)
+ *   sizes  int64 [K, P, L, k, nq, NB, NS, NBS, NSB, NLS]
+ *   ints   int64 coord (K + 1) | parent (K; base = K) | closure ends (2P; base = K)
+ *                | leg joint rows (L k, padded with K) | branch offsets (NB + 1) | branch steps (NBS)
+ *                | sub-loop offsets (NS + 1) | sub-loop branches (NSB) | leg offsets (L + 1)
+ *                | leg sub-loops (NLS)
+ *   reals  float64 Q ((K + 1) 64) | screws at the reference (6K) | centre (3)
+ *                | rules [HAT_ZERO, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE]
  *   q      float64 (nq)
- *   screws, poses, constraints, twists: float64 outputs ((K + 1) 6, (K + 1) 16, 6 L 6, 36)
- * Returns (status, reference, closure, leg_order, leg_kept, leg_dropped, n_constraints, plat_order,
- * plat_kept, plat_dropped, rotations) with status 0 ok, 1 the reference path decides (a length scale at
- * the noise rule's edge), 2 the SVD did not converge, 3 sizes beyond this kernel's (numpy does it). */
+ *   screws, poses, constraints, twists, subs: float64 outputs ((K + 1) 6, (K + 1) 16, 6 L 6, 36,
+ *          36 max(NS, 1): each sub-loop's twist system, the intersection of its branches')
+ * Returns (status, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, n_constraints,
+ * plat_order, plat_kept, plat_dropped, rotations) with status 0 ok, 2 the SVD did not converge, 3 sizes
+ * beyond this kernel's (numpy or the reference path does it). */
 static PyObject *run(PyObject *self, PyObject *args) {
     (void)self;
-    PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_screws, *o_poses, *o_con, *o_tw;
+    PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_screws, *o_poses, *o_con, *o_tw, *o_subs;
     double tol;
-    if (!PyArg_ParseTuple(args, "OOOOdOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_screws, &o_poses,
-                          &o_con, &o_tw))
+    if (!PyArg_ParseTuple(args, "OOOOdOOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_screws, &o_poses,
+                          &o_con, &o_tw, &o_subs))
         return NULL;
-    Buf b[9];
+    Buf b[10];
     memset(b, 0, sizeof(b));
     PyObject *result = NULL;
-    if (get(o_sizes, &b[0], 0, 8, 5, "sizes") != 0) goto done;
+    if (get(o_sizes, &b[0], 0, 8, 10, "sizes") != 0) goto done;
     const long long *sizes = (const long long *)b[0].view.buf;
     int K = (int)sizes[0], P = (int)sizes[1], L = (int)sizes[2], kk = (int)sizes[3], nq = (int)sizes[4];
+    int NB = (int)sizes[5], NS = (int)sizes[6], NBS = (int)sizes[7], NSB = (int)sizes[8], NLS = (int)sizes[9];
     if (K < 0 || K > MAXK || P < 0 || P > MAXP || L < 1 || L > MAXL || kk < 1 || kk > MAXR ||
-        6 * L + 3 > MAXR) {
+        6 * L + 3 > MAXR || NB < 0 || NB > MAXS || NS < 0 || NS > MAXS || NBS < 0 || NBS > 8 * MAXK || NSB < 0 ||
+        NSB > MAXS || NLS < 0 || NLS > MAXS) {
         result = Py_BuildValue("(i)", TOO_LARGE);
         goto done;
     }
-    if (get(o_ints, &b[1], 0, 8, (K + 1) + K + 2 * P + L * kk + L, "ints") != 0) goto done;
-    if (get(o_reals, &b[2], 0, 8, (K + 1) * 64 + 6 * K + 3 + 2 * L * kk + 3, "reals") != 0) goto done;
+    Py_ssize_t n_ints = (K + 1) + K + 2 * P + L * kk + (NB + 1) + NBS + (NS + 1) + NSB + (L + 1) + NLS;
+    if (get(o_ints, &b[1], 0, 8, n_ints, "ints") != 0) goto done;
+    if (get(o_reals, &b[2], 0, 8, (K + 1) * 64 + 6 * K + 3 + 3, "reals") != 0) goto done;
     if (get(o_q, &b[3], 0, 8, nq, "q") != 0) goto done;
     if (get(o_screws, &b[4], 1, 8, (K + 1) * 6, "screws") != 0) goto done;
     if (get(o_poses, &b[5], 1, 8, (K + 1) * 16, "poses") != 0) goto done;
     if (get(o_con, &b[6], 1, 8, 36 * L, "constraints") != 0) goto done;
     if (get(o_tw, &b[7], 1, 8, 36, "twists") != 0) goto done;
+    if (get(o_subs, &b[8], 1, 8, 36 * (NS > 1 ? NS : 1), "subs") != 0) goto done;
 
     const long long *coord = (const long long *)b[1].view.buf;
     const long long *parent = coord + (K + 1);
     const long long *ends = parent + K;
     const long long *leg_index = ends + 2 * P;
-    const long long *n_finite = leg_index + L * kk;
+    const long long *branch_off = leg_index + L * kk, *branch_steps = branch_off + NB + 1;
+    const long long *sub_off = branch_steps + NBS, *sub_branches = sub_off + NS + 1;
+    const long long *leg_off = sub_branches + NSB, *leg_subs = leg_off + L + 1;
     const double *table = (const double *)b[2].view.buf;
     const double *screws0 = table + (K + 1) * 64;
     const double *centre0 = screws0 + 6 * K;
-    const double *finite = centre0 + 3;
-    const double *weight = finite + L * kk;
-    const double *rv = weight + L * kk;
+    const double *rv = centre0 + 3;
     Rules rules = {rv[0], rv[1], rv[2]};
     const double *q = (const double *)b[3].view.buf;
     double *screws = (double *)b[4].view.buf, *g = (double *)b[5].view.buf;
-    double *con = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf;
+    double *con = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf, *subs = (double *)b[8].view.buf;
     /* the tables come from storm_core._single.plan_of; checked anyway, so that no index reads outside */
     int bad = 0;
     for (int i = 0; i <= K; i++) bad |= coord[i] < 0 || coord[i] >= (nq > 0 ? nq : 1);
     for (int i = 0; i < K; i++) bad |= parent[i] < 0 || parent[i] > K || (parent[i] < K && parent[i] >= i);
     for (int i = 0; i < 2 * P; i++) bad |= ends[i] < 0 || ends[i] > K;
     for (int i = 0; i < L * kk; i++) bad |= leg_index[i] < 0 || leg_index[i] > K;
+    bad |= branch_off[0] != 0 || branch_off[NB] != NBS || sub_off[0] != 0 || sub_off[NS] != NSB || leg_off[0] != 0 ||
+           leg_off[L] != NLS;
+    for (int i = 0; i < NB; i++) bad |= branch_off[i + 1] < branch_off[i] || branch_off[i + 1] - branch_off[i] > MAXR;
+    for (int i = 0; i < NS; i++) bad |= sub_off[i + 1] < sub_off[i] || 6 * (sub_off[i + 1] - sub_off[i]) > MAXR;
+    for (int i = 0; i < L; i++) bad |= leg_off[i + 1] < leg_off[i] || kk + 6 * (leg_off[i + 1] - leg_off[i]) > MAXR;
+    for (int i = 0; i < NBS; i++) bad |= branch_steps[i] < 0 || branch_steps[i] >= K;
+    for (int i = 0; i < NSB; i++) bad |= sub_branches[i] < 0 || sub_branches[i] >= NB;
+    for (int i = 0; i < NLS; i++) bad |= leg_subs[i] < 0 || leg_subs[i] >= NS;
     if (bad) {
         PyErr_SetString(PyExc_ValueError, "storm_core._kernel: an index of the tables is out of range");
         goto done;
@@ -420,70 +463,68 @@ static PyObject *run(PyObject *self, PyObject *args) {
     }
     for (int j = 0; j < 6; j++) screws[6 * K + j] = 0.0;
 
-    /* legs */
-    int leg_order[MAXL], n_con = 0, st;
-    double leg_kept[MAXL], leg_dropped[MAXL];
-    for (int l = 0; l < L; l++) {
-        const long long *idx = leg_index + l * kk;
-        const double *wl = weight + l * kk, *fl = finite + l * kk;
-        double c[3] = {0.0, 0.0, 0.0}, shifted[MAXR * 3], mm[MAXR], hat[MAXR * 6];
-        for (int j = 0; j < kk; j++) {
-            const double *x = screws + 6 * idx[j];
-            c[0] += wl[j] * (x[1] * x[5] - x[2] * x[4]);
-            c[1] += wl[j] * (x[2] * x[3] - x[0] * x[5]);
-            c[2] += wl[j] * (x[0] * x[4] - x[1] * x[3]);
-        }
-        double length2 = 0.0;
-        for (int j = 0; j < kk; j++) {
-            const double *x = screws + 6 * idx[j];
-            double *h = shifted + 3 * j;
-            h[0] = x[3] - (c[1] * x[2] - c[2] * x[1]);
-            h[1] = x[4] - (c[2] * x[0] - c[0] * x[2]);
-            h[2] = x[5] - (c[0] * x[1] - c[1] * x[0]);
-            mm[j] = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
-            length2 += wl[j] * mm[j];
-        }
-        double bound = sqrt((double)n_finite[l] * length2) + sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-        bound *= bound;
-        if (!(length2 > bound * rules.length_noise * rules.length_noise &&
-              length2 > rules.absolute_length_noise * rules.absolute_length_noise) || bound > 1e20) {
-            result = Py_BuildValue("(i)", FALLBACK);
+    /* sub-loops: the intersection of the branch twist systems, the reciprocal of the span of their
+     * reciprocals (_run) */
+    int st, sub_order[MAXS], branch_rank[MAXS];
+    double kept_unused, dropped_unused, rows[MAXR * 6], brows[MAXS * 36];
+    for (int i = 0; i < NB; i++) {
+        int n = (int)(branch_off[i + 1] - branch_off[i]);
+        for (int j = 0; j < n; j++) memcpy(rows + 6 * j, screws + 6 * branch_steps[branch_off[i] + j], sizeof(double) * 6);
+        if ((st = reciprocal(n, rows, tol, &rules, &branch_rank[i], &kept_unused, &dropped_unused, brows + 36 * i)) !=
+            OK) {
+            result = Py_BuildValue("(i)", st);
             goto done;
         }
-        double len = sqrt(length2), inv_length = 1.0 / len;
-        for (int j = 0; j < kk; j++) {
-            const double *x = screws + 6 * idx[j];
-            double norm2 = mm[j] * (inv_length * inv_length) + fl[j];
-            double scale = 1.0 / sqrt(norm2 > 1e-300 ? norm2 : 1e-300), sl = scale * inv_length;
-            for (int r = 0; r < 3; r++) {
-                hat[6 * j + r] = shifted[3 * j + r] * sl;
-                hat[6 * j + 3 + r] = x[r] * scale;
+    }
+    for (int i = 0; i < NS; i++) {
+        int n = 0, wrench_order;
+        for (long long j = sub_off[i]; j < sub_off[i + 1]; j++, n += 6)
+            memcpy(rows + 6 * n, brows + 36 * sub_branches[j], sizeof(double) * 36);
+        if ((st = reciprocal(n, rows, tol, &rules, &wrench_order, &kept_unused, &dropped_unused, subs + 36 * i)) != OK) {
+            result = Py_BuildValue("(i)", st);
+            goto done;
+        }
+        sub_order[i] = 6 - wrench_order;
+    }
+
+    /* legs: the joint screws and the sub-loop twist systems -> the constraint wrenches */
+    int leg_order[MAXL], leg_idle[MAXL], n_con = 0;
+    double leg_kept[MAXL], leg_dropped[MAXL], out6[36];
+    for (int l = 0; l < L; l++) {
+        int n = 0, freedoms = 0;
+        for (int j = 0; j < kk; j++, n++) {
+            long long row = leg_index[l * kk + j];
+            freedoms += row < K;
+            memcpy(rows + 6 * n, screws + 6 * row, sizeof(double) * 6);
+        }
+        for (long long j = leg_off[l]; j < leg_off[l + 1]; j++) {
+            long long sub = leg_subs[j];
+            memcpy(rows + 6 * n, subs + 36 * sub, sizeof(double) * 36);
+            n += 6;
+            freedoms += sub_order[sub];
+            for (long long bj = sub_off[sub]; bj < sub_off[sub + 1]; bj++) {
+                long long br = sub_branches[bj];
+                freedoms += (int)(branch_off[br + 1] - branch_off[br]) - branch_rank[br];
             }
         }
-        double sv[6], vh[36];
-        int count = kk < 6 ? kk : 6;
-        if ((st = svd(kk, 6, hat, sv, vh)) != OK ||
-            (st = decide(sv, count, tol, &leg_order[l], &leg_kept[l], &leg_dropped[l])) != OK) {
+        if ((st = reciprocal(n, rows, tol, &rules, &leg_order[l], &leg_kept[l], &leg_dropped[l], out6)) != OK) {
             result = Py_BuildValue("(i)", st);
             goto done;
         }
         int nc = 6 - leg_order[l];
-        if ((st = turn(nc, vh + 6 * leg_order[l])) != OK) {
-            result = Py_BuildValue("(i)", st);
-            goto done;
-        }
-        restore(nc, vh + 6 * leg_order[l], c, len, &rules, con + 6 * n_con);
+        memcpy(con + 6 * n_con, out6, sizeof(double) * (size_t)(6 * nc));
         n_con += nc;
+        leg_idle[l] = freedoms - leg_order[l];
     }
 
     /* platform: the span of the leg constraints, then with the three couples (rotations) */
     double pc[3], plength, mat[MAXR * 6], psv[6], pvh[36];
-    int rows = n_con + 3, p_order, second;
+    int prows = n_con + 3, p_order, second;
     double p_kept, p_dropped, kept2, dropped2;
     platform_hat(n_con, con, mat, pc, &plength, &rules);
     memset(mat + 6 * n_con, 0, sizeof(double) * 18);
-    int pcount = rows < 6 ? rows : 6;
-    if ((st = svd(rows, 6, mat, psv, pvh)) != OK ||
+    int pcount = prows < 6 ? prows : 6;
+    if ((st = svd(prows, 6, mat, psv, pvh)) != OK ||
         (st = decide(psv, pcount, tol, &p_order, &p_kept, &p_dropped)) != OK) {
         result = Py_BuildValue("(i)", st);
         goto done;
@@ -492,7 +533,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     memcpy(mat2, mat, sizeof(double) * (size_t)(6 * n_con));
     memset(mat2 + 6 * n_con, 0, sizeof(double) * 18);
     for (int i = 0; i < 3; i++) mat2[6 * (n_con + i) + i] = 1.0; /* the couples [0; e_i], halves swapped */
-    if ((st = svd(rows, 6, mat2, sv2, vh2)) != OK ||
+    if ((st = svd(prows, 6, mat2, sv2, vh2)) != OK ||
         (st = decide(sv2, pcount, tol, &second, &kept2, &dropped2)) != OK) {
         result = Py_BuildValue("(i)", st);
         goto done;
@@ -504,22 +545,27 @@ static PyObject *run(PyObject *self, PyObject *args) {
     }
     restore(nt, pvh + 6 * p_order, pc, plength, &rules, tw);
 
-    PyObject *orders = PyTuple_New(L), *kept = PyTuple_New(L), *dropped = PyTuple_New(L);
-    if (orders == NULL || kept == NULL || dropped == NULL) {
+    PyObject *orders = PyTuple_New(L), *kept = PyTuple_New(L), *dropped = PyTuple_New(L), *idle = PyTuple_New(L);
+    PyObject *sub_orders = PyTuple_New(NS);
+    if (orders == NULL || kept == NULL || dropped == NULL || idle == NULL || sub_orders == NULL) {
         Py_XDECREF(orders);
         Py_XDECREF(kept);
         Py_XDECREF(dropped);
+        Py_XDECREF(idle);
+        Py_XDECREF(sub_orders);
         goto done;
     }
     for (int l = 0; l < L; l++) {
         PyTuple_SET_ITEM(orders, l, PyLong_FromLong(leg_order[l]));
         PyTuple_SET_ITEM(kept, l, PyFloat_FromDouble(leg_kept[l]));
         PyTuple_SET_ITEM(dropped, l, PyFloat_FromDouble(leg_dropped[l]));
+        PyTuple_SET_ITEM(idle, l, PyLong_FromLong(leg_idle[l]));
     }
-    result = Py_BuildValue("(iOdNNNiiddi)", OK, reference ? Py_True : Py_False, closure, orders, kept, dropped,
-                           n_con, p_order, p_kept, p_dropped, second - p_order);
+    for (int i = 0; i < NS; i++) PyTuple_SET_ITEM(sub_orders, i, PyLong_FromLong(sub_order[i]));
+    result = Py_BuildValue("(iOdNNNNNiiddi)", OK, reference ? Py_True : Py_False, closure, orders, kept, dropped, idle,
+                           sub_orders, n_con, p_order, p_kept, p_dropped, second - p_order);
 done:
-    release(b, 9);
+    release(b, 10);
     return result;
 }
 

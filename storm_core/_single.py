@@ -18,8 +18,9 @@ is what counts:
 * no per-system Python objects: :class:`Single` holds arrays and numbers, the analysis builds legs,
   points and descriptions on first access.
 
-Mechanisms with sub-loops, methods other than "svd", or a length scale at the edge of the noise rule
-of :func:`storm_core._rank.length_scale` go through the reference path (:func:`single` returns None).
+Methods other than "svd" go through the reference path, and so do, in this numpy implementation,
+mechanisms with sub-loops and a leg length scale at the edge of the noise rule of
+:func:`storm_core._rank.length_scale` (:func:`single_numpy` returns None).
 
 Two implementations of these steps: :func:`single_numpy` (above) and the compiled kernel
 ``storm_core/_kernel.c`` (:func:`single_compiled`: the same steps in one C call, ~30 µs instead of
@@ -115,10 +116,14 @@ def _svd(a: FloatArray) -> tuple[FloatArray, FloatArray]:
 class SinglePlan:
     """Per-mechanism tables of :func:`single` (cached on the mechanism's program).
 
-    ``leg_index (L, k)``: rows of ``[screws | zero row]`` forming each leg's twist system (padded with
-    the zero row, as the reference's gather); ``finite (L, k)``: 1 for the screws of finite pitch
-    (``|ω| = 1``), 0 for prismatic screws and padding; ``weight``: ``finite`` divided by the number of
-    finite rows of the leg (the means of the normalization); ``n_finite``, ``leg_joints``: per leg.
+    ``leg_index (L, k)``: rows of ``[screws | zero row]`` of each leg's joints (padded with the zero
+    row, as the reference's gather; with the sub-loops' twist systems, the leg's twist system);
+    ``finite (L, k)``: 1 for the screws of finite pitch (``|ω| = 1``), 0 for prismatic screws and
+    padding; ``weight``: ``finite`` divided by the number of finite rows of the leg (the means of the
+    normalization); ``n_finite``, ``leg_joints``: per leg; ``kernel_tables``: the tables of
+    :mod:`storm_core._kernel` (sizes, integers, reals: see ``run`` in ``_kernel.c``); ``subloops``: the
+    mechanism has sub-loops (only the kernel does those); ``leg_subs``: each leg's sub-loops (indices
+    into ``Single.subs``).
     """
 
     leg_index: IntArray
@@ -128,11 +133,14 @@ class SinglePlan:
     leg_joints: tuple[int, ...]
     carried_dof: int
     kernel_tables: tuple[IntArray, IntArray, FloatArray]
+    subloops: bool
+    leg_subs: tuple[tuple[int, ...], ...]
 
 
 def plan_of(mech: Mechanism) -> SinglePlan | None:
-    """The plan of ``mech``, or None when the lean path does not apply (sub-loops, a leg without joints,
-    a screw that is not a unit twist)."""
+    """The plan of ``mech``, or None when the lean path does not apply (a leg with neither joints nor
+    sub-loops, a screw that is not a unit twist). Mechanisms with sub-loops get a plan for the compiled
+    kernel only (``SinglePlan.subloops``)."""
     prog = mech.program
     memo = prog.memo
     if "single" in memo:
@@ -142,12 +150,19 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
     plans = mech.leg_plans
     w = np.linalg.norm(prog.screws[:, :3], axis=1) if prog.n_steps else np.zeros(0)
     unit = bool(np.all((np.abs(w - 1.0) < 1e-12) | (w == 0.0)))
-    if plans and unit and not any(p.subloops for p in plans) and all(p.joints for p in plans):
-        index = mech.gather_plan.legs[: len(plans)]
+    if plans and unit and all(p.joints or p.subloops for p in plans):
+        k = prog.n_steps
+        width = max(max(len(p.joints) for p in plans), 1)
+        index = np.array([list(p.joints) + [k] * (width - len(p.joints)) for p in plans], np.int64)
         ext = np.append(w, 0.0)
         finite = (ext[index] > 0.0).astype(float)
         n_finite = finite.sum(axis=1)
         weight = finite / np.maximum(n_finite, 1.0)[:, None]
+        leg_subs: list[tuple[int, ...]] = []
+        count = 0
+        for p in plans:
+            leg_subs.append(tuple(range(count, count + len(p.subloops))))
+            count += len(p.subloops)
         plan = SinglePlan(
             index,
             finite,
@@ -155,26 +170,44 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
             tuple(int(x) for x in n_finite),
             tuple(len(p.joints) for p in plans),
             sum(j.dof for j in mech.carried),
-            _kernel_tables(mech, index, finite, weight, n_finite),
+            _kernel_tables(mech, index),
+            count > 0,
+            tuple(leg_subs),
         )
     memo["single"] = plan
     return plan
 
 
-def _kernel_tables(mech: Mechanism, index: IntArray, finite: FloatArray, weight: FloatArray,
-                   n_finite: FloatArray) -> tuple[IntArray, IntArray, FloatArray]:
-    """The tables of ``_kernel.run``: sizes ``[K, P, L, k, nq]``; integers: the coordinate of each exponential
-    (base row last), the parents, the closure ends (base: K), the leg rows, the finite rows per leg;
-    reals: ``Q``, the reference screws, the closure centre, ``finite``, ``weight`` and the cleaning rules
-    (``HAT_ZERO``, ``LENGTH_NOISE``, ``ABSOLUTE_LENGTH_NOISE``: stated once, in storm_core._rank)."""
+def _kernel_tables(mech: Mechanism, index: IntArray) -> tuple[IntArray, IntArray, FloatArray]:
+    """The tables of ``_kernel.run`` (see ``run`` in ``_kernel.c``): sizes; integers: the coordinate of
+    each exponential (base row last), the parents, the closure ends (base: K), the legs' joint rows, the
+    sub-loop branches' steps, the sub-loops' branches and the legs' sub-loops (offsets, then values);
+    reals: ``Q``, the reference screws, the closure centre and the cleaning rules (``HAT_ZERO``,
+    ``LENGTH_NOISE``, ``ABSOLUTE_LENGTH_NOISE``: stated once, in storm_core._rank)."""
     prog = mech.program
     table, coord, _, _, par, _ = prog._lean_plan
     ends = prog._closure_ends
-    sizes = np.array([prog.n_steps, ends.shape[0], index.shape[0], index.shape[1], mech.nq], np.int64)
-    ints = np.concatenate([coord, par, ends.ravel(), index.ravel(), n_finite]).astype(np.int64)
-    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre, finite.ravel(), weight.ravel(),
+    branches: list[list[int]] = []
+    sub_branches: list[list[int]] = []
+    leg_subs: list[list[int]] = []
+    for p in mech.leg_plans:
+        leg_subs.append([])
+        for sub in p.subloops:
+            leg_subs[-1].append(len(sub_branches))
+            sub_branches.append(list(range(len(branches), len(branches) + len(sub))))
+            branches.extend(list(b) for b in sub)
+
+    def csr(groups: list[list[int]]) -> tuple[IntArray, IntArray]:
+        offsets = np.cumsum([0] + [len(g) for g in groups]).astype(np.int64)
+        return offsets, np.array([x for g in groups for x in g], np.int64)
+
+    parts = [csr(branches), csr(sub_branches), csr(leg_subs)]
+    sizes = np.array([prog.n_steps, ends.shape[0], index.shape[0], index.shape[1], mech.nq, len(branches),
+                      len(sub_branches), parts[0][1].size, parts[1][1].size, parts[2][1].size], np.int64)
+    ints = np.concatenate([coord, par, ends.ravel(), index.ravel(), *(a for pair in parts for a in pair)])
+    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre,
                             [HAT_ZERO, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE]])
-    return sizes, np.ascontiguousarray(ints), np.ascontiguousarray(reals, dtype=float)
+    return sizes, np.ascontiguousarray(ints, dtype=np.int64), np.ascontiguousarray(reals, dtype=float)
 
 
 @dataclass(frozen=True)
@@ -186,7 +219,8 @@ class Single:
     leg: ``leg_order``, ``leg_kept``, ``leg_dropped``, ``leg_con`` (its ``6 − order`` constraint wrenches,
     unit screws, ``(6 − order, 6)``); the platform: ``plat_order`` (order of the constraint span) with its
     margins, ``plat_twists (dof, 6)``, ``plat_con (C, 6)`` (the leg constraint wrenches stacked),
-    ``rotations``.
+    ``rotations``; ``leg_idle`` (idle freedoms per leg); with sub-loops, ``subs (S, 6, 6)`` their twist
+    systems (the first ``sub_order[s]`` rows of ``subs[s]``).
     """
 
     screws: FloatArray
@@ -202,6 +236,9 @@ class Single:
     plat_twists: FloatArray
     plat_con: FloatArray
     rotations: int
+    leg_idle: tuple[int, ...]
+    subs: FloatArray | None = None
+    sub_order: tuple[int, ...] = ()
 
 
 def _decide(sv: list[float], tol: float) -> tuple[int, float, float]:
@@ -308,9 +345,10 @@ def _platform_hat(rows: list[list[float]]) -> tuple[list[list[float]], tuple[flo
 
 def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
     """The analysis arrays of ``mech`` at ``q (nq,)`` (see :func:`single_numpy`): by the compiled kernel
-    (:mod:`storm_core._kernel`) when it is installed, else by numpy."""
+    (:mod:`storm_core._kernel`) when it is installed, else by numpy (None with sub-loops: the reference
+    path does those)."""
     if _KERNEL is None:
-        return single_numpy(mech, plan, q, tol)
+        return None if plan.subloops else single_numpy(mech, plan, q, tol)
     return single_compiled(mech, plan, q, tol)
 
 
@@ -324,16 +362,17 @@ def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
     con = np.empty((6 * n_legs, 6))
     twists = np.empty((6, 6))
     sizes, ints, reals = plan.kernel_tables
+    subs = np.empty((max(int(sizes[6]), 1), 6, 6))
     qc = np.ascontiguousarray(q, dtype=float)
-    out = kernel.run(sizes, ints, reals, qc, tol, screws, poses, con, twists)
+    out = kernel.run(sizes, ints, reals, qc, tol, screws, poses, con, twists, subs)
     status = out[0]
     if status:
         if status == 2:
             raise np.linalg.LinAlgError("SVD did not converge")
-        if status == 3:  # more legs, rows or steps than the kernel's fixed buffers
-            return single_numpy(mech, plan, q, tol)
-        return None
-    _, reference, closure, leg_order, leg_kept, leg_dropped, n_con, p_order, p_kept, p_dropped, rot = out
+        # more legs, rows or steps than the kernel's fixed buffers
+        return None if plan.subloops else single_numpy(mech, plan, q, tol)
+    (_, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, n_con, p_order, p_kept,
+     p_dropped, rot) = out
     cons = []
     start = 0
     for order in leg_order:
@@ -353,13 +392,18 @@ def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
         twists[: 6 - p_order],
         con[:n_con],
         rot,
+        leg_idle,
+        subs if plan.subloops else None,
+        sub_order,
     )
 
 
 def single_numpy(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
     """The analysis arrays of ``mech`` at ``q (nq,)`` (no locked systems, no end effector: those are
     computed on first access by the reference path), or None when a leg's length scale is at the edge
-    of the noise rule (the reference path decides those)."""
+    of the noise rule or the mechanism has sub-loops (the reference path decides those)."""
+    if plan.subloops:
+        return None
     prog = mech.program
     poses: FloatArray | None
     if q.any():
@@ -429,4 +473,5 @@ def single_numpy(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -
         np.array(plat).reshape(-1, 6),
         np.array(con_rows).reshape(-1, 6),
         rotations,
+        tuple(j - o for j, o in zip(plan.leg_joints, leg_order, strict=True)),
     )

@@ -100,11 +100,13 @@ def test_tables_out_of_range_are_refused_not_read() -> None:
     assert plan is not None
     sizes, ints, reals = plan.kernel_tables
     k1, n_legs = m.program.n_steps + 1, plan.leg_index.shape[0]
-    out = (np.empty((k1, 6)), np.empty((k1, 4, 4)), np.empty((6 * n_legs, 6)), np.empty((6, 6)))
+    out = (np.empty((k1, 6)), np.empty((k1, 4, 4)), np.empty((6 * n_legs, 6)), np.empty((6, 6)),
+           np.empty((1, 6, 6)))
     q = np.zeros(m.nq)
     assert _kernel().run(sizes, ints, reals, q, 1e-9, *out)[0] == 0
     broken = ints.copy()
-    broken[-1 - n_legs] = 10_000  # the last leg row index
+    # the last leg row (after it: the branch offsets, the sub-loop offsets, the leg offsets)
+    broken[-(n_legs + 1) - 2 - 1] = 10_000
     with pytest.raises(ValueError, match="out of range"):
         _kernel().run(sizes, broken, reals, q, 1e-9, *out)
     with pytest.raises(ValueError, match="expected at least"):

@@ -152,14 +152,17 @@ def _non_unique_leg_bases(ref: Analysis) -> bool:
 @pytest.mark.parametrize("name", library_names())
 def test_lean_path_equals_the_reference_on_every_model(name: str, backend: str) -> None:
     m = load_mechanism(name)
-    lean = plan_of(m) is not None
-    # the lean path covers every model without sub-loops (sub-loops take the reference path)
-    assert lean == (not any(p.subloops for p in m.leg_plans))
+    assert plan_of(m) is not None  # every library model has a lean plan
+    # the kernel covers every model, numpy those without sub-loops (the others take the reference path)
+    lean = backend == "compiled" or not any(p.subloops for p in m.leg_plans)
     for q in _configurations(m, 5, 11):
         one = analyze(m, q)
         assert isinstance(one.parts, _SingleParts) == lean
         ref = _reference(m, q)
-        _assert_same(one, ref, plat_margins=not _non_unique_leg_bases(ref))
+        unique = not _non_unique_leg_bases(ref)
+        # a readable description of a system is read off its basis: where the canonical basis is not
+        # unique, the kernel's SVD and LAPACK may describe the same system differently
+        _assert_same(one, ref, plat_margins=unique, texts=unique or backend == "numpy")
         # Algorithm 1: the same orders and subspaces (its descriptions may differ from the svd path's
         # where the two reference paths already differ, as on the first-order deployable four-bar)
         by_cofactor = analyze(m, q, method="cofactor")
@@ -250,7 +253,8 @@ def _assert_same_arrays(c: Single, n: Single) -> None:
     assert _same_span(c.plat_con, n.plat_con)
 
 
-LEAN_MODELS = [n for n in library_names() if plan_of(load_mechanism(n)) is not None]
+# the models both implementations do (numpy: no sub-loops)
+LEAN_MODELS = [n for n in library_names() if not any(p.subloops for p in load_mechanism(n).leg_plans)]
 
 
 _NEEDS_KERNEL = pytest.mark.skipif(not kernel_available(), reason="storm_core._kernel is not installed")
@@ -293,10 +297,11 @@ def test_kernel_and_numpy_agree_at_random_closed_configurations(name: str, value
     assert c.closure > 1e-4 and abs(c.closure - n.closure) <= 1e-12
 
 
-def test_a_leg_at_the_length_noise_edge_takes_the_reference_path() -> None:
-    # a spherical leg at the origin: every axis through the origin, so the leg's moment length is 0 (the
-    # noise rule of length_scale decides, which only the reference path does); hand values: the S leg
-    # leaves the three forces through the origin, the PPP leg the three couples: DOF 0, 3 + 3 constraints
+def test_a_leg_at_the_length_noise_edge() -> None:
+    # a spherical leg at the origin: every axis through the origin, so the leg's moment length is 0 and the
+    # noise rule of length_scale decides; numpy's lean path hands that to the reference path, the kernel
+    # applies the rule itself. Hand values: the S leg leaves the three forces through the origin, the PPP
+    # leg the three couples: DOF 0, 3 + 3 constraints, none redundant
     m = Mechanism.parallel(legs=[[Joint.spherical((0.0, 0.0, 0.0))],
                                  [Joint.prismatic((1.0, 0.0, 0.0)), Joint.prismatic((0.0, 1.0, 0.0)),
                                   Joint.prismatic((0.0, 0.0, 1.0))]])
@@ -304,7 +309,28 @@ def test_a_leg_at_the_length_noise_edge_takes_the_reference_path() -> None:
     assert plan is not None
     q = np.zeros(m.nq)  # rigid: the only closed configuration
     assert single_numpy(m, plan, q, TOL) is None
-    assert not kernel_available() or single_compiled(m, plan, q, TOL) is None
     a = analyze(m, q)
-    assert not isinstance(a.parts, _SingleParts)
+    assert isinstance(a.parts, _SingleParts) == kernel_available()
     assert (a.dof, a.motion_type, a.redundant_constraints) == (0, "0", 0)
+    assert [len(leg.constraint_rows) for leg in a.legs] == [3, 3]
+    _assert_same(a, _reference(m, q))
+
+
+@pytest.mark.parametrize("name", [n for n in library_names() if n not in LEAN_MODELS])
+def test_sub_loops_by_the_kernel(name: str) -> None:
+    # the Delta's parallelograms, the deployable four-bar's crank units: each sub-loop's twist system is
+    # the intersection of its branches' (a 1-system of translations for a parallelogram: hand value)
+    if not kernel_available():
+        pytest.skip("storm_core._kernel is not installed")
+    m = load_mechanism(name)
+    plan = plan_of(m)
+    assert plan is not None and plan.subloops
+    for q in _configurations(m, 3, 5):
+        one = single_compiled(m, plan, q, TOL)
+        assert one is not None and one.subs is not None
+        for s, order in enumerate(one.sub_order):
+            rows = one.subs[s, :order]
+            # parallelograms (all the library's sub-loops): one translation, [0; v] with |v| = 1
+            assert order == 1
+            np.testing.assert_allclose(rows[0, :3], 0.0, atol=1e-12)
+            assert abs(np.linalg.norm(rows[0, 3:]) - 1.0) <= 1e-12
