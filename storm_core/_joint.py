@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -354,6 +355,12 @@ class Joint:
 
     def reference_screws(self) -> FloatArray:
         """``(dof, 6)`` unit twists of the freedoms at the reference configuration (joint order)."""
+        out: FloatArray = self._reference_screws.copy()
+        return out
+
+    @cached_property
+    def _reference_screws(self) -> FloatArray:
+        """:meth:`reference_screws`, computed once (a joint is immutable; callers get copies)."""
         p = self.point
         rows = []
         if self.kind in ("R", "H"):
@@ -373,6 +380,7 @@ class Joint:
             rows.append(np.concatenate([np.zeros(3), v]))
             rows.append(np.concatenate([n, np.cross(p, n)]))
         out: FloatArray = np.array(rows)
+        out.flags.writeable = False
         return out
 
     def elementary(self) -> tuple[tuple[int, ...], FloatArray]:

@@ -217,9 +217,13 @@ class Program:
         return int(self.coord.shape[0])
 
     def poses(self, q: FloatArray) -> Poses:
-        """``G_k(q)`` of every step, ``(..., K + 1)`` poses; the last entry is the base (identity)."""
+        """``G_k(q)`` of every step, ``(..., K + 1)`` poses; the last entry is the base (identity). One
+        configuration (``q (nq,)`` or ``(1, nq)``) goes through :meth:`lean`'s few numpy calls."""
         lead = q.shape[:-1]
         k = self.n_steps
+        if q.size == self.nq > 0 and q.ndim <= 2 and self._unit_twists:
+            g = self._lean_poses(q.reshape(self.nq))
+            return Poses(g[:, :3, :3].reshape(*lead, k + 1, 3, 3), g[:, :3, 3].reshape(*lead, k + 1, 3))
         e = exp_poses(self.screws, q[..., self.coord])
         rot = np.empty((*lead, k + 1, 3, 3))
         pos = np.empty((*lead, k + 1, 3))
@@ -437,17 +441,9 @@ class Program:
         polynomial of ξ̂, Modern Robotics eq. 3.88) for all steps in one product, then the products along
         the tree by pointer doubling (``log₂`` depth batched products), ``ξ_k = Ad(G_parent(k)) ξ_k``.
         """
-        table, coord, tables, wv, par, _ = self._lean_plan
+        _, _, _, wv, par, _ = self._lean_plan
         k = self.n_steps
-        th = q[coord]
-        z = np.empty((4, k + 1))
-        z[0] = th
-        np.cos(th, out=z[1])
-        np.sin(th, out=z[2])
-        z[3] = 1.0
-        g = (z.T[:, None, :] @ table).reshape(k + 1, 4, 4)
-        for anc in tables:  # G_k = G_{a(k)} G_k over ancestors 1, 2, 4, ... steps up
-            g = g[anc] @ g
+        g = self._lean_poses(q)
         gp = g[par]
         rw = gp[:, :3, :] @ wv  # (K, 3, 2): R ω, R v
         w = rw[:, :, 0]
@@ -456,6 +452,27 @@ class Program:
         screws[k] = 0.0
         np.add(rw[:, :, 1], (gp[:, :3, 3, None] * w[:, None, :]).reshape(k, 9) @ CROSS9, out=screws[:k, 3:])
         return screws, g, self._closure_error(g)
+
+    def _lean_poses(self, q: FloatArray) -> FloatArray:
+        """The poses ``(K + 1, 4, 4)`` of :meth:`lean` at one configuration ``q (nq,)``."""
+        table, coord, tables, _, _, _ = self._lean_plan
+        k = self.n_steps
+        th = q[coord]
+        z = np.empty((4, k + 1))
+        z[0] = th
+        np.cos(th, out=z[1])
+        np.sin(th, out=z[2])
+        z[3] = 1.0
+        g: FloatArray = (z.T[:, None, :] @ table).reshape(k + 1, 4, 4)
+        for anc in tables:  # G_k = G_{a(k)} G_k over ancestors 1, 2, 4, ... steps up
+            g = g[anc] @ g
+        return g
+
+    @cached_property
+    def _unit_twists(self) -> bool:
+        """Every step screw has ``|ω| = 1`` or ``ω = 0`` (the condition of :meth:`lean`'s exponential)."""
+        w = np.linalg.norm(self.screws[:, :3], axis=1)
+        return bool(np.all((np.abs(w - 1.0) < 1e-12) | (w == 0.0)))
 
     def _closure_error(self, g: FloatArray) -> float:
         """Largest closure residual entry of the poses ``g (K + 1, 4, 4)`` (as :meth:`residual`; scalar

@@ -16,7 +16,7 @@ import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from storm_core import Joint, Mechanism, analyze
+from storm_core import Joint, Mechanism, analyze, library_names, load_mechanism
 from storm_core._kinematics import exp_twists
 
 Z = np.array([0.0, 0.0, 1.0])
@@ -252,3 +252,27 @@ def test_lean_paths_equal_the_row_layout(build: object) -> None:
         assert e == pytest.approx(err[i], abs=1e-13)
     if prog.closures.shape[0]:
         assert err.min() > 1e-3  # random values do not close the loops: the residual is really compared
+
+
+@pytest.mark.parametrize("name", library_names())
+def test_poses_of_one_configuration_equal_the_batched_path(name: str) -> None:
+    # one configuration takes the lean product of exponentials (Program.lean); a batch of two the level
+    # by level one: the same poses to rounding, whatever the shape of q
+    m = load_mechanism(name)
+    prog = m.program
+    rng = np.random.default_rng(4)
+    q = 0.3 * rng.standard_normal(m.nq)
+    batch = prog.poses(np.stack([q, -q]))
+    for one in (prog.poses(q), prog.poses(q[None])):
+        assert one.rot.shape[-3:] == (prog.n_steps + 1, 3, 3)
+        np.testing.assert_allclose(one.rot.reshape(-1, 3, 3), batch.rot[0], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(one.pos.reshape(-1, 3), batch.pos[0], rtol=0, atol=1e-12)
+    assert prog.poses(q).rot.shape == batch.rot.shape[1:]
+    assert prog.poses(q[None]).rot.shape == (1, *batch.rot.shape[1:])
+
+
+def test_joint_reference_screws_are_copies() -> None:
+    j = Joint.revolute([1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
+    s = j.reference_screws()
+    s[:] = 0.0  # the caller's copy; the joint keeps its screws (computed once)
+    np.testing.assert_allclose(j.reference_screws(), [[0, 0, 1, 0, -1, 0]])
