@@ -325,13 +325,17 @@ typedef struct {
     int held;
 } Buf;
 
-static int get(PyObject *obj, Buf *b, int writable, Py_ssize_t itemsize, Py_ssize_t count, const char *what) {
+/* The buffer of obj as C-contiguous float64 (real != 0) or int64 items, at least count of them. */
+static int get(PyObject *obj, Buf *b, int writable, int real, Py_ssize_t count, const char *what) {
     int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
     if (PyObject_GetBuffer(obj, &b->view, flags) != 0) return -1;
     b->held = 1;
-    if (b->view.itemsize != itemsize || b->view.len < count * itemsize) {
-        PyErr_Format(PyExc_ValueError, "storm_core._kernel: %s: expected at least %zd items of %zd bytes",
-                     what, count, itemsize);
+    const char *f = b->view.format ? b->view.format : "B";
+    if (*f == '<' || *f == '=' || *f == '@') f++;
+    int kind_ok = real ? strcmp(f, "d") == 0 : (strcmp(f, "q") == 0 || strcmp(f, "l") == 0);
+    if (!kind_ok || b->view.itemsize != 8 || b->view.len < count * 8) {
+        PyErr_Format(PyExc_ValueError, "storm_core._kernel: %s: expected at least %zd %s", what, count,
+                     real ? "float64 items" : "int64 items");
         return -1;
     }
     return 0;
@@ -368,7 +372,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     Buf b[10];
     memset(b, 0, sizeof(b));
     PyObject *result = NULL;
-    if (get(o_sizes, &b[0], 0, 8, 10, "sizes") != 0) goto done;
+    if (get(o_sizes, &b[0], 0, 0, 10, "sizes") != 0) goto done;
     const long long *sizes = (const long long *)b[0].view.buf;
     int K = (int)sizes[0], P = (int)sizes[1], L = (int)sizes[2], kk = (int)sizes[3], nq = (int)sizes[4];
     int NB = (int)sizes[5], NS = (int)sizes[6], NBS = (int)sizes[7], NSB = (int)sizes[8], NLS = (int)sizes[9];
@@ -379,14 +383,14 @@ static PyObject *run(PyObject *self, PyObject *args) {
         goto done;
     }
     Py_ssize_t n_ints = (K + 1) + K + 2 * P + L * kk + (NB + 1) + NBS + (NS + 1) + NSB + (L + 1) + NLS;
-    if (get(o_ints, &b[1], 0, 8, n_ints, "ints") != 0) goto done;
-    if (get(o_reals, &b[2], 0, 8, (K + 1) * 64 + 6 * K + 3 + 3, "reals") != 0) goto done;
-    if (get(o_q, &b[3], 0, 8, nq, "q") != 0) goto done;
-    if (get(o_screws, &b[4], 1, 8, (K + 1) * 6, "screws") != 0) goto done;
-    if (get(o_poses, &b[5], 1, 8, (K + 1) * 16, "poses") != 0) goto done;
-    if (get(o_con, &b[6], 1, 8, 36 * L, "constraints") != 0) goto done;
-    if (get(o_tw, &b[7], 1, 8, 36, "twists") != 0) goto done;
-    if (get(o_subs, &b[8], 1, 8, 36 * (NS > 1 ? NS : 1), "subs") != 0) goto done;
+    if (get(o_ints, &b[1], 0, 0, n_ints, "ints") != 0) goto done;
+    if (get(o_reals, &b[2], 0, 1, (K + 1) * 64 + 6 * K + 3 + 3, "reals") != 0) goto done;
+    if (get(o_q, &b[3], 0, 1, nq, "q") != 0) goto done;
+    if (get(o_screws, &b[4], 1, 1, (K + 1) * 6, "screws") != 0) goto done;
+    if (get(o_poses, &b[5], 1, 1, (K + 1) * 16, "poses") != 0) goto done;
+    if (get(o_con, &b[6], 1, 1, 36 * L, "constraints") != 0) goto done;
+    if (get(o_tw, &b[7], 1, 1, 36, "twists") != 0) goto done;
+    if (get(o_subs, &b[8], 1, 1, 36 * (NS > 1 ? NS : 1), "subs") != 0) goto done;
 
     const long long *coord = (const long long *)b[1].view.buf;
     const long long *parent = coord + (K + 1);
@@ -583,8 +587,8 @@ static PyObject *svd_py(PyObject *self, PyObject *args) {
     Buf b[3];
     memset(b, 0, sizeof(b));
     PyObject *result = NULL;
-    if (get(o_a, &b[0], 0, 8, (Py_ssize_t)m * n, "a") == 0 && get(o_s, &b[1], 1, 8, n, "s") == 0 &&
-        get(o_vh, &b[2], 1, 8, (Py_ssize_t)n * n, "vh") == 0)
+    if (get(o_a, &b[0], 0, 1, (Py_ssize_t)m * n, "a") == 0 && get(o_s, &b[1], 1, 1, n, "s") == 0 &&
+        get(o_vh, &b[2], 1, 1, (Py_ssize_t)n * n, "vh") == 0)
         result = PyLong_FromLong(svd(m, n, (const double *)b[0].view.buf, (double *)b[1].view.buf,
                                      (double *)b[2].view.buf));
     release(b, 3);

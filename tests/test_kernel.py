@@ -109,5 +109,9 @@ def test_tables_out_of_range_are_refused_not_read() -> None:
     broken[-(n_legs + 1) - 2 - 1] = 10_000
     with pytest.raises(ValueError, match="out of range"):
         _kernel().run(sizes, broken, reals, q, 1e-9, *out)
-    with pytest.raises(ValueError, match="expected at least"):
+    with pytest.raises(ValueError, match="ints: expected at least .* int64 items"):
         _kernel().run(sizes, ints[:5], reals, q, 1e-9, *out)
+    with pytest.raises(ValueError, match="reals: expected at least .* float64 items"):
+        _kernel().run(sizes, ints, reals.astype(np.float32), q, 1e-9, *out)
+    with pytest.raises(ValueError, match="ints: expected at least .* int64 items"):
+        _kernel().run(sizes, ints.astype(float), reals, q, 1e-9, *out)
