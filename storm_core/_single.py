@@ -149,8 +149,7 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
     plan: SinglePlan | None = None
     plans = mech.leg_plans
     w = np.linalg.norm(prog.screws[:, :3], axis=1) if prog.n_steps else np.zeros(0)
-    unit = bool(np.all((np.abs(w - 1.0) < 1e-12) | (w == 0.0)))
-    if plans and unit and all(p.joints or p.subloops for p in plans):
+    if plans and prog._unit_twists and all(p.joints or p.subloops for p in plans):
         k = prog.n_steps
         width = max(max(len(p.joints) for p in plans), 1)
         index = np.array([list(p.joints) + [k] * (width - len(p.joints)) for p in plans], np.int64)
@@ -170,7 +169,7 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
             tuple(int(x) for x in n_finite),
             tuple(len(p.joints) for p in plans),
             sum(j.dof for j in mech.carried),
-            _kernel_tables(mech, index),
+            _kernel_tables(mech, index, leg_subs),
             count > 0,
             tuple(leg_subs),
         )
@@ -178,7 +177,8 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
     return plan
 
 
-def _kernel_tables(mech: Mechanism, index: IntArray) -> tuple[IntArray, IntArray, FloatArray]:
+def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, ...]]
+                   ) -> tuple[IntArray, IntArray, FloatArray]:
     """The tables of ``_kernel.run`` (see ``run`` in ``_kernel.c``): sizes; integers: the coordinate of
     each exponential (base row last), the parents, the closure ends (base: K), the legs' joint rows, the
     sub-loop branches' steps, the sub-loops' branches and the legs' sub-loops (offsets, then values);
@@ -187,17 +187,14 @@ def _kernel_tables(mech: Mechanism, index: IntArray) -> tuple[IntArray, IntArray
     prog = mech.program
     table, coord, _, _, par, _ = prog._lean_plan
     ends = prog._closure_ends
-    branches: list[list[int]] = []
-    sub_branches: list[list[int]] = []
-    leg_subs: list[list[int]] = []
-    for p in mech.leg_plans:
-        leg_subs.append([])
+    branches: list[tuple[int, ...]] = []
+    sub_branches: list[tuple[int, ...]] = []
+    for p in mech.leg_plans:  # sub-loops numbered leg by leg, as leg_subs
         for sub in p.subloops:
-            leg_subs[-1].append(len(sub_branches))
-            sub_branches.append(list(range(len(branches), len(branches) + len(sub))))
-            branches.extend(list(b) for b in sub)
+            sub_branches.append(tuple(range(len(branches), len(branches) + len(sub))))
+            branches.extend(sub)
 
-    def csr(groups: list[list[int]]) -> tuple[IntArray, IntArray]:
+    def csr(groups: list[tuple[int, ...]]) -> tuple[IntArray, IntArray]:
         offsets = np.cumsum([0] + [len(g) for g in groups]).astype(np.int64)
         return offsets, np.array([x for g in groups for x in g], np.int64)
 
