@@ -161,7 +161,7 @@ class ScrewProbe:
         except ValueError:
             return False
         self.analysis = a
-        rows = self.scale.twists(np.asarray(a.platform_twists.basis, dtype=float).reshape(-1, 6))
+        rows = self.scale.twists(np.asarray(a.plat_rows, dtype=float).reshape(-1, 6))
         if rows.shape[0]:
             u, s, _ = np.linalg.svd(rows.T, full_matrices=False)
             self._basis = u[:, s > 1e-12 * max(float(s[0]), 1e-300)]
@@ -192,7 +192,7 @@ class ScrewProbe:
         return {
             "dof": int(a.dof),
             "motion_type": str(a.motion_type),
-            "freedoms": np.array(a.platform_twists.basis, dtype=float).reshape(-1, 6),
+            "freedoms": np.array(a.plat_rows, dtype=float).reshape(-1, 6),  # independent unit screws
             "twist_residual": residual,
             "prediction_holds": bool(residual <= FREEDOM_TOL),
             "closure_gap": gap,
