@@ -334,3 +334,59 @@ def test_sub_loops_by_the_kernel(name: str) -> None:
             assert order == 1
             np.testing.assert_allclose(rows[0, :3], 0.0, atol=1e-12)
             assert abs(np.linalg.norm(rows[0, 3:]) - 1.0) <= 1e-12
+
+
+# ---- random mechanisms: the lean path (kernel or numpy) against the reference path -----------------
+
+_AXES = [np.array(a, float) for a in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (0, 1, 1), (1, -1, 2))]
+
+
+@st.composite
+def _joints(draw: st.DrawFn, points: list[np.ndarray]) -> Joint:
+    """A random joint; axes and points drawn from small sets, so that parallel axes, common points and
+    axes through the origin (degenerate legs) come up often; pitches zero, finite or (P) infinite."""
+    kind = draw(st.sampled_from("RPHCUS"))
+    p = points[draw(st.integers(0, len(points) - 1))]
+    a = _AXES[draw(st.integers(0, len(_AXES) - 1))]
+    if kind == "R":
+        return Joint.revolute(p, a)
+    if kind == "P":
+        return Joint.prismatic(a)
+    if kind == "H":
+        return Joint.helical(p, a, draw(st.sampled_from([0.05, -0.2, 1.0])))
+    if kind == "C":
+        return Joint.cylindrical(p, a)
+    if kind == "U":
+        b = _AXES[draw(st.integers(0, len(_AXES) - 1).filter(lambda i: abs(_AXES[i] @ a) < 0.99 *
+                                                               np.linalg.norm(_AXES[i]) * np.linalg.norm(a)))]
+        return Joint.universal(p, a, b)
+    return Joint.spherical(p)
+
+
+@st.composite
+def _mechanisms(draw: st.DrawFn) -> Mechanism:
+    """2 to 4 legs of 1 to 4 joints each (rank-deficient legs, redundant and missing constraints)."""
+    points = [np.zeros(3), np.array([0.5, 0.0, 0.0]), np.array([0.0, 0.4, 0.3]), np.array([-0.2, 0.1, 0.8])]
+    n_legs = draw(st.integers(2, 4))
+    legs = [draw(st.lists(_joints(points), min_size=1, max_size=4)) for _ in range(n_legs)]
+    return Mechanism.parallel(legs=legs)
+
+
+@settings(max_examples=200, deadline=None)
+@given(_mechanisms(), st.sampled_from(["compiled", "numpy"]))
+def test_random_mechanisms_agree_with_the_reference(m: Mechanism, backend: str) -> None:
+    if backend == "compiled" and not kernel_available():
+        return
+    q = np.zeros(m.nq)  # the reference configuration: closed by construction
+    kernel = _single._KERNEL
+    if backend == "numpy":
+        _single._KERNEL = None
+    try:
+        one = analyze(m, q)
+    finally:
+        _single._KERNEL = kernel
+    ref = _reference(m, q)
+    # orders, counts, margins and spans; not the descriptions: a readable description is read off a
+    # basis, and random legs often give systems (pencils of couples, say) whose canonical basis is not
+    # unique, where the reference's stacked SVD and the lean path's may pick different ones
+    _assert_same(one, ref, plat_margins=not _non_unique_leg_bases(ref), texts=False)
