@@ -47,12 +47,15 @@ class ScrewDescription:
         return self.text
 
 
-def _fmt(v: FloatArray) -> str:
-    def one(x: float) -> str:
-        s = f"{x:.4g}"
-        return "0" if s in ("-0", "0", "-0.0") else s
+def _num(x: float) -> str:
+    """``x`` to 4 significant digits, by way of 12: a value at a rounding boundary (0.39375, -1.0625)
+    then prints the same whichever side of it the rounding of the computation put it."""
+    s = f"{float(f'{x:.12g}'):.4g}"
+    return "0" if s in ("-0", "0", "-0.0") else s
 
-    return "(" + ", ".join(one(float(x)) for x in v) + ")"
+
+def _fmt(v: FloatArray) -> str:
+    return "(" + ", ".join(_num(float(x)) for x in v) + ")"
 
 
 def _clean(v: FloatArray, scale: float = 1.0) -> FloatArray:
@@ -98,7 +101,7 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
         else:
             text = f"zero-pitch screw on the axis through {_fmt(p)} along {_fmt(u)}"
         return ScrewDescription(words[0], p, u, 0.0, unit, text)
-    text = f"{words[2]} of pitch {h:.4g} on the axis through {_fmt(p)} along {_fmt(u)}"
+    text = f"{words[2]} of pitch {_num(h)} on the axis through {_fmt(p)} along {_fmt(u)}"
     return ScrewDescription(words[2], p, u, h, unit, text)
 
 
@@ -145,6 +148,17 @@ def _complement(big: FloatArray, small: FloatArray) -> FloatArray:
         return np.zeros((0, 3))
     _, sv, vh = np.linalg.svd(proj, full_matrices=False)
     out: FloatArray = vh[:want]
+    return out
+
+
+def _least_squares(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Minimum-norm least-squares solution of ``a x = b`` for ``a`` built from unit directions and a
+    projector (entries of order 1): singular values below ``DIRECTION_TOL`` count as zero, absolutely.
+    (A relative cutoff would invert a matrix of rounding noise, ~1e-17 when a direction is parallel to
+    the pure part, into a point 1e17 away.)"""
+    u, sv, vh = np.linalg.svd(a, full_matrices=False)
+    keep = sv > DIRECTION_TOL
+    out: FloatArray = vh[keep].T @ ((u[:, keep].T @ b) / sv[keep])
     return out
 
 
@@ -200,8 +214,7 @@ def describe_quotient(
         # perp (m_j + f_j × p) = 0 for j in idx, least squares, minimum norm around ref
         mats = np.concatenate([perp @ _skew3(ext_dirs[j]) for j in idx])
         rhs = -np.concatenate([perp @ moments[j] for j in idx])
-        delta, *_ = np.linalg.lstsq(mats, rhs - mats @ ref, rcond=1e-10)
-        p = ref + delta
+        p = ref + _least_squares(mats, rhs - mats @ ref)
         res = float(np.max(np.abs(mats @ p - rhs), initial=0.0))
         return p, res
 

@@ -19,7 +19,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from storm_core import LIBRARY, Analysis, Joint, Mechanism, _single, analyze, library_names, load_mechanism
+from storm_core import (
+    LIBRARY,
+    Analysis,
+    Joint,
+    Mechanism,
+    ScrewSystem,
+    _single,
+    analyze,
+    library_names,
+    load_mechanism,
+)
 from storm_core._analysis import _analysis_of_run, _SingleParts
 from storm_core._single import Single, kernel_available, plan_of, single_compiled, single_numpy
 
@@ -386,7 +396,15 @@ def test_random_mechanisms_agree_with_the_reference(m: Mechanism, backend: str) 
     finally:
         _single._KERNEL = kernel
     ref = _reference(m, q)
-    # orders, counts, margins and spans; not the descriptions: a readable description is read off a
-    # basis, and random legs often give systems (pencils of couples, say) whose canonical basis is not
-    # unique, where the reference's stacked SVD and the lean path's may pick different ones
-    _assert_same(one, ref, plat_margins=not _non_unique_leg_bases(ref), texts=False)
+    unique = not _non_unique_leg_bases(ref)
+    _assert_same(one, ref, plat_margins=unique, texts=True)
+    # every readable basis is a basis of its system: as many independent screws as its order, same span
+    # (found by this test: a point solved by a relative least-squares cutoff from rounding noise put a
+    # force 1e17 m away, where it read as a second couple about an axis already listed)
+    systems = [(one.platform_twists, one.platform_twist_descriptions),
+               (one.platform_constraints, one.platform_constraint_descriptions)]
+    systems += [(leg.constraints, leg.constraint_descriptions) for leg in one.legs]
+    for system, descriptions in systems:
+        rows = np.array([d.coords for d in descriptions]).reshape(-1, 6)
+        assert rows.shape[0] == system.order
+        assert ScrewSystem(rows, system.role, TOL).same_as(system)
