@@ -398,6 +398,10 @@ def test_random_mechanisms_agree_with_the_reference(m: Mechanism, backend: str) 
     ref = _reference(m, q)
     unique = not _non_unique_leg_bases(ref)
     _assert_same(one, ref, plat_margins=unique, texts=True)
+    # and Algorithm 1 (cofactor): the same orders, counts and systems ("exact" is left out: the leg
+    # constraints it stacks for the platform are orthogonalized floats, irrational in general, where it
+    # refuses rather than answers, as documented)
+    _assert_same(one, analyze(m, q, method="cofactor"), margins=False, texts=False)
     # every readable basis is a basis of its system: as many independent screws as its order, same span
     # (found by this test: a point solved by a relative least-squares cutoff from rounding noise put a
     # force 1e17 m away, where it read as a second couple about an axis already listed)
