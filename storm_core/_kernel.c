@@ -47,8 +47,9 @@ typedef struct {
 /* Singular values s (n of them, descending) and right singular vectors (the rows of vh, n x n row-major:
  * numpy's vh) of the row-major m x n matrix a (n <= 6, m <= MAXR), by one-sided Jacobi (Hestenes):
  * plane rotations V of the columns of a until every pair is orthogonal to rounding (|a_p . a_q| <=
- * m eps |a_p| |a_q|, the rounding of the dot product; columns below 1e-30 |A| count as zero); then A V = U S with S the column norms. When m < n the last n - m values are zero to
- * rounding (only the first min(m, n) are a matrix's singular values, as LAPACK returns them). Jacobi
+ * m eps |a_p| |a_q|, the rounding of the dot product; columns below 1e-30 |A| count as zero); then
+ * A V = U S with S the column norms. When m < n the last n - m values are zero to rounding (only the
+ * first min(m, n) are a matrix's singular values, as LAPACK returns them). Jacobi
  * computes the small singular values to high relative accuracy (Demmel & Veselic 1992). Returns OK or
  * NOT_CONVERGED (no convergence in MAX_SWEEPS sweeps, or a non-finite entry). */
 static int svd(int m, int n, const double *a, double *s, double *vh) {
@@ -473,7 +474,8 @@ static PyObject *run(PyObject *self, PyObject *args) {
     double kept_unused, dropped_unused, rows[MAXR * 6], brows[MAXS * 36];
     for (int i = 0; i < NB; i++) {
         int n = (int)(branch_off[i + 1] - branch_off[i]);
-        for (int j = 0; j < n; j++) memcpy(rows + 6 * j, screws + 6 * branch_steps[branch_off[i] + j], sizeof(double) * 6);
+        for (int j = 0; j < n; j++)
+            memcpy(rows + 6 * j, screws + 6 * branch_steps[branch_off[i] + j], sizeof(double) * 6);
         if ((st = reciprocal(n, rows, tol, &rules, &branch_rank[i], &kept_unused, &dropped_unused, brows + 36 * i)) !=
             OK) {
             result = Py_BuildValue("(i)", st);
@@ -484,7 +486,8 @@ static PyObject *run(PyObject *self, PyObject *args) {
         int n = 0, wrench_order;
         for (long long j = sub_off[i]; j < sub_off[i + 1]; j++, n += 6)
             memcpy(rows + 6 * n, brows + 36 * sub_branches[j], sizeof(double) * 36);
-        if ((st = reciprocal(n, rows, tol, &rules, &wrench_order, &kept_unused, &dropped_unused, subs + 36 * i)) != OK) {
+        st = reciprocal(n, rows, tol, &rules, &wrench_order, &kept_unused, &dropped_unused, subs + 36 * i);
+        if (st != OK) {
             result = Py_BuildValue("(i)", st);
             goto done;
         }
