@@ -35,7 +35,7 @@ import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
 from storm_core import Analysis, Mechanism, analyze, library_names, load_mechanism, read_mechanism  # noqa: E402
-from storm_sim import Scale, Thresholds, body_twist, build_sim  # noqa: E402
+from storm_sim import RECLOSE_TOL, Scale, Thresholds, body_twist, build_sim  # noqa: E402
 
 if TYPE_CHECKING:
     from storm_sim._mjcf import SimMechanism
@@ -54,9 +54,6 @@ RESIDUAL_SPEED_FLOOR = 1e-2
 FREEDOM_TOL: float = Thresholds().freedom_tol
 #: Step (in units of the time step) of the central difference that gives the coordinate rates.
 RATE_STEP = 1e-6
-#: Largest closure error (rad, m) of a read configuration that is analysed as it is; beyond it the loops
-#: are closed again first.
-RECLOSE_TOL = 1e-9
 
 
 # ---- constructor arguments ----------------------------------------------------------------------
@@ -363,11 +360,12 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         mujoco.mj_kinematics(self.model, s)
         return np.array(s.xpos[body], dtype=float), np.array(s.xquat[body], dtype=float)
 
-    def screw_info(self, q: FloatArray) -> dict[str, Any]:
-        """The :class:`ScrewProbe` entries at the read coordinates ``q`` (none with ``analysis=False``)."""
+    def screw_info(self, q: FloatArray, twist: FloatArray | None = None) -> dict[str, Any]:
+        """The :class:`ScrewProbe` entries at the read coordinates ``q`` and the platform twist ``twist``
+        (default: read now; pass it when the observation already has it) (none with ``analysis=False``)."""
         if not self.analysis:
             return {}
-        return self.probe(q, self.platform_twist())
+        return self.probe(q, self.platform_twist() if twist is None else twist)
 
     # ---- rendering --------------------------------------------------------------------------
     def render(self) -> npt.NDArray[np.uint8] | None:

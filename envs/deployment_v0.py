@@ -179,7 +179,7 @@ class DeploymentEnv(StormEnv):
             "diverged": diverged,
         }
         if not diverged:
-            info.update(self.screw_info(q))
+            info.update(self.screw_info(q, twist))
         return obs, info, bool(success)
 
 

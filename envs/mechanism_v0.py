@@ -196,7 +196,7 @@ class MechanismEnv(StormEnv):
             "target_q": self.target_q.copy(),
         }
         if not diverged:
-            info.update(self.screw_info(q))
+            info.update(self.screw_info(q, twist))
         return obs, info
 
 

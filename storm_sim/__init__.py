@@ -53,6 +53,7 @@ _EXPORTS: dict[str, str] = {
     # Mechanism scenes (overlays from the analysis at the simulated state), videos, the demo (issue 5).
     "GhostStates": "storm_sim._scenes",
     "scene_camera": "storm_sim._scenes",
+    "RECLOSE_TOL": "storm_sim._scenes",
     "MechanismScene": "storm_sim._scenes",
     "SceneOptions": "storm_sim._scenes",
     "SceneVideo": "storm_sim._scenes",
