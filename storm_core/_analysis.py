@@ -26,7 +26,7 @@ from ._describe import ScrewDescription, describe_quotient, describe_system
 from ._exact import exact_reciprocal
 from ._fast import fast_batch
 from ._kernels import cofactor_columns
-from ._kinematics import IntArray, closure_error
+from ._kinematics import IntArray, _cross, closure_error
 from ._mechanism import Mechanism
 from ._rank import (
     DEFAULT_RTOL,
@@ -197,8 +197,8 @@ def _svd_small(rows: FloatArray, tol: float) -> _Recip:
     inv = np.divide(1.0, ss, out=np.zeros_like(ss), where=finite)
     denom = 1.0 / np.maximum(finite.sum(axis=1), 1)
     # centre: mean of the points s × s0 / |s|² of the finite-pitch axes (eq. 2)
-    centre = np.einsum("mli,ml->mi", _xprod(s, s0), inv) * denom[:, None]
-    shifted = s0 - _xprod(centre[:, None, :], s)
+    centre = np.einsum("mli,ml->mi", _cross(s, s0), inv) * denom[:, None]
+    shifted = s0 - _cross(centre[:, None, :], s)
     mm = np.einsum("mki,mki->mk", shifted, shifted)
     length2 = np.einsum("mk,mk->m", mm, inv) * denom
     own2 = np.maximum((s0s0 * inv).max(axis=1), np.einsum("mi,mi->m", centre, centre))
@@ -224,21 +224,12 @@ def _svd_small(rows: FloatArray, tol: float) -> _Recip:
     return _Recip(real, order.astype(np.int64), kept, dropped)
 
 
-_I1, _I2 = np.array([1, 2, 0]), np.array([2, 0, 1])
-
-
-def _xprod(a: FloatArray, b: FloatArray) -> FloatArray:
-    """``a × b`` over the last axis (broadcasting), without :func:`numpy.cross`'s overhead."""
-    out: FloatArray = a[..., _I1] * b[..., _I2] - a[..., _I2] * b[..., _I1]
-    return out
-
-
 def _restored_small(null: FloatArray, centre: FloatArray, length: FloatArray) -> FloatArray:
     """:func:`storm_core._rank.restored_rows` then :func:`storm_core._rank.unit_screws` (the same
     map, cleaning and scaling) with fewer numpy calls, for the small stacks of :func:`_svd_small`."""
     hat = np.where(np.abs(null) < HAT_ZERO, 0.0, null)
     s, m_hat = hat[..., :3], hat[..., 3:]
-    real = np.concatenate([s, m_hat * length[:, None, None] + _xprod(centre[:, None, :], s)], axis=-1)
+    real = np.concatenate([s, m_hat * length[:, None, None] + _cross(centre[:, None, :], s)], axis=-1)
     csize = np.sqrt(np.einsum("mi,mi->m", centre, centre))
     rounding = _EPS8 * (
         csize[:, None] * np.sqrt(np.einsum("mki,mki->mk", s, s))
@@ -694,11 +685,6 @@ class Analysis:
         return self.parts.points()
 
     @cached_property
-    def raw(self) -> _Raw:
-        """The reference run at ``q`` (:func:`_run`, without the locked and end-effector systems)."""
-        return _run(self.mechanism, self.q[None], self.method, self.tol, locked=False, ee=False)
-
-    @cached_property
     def _end_effector(self) -> tuple[FloatArray, int, int]:
         if not self.mechanism.carried:
             return self.plat_rows, self.dof, self.rotations
@@ -927,7 +913,7 @@ def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float
     con = raw.leg_con[0].reshape(-1, 6)
     return _assembled(mechanism, qq, method, t, space, dof, rotations,
                       int((6 - raw.leg_order[0]).sum()) - int(raw.plat_con_order[0]), mobility,
-                      cgk_count(mechanism, space),
+                      _cgk_cached(mechanism, space),
                       _decision(int(raw.plat_con_order[0]), t, raw.plat_kept[0], raw.plat_dropped[0], method),
                       err, raw.plat_twists[0, :dof], con[np.any(con != 0, axis=1)], _RunParts(raw))
 

@@ -52,7 +52,16 @@ class FastPlan:
 
 
 def _plan(mech: Mechanism) -> FastPlan | None:
-    """The plan of ``mech``, or None when it has sub-loops (the reference path handles those)."""
+    """The plan of ``mech`` (remembered on its program: :func:`fast_batch` runs once per block), or None
+    when it has sub-loops (the reference path handles those)."""
+    memo = mech.program.memo
+    if "fast" not in memo:
+        memo["fast"] = _build_plan(mech)
+    out = memo["fast"]
+    return out if isinstance(out, FastPlan) else None
+
+
+def _build_plan(mech: Mechanism) -> FastPlan | None:
     if any(p.subloops for p in mech.leg_plans):
         return None
     row = mech.program.column_plan.row

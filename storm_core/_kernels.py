@@ -361,29 +361,26 @@ def cofactor_finish(
     (see :func:`cofactor_columns`); without ``nulls`` the groups hold empty null arrays. ``blocks``:
     the systems are that many equal runs of different structures (the pivot is chosen run by run)."""
     n = state.n
-    order = np.empty(n, np.int64)
     groups = []
     for grade, span in sorted(state.spans.items()):
-        order[span.positions(n)] = grade
         runs = blocks if span.index is None else 1
         null = _null_from_minors(span.w, span.norm, grade, runs) if nulls else np.zeros((0, 6, 0))
         groups.append(NullGroup(grade, span.index, null))
     mask = np.array(state.mask, bool).reshape(len(state.mask), n)
-    return groups, order, state.kept, state.dropped, mask
+    return groups, state.order, state.kept, state.dropped, mask
 
 
 def cofactor_columns(
-    b: FloatArray, tol: float, nulls: bool = True
+    b: FloatArray, tol: float
 ) -> tuple[list[NullGroup], IntArray, FloatArray, FloatArray, BoolArray]:
     """:func:`cofactor_kernel` on systems stored by columns, ``b (k, 6, n)``.
 
     Returns ``(groups, order (n,), kept (n,), dropped (n,), kept_mask (k, n))``; the null
-    vectors are in ``groups``, one :class:`NullGroup` per grade present (empty when not
-    ``nulls``). When every system keeps every screw (the generic case) there is one group and
-    no masking or gathering.
+    vectors are in ``groups``, one :class:`NullGroup` per grade present. When every system keeps
+    every screw (the generic case) there is one group and no masking or gathering.
     """
     state = cofactor_advance(CofactorState.start(b.shape[2]), b, tol)
-    return cofactor_finish(state, nulls)
+    return cofactor_finish(state)
 
 
 def _null_from_minors(w: FloatArray, norm: FloatArray, grade: int, runs: int = 1) -> FloatArray:
@@ -400,7 +397,6 @@ def _null_from_minors(w: FloatArray, norm: FloatArray, grade: int, runs: int = 1
         for a in range(0, n, step):
             out[:, :, a : a + step] = _null_from_minors(w[:, a : a + step], norm[a : a + step], grade)
         return out
-    n = w.shape[1]
     if grade == 0:
         eye: FloatArray = np.broadcast_to(np.eye(6)[:, :, None], (6, 6, n)).copy()
         return eye

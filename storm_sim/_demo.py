@@ -42,7 +42,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
-from storm_core import (  # noqa: E402  # noqa: E402
+from storm_core import (  # noqa: E402
     DEPLOY_DEPLOYED,
     DEPLOY_FOLDED,
     LIBRARY,
