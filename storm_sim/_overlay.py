@@ -321,50 +321,7 @@ def pyramids(
 
 
 # ---- screw glyphs -------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class GlyphRows:
-    """Screws to draw, one row each: ``coords (k, 6)``, ``rgba (k, 4)``, ``reference (k, 3)`` (the
-    anchor), ``lengths (k,)`` metres, ``curved (k,)`` whether to add curved arrows, ``widths (k,)``
-    line widths in pixels at 480 rows. The rows of all overlays are drawn in one batch.
-
-    ``axes``: the rows' unit directions ``(k, 3)``, points of their axes ``(k, 3)``, pitches ``(k,)``
-    and kind codes ``(k,)`` (0 zero, 1 finite, 2 infinite pitch) when the overlay already knows them
-    (:meth:`ScrewOverlay.from_axes`, :meth:`PencilOverlay.planar`); otherwise they are read off
-    ``coords`` by :func:`_classify`.
-    """
-
-    coords: FloatArray
-    rgba: FloatArray
-    reference: FloatArray
-    lengths: FloatArray
-    curved: npt.NDArray[np.bool_]
-    widths: FloatArray
-    axes: _Axes | None = None
-
-    @classmethod
-    def concatenate(cls, parts: Sequence[GlyphRows]) -> GlyphRows:
-        known = [p.axes for p in parts if p.axes is not None]
-        axes: _Axes | None = None
-        if len(known) == len(parts):
-            axes = (np.concatenate([a[0] for a in known]), np.concatenate([a[1] for a in known]),
-                    np.concatenate([a[2] for a in known]), np.concatenate([a[3] for a in known]))
-        c, rgba, ref, lengths, curved, widths = (np.concatenate([getattr(p, name) for p in parts])
-                                                 for name in _ROW_FIELDS)
-        return cls(c, rgba, ref, lengths, curved, widths, axes)
-
-    def classified(self) -> _Axes:
-        """Directions, axis points, pitches and kind codes of the rows (see ``axes``)."""
-        return self.axes if self.axes is not None else _classify(self.coords)
-
-
 _Axes = tuple[FloatArray, FloatArray, FloatArray, npt.NDArray[np.int64]]
-_ROW_FIELDS = ("coords", "rgba", "reference", "lengths", "curved", "widths")
-
-
-def _rows_of(value: npt.ArrayLike, k: int) -> FloatArray:
-    """``k`` copies of the vector ``value`` as rows ``(k, m)``."""
-    out: FloatArray = np.array(value, dtype=float)[None].repeat(k, axis=0)
-    return out
 
 
 def _classify(coords: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, npt.NDArray[np.int64]]:
@@ -557,11 +514,6 @@ def _pack_axes(axes: _Axes) -> FloatArray:
     return out
 
 
-def _unpack_axes(axes: FloatArray) -> _Axes:
-    """The tuple form of ``axes (k, 8)`` (see :class:`GlyphRows`)."""
-    return (axes[:, 0:3].copy(), axes[:, 3:6].copy(), axes[:, 6].copy(), axes[:, 7].astype(np.int64))
-
-
 def _row_constants(reference: FloatArray, length: float, width: float, rgba: RGBA, curved: bool,
                    style: OverlayStyle, scale: float) -> list[float]:
     """One overlay's row of ``table`` (shared by all its screws)."""
@@ -605,8 +557,17 @@ def _glyph_points(axes: FloatArray, table: FloatArray, idx: _Gather, style: Over
 def _build(axes: FloatArray | None, table: FloatArray | None, planes: Sequence[PlaneOverlay],
            style: OverlayStyle, scale: float, pixel_scale: float, eye: FloatArray | None = None
            ) -> Primitives:
-    """The shapes of the screw rows ``axes``, ``table`` (Table I glyphs, see :func:`screw_glyphs`) then
-    of ``planes``; with ``eye``, as :meth:`Primitives.facing` of that."""
+    """The shapes of the screw rows ``axes``, ``table`` (Table I glyphs) then of ``planes``; with
+    ``eye``, as :meth:`Primitives.facing` of that.
+
+    A zero- or finite-pitch screw is drawn as its axis segment of ``length`` metres centred at the axis
+    point nearest its reference point, plus (``curved``) the curved arrow: an arc (a helix for finite
+    pitch, advancing ``pitch · arc_angle`` clipped to ``helix_advance``) of radius ``arc_radius`` about
+    the axis at ``arc_position`` of the half-length towards ``+s``, ending in a flat double arrowhead; an
+    infinite-pitch screw as a segment through its reference point ending in a square pyramid.
+    Finite-pitch rows get their alpha multiplied by ``style.finite_alpha``. Line widths are multiplied
+    by ``pixel_scale``. All rows in one pass (see the template above).
+    """
     n = style.arc_segments
     k = 0 if axes is None else axes.shape[0]
     n_planes = len(planes)
@@ -677,39 +638,6 @@ def _build(axes: FloatArray | None, table: FloatArray | None, planes: Sequence[P
                 np.negative(normal, out=tri[:, :, 2], where=away)
     rgba = colours.take(idx.colour, 0).astype(np.float32)
     return Primitives(idx.types, sizes, first, mats.reshape(total, 9), rgba, idx.two_sided)
-
-
-def _rows_arrays(rows: GlyphRows, style: OverlayStyle, scale: float) -> tuple[FloatArray, FloatArray]:
-    """``axes``, ``table`` of :class:`GlyphRows`."""
-    k = rows.coords.shape[0]
-    table = np.empty((k, _TABLE_COLUMNS))
-    table[:, 0:3] = rows.reference
-    table[:, 3] = rows.lengths
-    table[:, 10] = 1.0
-    np.multiply(rows.lengths, 0.5, out=table[:, 11])
-    table[:, 12] = table[:, 11]
-    table[:, 13:16] = 0.0
-    np.subtract(table[:, 11], np.minimum(style.pyramid_length * scale, rows.lengths), out=table[:, 16])
-    table[:, 4] = rows.widths
-    table[:, 5:9] = rows.rgba
-    table[:, 9] = rows.curved
-    return _pack_axes(rows.classified()), table
-
-
-def screw_glyphs(rows: GlyphRows, style: OverlayStyle, scale: float, pixel_scale: float = 1.0) -> Primitives:
-    """Table I glyphs of the screws in ``rows``, as one batch of lines and one of triangles.
-
-    A zero- or finite-pitch screw is drawn as its axis segment of ``lengths[i]`` metres centred at
-    the axis point nearest ``reference[i]``, plus (``curved[i]``) the curved arrow: an arc (a helix
-    for finite pitch, advancing ``pitch · arc_angle`` clipped to ``helix_advance``) of radius
-    ``arc_radius`` about the axis at ``arc_position`` of the half-length towards ``+s``, ending in a
-    flat double arrowhead; an infinite-pitch screw as a segment through ``reference[i]`` ending in a
-    square pyramid. Finite-pitch rows get their alpha multiplied by ``style.finite_alpha``. Line
-    widths are multiplied by ``pixel_scale``. All rows in one pass (see the template above).
-    """
-    if rows.coords.shape[0] == 0:
-        return Primitives.empty()
-    return _build(*_rows_arrays(rows, style, scale), (), style, scale, pixel_scale)
 
 
 # ---- overlay descriptions -----------------------------------------------------------------------
@@ -939,26 +867,11 @@ class ScrewOverlay:
         return axes, _row_constants(reference, length, style.line_width,
                                     self.rgba or style.role_rgba(str(self.role)), True, style, scale)
 
-    def glyph_rows(self, style: OverlayStyle, scale: float, centre: FloatArray) -> GlyphRows:
-        """The rows to draw at scene ``scale`` (metres) around the model ``centre``."""
-        k = self.screws.shape[0]
-        length = self.length if self.length is not None else style.axis_length * scale
-        reference = self.anchor if self.anchor is not None else np.asarray(centre, dtype=float)
-        return GlyphRows(
-            self.screws,
-            _rows_of(self.rgba or style.role_rgba(str(self.role)), k),
-            _rows_of(reference, k),
-            np.full(k, length),
-            np.ones(k, bool),
-            np.full(k, style.line_width),
-            None if self._axes is None else _unpack_axes(self._axes),
-        )
-
     def primitives(
         self, style: OverlayStyle, scale: float, centre: FloatArray, pixel_scale: float = 1.0
     ) -> Primitives:
         """The shapes of this overlay at scene ``scale`` (metres) around the model ``centre``."""
-        return screw_glyphs(self.glyph_rows(style, scale, centre), style, scale, pixel_scale)
+        return build_primitives(self, style, scale, centre, pixel_scale)
 
 
 @dataclass(frozen=True)
@@ -1168,25 +1081,6 @@ class PencilOverlay:
         out: FloatArray = _member_coefficients(b.shape[0], self.member_count(style)) @ t @ b
         return out
 
-    def glyph_rows(self, style: OverlayStyle, scale: float, centre: FloatArray) -> GlyphRows:
-        """The member rows to draw (axes only, thinner lines)."""
-        anchor = self.anchor if self.anchor is not None else self.common_point(centre)
-        members = self.members(style, scale, centre)
-        n = members.shape[0]
-        length = self.length if self.length is not None else style.axis_length * scale
-        through = _rows_of(anchor, n)
-        # planar: unit zero-pitch lines through the anchor by construction
-        axes = (members[:, :3], through, np.zeros(n), np.zeros(n, np.int64)) if self._orthonormal else None
-        return GlyphRows(
-            members,
-            _rows_of(self.rgba or style.role_rgba(str(self.role)), n),
-            through,
-            np.full(n, length),
-            np.zeros(n, bool),
-            np.full(n, style.pencil_width),
-            axes,
-        )
-
     def _glyph_part(self, style: OverlayStyle, scale: float, centre: FloatArray
                     ) -> tuple[FloatArray, list[float]]:
         """``axes (count, 8)`` and the shared ``table`` row of the member lines (see :func:`_build`)."""
@@ -1207,7 +1101,7 @@ class PencilOverlay:
         self, style: OverlayStyle, scale: float, centre: FloatArray, pixel_scale: float = 1.0
     ) -> Primitives:
         """The shapes of this overlay at scene ``scale`` (metres) around the model ``centre``."""
-        return screw_glyphs(self.glyph_rows(style, scale, centre), style, scale, pixel_scale)
+        return build_primitives(self, style, scale, centre, pixel_scale)
 
 
 @functools.lru_cache(maxsize=64)
