@@ -445,12 +445,19 @@ def write_png(path: str | Path, image: npt.ArrayLike) -> Path:
     arr = np.asarray(image)
     if arr.ndim != 3 or arr.shape[2] not in (3, 4) or arr.dtype != np.uint8:
         raise ValueError(f"image: expected an (H, W, 3) uint8 array, got shape {arr.shape} dtype {arr.dtype}")
+    out = check_output_path(path, ".png", "a .png file")
+    mediapy.write_image(out, arr)
+    return out
+
+
+def check_output_path(path: str | Path, suffix: str, kind: str) -> Path:
+    """``path`` as a file to write: ``suffix`` (".png", ".mp4"; ``kind`` names it in the message, "a .png
+    file") and an existing folder, else ValueError / FileNotFoundError naming the argument."""
     out = Path(path)
-    if out.suffix.lower() != ".png":
-        raise ValueError(f"path: {str(out)!r} is not a .png file")
+    if out.suffix.lower() != suffix:
+        raise ValueError(f"path: {str(out)!r} is not {kind}")
     if not out.parent.is_dir():
         raise FileNotFoundError(f"path: folder {str(out.parent)!r} does not exist")
-    mediapy.write_image(out, arr)
     return out
 
 

@@ -35,6 +35,7 @@ from storm_sim._render import (  # noqa: E402
     OverlaySource,
     RenderQuality,
     ScrewOverlayCallback,
+    check_output_path,
     check_size,
     resolve_camera,
 )
@@ -77,11 +78,7 @@ def check_video_target(path: str | Path, fps: float, size: tuple[int, int]) -> t
     fps_value = float(fps)
     if not (math.isfinite(fps_value) and fps_value > 0.0):
         raise ValueError(f"fps: must be a positive number, got {fps!r}")
-    out = Path(path)
-    if out.suffix.lower() != ".mp4":
-        raise ValueError(f"path: {str(out)!r} is not an .mp4 file")
-    if not out.parent.is_dir():
-        raise FileNotFoundError(f"path: folder {str(out.parent)!r} does not exist")
+    out = check_output_path(path, ".mp4", "an .mp4 file")
     width, height = check_size(size)
     if width % 2 or height % 2:
         raise ValueError(f"size: width and height must be even for H.264 video, got {size!r}")
