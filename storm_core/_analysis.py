@@ -26,7 +26,7 @@ from ._describe import ScrewDescription, describe_quotient, describe_system
 from ._exact import exact_reciprocal
 from ._fast import fast_batch
 from ._kernels import cofactor_columns
-from ._kinematics import IntArray, _cross, closure_error
+from ._kinematics import _cross, closure_error
 from ._mechanism import Mechanism
 from ._rank import (
     DEFAULT_RTOL,
@@ -40,9 +40,8 @@ from ._rank import (
 )
 from ._single import Single, SinglePlan, plan_of, single
 from ._system import Role, ScrewSystem, batch_reciprocal
-from ._validate import FloatArray, as_float_array, check_tolerance
+from ._validate import BoolArray, FloatArray, IntArray, as_float_array, check_tolerance
 
-BoolArray = npt.NDArray[np.bool_]
 Method = Literal["svd", "cofactor", "exact"]
 Space = Literal["spatial", "planar", "spherical"]
 _LAMBDA = {"spatial": 6, "planar": 3, "spherical": 3}

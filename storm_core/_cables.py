@@ -34,10 +34,9 @@ from scipy import sparse
 from scipy.optimize import linprog
 
 from ._convention import reciprocal_product_array
-from ._kernels import BoolArray, IntArray
 from ._rank import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR, RankDecision
 from ._screw import Screw, Wrench
-from ._validate import FloatArray, as_float_array, as_vector3, check_tolerance
+from ._validate import BoolArray, FloatArray, IntArray, as_float_array, as_vector3, check_tolerance
 
 #: A positive null vector counts only when its min/max tension ratio exceeds this (see :func:`force_closure`).
 CLOSURE_MARGIN_TOL = 1e-9

@@ -25,10 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._kernels import CofactorState, NullGroup, cofactor_advance, cofactor_advance_units, cofactor_finish
-from ._kinematics import IntArray
 from ._mechanism import Mechanism
 from ._rank import HAT_ZERO, normalized_columns
-from ._validate import FloatArray
+from ._validate import FloatArray, IntArray
 
 
 @dataclass(frozen=True)

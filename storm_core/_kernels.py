@@ -20,12 +20,8 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
-import numpy.typing as npt
 
-from ._validate import FloatArray
-
-IntArray = npt.NDArray[np.int64]
-BoolArray = npt.NDArray[np.bool_]
+from ._validate import BoolArray, FloatArray, IntArray
 
 #: Systems per chunk: big enough that a vector operation's fixed cost is small, small enough
 #: that a chunk's working set (a few dozen arrays of ``CHUNK`` floats) stays in cache.

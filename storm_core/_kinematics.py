@@ -23,9 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._screw import skew
-from ._validate import FloatArray
-
-IntArray = npt.NDArray[np.int64]
+from ._validate import FloatArray, IntArray
 
 
 def _matvec(m: FloatArray, v: FloatArray) -> FloatArray:

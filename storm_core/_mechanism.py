@@ -20,8 +20,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ._joint import Joint
-from ._kinematics import IntArray, Poses, Program, closure_error, solve_closure
-from ._validate import FloatArray, as_float_array
+from ._kinematics import Poses, Program, closure_error, solve_closure
+from ._validate import FloatArray, IntArray, as_float_array
 
 Topology = Literal["serial", "parallel", "loop", "hybrid"]
 TOPOLOGIES: tuple[str, ...] = ("serial", "parallel", "loop", "hybrid")

@@ -23,11 +23,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
-from ._validate import FloatArray
-
-IntArray = npt.NDArray[np.int64]
+from ._validate import FloatArray, IntArray
 
 #: Default relative tolerance of rank decisions on normalized coordinates (see module doc).
 DEFAULT_RTOL = 1e-9

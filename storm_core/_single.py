@@ -39,10 +39,10 @@ from types import ModuleType
 
 import numpy as np
 
-from ._kinematics import CROSS9, IntArray
+from ._kinematics import CROSS9
 from ._mechanism import Mechanism
 from ._rank import ABSOLUTE_LENGTH_NOISE, HAT_ZERO, LENGTH_NOISE
-from ._validate import FloatArray
+from ._validate import FloatArray, IntArray
 
 
 def _private_svd() -> np.ufunc | None:

@@ -12,7 +12,7 @@ import numpy.typing as npt
 
 from ._convention import SWAP
 from ._exact import exact_reciprocal
-from ._kernels import CHUNK, BoolArray, IntArray, cofactor_columns, cofactor_kernel, svd_kernel
+from ._kernels import CHUNK, cofactor_columns, cofactor_kernel, svd_kernel
 from ._rank import (
     DEFAULT_RTOL,
     RankDecision,
@@ -26,7 +26,7 @@ from ._rank import (
     unit_rows,
 )
 from ._screw import Screw, Twist, Wrench
-from ._validate import FloatArray, as_float_array, check_tolerance
+from ._validate import BoolArray, FloatArray, IntArray, as_float_array, check_tolerance
 
 Role = Literal["screw", "twist", "wrench"]
 Method = Literal["svd", "cofactor", "exact"]
