@@ -30,12 +30,12 @@ from ._kinematics import _cross, closure_error
 from ._mechanism import Mechanism
 from ._rank import (
     DEFAULT_RTOL,
-    HAT_ZERO,
     RankDecision,
     canonical_null,
     length_scale,
     normalized_columns,
     restored_columns,
+    restored_rows,
     unit_screws,
 )
 from ._single import Single, SinglePlan, plan_of, single
@@ -177,8 +177,6 @@ def _recip_blocks(
 #: Up to this many stacked rows the "svd" method runs :func:`_svd_small` (fewer, larger numpy
 #: operations in row layout); above, :func:`storm_core.batch_reciprocal` (column layout, chunked).
 SMALL_ROWS = 4096
-_EPS4 = 4 * np.finfo(float).eps
-_EPS8 = 8 * np.finfo(float).eps
 _COLS = np.arange(6)[None, :]
 
 
@@ -219,32 +217,8 @@ def _svd_small(rows: FloatArray, tol: float) -> _Recip:
     else:
         idx = _COLS + order[:, None]
         null = np.take_along_axis(vh, np.minimum(idx, 5)[:, :, None], axis=1) * (idx < 6)[:, :, None]
-    real = _restored_small(canonical_null(null, 6 - order), centre, length)
+    real = restored_rows(canonical_null(null, 6 - order), centre, length)
     return _Recip(real, order.astype(np.int64), kept, dropped)
-
-
-def _restored_small(null: FloatArray, centre: FloatArray, length: FloatArray) -> FloatArray:
-    """:func:`storm_core._rank.restored_rows` then :func:`storm_core._rank.unit_screws` (the same
-    map, cleaning and scaling) with fewer numpy calls, for the small stacks of :func:`_svd_small`."""
-    hat = np.where(np.abs(null) < HAT_ZERO, 0.0, null)
-    s, m_hat = hat[..., :3], hat[..., 3:]
-    real = np.concatenate([s, m_hat * length[:, None, None] + _cross(centre[:, None, :], s)], axis=-1)
-    csize = np.sqrt(np.einsum("mi,mi->m", centre, centre))
-    rounding = _EPS8 * (
-        csize[:, None] * np.sqrt(np.einsum("mki,mki->mk", s, s))
-        + length[:, None] * np.sqrt(np.einsum("mki,mki->mk", m_hat, m_hat))
-    )
-    mag = np.abs(real)
-    limit = np.maximum(_EPS4 * mag.max(axis=-1), rounding)
-    real[mag <= limit[..., None]] = 0.0
-    # unit_screws: entries below 4 eps of the row's largest set to zero, unit direction (or moment)
-    np.abs(real, out=mag)
-    real[mag <= _EPS4 * mag.max(axis=-1, keepdims=True)] = 0.0
-    sn = np.einsum("mki,mki->mk", real[..., :3], real[..., :3])
-    mn = np.einsum("mki,mki->mk", real[..., 3:], real[..., 3:])
-    scale = np.sqrt(np.where(sn > 0.0, sn, np.where(mn > 0.0, mn, 1.0)))
-    real /= scale[..., None]
-    return real
 
 
 def _valid_rows(counts: IntArray) -> IntArray:

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._kinematics import _cross as _cross_rows
 from ._validate import FloatArray, IntArray
 
 #: Default relative tolerance of rank decisions on normalized coordinates (see module doc).
@@ -253,20 +254,29 @@ def restored_rows(null: FloatArray, centre: FloatArray, length: FloatArray) -> F
 
     ``[ŝ; L m̂ + c × ŝ]`` (inverse of :func:`to_normalized`) with ``centre (..., 3)`` and
     ``length (...,)``; entries at the rounding level of that map (``8 eps (|c||ŝ| + L|m̂|)``, or
-    ``4 eps`` of the row's largest entry) are set to zero, then :func:`unit_screws` scaling.
+    ``4 eps`` of the row's largest entry) are set to zero, then :func:`unit_screws` scaling (inline:
+    this runs on every small stack of the analysis).
     """
-    hat = np.where(np.abs(null) < HAT_ZERO, 0.0, null)
-    s = hat[..., :3]
-    moment = hat[..., 3:] * length[..., None, None] + np.cross(centre[..., None, :], s)
-    real = np.concatenate([s, moment], axis=-1)
     eps = np.finfo(float).eps
+    hat = np.where(np.abs(null) < HAT_ZERO, 0.0, null)
+    s, m_hat = hat[..., :3], hat[..., 3:]
+    moment = m_hat * length[..., None, None] + _cross_rows(centre[..., None, :], s)
+    real = np.concatenate([s, moment], axis=-1)
+    csize = np.sqrt(np.einsum("...i,...i->...", centre, centre))
     rounding = 8 * eps * (
-        np.linalg.norm(centre, axis=-1)[..., None] * np.linalg.norm(s, axis=-1)
-        + length[..., None] * np.linalg.norm(hat[..., 3:], axis=-1)
+        csize[..., None] * np.sqrt(np.einsum("...i,...i->...", s, s))
+        + length[..., None] * np.sqrt(np.einsum("...i,...i->...", m_hat, m_hat))
     )
-    limit = np.maximum(4 * eps * np.abs(real).max(axis=-1), rounding)
-    real = np.where(np.abs(real) <= limit[..., None], 0.0, real)
-    return unit_screws(real)
+    mag = np.abs(real)
+    limit = np.maximum(4 * eps * mag.max(axis=-1), rounding)
+    real[mag <= limit[..., None]] = 0.0
+    # unit_screws: entries below 4 eps of the row's largest set to zero, unit direction (or moment)
+    np.abs(real, out=mag)
+    real[mag <= 4 * eps * mag.max(axis=-1, keepdims=True)] = 0.0
+    sn = np.einsum("...i,...i->...", real[..., :3], real[..., :3])
+    mn = np.einsum("...i,...i->...", real[..., 3:], real[..., 3:])
+    real /= np.sqrt(np.where(sn > 0.0, sn, np.where(mn > 0.0, mn, 1.0)))[..., None]
+    return real
 
 
 def normalization(rows: FloatArray) -> tuple[FloatArray, FloatArray]:
