@@ -61,13 +61,15 @@ from ._library import library_names as library_names
 from ._library import load_mechanism as load_mechanism
 from ._library_models import DEPLOY_DEPLOYED as DEPLOY_DEPLOYED
 from ._library_models import DEPLOY_FOLDED as DEPLOY_FOLDED
-from ._linkgraph import ImportedModel as ImportedModel
+from ._load import load as load
 from ._mechanism import Cable as Cable
 from ._mechanism import Closure as Closure
 from ._mechanism import Coordinate as Coordinate
 from ._mechanism import Leg as Leg
 from ._mechanism import Mechanism as Mechanism
 from ._mechanism import SubLoop as SubLoop
+from ._model import FileJoint as FileJoint
+from ._model import ImportedModel as ImportedModel
 from ._rank import DEFAULT_RTOL as DEFAULT_RTOL
 from ._rank import RankDecision as RankDecision
 from ._screw import SCREW_RTOL as SCREW_RTOL
@@ -110,7 +112,7 @@ __all__ = [
     # mechanism files (XML, URDF, SDF), visuals, analysis export
     "MECHANISM_XML_VERSION", "MechanismDocument", "save_mechanism", "load_mechanism_xml", "mechanism_to_xml",
     "mechanism_from_xml", "read_mechanism_document", "write_library", "read_mechanism", "open_mechanism",
-    "load_urdf", "load_sdf", "ImportedModel", "Visual", "LinkVisuals",
+    "load", "load_urdf", "load_sdf", "ImportedModel", "FileJoint", "Visual", "LinkVisuals",
     "CSV_COLUMNS", "EXPORTED_SYSTEMS", "ExportedSystem", "analysis_csv", "analysis_dict", "analysis_json",
     "csv_rows", "exported_systems", "write_csv", "write_json",
     # the library of mechanisms

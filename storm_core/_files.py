@@ -10,29 +10,27 @@ from ._xml import load_mechanism_xml, parse_xml, read_bytes, tag_name
 
 PathLike = str | os.PathLike[str]
 
-#: File kinds by suffix; other suffixes are told apart by their root element.
-SUFFIXES: dict[str, str] = {".urdf": "urdf", ".sdf": "sdf", ".world": "sdf"}
-ROOTS: dict[str, str] = {"mechanism": "xml", "robot": "urdf", "sdf": "sdf"}
+#: File kinds by root element (the content decides, never the file name).
+ROOTS: dict[str, str] = {"mechanism": "xml", "robot": "urdf", "sdf": "sdf", "mujoco": "mjcf"}
 
 
 def file_kind(path: PathLike) -> str:
-    """``"xml"``, ``"urdf"`` or ``"sdf"``: by the suffix, else by the root element of the file."""
-    p = Path(path)
-    kind = SUFFIXES.get(p.suffix.lower())
-    if kind is not None:
-        return kind
-    data, name = read_bytes(p, "mechanism")
+    """``"xml"``, ``"urdf"``, ``"sdf"`` or ``"mjcf"``, by the root element of the file."""
+    data, name = read_bytes(Path(path), "mechanism")
     root = parse_xml(data, name)
     tag = str(root.tag)
     if tag not in ROOTS:
-        raise ValueError(f"{name}: root element <{tag_name(tag)}> is not a mechanism file "
-                         "(expected <mechanism>, <robot> (URDF) or <sdf>)")
+        raise ValueError(f"{name}: root element <{tag_name(tag)}> is not a robot file "
+                         "(expected <mechanism>, <robot> (URDF), <sdf> or <mujoco> (MJCF))")
     return ROOTS[tag]
 
 
 def read_mechanism(path: PathLike) -> Mechanism:
     """The mechanism of a mechanism XML, URDF or SDF file (see ``docs/mechanism-xml.md``)."""
     kind = file_kind(path)
+    if kind == "mjcf":
+        raise ValueError(f"{os.fspath(path)}: an MJCF file (<mujoco>): load it with storm_sim.load "
+                         "(storm_core does not import MuJoCo)")
     if kind == "xml":
         return load_mechanism_xml(path)
     if kind == "urdf":

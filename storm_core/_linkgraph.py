@@ -26,10 +26,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from ._joint import Joint
+from ._joint import FREEDOMS, Joint
 from ._mechanism import Mechanism
+from ._model import ImportedModel, file_joints
 from ._validate import FloatArray
-from ._visuals import LinkVisuals, Visual
+from ._visuals import Visual
 
 
 def rpy_matrix(rpy: npt.ArrayLike) -> FloatArray:
@@ -110,17 +111,6 @@ class LinkGraph:
     platform_where: str = ""
 
 
-@dataclass(frozen=True)
-class ImportedModel:
-    """An imported file: the ``mechanism``, its link ``visuals`` (by mechanism link name) and
-    ``links``: for each link of the file, the mechanism link it belongs to (fixed joints merge
-    links; links off the chosen chain are left out)."""
-
-    mechanism: Mechanism
-    visuals: LinkVisuals
-    links: dict[str, str]
-
-
 class _Tree:
     """Bodies (links merged over fixed joints) and the moving tree joints between them."""
 
@@ -157,8 +147,9 @@ class _Tree:
         return self.body(name)
 
 
-def build_mechanism(graph: LinkGraph, tip: str | None = None) -> ImportedModel:
-    """The mechanism of ``graph`` by the rules of the module doc; ``tip`` picks a serial chain."""
+def build_mechanism(graph: LinkGraph, tip: str | None = None, base: str | None = None) -> ImportedModel:
+    """The mechanism of ``graph`` by the rules of the module doc; ``tip`` (and ``base``) pick a serial
+    chain of a tree (see :func:`_serial`)."""
     g = graph
     t = _Tree(g)
     for c in g.closures:
@@ -169,7 +160,10 @@ def build_mechanism(graph: LinkGraph, tip: str | None = None) -> ImportedModel:
     members = {name: t.body(name) for name in g.links}
     root = g.root
     if not g.closures:
-        return _serial(g, t, tip, members)
+        return _serial(g, t, tip, base, members)
+    if base is not None:
+        raise ValueError(f"{g.filename}: base {base!r}: a model with loop closures is analysed from its root "
+                         f"link {root!r}; base= picks the start of a chain of a tree")
     declared = t.link_body(g.platform, "platform") if g.platform is not None else None
     if declared is not None and declared == root:
         raise ValueError(f"{g.platform_where}: the platform cannot be the base link {root!r}")
@@ -196,31 +190,52 @@ def build_mechanism(graph: LinkGraph, tip: str | None = None) -> ImportedModel:
     return _parallel(g, t, platform, members)
 
 
-def _serial(g: LinkGraph, t: _Tree, tip: str | None, members: dict[str, str]) -> ImportedModel:
+def _serial(g: LinkGraph, t: _Tree, tip: str | None, base: str | None,
+            members: dict[str, str]) -> ImportedModel:
+    """The chain from ``base`` (default: the root) to ``tip``: default, the one leaf of the tree seen from
+    the base; a tree with several leaves needs ``tip`` (the error lists the candidates). Joints between
+    the base and the root are traversed against their file direction (inverted)."""
+    start = t.link_body(base, "base") if base is not None else g.root
+    parent: dict[str, tuple[str, GraphJoint]] = {}
+    order, seen = [start], {start}
+    for b in order:  # breadth first over the tree, undirected, from the start body
+        for j in t.children[b] + ([t.parent_joint[b]] if b != g.root else []):
+            nxt = j.child if t.body(j.parent) == b else t.body(j.parent)
+            if nxt not in seen:
+                seen.add(nxt)
+                parent[nxt] = (b, j)
+                order.append(nxt)
     if tip is not None:
-        chain = t.path(t.link_body(tip, "tip"))
-        if not chain:
+        end = t.link_body(tip, "tip")
+        if end == start:
             raise ValueError(f"{g.filename}: tip {tip!r} is on the base; a chain needs at least one joint")
     else:
-        for b in t.bodies:
-            kids = t.children[b]
-            if len(kids) > 1:
-                names = ", ".join(repr(j.name) for j in kids)
-                raise ValueError(f"{g.links[b].where}: link {b!r} has {len(kids)} moving child joints "
-                                 f"({names}): a tree is not a serial chain; pass tip= to pick a chain, or "
-                                 "declare loop closures and a platform")
-        chain = []
-        b = g.root
-        while t.children[b]:
-            chain.append(t.children[b][0])
-            b = chain[-1].child
-        if not chain:
+        kids: dict[str, list[str]] = {b: [] for b in order}
+        for b, (a, _) in parent.items():
+            kids[a].append(b)
+        leaves = [b for b in order if not kids[b] and b != start]
+        if not leaves:
             raise ValueError(f"{g.filename}: the model has no moving joint")
-    mech = Mechanism.serial([j.joint() for j in chain], name=g.name)
-    link_of_body = {g.root: "base"}
-    for i, j in enumerate(chain):
-        link_of_body[j.child] = f"link{i + 1}"
-    return _finish(g, mech, members, link_of_body)
+        if len(leaves) > 1:
+            fork = next(b for b in order if len(kids[b]) > 1)
+            names = ", ".join(repr(parent[k][1].name) for k in kids[fork])
+            raise ValueError(f"{g.links[fork].where}: link {fork!r} has {len(kids[fork])} moving child "
+                             "joints "
+                             f"({names}): a tree is not a serial chain; pass tip= (--tip) one of "
+                             f"{', '.join(leaves)}, or declare loop closures and a platform")
+        end = leaves[0]
+    steps: list[tuple[GraphJoint, bool, str]] = []  # joint, traversed child to parent, the body after it
+    b = end
+    while b != start:
+        a, j = parent[b]
+        steps.append((j, t.body(j.parent) != a, b))
+        b = a
+    steps.reverse()
+    mech = Mechanism.serial([j.joint().inverse() if inv else j.joint() for j, inv, _ in steps], name=g.name)
+    link_of_body = {start: "base"}
+    for i, (_, _, b) in enumerate(steps):
+        link_of_body[b] = f"link{i + 1}"
+    return _finish(g, mech, members, link_of_body, tip if tip is not None else end)
 
 
 def _loop(g: LinkGraph, t: _Tree, c: GraphJoint, pa: list[GraphJoint], pb: list[GraphJoint],
@@ -244,7 +259,7 @@ def _loop(g: LinkGraph, t: _Tree, c: GraphJoint, pa: list[GraphJoint], pb: list[
     link_of_body = {g.root: "base"}
     for i, b in enumerate(loop_links):
         link_of_body[b] = f"link{i + 1}"
-    return _finish(g, mech, members, link_of_body)
+    return _finish(g, mech, members, link_of_body, loop_links[k - 1])
 
 
 def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) -> ImportedModel:
@@ -292,11 +307,11 @@ def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) ->
             link_of_body[j.child] = f"{lname}.link{e + 1}"
     for m, j in enumerate(carried):
         link_of_body[j.child] = f"carried.link{m + 1}"
-    return _finish(g, mech, members, link_of_body)
+    return _finish(g, mech, members, link_of_body, carried[-1].child if carried else platform)
 
 
-def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str],
-            link_of_body: dict[str, str]) -> ImportedModel:
+def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str], link_of_body: dict[str, str],
+            tip: str | None = None) -> ImportedModel:
     names = set(mech.link_names)
     missing = sorted(set(link_of_body.values()) - names)
     if missing:  # the naming rules of Mechanism changed
@@ -305,7 +320,14 @@ def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str],
     visuals: dict[str, list[Visual]] = {}
     for ln, mlink in links.items():
         visuals.setdefault(mlink, []).extend(g.links[ln].visuals)
-    return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links)
+    kinds = {j.name: (j.kind, _freedoms(j)) for j in [*g.tree, *g.closures] if j.kind != "fixed"}
+    frames = {name: np.array(link.pose, dtype=float) for name, link in g.links.items()}
+    return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links, source=g.filename,
+                         joints=file_joints(mech, kinds), frames=frames, tip=tip)
+
+
+def _freedoms(j: GraphJoint) -> int:
+    return len(FREEDOMS[j.kind])
 
 
 __all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "build_mechanism", "pose_matrix",

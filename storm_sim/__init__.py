@@ -49,6 +49,8 @@ _EXPORTS: dict[str, str] = {
     "warning_counts": "storm_sim._mjcf",
     "write_menagerie": "storm_sim._mjcf",
     "mechanism_from_file": "storm_sim._from_mujoco",
+    "load": "storm_sim._load",
+    "model_from_mujoco": "storm_sim._load",
     "mechanism_from_mujoco": "storm_sim._from_mujoco",
     # Mechanism scenes (overlays from the analysis at the simulated state), videos, the demo (issue 5).
     "GhostStates": "storm_sim._scenes",

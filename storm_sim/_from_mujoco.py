@@ -110,8 +110,9 @@ def _body_joints(model: mujoco.MjModel, data: mujoco.MjData, body: int, helical:
         anchor = np.array(data.xanchor[jid])
         act = jid in actuated
         limits = None
-        if bool(model.jnt_limited[jid]) and jtype in (_HINGE, _SLIDE):
-            limits = tuple(float(x) for x in model.jnt_range[jid])
+        if bool(model.jnt_limited[jid]) and jtype in (_HINGE, _SLIDE):  # relative to the state's value
+            at = float(data.qpos[int(model.jnt_qposadr[jid])])
+            limits = tuple(float(x) - at for x in model.jnt_range[jid])
         screw = joint_screws(model, data, jid).twists
         if jtype == _HINGE:
             axis = screw[0, :3]
@@ -371,12 +372,30 @@ def _cables(model: mujoco.MjModel, data: mujoco.MjData, links: _Links,
     return out
 
 
+@dataclass(frozen=True)
+class Imported:
+    """What :func:`import_mujoco` found: the ``mechanism``, each body's mechanism link (``links``, bodies
+    off the mechanism left out) and the ``tip`` body (the chain's end or the platform's)."""
+
+    mechanism: Mechanism
+    links: dict[int, str]
+    tip: int
+
+
 def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = None, *,
                           platform: str | None = None, end_body: str | None = None,
-                          name: str | None = None) -> Mechanism:
+                          name: str | None = None, base_body: str | None = None) -> Mechanism:
     """The mechanism of a MuJoCo model at the state of ``data`` (default: ``qpos0``), by the rules of the
-    module docstring. ``platform`` / ``end_body``: body names (see the rules); ``name``: the mechanism's
-    name (default: the model's). Runs ``mj_kinematics`` on ``data``."""
+    module docstring. ``platform`` / ``end_body`` / ``base_body``: body names (see the rules); ``name``:
+    the mechanism's name (default: the model's). Runs ``mj_kinematics`` on ``data``."""
+    return import_mujoco(model, data, platform=platform, end_body=end_body, name=name,
+                         base_body=base_body).mechanism
+
+
+def import_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = None, *, platform: str | None = None,
+                  end_body: str | None = None, name: str | None = None,
+                  base_body: str | None = None) -> Imported:
+    """:func:`mechanism_from_mujoco` with the body -> mechanism link map and the tip body."""
     where = f"model {model_name(model) or '(unnamed)'}"
     if data is None:
         data = mujoco.MjData(model)
@@ -385,10 +404,7 @@ def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = No
     base = links.find(0)
 
     def body_link(body: str, what: str) -> int:
-        bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
-        if bid < 0:
-            raise ValueError(f"{where}: {what}: no body named {body!r}")
-        return links.find(int(bid))
+        return links.find(_body_id(model, body, f"{where}: {what}"))
 
     adj: dict[int, list[tuple[int, bool, int]]] = {}
     for i, e in enumerate(edges):
@@ -401,15 +417,25 @@ def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = No
     if n_cycles == 0:
         if platform is not None:
             raise ValueError(f"{where}: platform: the model has no closed loop (a chain has no platform)")
-        chain = _chain_from(adj, base, set(), end, where)
-        if not chain:
-            raise ValueError(f"{where}: the model has no moving joint")
+        start = body_link(base_body, "base") if base_body is not None else base
+        if end is None:
+            end = _only_leaf(model, links, adj, start, where)
+        if end == start:
+            raise ValueError(f"{where}: end_body {end_body!r} is on the base; a chain needs at least one "
+                             "joint")
+        chain = _chain_from(adj, start, set(), end, where)
         joints: list[Joint] = []
-        link_index = {base: 0}
+        link_index = {start: 0}
         for ei, fwd, nxt in chain:
             joints.extend(_edge_joints(edges, ei, fwd))
             link_index[nxt] = len(joints)
-        return Mechanism.serial(joints, cables=_cables(model, data, links, link_index), name=mname)
+        mech = Mechanism.serial(joints, cables=_cables(model, data, links, link_index), name=mname)
+        names = mech.link_names
+        bodies = {b: names[link_index[links.find(b)]] for b in range(model.nbody)
+                  if links.find(b) in link_index}
+        return Imported(mech, bodies, _named_body(model, links, end, end_body))
+    if base_body is not None:
+        raise ValueError(f"{where}: base: a model with closed loops is analysed from the world")
     if platform is not None:
         plat = body_link(platform, "platform")
     else:
@@ -435,7 +461,54 @@ def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = No
     blocked = on_legs - {plat}
     carried_steps = _chain_from(adj, plat, blocked, end, where) if end != plat else []
     carried = [j for e, fwd, _ in carried_steps for j in _edge_joints(edges, e, fwd)]
-    return Mechanism.parallel(built, carried=carried, name=mname)
+    mech = Mechanism.parallel(built, carried=carried, name=mname)
+    last = carried_steps[-1][2] if carried_steps else plat
+    ends = {base: "base", plat: "platform"}
+    if carried_steps:
+        ends[last] = mech.link_names[-1]
+    bodies = {b: ends[links.find(b)] for b in range(model.nbody) if links.find(b) in ends}
+    return Imported(mech, bodies, _named_body(model, links, last, end_body if carried_steps else platform))
+
+
+def _body_id(model: mujoco.MjModel, body: str, what: str) -> int:
+    """The id of the body named ``body`` (an unnamed body by ``body<id>``, as messages name it)."""
+    bid = int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body))
+    if bid < 0 and body.startswith("body") and body[4:].isdigit():
+        k = int(body[4:])
+        if 0 < k < model.nbody and not mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, k):
+            bid = k
+    if bid < 0:
+        raise ValueError(f"{what}: no body named {body!r}")
+    return bid
+
+
+def _named_body(model: mujoco.MjModel, links: _Links, link: int, given: str | None) -> int:
+    """The body that names ``link``: the given body name, else the link's last body (a leaf, say)."""
+    if given is not None:
+        return _body_id(model, given, "end_body")
+    return max(b for b in range(model.nbody) if links.find(b) == link)
+
+
+def _only_leaf(model: mujoco.MjModel, links: _Links, adj: dict[int, list[tuple[int, bool, int]]], start: int,
+               where: str) -> int:
+    """The one link at the end of the tree seen from ``start``; several are a ``ValueError`` naming them."""
+    order, seen, kids = [start], {start}, {start: 0}
+    for n in order:
+        for _, _, nxt in adj.get(n, []):
+            if nxt not in seen:
+                seen.add(nxt)
+                kids[n] += 1
+                kids[nxt] = 0
+                order.append(nxt)
+    leaves = [n for n in order if kids[n] == 0 and n != start]
+    if len(leaves) == 1:
+        return leaves[0]
+    if not leaves:
+        raise ValueError(f"{where}: the model has no moving joint")
+    names = [_name(model, mujoco.mjtObj.mjOBJ_BODY, _named_body(model, links, n, None), "body")
+             for n in leaves]
+    raise ValueError(f"{where}: the tree has {len(leaves)} tips; pick one with end_body= (--tip/--end-body): "
+                     f"{', '.join(names)}")
 
 
 def _components(adj: dict[int, list[tuple[int, bool, int]]], nodes: set[int]) -> int:
@@ -483,4 +556,4 @@ def mechanism_from_file(path: str | os.PathLike[str], *, keyframe: int | str | N
     return mechanism_from_mujoco(model, data, platform=platform, end_body=end_body)
 
 
-__all__ = ["mechanism_from_file", "mechanism_from_mujoco", "model_name"]
+__all__ = ["Imported", "import_mujoco", "mechanism_from_file", "mechanism_from_mujoco", "model_name"]

@@ -15,6 +15,7 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from storm_sim import __version__
 
@@ -72,9 +73,96 @@ def _list(args: argparse.Namespace) -> int:
     return 0
 
 
+MODEL_HELP = "a registered model (see `storm list`) or a mechanism XML, URDF, SDF or MJCF file"
+
+
+def _selection_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--tip`` / ``--end-body`` and ``--base``: which chain of a tree is analysed."""
+    parser.add_argument("--tip", "--end-body", dest="tip", metavar="LINK", default=None,
+                        help="the link (MJCF: body) at the end of the analysed chain of a tree (default: the "
+                             "one leaf, when the tree has one)")
+    parser.add_argument("--base", metavar="LINK", default=None,
+                        help="the link (MJCF: body) the chain starts from (default: the root / the world)")
+
+
+def _pose_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--q``, ``--keyframe``, ``--random-pose``: the pose analysed."""
+    parser.add_argument("--q", dest="q_values", metavar="NAME=VALUE,...", default=None,
+                        help="joint values in the file's units (MJCF qpos, URDF/SDF joint values) or "
+                             "mechanism coordinates; the rest at the reference (or the keyframe/random pose)")
+    parser.add_argument("--keyframe", metavar="NAME", default=None, help="start from this MJCF keyframe")
+    parser.add_argument("--random-pose", metavar="SEED", type=int, default=None,
+                        help="start from a random pose inside the joint limits (deterministic in SEED)")
+
+
+def _open_model(args: argparse.Namespace) -> Any:
+    """The :class:`storm_core.ImportedModel` of ``args.model`` (a registered name or a file of any format)."""
+    from storm_core._files import file_kind, registered_names
+
+    name = str(args.model)
+    tip, base = getattr(args, "tip", None), getattr(args, "base", None)
+    if name in registered_names():
+        from storm_core import load_mechanism
+        from storm_core._model import library_model
+
+        if tip is not None or base is not None:
+            raise ValueError(f"{'--tip' if tip is not None else '--base'}: {name!r} is a registered model, "
+                             "analysed as registered (no tree to pick a chain from)")
+        return library_model(load_mechanism(name), name)
+    from pathlib import Path
+
+    if not Path(name).exists():
+        raise FileNotFoundError(f"{name}: no such file and no registered model of that name "
+                                f"(registered models: {', '.join(registered_names())})")
+    if file_kind(name) == "mjcf":
+        from storm_sim._load import load  # Lazy: MuJoCo only for MJCF.
+
+        return load(name, tip=tip, base=base)
+    from storm_core import load as load_core
+
+    return load_core(name, tip=tip, base=base)
+
+
+def _pose(args: argparse.Namespace, model: Any) -> Any:
+    """The configuration of ``--keyframe`` / ``--random-pose``, then ``--q`` (closed when it has loops)."""
+    import numpy as np
+
+    if args.keyframe is not None and args.random_pose is not None:
+        raise ValueError("--keyframe and --random-pose: give one of them")
+    mech = model.mechanism
+    q = np.zeros(mech.nq)
+    if args.keyframe is not None:
+        q = model.keyframe(args.keyframe)
+    elif args.random_pose is not None:
+        q = model.random_q(args.random_pose)
+        if mech.topology != "serial":
+            closed = mech.close(q)
+            if not bool(np.all(closed.converged)):
+                raise ValueError(f"--random-pose {args.random_pose}: the loops do not close at that pose "
+                                 f"(error {float(np.max(closed.error)):.2e}); try another seed")
+            q = closed.q
+    if args.q_values is not None:
+        q = model.q(args.q_values, q)
+    return q
+
+
+def _point(text: str | None) -> Any:
+    if text is None:
+        return None
+    import numpy as np
+
+    try:
+        p = np.array([float(x) for x in text.split(",")])
+    except ValueError:
+        p = np.zeros(0)
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        raise ValueError(f"--point: expected X,Y,Z (three finite numbers, metres, in the tip frame), "
+                         f"got {text!r}")
+    return p
+
+
 def _configure_analyze(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("model", metavar="NAME|FILE",
-                        help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
+    parser.add_argument("model", metavar="NAME|FILE", help=MODEL_HELP)
     parser.add_argument("--json", action="store_true", help="print the whole analysis as JSON, not text")
     parser.add_argument("--csv", metavar="FILE", help="also write one CSV row per screw to FILE")
     parser.add_argument("--method", choices=("svd", "cofactor", "exact"), default="svd",
@@ -82,21 +170,36 @@ def _configure_analyze(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--space", choices=("spatial", "planar", "spherical"), default=None,
                         help="space of the CGK count: lambda = 6 spatial, 3 planar or spherical "
                              "(default: the registered model's space, else spatial)")
+    _selection_arguments(parser)
+    _pose_arguments(parser)
+    parser.add_argument("--point", metavar="X,Y,Z", default=None,
+                        help="also report the velocity rank of this point of the tip (in the tip frame)")
 
 
 @subcommand("analyze", help="analyze a mechanism: constraint and freedom systems, DOF, motion type, CGK",
             configure=_configure_analyze)
 def _analyze(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast.
-    from storm_core import analysis_json, analyze, open_mechanism, write_csv
-    from storm_core._files import registered_space
+    import json
 
-    mechanism = open_mechanism(args.model)
+    from storm_core import analysis_dict, analyze, write_csv
+    from storm_core._files import registered_space
+    from storm_core._singular import pose_check
+
+    point = _point(args.point)
+    model = _open_model(args)
+    q = _pose(args, model)
     space = args.space or registered_space(args.model) or "spatial"
-    analysis = analyze(mechanism, method=args.method, space=space)  # type: ignore[arg-type]  # argparse choices
+    analysis = analyze(model.mechanism, q, method=args.method, space=space)  # type: ignore[arg-type]
+    check = pose_check(analysis, model, point=point)
     if args.csv:
         write_csv(analysis, args.csv)
-    print(analysis_json(analysis) if args.json else analysis.report(), end="" if args.json else "\n")
+    if args.json:
+        data = analysis_dict(analysis)
+        data["pose"] = check.to_dict()
+        print(json.dumps(data, indent=2, allow_nan=False))
+    else:
+        print("\n".join([analysis.report(), *check.lines()]))
     return 0
 
 
@@ -140,18 +243,19 @@ def _rendering(run: Run) -> Run:
 
 
 def _model_arguments(parser: argparse.ArgumentParser, suffix: str, size: str) -> None:
-    parser.add_argument("model", metavar="NAME|FILE",
-                        help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
+    parser.add_argument("model", metavar="NAME|FILE", help=MODEL_HELP)
     parser.add_argument("-o", "--output", metavar=f"FILE{suffix}", required=True,
                         help=f"the {suffix} file to write")
     parser.add_argument("--camera", metavar="CAM", default=None,
                         help="AZ,EL[,DIST] (degrees, degrees, multiples of the model size) or a camera name "
                              "of the MuJoCo model (default: a view framing the model)")
     parser.add_argument("--size", metavar="WxH", default=size, help=f"image size in pixels (default {size})")
+    _selection_arguments(parser)
 
 
 def _configure_render(parser: argparse.ArgumentParser) -> None:
     _model_arguments(parser, ".png", "640x480")
+    _pose_arguments(parser)
 
 
 @subcommand("render", help="render a still of a mechanism with its leg constraint wrenches and platform "
@@ -161,16 +265,16 @@ def _render(args: argparse.Namespace) -> int:
     size = _size(args.size)
     out = _output(args.output, ".png")
     # Lazy: keep `storm --help` fast.
-    from storm_core import open_mechanism
     from storm_core._files import registered_space
     from storm_sim._scenes import parse_camera
 
     camera = parse_camera(args.camera)
-    mechanism = open_mechanism(args.model)
+    model = _open_model(args)
+    q = _pose(args, model)
     from storm_sim._mjcf import build_sim
     from storm_sim._scenes import render_mechanism
 
-    sim = build_sim(mechanism)
+    sim = build_sim(model.mechanism, q)
     render_mechanism(sim, out, size=size, camera=camera, space=registered_space(args.model) or "spatial")
     print(f"wrote {out} ({size[0]}x{size[1]})")
     return 0
@@ -198,16 +302,15 @@ def _video(args: argparse.Namespace) -> int:
     if not (math.isfinite(args.fps) and 0 < args.fps <= 240):
         raise ValueError(f"fps: must be in (0, 240], got {args.fps!r}")
     out = _output(args.output, ".mp4")
-    from storm_core import open_mechanism
     from storm_core._files import registered_space
     from storm_sim._scenes import parse_camera
 
     camera = parse_camera(args.camera)
-    mechanism = open_mechanism(args.model)
+    model = _open_model(args)
     from storm_sim._mjcf import build_sim
     from storm_sim._scenes import simulate_video
 
-    sim = build_sim(mechanism)
+    sim = build_sim(model.mechanism)
     video = simulate_video(sim, out, seconds=args.seconds, fps=args.fps, size=size, camera=camera,
                            seed=args.seed, space=registered_space(args.model) or "spatial")
     stale = f", {video.stale} frames drew the previous overlays" if video.stale else ""
@@ -236,14 +339,14 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def _configure_validate(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("model", metavar="NAME|FILE", nargs="?",
-                        help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
+    parser.add_argument("model", metavar="NAME|FILE", nargs="?", help=MODEL_HELP)
     parser.add_argument("--all", action="store_true", help="validate every registered model")
     parser.add_argument("--seconds", type=float, default=2.0, metavar="S",
                         help="simulated seconds per seed (default: 2)")
     parser.add_argument("--seeds", type=int, default=2, metavar="K",
                         help="number of random seeds (default: 2)")
     parser.add_argument("--json", metavar="FILE", help="also write every check's figures to FILE as JSON")
+    _selection_arguments(parser)
 
 
 @subcommand("validate", help="check the screw analysis against MuJoCo: freedoms, span, work, closure, cables",
@@ -253,7 +356,7 @@ def _validate(args: argparse.Namespace) -> int:
     import json
     import math
 
-    from storm_core import library_names, open_mechanism
+    from storm_core import library_names
     from storm_sim._motion import Excitation
     from storm_sim._validation import summary_table, validate
 
@@ -267,8 +370,8 @@ def _validate(args: argparse.Namespace) -> int:
     excitation = Excitation(seconds=args.seconds, seeds=tuple(range(args.seeds)))
     results = []
     for target in targets:
-        mechanism = open_mechanism(target)
-        result = validate(mechanism, excitation, name=str(target))
+        args.model = target
+        result = validate(_open_model(args).mechanism, excitation, name=str(target))
         print(result.report(), flush=True)
         results.append(result)
     if len(results) > 1:

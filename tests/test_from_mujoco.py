@@ -85,7 +85,8 @@ def test_two_r_arm_is_a_serial_two_system() -> None:
     want = [0, 0, 1, math.sin(0.3), -math.cos(0.3), 0]
     np.testing.assert_allclose(elbow.reference_screws()[0], want, atol=1e-12)
     assert mech.joints[0].actuated == (True,) and mech.joints[1].actuated == (False,)
-    np.testing.assert_allclose(mech.joints[0].limits, [[-1.0, 2.0]])
+    # the state is q = 0, so the range [-1, 2] of qpos is [-1 - 0.3, 2 - 0.3] in q
+    np.testing.assert_allclose(mech.joints[0].limits, [[-1.3, 1.7]])
     a = analyze(mech)
     assert a.legs[0].twists.order == 2 and a.end_effector_dof == 2 and a.end_effector_motion_type == "1T1R"
 

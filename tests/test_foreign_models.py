@@ -1,0 +1,277 @@
+"""Robot files nobody on this project wrote: the MuJoCo models that ship inside dm_control and gymnasium,
+through the ``storm`` command (one import, the tip chosen, the pose chosen, singular poses said out loud).
+
+The DOF of each model is written down by hand from its joint list (the reasoning is beside each row) and
+checked at the zero pose and at random poses; singular poses are checked against MuJoCo's own Jacobian
+(``mj_jac`` of the tip body), an independent computation.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+from cli_helpers import assert_one_line_error, storm
+
+from storm_core import analyze
+from storm_sim import load
+from storm_sim.cli import main
+
+
+def _package(name: str) -> Path:
+    spec = importlib.util.find_spec(name)  # the installed package's folder, without importing it
+    assert spec is not None and spec.submodule_search_locations
+    return Path(next(iter(spec.submodule_search_locations)))
+
+
+DM = _package("dm_control") / "suite"
+GYM = _package("gymnasium") / "envs" / "mujoco" / "assets"
+
+# (file, tip, base, DOF at the zero pose, generic DOF, freedoms of all the file's joints); the reasoning:
+# "P" a slide, "R" a hinge; parallel hinges span one rotation and the translations perpendicular to the
+# axis along the offsets between their lines; a free joint alone spans all six.
+TABLE = [
+    # two hinges about y on different lines: the rotation and one translation (1T1R), at any pose
+    (DM / "acrobot.xml", None, None, 2, 2, 2),
+    # slider along x, hinge about y: 1T1R
+    (DM / "cartpole.xml", None, None, 2, 2, 2),
+    # one hinge
+    (DM / "pendulum.xml", None, None, 1, 1, 1),
+    # two slides x, y: 2T
+    (DM / "point_mass.xml", None, None, 2, 2, 2),
+    # shoulder and wrist about z: 1T1R (the fingertip point is another matter, see below)
+    (DM / "reacher.xml", None, None, 2, 2, 2),
+    # slides x, y and a hinge about z: the planar 2T1R
+    (DM / "swimmer.xml", None, None, 3, 3, 3),
+    # slides x, z and five hinges about y, one chain to the foot: planar, 2T1R
+    (DM / "hopper.xml", None, None, 3, 3, 7),
+    # the same planar root (x, z, y) and the front leg: 2T1R; the back leg's 3 joints count in the body
+    (DM / "cheetah.xml", "ffoot", None, 3, 3, 9),
+    # from the torso: thigh, shin, foot about y, on three lines not in one plane (their joint points are
+    # not collinear in x-z): 2T1R
+    (DM / "cheetah.xml", "bfoot", "torso", 3, 3, 9),
+    # planar root (z, x, y) and one leg: 2T1R
+    (DM / "walker.xml", "left_foot", None, 3, 3, 9),
+    # proximal and distal hinges: 2 (the spinner's hinge counts in the body)
+    (DM / "finger.xml", "distal", None, 2, 2, 3),
+    (DM / "finger.xml", "spinner", None, 1, 1, 3),
+    # the ball's slides x, z: 2T; the cup's two slides count in the body
+    (DM / "ball_in_cup.xml", "ball", None, 2, 2, 4),
+    # the free root alone spans all six; the body: 6 + 21 hinges
+    (DM / "humanoid.xml", "left_hand", None, 6, 6, 27),
+    # from the torso: two shoulder hinges meeting at the shoulder and the elbow hinge off that point: 3
+    (DM / "humanoid.xml", "left_hand", "torso", 3, 3, 27),
+    # from the torso: two fin hinges (roll, pitch): 2; the body: free root 6 + 7 hinges
+    (DM / "fish.xml", "finleft", "torso", 2, 2, 13),
+    # gymnasium's ant: free root; one leg from the torso is hip + ankle: 2 (legs' bodies are unnamed:
+    # the error and --tip name them body<id>); body: 6 + 8 hinges
+    (GYM / "ant.xml", "body4", None, 6, 6, 14),
+    (GYM / "ant.xml", "body4", "torso", 2, 2, 14),
+    (GYM / "half_cheetah.xml", "ffoot", None, 3, 3, 9),
+    # slides x, z, hinge y, then thigh, leg, foot about y: 2T1R
+    (GYM / "hopper.xml", None, None, 3, 3, 6),
+    # from the torso to the left foot: abdomen z, y, x and hip x, z, y and knee (7 hinges): 6
+    (GYM / "humanoid.xml", "left_foot", "torso", 6, 6, 23),
+    # slider along x, hinges about y at the cart and at the pole's top (0.6 above): at zero the offset
+    # between the hinges is vertical, so their translation is along x, the slider's own direction: rank 2;
+    # a tilted pole adds the z translation: generic 3 -- a singular pose from the file itself
+    (GYM / "inverted_double_pendulum.xml", None, None, 2, 3, 3),
+    (GYM / "inverted_pendulum.xml", None, None, 2, 2, 2),
+    # slides x, y, hinge z: 2T1R
+    (GYM / "point.xml", None, None, 3, 3, 3),
+    # pusher's 7-joint arm, stretched along the line y = -0.6, z = 0 at zero: the three x rolls lie on
+    # that line (one screw [x; 0.6 z]), the three y flexes at x = 0.1, 0.5, 0.821 on it span {ωy, vz},
+    # the z pan at (0, -0.6, 0) is [z; -0.6 x]: rank 4 ({ωx, ωy, vz, ωz - 0.6 vx}); generic 6
+    (GYM / "pusher.xml", "tips_arm", None, 4, 6, 11),
+    # joint0, joint1 about z: 2; the target's two slides count in the body
+    (GYM / "reacher.xml", "fingertip", None, 2, 2, 4),
+    # two slides and three hinges about z: 2T1R
+    (GYM / "swimmer.xml", None, None, 3, 3, 5),
+    (GYM / "walker2d.xml", "foot_left", None, 3, 3, 9),
+]
+
+
+def _ids(row: tuple[Path, str | None, str | None, int, int, int]) -> str:
+    return "-".join(x for x in (row[0].parent.parent.name if row[0].parent == GYM else "dm", row[0].stem,
+                                row[2], row[1]) if x)
+
+
+def _analyze_json(capsys: pytest.CaptureFixture[str], path: Path, tip: str | None, base: str | None,
+                  *extra: str) -> dict:  # type: ignore[type-arg]
+    args = ["analyze", str(path), "--json", *extra]
+    if tip is not None:
+        args += ["--tip", tip]
+    if base is not None:
+        args += ["--base", base]
+    assert main(args) == 0
+    return json.loads(capsys.readouterr().out)  # type: ignore[no-any-return]
+
+
+@pytest.mark.parametrize("row", TABLE, ids=[_ids(r) for r in TABLE])
+def test_library_model_gives_the_dof_its_joints_imply(row: tuple[Path, str | None, str | None, int, int, int],
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    path, tip, base, zero, generic, freedoms = row
+    data = _analyze_json(capsys, path, tip, base)
+    pose = data["pose"]
+    assert (pose["dof"], pose["generic_dof"], pose["singular"]) == (zero, generic, zero != generic)
+    assert pose["whole_body"] == {"freedoms": freedoms, "mobility": freedoms}  # trees: every freedom moves
+    for seed in (1, 2):  # random poses inside the limits: generic
+        pose = _analyze_json(capsys, path, tip, base, "--random-pose", str(seed))["pose"]
+        assert (pose["dof"], pose["generic_dof"], pose["singular"]) == (generic, generic, False), seed
+
+
+def _mj_ranks(path: Path, tip: str, base: str | None, qpos: np.ndarray) -> tuple[int, int]:
+    """MuJoCo's own answer: ranks of the tip body's twist Jacobian and of its origin's velocity Jacobian
+    (relative to ``base`` when given), from ``mj_jac`` at ``qpos``."""
+    m = mujoco.MjModel.from_xml_path(str(path))
+    d = mujoco.MjData(m)
+    d.qpos[:] = qpos
+    mujoco.mj_forward(m, d)
+    bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, tip)
+    point = np.array(d.xpos[bid])
+
+    def jac(body: int) -> np.ndarray:
+        jp, jr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        mujoco.mj_jac(m, d, jp, jr, point, body)
+        return np.vstack([jr, jp])
+
+    j = jac(bid)
+    if base is not None:
+        j = j - jac(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, base))
+
+    def rank(a: np.ndarray) -> int:
+        s = np.linalg.svd(a, compute_uv=False)
+        return int(np.sum(s > 1e-9 * s[0]))
+
+    return rank(j), rank(j[3:])
+
+
+MJ_CASES = [
+    # (file, tip, base, {joint: qpos}): singular and regular poses of hinge-and-slide models
+    (GYM / "inverted_double_pendulum.xml", "pole2", None, {}),
+    (GYM / "inverted_double_pendulum.xml", "pole2", None, {"hinge": 0.4}),
+    (GYM / "pusher.xml", "tips_arm", None, {}),
+    (GYM / "pusher.xml", "tips_arm", None, {"r_elbow_flex_joint": -1.0}),
+    (GYM / "pusher.xml", "tips_arm", None, {"r_elbow_flex_joint": -1.0, "r_wrist_flex_joint": -0.5,
+                                            "r_shoulder_lift_joint": 0.3}),
+    (DM / "reacher.xml", "finger", None, {}),
+    (DM / "reacher.xml", "finger", None, {"wrist": 0.7}),
+    (DM / "cheetah.xml", "bfoot", "torso", {}),
+    (DM / "humanoid.xml", "left_hand", "torso", {"left_elbow": -1.2}),
+]
+
+
+@pytest.mark.parametrize("case", MJ_CASES, ids=lambda c: f"{c[0].stem}-{c[1]}-{len(c[3])}")
+def test_dof_and_point_rank_agree_with_mujocos_jacobian(case: tuple[Path, str, str | None, dict[str, float]],
+                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    path, tip, base, values = case
+    q_text = ",".join(f"{k}={v}" for k, v in values.items())
+    data = _analyze_json(capsys, path, tip, base, "--point", "0,0,0", *(["--q", q_text] if values else []))
+    pose = data["pose"]
+    model = mujoco.MjModel.from_xml_path(str(path))
+    qpos = np.array(model.qpos0)
+    for name, v in values.items():
+        qpos[model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)]] = v
+    twist_rank, point_rank = _mj_ranks(path, tip, base, qpos)
+    assert pose["dof"] == twist_rank
+    assert pose["point"]["rank"] == point_rank
+
+
+def test_straight_reacher_is_singular_for_its_fingertip(capsys: pytest.CaptureFixture[str]) -> None:
+    """dm_control's reacher at zero: both hinges about z, the fingertip on the line through them: two
+    independent twists, but the fingertip moves along y only (rank 1 of 2); the lost direction is the
+    radial one, along x."""
+    pose = _analyze_json(capsys, DM / "reacher.xml", None, None, "--point", "0,0,0")["pose"]
+    assert (pose["dof"], pose["generic_dof"]) == (2, 2)
+    assert (pose["point"]["rank"], pose["point"]["generic_rank"], pose["singular"]) == (1, 2, True)
+    lost = np.array(pose["point"]["lost_directions"])
+    assert lost.shape == (1, 3) and abs(abs(lost[0, 0]) - 1) < 1e-9
+    assert main(["analyze", str(DM / "reacher.xml"), "--point", "0,0,0"]) == 0
+    text = capsys.readouterr().out
+    assert "velocity rank 1 of 2 (singular)" in text
+
+
+def test_text_report_says_singular_and_names_the_lost_direction(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["analyze", str(GYM / "inverted_double_pendulum.xml")]) == 0
+    text = capsys.readouterr().out
+    assert "DOF at this pose 2, generic DOF 3" in text
+    assert "singular: rank 2 of 3; lost directions (1):" in text
+    assert "translation along (0, 0, 1)" in text  # the tilt the vertical pole cannot give
+    assert "whole body: 3 joint freedoms, mobility 3" in text
+
+
+def test_one_import_any_pose_matches_a_fresh_import_at_that_state() -> None:
+    """The imported mechanism's coordinates are qpos - qpos0: its joint screws at q equal those of the
+    file imported afresh at qpos0 + q (the old way, one import per pose)."""
+    from storm_sim import mechanism_from_file
+
+    path = GYM / "pusher.xml"
+    model = load(path, tip="tips_arm")
+    m = mujoco.MjModel.from_xml_path(str(path))
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        q = model.random_q(int(rng.integers(1000)))
+        qpos = np.array(m.qpos0)
+        for name, joint in model.joints.items():
+            if joint.indices:
+                qpos[m.jnt_qposadr[m.joint(name).id]] += q[joint.indices[0]]
+        fresh = mechanism_from_file(path, qpos=qpos, end_body="tips_arm")
+        np.testing.assert_allclose(model.mechanism.joint_screws(q), fresh.joint_screws(), atol=1e-9)
+        assert analyze(model.mechanism, q).dof == analyze(fresh).dof
+
+
+def test_keyframes_and_free_and_ball_joints_convert_to_the_same_pose(tmp_path: Path) -> None:
+    """A keyframe's qpos (a free root's position and quaternion, a ball's quaternion, a hinge with a ref)
+    gives the q whose tip point is where MuJoCo puts it."""
+    xml = tmp_path / "robot.mjcf"  # not a .xml name: the content decides
+    xml.write_text("""<mujoco model="mixed"><compiler angle="radian"/><worldbody>
+      <body name="root" pos="0.2 -0.1 1" quat="0.9 0.1 0.3 -0.2"><freejoint name="free"/><geom size=".1"/>
+        <body name="upper" pos="0.3 0 0" quat="0.8 0 0.6 0"><joint name="ball" type="ball"/><geom size=".05"/>
+          <body name="lower" pos="0 0.4 0.1"><joint name="elbow" axis="1 1 0" ref="0.5"/><geom size=".05"/>
+            <site name="tip" pos="0.1 0.2 0.3"/></body></body></body></worldbody>
+      <keyframe><key name="wave" qpos="1 2 3  0.7 0.1 -0.5 0.5  0.6 -0.3 0.7 0.2  1.4"/></keyframe>
+    </mujoco>""", encoding="utf-8")
+    model = load(xml, tip="lower")
+    assert model.format == "mjcf" and model.joints["elbow"].offset == (0.5,)
+    assert model.q(elbow=0.8)[model.joints["elbow"].indices[0]] == pytest.approx(0.3)
+    m = mujoco.MjModel.from_xml_path(str(xml))
+    d = mujoco.MjData(m)
+    for key in (None, "wave"):
+        if key is not None:
+            mujoco.mj_resetDataKeyframe(m, d, 0)
+        mujoco.mj_forward(m, d)
+        q = model.keyframe(key) if key is not None else model.q()
+        site = m.site("tip")
+        np.testing.assert_allclose(model.point(q, np.array(site.pos)), d.site_xpos[site.id], atol=1e-9)
+
+
+def test_unambiguous_default_and_candidate_tips() -> None:
+    assert_one_line_error(storm("analyze", str(GYM / "humanoid.xml")), "4 tips",
+                          "right_lower_arm, left_lower_arm, right_foot, left_foot", "--tip")
+    assert_one_line_error(storm("analyze", str(GYM / "ant.xml")), "body4, body7, body10, body13")
+
+
+@pytest.mark.parametrize(("args", "needles"), [
+    (["--tip", "nowhere"], ["no body named 'nowhere'"]),
+    (["--tip", "fingertip", "--keyframe", "home"], ["no keyframe named 'home'", "keyframes: none"]),
+    (["--tip", "fingertip", "--q", "elbow=1"], ["no joint named 'elbow'", "joint0, joint1"]),
+    (["--tip", "fingertip", "--q", "joint0"], ["expected NAME=VALUE"]),
+    (["--tip", "fingertip", "--q", "joint0=nan"], ["expected NAME=VALUE"]),
+    (["--tip", "fingertip", "--point", "1,2"], ["--point", "X,Y,Z"]),
+    (["--tip", "fingertip", "--keyframe", "a", "--random-pose", "1"], ["give one of them"]),
+])
+def test_bad_options_are_one_line_errors(args: list[str], needles: list[str],
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["analyze", str(GYM / "reacher.xml"), *args]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("storm: error: ")
+    for needle in needles:
+        assert needle in err[0]
+
+
+def test_a_model_without_joints_is_a_one_line_error() -> None:
+    assert_one_line_error(storm("analyze", str(DM / "lqr.xml")), "lqr.xml", "no moving joint")
