@@ -50,6 +50,7 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core import Joint, LinkVisuals, Mechanism, SubLoop
+from storm_core._dynamics import Dynamics
 from storm_sim._readouts import joint_screws
 
 FloatArray = npt.NDArray[np.float64]
@@ -408,7 +409,7 @@ def _camera(centre: FloatArray, size: float) -> tuple[FloatArray, FloatArray]:
 
 def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gains | None,
                actuator: Actuator, timestep: float, visuals: LinkVisuals | None,
-               mesh_dir: str | None) -> tuple[str, dict[str, str]]:
+               mesh_dir: str | None, dynamics: Dynamics | None = None) -> tuple[str, dict[str, str]]:
     """The model file, and the actuator name per actuated coordinate / cable (name -> kind)."""
     mech = plan.mech
     centre, size = _scale(plan)
@@ -416,6 +417,8 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
     name = mech.name or "mechanism"
     root = ET.Element("mujoco", {"model": name})
     comp = _sub(root, "compiler", angle="radian", autolimits="true")
+    if dynamics is not None and dynamics.inertias:
+        comp.set("balanceinertia", "true")  # files' tensors often miss the triangle inequality
     if mesh_dir is not None:
         comp.set("meshdir", mesh_dir)
     _sub(root, "option", timestep=_f(timestep), integrator="implicitfast", solver="Newton", iterations="100",
@@ -489,6 +492,11 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
             _sub(el, "inertial", pos="0 0 0", mass=_f(mass, 4), diaginertia=inertia)
             _sub(el, "geom", class_="closing")
             continue
+        own = dynamics.inertias.get(body.name) if dynamics is not None else None
+        if own is not None:  # the file's mass properties; the capsules then only show the links
+            t = own.inertia
+            _sub(el, "inertial", pos=_v(own.com - body.origin), mass=_f(own.mass),
+                 fullinertia=_v([t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2]]))
         _sub(el, "geom", class_="joint", **hidden)
         for p in _unique(body.points):
             rel = p - body.origin
@@ -545,16 +553,10 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
                     continue
                 coord = mech.index(j.name, f)
                 lo, hi = gains.ranges[jname]
-                # stiff enough that the gravity load sags the servo by at most a twentieth of its range,
-                # soft enough to stay well inside the explicit stability limit of the time step
-                kp = max(gains.kp[jname], 20.0 * gains.load[jname] / max(hi - lo, 1e-9))
-                kp = min(kp, gains.inertia[jname] * (0.25 / timestep) ** 2)
-                fmax = max(2.0 * kp * (hi - lo), 3.0 * gains.load[jname])
+                kp, _, _ = _servo_gains(gains, jname, timestep)
                 if actuator == "position":
-                    kv = 2.0 * math.sqrt(kp * gains.inertia[jname])
-                    attrs = {"name": jname, "joint": jname, "kp": _f(kp, 4), "kv": _f(kv, 4),
-                             "ctrlrange": f"{_f(lo)} {_f(hi)}", "forcerange": f"{_f(-fmax, 4)} {_f(fmax, 4)}"}
-                    entries.append((coord, "position", attrs, float(q0[coord])))
+                    entries.append((coord, "position", servo_attributes(gains, jname, timestep),
+                                    float(q0[coord])))
                 else:
                     tau = max(kp * (hi - lo) / 2, 3.0 * gains.load[jname])
                     attrs = {"name": jname, "joint": jname, "ctrlrange": f"{_f(-tau, 4)} {_f(tau, 4)}"}
@@ -1120,6 +1122,25 @@ def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequenc
     return _Gains(damping, kp, inertia, load, {}, 2.0 * mass * 9.81)
 
 
+def _servo_gains(gains: _Gains, name: str, timestep: float) -> tuple[float, float, float]:
+    """``kp``, critically damped ``kv`` and the force limit of the position servo of joint ``name``."""
+    lo, hi = gains.ranges[name]
+    # stiff enough that the gravity load sags the servo by at most a twentieth of its range,
+    # soft enough to stay well inside the explicit stability limit of the time step
+    kp = max(gains.kp[name], 20.0 * gains.load[name] / max(hi - lo, 1e-9))
+    kp = min(kp, gains.inertia[name] * (0.25 / timestep) ** 2)
+    fmax = max(2.0 * kp * (hi - lo), 3.0 * gains.load[name])
+    return kp, 2.0 * math.sqrt(kp * gains.inertia[name]), fmax
+
+
+def servo_attributes(gains: _Gains, name: str, timestep: float) -> dict[str, str]:
+    """The MJCF ``<position>`` attributes of the servo of joint ``name`` (:func:`_servo_gains`)."""
+    lo, hi = gains.ranges[name]
+    kp, kv, fmax = _servo_gains(gains, name, timestep)
+    return {"name": name, "joint": name, "kp": _f(kp, 4), "kv": _f(kv, 4), "ctrlrange": f"{_f(lo)} {_f(hi)}",
+            "forcerange": f"{_f(-fmax, 4)} {_f(fmax, 4)}"}
+
+
 def _servo_ranges(plan: _Plan, q0: FloatArray, size: float) -> dict[str, tuple[float, float]]:
     """Control range per actuated MuJoCo joint: the joint's limits when finite, else the widest band
     ``value ± band / 2**k`` (``k`` = 0 … 6; band ``SERVO_BAND_ANGLE`` rad or ``SERVO_BAND_LENGTH · size``)
@@ -1160,9 +1181,22 @@ def _servo_ranges(plan: _Plan, q0: FloatArray, size: float) -> dict[str, tuple[f
     return out
 
 
+def _file_damping(plan: _Plan, dynamics: Dynamics) -> dict[str, float]:
+    """The file's damping of each mechanism joint, on every MuJoCo joint that carries it."""
+    out: dict[str, float] = {}
+    for m in plan.maps:
+        d = dynamics.damping.get(m.joint.name)
+        if d is None:
+            continue
+        for name in (*m.steps, *(n for n in m.slides if n)):
+            out[name] = float(d)
+    return out
+
+
 def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator: Actuator = "position",
               timestep: float = TIMESTEP, spherical: Spherical = "ball", close_spherical: bool = True,
-              visuals: LinkVisuals | None = None, mesh_dir: str | None = None) -> SimMechanism:
+              visuals: LinkVisuals | None = None, mesh_dir: str | None = None,
+              dynamics: Dynamics | None = None) -> SimMechanism:
     """The MuJoCo model of ``mechanism`` (see the module docstring), assembled at ``q``.
 
     ``q (nq,)``: a start configuration, closed with ``mechanism.close(q)`` holding the actuated
@@ -1174,7 +1208,10 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
     "hinges" (an actuated S is always three hinges, one servo each). ``close_spherical``: close a leg
     that ends in an unactuated S with a connect (else the S and a weld). ``visuals``: meshes per link
     name (they replace the capsules, which stay as hidden inertia); ``mesh_dir``: the compiler
-    ``meshdir`` (mesh files are then referred to by file name).
+    ``meshdir`` (mesh files are then referred to by file name). ``dynamics``: the file's mass properties
+    and joint damping (:func:`storm_core.urdf_dynamics`, by mechanism link and joint name): a link with
+    an inertia gets it instead of the capsules' (density :data:`DENSITY`), a joint with a damping gets
+    it instead of the default one (inertia / :data:`DAMPING_TIME`).
     """
     if not isinstance(mechanism, Mechanism):
         raise ValueError(f"mechanism: expected a storm_core Mechanism, got {type(mechanism).__name__}")
@@ -1194,7 +1231,9 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
         q0 = np.array(res.q)
     plan = _Plan(mechanism, close_spherical, spherical)
     # pass 1: the model without actuators, to measure the joint-space inertia at the assembled pose
-    bare, _ = _build_xml(plan, q0, None, None, actuator, timestep, visuals, mesh_dir)
+    if dynamics is not None and not isinstance(dynamics, Dynamics):
+        raise ValueError(f"dynamics: expected a storm_core Dynamics, got {type(dynamics).__name__}")
+    bare, _ = _build_xml(plan, q0, None, None, actuator, timestep, visuals, mesh_dir, dynamics)
     model = mujoco.MjModel.from_xml_string(bare)
     maps = tuple(plan.maps)
     none = np.zeros(0, np.int64)
@@ -1207,7 +1246,9 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
     mujoco.mj_forward(model, data)
     gains = _measure_gains(model, data, _actuated_joint_names(plan))
     gains.ranges.update(_servo_ranges(plan, q0, _scale(plan)[1]))
-    xml, kinds = _build_xml(plan, q0, qpos, gains, actuator, timestep, visuals, mesh_dir)
+    if dynamics is not None:
+        gains.damping.update(_file_damping(plan, dynamics))
+    xml, kinds = _build_xml(plan, q0, qpos, gains, actuator, timestep, visuals, mesh_dir, dynamics)
     model = mujoco.MjModel.from_xml_string(xml)
     joints: list[str] = [""] * mechanism.nq
     jkinds: list[str] = [""] * mechanism.nq

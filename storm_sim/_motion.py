@@ -17,8 +17,11 @@ Jacobian (free to first order: :data:`FREE_CUTOFF`) and ``J`` the platform Jacob
 (:func:`mobility_matrix`); a wrench ``G⁺ ξ`` with ``ξ`` white accelerates the platform about equally in
 every direction the *simulated* model lets it move (light wrists and heavy arms alike; the gain is
 limited near singularities, :data:`RUN_WHITEN`). A share ``load`` of plain isotropic wrench loads the
-constraints too. :func:`probe` branches the runs to measure the simulated freedoms at a state. Nothing
-here uses the storm_core analysis: the excitation depends on the MuJoCo model only.
+constraints too. An open chain without cables gets position servos on its unactuated joints
+(:func:`excitation_servos`), which hold it up against gravity and move it between random set points.
+:func:`probe` branches the runs to measure the simulated freedoms at a state, with computed joint forces
+(:func:`probe_forces`). Nothing here uses the storm_core analysis: the excitation depends on the MuJoCo
+model only.
 """
 
 from __future__ import annotations
@@ -34,13 +37,21 @@ import numpy as np
 import numpy.typing as npt
 from mujoco import rollout
 
-from storm_sim._mjcf import SimMechanism, _equality_jacobian, random_controls, warning_counts
+from storm_sim._mjcf import (
+    SimMechanism,
+    _equality_jacobian,
+    _measure_gains,
+    random_controls,
+    servo_attributes,
+    warning_counts,
+)
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
 
 _CTRL_XFRC = int(mujoco.mjtState.mjSTATE_CTRL) | int(mujoco.mjtState.mjSTATE_XFRC_APPLIED)
 _FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
+_QFRC = int(mujoco.mjtState.mjSTATE_QFRC_APPLIED)
 
 #: A motion counts as free (first order) when it violates the loop-closing equalities by less than this
 #: fraction of the stiffest constraint direction (singular values of the equality Jacobian). The
@@ -52,7 +63,13 @@ FREE_CUTOFF = 1e-3
 #: below ``1e-9`` of it is not pushed at all. The runs only need to move (a mild limit keeps light
 #: links from spinning up); the short probes must reach every free direction.
 RUN_WHITEN = 1e-2
-PROBE_WHITEN = 1e-5
+#: The probes' kinematic whitening: a platform direction whose Jacobian singular value is below this
+#: fraction of the largest is pushed as if it were that large (a singular pose would need unbounded joint
+#: accelerations; a direction below ``1e-9`` of it is not pushed at all).
+PROBE_CUTOFF = 1e-3
+#: Half-width of the set points of the servos the excitation adds on an open chain's unactuated joints
+#: (:func:`excitation_servos`): radians, and lengths as a fraction of the model size.
+FREE_SERVO_BAND = 1.0
 
 
 @dataclass(frozen=True)
@@ -159,30 +176,45 @@ def platform_jacobian(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> 
     return out
 
 
-def mobility_matrix(sim: SimMechanism, data: mujoco.MjData, scale: Scale, body: int) -> FloatArray:
-    """``G (6, 6)``: scaled platform acceleration per scaled wrench at ``data`` (at rest), with the
-    loop-closing equalities as hard constraints: ``G = J N (Nᵀ M N)⁻¹ Nᵀ Jᵀ``."""
-    model = sim.model
-    full = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, data, full)
+def _free_basis(model: mujoco.MjModel, data: mujoco.MjData) -> FloatArray:
+    """``N (nv, r)``: the joint motions free to first order of the loop-closing equalities at ``data``
+    (the null space of the equality Jacobian, :data:`FREE_CUTOFF`; all of joint space without loops)."""
     jeq = _equality_jacobian(model, data)
-    if jeq.shape[0]:
-        _, sv, vt = np.linalg.svd(jeq)
-        rank = int(np.sum(sv > FREE_CUTOFF * float(sv[0]))) if sv.size else 0
-        basis = vt[rank:].T
-    else:
-        basis = np.eye(model.nv)
+    if not jeq.shape[0]:
+        return np.eye(model.nv)
+    _, sv, vt = np.linalg.svd(jeq)
+    rank = int(np.sum(sv > FREE_CUTOFF * float(sv[0]))) if sv.size else 0
+    out: FloatArray = vt[rank:].T
+    return out
+
+
+def scaled_jacobian(model: mujoco.MjModel, data: mujoco.MjData, scale: Scale, body: int) -> FloatArray:
+    """``S J (6, nv)``: ``qvel`` to the scaled platform twist ``[L ω; v_c]`` (:class:`Scale`); the power
+    pairing makes ``(S J)ᵀ ŵ`` the generalized force of a scaled wrench ``ŵ``."""
     jac = platform_jacobian(model, data, body)
-    # scaled twist [L ω; v_c] = S J qvel; the power pairing makes the wrench map the transpose
     s = np.zeros((6, 6))
     s[:3, :3] = scale.length * np.eye(3)
     s[3:, 3:] = np.eye(3)
     cx = np.array([[0.0, -scale.centre[2], scale.centre[1]], [scale.centre[2], 0.0, -scale.centre[0]],
                    [-scale.centre[1], scale.centre[0], 0.0]])
     s[3:, :3] = -cx  # ω × c = −c × ω
-    ju = s @ jac @ basis
+    out: FloatArray = s @ jac
+    return out
+
+
+def mobility_matrix(sim: SimMechanism, data: mujoco.MjData, scale: Scale, body: int) -> FloatArray:
+    """``G (6, 6)``: scaled platform acceleration per scaled wrench at ``data`` (at rest), with the
+    loop-closing equalities as hard constraints: ``G = J N (Nᵀ M N)⁻¹ Nᵀ Jᵀ``."""
+    model = sim.model
+    return _mobility(model, data, scaled_jacobian(model, data, scale, body), _free_basis(model, data))
+
+
+def _mobility(model: mujoco.MjModel, data: mujoco.MjData, sj: FloatArray, basis: FloatArray) -> FloatArray:
+    ju = sj @ basis
     if ju.shape[1] == 0:
         return np.zeros((6, 6))
+    full = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, full)
     k = basis.T @ full @ basis
     g: FloatArray = ju @ np.linalg.solve(k, ju.T)
     out: FloatArray = 0.5 * (g + g.T)
@@ -217,8 +249,48 @@ def instrumented_model(sim: SimMechanism) -> mujoco.MjModel:
     return _cached(sim, "instrumented", lambda: _instrument(sim))
 
 
+def excitation_servos(sim: SimMechanism) -> list[dict[str, str]]:
+    """Position servos (MJCF ``<position>`` attributes) that the excitation adds on the unactuated hinges
+    and slides of an open chain without cables, which nothing else would hold up against gravity: gains
+    from the joint-space inertia and the gravity load at the assembled configuration (the rule of
+    :func:`storm_sim._mjcf.servo_attributes`), set points within :data:`FREE_SERVO_BAND` of the assembled
+    value and inside the joint's limits. Relaxed in the probes, like every actuator."""
+    mech = sim.mechanism
+    if mech.program.closures.shape[0] or mech.cables:
+        return []
+    act = {int(i) for i in mech.actuated_indices}
+    coords = [i for i in range(mech.nq) if i not in act and sim.kinds[i] in ("hinge", "slide")]
+    if not coords:
+        return []
+    model = sim.model
+    names = [sim.joints[i] for i in coords]
+    gains = _measure_gains(model, sim.make_data(), names)
+    length = mechanism_scale(sim).length
+    for i, name in zip(coords, names, strict=True):
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        band = FREE_SERVO_BAND * (length if sim.kinds[i] == "slide" else 1.0)
+        lo, hi = float(sim.q0[i]) - band, float(sim.q0[i]) + band
+        if model.jnt_limited[jid]:
+            jlo, jhi = (float(x) for x in model.jnt_range[jid])
+            lo, hi = (max(lo, jlo), min(hi, jhi)) if max(lo, jlo) < min(hi, jhi) else (jlo, jhi)
+        gains.ranges[name] = (lo, hi)
+    dt = float(model.opt.timestep)
+    return [servo_attributes(gains, name, dt) for name in names]
+
+
 def _instrument(sim: SimMechanism) -> mujoco.MjModel:
     root = ET.fromstring(sim.xml)
+    servos = excitation_servos(sim)
+    if servos:
+        act = root.find("actuator")
+        if act is None:
+            act = ET.SubElement(root, "actuator")
+        for attrs in servos:
+            ET.SubElement(act, "position", attrs)
+        key = root.find("keyframe/key")
+        if key is not None:
+            start = [sim.q0[sim.joints.index(a["name"])] for a in servos]
+            key.set("ctrl", " ".join([*(key.get("ctrl") or "").split(), *(repr(float(x)) for x in start)]))
     sensor = root.find("sensor")
     if sensor is None:
         sensor = ET.SubElement(root, "sensor")
@@ -285,7 +357,7 @@ def simulate(sim: SimMechanism, excitation: Excitation) -> Runs:
     mujoco.mj_forward(model, data)
     n_runs = len(excitation.seeds)
     controls = np.zeros((n_runs, steps, nu + 6 * model.nbody))
-    cables = np.array([sim.actuators[i] in sim.tendons for i in range(nu)], bool)
+    cables = np.array([i < len(sim.actuators) and sim.actuators[i] in sim.tendons for i in range(nu)], bool)
     for r, seed in enumerate(excitation.seeds):
         if nu:
             ctrl = random_controls(model, steps, data.ctrl, seed=seed, hold=excitation.servo_hold)
@@ -553,12 +625,13 @@ def _relax(model: mujoco.MjModel) -> mujoco.MjModel:
 
 @dataclass(frozen=True)
 class Probes:
-    """Responses of the simulated mechanism to probe wrenches at ``P`` recorded states.
+    """Responses of the simulated mechanism to probe pushes at ``P`` recorded states.
 
     ``window (P,)``: the window (of :class:`Samples`) whose centre state was probed; ``responses (P, 6,
-    6)``: scaled twist differences ``[L ω; v_c]`` after ``steps`` steps between a branch pushed by probe
-    wrench ``b`` and the unpushed branch (actuators relaxed); ``free (P,)``: the number of free directions
-    MuJoCo's equality Jacobian gives at the state (:data:`FREE_CUTOFF`); ``expected``: the response of a
+    6)``: scaled twist differences ``[L ω; v_c]`` after ``steps`` steps between the branch pushed along
+    scaled platform direction ``b`` (:func:`probe_forces`) and the unpushed branch (actuators relaxed);
+    ``free (P,)``: the number of platform directions the simulated model can move in at the state (loops
+    free to first order, :data:`FREE_CUTOFF`); ``expected``: the response of a
     free direction, ``acceleration · L · steps · dt``.
     """
 
@@ -571,9 +644,11 @@ class Probes:
 
 def probe(sim: SimMechanism, runs: Runs, samples: Samples, excitation: Excitation) -> Probes:
     """Branch the runs at the centre states of every ``probe_every / every``-th window: from each, seven
-    branches of ``probe_steps`` steps with the actuators relaxed, one unpushed and six pushed by a
-    constant probe wrench, the columns of ``acceleration · L · G⁺`` (whitened at that state, see
-    :func:`mobility_matrix`) plus the isotropic share ``load``; all branches in one ``mujoco.rollout``."""
+    branches of ``probe_steps`` steps with the actuators relaxed, one unpushed and six pushed by the
+    computed joint forces of :func:`probe_forces` (platform accelerations ``acceleration · L`` along each
+    scaled direction, whatever the masses and the damping) plus the isotropic wrench share ``load``;
+    every branch also gets ``qfrc_bias − qfrc_passive`` of the state (gravity, Coriolis and damping
+    compensated: the unpushed branch coasts); all branches in one ``mujoco.rollout``."""
     model = relaxed_model(sim)
     _set_gravity(model, sim, excitation.gravity)
     dt = runs.timestep
@@ -589,9 +664,8 @@ def probe(sim: SimMechanism, runs: Runs, samples: Samples, excitation: Excitatio
     data = mujoco.MjData(model)
     nstate = mujoco.mj_stateSize(model, _FULL)
     init = np.zeros((chosen.size, 7, nstate))
-    ctl = np.zeros((chosen.size, 7, n + 1, model.nu + 6 * model.nbody))
+    ctl = np.zeros((chosen.size, 7, n + 1, model.nv))
     free = np.zeros(chosen.size, np.int64)
-    col = model.nu + 6 * bid
     rng = np.random.default_rng(7)
     for p, k in enumerate(chosen):
         r, step = int(samples.run[k]), int(centre[k])
@@ -602,21 +676,62 @@ def probe(sim: SimMechanism, runs: Runs, samples: Samples, excitation: Excitatio
         mujoco.mj_forward(model, data)
         mujoco.mj_getState(model, data, init[p, 0], _FULL)
         init[p, 1:] = init[p, 0]
-        g = mobility_matrix(sim, data, scale, bid)
-        sv = np.linalg.svd(g, compute_uv=False)
-        free[p] = int(np.sum(sv > 1e-9 * max(float(sv[0]), 1e-300)))
-        y = _wrenches(g, np.concatenate([np.eye(6), rng.standard_normal((6, 6))], axis=1), a_ref,
-                      excitation.load, model, PROBE_WHITEN)
-        f, m_c = y[:, 3:], y[:, :3] * scale.length
-        com = np.array(data.xipos[bid])
-        ctl[p, 1:, :, col:col + 3] = f[:, None]
-        ctl[p, 1:, :, col + 3:col + 6] = (m_c - np.cross(com - scale.centre, f))[:, None]
+        forces, free[p] = probe_forces(model, data, scale, bid, a_ref, excitation.load, n,
+                                       rng.standard_normal((6, 6)))
+        ctl[p] = data.qfrc_bias - data.qfrc_passive
+        ctl[p, 1:] += forces
     if chosen.size:
         branches = ctl.reshape(chosen.size * 7, n + 1, -1)
-        _, sd = rollout.rollout(model, data, init.reshape(-1, nstate), branches, control_spec=_CTRL_XFRC)
+        _, sd = rollout.rollout(model, data, init.reshape(-1, nstate), branches, control_spec=_QFRC)
         tw, _ = _twists_from_sensors(sd[:, -1, model.nsensordata - 18:])
         t = scale.twists(tw).reshape(chosen.size, 7, 6)
         responses = t[:, 1:] - t[:, :1]
     else:
         responses = np.zeros((0, 6, 6))
     return Probes(chosen, responses, free, n, a_ref * n * dt)
+
+
+def probe_forces(model: mujoco.MjModel, data: mujoco.MjData, scale: Scale, body: int, a_ref: float,
+                 load: float, steps: int, noise: FloatArray) -> tuple[FloatArray, int]:
+    """Joint forces ``(6, steps + 1, nv)`` that accelerate the platform by ``a_ref`` along each scaled
+    direction (the rows of the identity) from the state ``data``, and the number of free directions.
+
+    The joint acceleration of platform acceleration ``ξ`` is ``a = N A⁺ ξ`` (``A = S J N``, :func:`
+    scaled_jacobian` on the free motions ``N``, :func:`_free_basis`; the gain limited to
+    ``1 / (PROBE_CUTOFF σ_max)``); the computed force of step ``k`` is ``(M + D (k + 1) h) a``, which
+    under MuJoCo's implicit damping (``(M + h D) v' = M v + h f``) gives the constant acceleration ``a``:
+    the response after ``steps`` steps is ``a_ref · steps · h`` in every direction the simulated model
+    can move in, light wrist or heavy damped shoulder alike. Plus an isotropic platform wrench, ``noise
+    (6, 6)`` scaled to give the most mobile direction the RMS acceleration ``load · a_ref``."""
+    sj = scaled_jacobian(model, data, scale, body)
+    basis = _free_basis(model, data)
+    full = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, full)
+    forces = np.zeros((6, steps + 1, model.nv))
+    a_mat = sj @ basis
+    if a_mat.shape[1] == 0:
+        return forces, 0
+    u, sv, vt = np.linalg.svd(a_mat, full_matrices=False)
+    top = float(sv[0]) if sv.size else 0.0
+    keep = sv > 1e-9 * max(top, 1e-300)
+    if not keep.any():
+        return forces, 0
+    gain = 1.0 / np.maximum(sv[keep], PROBE_CUTOFF * top)
+    acc = a_ref * basis @ ((vt[keep].T * gain) @ u[:, keep].T)  # (nv, 6): joint acceleration per direction
+    damping = np.diag(_damping(model))
+    h = float(model.opt.timestep)
+    k = np.arange(1, steps + 2, dtype=float)
+    # direction b, step k: M a_b + D a_b (k + 1) h
+    forces[:] = (full @ acc).T[:, None, :] + h * k[None, :, None] * (damping @ acc).T[:, None, :]
+    g = _mobility(model, data, sj, basis)
+    g_top = float(np.linalg.svd(g, compute_uv=False)[0])
+    if g_top > 0:
+        forces += (load * a_ref / g_top * noise @ sj)[:, None, :]
+    return forces, int(np.sum(keep))
+
+
+def _damping(model: mujoco.MjModel) -> FloatArray:
+    """Per dof, the damping MuJoCo integrates implicitly: the joints' and the actuators' ``kv`` (relaxed
+    actuators have none)."""
+    out: FloatArray = np.array(model.dof_damping, dtype=float)
+    return out

@@ -20,14 +20,17 @@ slower twists are compliance, not motion, and are measured against ``u_min``):
     predicted twists); passes when the RMS over windows is ``<= freedom_tol`` (0.05);
 (b) **span** — the twists observed over a short window span as many dimensions as the predicted DOF.
     Every ``probe_every`` seconds the run is branched at a window's centre (:func:`storm_sim._motion.probe`):
-    seven branches of ``n = 10`` steps, actuators relaxed, one unpushed and six pushed by the columns of
-    ``acceleration · L · G⁺`` (``G`` the platform's mobility at that state with the loops as hard
-    constraints: the excitation reaches every direction the simulated model can move in, equally); the
-    differences of the final twists are the observed twists. Their singular values relative to
+    seven branches of ``n = 10`` steps, actuators relaxed, gravity, Coriolis and damping of the state
+    compensated, one unpushed and six pushed by computed joint forces ``(M + D t) a`` whose joint
+    accelerations ``a`` give the platform the acceleration ``acceleration · L`` along each scaled direction
+    (through the platform Jacobian on the motions the loops allow: the excitation reaches every direction
+    the simulated model can move in equally, whatever its masses and damping,
+    :func:`storm_sim._motion.probe_forces`); the differences of the final twists are the observed
+    twists. Their singular values relative to
     ``max(σ_1, u_min)``, ``ρ_i``; the observed dimension counts ``ρ_i > span_tol`` (0.1). Passes when,
     in the median over the probed states, the weakest predicted direction is above it (``ρ_d > span_tol``:
     every predicted freedom moves) and the strongest unpredicted one below it (``ρ_{d+1} <= span_tol``:
-    nothing else moves). States where the analysis itself is within ``near_singular`` (0.05) of a rank
+    nothing else moves). States where the analysis itself is within ``near_singular`` (0.01) of a rank
     change are reported, not judged;
 (c) **work** — no predicted constraint wrench does work on the observed twist: per window the largest
     ``|ŵ · t̂| / (|ŵ| max(|t̂|, u_min))`` over the leg constraint wrenches (``ŵ · t̂ = w ∘ t``, eq. 3);
@@ -97,7 +100,7 @@ FINITE_STEP = 1e-2
 #: (b): probed states whose predicted freedoms are this close to dependent (the smallest kept relative
 #: singular value of the analysis' rank decisions, leg twists and platform constraints) are near a
 #: singularity, where the dimension is ill-conditioned on both sides: reported, not judged.
-NEAR_SINGULAR = 0.05
+NEAR_SINGULAR = 0.01
 
 
 @dataclass(frozen=True)
@@ -656,6 +659,22 @@ def validate(target: Mechanism | SimMechanism, excitation: Excitation | None = N
     return Validation(name or sim.mechanism.name or "mechanism", checks, obs, pred, seconds)
 
 
+def open_target(target: str) -> Mechanism | SimMechanism:
+    """What ``storm validate NAME|FILE`` validates: a registered model or a file's mechanism
+    (:func:`storm_core.open_mechanism`); a URDF is simulated with its own link masses, inertias and joint
+    damping (:func:`storm_core._dynamics.urdf_dynamics`, through :func:`storm_sim.build_sim`)."""
+    from pathlib import Path
+
+    from storm_core import load_urdf, open_mechanism
+    from storm_core._dynamics import urdf_dynamics
+    from storm_core._files import file_kind, registered_names
+
+    if target not in registered_names() and Path(target).is_file() and file_kind(target) == "urdf":
+        imported = load_urdf(target, check_meshes=False)
+        return build_sim(imported.mechanism, dynamics=urdf_dynamics(target, imported.links))
+    return open_mechanism(target)
+
+
 def _mechanism(target: object) -> Mechanism:
     if not isinstance(target, Mechanism):
         raise ValueError(f"target: expected a storm_core Mechanism or a SimMechanism, "
@@ -665,4 +684,4 @@ def _mechanism(target: object) -> Mechanism:
 
 __all__ = ["Check", "FINITE_RATIO", "FREEDOM_TOL", "GAP_TOL", "NEAR_SINGULAR", "Observation", "Prediction",
            "SPAN_TOL", "Thresholds", "Validation", "WORK_TOL", "compare", "full_cycle", "mobility_kind",
-           "observe", "predict", "summary_table", "validate"]
+           "observe", "open_target", "predict", "summary_table", "validate"]

@@ -253,9 +253,9 @@ def _validate(args: argparse.Namespace) -> int:
     import json
     import math
 
-    from storm_core import library_names, open_mechanism
+    from storm_core import library_names
     from storm_sim._motion import Excitation
-    from storm_sim._validation import summary_table, validate
+    from storm_sim._validation import open_target, summary_table, validate
 
     if args.all == (args.model is not None):
         raise ValueError("model: give either NAME|FILE or --all")
@@ -267,8 +267,7 @@ def _validate(args: argparse.Namespace) -> int:
     excitation = Excitation(seconds=args.seconds, seeds=tuple(range(args.seeds)))
     results = []
     for target in targets:
-        mechanism = open_mechanism(target)
-        result = validate(mechanism, excitation, name=str(target))
+        result = validate(open_target(target), excitation, name=str(target))
         print(result.report(), flush=True)
         results.append(result)
     if len(results) > 1:

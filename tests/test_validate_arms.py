@@ -1,0 +1,256 @@
+"""Validation by simulation on ordinary robot arms imported from URDF (issue 11).
+
+The arms are written here: a UR5-like 6R arm (link masses 1-8.4 kg with inertia tensors, links 0.1-0.43 m,
+joint damping 0.5-2 N m s/rad) and a Panda-like 7R arm (offsets of 0.0825 and 0.088 m), both under gravity
+with no actuator (no ``<transmission>``), and a planar 2R reacher. ``storm validate`` must agree on each,
+with the file's masses and damping simulated, and the deliberately wrong predictions must be caught: an
+added constraint on every arm, a dropped one on the same arms with joints fixed (a 6-DOF arm has no
+constraint to drop).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+from cli_helpers import storm
+
+from storm_core import load_urdf
+from storm_core._dynamics import LinkInertia, urdf_dynamics
+from storm_sim import Excitation, Observation, build_sim, compare, observe, predict
+from storm_sim._motion import _body, mechanism_scale, probe_forces, relaxed_model
+
+SHORT = Excitation(seconds=1.0, seeds=(0, 1))
+H = math.pi / 2
+
+
+def _cylinder(mass: float, radius: float, length: float, axis: str = "z",
+              com: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> str:
+    """An ``<inertial>`` of a solid cylinder (I = m (3r² + l²) / 12 across, m r² / 2 along its axis)."""
+    across, along = mass * (3 * radius**2 + length**2) / 12, 0.5 * mass * radius**2
+    ixx, iyy, izz = {"x": (along, across, across), "y": (across, along, across),
+                     "z": (across, across, along)}[axis]
+    return (f'<inertial><origin xyz="{com[0]} {com[1]} {com[2]}"/><mass value="{mass}"/>'
+            f'<inertia ixx="{ixx:.6g}" ixy="0" ixz="0" iyy="{iyy:.6g}" iyz="0" izz="{izz:.6g}"/></inertial>')
+
+
+Vec = tuple[float, ...]
+Joint = tuple[str, str, str, Vec, Vec, Vec, tuple[float, float], float]
+
+
+def _urdf(name: str, links: dict[str, str], joints: list[Joint], fixed: tuple[str, ...] = ()) -> str:
+    out = ['<?xml version="1.0"?>', f'<robot name="{name}">']
+    out += [f'  <link name="{ln}">{inertial}</link>' for ln, inertial in links.items()]
+    for jname, parent, child, xyz, rpy, axis, (lo, hi), damping in joints:
+        kind = "fixed" if jname in fixed else "revolute"
+        out.append(f'  <joint name="{jname}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+                   f'<origin xyz="{" ".join(map(str, xyz))}" rpy="{" ".join(map(str, rpy))}"/>'
+                   f'<axis xyz="{" ".join(map(str, axis))}"/>'
+                   f'<limit lower="{lo}" upper="{hi}" effort="150" velocity="3"/>'
+                   f'<dynamics damping="{damping}" friction="0"/></joint>')
+    return "\n".join([*out, "</robot>", ""])
+
+
+def ur5_like(fixed: tuple[str, ...] = ()) -> str:
+    """A UR5-like arm: shoulder offset 0.136 m, upper arm 0.425 m, forearm 0.392 m, wrist offsets 0.093 and
+    0.095 m; masses 3.7 / 8.4 / 2.3 / 1.2 / 1.2 / 1.0 kg; straight (singular) at the zero configuration."""
+    lim = (-3.14, 3.14)
+    links = {"base": _cylinder(4.0, 0.06, 0.1), "shoulder": _cylinder(3.7, 0.06, 0.15),
+             "upper_arm": _cylinder(8.4, 0.06, 0.425, com=(0.0, 0.0, 0.21)),
+             "forearm": _cylinder(2.3, 0.05, 0.39, com=(0.0, 0.0, 0.19)),
+             "wrist1": _cylinder(1.2, 0.04, 0.12, "y"), "wrist2": _cylinder(1.2, 0.04, 0.12),
+             "wrist3": _cylinder(1.0, 0.04, 0.06, "y", com=(0.0, 0.03, 0.0))}
+    joints: list[Joint] = [
+        ("shoulder_pan", "base", "shoulder", (0, 0, 0.089), (0, 0, 0), (0, 0, 1), lim, 2.0),
+        ("shoulder_lift", "shoulder", "upper_arm", (0, 0.136, 0), (0, H, 0), (0, 1, 0), lim, 2.0),
+        ("elbow", "upper_arm", "forearm", (0, -0.12, 0.425), (0, 0, 0), (0, 1, 0), lim, 1.5),
+        ("wrist_1", "forearm", "wrist1", (0, 0, 0.392), (0, H, 0), (0, 1, 0), lim, 1.0),
+        ("wrist_2", "wrist1", "wrist2", (0, 0.093, 0), (0, 0, 0), (0, 0, 1), lim, 0.5),
+        ("wrist_3", "wrist2", "wrist3", (0, 0, 0.095), (0, 0, 0), (0, 1, 0), lim, 0.5)]
+    return _urdf("ur5_like", links, joints, fixed)
+
+
+def panda_like(fixed: tuple[str, ...] = ()) -> str:
+    """A Panda-like 7R arm (axes along each frame's z, alternate frames turned by ±90° about x; offsets
+    0.316, 0.0825, 0.384 and 0.088 m; joint 4's range excludes its zero value, as on the Panda)."""
+    masses = (4.0, 4.97, 0.65, 3.23, 3.59, 1.23, 1.67, 0.74)
+    links = {f"l{i}": _cylinder(m, 0.06, 0.2, com=(0.0, 0.0, -0.05 if i else 0.05))
+             for i, m in enumerate(masses)}
+    z = (0, 0, 1)
+    joints: list[Joint] = [
+        ("j1", "l0", "l1", (0, 0, 0.333), (0, 0, 0), z, (-2.9, 2.9), 1.0),
+        ("j2", "l1", "l2", (0, 0, 0), (-H, 0, 0), z, (-1.76, 1.76), 1.0),
+        ("j3", "l2", "l3", (0, -0.316, 0), (H, 0, 0), z, (-2.9, 2.9), 1.0),
+        ("j4", "l3", "l4", (0.0825, 0, 0), (H, 0, 0), z, (-3.07, -0.07), 1.0),
+        ("j5", "l4", "l5", (-0.0825, 0.384, 0), (-H, 0, 0), z, (-2.9, 2.9), 0.5),
+        ("j6", "l5", "l6", (0, 0, 0), (H, 0, 0), z, (-0.02, 3.75), 0.5),
+        ("j7", "l6", "l7", (0.088, 0, 0), (H, 0, 0), z, (-2.9, 2.9), 0.5)]
+    return _urdf("panda_like", links, joints, fixed)
+
+
+def reacher() -> str:
+    """A planar 2R reacher in the horizontal plane: links 0.1 m and 0.11 m, 0.5 kg and 0.3 kg."""
+    links = {"ground": _cylinder(1.0, 0.02, 0.02), "arm": _cylinder(0.5, 0.01, 0.1, "x", com=(0.05, 0, 0)),
+             "forearm": _cylinder(0.3, 0.01, 0.11, "x", com=(0.055, 0, 0))}
+    z = (0, 0, 1)
+    joints: list[Joint] = [("joint0", "ground", "arm", (0, 0, 0.01), (0, 0, 0), z, (-3.14, 3.14), 0.5),
+                           ("joint1", "arm", "forearm", (0.1, 0, 0), (0, 0, 0), z, (-3.0, 3.0), 0.5)]
+    return _urdf("reacher", links, joints)
+
+
+ARMS = {"ur5": (ur5_like(), 6), "ur5-wrist3-fixed": (ur5_like(("wrist_3",)), 5), "panda": (panda_like(), 6),
+        "panda-j5-j7-fixed": (panda_like(("j5", "j7")), 5), "reacher": (reacher(), 2)}
+
+
+@pytest.fixture(scope="module")
+def arm_files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    folder = tmp_path_factory.mktemp("arms")
+    out = {}
+    for name, (text, _) in ARMS.items():
+        out[name] = folder / f"{name}.urdf"
+        out[name].write_text(text, encoding="utf-8")
+    return out
+
+
+@pytest.fixture(scope="module")
+def observations(arm_files: dict[str, Path]) -> dict[str, Observation]:
+    """One simulation per arm, with the file's masses and damping (shared by the wrong predictions)."""
+    out = {}
+    for name, path in arm_files.items():
+        imported = load_urdf(path)
+        sim = build_sim(imported.mechanism, dynamics=urdf_dynamics(path, imported.links))
+        out[name] = observe(sim, SHORT)
+    return out
+
+
+# ---- the file's mass properties are simulated ------------------------------------------------------
+
+def test_urdf_dynamics_merges_fixed_links_by_the_parallel_axis_theorem(tmp_path: Path) -> None:
+    """Two point-like 1 kg and 3 kg masses 0.4 m apart on one rigid body (a fixed joint): 4 kg at 0.3 m
+    from the first, inertia across the line m1 m2 / (m1 + m2) d² = 0.12 kg m² plus their own 0.01 each;
+    an ``rpy`` of the inertial frame turns the tensor."""
+    text = _urdf("pair", {"a": _cylinder(1.0, 0.0, 0.0), "b": _cylinder(3.0, 0.0, 0.0)}, [])
+    text = text.replace("</robot>", '<joint name="weld" type="fixed"><parent link="a"/><child link="b"/>'
+                        '<origin xyz="0.4 0 0"/></joint></robot>')
+    own = '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>'
+    text = text.replace('<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>', own)
+    path = tmp_path / "pair.urdf"
+    path.write_text(text, encoding="utf-8")
+    dyn = urdf_dynamics(path, {"a": "link1", "b": "link1"})
+    one = dyn.inertias["link1"]
+    assert one.mass == pytest.approx(4.0)
+    np.testing.assert_allclose(one.com, [0.3, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(np.diag(one.inertia), [0.02, 0.14, 0.14], atol=1e-12)
+    # a rod's tensor in a frame turned by 90° about z: the long axis moves from x to y
+    rod = LinkInertia(2.0, np.zeros(3), np.diag([0.001, 0.02, 0.02]))
+    assert LinkInertia.combine([rod]).inertia[0, 0] == pytest.approx(0.001)
+    turned = _urdf("rod", {"r": '<inertial><origin xyz="0 0 0" rpy="0 0 1.5707963267948966"/>'
+                                '<mass value="2"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.02" iyz="0" '
+                                'izz="0.02"/></inertial>'}, [])
+    (tmp_path / "rod.urdf").write_text(turned, encoding="utf-8")
+    np.testing.assert_allclose(np.diag(urdf_dynamics(tmp_path / "rod.urdf").inertias["r"].inertia),
+                               [0.02, 0.001, 0.02], atol=1e-12)
+
+
+def test_build_sim_simulates_the_files_masses_and_damping(arm_files: dict[str, Path]) -> None:
+    imported = load_urdf(arm_files["ur5"])
+    sim = build_sim(imported.mechanism, dynamics=urdf_dynamics(arm_files["ur5"], imported.links))
+    model = sim.model
+    masses = {model.body(i).name: float(model.body_mass[i]) for i in range(1, model.nbody)}
+    assert sorted(round(m, 6) for m in masses.values()) == [1.0, 1.2, 1.2, 2.3, 3.7, 8.4]
+    np.testing.assert_allclose(model.dof_damping, [2.0, 2.0, 1.5, 1.0, 0.5, 0.5])
+    # the upper arm: 8.4 kg cylinder r 0.06 m, l 0.425 m: principal inertias m r²/2 and m (3r² + l²)/12
+    upper = model.body(imported.links["upper_arm"])
+    expected = sorted([0.5 * 8.4 * 0.06**2] + [8.4 * (3 * 0.06**2 + 0.425**2) / 12] * 2)
+    np.testing.assert_allclose(sorted(upper.inertia), expected, rtol=1e-5)  # the file has 6 digits
+    # without the file's dynamics the arm would weigh what its thin capsules weigh (well under 1 kg)
+    assert float(build_sim(imported.mechanism).model.body_mass.sum()) < 1.0
+
+
+def test_probe_forces_accelerate_every_platform_direction_equally(arm_files: dict[str, Path]) -> None:
+    """At rest at a regular pose, the computed joint forces ``(M + D (k+1) h) a`` give the 10-step
+    response ``a_ref · 10 h`` along each scaled platform direction and nothing across (implicit damping
+    and all), on the arm whose links weigh 1 to 8.4 kg."""
+    from mujoco import rollout
+
+    from storm_sim._motion import _FULL, _QFRC, _twists_from_sensors
+
+    imported = load_urdf(arm_files["ur5"])
+    sim = build_sim(imported.mechanism, dynamics=urdf_dynamics(arm_files["ur5"], imported.links))
+    model = relaxed_model(sim)
+    data = mujoco.MjData(model)
+    data.qpos[:] = [0.3, -0.6, 1.2, -0.8, 0.9, 0.4]
+    mujoco.mj_forward(model, data)
+    scale = mechanism_scale(sim)
+    a_ref, n = 20.0 * scale.length, 10
+    body = _body(model, sim.platform)
+    forces, free = probe_forces(model, data, scale, body, a_ref, 0.0, n, np.zeros((6, 6)))
+    assert free == 6
+    state = np.zeros(mujoco.mj_stateSize(model, _FULL))
+    mujoco.mj_getState(model, data, state, _FULL)
+    ctl = np.zeros((7, n + 1, model.nv))
+    ctl[:] = data.qfrc_bias - data.qfrc_passive
+    ctl[1:] += forces
+    _, sens = rollout.rollout(model, data, np.tile(state, (7, 1)), ctl, control_spec=_QFRC)
+    twists, _ = _twists_from_sensors(sens[:, -1, model.nsensordata - 18:])
+    t = scale.twists(twists)
+    response = (t[1:] - t[:1]) / (a_ref * n * float(model.opt.timestep))
+    np.testing.assert_allclose(response, np.eye(6), atol=0.02)
+
+
+# ---- storm validate agrees on the arms ---------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["ur5", "panda", "reacher"])
+def test_storm_validate_agrees_on_an_arm(name: str, arm_files: dict[str, Path], tmp_path: Path) -> None:
+    """6 of 6 for the 6R arm; the 7R arm's end effector spans 6 (its seven joints have one self-motion,
+    which moves no end-effector twist: validate compares the platform's twists); 2 for the reacher."""
+    out = tmp_path / "result.json"
+    result = storm("validate", str(arm_files[name]), "--seconds", "1", "--seeds", "2", "--json", str(out))
+    assert result.returncode == 0, (result.stdout, result.stderr)
+    dof = ARMS[name][1]
+    assert "agrees" in result.stdout.splitlines()[0] and f"predicted DOF {dof} " in result.stdout
+    span = next(c for c in json.loads(out.read_text())[0]["checks"] if c["name"] == "span")
+    dims = span["figures"]["observed_dimensions"]
+    assert max(dims, key=lambda k: dims[k]) == str(dof), result.stdout
+
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_the_right_prediction_agrees_with_the_files_dynamics(name: str,
+                                                             observations: dict[str, Observation]) -> None:
+    obs = observations[name]
+    right = predict(obs)
+    assert np.all(right.dof == ARMS[name][1])
+    checks = compare(right, obs)
+    assert all(c.passed for c in checks), [c.line() for c in checks]
+    span = next(c for c in checks if c.name == "span").figures
+    assert span["probed"] - span["near_singular"] >= 1  # something was judged
+    assert span["rho_d"] > 0.3  # every predicted freedom moves clearly, not marginally
+
+
+# ---- deliberately wrong predictions are caught on the arms --------------------------------------------
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_added_constraint_is_caught_on_an_arm(name: str, observations: dict[str, Observation]) -> None:
+    obs = observations[name]
+    right = predict(obs)
+    wrong = right.adding()
+    assert np.all(wrong.dof == right.dof - 1)
+    checks = {c.name: c for c in compare(wrong, obs)}
+    assert not checks["work"].passed and checks["work"].value > 0.1
+    assert not checks["freedoms"].passed and checks["freedoms"].value > 0.1
+    assert not checks["span"].passed and checks["span"].figures["rho_d1"] > 0.1
+
+
+@pytest.mark.parametrize("name", ["ur5-wrist3-fixed", "panda-j5-j7-fixed", "reacher"])
+def test_dropped_constraint_is_caught_on_an_arm(name: str, observations: dict[str, Observation]) -> None:
+    """One freedom too many: the weakest predicted direction is not seen in the probes."""
+    obs = observations[name]
+    right = predict(obs)
+    wrong = right.dropping(0)
+    assert np.all(wrong.dof == right.dof + 1)
+    span = {c.name: c for c in compare(wrong, obs)}["span"]
+    assert not span.passed and span.figures["rho_d"] < 0.1
