@@ -11,6 +11,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from text_compare import assert_same_text
 
 from storm_core import LIBRARY, Cable, Joint, Mechanism, SubLoop, library_names, load_mechanism
 from storm_sim._mjcf import (
@@ -400,7 +401,8 @@ def test_menagerie_folder_is_complete_up_to_date_and_compiles(name: str) -> None
     for fname, text in files.items():
         path = folder / fname
         assert path.is_file(), f"{path} missing: run PYTHONPATH=. python -m storm_sim._mjcf"
-        assert path.read_text(encoding="utf-8") == text, f"{path} is stale: regenerate (see its README)"
+        assert_same_text(text, path.read_text(encoding="utf-8"),
+                         f"{path} is stale (regenerate: see its README)")
     scene = (folder / "scene.xml").read_text(encoding="utf-8")
     assert f'<include file="{name}.xml" />' in scene and "skybox" in scene and 'name="floor"' in scene
     readme = (folder / "README.md").read_text(encoding="utf-8")

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from text_compare import ATOL, RTOL, assert_same_text
 
 from storm_core import (
     Cable,
@@ -30,8 +31,17 @@ from storm_core import (
 X, Y, Z = [1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]
 
 
-def assert_same_mechanism(a: Mechanism, b: Mechanism) -> None:
-    """Field by field, arrays bit for bit (clearer failures than ``a == b``), then ``a == b`` itself."""
+def assert_same_mechanism(a: Mechanism, b: Mechanism, *, exact: bool = True) -> None:
+    """Field by field, arrays bit for bit (clearer failures than ``a == b``), then ``a == b`` itself.
+
+    ``exact=False`` compares numbers within text_compare.RTOL/ATOL instead (a file written on another
+    CPU against the builder run here: the last digit of a float may differ) and skips ``a == b``."""
+    def same(x: object, y: object) -> bool:
+        if exact:
+            return bool(np.array_equal(x, y))  # type: ignore[arg-type]
+        xa, ya = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        return xa.shape == ya.shape and bool(np.allclose(xa, ya, rtol=RTOL, atol=ATOL, equal_nan=True))
+
     def key(m: Mechanism) -> tuple[object, ...]:
         return m.name, m.topology, m.joint_order, m.loop_size
 
@@ -39,10 +49,10 @@ def assert_same_mechanism(a: Mechanism, b: Mechanism) -> None:
     assert len(a.legs) == len(b.legs)
 
     def same_joint(j: Joint, k: Joint) -> None:
-        assert (j.kind, j.name, j.pitch) == (k.kind, k.name, k.pitch)
+        assert (j.kind, j.name) == (k.kind, k.name) and same(j.pitch, k.pitch), (j.name, "pitch")
         assert (j.actuated, j.inverted) == (k.actuated, k.inverted)
         for field in ("point", "axes", "limits"):
-            assert np.array_equal(getattr(j, field), getattr(k, field)), (j.name, field)
+            assert same(getattr(j, field), getattr(k, field)), (j.name, field)
 
     for la, lb in zip(a.legs, b.legs, strict=True):
         assert la.name == lb.name and len(la.elements) == len(lb.elements)
@@ -64,8 +74,9 @@ def assert_same_mechanism(a: Mechanism, b: Mechanism) -> None:
     assert len(a.cables) == len(b.cables)
     for c, d in zip(a.cables, b.cables, strict=True):
         assert (c.name, c.link) == (d.name, d.link)
-        assert np.array_equal(c.anchor, d.anchor) and np.array_equal(c.attachment, d.attachment)
-    assert a == b  # the dataclass equality agrees
+        assert same(c.anchor, d.anchor) and same(c.attachment, d.attachment)
+    if exact:
+        assert a == b  # the dataclass equality agrees
 
 
 # ---- mechanisms to round-trip ------------------------------------------------------------------
@@ -151,7 +162,7 @@ def test_save_load_round_trip_is_exact(name: str, tmp_path: Path) -> None:
 def test_round_trip_keeps_the_analysis(tmp_path: Path) -> None:
     mech = exechon_like_hybrid()
     loaded = load_mechanism_xml(save_mechanism(mech, tmp_path / "h.xml"))
-    assert analysis_csv(analyze(loaded)) == analysis_csv(analyze(mech))
+    assert analysis_csv(analyze(loaded)) == analysis_csv(analyze(mech))  # same process: repr round-trips
 
 
 _finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_subnormal=True)
@@ -330,11 +341,11 @@ def test_library_file_loads_to_the_builders_analysis(name: str) -> None:
     assert path.is_file(), f"{path} missing: run `python -m storm_core._write_library`"
     from_file = load_mechanism_xml(path)
     built = load_mechanism(name)
-    assert_same_mechanism(from_file, built)
+    assert_same_mechanism(from_file, built, exact=False)
     a, b = analyze(from_file), analyze(built)
     assert (a.dof, a.motion_type, a.mobility, a.cgk, a.redundant_constraints) == \
         (b.dof, b.motion_type, b.mobility, b.cgk, b.redundant_constraints)
-    assert analysis_csv(a) == analysis_csv(b)
+    assert_same_text(analysis_csv(b), analysis_csv(a), f"CSV of {name} from {path.name}")
 
 
 def test_library_files_are_up_to_date(tmp_path: Path) -> None:
@@ -344,5 +355,6 @@ def test_library_files_are_up_to_date(tmp_path: Path) -> None:
     on_disk = sorted(p.name for p in folder.glob("*.xml"))
     assert on_disk == sorted(p.name for p in written), "stale or missing files in assets/mechanisms"
     for p in written:
-        assert (folder / p.name).read_bytes() == p.read_bytes(), \
-            f"{p.name} is out of date: run `python -m storm_core._write_library`"
+        # numbers within text_compare.RTOL: the last digit of a float differs across CPUs and BLAS kernels
+        assert_same_text(p.read_text(encoding="utf-8"), (folder / p.name).read_text(encoding="utf-8"),
+                         f"{p.name} is out of date (run `python -m storm_core._write_library`)")
