@@ -65,6 +65,7 @@ from ._linkgraph import ImportedModel as ImportedModel
 from ._mechanism import Cable as Cable
 from ._mechanism import Closure as Closure
 from ._mechanism import Coordinate as Coordinate
+from ._mechanism import Coupling as Coupling
 from ._mechanism import Leg as Leg
 from ._mechanism import Mechanism as Mechanism
 from ._mechanism import SubLoop as SubLoop
@@ -104,8 +105,9 @@ __all__ = [
     "CLOSURE_MARGIN_TOL", "TENSION_FEAS_TOL", "ForceClosure", "BatchForceClosure", "TensionDistribution",
     "cable_wrench", "structure_matrix", "torques_for_wrench", "force_closure", "batch_force_closure",
     "tensions_for_torque", "tensions_for_wrench",
-    "Joint", "SubLoop", "Leg", "Cable", "Coordinate", "Closure", "Mechanism", "Analysis", "LegAnalysis",
-    "ActuationAnalysis", "BatchAnalysis", "ScrewDescription", "analyze", "analyze_batch", "cgk_count",
+    "Joint", "SubLoop", "Leg", "Cable", "Coordinate", "Closure", "Coupling", "Mechanism", "Analysis",
+    "LegAnalysis", "ActuationAnalysis", "BatchAnalysis", "ScrewDescription", "analyze", "analyze_batch",
+    "cgk_count",
     "motion_type", "describe_screw", "describe_system",
     # mechanism files (XML, URDF, SDF), visuals, analysis export
     "MECHANISM_XML_VERSION", "MechanismDocument", "save_mechanism", "load_mechanism_xml", "mechanism_to_xml",

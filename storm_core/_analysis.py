@@ -321,6 +321,8 @@ def _run(
         subs = np.zeros((n, ns, 2, 6, 6))
         subs[:, :, :m] = rs.rows.reshape(n, ns, m, 6, 6)
         ext = np.concatenate([ext, subs.reshape(n, ns * 12, 6)], axis=1)
+    if gp.mix.shape[0]:  # couplings: the allowed combinations of the coupled screws
+        ext = np.concatenate([ext, np.einsum("ek,nkd->ned", gp.mix, screws)], axis=1)
 
     # legs: twist systems -> constraint systems (and, locked, the actuation-reciprocal systems)
     both_legs = ext[:, gp.legs[: m * n_legs]]
@@ -487,9 +489,10 @@ def _check(mech: object, method: str, tol: float, space: str, allowed: tuple[str
 
 
 def cgk_count(mech: Mechanism, space: str = "spatial") -> int:
-    """Chebychev-Grübler-Kutzbach count ``λ (n_links − 1 − n_joints) + Σ f_i`` (λ = 6; 3 planar/spherical)."""
+    """Chebychev-Grübler-Kutzbach count ``λ (n_links − 1 − n_joints) + Σ f_i − c`` (λ = 6; 3 planar/spherical;
+    ``c``: freedoms removed by the joint couplings)."""
     lam = _LAMBDA[space]
-    return lam * (mech.n_links - 1 - mech.n_joints) + sum(j.dof for j in mech.joints)
+    return lam * (mech.n_links - 1 - mech.n_joints) + sum(j.dof for j in mech.joints) - mech.coupling_rank
 
 
 # ---- results -----------------------------------------------------------------------------------

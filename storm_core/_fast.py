@@ -52,7 +52,7 @@ class FastPlan:
 
 def _plan(mech: Mechanism) -> FastPlan | None:
     """The plan of ``mech`` (remembered on its program: :func:`fast_batch` runs once per block), or None
-    when it has sub-loops (the reference path handles those)."""
+    when it has sub-loops or couplings (the reference path handles those)."""
     memo = mech.program.memo
     if "fast" not in memo:
         memo["fast"] = _build_plan(mech)
@@ -61,7 +61,7 @@ def _plan(mech: Mechanism) -> FastPlan | None:
 
 
 def _build_plan(mech: Mechanism) -> FastPlan | None:
-    if any(p.subloops for p in mech.leg_plans):
+    if mech.couplings or any(p.subloops for p in mech.leg_plans):  # the reference path takes those
         return None
     row = mech.program.column_plan.row
     legs = tuple(row[np.array(p.joints, np.int64)] for p in mech.leg_plans)

@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._joint import Joint
-from ._mechanism import Mechanism
+from ._mechanism import Coupling, Mechanism
 from ._validate import FloatArray
 from ._visuals import LinkVisuals, Visual
 
@@ -98,7 +98,8 @@ class GraphLink:
 @dataclass
 class LinkGraph:
     """A file's kinematic graph: ``links`` by name, the spanning ``tree`` joints from ``root``,
-    the loop ``closures``, an optional declared ``platform`` link, and the ``name`` of the model."""
+    the loop ``closures``, an optional declared ``platform`` link, the ``name`` of the model and the
+    joint ``couplings`` (URDF mimic joints: terms named by joint)."""
 
     filename: str
     name: str
@@ -108,6 +109,7 @@ class LinkGraph:
     closures: list[GraphJoint]
     platform: str | None = None
     platform_where: str = ""
+    couplings: list[Coupling] = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -297,6 +299,11 @@ def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) ->
 
 def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str],
             link_of_body: dict[str, str]) -> ImportedModel:
+    coords = {c.name for c in mech.coordinates}
+    # a coupling with a joint off the mechanism leaves the mechanism free (that joint's rate absorbs it)
+    mine = [c for c in g.couplings if all(n in coords for n, _ in c.terms)]
+    if mine:
+        mech = mech.with_couplings(mine)
     names = set(mech.link_names)
     missing = sorted(set(link_of_body.values()) - names)
     if missing:  # the naming rules of Mechanism changed

@@ -12,7 +12,7 @@ the order of :attr:`Mechanism.coordinates`.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Literal, cast
 
@@ -142,6 +142,43 @@ class Coordinate:
 
 
 @dataclass(frozen=True)
+class Coupling:
+    """A linear relation between joint coordinates: ``Σ c_i q_i = value`` over ``terms ((name, c_i), ...)``
+    (coordinate names, as in :attr:`Mechanism.coordinates`). At the velocity level it is the row
+    ``Σ c_i q̇_i = 0``, which removes one freedom: a URDF mimic joint ``q_j = m q_k + offset`` is
+    ``Coupling.mimic(j, k, m, offset)``, a fixed tendon held at a length the row of its coefficients.
+    ``where`` names the file element it comes from (for error messages).
+    """
+
+    terms: tuple[tuple[str, float], ...]
+    value: float = 0.0
+    name: str = ""
+    where: str = ""
+
+    def __post_init__(self) -> None:
+        label = self.where or (f"coupling {self.name!r}" if self.name else "coupling")
+        try:
+            terms = tuple((str(n), float(c)) for n, c in self.terms)
+        except (TypeError, ValueError):
+            raise ValueError(f"{label}: terms: expected (coordinate name, coefficient) pairs") from None
+        if not terms or not any(c != 0.0 for _, c in terms):
+            raise ValueError(f"{label}: a coupling needs at least one nonzero coefficient")
+        if not all(np.isfinite(c) for _, c in terms) or not np.isfinite(float(self.value)):
+            raise ValueError(f"{label}: coefficients and value must be finite")
+        names = [n for n, _ in terms]
+        if len(set(names)) != len(names):
+            raise ValueError(f"{label}: a coordinate appears twice in {names}")
+        object.__setattr__(self, "terms", terms)
+        object.__setattr__(self, "value", float(self.value))
+
+    @classmethod
+    def mimic(cls, follower: str, leader: str, multiplier: float = 1.0, offset: float = 0.0, *,
+              name: str = "", where: str = "") -> Coupling:
+        """``q_follower = multiplier · q_leader + offset`` (URDF ``<mimic>``)."""
+        return cls(((follower, 1.0), (leader, -float(multiplier))), float(offset), name or follower, where)
+
+
+@dataclass(frozen=True)
 class Closure:
     """Result of :meth:`Mechanism.close`: ``q (..., nq)``, largest residual ``error (...)`` (radians /
     metres), ``converged (...)`` and the number of Gauss-Newton ``iterations``."""
@@ -184,9 +221,61 @@ class GatherPlan:
     branch_leg: IntArray
     sub_leg: IntArray
     leg_joints: IntArray
+    mix: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
 
 
-def _gather_plan(plans: tuple[LegPlan, ...], n_steps: int) -> GatherPlan:
+@dataclass(frozen=True)
+class LegMix:
+    """The couplings of one leg: ``steps`` (the coupled steps, replaced in the leg's twist system by
+    the rows ``free @ screws``; with the actuators locked ``locked @ screws``: bases of the coupled
+    rates allowed, ``(a, K)`` and ``(b, K)``) and ``rank`` (freedoms removed)."""
+
+    steps: tuple[int, ...]
+    free: FloatArray
+    locked: FloatArray
+    rank: int
+
+
+def _null_rows(a: FloatArray) -> FloatArray:
+    """An orthonormal basis ``(k, n)`` (rows) of the null space of ``a (m, n)`` (exact coefficients:
+    relative tolerance 1e-12)."""
+    if a.shape[0] == 0:
+        return np.eye(a.shape[1])
+    _, sv, vt = np.linalg.svd(a)
+    rank = int(np.sum(sv > 1e-12 * max(float(sv[0]), 1e-300)))
+    out: FloatArray = vt[rank:]
+    return out
+
+
+def _leg_mixes(mech: Mechanism, plans: tuple[LegPlan, ...], program: Program) -> tuple[LegMix, ...]:
+    """Per leg, the :class:`LegMix` of the couplings on its joints (none: empty)."""
+    k = program.n_steps
+    step_of = {int(c): s for s, c in enumerate(program.coord)}
+    index = {c.name: i for i, c in enumerate(mech.coordinates)}
+    out = []
+    for plan in plans:
+        mine = set(plan.joints)
+        rows = [c for c in mech.couplings if step_of[index[c.terms[0][0]]] in mine]
+        steps = sorted({step_of[index[n]] for c in rows for n, _ in c.terms})
+        if not rows:
+            out.append(LegMix((), np.zeros((0, k)), np.zeros((0, k)), 0))
+            continue
+        col = {s: i for i, s in enumerate(steps)}
+        a = np.zeros((len(rows), len(steps)))
+        for r, c in enumerate(rows):
+            for n, v in c.terms:
+                a[r, col[step_of[index[n]]]] = v
+        act = dict(zip(plan.joints, plan.joints_actuated, strict=True))
+        lock = np.eye(len(steps))[[i for i, s in enumerate(steps) if act[s]]]
+        free, locked = _null_rows(a), _null_rows(np.concatenate([a, lock]))
+        wide = [np.zeros((x.shape[0], k)) for x in (free, locked)]
+        for w, x in zip(wide, (free, locked), strict=True):
+            w[:, steps] = x
+        out.append(LegMix(tuple(steps), wide[0], wide[1], len(steps) - free.shape[0]))
+    return tuple(out)
+
+
+def _gather_plan(plans: tuple[LegPlan, ...], n_steps: int, mixes: tuple[LegMix, ...] = ()) -> GatherPlan:
     zero = n_steps
     free_b: list[list[int]] = []
     locked_b: list[list[int]] = []
@@ -219,12 +308,22 @@ def _gather_plan(plans: tuple[LegPlan, ...], n_steps: int) -> GatherPlan:
     if ns:
         subs = subs[np.array([i for s in range(ns) for i in (s, ns + s)], np.int64)]
     first_sub = n_steps + 1
+    first_mix = first_sub + 12 * ns
     free_l: list[list[int]] = []
     locked_l: list[list[int]] = []
+    mix_rows: list[FloatArray] = []
     s_i = 0
-    for plan in plans:
-        fr = list(plan.joints)
-        lo = [st for st, a in zip(plan.joints, plan.joints_actuated, strict=True) if not a]
+    for li, plan in enumerate(plans):
+        mx = mixes[li] if mixes else None
+        coupled = set(mx.steps) if mx else set()
+        fr = [st for st in plan.joints if st not in coupled]
+        lo = [st for st, a in zip(plan.joints, plan.joints_actuated, strict=True)
+              if not (a or st in coupled)]
+        if mx is not None and mx.steps:  # the coupled steps: the allowed combinations of their screws
+            e = first_mix + sum(x.shape[0] for x in mix_rows)
+            fr.extend(range(e, e + mx.free.shape[0]))
+            lo.extend(range(e + mx.free.shape[0], e + mx.free.shape[0] + mx.locked.shape[0]))
+            mix_rows.extend([mx.free, mx.locked])
         for _ in plan.subloops:
             fr.extend(first_sub + 12 * s_i + j for j in range(6))
             lo.extend(first_sub + 12 * s_i + 6 + j for j in range(6))
@@ -243,7 +342,8 @@ def _gather_plan(plans: tuple[LegPlan, ...], n_steps: int) -> GatherPlan:
         np.array([len(b) for b in free_b], np.int64),
         branch_leg,
         sub_leg,
-        np.array([len(p.joints) for p in plans], np.int64),
+        np.array([len(p.joints) - (mixes[i].rank if mixes else 0) for i, p in enumerate(plans)], np.int64),
+        np.concatenate(mix_rows) if mix_rows else np.zeros((0, n_steps)),
     )
 
 
@@ -285,6 +385,7 @@ class Mechanism:
     name: str = ""
     joint_order: tuple[str, ...] = ()
     loop_size: int = 0
+    couplings: tuple[Coupling, ...] = ()
 
     def __post_init__(self) -> None:
         label = f"mechanism {self.name!r}" if self.name else "mechanism"
@@ -351,6 +452,37 @@ class Mechanism:
             if not 1 <= c.link < n_links:
                 raise ValueError(f"{label}: cables[{c_i}]: link {c.link} out of range 1..{n_links - 1}")
         object.__setattr__(self, "cables", cables)
+        self._check_couplings(label)
+
+    def _check_couplings(self, label: str) -> None:
+        """Couplings name coordinates of joints that lie directly on one leg (the leg analysis replaces
+        their screws by the combinations the coupling allows; a graph analysis takes any coupling)."""
+        couplings = tuple(self.couplings)
+        home: dict[str, int] = {}
+        for li, leg in enumerate(self.legs):
+            for e in leg.elements:
+                for j in [e] if isinstance(e, Joint) else e.joints:
+                    for f in range(j.dof):
+                        home[j.name if j.dof == 1 else f"{j.name}[{f}]"] = li if isinstance(e, Joint) else -1
+        for j in self.carried:
+            for f in range(j.dof):
+                home[j.name if j.dof == 1 else f"{j.name}[{f}]"] = -2
+        for i, c in enumerate(couplings):
+            if not isinstance(c, Coupling):
+                raise ValueError(f"{label}: couplings[{i}]: expected a Coupling, got {type(c).__name__}")
+            at = c.where or f"{label}: coupling {c.name or i}"
+            for n, _ in c.terms:
+                if n not in home:
+                    raise ValueError(f"{at}: no coordinate named {n!r} (coordinates: {', '.join(home)})")
+            legs = {home[n] for n, _ in c.terms}
+            if legs & {-1, -2} or len(legs) > 1:
+                raise ValueError(f"{at}: the coupling joins joints of different legs, a sub-loop or a "
+                                 "carried chain; analyse the mechanism as a graph (storm_core.analyze_graph)")
+        object.__setattr__(self, "couplings", couplings)
+
+    def with_couplings(self, couplings: Sequence[Coupling]) -> Mechanism:
+        """The same mechanism with the joint-rate ``couplings`` (each removes one freedom)."""
+        return replace(self, couplings=tuple(couplings))
 
     # ---- constructors -------------------------------------------------------------------
     @classmethod
@@ -633,7 +765,17 @@ class Mechanism:
     @cached_property
     def gather_plan(self) -> GatherPlan:
         """Index arrays for the batched analysis (see :class:`GatherPlan`)."""
-        return _gather_plan(self.leg_plans, self.program.n_steps)
+        return _gather_plan(self.leg_plans, self.program.n_steps, self.leg_mixes)
+
+    @cached_property
+    def leg_mixes(self) -> tuple[LegMix, ...]:
+        """Per leg, its couplings as replacement rows of the twist system (empty without couplings)."""
+        return _leg_mixes(self, self.leg_plans, self.program) if self.couplings else ()
+
+    @cached_property
+    def coupling_rank(self) -> int:
+        """Freedoms the couplings remove (the rank of their rows)."""
+        return sum(m.rank for m in self.leg_mixes)
 
     @property
     def end_step(self) -> int:

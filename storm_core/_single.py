@@ -149,7 +149,7 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
     plan: SinglePlan | None = None
     plans = mech.leg_plans
     w = np.linalg.norm(prog.screws[:, :3], axis=1) if prog.n_steps else np.zeros(0)
-    if plans and prog._unit_twists and all(p.joints or p.subloops for p in plans):
+    if plans and prog._unit_twists and not mech.couplings and all(p.joints or p.subloops for p in plans):
         k = prog.n_steps
         width = max(max(len(p.joints) for p in plans), 1)
         index = np.array([list(p.joints) + [k] * (width - len(p.joints)) for p in plans], np.int64)

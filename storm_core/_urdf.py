@@ -4,8 +4,10 @@ A URDF describes a tree of links joined by joints; each joint's ``<origin>`` pla
 link's frame in the parent's at the reference configuration (all joint values 0) and its
 ``<axis>`` is given in that frame. The importer computes every link's world pose along the
 tree, turns each joint into a :class:`~storm_core.Joint` in world coordinates (revolute and
-continuous -> R, prismatic -> P, planar -> E, fixed merges two links, floating is rejected) and
-builds the mechanism by the rules of :mod:`storm_core._linkgraph`.
+continuous -> R, prismatic -> P, planar -> E, pybullet's spherical -> S about the world axes, fixed
+merges two links, floating is rejected) and builds the mechanism by the rules of
+:mod:`storm_core._linkgraph`. A ``<mimic joint="k" multiplier="m" offset="o"/>`` in joint ``j``
+couples the two, ``q_j = m q_k + o`` (a :class:`~storm_core.Coupling`: one freedom less).
 
 URDF has no closed loops, so loops are declared in the storm extension namespace
 ``urn:storm-sim:1`` (``xmlns:storm="urn:storm-sim:1"`` on ``<robot>``); yourdfpy ignores them::
@@ -42,6 +44,7 @@ from ._linkgraph import (
     pose_matrix,
     rpy_matrix,
 )
+from ._mechanism import Coupling
 from ._validate import FloatArray
 from ._visuals import Visual
 from ._xml import STORM_NS, Where, parse_xml, read_bytes, tag_name
@@ -50,7 +53,7 @@ Element = Any
 
 #: URDF joint types and the storm_core joint letters they become ("fixed" merges links).
 URDF_TYPES: dict[str, str] = {"revolute": "R", "continuous": "R", "prismatic": "P", "planar": "E",
-                              "fixed": "fixed"}
+                              "fixed": "fixed", "spherical": "S"}
 #: Types allowed on a ``<storm:loop_closure>`` (URDF's and the joints URDF lacks).
 CLOSURE_TYPES: dict[str, str] = {
     "revolute": "R", "continuous": "R", "prismatic": "P", "planar": "E", "cylindrical": "C",
@@ -208,7 +211,7 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
         parent = _link_ref(el, "parent", at, links)
         child = _link_ref(el, "child", at, links)
         _origin(el, at)  # the numbers are checked here, so that errors name the element
-        if jtype != "fixed":
+        if jtype not in ("fixed", "spherical"):
             _axis(el, "axis", at)
         _limits(el, URDF_TYPES[jtype], at)
         if child in parent_of:
@@ -225,6 +228,8 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
     for j_name in actuated:
         if j_name not in names and j_name not in {c.get("name") for c, _ in closures}:
             raise ValueError(f"{actuated[j_name]}: names joint {j_name!r}, which is not defined")
+
+    couplings = _mimics(joints, {str(el.get("name")): URDF_TYPES[str(el.get("type"))] for el, _ in joints})
 
     # numbers via yourdfpy (origins, axes, limits, visuals)
     yourdfpy = importlib.import_module("yourdfpy")
@@ -257,11 +262,12 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
         pose[child] = pose[parent] @ origin
         rot = pose[child][:3, :3]
         axis = rot @ np.asarray(yj.axis if yj.axis is not None else [1.0, 0.0, 0.0], dtype=float)
+        axes = np.eye(3) if kind == "S" else axis[None, :]  # a ball: about the world axes
         limits = None
         if el.get("type") != "continuous":
             limits = _limits(el, kind, at)
         tree.append(GraphJoint(str(el.get("name")), kind, parent, child, pose[child][:3, 3].copy(),
-                               axis[None, :], by_el[id(el)], limits=limits,
+                               axes, by_el[id(el)], limits=limits,
                                actuated=str(el.get("name")) in actuated))
 
     graph_closures: list[GraphJoint] = []
@@ -310,7 +316,34 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
             visuals.append(Visual(str(resolved), scale, vpose, name))
         graph_links[name] = GraphLink(name, pose[name], link_at[name], visuals)
     return LinkGraph(fname, str(root.get("name", "")), base, graph_links, tree, graph_closures,
-                     platform[0] if platform else None, platform[1] if platform else "")
+                     platform[0] if platform else None, platform[1] if platform else "", couplings)
+
+
+def _mimics(joints: list[tuple[Element, str]], kinds: dict[str, str]) -> list[Coupling]:
+    """The ``<mimic joint= multiplier= offset=>`` of the joints: ``q = multiplier · q_joint + offset``."""
+    out: list[Coupling] = []
+    for el, at in joints:
+        mimic = el.find("mimic")
+        if mimic is None:
+            continue
+        mat = f"{at}: <mimic>"
+        name = str(el.get("name"))
+        leader = mimic.get("joint")
+        if not leader:
+            raise ValueError(f"{mat}: missing attribute 'joint'")
+        if kinds.get(name) not in ("R", "P"):
+            raise ValueError(f"{mat}: only a revolute, continuous or prismatic joint can mimic (this one is "
+                             f"{el.get('type')!r})")
+        if leader == name:
+            raise ValueError(f"{mat}: a joint cannot mimic itself")
+        if kinds.get(leader) not in ("R", "P"):
+            what = "not defined" if leader not in kinds else f"a {kinds[leader]!r} joint"
+            raise ValueError(f"{mat}: joint {leader!r} is {what} (a mimic follows a revolute, continuous "
+                             "or prismatic joint)")
+        mult = float(_numbers(mimic, "multiplier", 1, mat, "1")[0])
+        offset = float(_numbers(mimic, "offset", 1, mat, "0")[0])
+        out.append(Coupling.mimic(name, leader, mult, offset, name=f"mimic:{name}", where=mat))
+    return out
 
 
 def resolve_mesh(filename: str, folder: Path) -> Path:

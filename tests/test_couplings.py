@@ -1,0 +1,178 @@
+"""Joint-rate couplings (a URDF mimic joint, an MJCF polynomial joint equality): ``Σ c_i q̇_i = 0`` removes
+one freedom. Expected DOFs are derived by hand in the comments; the coupled leg's twist system is
+checked against an independent rank of the hand-substituted screws."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from storm_core import Coupling, Joint, Mechanism, analyze, analyze_batch, cgk_count, load_urdf
+from storm_core._fast import fast_batch
+from storm_core._single import plan_of
+
+
+def planar_3r() -> list[Joint]:
+    """Three parallel z axes through (0,0,0), (1,0,0), (2,0,0): a planar 3R chain (2T1R, 3 DOF off the
+    straight pose)."""
+    return [Joint.revolute([float(i), 0.0, 0.0], [0.0, 0.0, 1.0], name=f"J{i + 1}") for i in range(3)]
+
+
+def spatial_6r() -> list[Joint]:
+    """A general 6R arm (no two axes parallel or meeting): 6 DOF."""
+    rng = np.random.default_rng(7)
+    return [Joint.revolute(rng.normal(size=3), rng.normal(size=3), name=f"J{i + 1}") for i in range(6)]
+
+
+Q_PLANAR = np.array([0.3, -0.7, 1.1])  # a bent pose (the straight q = 0 is singular)
+
+
+def test_mimic_in_a_planar_chain_removes_one_freedom() -> None:
+    free = Mechanism.serial(planar_3r())
+    coupled = free.with_couplings([Coupling.mimic("J3", "J2", 2.0)])
+    assert analyze(free, Q_PLANAR).dof == 3
+    a = analyze(coupled, Q_PLANAR)
+    # the chain moves by q1, q2 only (q3 = 2 q2): 1T1R in the plane at a generic pose
+    assert (a.dof, a.mobility, a.idle_dof, a.motion_type) == (2, 2, 0, "1T1R")
+    assert cgk_count(coupled) == cgk_count(free) - 1 == 2 and not a.cgk_disagrees
+
+
+@pytest.mark.parametrize("method", ["svd", "cofactor"])
+def test_coupled_twist_system_is_the_span_of_the_combined_screws(method: str) -> None:
+    """6R with q4 = -0.5 q2: the twist system is span(s1, s2 - 0.5 s4, s3, s5, s6) (5 DOF), the same
+    5-system a hand substitution of the screws at q gives."""
+    mech = Mechanism.serial(spatial_6r()).with_couplings([Coupling.mimic("J4", "J2", -0.5)])
+    q = np.array([0.2, -0.4, 0.9, 0.1, -1.2, 0.5])
+    s = Mechanism.serial(spatial_6r()).joint_screws(q)
+    combined = np.stack([s[0], s[1] - 0.5 * s[3], s[2], s[4], s[5]])
+    assert np.linalg.matrix_rank(combined) == 5
+    a = analyze(mech, q, method=method)  # type: ignore[arg-type]
+    assert a.dof == 5 and a.mobility == 5
+    basis = a.plat_rows
+    # the same span: stacking either basis on the other adds no rank
+    assert np.linalg.matrix_rank(np.concatenate([basis, combined]), tol=1e-8) == 5
+    assert np.linalg.matrix_rank(np.concatenate([basis, s[3:4]]), tol=1e-8) == 6  # s4 alone is not free
+
+
+def test_coupled_mechanisms_take_the_reference_path_and_agree_with_the_batch() -> None:
+    mech = Mechanism.serial(spatial_6r()).with_couplings([Coupling.mimic("J4", "J2", -0.5)])
+    assert plan_of(mech) is None  # the lean path (C kernel) does not take couplings ...
+    q = np.random.default_rng(1).normal(size=(16, 6))
+    assert fast_batch(mech, q, 1e-9, True) is None  # ... nor the numpy batch kernel
+    batch = analyze_batch(mech, q)
+    one = [analyze(mech, qi).dof for qi in q]
+    assert list(batch.dof) == one == [5] * 16
+    assert list(analyze_batch(mech, q, method="svd").mobility) == [5] * 16
+    free = Mechanism.serial(spatial_6r())
+    assert plan_of(free) is not None and list(analyze_batch(free, q).dof) == [6] * 16
+
+
+def test_two_couplings_and_a_tendon_row() -> None:
+    """6R with q2 = q3 and a fixed tendon 1·q4 + 2·q5 − q6 = const: 6 − 2 = 4 DOF."""
+    mech = Mechanism.serial(spatial_6r()).with_couplings(
+        [Coupling.mimic("J3", "J2"), Coupling((("J4", 1.0), ("J5", 2.0), ("J6", -1.0)), name="tendon")]
+    )
+    q = np.array([0.2, -0.4, 0.9, 0.1, -1.2, 0.5])
+    assert analyze(mech, q).dof == 4 and analyze(mech, q, method="cofactor").dof == 4
+
+
+def test_locked_actuators_and_coupled_joints() -> None:
+    """Planar 3R, J2 actuated, J3 = J2: locking J2 locks J3 too; J1 is left (1 DOF left)."""
+    js = planar_3r()
+    js[1] = Joint.revolute([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], name="J2", actuated=True)
+    mech = Mechanism.serial(js).with_couplings([Coupling.mimic("J3", "J2")])
+    assert analyze(mech, Q_PLANAR).actuation.locked_dof == 1
+
+
+@pytest.mark.parametrize(
+    ("coupling", "fragment"),
+    [
+        (Coupling.mimic("J9", "J2"), "no coordinate named 'J9'"),
+    ],
+)
+def test_bad_couplings_are_one_line_errors(coupling: Coupling, fragment: str) -> None:
+    with pytest.raises(ValueError, match=fragment) as exc:
+        Mechanism.serial(planar_3r()).with_couplings([coupling])
+    assert "\n" not in str(exc.value)
+
+
+def test_coupling_values_are_checked() -> None:
+    with pytest.raises(ValueError, match="nonzero coefficient"):
+        Coupling((("J1", 0.0),))
+    with pytest.raises(ValueError, match="appears twice"):
+        Coupling((("J1", 1.0), ("J1", -1.0)))
+
+
+def test_a_coupling_across_legs_asks_for_the_graph_analysis() -> None:
+    rz = [0.0, 0.0, 1.0]
+    legs = [[Joint.revolute([0, 0, 0], rz, name="A1"), Joint.revolute([1, 0, 0], rz, name="A2")],
+            [Joint.revolute([3, 0, 0], rz, name="B1"), Joint.revolute([2, 0, 0], rz, name="B2")]]
+    mech = Mechanism.parallel(legs)
+    with pytest.raises(ValueError, match="different legs.*graph"):
+        mech.with_couplings([Coupling.mimic("B1", "A1")])
+
+
+# ---- URDF mimic joints -----------------------------------------------------------------------------
+
+FINGER = """<robot name="finger">
+  <link name="base"/><link name="proximal"/><link name="middle"/><link name="distal"/>
+  <joint name="J1" type="revolute"><parent link="base"/><child link="proximal"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="J2" type="revolute"><parent link="proximal"/><child link="middle"/><origin xyz="1 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="J3" type="revolute"><parent link="middle"/><child link="distal"/><origin xyz="1 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>{mimic}</joint>
+</robot>
+"""
+
+
+def test_urdf_mimic_joint_is_a_coupling(tmp_path: Path) -> None:
+    """The planar 3R finger of the file, J3 mimicking J2 (multiplier 0.5, offset 0.1): 2 DOF, not 3."""
+    path = tmp_path / "finger.urdf"
+    path.write_text(FINGER.format(mimic='<mimic joint="J2" multiplier="0.5" offset="0.1"/>'))
+    mech = load_urdf(path).mechanism
+    (c,) = mech.couplings
+    assert c.terms == (("J3", 1.0), ("J2", -0.5)) and c.value == pytest.approx(0.1)
+    assert analyze(mech, Q_PLANAR).dof == 2
+    path.write_text(FINGER.format(mimic=""))
+    assert analyze(load_urdf(path).mechanism, Q_PLANAR).dof == 3
+
+
+@pytest.mark.parametrize(
+    ("mimic", "fragment"),
+    [
+        ('<mimic joint="J7"/>', "joint 'J7' is not defined"),
+        ('<mimic multiplier="2"/>', "missing attribute 'joint'"),
+        ('<mimic joint="J3"/>', "cannot mimic itself"),
+        ('<mimic joint="J2" multiplier="two"/>', "multiplier"),
+    ],
+)
+def test_bad_mimic_is_a_one_line_error_naming_the_line(tmp_path: Path, mimic: str, fragment: str) -> None:
+    path = tmp_path / "finger.urdf"
+    path.write_text(FINGER.format(mimic=mimic))
+    with pytest.raises(ValueError, match=fragment) as exc:
+        load_urdf(path)
+    msg = str(exc.value)
+    assert "\n" not in msg and "finger.urdf:7" in msg and "<mimic>" in msg
+
+
+SPHERICAL = """<robot name="ball">
+  <link name="base"/><link name="arm"/><link name="hand"/>
+  <joint name="shoulder" type="spherical"><parent link="base"/><child link="arm"/></joint>
+  <joint name="wrist" type="revolute"><parent link="arm"/><child link="hand"/><origin xyz="0 0 1"/>
+    <axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>
+"""
+
+
+def test_pybullet_spherical_joint(tmp_path: Path) -> None:
+    """A ball at the origin then a hinge on x at (0, 0, 1): 3 rotations + 1 = 4 DOF (3R about the ball
+    centre and a rotation off it: 1T3R)."""
+    path = tmp_path / "ball.urdf"
+    path.write_text(SPHERICAL)
+    mech = load_urdf(path).mechanism
+    assert [j.kind for j in mech.joints] == ["S", "R"] and mech.nq == 4
+    a = analyze(mech)
+    assert (a.dof, a.motion_type) == (4, "1T3R")
