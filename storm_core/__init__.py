@@ -51,6 +51,12 @@ from ._geometry import Reciprocity as Reciprocity
 from ._geometry import ScrewPairGeometry as ScrewPairGeometry
 from ._geometry import geometric_reciprocity as geometric_reciprocity
 from ._geometry import pair_geometry as pair_geometry
+from ._graph import GraphAnalysis as GraphAnalysis
+from ._graph import GraphEdge as GraphEdge
+from ._graph import JointGraph as JointGraph
+from ._graph import LoopGap as LoopGap
+from ._graph import analyze_graph as analyze_graph
+from ._graph import load_graph as load_graph
 from ._joint import Joint as Joint
 from ._library import LIBRARY as LIBRARY
 from ._library import Expected as Expected
@@ -107,7 +113,7 @@ __all__ = [
     "tensions_for_torque", "tensions_for_wrench",
     "Joint", "SubLoop", "Leg", "Cable", "Coordinate", "Closure", "Coupling", "Mechanism", "Analysis",
     "LegAnalysis", "ActuationAnalysis", "BatchAnalysis", "ScrewDescription", "analyze", "analyze_batch",
-    "cgk_count",
+    "cgk_count", "JointGraph", "GraphEdge", "GraphAnalysis", "LoopGap", "analyze_graph", "load_graph",
     "motion_type", "describe_screw", "describe_system",
     # mechanism files (XML, URDF, SDF), visuals, analysis export
     "MECHANISM_XML_VERSION", "MechanismDocument", "save_mechanism", "load_mechanism_xml", "mechanism_to_xml",

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from ._graph import GraphEdge, JointGraph
 from ._joint import Joint
 from ._mechanism import Coupling, Mechanism
 from ._validate import FloatArray
@@ -114,13 +115,15 @@ class LinkGraph:
 
 @dataclass(frozen=True)
 class ImportedModel:
-    """An imported file: the ``mechanism``, its link ``visuals`` (by mechanism link name) and
+    """An imported file: the ``mechanism``, its link ``visuals`` (by mechanism link name),
     ``links``: for each link of the file, the mechanism link it belongs to (fixed joints merge
-    links; links off the chosen chain are left out)."""
+    links; links off the chosen chain are left out), and the whole file as a ``graph`` of bodies
+    and joints (:func:`storm_core.analyze_graph`: the whole-body mobility)."""
 
     mechanism: Mechanism
     visuals: LinkVisuals
     links: dict[str, str]
+    graph: JointGraph | None = None
 
 
 class _Tree:
@@ -312,8 +315,20 @@ def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str],
     visuals: dict[str, list[Visual]] = {}
     for ln, mlink in links.items():
         visuals.setdefault(mlink, []).extend(g.links[ln].visuals)
-    return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links)
+    return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links, joint_graph(g))
 
 
-__all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "build_mechanism", "pose_matrix",
-           "rpy_matrix"]
+def joint_graph(g: LinkGraph) -> JointGraph:
+    """The whole file as a :class:`~storm_core.JointGraph`: bodies (links merged over fixed joints,
+    the root first), the moving tree joints and the loop closures, the couplings."""
+    t = _Tree(g)
+    for c in g.closures:
+        if c.kind == "fixed":
+            raise ValueError(f"{c.where}: a fixed loop closure is not supported (merge the links instead)")
+    edges = [GraphEdge(j.joint(), t.body(j.parent), t.body(j.child), j.where) for j in t.movable]
+    edges += [GraphEdge(c.joint(), t.body(c.parent), t.body(c.child), c.where) for c in g.closures]
+    return JointGraph(tuple(t.bodies), tuple(edges), tuple(g.couplings), g.name)
+
+
+__all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "build_mechanism", "joint_graph",
+           "pose_matrix", "rpy_matrix"]
