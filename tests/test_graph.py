@@ -22,7 +22,8 @@ def four_bar() -> JointGraph:
 
     return JointGraph.of(["ground", "crank", "coupler", "rocker"],
                          [(r([0, 0, 0], "A"), "ground", "crank"), (r([0, 1, 0], "B"), "crank", "coupler"),
-                          (r([2, 1.5, 0], "C"), "coupler", "rocker"), (r([2.5, 0, 0], "D"), "rocker", "ground")],
+                          (r([2, 1.5, 0], "C"), "coupler", "rocker"),
+                          (r([2.5, 0, 0], "D"), "rocker", "ground")],
                          name="four-bar")
 
 
@@ -94,7 +95,8 @@ LEG_URDF = """
 def biped_urdf(tmp_path: Path) -> Path:
     legs = "".join(LEG_URDF.format(s=s, y=y) for s, y in (("L", 0.1), ("R", -0.1)))
     path = tmp_path / "biped.urdf"
-    path.write_text(f'<robot name="biped" xmlns:storm="urn:storm-sim:1">\n  <link name="pelvis"/>{legs}\n</robot>\n')
+    head = '<robot name="biped" xmlns:storm="urn:storm-sim:1">\n  <link name="pelvis"/>'
+    path.write_text(f"{head}{legs}\n</robot>\n")
     return path
 
 
