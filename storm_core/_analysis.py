@@ -485,7 +485,8 @@ def _check(mech: object, method: str, tol: float, space: str, allowed: tuple[str
         raise ValueError(f"method: must be one of {', '.join(allowed)}, got {method!r}")
     if space not in _LAMBDA:
         raise ValueError(f"space: must be one of {', '.join(_LAMBDA)}, got {space!r}")
-    return check_tolerance(tol)
+    # the precision of the mechanism's data (an imported file's rounded numbers) floors the tolerance
+    return max(check_tolerance(tol), mech.precision)
 
 
 def cgk_count(mech: Mechanism, space: str = "spatial") -> int:

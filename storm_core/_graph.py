@@ -76,19 +76,21 @@ class LoopGap:
 
 @dataclass(frozen=True)
 class JointGraph:
-    """Bodies and joints (any graph), with joint-rate couplings. Build with :meth:`of`."""
+    """Bodies and joints (any graph), with joint-rate couplings; ``precision``: the relative precision of
+    the data (the floor of the rank tolerance, as :attr:`Mechanism.precision`). Build with :meth:`of`."""
 
     bodies: tuple[str, ...]
     edges: tuple[GraphEdge, ...]
     couplings: tuple[Coupling, ...] = ()
     name: str = ""
+    precision: float = 0.0
 
     @classmethod
     def of(cls, bodies: Sequence[str], edges: Sequence[GraphEdge | tuple[Joint, str, str]],
-           couplings: Sequence[Coupling] = (), name: str = "") -> JointGraph:
+           couplings: Sequence[Coupling] = (), name: str = "", precision: float = 0.0) -> JointGraph:
         """``JointGraph.of(["ground", "a", ...], [(joint, "ground", "a"), ...])`` (ground first)."""
         es = tuple(e if isinstance(e, GraphEdge) else GraphEdge(*e) for e in edges)
-        return cls(tuple(bodies), es, tuple(couplings), name)
+        return cls(tuple(bodies), es, tuple(couplings), name, precision)
 
     def __post_init__(self) -> None:
         label = f"graph {self.name!r}" if self.name else "graph"
@@ -357,12 +359,13 @@ def analyze_graph(
     close: bool = False,
 ) -> GraphAnalysis:
     """Mobility of ``graph`` at ``q`` (default: the reference) and the twist system of ``body`` (default:
-    the last body) relative to ``relative_to`` (default: the ground), by the module's method.
+    the last body) relative to ``relative_to`` (default: the ground), by the module's method. The rank
+    tolerance is ``max(tol, graph.precision)``.
 
     A loop not assembled at ``q`` (gap above ``GAP_TOL``) raises a ``ValueError`` naming the joint and its
     gap, unless ``close``: then the loops are closed first (all coordinates free, nearest solution).
     """
-    t = check_tolerance(tol)
+    t = max(check_tolerance(tol), graph.precision)
     qq = graph._q(q)
     for b, what in ((body, "body"), (relative_to, "relative_to")):
         if b is not None and b not in graph.bodies:

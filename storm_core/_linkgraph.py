@@ -5,6 +5,8 @@ The importers (:mod:`storm_core._urdf`, :mod:`storm_core._sdf`) read a file into
 tree of joints from the root link (the base), and *loop closures* (joints that close loops).
 :func:`build_mechanism` turns it into a mechanism (rules in ``docs/mechanism-xml.md``):
 
+0. the rounding of the file's numbers is taken out of the joints (:func:`snapped`; the precision is
+   also the floor of the analysis' rank tolerance, :attr:`Mechanism.precision`);
 1. fixed joints merge their child link into its parent (one rigid body);
 2. no loop closure: the tree must be a chain (or ``tip=`` picks the chain from the root to a
    link) -> :meth:`Mechanism.serial`;
@@ -21,7 +23,7 @@ coordinate keeps the meaning it has in the file (child relative to parent).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -100,7 +102,8 @@ class GraphLink:
 class LinkGraph:
     """A file's kinematic graph: ``links`` by name, the spanning ``tree`` joints from ``root``,
     the loop ``closures``, an optional declared ``platform`` link, the ``name`` of the model and the
-    joint ``couplings`` (URDF mimic joints: terms named by joint)."""
+    joint ``couplings`` (URDF mimic joints: terms named by joint) and the ``precision`` of the numbers
+    that place the joints (:func:`storm_core._rank.written_precision`)."""
 
     filename: str
     name: str
@@ -111,6 +114,7 @@ class LinkGraph:
     platform: str | None = None
     platform_where: str = ""
     couplings: list[Coupling] = field(default_factory=list)
+    precision: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -164,7 +168,7 @@ class _Tree:
 
 def build_mechanism(graph: LinkGraph, tip: str | None = None) -> ImportedModel:
     """The mechanism of ``graph`` by the rules of the module doc; ``tip`` picks a serial chain."""
-    g = graph
+    g = snapped(graph)
     t = _Tree(g)
     for c in g.closures:
         if c.kind == "fixed":
@@ -305,8 +309,8 @@ def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str],
     coords = {c.name for c in mech.coordinates}
     # a coupling with a joint off the mechanism leaves the mechanism free (that joint's rate absorbs it)
     mine = [c for c in g.couplings if all(n in coords for n, _ in c.terms)]
-    if mine:
-        mech = mech.with_couplings(mine)
+    if mine or g.precision:
+        mech = replace(mech, couplings=tuple(mine), precision=g.precision)
     names = set(mech.link_names)
     missing = sorted(set(link_of_body.values()) - names)
     if missing:  # the naming rules of Mechanism changed
@@ -318,16 +322,38 @@ def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str],
     return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links, joint_graph(g))
 
 
+def snapped(g: LinkGraph) -> LinkGraph:
+    """``g`` with the rounding of its numbers taken out of the joints (``g.precision > 0``): an axis
+    component within ``2 · precision`` of zero (a unit axis turned by a rounded π/2 has one of 3.7e-6)
+    and a point coordinate within ``2 · precision`` times the model's size of zero are set to zero."""
+    if g.precision <= 0.0:
+        return g
+    joints = g.tree + g.closures
+    pts = np.array([j.point for j in joints]).reshape(-1, 3)
+    size = float(np.abs(pts).max(initial=0.0))
+    cut = 2.0 * g.precision
+
+    def clean(j: GraphJoint) -> GraphJoint:
+        axes = j.axes / np.linalg.norm(j.axes, axis=1, keepdims=True)
+        axes = np.where(np.abs(axes) <= cut, 0.0, axes)
+        point = np.where(np.abs(j.point) <= cut * size, 0.0, j.point)
+        return replace(j, axes=axes, point=point)
+
+    return replace(g, tree=[clean(j) for j in g.tree], closures=[clean(j) for j in g.closures])
+
+
 def joint_graph(g: LinkGraph) -> JointGraph:
     """The whole file as a :class:`~storm_core.JointGraph`: bodies (links merged over fixed joints,
-    the root first), the moving tree joints and the loop closures, the couplings."""
+    the root first), the moving tree joints and the loop closures, the couplings (rounding snapped as
+    :func:`snapped`)."""
+    g = snapped(g)
     t = _Tree(g)
     for c in g.closures:
         if c.kind == "fixed":
             raise ValueError(f"{c.where}: a fixed loop closure is not supported (merge the links instead)")
     edges = [GraphEdge(j.joint(), t.body(j.parent), t.body(j.child), j.where) for j in t.movable]
     edges += [GraphEdge(c.joint(), t.body(c.parent), t.body(c.child), c.where) for c in g.closures]
-    return JointGraph(tuple(t.bodies), tuple(edges), tuple(g.couplings), g.name)
+    return JointGraph(tuple(t.bodies), tuple(edges), tuple(g.couplings), g.name, g.precision)
 
 
 __all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "build_mechanism", "joint_graph",

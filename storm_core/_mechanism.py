@@ -375,7 +375,10 @@ class Mechanism:
     ``joint_order`` fixes the coordinate order by joint name (default: leg by leg, element by
     element, sub-loop branch by branch, then the carried chain). Joints without a name are named
     ``"<leg>.<kind><i>"``; names must be unique. Build with :meth:`serial`, :meth:`parallel`,
-    :meth:`hybrid` or :meth:`loop`.
+    :meth:`hybrid` or :meth:`loop`. ``couplings``: joint-rate :class:`Coupling` rows (each on the
+    joints of one leg; :meth:`with_couplings`); ``precision``: the relative precision of the data (an
+    imported file's rounded numbers, :func:`storm_core._rank.written_precision`), the floor of every
+    rank tolerance of its analysis.
     """
 
     legs: tuple[Leg, ...]
@@ -386,6 +389,7 @@ class Mechanism:
     joint_order: tuple[str, ...] = ()
     loop_size: int = 0
     couplings: tuple[Coupling, ...] = ()
+    precision: float = 0.0
 
     def __post_init__(self) -> None:
         label = f"mechanism {self.name!r}" if self.name else "mechanism"
@@ -453,6 +457,10 @@ class Mechanism:
                 raise ValueError(f"{label}: cables[{c_i}]: link {c.link} out of range 1..{n_links - 1}")
         object.__setattr__(self, "cables", cables)
         self._check_couplings(label)
+        p = float(self.precision)
+        if not 0.0 <= p < 1.0:
+            raise ValueError(f"{label}: precision: must be in [0, 1), got {self.precision!r}")
+        object.__setattr__(self, "precision", p)
 
     def _check_couplings(self, label: str) -> None:
         """Couplings name coordinates of joints that lie directly on one leg (the leg analysis replaces

@@ -19,7 +19,7 @@ A singular value ``σ`` of the normalized matrix is *kept* when ``σ > tol · σ
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,6 +51,32 @@ def length_scale(length2: FloatArray, own2: FloatArray) -> FloatArray:
     real = (length2 > own2 * LENGTH_NOISE**2) & (length2 > ABSOLUTE_LENGTH_NOISE**2)
     out: FloatArray = np.where(real, np.sqrt(length2), own)
     return out
+
+#: Numbers with at least this many significant digits count as rounded (see :func:`written_precision`).
+ROUNDED_DIGITS = 4
+
+
+def written_precision(texts: Iterable[str]) -> float:
+    """The coarsest relative precision of the decimal numbers ``texts`` as written in a file.
+
+    Rule: a number with ``d >= ROUNDED_DIGITS`` significant digits (1.5708, 0.7071, 3.14159) is a
+    rounded value, known to half a unit of its last digit: ``0.5 · 10^(1 − d)`` relative (1.5708: 5e-5).
+    Shorter numbers (0, 1, 0.5, -0.25, 90) and numbers of more than 12 digits (floats printed by a
+    program) are taken as exact. The analysis of an imported file uses the
+    largest of these as the floor of its rank tolerance (0.0 when no number is rounded), so that an
+    axis rotated by a rounded π/2 counts as the axis the file means.
+    """
+    worst = 0.0
+    for text in texts:
+        mantissa = text.strip().lower().lstrip("+-").split("e")[0]
+        digits = mantissa.replace(".", "").lstrip("0")
+        if not digits.isdigit() or "." not in mantissa:
+            continue
+        d = len(digits)
+        if ROUNDED_DIGITS <= d <= 12:  # more digits: a float printed by a program, exact
+            worst = max(worst, 0.5 * 10.0 ** (1 - d))
+    return worst
+
 
 #: A decision is flagged near-singular when a kept or dropped value is within this factor of ``tol``.
 NEAR_SINGULAR_FACTOR = 1e3

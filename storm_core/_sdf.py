@@ -39,6 +39,7 @@ from ._linkgraph import (
     pose_matrix,
     rpy_matrix,
 )
+from ._rank import written_precision
 from ._urdf import check_mesh, resolve_mesh
 from ._validate import FloatArray
 from ._visuals import Visual
@@ -350,8 +351,12 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
                 check_mesh(resolved, vat)
             visuals.append(Visual(str(resolved), scale, vworld, name))
         graph_links[name] = GraphLink(name, lpose, at, visuals)
+    placing = [m_el.find("pose")] + [el.find("pose") for el in m_el if el.tag in ("link", "joint", "frame")]
+    placing += [x for el, _ in joints for x in (el.find("axis/xyz"), el.find("axis2/xyz"))]
+    texts = [t for x in placing if x is not None for t in (x.text or "").split()]
     return LinkGraph(fname, str(m_el.get("name", "")), base, graph_links, tree, closures,
-                     platform[0] if platform else None, platform[1] if platform else "")
+                     platform[0] if platform else None, platform[1] if platform else "",
+                     precision=written_precision(texts))
 
 
 def load_sdf(path: str | os.PathLike[str], *, model: str | None = None, tip: str | None = None,

@@ -45,6 +45,7 @@ from ._linkgraph import (
     rpy_matrix,
 )
 from ._mechanism import Coupling
+from ._rank import written_precision
 from ._validate import FloatArray
 from ._visuals import Visual
 from ._xml import STORM_NS, Where, parse_xml, read_bytes, tag_name
@@ -316,7 +317,20 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
             visuals.append(Visual(str(resolved), scale, vpose, name))
         graph_links[name] = GraphLink(name, pose[name], link_at[name], visuals)
     return LinkGraph(fname, str(root.get("name", "")), base, graph_links, tree, graph_closures,
-                     platform[0] if platform else None, platform[1] if platform else "", couplings)
+                     platform[0] if platform else None, platform[1] if platform else "", couplings,
+                     written_precision(_placing_numbers([el for el, _ in joints + closures])))
+
+
+def _placing_numbers(joints: list[Element]) -> list[str]:
+    """The numbers of the joints' origins, axes and mimic multipliers (they place the screws)."""
+    out: list[str] = []
+    for el in joints:
+        for tag, attrs in (("origin", ("xyz", "rpy")), ("axis", ("xyz",)), ("axis2", ("xyz",)),
+                           ("mimic", ("multiplier",))):
+            sub = el.find(tag)
+            if sub is not None:
+                out.extend(t for a in attrs for t in str(sub.get(a, "")).split())
+    return out
 
 
 def _mimics(joints: list[tuple[Element, str]], kinds: dict[str, str]) -> list[Coupling]:

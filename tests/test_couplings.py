@@ -176,3 +176,76 @@ def test_pybullet_spherical_joint(tmp_path: Path) -> None:
     assert [j.kind for j in mech.joints] == ["S", "R"] and mech.nq == 4
     a = analyze(mech)
     assert (a.dof, a.motion_type) == (4, "1T3R")
+
+
+# ---- rounded file data: the rank tolerance floor --------------------------------------------------
+
+ROUNDED_URDF = """<robot name="planar4r">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="l4"/>
+  <joint name="J1" type="continuous"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0" rpy="1.5708 0 0"/><axis xyz="0 1 0"/></joint>
+  <joint name="J2" type="continuous"><parent link="l1"/><child link="l2"/><origin xyz="1 0 0"/>
+    <axis xyz="0 1 0"/></joint>
+  <joint name="J3" type="continuous"><parent link="l2"/><child link="l3"/><origin xyz="1 0 0"/>
+    <axis xyz="0 1 0"/></joint>
+  <joint name="J4" type="continuous"><parent link="l3"/><child link="l4"/><origin xyz="1 0 0"/>
+    <axis xyz="0 1 0"/></joint>
+</robot>
+"""
+
+
+def _sdf_joint(name: str, parent: str, child: str, pose: str, axis: str, quat: bool = False) -> str:
+    fmt = ' rotation_format="quat_xyzw"' if quat else ""
+    return (f'<joint name="{name}" type="continuous"><parent>{parent}</parent><child>{child}</child>'
+            f'<pose relative_to="__model__"{fmt}>{pose}</pose><axis><xyz>{axis}</xyz></axis></joint>')
+
+
+ROUNDED_SDF = "".join([
+    '<sdf version="1.7"><model name="planar4r"><link name="base"/>',
+    *(f'<link name="l{i}"><pose>{i - 1} 0 0 0 0 0</pose></link>' for i in range(1, 5)),
+    '<joint name="fix" type="fixed"><parent>world</parent><child>base</child></joint>',
+    _sdf_joint("J1", "base", "l1", "0 0 0 1.5708 0 0", "0 1 0"),  # z, rotated by a rounded pi/2
+    _sdf_joint("J2", "l1", "l2", "1 0 0 0 0 0", "0 0 1"),  # z exactly
+    _sdf_joint("J3", "l2", "l3", "2 0 0 0.7071 0 0 0.7071", "0 1 0", quat=True),  # z (a unit quaternion)
+    _sdf_joint("J4", "l3", "l4", "3 0 0 1.5708 0 0", "0 1 0"),
+    "</model></sdf>",
+])
+
+
+def test_written_precision_rule() -> None:
+    from storm_core._rank import written_precision
+
+    assert written_precision(["1.5708"]) == pytest.approx(5e-5)
+    assert written_precision(["3.14159", "0", "1", "0.5", "-0.25"]) == pytest.approx(5e-6)
+    assert written_precision(["0.7071", "1.5708"]) == pytest.approx(5e-4)
+    assert written_precision(["0", "1", "0.5", "90", "1e-3", "abc"]) == 0.0
+    assert written_precision(["-1.234e-2"]) == pytest.approx(5e-4)
+
+
+def test_rounded_urdf_and_sdf_give_the_same_dof(tmp_path: Path) -> None:
+    """A planar 4R chain (four parallel axes: 3 DOF, 2T1R). The URDF rotates all axes by one rounded
+    1.5708 (exactly parallel); the SDF writes each axis its own way (1.5708, exact z, the quaternion
+    0.7071: 3.7e-6 rad apart), which at the default tolerance 1e-9 read as a spatial 4R (DOF 4). With
+    the file's precision (0.7071: 4 digits, 5e-4) snapping the rounding and flooring the tolerance, both
+    give 3, and say the tolerance."""
+    from dataclasses import replace
+
+    from storm_core import load_sdf
+    from storm_core._linkgraph import build_mechanism
+    from storm_core._sdf import sdf_graph
+
+    (tmp_path / "r.urdf").write_text(ROUNDED_URDF)
+    (tmp_path / "r.sdf").write_text(ROUNDED_SDF)
+    urdf = load_urdf(tmp_path / "r.urdf").mechanism
+    sdf = load_sdf(tmp_path / "r.sdf").mechanism
+    q = np.array([0.3, -0.5, 0.8, 0.2])
+    assert urdf.precision == pytest.approx(5e-5) and sdf.precision == pytest.approx(5e-4)
+    a_u, a_s = analyze(urdf, q), analyze(sdf, q)
+    assert (a_u.dof, a_u.motion_type) == (a_s.dof, a_s.motion_type) == (3, "2T1R")
+    assert a_s.platform_decision.tol == pytest.approx(5e-4)
+    assert a_s.platform_decision.largest_dropped < 5e-5  # the margin: the rounding, well below the floor
+    assert "tol 5.0e-04" in a_s.report()
+    raw = build_mechanism(replace(sdf_graph(tmp_path / "r.sdf"), precision=0.0)).mechanism
+    assert analyze(raw, q).dof == 4  # the numbers as read, at tol 1e-9: the rounding is a fourth DOF
+    assert list(analyze_batch(sdf, q[None]).dof) == [3]
+    assert analyze(sdf, q, tol=1e-2).platform_decision.tol == pytest.approx(1e-2)  # tol= above the floor
