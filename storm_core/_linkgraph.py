@@ -119,15 +119,13 @@ class LinkGraph:
 
 @dataclass(frozen=True)
 class ImportedModel:
-    """An imported file: the ``mechanism``, its link ``visuals`` (by mechanism link name),
+    """An imported file: the ``mechanism``, its link ``visuals`` (by mechanism link name) and
     ``links``: for each link of the file, the mechanism link it belongs to (fixed joints merge
-    links; links off the chosen chain are left out), and the whole file as a ``graph`` of bodies
-    and joints (:func:`storm_core.analyze_graph`: the whole-body mobility)."""
+    links; links off the chosen chain are left out)."""
 
     mechanism: Mechanism
     visuals: LinkVisuals
     links: dict[str, str]
-    graph: JointGraph | None = None
 
 
 class _Tree:
@@ -319,7 +317,7 @@ def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str],
     visuals: dict[str, list[Visual]] = {}
     for ln, mlink in links.items():
         visuals.setdefault(mlink, []).extend(g.links[ln].visuals)
-    return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links, joint_graph(g))
+    return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links)
 
 
 def snapped(g: LinkGraph) -> LinkGraph:

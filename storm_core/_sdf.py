@@ -8,6 +8,8 @@ and ``world`` name the model and world frames; the legacy ``frame`` attribute is
 
 Joint types: revolute and continuous -> R, prismatic -> P, ball -> S (about the world axes),
 universal -> U (``<axis>``, ``<axis2>``), fixed merges two links; others are rejected. An
+``<axis><mimic joint="k">`` (SDFormat 1.11) couples the joint to joint ``k`` (a
+:class:`~storm_core.Coupling`). An
 ``<axis><xyz>`` is in the joint frame (or ``expressed_in`` a named frame; in the model frame for
 ``<use_parent_model_frame>`` or SDF < 1.5). ``<axis><limit><lower>/<upper>`` give the range
 (|value| >= 1e16 means none).
@@ -39,6 +41,7 @@ from ._linkgraph import (
     pose_matrix,
     rpy_matrix,
 )
+from ._mechanism import Coupling
 from ._rank import written_precision
 from ._urdf import check_mesh, resolve_mesh
 from ._validate import FloatArray
@@ -327,6 +330,7 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
         return GraphJoint(name, kind, parent, child, jframe[:3, 3].copy(), axes, at,
                           limits=limits_of(el, kind, at), actuated=name in actuated)
 
+    couplings = _mimics(info)
     tree = [graph_joint(k) for k in tree_idx]
     closures = [graph_joint(k) for k in closure_idx]
     folder = Path(fname).resolve().parent
@@ -356,7 +360,35 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
     texts = [t for x in placing if x is not None for t in (x.text or "").split()]
     return LinkGraph(fname, str(m_el.get("name", "")), base, graph_links, tree, closures,
                      platform[0] if platform else None, platform[1] if platform else "",
-                     precision=written_precision(texts))
+                     couplings=couplings, precision=written_precision(texts))
+
+
+def _mimics(info: list[tuple[Element, str, str, str, str, str]]) -> list[Coupling]:
+    """``<axis><mimic joint="k"><multiplier>m</multiplier><offset>o</offset></mimic>`` (SDFormat 1.11):
+    ``q = m · q_k + o``."""
+    kinds = {name: kind for _, _, name, kind, _, _ in info}
+    out: list[Coupling] = []
+    for el, at, name, kind, _, _ in info:
+        mimic = el.find("axis/mimic")
+        if mimic is None:
+            continue
+        mat = f"{at}: <axis><mimic>"
+        leader = mimic.get("joint")
+        if not leader:
+            raise ValueError(f"{mat}: missing attribute 'joint'")
+        if kind not in ("R", "P") or kinds.get(leader) not in ("R", "P") or leader == name:
+            what = "not defined" if leader not in kinds else f"of type {kinds[leader]!r}"
+            raise ValueError(f"{mat}: a revolute or prismatic joint mimics another one (joint {leader!r} is "
+                             f"{what}, this one {kind!r})")
+        values = []
+        for tag, default in (("multiplier", 1.0), ("offset", 0.0)):
+            t = mimic.find(tag)
+            try:
+                values.append(float(str(t.text).strip()) if t is not None else default)
+            except ValueError:
+                raise ValueError(f"{mat}: <{tag}>: cannot read {t.text!r} as a number") from None
+        out.append(Coupling.mimic(name, leader, values[0], values[1], name=f"mimic:{name}", where=mat))
+    return out
 
 
 def load_sdf(path: str | os.PathLike[str], *, model: str | None = None, tip: str | None = None,

@@ -14,7 +14,10 @@ Rules:
    -> P(x) P(y) P(z) then S at the body origin; a hinge and a slide of one body on one axis coupled by
    a linear joint equality (``slide = c · hinge``, as :func:`storm_sim.build_sim` writes a helical
    joint) -> one H. A joint equality holding a single joint at a value locks it (left out). Other
-   equalities (couplings of other joints, tendon, flex) raise ``ValueError``.
+   joint equalities ``q1 − q1₀ = p(q2 − q2₀)`` (``polycoef``) and fixed-tendon equalities
+   ``L1 − L1₀ = p(L2 − L2₀)`` (``L = Σ c_j q_j``) are joint-rate couplings at the state
+   (:class:`storm_core.Coupling`: ``q̇1 = p'(x) q̇2``, one freedom less). Spatial-tendon, flex and
+   distance equalities raise ``ValueError``.
 3. A ``connect`` equality joins its two links by an S at its anchor.
 4. Without loops the tree must be a chain from the world (``end_body`` picks the chain to a body
    when it branches): :meth:`Mechanism.serial`, with the two-site spatial tendons from a world site to a
@@ -40,7 +43,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from storm_core import Cable, Joint, Mechanism, SubLoop
+from storm_core import Cable, Coupling, Joint, Mechanism, SubLoop
 from storm_sim._readouts import joint_screws
 
 #: Two axes count as the same line direction when the sine of their angle is below this.
@@ -132,13 +135,18 @@ def _body_joints(model: mujoco.MjModel, data: mujoco.MjData, body: int, helical:
     return out
 
 
+_Connect = tuple[int, int, np.ndarray, str]
+
+
 def _equalities(model: mujoco.MjModel, data: mujoco.MjData, links: _Links, where: str
-                ) -> tuple[dict[int, tuple[int, float]], set[int], list[tuple[int, int, np.ndarray, str]]]:
+                ) -> tuple[dict[int, tuple[int, float]], set[int], list[_Connect], list[Coupling]]:
     """Read the active equalities: helical couplings (hinge -> (slide, pitch)), locked joints, connects
-    (body1, body2, world anchor, name); welds are merged into ``links``."""
+    (body1, body2, world anchor, name), joint-rate couplings (other joint equalities, fixed-tendon
+    equalities); welds are merged into ``links``."""
     helical: dict[int, tuple[int, float]] = {}
     locked: set[int] = set()
-    connects: list[tuple[int, int, np.ndarray, str]] = []
+    connects: list[_Connect] = []
+    coupled: list[tuple[dict[int, float], str]] = []
     active = np.asarray(data.eq_active, bool)
     for i in range(model.neq):
         if not active[i]:
@@ -165,31 +173,81 @@ def _equalities(model: mujoco.MjModel, data: mujoco.MjData, links: _Links, where
             if o2 < 0:
                 locked.add(o1)
                 continue
-            t1, t2 = int(model.jnt_type[o1]), int(model.jnt_type[o2])
-            same_body = int(model.jnt_bodyid[o1]) == int(model.jnt_bodyid[o2])
-            a1, a2 = np.array(data.xaxis[o1]), np.array(data.xaxis[o2])
-            parallel = float(np.linalg.norm(np.cross(a1, a2))) < PARALLEL_SINE
-            linear = bool(np.all(coef[2:] == 0.0)) and coef[1] != 0.0
-            if not (same_body and parallel and linear and {t1, t2} == {_HINGE, _SLIDE}):
-                raise ValueError(f"{label}: a joint coupling is supported only as a helical joint (a hinge "
-                                 "and a slide of one body on one axis, linearly coupled)")
-            sign = float(np.sign(a1 @ a2))
-            if t1 == _SLIDE:  # slide = c · hinge
-                hinge, slide, pitch = o2, o1, float(coef[1]) * sign
-            else:  # hinge = c · slide  ->  slide = hinge / c
-                hinge, slide, pitch = o1, o2, sign / float(coef[1])
-            helical[hinge] = (slide, pitch)
+            if _helical(model, data, o1, o2, coef, helical):
+                continue
+            x = float(data.qpos[model.jnt_qposadr[o2]] - model.qpos0[model.jnt_qposadr[o2]])
+            coupled.append(({o1: 1.0, o2: -_slope(coef, x)}, f"{label} (<joint>, polycoef)"))
+        elif etype == int(mujoco.mjtEq.mjEQ_TENDON):
+            coef = np.array(model.eq_data[i, 0:5])
+            row = _fixed_tendon(model, o1, label)
+            if o2 >= 0:
+                other = _fixed_tendon(model, o2, label)
+                x = sum(c * float(data.qpos[model.jnt_qposadr[j]]) for j, c in other.items())
+                slope = _slope(coef, x - float(model.tendon_length0[o2]))
+                for j, c in other.items():
+                    row[j] = row.get(j, 0.0) - slope * c
+            coupled.append((row, f"{label} (<tendon>)"))
         else:
-            raise ValueError(f"{label}: only connect, weld and helical joint equalities are supported")
-    return helical, locked, connects
+            kind = mujoco.mjtEq(etype).name.removeprefix("mjEQ_").lower()
+            raise ValueError(f"{label}: a {kind} equality is not supported (connect, weld, joint and "
+                             "fixed-tendon equalities are)")
+    couplings = []
+    partners = {slide for slide, _ in helical.values()}
+    for row, at in coupled:
+        terms = tuple((_name(model, mujoco.mjtObj.mjOBJ_JOINT, j, "joint"), c) for j, c in row.items()
+                      if j not in locked and c != 0.0)
+        if partners & set(row):
+            raise ValueError(f"{at}: couples the slide of a helical joint (not supported)")
+        if terms:
+            couplings.append(Coupling(terms, name=at.split("'")[1] if "'" in at else "", where=at))
+    return helical, locked, connects, couplings
 
 
-def _build_graph(model: mujoco.MjModel, data: mujoco.MjData, where: str) -> tuple[_Links, list[_Edge]]:
+def _slope(coef: np.ndarray, x: float) -> float:
+    """``p'(x)`` of ``p(x) = a0 + a1 x + a2 x² + a3 x³ + a4 x⁴`` (MuJoCo's ``polycoef``)."""
+    return float(coef[1] + 2 * coef[2] * x + 3 * coef[3] * x**2 + 4 * coef[4] * x**3)
+
+
+def _helical(model: mujoco.MjModel, data: mujoco.MjData, o1: int, o2: int, coef: np.ndarray,
+             helical: dict[int, tuple[int, float]]) -> bool:
+    """A hinge and a slide of one body on one axis, linearly coupled: one helical joint (recorded)."""
+    t1, t2 = int(model.jnt_type[o1]), int(model.jnt_type[o2])
+    same_body = int(model.jnt_bodyid[o1]) == int(model.jnt_bodyid[o2])
+    a1, a2 = np.array(data.xaxis[o1]), np.array(data.xaxis[o2])
+    parallel = float(np.linalg.norm(np.cross(a1, a2))) < PARALLEL_SINE
+    linear = bool(np.all(coef[2:] == 0.0)) and coef[1] != 0.0
+    if not (same_body and parallel and linear and {t1, t2} == {_HINGE, _SLIDE}):
+        return False
+    sign = float(np.sign(a1 @ a2))
+    if t1 == _SLIDE:  # slide = c · hinge
+        hinge, slide, pitch = o2, o1, float(coef[1]) * sign
+    else:  # hinge = c · slide  ->  slide = hinge / c
+        hinge, slide, pitch = o1, o2, sign / float(coef[1])
+    helical[hinge] = (slide, pitch)
+    return True
+
+
+def _fixed_tendon(model: mujoco.MjModel, t: int, label: str) -> dict[int, float]:
+    """Joint -> coefficient of a fixed tendon (its length is ``Σ c_j q_j``)."""
+    adr, num = int(model.tendon_adr[t]), int(model.tendon_num[t])
+    out: dict[int, float] = {}
+    for k in range(adr, adr + num):
+        if int(model.wrap_type[k]) != int(mujoco.mjtWrap.mjWRAP_JOINT):
+            tname = _name(model, mujoco.mjtObj.mjOBJ_TENDON, t, "tendon")
+            raise ValueError(f"{label}: tendon {tname!r} is spatial; a tendon equality couples joints only "
+                             "through fixed tendons")
+        j = int(model.wrap_objid[k])
+        out[j] = out.get(j, 0.0) + float(model.wrap_prm[k])
+    return out
+
+
+def _build_graph(model: mujoco.MjModel, data: mujoco.MjData, where: str
+                 ) -> tuple[_Links, list[_Edge], list[Coupling]]:
     links = _Links(model.nbody)
     for b in range(1, model.nbody):
         if int(model.body_jntnum[b]) == 0:
             links.union(b, int(model.body_parentid[b]))
-    helical, locked, connects = _equalities(model, data, links, where)
+    helical, locked, connects, couplings = _equalities(model, data, links, where)
     actuated = {int(model.actuator_trnid[k, 0]) for k in range(model.nu)
                 if int(model.actuator_trntype[k]) == int(mujoco.mjtTrn.mjTRN_JOINT)}
     edges: list[_Edge] = []
@@ -209,7 +267,7 @@ def _build_graph(model: mujoco.MjModel, data: mujoco.MjData, where: str) -> tupl
         name = ename if ename not in used else f"{ename}:S"
         used.add(name)
         edges.append(_Edge(a, c, [Joint.spherical(anchor, name=name)], f"connect {ename!r}"))
-    return links, edges
+    return links, edges, couplings
 
 
 def _depths(edges: list[_Edge], base: int) -> dict[int, int]:
@@ -381,7 +439,7 @@ def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = No
     if data is None:
         data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
-    links, edges = _build_graph(model, data, where)
+    links, edges, couplings = _build_graph(model, data, where)
     base = links.find(0)
 
     def body_link(body: str, what: str) -> int:
@@ -409,7 +467,8 @@ def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = No
         for ei, fwd, nxt in chain:
             joints.extend(_edge_joints(edges, ei, fwd))
             link_index[nxt] = len(joints)
-        return Mechanism.serial(joints, cables=_cables(model, data, links, link_index), name=mname)
+        return _coupled(Mechanism.serial(joints, cables=_cables(model, data, links, link_index), name=mname),
+                        couplings)
     if platform is not None:
         plat = body_link(platform, "platform")
     else:
@@ -435,7 +494,15 @@ def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = No
     blocked = on_legs - {plat}
     carried_steps = _chain_from(adj, plat, blocked, end, where) if end != plat else []
     carried = [j for e, fwd, _ in carried_steps for j in _edge_joints(edges, e, fwd)]
-    return Mechanism.parallel(built, carried=carried, name=mname)
+    return _coupled(Mechanism.parallel(built, carried=carried, name=mname), couplings)
+
+
+def _coupled(mech: Mechanism, couplings: list[Coupling]) -> Mechanism:
+    """``mech`` with the couplings of its joints (one with a joint off the mechanism constrains nothing
+    of it: that joint's rate takes the coupling up)."""
+    names = {c.name for c in mech.coordinates}
+    mine = [c for c in couplings if all(n in names for n, _ in c.terms)]
+    return mech.with_couplings(mine) if mine else mech
 
 
 def _components(adj: dict[int, list[tuple[int, bool, int]]], nodes: set[int]) -> int:

@@ -208,8 +208,8 @@ def test_unsupported_models_raise_value_errors(tmp_path: Path) -> None:
     gear = """<mujoco><worldbody><body><joint name="a" type="hinge"/><geom size=".1"/></body>
       <body pos="1 0 0"><joint name="b" type="hinge"/><geom size=".1"/></body></worldbody>
       <equality><joint name="gear" joint1="a" joint2="b" polycoef="0 2 0 0 0"/></equality></mujoco>"""
-    with pytest.raises(ValueError, match="helical"):
-        mechanism_from_mujoco(*load(gear))
+    with pytest.raises(ValueError, match="end_body"):  # the gear is a Coupling (test_mjcf_couplings.py);
+        mechanism_from_mujoco(*load(gear))  # the two bodies hanging from the world are a tree
     tree = """<mujoco><worldbody><body name="a"><joint name="ja"/><geom size=".1"/></body>
       <body name="b"><joint name="jb"/><geom size=".1"/></body></worldbody></mujoco>"""
     with pytest.raises(ValueError, match="end_body"):

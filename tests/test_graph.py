@@ -179,3 +179,50 @@ def test_gripper_whole_body_mobility_counts_the_mimic(tmp_path: Path) -> None:
     path.write_text(GRIPPER.format(mimic='<mimic joint="F1" multiplier="-1"/>'))
     b = analyze_graph(load_graph(str(path)), body="f2", relative_to="f1")
     assert b.mobility == 4 and (b.dof, b.motion_type) == (0, "0")
+
+
+# ---- SDF: mimic joints, several models, unsupported elements ----------------------------------------
+
+def _slide(name: str, parent: str, child: str, axis: str, mimic: str = "") -> str:
+    return (f'<joint name="{name}" type="prismatic"><parent>{parent}</parent><child>{child}</child>'
+            f'<axis><xyz>{axis}</xyz>{mimic}</axis></joint>')
+
+
+def gripper_sdf(mimic: str) -> str:
+    """A palm on a slide (x) with two fingers sliding on +y and −y; two models in one file."""
+    links = "".join(f'<link name="{n}"/>' for n in ("palm", "f1", "f2"))
+    joints = (_slide("X", "world", "palm", "1 0 0") + _slide("F1", "palm", "f1", "0 1 0")
+              + _slide("F2", "palm", "f2", "0 -1 0", mimic))
+    other = '<model name="table"><link name="top"/></model>'
+    return f'<sdf version="1.11"><model name="gripper">{links}{joints}</model>{other}</sdf>\n'
+
+
+def test_sdf_mimic_and_several_models(tmp_path: Path) -> None:
+    """X, F1, F2: mobility 3, 2 with F2 mimicking F1; the file has two models: model= chooses."""
+    path = tmp_path / "gripper.sdf"
+    path.write_text(gripper_sdf(""))
+    with pytest.raises(ValueError, match=r"2 models \('gripper', 'table'\); pass model= to choose") as exc:
+        load_graph(str(path))
+    assert "\n" not in str(exc.value)
+    assert analyze_graph(load_graph(str(path), model="gripper")).mobility == 3
+    path.write_text(gripper_sdf('<mimic joint="F1"><multiplier>-1</multiplier></mimic>'))
+    a = analyze_graph(load_graph(str(path), model="gripper"), body="f2", relative_to="f1")
+    assert (a.mobility, a.dof) == (2, 0)  # q_F2 = −q_F1: both fingers move the same way
+    path.write_text(gripper_sdf('<mimic joint="F9"/>'))
+    with pytest.raises(ValueError, match=r"gripper\.sdf:1: <joint> .*'F2'.*<mimic>.*'F9' is not defined"):
+        load_graph(str(path), model="gripper")
+
+
+def test_unsupported_joint_types_name_the_element_and_its_line(tmp_path: Path) -> None:
+    path = tmp_path / "screw.sdf"
+    path.write_text('<sdf version="1.7"><model name="m">\n<link name="a"/><link name="b"/>\n'
+                    '<joint name="s" type="gearbox"><parent>a</parent><child>b</child></joint>\n'
+                    '</model></sdf>\n')
+    with pytest.raises(ValueError, match=r"screw\.sdf:3: <joint> .*'s'.*unknown joint type 'gearbox'") as exc:
+        load_graph(str(path))
+    assert "\n" not in str(exc.value)
+    urdf = tmp_path / "float.urdf"
+    urdf.write_text('<robot name="r">\n<link name="a"/><link name="b"/>\n<joint name="f" type="floating">'
+                    '<parent link="a"/><child link="b"/></joint>\n</robot>\n')
+    with pytest.raises(ValueError, match=r"float\.urdf:3: <joint> .*'f'.*floating joint is not supported"):
+        load_graph(str(urdf))
