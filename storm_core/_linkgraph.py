@@ -5,6 +5,8 @@ The importers (:mod:`storm_core._urdf`, :mod:`storm_core._sdf`) read a file into
 tree of joints from the root link (the base), and *loop closures* (joints that close loops).
 :func:`build_mechanism` turns it into a mechanism (rules in ``docs/mechanism-xml.md``):
 
+0. the rounding of the file's numbers is taken out of the joints (:func:`snapped`; the precision is
+   also the floor of the analysis' rank tolerance, :attr:`Mechanism.precision`);
 1. fixed joints merge their child link into its parent (one rigid body);
 2. no loop closure: the tree must be a chain (or ``tip=`` picks the chain from the root to a
    link) -> :meth:`Mechanism.serial`;
@@ -21,13 +23,14 @@ coordinate keeps the meaning it has in the file (child relative to parent).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import numpy.typing as npt
 
+from ._graph import GraphEdge, JointGraph
 from ._joint import FREEDOMS, Joint
-from ._mechanism import Mechanism
+from ._mechanism import Coupling, Mechanism
 from ._model import ImportedModel, file_joints
 from ._validate import FloatArray
 from ._visuals import Visual
@@ -99,7 +102,9 @@ class GraphLink:
 @dataclass
 class LinkGraph:
     """A file's kinematic graph: ``links`` by name, the spanning ``tree`` joints from ``root``,
-    the loop ``closures``, an optional declared ``platform`` link, and the ``name`` of the model."""
+    the loop ``closures``, an optional declared ``platform`` link, the ``name`` of the model and the
+    joint ``couplings`` (URDF mimic joints: terms named by joint) and the ``precision`` of the numbers
+    that place the joints (:func:`storm_core._rank.written_precision`)."""
 
     filename: str
     name: str
@@ -109,6 +114,8 @@ class LinkGraph:
     closures: list[GraphJoint]
     platform: str | None = None
     platform_where: str = ""
+    couplings: list[Coupling] = field(default_factory=list)
+    precision: float = 0.0
 
 
 class _Tree:
@@ -150,7 +157,7 @@ class _Tree:
 def build_mechanism(graph: LinkGraph, tip: str | None = None, base: str | None = None) -> ImportedModel:
     """The mechanism of ``graph`` by the rules of the module doc; ``tip`` (and ``base``) pick a serial
     chain of a tree (see :func:`_serial`)."""
-    g = graph
+    g = snapped(graph)
     t = _Tree(g)
     for c in g.closures:
         if c.kind == "fixed":
@@ -312,6 +319,11 @@ def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) ->
 
 def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str], link_of_body: dict[str, str],
             tip: str | None = None) -> ImportedModel:
+    coords = {c.name for c in mech.coordinates}
+    # a coupling with a joint off the mechanism leaves the mechanism free (that joint's rate absorbs it)
+    mine = [c for c in g.couplings if all(n in coords for n, _ in c.terms)]
+    if mine or g.precision:
+        mech = replace(mech, couplings=tuple(mine), precision=g.precision)
     names = set(mech.link_names)
     missing = sorted(set(link_of_body.values()) - names)
     if missing:  # the naming rules of Mechanism changed
@@ -322,13 +334,49 @@ def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str], link_of_body
         visuals.setdefault(mlink, []).extend(g.links[ln].visuals)
     kinds = {j.name: (j.kind, _freedoms(j)) for j in [*g.tree, *g.closures] if j.kind != "fixed"}
     frames = {name: np.array(link.pose, dtype=float) for name, link in g.links.items()}
+    # a coupling off the mechanism removes a freedom of the whole body, not of the mechanism
     return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links, source=g.filename,
-                         joints=file_joints(mech, kinds), frames=frames, tip=tip)
+                         joints=file_joints(mech, kinds), frames=frames, tip=tip,
+                         locked=len(g.couplings) - len(mine))
 
 
 def _freedoms(j: GraphJoint) -> int:
     return len(FREEDOMS[j.kind])
 
 
-__all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "build_mechanism", "pose_matrix",
-           "rpy_matrix"]
+def snapped(g: LinkGraph) -> LinkGraph:
+    """``g`` with the rounding of its numbers taken out of the joints (``g.precision > 0``): an axis
+    component within ``2 · precision`` of zero (a unit axis turned by a rounded π/2 has one of 3.7e-6)
+    and a point coordinate within ``2 · precision`` times the model's size of zero are set to zero."""
+    if g.precision <= 0.0:
+        return g
+    joints = g.tree + g.closures
+    pts = np.array([j.point for j in joints]).reshape(-1, 3)
+    size = float(np.abs(pts).max(initial=0.0))
+    cut = 2.0 * g.precision
+
+    def clean(j: GraphJoint) -> GraphJoint:
+        axes = j.axes / np.linalg.norm(j.axes, axis=1, keepdims=True)
+        axes = np.where(np.abs(axes) <= cut, 0.0, axes)
+        point = np.where(np.abs(j.point) <= cut * size, 0.0, j.point)
+        return replace(j, axes=axes, point=point)
+
+    return replace(g, tree=[clean(j) for j in g.tree], closures=[clean(j) for j in g.closures])
+
+
+def joint_graph(g: LinkGraph) -> JointGraph:
+    """The whole file as a :class:`~storm_core.JointGraph`: bodies (links merged over fixed joints,
+    the root first), the moving tree joints and the loop closures, the couplings (rounding snapped as
+    :func:`snapped`)."""
+    g = snapped(g)
+    t = _Tree(g)
+    for c in g.closures:
+        if c.kind == "fixed":
+            raise ValueError(f"{c.where}: a fixed loop closure is not supported (merge the links instead)")
+    edges = [GraphEdge(j.joint(), t.body(j.parent), t.body(j.child), j.where) for j in t.movable]
+    edges += [GraphEdge(c.joint(), t.body(c.parent), t.body(c.child), c.where) for c in g.closures]
+    return JointGraph(tuple(t.bodies), tuple(edges), tuple(g.couplings), g.name, g.precision)
+
+
+__all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "build_mechanism", "joint_graph",
+           "pose_matrix", "rpy_matrix"]

@@ -62,8 +62,9 @@ class ImportedModel:
     ``joints``: every moving joint of the file by name; ``frames``: each file link's world pose
     ``(4, 4)`` at the reference; ``tip``: the file link whose frame :meth:`point` refers to (the
     chain's end, else ``None``: the end link's reference frame is the world); ``keyframes``: named
-    configurations ``(nq,)`` (MJCF keyframes); ``locked``: freedoms of the file fixed by the file itself
-    (e.g. a joint equality holding a joint), not counted in :attr:`whole_body_freedoms`.
+    configurations ``(nq,)`` (MJCF keyframes); ``locked``: freedoms the file itself removes outside the
+    analysed mechanism (a joint held at a value, a coupling with a joint off the mechanism), taken off the
+    whole-body mobility.
     """
 
     mechanism: Mechanism
@@ -174,7 +175,7 @@ class ImportedModel:
         """Freedoms of every moving joint of the file (the joints off the analysed mechanism too)."""
         if not self.joints:
             return self.mechanism.nq
-        return sum(j.dof for j in self.joints.values()) - self.locked
+        return sum(j.dof for j in self.joints.values())
 
     @property
     def off_mechanism_freedoms(self) -> int:

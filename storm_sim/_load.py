@@ -101,14 +101,26 @@ def _file_joints(mj: mujoco.MjModel, data: mujoco.MjData, mech: Mechanism) -> di
 
 
 def _removed_freedoms(mj: mujoco.MjModel, joints: dict[str, FileJoint]) -> int:
-    """Freedoms of joints off the mechanism that the file's active joint equalities remove: a joint held
-    at a value (1), a coupled pair with a joint off the mechanism (1; a pair inside is the mechanism's)."""
+    """Freedoms of joints off the mechanism that the file's active equalities remove: a joint held at a
+    value (1), a coupling (joint or fixed-tendon equality) with a joint off the mechanism (1; a coupling
+    of the mechanism's own joints is the mechanism's)."""
     out = 0
     for e in range(mj.neq):
-        if int(mj.eq_type[e]) != int(mujoco.mjtEq.mjEQ_JOINT) or not bool(mj.eq_active0[e]):
+        etype = int(mj.eq_type[e])
+        if not bool(mj.eq_active0[e]):
             continue
-        ids = [int(mj.eq_obj1id[e]), int(mj.eq_obj2id[e])]
-        names = [mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_JOINT, i) or f"joint{i}" for i in ids if i >= 0]
+        if etype == int(mujoco.mjtEq.mjEQ_JOINT):
+            ids = [i for i in (int(mj.eq_obj1id[e]), int(mj.eq_obj2id[e])) if i >= 0]
+        elif etype == int(mujoco.mjtEq.mjEQ_TENDON):
+            ids = []
+            for t in (int(mj.eq_obj1id[e]), int(mj.eq_obj2id[e])):
+                if t >= 0:
+                    adr, num = int(mj.tendon_adr[t]), int(mj.tendon_num[t])
+                    ids += [int(mj.wrap_objid[k]) for k in range(adr, adr + num)
+                            if int(mj.wrap_type[k]) == int(mujoco.mjtWrap.mjWRAP_JOINT)]
+        else:
+            continue
+        names = [mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_JOINT, i) or f"joint{i}" for i in ids]
         if any(not joints[n].indices for n in names if n in joints):
             out += 1
     return out

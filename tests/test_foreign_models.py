@@ -31,7 +31,8 @@ def _package(name: str) -> Path:
 DM = _package("dm_control") / "suite"
 GYM = _package("gymnasium") / "envs" / "mujoco" / "assets"
 
-# (file, tip, base, DOF at the zero pose, generic DOF, freedoms of all the file's joints); the reasoning:
+# (file, tip, base, DOF at the zero pose, generic DOF, freedoms of all the file's joints, whole-body
+# mobility: the freedoms less the couplings; omitted when equal); the reasoning:
 # "P" a slide, "R" a hinge; parallel hinges span one rotation and the translations perpendicular to the
 # axis along the offsets between their lines; a free joint alone spans all six.
 TABLE = [
@@ -92,10 +93,22 @@ TABLE = [
     # two slides and three hinges about z: 2T1R
     (GYM / "swimmer.xml", None, None, 3, 3, 5),
     (GYM / "walker2d.xml", "foot_left", None, 3, 3, 9),
+    # dm_control's quadruped: a front leg from the torso is yaw, pitch, knee, ankle, with a fixed-tendon
+    # equality on pitch + knee + ankle: 3 joint freedoms left, spanning a 3-system (the yaw's rotation,
+    # and the pitch-plane rotation and translation); the body: free root 6 + 16 hinges + the ball's free
+    # joint 6 = 28, less the 4 leg couplings: 24
+    (DM / "quadruped.xml", "toe_front_left", "torso", 3, 3, 28, 24),
+    # the manipulator's arm and finger: six hinges about y (planar): 3; the thumb-finger tendon coupling
+    # (the thumb is off this chain) takes one of the 14 freedoms
+    (DM / "manipulator.xml", "fingertip", None, 3, 3, 14, 13),
 ]
 
 
-def _ids(row: tuple[Path, str | None, str | None, int, int, int]) -> str:
+Row = tuple[Path, str | None, str | None, int, int, int] | tuple[Path, str | None, str | None, int, int, int,
+                                                                 int]
+
+
+def _ids(row: Row) -> str:
     return "-".join(x for x in (row[0].parent.parent.name if row[0].parent == GYM else "dm", row[0].stem,
                                 row[2], row[1]) if x)
 
@@ -112,13 +125,13 @@ def _analyze_json(capsys: pytest.CaptureFixture[str], path: Path, tip: str | Non
 
 
 @pytest.mark.parametrize("row", TABLE, ids=[_ids(r) for r in TABLE])
-def test_library_model_gives_the_dof_its_joints_imply(row: tuple[Path, str | None, str | None, int, int, int],
-                                                      capsys: pytest.CaptureFixture[str]) -> None:
-    path, tip, base, zero, generic, freedoms = row
+def test_library_model_gives_the_dof_its_joints_imply(row: Row, capsys: pytest.CaptureFixture[str]) -> None:
+    path, tip, base, zero, generic, freedoms = row[:6]
+    mobility = row[6] if len(row) > 6 else freedoms
     data = _analyze_json(capsys, path, tip, base)
     pose = data["pose"]
     assert (pose["dof"], pose["generic_dof"], pose["singular"]) == (zero, generic, zero != generic)
-    assert pose["whole_body"] == {"freedoms": freedoms, "mobility": freedoms}  # trees: every freedom moves
+    assert pose["whole_body"] == {"freedoms": freedoms, "mobility": mobility}
     for seed in (1, 2):  # random poses inside the limits: generic
         pose = _analyze_json(capsys, path, tip, base, "--random-pose", str(seed))["pose"]
         assert (pose["dof"], pose["generic_dof"], pose["singular"]) == (generic, generic, False), seed
