@@ -6,9 +6,10 @@ deterministic: ``q + step · N(0, 1)`` per coordinate, closed again when the mec
 takes the order most of them give (ties: the larger). When the two differ the pose is singular; the
 *lost directions* are the twists of a nearby generic pose with their part in the pose's own twist system
 removed (lengths scaled by the mechanism's size), described as screws about the analysis' reference
-point. With a point fixed in the tip frame the same is done for the rank of that point's velocity
-``v + ω × p`` over the twist system: a straight planar 2R arm keeps two independent twists, but its
-fingertip can move in one direction only.
+point; at a constraint singularity (more DOF here than nearby) the *gained directions* likewise. With a
+point fixed in the tip frame the same is done for the rank of that point's velocity ``v + ω × p`` over
+the twist system: a straight planar 2R arm keeps two independent twists, but its fingertip can move in
+one direction only.
 """
 
 from __future__ import annotations
@@ -34,7 +35,8 @@ NEARBY_SEED = 0
 class PoseCheck:
     """The singularity check of one analysed pose (see the module doc).
 
-    ``dof``: end-effector DOF at the pose; ``generic_dof``: the DOF most nearby poses give; ``nearby``:
+    ``dof``: end-effector DOF at the pose; ``generic_dof``: the DOF most nearby poses give (``None`` when
+    no nearby pose closes the loops, as for a mechanism mobile to first order only); ``nearby``:
     the DOF at each nearby pose; ``lost``: the lost twist directions (empty when regular); ``point``:
     the point in the tip frame (``None`` if none was asked), ``point_world`` at the pose, its velocity
     rank here and nearby (``point_rank``, ``point_generic``); ``whole_body``: freedoms of all the
@@ -42,7 +44,7 @@ class PoseCheck:
     """
 
     dof: int
-    generic_dof: int
+    generic_dof: int | None
     nearby: tuple[int, ...]
     lost: tuple[ScrewDescription, ...]
     point: FloatArray | None = None
@@ -51,20 +53,29 @@ class PoseCheck:
     point_generic: int | None = None
     whole_body: tuple[int, int] | None = None
     lost_point: tuple[FloatArray, ...] = field(default=())
+    gained: tuple[ScrewDescription, ...] = field(default=())
 
     @property
     def singular(self) -> bool:
         """The DOF (or the point's velocity rank) here is not the generic one."""
-        return self.dof != self.generic_dof or self.point_rank != self.point_generic
+        regular = self.generic_dof is None or self.dof == self.generic_dof
+        return not regular or self.point_rank != self.point_generic
 
     def lines(self) -> list[str]:
         """The report lines."""
-        out = [f"DOF at this pose {self.dof}, generic DOF {self.generic_dof} (nearby poses: "
-               f"{', '.join(str(d) for d in self.nearby) or 'none closed'})"]
-        if self.dof != self.generic_dof:
+        if self.generic_dof is None:
+            out = [f"DOF at this pose {self.dof}, generic DOF not known (no nearby pose closes the loops)"]
+        else:
+            out = [f"DOF at this pose {self.dof}, generic DOF {self.generic_dof} (nearby poses: "
+                   f"{', '.join(str(d) for d in self.nearby)})"]
+        if self.generic_dof is not None and self.dof < self.generic_dof:
             out.append(f"singular: rank {self.dof} of {self.generic_dof}"
                        + (f"; lost directions ({len(self.lost)}):" if self.lost else ""))
             out.extend(f"  {d.text}" for d in self.lost)
+        elif self.generic_dof is not None and self.dof > self.generic_dof:
+            out.append(f"singular: DOF {self.dof} here, {self.generic_dof} nearby (a constraint singularity)"
+                       + (f"; gained directions ({len(self.gained)}):" if self.gained else ""))
+            out.extend(f"  {d.text}" for d in self.gained)
         if self.point is not None and self.point_world is not None:
             where = ", ".join(f"{x:.4g}" for x in self.point)
             world = ", ".join(f"{x:.4g}" for x in self.point_world)
@@ -84,6 +95,8 @@ class PoseCheck:
             "singular": self.singular,
             "lost_directions": [{"kind": d.kind, "text": d.text, "coords": [float(x) for x in d.coords]}
                                 for d in self.lost],
+            "gained_directions": [{"kind": d.kind, "text": d.text, "coords": [float(x) for x in d.coords]}
+                                  for d in self.gained],
         }
         if self.point is not None and self.point_world is not None:
             out["point"] = {"local": [float(x) for x in self.point],
@@ -144,17 +157,22 @@ def pose_check(analysis: Analysis, model: ImportedModel | None = None, *, point:
     others = [analyze(mech, qq, method="svd", tol=tol, space=analysis.space)  # type: ignore[arg-type]
               for qq in _nearby(analysis, samples, step, seed)]
     nearby = tuple(a.end_effector_dof for a in others)
-    generic = _mode(nearby, analysis.end_effector_dof)
+    generic = _mode(nearby, analysis.end_effector_dof) if nearby else None
     lost: tuple[ScrewDescription, ...] = ()
-    if generic > analysis.end_effector_dof:
+    if generic is not None and generic > analysis.end_effector_dof:
         there = next(a for a in others if a.end_effector_dof == generic).ee_rows * scale
         dirs = _lost(here, there, generic - analysis.end_effector_dof, tol) / scale
         lost = describe_system(dirs, "twist", analysis.ref) if dirs.size else ()
+    gained: tuple[ScrewDescription, ...] = ()
+    if generic is not None and generic < analysis.end_effector_dof:
+        there = next(a for a in others if a.end_effector_dof == generic).ee_rows * scale
+        dirs = _lost(there, here, analysis.end_effector_dof - generic, tol) / scale
+        gained = describe_system(dirs, "twist", analysis.ref) if dirs.size else ()
     whole = None
     if model is not None:
         whole = (model.whole_body_freedoms, analysis.mobility + model.off_mechanism_freedoms - model.locked)
     if point is None:
-        return PoseCheck(analysis.end_effector_dof, generic, nearby, lost, whole_body=whole)
+        return PoseCheck(analysis.end_effector_dof, generic, nearby, lost, whole_body=whole, gained=gained)
     local = np.asarray(point, dtype=float).reshape(3)
 
     def world(a: Analysis) -> FloatArray:
@@ -174,7 +192,7 @@ def pose_check(analysis: Analysis, model: ImportedModel | None = None, *, point:
         a = next(a for r, a in ranks if r == pgen)
         lost_point = tuple(_lost(rows_here, _point_rows(a.ee_rows, world(a)), pgen - prank, tol))
     return PoseCheck(analysis.end_effector_dof, generic, nearby, lost, local, pw, prank, pgen, whole,
-                     lost_point)
+                     lost_point, gained)
 
 
 def _mode(values: tuple[int, ...], default: int) -> int:

@@ -181,3 +181,25 @@ def test_pose_is_an_argument_of_the_analysis(files: dict[str, Path]) -> None:
     assert analyze(model.mechanism, model.q(j4=0.9)).dof == 5
     with pytest.raises(ValueError, match="no joint named 'j9'"):
         model.q(j9=1.0)
+
+
+@pytest.mark.parametrize(("name", "case"), [(e.name, c.name) for e in storm_core.LIBRARY for c in e.singular
+                                            if c.constraint_singular])
+def test_pose_check_finds_the_librarys_constraint_singularities(name: str, case: str) -> None:
+    """The library's constraint-singular geometries (literature values: the four-bar flat at crank angle
+    π, the 3-UPU with equal radii): DOF here as recorded, generic DOF the entry's own."""
+    from storm_core._singular import pose_check
+
+    entry = storm_core.LIBRARY[name]
+    c = entry.singular_case(case)
+    check = pose_check(analyze(entry.build(**c.params)))
+    assert (check.dof, check.generic_dof, check.singular) == (c.dof, entry.expected.dof, True)
+    text = "\n".join(check.lines())
+    assert f"singular: DOF {c.dof} here, {entry.expected.dof} nearby (a constraint singularity)" in text
+    assert len(check.gained) == c.dof - entry.expected.dof
+
+
+def test_first_order_mobile_model_has_no_generic_dof(capsys: pytest.CaptureFixture[str]) -> None:
+    """No nearby pose of the first-order deployable four-bar closes its loops: said, not guessed."""
+    assert main(["analyze", "deployable-four-bar-first-order"]) == 0
+    assert "generic DOF not known (no nearby pose closes the loops)" in capsys.readouterr().out
