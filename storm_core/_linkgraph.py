@@ -164,6 +164,10 @@ class _Tree:
         return self.body(name)
 
 
+#: Appended to the errors of graphs that are not a chain, a loop or legs to one platform.
+_GRAPH_HINT = "; analyse it as a graph: storm_core.analyze_graph(storm_core.load_graph(path))"
+
+
 def build_mechanism(graph: LinkGraph, tip: str | None = None) -> ImportedModel:
     """The mechanism of ``graph`` by the rules of the module doc; ``tip`` picks a serial chain."""
     g = snapped(graph)
@@ -191,14 +195,14 @@ def build_mechanism(graph: LinkGraph, tip: str | None = None) -> ImportedModel:
         if shared and not off:
             j = next(j for j in pa if id(j) in shared)
             raise ValueError(f"{c.where}: the loop does not pass through the base {root!r} (joint {j.name!r} "
-                             "is on both sides); a loop inside a chain is not supported")
+                             "is on both sides); a loop inside a chain is not supported" + _GRAPH_HINT)
     platform = declared
     if platform is None:
         common = set.intersection(*({t.body(c.parent), t.body(c.child)} for c in g.closures))
         common.discard(root)
         if len(common) != 1:
             raise ValueError(f"{g.filename}: declare the platform link (<storm:platform link=\"...\"/>): the "
-                             "loop closures do not share exactly one link")
+                             "loop closures do not share exactly one link" + _GRAPH_HINT)
         platform = common.pop()
     return _parallel(g, t, platform, members)
 
@@ -267,13 +271,14 @@ def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) ->
             legs_graph.append([(j, False) for j in t.path(b)] + [(c, True)])
         else:
             raise ValueError(f"{c.where}: the loop closure joins {c.parent!r} and {c.child!r}, neither of "
-                             f"them the platform {platform!r} (each closure must end a leg on the platform)")
+                             f"them the platform {platform!r} (each closure must end a leg on the platform)"
+                             + _GRAPH_HINT)
     owner: dict[int, int] = {}
     for li, leg in enumerate(legs_graph):
         for j, _ in leg:
             if id(j) in owner:
                 raise ValueError(f"{j.where}: joint {j.name!r} is on legs {owner[id(j)] + 1} and {li + 1}; "
-                                 "legs that share joints are not supported")
+                                 "legs that share joints are not supported" + _GRAPH_HINT)
             owner[id(j)] = li
     carried: list[GraphJoint] = []
     b = platform
@@ -289,7 +294,7 @@ def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) ->
     for j in t.movable:
         if id(j) not in used:
             raise ValueError(f"{j.where}: joint {j.name!r} (to link {j.child!r}) is not on a leg to the "
-                             f"platform {platform!r} nor carried by it")
+                             f"platform {platform!r} nor carried by it" + _GRAPH_HINT)
     legs = [[j.joint().inverse() if rev else j.joint() for j, rev in leg] for leg in legs_graph]
     mech = Mechanism.parallel(legs, carried=[j.joint() for j in carried], name=g.name)
     link_of_body = {g.root: "base", platform: "platform"}

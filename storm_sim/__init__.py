@@ -50,6 +50,9 @@ _EXPORTS: dict[str, str] = {
     "write_menagerie": "storm_sim._mjcf",
     "mechanism_from_file": "storm_sim._from_mujoco",
     "mechanism_from_mujoco": "storm_sim._from_mujoco",
+    "graph_from_mujoco": "storm_sim._from_mujoco",
+    "loop_gaps": "storm_sim._from_mujoco",
+    "close_loops": "storm_sim._from_mujoco",
     # Mechanism scenes (overlays from the analysis at the simulated state), videos, the demo (issue 5).
     "GhostStates": "storm_sim._scenes",
     "scene_camera": "storm_sim._scenes",

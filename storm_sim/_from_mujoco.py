@@ -43,7 +43,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from storm_core import Cable, Coupling, Joint, Mechanism, SubLoop
+from storm_core import Cable, Coupling, GraphEdge, Joint, JointGraph, LoopGap, Mechanism, SubLoop
+from storm_core._graph import GAP_TOL
 from storm_sim._readouts import joint_screws
 
 #: Two axes count as the same line direction when the sine of their angle is below this.
@@ -201,6 +202,67 @@ def _equalities(model: mujoco.MjModel, data: mujoco.MjData, links: _Links, where
         if terms:
             couplings.append(Coupling(terms, name=at.split("'")[1] if "'" in at else "", where=at))
     return helical, locked, connects, couplings
+
+
+def loop_gaps(model: mujoco.MjModel, data: mujoco.MjData) -> list[LoopGap]:
+    """The gap of every active connect and weld equality (the loop closures of the model) at the state of
+    ``data``: distance (m) and, for a weld, angle (rad) between the two sides (MuJoCo's constraint
+    violation; zero at ``qpos0``, where the compiler takes the closures as assembled)."""
+    mujoco.mj_fwdPosition(model, data)
+    n = int(data.nefc)
+    kinds = {int(mujoco.mjtEq.mjEQ_CONNECT): "connect", int(mujoco.mjtEq.mjEQ_WELD): "weld"}
+    rows: dict[int, list[int]] = {}
+    for r in range(n):
+        if int(data.efc_type[r]) == int(mujoco.mjtConstraint.mjCNSTR_EQUALITY):
+            rows.setdefault(int(data.efc_id[r]), []).append(r)
+    out = []
+    for i, rs in rows.items():
+        if int(model.eq_type[i]) not in kinds:
+            continue
+        pos = np.array(data.efc_pos[rs])
+        name = _name(model, mujoco.mjtObj.mjOBJ_EQUALITY, i, "equality")
+        at = f"equality {name!r} ({kinds[int(model.eq_type[i])]})"
+        out.append(LoopGap(name, at, float(np.linalg.norm(pos[:3])), float(np.linalg.norm(pos[3:6]))))
+    return out
+
+
+def close_loops(model: mujoco.MjModel, data: mujoco.MjData, tol: float = 1e-12, max_iter: int = 50) -> float:
+    """Move ``data.qpos`` to the nearest state where every active equality holds (Gauss-Newton on
+    MuJoCo's equality rows: ``Δq = −J⁺ r``); returns the largest residual left."""
+    err = 0.0
+    for _ in range(max_iter):
+        mujoco.mj_fwdPosition(model, data)
+        rows = [r for r in range(int(data.nefc))
+                if int(data.efc_type[r]) == int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)]
+        if not rows:
+            return 0.0
+        jac = np.zeros((int(data.nefc), model.nv))
+        if mujoco.mj_isSparse(model):
+            mujoco.mju_sparse2dense(jac, data.efc_J, data.efc_J_rownnz, data.efc_J_rowadr, data.efc_J_colind)
+        else:
+            jac[:] = np.asarray(data.efc_J[: int(data.nefc) * model.nv]).reshape(-1, model.nv)
+        r = np.array(data.efc_pos[rows])
+        err = float(np.max(np.abs(r)))
+        if err <= tol:
+            break
+        dq = -np.linalg.lstsq(jac[rows], r, rcond=None)[0]
+        mujoco.mj_integratePos(model, data.qpos, dq, 1.0)
+    mujoco.mj_kinematics(model, data)
+    return err
+
+
+def _assembled(model: mujoco.MjModel, data: mujoco.MjData, where: str, close: bool) -> None:
+    """Refuse a state whose loop closures are open (naming the first and its gap), or close them."""
+    open_ = [g for g in loop_gaps(model, data) if max(g.distance, g.angle) > GAP_TOL]
+    if not open_:
+        return
+    if not close:
+        raise ValueError(f"{where}: {open_[0]} (not assembled at this state; close it first: close=True, "
+                         "storm analyze --close)")
+    err = close_loops(model, data)
+    if err > GAP_TOL:
+        raise ValueError(f"{where}: {open_[0]}: the loops cannot be closed from this state (residual "
+                         f"{err:.3e} after closing)")
 
 
 def _slope(coef: np.ndarray, x: float) -> float:
@@ -431,14 +493,17 @@ def _cables(model: mujoco.MjModel, data: mujoco.MjData, links: _Links,
 
 def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = None, *,
                           platform: str | None = None, end_body: str | None = None,
-                          name: str | None = None) -> Mechanism:
+                          name: str | None = None, close: bool = False) -> Mechanism:
     """The mechanism of a MuJoCo model at the state of ``data`` (default: ``qpos0``), by the rules of the
     module docstring. ``platform`` / ``end_body``: body names (see the rules); ``name``: the mechanism's
-    name (default: the model's). Runs ``mj_kinematics`` on ``data``."""
+    name (default: the model's). Runs ``mj_kinematics`` on ``data``. A connect or weld not assembled at
+    the state raises ``ValueError`` with its gap, unless ``close``: then ``data.qpos`` is first moved to
+    the nearest assembled state (:func:`close_loops`)."""
     where = f"model {model_name(model) or '(unnamed)'}"
     if data is None:
         data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
+    _assembled(model, data, where, close)
     links, edges, couplings = _build_graph(model, data, where)
     base = links.find(0)
 
@@ -505,6 +570,36 @@ def _coupled(mech: Mechanism, couplings: list[Coupling]) -> Mechanism:
     return mech.with_couplings(mine) if mine else mech
 
 
+def graph_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = None, *,
+                      close: bool = False) -> JointGraph:
+    """The whole MuJoCo model at the state of ``data`` (default: ``qpos0``) as a
+    :class:`storm_core.JointGraph`: links (rule 1; the world first), the joints of each body in order
+    (a body with several joints gets intermediate bodies ``"<body>#<i>"``), connects as S joints, the
+    joint-rate couplings of rule 2. For :func:`storm_core.analyze_graph`: the whole-body mobility, any
+    body relative to any other, loops of any shape. Open loops: as :func:`mechanism_from_mujoco`."""
+    where = f"model {model_name(model) or '(unnamed)'}"
+    if data is None:
+        data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    _assembled(model, data, where, close)
+    links, edges, couplings = _build_graph(model, data, where)
+    base = links.find(0)
+
+    def body(i: int) -> str:
+        return "world" if i == base else _name(model, mujoco.mjtObj.mjOBJ_BODY, i, "body")
+
+    bodies = ["world"]
+    out: list[GraphEdge] = []
+    for e in edges:
+        for n in (body(e.a), body(e.b)):
+            if n not in bodies:
+                bodies.append(n)
+        chain = [body(e.a)] + [f"{body(e.b)}#{k + 1}" for k in range(len(e.joints) - 1)] + [body(e.b)]
+        bodies.extend(chain[1:-1])
+        out.extend(GraphEdge(j, chain[k], chain[k + 1], f"{where}: {e.what}") for k, j in enumerate(e.joints))
+    return JointGraph(tuple(bodies), tuple(out), tuple(couplings), model_name(model))
+
+
 def _components(adj: dict[int, list[tuple[int, bool, int]]], nodes: set[int]) -> int:
     seen: set[int] = set()
     count = 0
@@ -525,7 +620,7 @@ def _components(adj: dict[int, list[tuple[int, bool, int]]], nodes: set[int]) ->
 
 def mechanism_from_file(path: str | os.PathLike[str], *, keyframe: int | str | None = None,
                         qpos: Sequence[float] | None = None, platform: str | None = None,
-                        end_body: str | None = None) -> Mechanism:
+                        end_body: str | None = None, close: bool = False) -> Mechanism:
     """:func:`mechanism_from_mujoco` of an MJCF or URDF file, at ``qpos0``, a keyframe (index or name)
     or ``qpos``. A file MuJoCo cannot compile raises ``ValueError`` naming it."""
     p = os.fspath(path)
@@ -547,7 +642,8 @@ def mechanism_from_file(path: str | os.PathLike[str], *, keyframe: int | str | N
         if arr.shape != (model.nq,):
             raise ValueError(f"{p}: qpos: expected {model.nq} numbers, got shape {arr.shape}")
         data.qpos[:] = arr
-    return mechanism_from_mujoco(model, data, platform=platform, end_body=end_body)
+    return mechanism_from_mujoco(model, data, platform=platform, end_body=end_body, close=close)
 
 
-__all__ = ["mechanism_from_file", "mechanism_from_mujoco", "model_name"]
+__all__ = ["close_loops", "graph_from_mujoco", "loop_gaps", "mechanism_from_file", "mechanism_from_mujoco",
+           "model_name"]

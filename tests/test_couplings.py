@@ -249,3 +249,23 @@ def test_rounded_urdf_and_sdf_give_the_same_dof(tmp_path: Path) -> None:
     assert analyze(raw, q).dof == 4  # the numbers as read, at tol 1e-9: the rounding is a fourth DOF
     assert list(analyze_batch(sdf, q[None]).dof) == [3]
     assert analyze(sdf, q, tol=1e-2).platform_decision.tol == pytest.approx(1e-2)  # tol= above the floor
+
+
+def test_reference_path_with_a_coupling_agrees_with_the_kernel_on_the_substituted_chain() -> None:
+    """At q = 0, J4 = 0.5 · J3 on parallel z axes through p3 and p4 moves like one revolute joint about
+    the z axis through (p3 + 0.5 p4) / 1.5 (s3 + 0.5 s4 = 1.5 · that screw). The coupled 6R arm (reference
+    path) and the 5R arm with that joint instead (lean path, C kernel) have the same twist and constraint
+    systems."""
+    rng = np.random.default_rng(3)
+    z = np.array([0.0, 0.0, 1.0])
+    p3, p4 = np.array([0.4, 0.1, 0.7]), np.array([0.9, -0.3, 0.7])
+    ends = [Joint.revolute(rng.normal(size=3), rng.normal(size=3), name=n) for n in ("J1", "J2", "J5", "J6")]
+    six = ends[:2] + [Joint.revolute(p3, z, name="J3"), Joint.revolute(p4, z, name="J4")] + ends[2:]
+    coupled = Mechanism.serial(six).with_couplings([Coupling.mimic("J4", "J3", 0.5)])
+    five = Mechanism.serial(ends[:2] + [Joint.revolute((p3 + 0.5 * p4) / 1.5, z, name="J34")] + ends[2:])
+    assert plan_of(coupled) is None and plan_of(five) is not None
+    a, b = analyze(coupled), analyze(five)
+    # five screws whose directions span all three rotations (J1, J2, J5, J6 random, J34 on z): 2T3R
+    assert (a.dof, a.motion_type, a.mobility) == (b.dof, b.motion_type, b.mobility) == (5, "2T3R", 5)
+    for x, y in ((a.plat_rows, b.plat_rows), (a.legs[0].constraint_rows, b.legs[0].constraint_rows)):
+        assert np.linalg.matrix_rank(np.concatenate([x, y]), tol=1e-8) == x.shape[0] == y.shape[0]

@@ -58,11 +58,16 @@ def test_four_bar_closed_by_a_connect_moves_with_one_rotation() -> None:
     np.testing.assert_allclose(mech.legs[1].joints[1].point, [4, 2.5, 0], atol=1e-12)
     a = analyze(mech)
     assert a.dof == 1 and a.motion_type == "1R"
-    # the connect's S sits at the anchor carried by body1 (the rocker turned by 0.1 about D)
+    # a state where the connect is open is refused with its gap, never analysed as if assembled
     model, data = load(FOUR_BAR, [0.2, -0.3, 0.1])
-    co, si = math.cos(0.1), math.sin(0.1)
+    with pytest.raises(ValueError, match=r"equality 'C' \(connect\): loop gap"):
+        mechanism_from_mujoco(model, data)
+    # closed first: the connect's S sits at the anchor carried by body1 (the rocker turned by q_D about D)
+    mech = mechanism_from_mujoco(model, data, close=True)
+    qd = float(data.qpos[2])
+    co, si = math.cos(qd), math.sin(qd)
     c = np.array([3.5, 0, 0]) + [0.5 * co - 2.5 * si, 0.5 * si + 2.5 * co, 0]
-    np.testing.assert_allclose(mechanism_from_mujoco(model, data).legs[1].joints[1].point, c, atol=1e-12)
+    np.testing.assert_allclose(mech.legs[1].joints[1].point, c, atol=1e-9)
 
 
 def test_four_bar_with_the_rocker_as_platform() -> None:

@@ -113,3 +113,59 @@ def test_free_and_ball_joints(tmp_path: Path) -> None:
     ball = analyze(mechanism_from_file(tmp_path / "ball.xml"))
     assert (ball.dof, ball.motion_type) == (3, "3R")
     assert all("rotation" in d.text for d in ball.platform_twist_descriptions)
+
+
+FOUR_BAR = """<mujoco model="four-bar"><option jacobian="{jac}"/><worldbody>
+  <body name="crank"><joint name="A" type="hinge" axis="0 0 1"/>
+    <geom type="capsule" fromto="0 0 0 1 2 0" size=".05"/>
+    <body name="coupler" pos="1 2 0"><joint name="B" type="hinge" axis="0 0 1"/>
+      <geom type="capsule" fromto="0 0 0 3 .5 0" size=".05"/></body></body>
+  <body name="rocker" pos="3.5 0 0"><joint name="D" type="hinge" axis="0 0 1"/>
+    <geom type="capsule" fromto="0 0 0 .5 2.5 0" size=".05"/></body>
+</worldbody>
+<equality><connect name="C" body1="rocker" body2="coupler" anchor=".5 2.5 0"/></equality></mujoco>"""
+
+
+@pytest.mark.parametrize("jac", ["dense", "sparse"])
+def test_an_open_connect_is_refused_with_its_gap_and_closed_when_asked(tmp_path: Path, jac: str) -> None:
+    """The four-bar A(0,0)-B(1,2)-C(4,2.5)-D(3.5,0) with the crank turned by 0.2 rad alone: crank and
+    coupler turn rigidly about A, so the coupler's C moves to Rz(0.2)·C, 2 |AC| sin(0.1) = 0.9418 m from
+    the rocker's C."""
+    import mujoco
+
+    from storm_sim import close_loops, loop_gaps, mechanism_from_mujoco
+
+    model = mujoco.MjModel.from_xml_string(FOUR_BAR.format(jac=jac))
+    data = mujoco.MjData(model)
+    data.qpos[:] = [0.2, 0.0, 0.0]
+    (gap,) = loop_gaps(model, data)
+    assert gap.distance == pytest.approx(2 * np.hypot(4.0, 2.5) * np.sin(0.1), rel=1e-9)
+    with pytest.raises(ValueError, match=r"equality 'C' \(connect\): loop gap 0\.942 m.*close=True") as exc:
+        mechanism_from_mujoco(model, data)
+    assert "\n" not in str(exc.value)
+    mech = mechanism_from_mujoco(model, data, close=True)
+    assert max(g.distance for g in loop_gaps(model, data)) < 1e-9 and analyze(mech).dof == 1
+    data.qpos[:] = [0.3, 0.1, -0.2]
+    assert close_loops(model, data) < 1e-12
+
+
+GRIPPER = """<mujoco model="gripper"><worldbody>
+  <body name="palm"><joint name="X" type="slide" axis="1 0 0"/><geom type="box" size=".05 .05 .05"/>
+    <body name="f1" pos="0.1 0 0"><joint name="F1" type="slide" axis="0 1 0"/><geom size=".01"/></body>
+    <body name="f2" pos="0.1 0 0"><joint name="F2" type="slide" axis="0 -1 0"/><geom size=".01"/></body>
+  </body></worldbody>
+  <equality><joint name="sync" joint1="F2" joint2="F1" polycoef="0 {m} 0 0 0"/></equality></mujoco>"""
+
+
+@pytest.mark.parametrize(("m", "mobility", "dof"), [("1", 2, 1), ("-1", 2, 0)])
+def test_mjcf_whole_body_graph_with_coupled_fingers(m: str, mobility: int, dof: int) -> None:
+    """A palm on a slide, fingers on +y and −y, F2 = m · F1: mobility 3 − 1 = 2; f2 relative to f1 moves
+    along y (m = 1: they close together) or not at all (m = −1: they move the same way)."""
+    import mujoco
+
+    from storm_core import analyze_graph
+    from storm_sim import graph_from_mujoco
+
+    g = graph_from_mujoco(mujoco.MjModel.from_xml_string(GRIPPER.format(m=m)))
+    a = analyze_graph(g, body="f2", relative_to="f1")
+    assert (a.mobility, a.dof) == (mobility, dof)
