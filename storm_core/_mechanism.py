@@ -153,7 +153,7 @@ class Coupling:
     terms: tuple[tuple[str, float], ...]
     value: float = 0.0
     name: str = ""
-    where: str = ""
+    where: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         label = self.where or (f"coupling {self.name!r}" if self.name else "coupling")

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from ._joint import FREEDOMS, KINDS, Joint
-from ._mechanism import TOPOLOGIES, Cable, Leg, Mechanism, SubLoop
+from ._mechanism import TOPOLOGIES, Cable, Coupling, Leg, Mechanism, SubLoop
 from ._validate import FloatArray
 from ._visuals import LinkVisuals, Visual
 
@@ -103,6 +103,8 @@ def mechanism_to_xml(mechanism: Mechanism, *, description: str = "", source: str
     root: dict[str, str] = {"version": FORMAT_VERSION, "name": mechanism.name, "topology": mechanism.topology}
     if mechanism.loop_size:
         root["loop_size"] = str(mechanism.loop_size)
+    if mechanism.precision:
+        root["precision"] = _num(mechanism.precision)
     out.append(_tag("mechanism", root, close=False))
     if description:
         out.append(f"  <description>{_escape(description)}</description>")
@@ -132,6 +134,10 @@ def mechanism_to_xml(mechanism: Mechanism, *, description: str = "", source: str
         out.append("  <joint_order>")
         out.extend("    " + _tag("item", {"joint": n}) for n in mechanism.joint_order)
         out.append("  </joint_order>")
+    for cp in mechanism.couplings:
+        out.append("  " + _tag("coupling", {"name": cp.name, "value": _num(cp.value)}, close=False))
+        out.extend("    " + _tag("term", {"coordinate": n, "coefficient": _num(v)}) for n, v in cp.terms)
+        out.append("  </coupling>")
     if visuals is not None:
         for link, items in visuals.items():
             for vis in items:
@@ -396,12 +402,37 @@ class MechanismDocument:
     visuals: LinkVisuals = field(default_factory=dict)
 
 
+def _number(text: str, what: str, at: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise ValueError(f"{at}: {what}: expected a number, got {text!r}") from None
+
+
+def _coupling_el(el: Element, where: Where) -> Coupling:
+    """``<coupling name value><term coordinate coefficient/>...</coupling>``."""
+    at = where.at(el, where.number(el))
+    _no_unknown(el, {"name", "value"}, at)
+    terms = []
+    for t in _children(el, where, ("term",)):
+        tat = where.at(t, where.number(t))
+        _no_unknown(t, {"coordinate", "coefficient"}, tat)
+        name = t.get("coordinate")
+        if name is None:
+            raise ValueError(f"{tat}: missing attribute 'coordinate'")
+        terms.append((name, _number(t.get("coefficient", ""), "coefficient", tat)))
+    try:
+        return Coupling(tuple(terms), _number(el.get("value", "0"), "value", at), el.get("name", ""), at)
+    except ValueError as exc:
+        raise ValueError(f"{at}: {exc}") from None
+
+
 def _parse_root(root: Element, filename: str) -> MechanismDocument:
     where = Where(filename)
     if root.tag != "mechanism":
         raise ValueError(f"{where.at(root)}: the root element must be <mechanism>, got <{root.tag}>")
     at = where.at(root)
-    _no_unknown(root, {"version", "name", "topology", "loop_size"}, at)
+    _no_unknown(root, {"version", "name", "topology", "loop_size", "precision"}, at)
     version = root.get("version")
     if version is None:
         raise ValueError(f"{at}: missing attribute 'version' (this reader understands version "
@@ -425,7 +456,8 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
     order: list[str] = []
     description = source = ""
     visuals: dict[str, list[Visual]] = {}
-    allowed = ("description", "source", "leg", "carried", "cable", "joint_order", "visual")
+    couplings: list[Coupling] = []
+    allowed = ("description", "source", "leg", "carried", "cable", "joint_order", "visual", "coupling")
     for child in _children(root, where, allowed):
         tag = child.tag
         if tag == "description":
@@ -452,6 +484,8 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
                                     child.get("name", "")))
             except ValueError as exc:
                 raise ValueError(f"{cat}: {exc}") from None
+        elif tag == "coupling":
+            couplings.append(_coupling_el(child, where))
         elif tag == "joint_order":
             for item in _children(child, where, ("item",)):
                 n = where.number(item)
@@ -477,7 +511,8 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
         raise ValueError(f"{at}: a mechanism needs at least one <leg>")
     mech_name = root.get("name", "")
     try:
-        mech = Mechanism(tuple(legs), topology, carried, tuple(cables), mech_name, tuple(order), loop_size)
+        mech = Mechanism(tuple(legs), topology, carried, tuple(cables), mech_name, tuple(order), loop_size,
+                         tuple(couplings), _number(root.get("precision", "0"), "precision", at))
     except ValueError as exc:
         msg = str(exc)
         prefix = f"mechanism {mech_name!r}: " if mech_name else "mechanism: "

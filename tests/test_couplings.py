@@ -269,3 +269,21 @@ def test_reference_path_with_a_coupling_agrees_with_the_kernel_on_the_substitute
     assert (a.dof, a.motion_type, a.mobility) == (b.dof, b.motion_type, b.mobility) == (5, "2T3R", 5)
     for x, y in ((a.plat_rows, b.plat_rows), (a.legs[0].constraint_rows, b.legs[0].constraint_rows)):
         assert np.linalg.matrix_rank(np.concatenate([x, y]), tol=1e-8) == x.shape[0] == y.shape[0]
+
+
+def test_couplings_and_precision_survive_the_mechanism_xml(tmp_path: Path) -> None:
+    from storm_core import read_mechanism_document, save_mechanism
+
+    path = tmp_path / "finger.urdf"
+    path.write_text(FINGER.format(mimic='<mimic joint="J2" multiplier="0.5" offset="0.1"/>'))
+    mech = load_urdf(path).mechanism
+    mech = Mechanism(mech.legs, mech.topology, name=mech.name, couplings=mech.couplings, precision=5e-5)
+    save_mechanism(mech, tmp_path / "finger.xml")
+    back = read_mechanism_document(tmp_path / "finger.xml").mechanism
+    assert back == mech and back.couplings[0].value == pytest.approx(0.1) and back.precision == 5e-5
+    assert analyze(back, Q_PLANAR).dof == 2
+    bad = (tmp_path / "finger.xml").read_text().replace('coordinate="J2"', 'coordinate="J9"')
+    (tmp_path / "bad.xml").write_text(bad)
+    with pytest.raises(ValueError, match=r"bad\.xml:\d+: .*no coordinate named 'J9'") as exc:
+        read_mechanism_document(tmp_path / "bad.xml")
+    assert "\n" not in str(exc.value)
