@@ -366,6 +366,8 @@ def analyze_graph(
     gap, unless ``close``: then the loops are closed first (all coordinates free, nearest solution).
     """
     t = max(check_tolerance(tol), graph.precision)
+    if graph.nq == 0:
+        raise ValueError(f"graph {graph.name!r}: the model has no moving joint")
     qq = graph._q(q)
     for b, what in ((body, "body"), (relative_to, "relative_to")):
         if b is not None and b not in graph.bodies:

@@ -226,3 +226,11 @@ def test_unsupported_joint_types_name_the_element_and_its_line(tmp_path: Path) -
                     '<parent link="a"/><child link="b"/></joint>\n</robot>\n')
     with pytest.raises(ValueError, match=r"float\.urdf:3: <joint> .*'f'.*floating joint is not supported"):
         load_graph(str(urdf))
+
+
+def test_a_graph_without_moving_joints_is_an_error(tmp_path: Path) -> None:
+    path = tmp_path / "rigid.urdf"
+    path.write_text('<robot name="rigid"><link name="a"/><link name="b"/><joint name="f" type="fixed">'
+                    '<parent link="a"/><child link="b"/></joint></robot>')
+    with pytest.raises(ValueError, match="'rigid': the model has no moving joint"):
+        analyze_graph(load_graph(str(path)))
