@@ -494,7 +494,7 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
             continue
         own = dynamics.inertias.get(body.name) if dynamics is not None else None
         if own is not None:  # the file's mass properties; the capsules then only show the links
-            t = own.inertia
+            t = _regular_inertia(own.inertia, own.mass, radius)
             _sub(el, "inertial", pos=_v(own.com - body.origin), mass=_f(own.mass),
                  fullinertia=_v([t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2]]))
         _sub(el, "geom", class_="joint", **hidden)
@@ -583,6 +583,17 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
             key.set("ctrl", _v(ctrl))
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="unicode") + "\n", kinds
+
+
+def _regular_inertia(tensor: FloatArray, mass: float, radius: float) -> FloatArray:
+    """A file's inertia tensor with its principal values raised, if need be, to at least a solid sphere's
+    of the link radius (``0.4 m r²``): MuJoCo refuses a moving body without inertia (a point mass). Adding
+    a multiple of the identity keeps the principal axes and the triangle inequality."""
+    t = 0.5 * (tensor + tensor.T)
+    floor = 0.4 * mass * radius**2
+    low = float(np.linalg.eigvalsh(t)[0])
+    out: FloatArray = t + max(floor - low, 0.0) * np.eye(3)
+    return out
 
 
 def _mesh_names(visuals: LinkVisuals) -> dict[tuple[str, str], str]:

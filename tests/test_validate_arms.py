@@ -17,7 +17,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from cli_helpers import storm
+from cli_helpers import assert_one_line_error, storm
 
 from storm_core import load_urdf
 from storm_core._dynamics import LinkInertia, urdf_dynamics
@@ -154,6 +154,48 @@ def test_urdf_dynamics_merges_fixed_links_by_the_parallel_axis_theorem(tmp_path:
     (tmp_path / "rod.urdf").write_text(turned, encoding="utf-8")
     np.testing.assert_allclose(np.diag(urdf_dynamics(tmp_path / "rod.urdf").inertias["r"].inertia),
                                [0.02, 0.001, 0.02], atol=1e-12)
+
+
+UPPER = '<mass value="8.4"/><inertia ixx="0.133997"'
+
+
+@pytest.mark.parametrize(("old", "new", "fragment"), [
+    ('<mass value="8.4"/>', '<mass value="-8.4"/>', "'upper_arm': <inertial>: <mass>: value must be >= 0"),
+    ('<mass value="8.4"/>', '<mass value="heavy"/>', "<mass>: value: cannot read 'heavy' as numbers"),
+    (UPPER, '<mass value="8.4"/><inertia ixx="-1"', "<inertia>: the tensor is not positive semi-definite"),
+    ('damping="1.5"', 'damping="nan"', "'elbow': <dynamics>: damping: expected 1 finite number"),
+    ('damping="1.5"', 'damping="-1.5"', "'elbow': <dynamics>: damping must be >= 0"),
+])
+def test_bad_mass_properties_are_errors_naming_the_element(tmp_path: Path, old: str, new: str,
+                                                            fragment: str) -> None:
+    text = ur5_like()
+    assert old in text
+    path = tmp_path / "bad.urdf"
+    path.write_text(text.replace(old, new, 1), encoding="utf-8")
+    with pytest.raises(ValueError, match="bad.urdf:[0-9]+: ") as err:
+        urdf_dynamics(path)
+    assert fragment in str(err.value)
+
+
+def test_bad_mass_properties_through_the_cli_are_one_line(tmp_path: Path) -> None:
+    path = tmp_path / "bad.urdf"
+    path.write_text(ur5_like().replace('damping="1.5"', 'damping="-1.5"'), encoding="utf-8")
+    assert_one_line_error(storm("validate", str(path)), "bad.urdf", "'elbow'", "damping must be >= 0")
+
+
+def test_a_point_mass_link_gets_a_small_sphere_inertia(tmp_path: Path) -> None:
+    """MuJoCo refuses a moving body without inertia: a point mass gets a solid sphere's of the link radius
+    (0.4 m r²); the mass and the centre of mass stay the file's."""
+    text = ur5_like().replace('<mass value="1.0"/><inertia ixx="0.0007" ixy="0" ixz="0" iyy="0.0008" iyz="0" '
+                              'izz="0.0007"/>', '<mass value="1.0"/>')
+    path = tmp_path / "point.urdf"
+    path.write_text(text, encoding="utf-8")
+    imported = load_urdf(path)
+    sim = build_sim(imported.mechanism, dynamics=urdf_dynamics(path, imported.links))
+    tip = sim.model.body(imported.links["wrist3"])
+    assert float(tip.mass[0]) == pytest.approx(1.0)
+    radius = 0.015 * float(sim.model.stat.extent)  # RADIUS_FRACTION of the model size
+    np.testing.assert_allclose(tip.inertia, [0.4 * radius**2] * 3, rtol=1e-3)
 
 
 def test_build_sim_simulates_the_files_masses_and_damping(arm_files: dict[str, Path]) -> None:
