@@ -1,4 +1,4 @@
-"""Mass properties and joint damping of an imported robot (URDF ``<inertial>``, ``<dynamics>``).
+"""Mass properties and joint damping of an imported robot (URDF and SDF ``<inertial>``, damping).
 
 The kinematic analysis needs none of this; the simulation does (:func:`storm_sim.build_sim`): an arm
 validated with the masses and the damping of its file moves as the robot would. :func:`urdf_dynamics`
@@ -170,4 +170,84 @@ def urdf_dynamics(path: str | os.PathLike[str], links: Mapping[str, str] | None 
     return out.per_link(links) if links is not None else out
 
 
-__all__ = ["Dynamics", "LinkInertia", "urdf_dynamics"]
+def _sdf_number(el: Element, tag: str, at: str, default: float) -> float:
+    child = el.find(tag)
+    if child is None or not (child.text or "").strip():
+        return default
+    text = str(child.text).strip()
+    try:
+        v = float(text)
+    except ValueError:
+        raise ValueError(f"{at}: <{tag}>: cannot read {text[:40]!r} as a number") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{at}: <{tag}>: expected a finite number, got {text[:40]!r}")
+    return v
+
+
+def _sdf_inertia(link: Element, at: str) -> tuple[float, FloatArray, FloatArray] | None:
+    """Mass, pose in the link frame and tensor of an SDF link's ``<inertial>`` (or ``None``)."""
+    from ._sdf import parse_pose
+
+    inertial = link.find("inertial")
+    if inertial is None:
+        return None
+    at = f"{at}: <inertial>"
+    mass = _sdf_number(inertial, "mass", at, 1.0)  # SDFormat's default mass
+    if mass < 0.0:
+        raise ValueError(f"{at}: <mass>: must be >= 0, got {mass:g}")
+    pose, rel = parse_pose(inertial.find("pose"), at)
+    if rel not in (None, link.get("name")):
+        raise ValueError(f"{at}: <pose relative_to={rel!r}>: only the link's own frame is supported")
+    i_el = inertial.find("inertia")
+    tensor = np.diag([1.0, 1.0, 1.0])  # SDFormat's defaults: ixx = iyy = izz = 1, products 0
+    if i_el is not None:
+        iat = f"{at}: <inertia>"
+        v = {k: _sdf_number(i_el, k, iat, 1.0 if k in ("ixx", "iyy", "izz") else 0.0)
+             for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+        tensor = np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]],
+                           [v["ixz"], v["iyz"], v["izz"]]])
+        if float(np.linalg.eigvalsh(tensor)[0]) < -1e-9 * max(1.0, float(np.abs(tensor).max())):
+            raise ValueError(f"{iat}: the tensor is not positive semi-definite")
+    return mass, pose, tensor
+
+
+def sdf_dynamics(path: str | os.PathLike[str], links: Mapping[str, str] | None = None, *,
+                 model: str | None = None) -> Dynamics:
+    """:func:`urdf_dynamics` for an SDF file: each link's ``<inertial>`` (``<pose>`` in the link frame,
+    ``<mass>``, ``<inertia><ixx>…``; SDFormat's defaults where absent) placed by the link's world pose
+    (:func:`storm_core._sdf.sdf_graph`), and each joint's ``<axis><dynamics><damping>``; ``model``: the
+    model of a file with several."""
+    from ._sdf import sdf_graph
+
+    graph = sdf_graph(path, model=model, check_meshes=False)
+    data, fname = read_bytes(path, "SDF")
+    root = parse_xml(data, fname)
+    where = Where(fname)
+    models = list(root.findall("model")) + [m for w in root.findall("world") for m in w.findall("model")]
+    m_el = next((m for m in models if model is None or m.get("name") == model), None)
+    inertias: dict[str, LinkInertia] = {}
+    damping: dict[str, float] = {}
+    for el in m_el if m_el is not None else ():
+        if not isinstance(el.tag, str) or el.tag not in ("link", "joint") or not el.get("name"):
+            continue
+        name = str(el.get("name"))
+        at = where.at(el, where.number(el))
+        if el.tag == "link":
+            found = _sdf_inertia(el, at)
+            if found is not None and found[0] > 0.0 and name in graph.links:
+                mass, frame, tensor = found
+                g = graph.links[name].pose @ frame
+                rot = g[:3, :3]
+                inertias[name] = LinkInertia(mass, g[:3, 3].copy(), rot @ tensor @ rot.T)
+            continue
+        dyn = el.find("axis/dynamics")
+        if dyn is not None and dyn.find("damping") is not None:
+            d = _sdf_number(dyn, "damping", f"{at}: <axis><dynamics>", 0.0)
+            if d < 0.0:
+                raise ValueError(f"{at}: <axis><dynamics><damping>: must be >= 0, got {d:g}")
+            damping[name] = d
+    out = Dynamics(inertias, damping)
+    return out.per_link(links) if links is not None else out
+
+
+__all__ = ["Dynamics", "LinkInertia", "sdf_dynamics", "urdf_dynamics"]

@@ -386,6 +386,8 @@ class _Gains:
     load: dict[str, float]
     ranges: dict[str, tuple[float, float]]
     t_max: float
+    #: per joint, a damping the servo must overcome (a file's, N m s/rad or N s/m)
+    resisted: dict[str, float] = field(default_factory=dict)
 
 
 def _scale(plan: _Plan) -> tuple[FloatArray, float]:
@@ -1136,9 +1138,11 @@ def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequenc
 def _servo_gains(gains: _Gains, name: str, timestep: float) -> tuple[float, float, float]:
     """``kp``, critically damped ``kv`` and the force limit of the position servo of joint ``name``."""
     lo, hi = gains.ranges[name]
-    # stiff enough that the gravity load sags the servo by at most a twentieth of its range,
+    # stiff enough that the gravity load sags the servo by at most a twentieth of its range, and that a
+    # heavily damped joint (a file's damping) still follows at SERVO_HZ (the slow pole kp / damping),
     # soft enough to stay well inside the explicit stability limit of the time step
-    kp = max(gains.kp[name], 20.0 * gains.load[name] / max(hi - lo, 1e-9))
+    kp = max(gains.kp[name], 20.0 * gains.load[name] / max(hi - lo, 1e-9),
+             2 * math.pi * SERVO_HZ * gains.resisted.get(name, 0.0))
     kp = min(kp, gains.inertia[name] * (0.25 / timestep) ** 2)
     fmax = max(2.0 * kp * (hi - lo), 3.0 * gains.load[name])
     return kp, 2.0 * math.sqrt(kp * gains.inertia[name]), fmax
@@ -1259,6 +1263,7 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
     gains.ranges.update(_servo_ranges(plan, q0, _scale(plan)[1]))
     if dynamics is not None:
         gains.damping.update(_file_damping(plan, dynamics))
+        gains.resisted.update(_file_damping(plan, dynamics))
     xml, kinds = _build_xml(plan, q0, qpos, gains, actuator, timestep, visuals, mesh_dir, dynamics)
     model = mujoco.MjModel.from_xml_string(xml)
     joints: list[str] = [""] * mechanism.nq

@@ -265,6 +265,9 @@ def excitation_servos(sim: SimMechanism) -> list[dict[str, str]]:
     model = sim.model
     names = [sim.joints[i] for i in coords]
     gains = _measure_gains(model, sim.make_data(), names)
+    for name in names:  # the model's own damping (a file's), which the servo must overcome
+        gains.resisted[name] = float(model.dof_damping[model.jnt_dofadr[mujoco.mj_name2id(
+            model, mujoco.mjtObj.mjOBJ_JOINT, name)]])
     length = mechanism_scale(sim).length
     for i, name in zip(coords, names, strict=True):
         jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)

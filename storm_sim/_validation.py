@@ -661,17 +661,20 @@ def validate(target: Mechanism | SimMechanism, excitation: Excitation | None = N
 
 def open_target(target: str) -> Mechanism | SimMechanism:
     """What ``storm validate NAME|FILE`` validates: a registered model or a file's mechanism
-    (:func:`storm_core.open_mechanism`); a URDF is simulated with its own link masses, inertias and joint
-    damping (:func:`storm_core._dynamics.urdf_dynamics`, through :func:`storm_sim.build_sim`)."""
+    (:func:`storm_core.open_mechanism`); a URDF or SDF robot is simulated with its own link masses,
+    inertias and joint damping (:func:`storm_sim._file_dynamics.simulate_file`)."""
     from pathlib import Path
 
-    from storm_core import load_urdf, open_mechanism
-    from storm_core._dynamics import urdf_dynamics
+    from storm_core import load_sdf, load_urdf, open_mechanism
     from storm_core._files import file_kind, registered_names
+    from storm_sim._file_dynamics import simulate_file
 
-    if target not in registered_names() and Path(target).is_file() and file_kind(target) == "urdf":
-        imported = load_urdf(target, check_meshes=False)
-        return build_sim(imported.mechanism, dynamics=urdf_dynamics(target, imported.links))
+    if target in registered_names() or not Path(target).is_file():
+        return open_mechanism(target)
+    kind = file_kind(target)
+    if kind in ("urdf", "sdf"):
+        imported = (load_urdf if kind == "urdf" else load_sdf)(target, check_meshes=False)
+        return simulate_file(imported.mechanism, target, kind, imported.links)
     return open_mechanism(target)
 
 

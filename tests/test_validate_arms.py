@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from cli_helpers import assert_one_line_error, storm
 
-from storm_core import load_urdf
+from storm_core import load_sdf, load_urdf
 from storm_core._dynamics import LinkInertia, urdf_dynamics
 from storm_sim import Excitation, Observation, build_sim, compare, observe, predict
 from storm_sim._motion import _body, mechanism_scale, probe_forces, relaxed_model
@@ -102,7 +102,47 @@ def reacher() -> str:
     return _urdf("reacher", links, joints)
 
 
+def _sdf_inertial(mass: float, ixx: float, iyy: float, izz: float, com: str = "0 0 0") -> str:
+    return (f"<inertial><pose>{com} 0 0 0</pose><mass>{mass}</mass><inertia><ixx>{ixx:.6g}</ixx><ixy>0</ixy>"
+            f"<ixz>0</ixz><iyy>{iyy:.6g}</iyy><iyz>0</iyz><izz>{izz:.6g}</izz></inertia></inertial>")
+
+
+def ur5_like_sdf() -> str:
+    """The UR5-like arm as SDF, stretched along x at the reference, every link frame aligned with the
+    world (poses in the model frame, joints at their child link's origin, axes in that frame)."""
+    def rod(mass: float, radius: float, length: float, along: str, com: str = "0 0 0") -> str:
+        across, axial = mass * (3 * radius**2 + length**2) / 12, 0.5 * mass * radius**2
+        ixx, iyy, izz = {"x": (axial, across, across), "y": (across, axial, across),
+                         "z": (across, across, axial)}[along]
+        return _sdf_inertial(mass, ixx, iyy, izz, com)
+    links = [("base", "0 0 0", rod(4.0, 0.06, 0.1, "z")),
+             ("shoulder", "0 0 0.089", rod(3.7, 0.06, 0.15, "z")),
+             ("upper_arm", "0 0.136 0.089", rod(8.4, 0.06, 0.425, "x", "0.21 0 0")),
+             ("forearm", "0.425 0.016 0.089", rod(2.3, 0.05, 0.39, "x", "0.19 0 0")),
+             ("wrist1", "0.817 0.016 0.089", rod(1.2, 0.04, 0.12, "y")),
+             ("wrist2", "0.817 0.109 0.089", rod(1.2, 0.04, 0.12, "z")),
+             ("wrist3", "0.817 0.109 -0.006", rod(1.0, 0.04, 0.06, "y", "0 0.03 0"))]
+    axes = ["0 0 1", "0 1 0", "0 1 0", "0 1 0", "0 0 1", "0 1 0"]
+    damping = [2.0, 2.0, 1.5, 1.0, 0.5, 0.5]
+    out = ['<?xml version="1.0"?>', '<sdf version="1.7"><model name="ur5_like_sdf">']
+    out += [f'  <link name="{n}"><pose>{pose} 0 0 0</pose>{inertial}</link>' for n, pose, inertial in links]
+    for i, (axis, d) in enumerate(zip(axes, damping, strict=True)):
+        out.append(f'  <joint name="j{i + 1}" type="revolute"><parent>{links[i][0]}</parent>'
+                   f'<child>{links[i + 1][0]}</child><axis><xyz>{axis}</xyz><limit><lower>-3.14</lower>'
+                   f'<upper>3.14</upper></limit><dynamics><damping>{d}</damping></dynamics></axis></joint>')
+    return "\n".join([*out, "</model></sdf>", ""])
+
+
+def actuated(text: str) -> str:
+    """The arm with a ``<transmission>`` on every joint: build_sim's own servos drive it."""
+    names = [line.split('"')[1] for line in text.splitlines()
+             if "<joint name=" in line and 'type="fixed"' not in line]
+    items = "".join(f'<transmission name="t_{n}"><joint name="{n}"/></transmission>' for n in names)
+    return text.replace("</robot>", f"  {items}\n</robot>")
+
+
 ARMS = {"ur5": (ur5_like(), 6), "ur5-wrist3-fixed": (ur5_like(("wrist_3",)), 5), "panda": (panda_like(), 6),
+        "ur5-actuated": (actuated(ur5_like()), 6),
         "panda-j5-j7-fixed": (panda_like(("j5", "j7")), 5), "reacher": (reacher(), 2)}
 
 
@@ -213,6 +253,23 @@ def test_build_sim_simulates_the_files_masses_and_damping(arm_files: dict[str, P
     assert float(build_sim(imported.mechanism).model.body_mass.sum()) < 1.0
 
 
+@pytest.mark.parametrize("name", ["ur5", "ur5-actuated"])
+def test_servos_overcome_the_files_damping(name: str, arm_files: dict[str, Path]) -> None:
+    """Whether build_sim's (actuated joints) or the excitation's (an unactuated open chain): a servo on a
+    joint damped by ``D`` has ``kp >= 2π · 2 Hz · D``, so its slow pole ``kp / D`` still follows the set
+    points at 2 Hz (the 0.5 N m s/rad wrists weigh ~1 kg: critically damped gains alone would be about
+    1 N m/rad)."""
+    from storm_sim._motion import instrumented_model
+
+    imported = load_urdf(arm_files[name])
+    sim = build_sim(imported.mechanism, dynamics=urdf_dynamics(arm_files[name], imported.links))
+    model = instrumented_model(sim)
+    assert model.nu == 6
+    for a in range(model.nu):
+        damping = float(model.dof_damping[model.jnt_dofadr[model.actuator_trnid[a, 0]]])
+        assert float(model.actuator_gainprm[a, 0]) >= 4 * math.pi * damping * (1 - 1e-3)
+
+
 def test_probe_forces_accelerate_every_platform_direction_equally(arm_files: dict[str, Path]) -> None:
     """At rest at a regular pose, the computed joint forces ``(M + D (k+1) h) a`` give the 10-step
     response ``a_ref · 10 h`` along each scaled platform direction and nothing across (implicit damping
@@ -242,6 +299,29 @@ def test_probe_forces_accelerate_every_platform_direction_equally(arm_files: dic
     t = scale.twists(twists)
     response = (t[1:] - t[:1]) / (a_ref * n * float(model.opt.timestep))
     np.testing.assert_allclose(response, np.eye(6), atol=0.02)
+
+
+def test_an_sdf_arm_is_simulated_with_its_masses_and_validates(tmp_path: Path) -> None:
+    from storm_sim._file_dynamics import file_dynamics
+
+    path = tmp_path / "ur5_like.sdf"
+    path.write_text(ur5_like_sdf(), encoding="utf-8")
+    imported = load_sdf(path)
+    sim = build_sim(imported.mechanism, dynamics=file_dynamics(path, "sdf", imported.links))
+    model = sim.model
+    assert sorted(round(float(m), 6) for m in model.body_mass[1:]) == [1.0, 1.2, 1.2, 2.3, 3.7, 8.4]
+    np.testing.assert_allclose(model.dof_damping, [2.0, 2.0, 1.5, 1.0, 0.5, 0.5])
+    upper = model.body(imported.links["upper_arm"])
+    # the upper arm's centre of mass 0.21 m along x from its joint at (0, 0.136, 0.089)
+    data = sim.make_data()
+    np.testing.assert_allclose(data.xipos[upper.id], [0.21, 0.136, 0.089], atol=1e-9)
+    out = tmp_path / "result.json"
+    result = storm("validate", str(path), "--seconds", "1", "--seeds", "2", "--json", str(out))
+    assert result.returncode == 0, (result.stdout, result.stderr)
+    assert "predicted DOF 6 " in result.stdout
+    span = next(c for c in json.loads(out.read_text())[0]["checks"] if c["name"] == "span")
+    dims = span["figures"]["observed_dimensions"]
+    assert max(dims, key=lambda k: dims[k]) == "6", result.stdout
 
 
 # ---- storm validate agrees on the arms ---------------------------------------------------------------
