@@ -642,7 +642,31 @@ def mechanism_from_file(path: str | os.PathLike[str], *, keyframe: int | str | N
         if arr.shape != (model.nq,):
             raise ValueError(f"{p}: qpos: expected {model.nq} numbers, got shape {arr.shape}")
         data.qpos[:] = arr
-    return mechanism_from_mujoco(model, data, platform=platform, end_body=end_body, close=close)
+    try:
+        return mechanism_from_mujoco(model, data, platform=platform, end_body=end_body, close=close)
+    except ValueError as exc:
+        raise ValueError(element_line(p, str(exc))) from None
+
+
+def element_line(path: str, message: str) -> str:
+    """``message`` (naming ``equality 'NAME'``) led by ``path:line`` of that element of the MJCF file, when
+    the file itself (not an include) holds it; else ``message`` unchanged."""
+    import re
+
+    from storm_core._xml import parse_xml
+
+    found = re.search(r"equality '([^']+)'", message)
+    if not found:
+        return message
+    try:
+        with open(path, "rb") as f:
+            root = parse_xml(f.read(), path)
+    except (OSError, ValueError):
+        return message
+    for el in root.iterfind("equality/*"):
+        if el.get("name") == found.group(1):
+            return f"{path}:{el.sourceline}: <{el.tag}>: {message}"
+    return message
 
 
 __all__ = ["close_loops", "graph_from_mujoco", "loop_gaps", "mechanism_from_file", "mechanism_from_mujoco",

@@ -169,3 +169,15 @@ def test_mjcf_whole_body_graph_with_coupled_fingers(m: str, mobility: int, dof: 
     g = graph_from_mujoco(mujoco.MjModel.from_xml_string(GRIPPER.format(m=m)))
     a = analyze_graph(g, body="f2", relative_to="f1")
     assert (a.mobility, a.dof) == (mobility, dof)
+
+
+def test_mjcf_errors_name_the_equality_and_its_line(tmp_path: Path) -> None:
+    extra = """<worldbody><site name="s0" pos="0 1 0"/></worldbody>
+  <tendon><spatial name="rope"><site site="s0"/><site site="s1"/></spatial></tendon>
+  <equality>
+    <tendon name="taut" tendon1="rope"/></equality>"""
+    path = tmp_path / "arm.xml"
+    path.write_text(PLANAR.format(name="arm", deeper='<site name="s1" pos="1 0 0"/>', extra=extra))
+    line = 1 + path.read_text().splitlines().index('    <tendon name="taut" tendon1="rope"/></equality>')
+    with pytest.raises(ValueError, match=rf"arm\.xml:{line}: <tendon>: .*equality 'taut'"):
+        mechanism_from_file(path)
