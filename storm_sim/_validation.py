@@ -661,14 +661,14 @@ def validate(target: Mechanism | SimMechanism, excitation: Excitation | None = N
 
 def open_target(target: str, *, tip: str | None = None, base: str | None = None) -> Mechanism | SimMechanism:
     """What ``storm validate NAME|FILE`` validates: a registered model or a file's mechanism
-    (:func:`storm_sim.load`, any format; ``tip`` / ``base`` pick a chain of a tree); a URDF is simulated
-    with its own link masses, inertias and joint damping (:func:`storm_core._dynamics.urdf_dynamics`,
-    through :func:`storm_sim.build_sim`)."""
+    (:func:`storm_sim.load`, any format; ``tip`` / ``base`` pick a chain of a tree); a URDF or SDF robot
+    is simulated with its own link masses, inertias and joint damping
+    (:func:`storm_sim._file_dynamics.simulate_file`)."""
     from pathlib import Path
 
     from storm_core import open_mechanism
-    from storm_core._dynamics import urdf_dynamics
     from storm_core._files import registered_names
+    from storm_sim._file_dynamics import simulate_file
     from storm_sim._load import load
 
     if target in registered_names() or not Path(target).is_file():
@@ -677,8 +677,8 @@ def open_target(target: str, *, tip: str | None = None, base: str | None = None)
             raise ValueError(f"{flag}: {target!r} is not a file with a tree to pick a chain from")
         return open_mechanism(target)
     imported = load(target, tip=tip, base=base)
-    if imported.format == "urdf":
-        return build_sim(imported.mechanism, dynamics=urdf_dynamics(target, imported.links))
+    if imported.format in ("urdf", "sdf"):
+        return simulate_file(imported.mechanism, target, imported.format, imported.links)
     return imported.mechanism
 
 
