@@ -7,7 +7,9 @@ CSV: one row per screw of every exported system, with the columns of :data:`CSV_
 twist), the six coordinates ``[s; s0]`` (eq. 1: twists ``[ω; v]``, wrenches ``[f; m]``), the unit
 ``direction``, a ``point`` of the axis (empty for couples and translations), the ``pitch``
 (``inf`` for couples and translations) and the sentence ``text``. Floats are written with
-``repr`` (they read back exactly).
+``repr`` (they read back exactly). A text cell (``system``, ``leg``, ``kind``, ``text``) that begins with
+``= + - @``, a tab or a carriage return is written with a leading ``'`` (:func:`csv_text`), so that a
+spreadsheet shows it instead of running it as a formula; number cells (``-0.5``) stay numbers.
 
 JSON: the whole analysis (:func:`analysis_dict`): counts, motion type, CGK comparison,
 redundant constraints, every system with its description and screws, and the rank margins.
@@ -103,19 +105,29 @@ def _csv_num(x: float) -> str:
     return "" if math.isnan(x) else repr(x)
 
 
+#: First characters that make a spreadsheet read a cell as a formula (OWASP "CSV injection").
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def csv_text(text: str) -> str:
+    """A text cell for the CSV: a leading ``'`` when it begins like a formula (:data:`FORMULA_STARTS`)."""
+    return "'" + text if text.startswith(FORMULA_STARTS) else text
+
+
 def csv_rows(analysis: Analysis) -> list[dict[str, str]]:
     """The CSV rows (column name -> text), one per screw of every exported system."""
     rows: list[dict[str, str]] = []
     for system in exported_systems(analysis):
         for i, d in enumerate(system.screws):
-            row = {"system": system.name, "leg": system.leg, "index": str(i), "kind": d.kind}
+            row = {"system": csv_text(system.name), "leg": csv_text(system.leg), "index": str(i),
+                   "kind": csv_text(d.kind)}
             for name, value in zip(CSV_COLUMNS[4:10], d.coords, strict=True):
                 row[name] = _csv_num(value)
             for axis, dv, pv in zip("xyz", d.direction, d.point, strict=True):
                 row[f"direction_{axis}"] = _csv_num(dv)
                 row[f"point_{axis}"] = _csv_num(pv)
             row["pitch"] = _csv_num(d.pitch)
-            row["text"] = d.text
+            row["text"] = csv_text(d.text)
             rows.append(row)
     return rows
 
@@ -214,5 +226,6 @@ def write_json(analysis: Analysis, path: PathLike) -> Path:
     return p
 
 
-__all__ = ["CSV_COLUMNS", "ExportedSystem", "JSON_FORMAT", "JSON_VERSION", "SYSTEMS", "analysis_csv",
-           "analysis_dict", "analysis_json", "csv_rows", "exported_systems", "write_csv", "write_json"]
+__all__ = ["CSV_COLUMNS", "ExportedSystem", "FORMULA_STARTS", "JSON_FORMAT", "JSON_VERSION", "SYSTEMS",
+           "analysis_csv", "analysis_dict", "analysis_json", "csv_rows", "csv_text", "exported_systems",
+           "write_csv", "write_json"]

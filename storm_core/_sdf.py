@@ -42,7 +42,7 @@ from ._linkgraph import (
 from ._urdf import check_mesh, resolve_mesh
 from ._validate import FloatArray
 from ._visuals import Visual
-from ._xml import STORM_NS, Where, parse_xml, read_bytes, tag_name
+from ._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 
 Element = Any
 
@@ -73,17 +73,17 @@ def parse_pose(el: Element | None, at: str) -> tuple[FloatArray, str | None]:
     try:
         v = np.array([float(t) for t in text.split()], dtype=float) if text else np.zeros(6)
     except ValueError:
-        raise ValueError(f"{at}: <pose>: cannot read {text!r} as numbers") from None
+        raise ValueError(f"{at}: <pose>: cannot read {shown(text)} as numbers") from None
     fmt = el.get("rotation_format", "euler_rpy")
     if fmt == "quat_xyzw":
         if v.shape != (7,) or not np.all(np.isfinite(v)) or float(np.linalg.norm(v[3:])) == 0.0:
             raise ValueError(f"{at}: <pose>: expected 'x y z qx qy qz qw' (a non-zero quaternion), "
-                             f"got {text!r}")
+                             f"got {shown(text)}")
         return pose_matrix(v[:3], _quat_matrix(v[3:])), rel
     if fmt != "euler_rpy":
         raise ValueError(f"{at}: <pose>: unknown rotation_format {fmt!r} (expected euler_rpy or quat_xyzw)")
     if v.shape != (6,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{at}: <pose>: expected 6 numbers 'x y z roll pitch yaw', got {text!r}")
+        raise ValueError(f"{at}: <pose>: expected 6 numbers 'x y z roll pitch yaw', got {shown(text)}")
     ang = v[3:]
     if el.get("degrees", "false").strip().lower() in ("true", "1"):
         ang = np.radians(ang)
@@ -102,9 +102,9 @@ def _vec3(el: Element, at: str, what: str) -> FloatArray:
     try:
         v = np.array([float(t) for t in text.split()], dtype=float)
     except ValueError:
-        raise ValueError(f"{at}: {what}: cannot read {text!r} as numbers") from None
+        raise ValueError(f"{at}: {what}: cannot read {shown(text)} as numbers") from None
     if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{at}: {what}: expected 3 finite numbers, got {text!r}")
+        raise ValueError(f"{at}: {what}: expected 3 finite numbers, got {shown(text)}")
     return v
 
 

@@ -44,7 +44,7 @@ from ._linkgraph import (
 )
 from ._validate import FloatArray
 from ._visuals import Visual
-from ._xml import STORM_NS, Where, parse_xml, read_bytes, tag_name
+from ._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 
 Element = Any
 
@@ -69,9 +69,9 @@ def _numbers(el: Element, attr: str, n: int, at: str, default: str | None = None
     try:
         v = np.array([float(t) for t in text.split()], dtype=float)
     except ValueError:
-        raise ValueError(f"{at}: {attr}: cannot read {text!r} as numbers") from None
+        raise ValueError(f"{at}: {attr}: cannot read {shown(text)} as numbers") from None
     if v.shape != (n,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{at}: {attr}: expected {n} finite numbers, got {text!r}")
+        raise ValueError(f"{at}: {attr}: expected {n} finite numbers, got {shown(text)}")
     return v
 
 

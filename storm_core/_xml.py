@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import stat
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -186,7 +187,7 @@ class Where:
         label = f"<{tag_name(el.tag)}>" + (f" #{n}" if n is not None else "")
         name = el.get("name") if el.tag != "item" else el.get("joint")
         if name:
-            label += f" {name!r}"
+            label += f" {shown(name)}"
         return f"{loc}: {label}"
 
 
@@ -194,7 +195,7 @@ def _floats(text: str, what: str) -> FloatArray:
     try:
         values = [float(t) for t in text.replace(",", " ").split()]
     except ValueError:
-        raise ValueError(f"{what}: cannot read {text!r} as numbers") from None
+        raise ValueError(f"{what}: cannot read {shown(text)} as numbers") from None
     return np.array(values, dtype=float)
 
 
@@ -213,11 +214,11 @@ def _opt_vector(el: Element, attr: str, where: str, *, unit: bool = False) -> Fl
         return None
     v = _floats(text, f"{where}: {attr}")
     if v.shape != (3,):
-        raise ValueError(f"{where}: {attr}: expected 3 numbers 'x y z', got {text!r}")
+        raise ValueError(f"{where}: {attr}: expected 3 numbers 'x y z', got {shown(text)}")
     if not np.all(np.isfinite(v)):
-        raise ValueError(f"{where}: {attr}: contains a non-finite number ({text!r})")
+        raise ValueError(f"{where}: {attr}: contains a non-finite number ({shown(text)})")
     if unit and float(np.linalg.norm(v)) == 0.0:
-        raise ValueError(f"{where}: {attr}: zero-length axis ({text!r})")
+        raise ValueError(f"{where}: {attr}: zero-length axis ({shown(text)})")
     return v
 
 
@@ -228,7 +229,7 @@ def _matrix(el: Element, attr: str, where: str, cols: int, rows: int | None = No
     out = [_floats(p, f"{where}: {attr}") for p in text.split(";")]
     if any(r.shape != (cols,) for r in out) or (rows is not None and len(out) != rows):
         shape = f"{rows} rows of {cols}" if rows is not None else f"rows of {cols}"
-        raise ValueError(f"{where}: {attr}: expected {shape} numbers separated by ';', got {text!r}")
+        raise ValueError(f"{where}: {attr}: expected {shape} numbers separated by ';', got {shown(text)}")
     return np.array(out, dtype=float)
 
 
@@ -238,7 +239,7 @@ def _bool(text: str, what: str) -> bool:
         return True
     if t in ("false", "0"):
         return False
-    raise ValueError(f"{what}: expected 'true' or 'false', got {text!r}")
+    raise ValueError(f"{what}: expected 'true' or 'false', got {shown(text)}")
 
 
 _JOINT_ATTRS = {"type", "name", "point", "axis", "axis2", "axes", "normal", "u", "pitch", "actuated",
@@ -248,12 +249,12 @@ _JOINT_ATTRS = {"type", "name", "point", "axis", "axis2", "axes", "normal", "u",
 def _parse_joint(el: Element, where: str) -> Joint:
     unknown = sorted(set(el.keys()) - _JOINT_ATTRS)
     if unknown:
-        raise ValueError(f"{where}: unknown attribute {unknown[0]!r}")
+        raise ValueError(f"{where}: unknown attribute {shown(unknown[0])}")
     kind = el.get("type")
     if kind is None:
         raise ValueError(f"{where}: missing attribute 'type' (one of {', '.join(KINDS)})")
     if kind not in FREEDOMS:
-        raise ValueError(f"{where}: unknown joint type {kind!r} (expected one of {', '.join(KINDS)})")
+        raise ValueError(f"{where}: unknown joint type {shown(kind)} (expected one of {', '.join(KINDS)})")
     dof = len(FREEDOMS[kind])
     name = el.get("name", "")
     point = _vector(el, "point", where) if kind != "P" else _opt_vector(el, "point", where)
@@ -287,7 +288,7 @@ def _parse_joint(el: Element, where: str) -> Joint:
     if pitch_text is not None:
         p = _floats(pitch_text, f"{where}: pitch")
         if p.shape != (1,):
-            raise ValueError(f"{where}: pitch: expected one number, got {pitch_text!r}")
+            raise ValueError(f"{where}: pitch: expected one number, got {shown(pitch_text)}")
         pitch = float(p[0])
     act_text = el.get("actuated")
     actuated: tuple[bool, ...] = (False,) * dof
@@ -296,7 +297,8 @@ def _parse_joint(el: Element, where: str) -> Joint:
         if len(flags) == 1:
             flags = flags * dof
         if len(flags) != dof:
-            raise ValueError(f"{where}: actuated: expected 1 or {dof} flags, got {len(flags)} ({act_text!r})")
+            raise ValueError(f"{where}: actuated: expected 1 or {dof} flags, got {len(flags)} "
+                             f"({shown(act_text)})")
         actuated = tuple(flags)
     lim = _matrix(el, "limits", where, 2)
     if lim is None:
@@ -382,7 +384,7 @@ def _leg_el(el: Element, where: Where) -> Leg:
 def _no_unknown(el: Element, allowed: set[str], at: str) -> None:
     unknown = sorted(set(el.keys()) - allowed)
     if unknown:
-        raise ValueError(f"{at}: unknown attribute {unknown[0]!r}")
+        raise ValueError(f"{at}: unknown attribute {shown(unknown[0])}")
 
 
 @dataclass(frozen=True)
@@ -407,18 +409,19 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
         raise ValueError(f"{at}: missing attribute 'version' (this reader understands version "
                          f"{', '.join(READABLE_VERSIONS)})")
     if version not in READABLE_VERSIONS:
-        raise ValueError(f"{at}: unsupported format version {version!r} (this reader understands version "
+        raise ValueError(f"{at}: unsupported format version {shown(version)} (this reader understands "
+                         "version "
                          f"{', '.join(READABLE_VERSIONS)}; a newer storm-sim may read it)")
     topology = root.get("topology")
     if topology is None:
         raise ValueError(f"{at}: missing attribute 'topology' (one of {', '.join(TOPOLOGIES)})")
     if topology not in TOPOLOGIES:
-        raise ValueError(f"{at}: topology: must be one of {', '.join(TOPOLOGIES)}, got {topology!r}")
+        raise ValueError(f"{at}: topology: must be one of {', '.join(TOPOLOGIES)}, got {shown(topology)}")
     loop_text = root.get("loop_size", "0")
     try:
         loop_size = int(loop_text)
     except ValueError:
-        raise ValueError(f"{at}: loop_size: expected an integer, got {loop_text!r}") from None
+        raise ValueError(f"{at}: loop_size: expected an integer, got {shown(loop_text)}") from None
     legs: list[Leg] = []
     carried: tuple[Joint, ...] = ()
     cables: list[Cable] = []
@@ -446,7 +449,7 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
             try:
                 link = int(link_text)
             except ValueError:
-                raise ValueError(f"{cat}: link: expected a link index, got {link_text!r}") from None
+                raise ValueError(f"{cat}: link: expected a link index, got {shown(link_text)}") from None
             try:
                 cables.append(Cable(_vector(child, "anchor", cat), _vector(child, "attachment", cat), link,
                                     child.get("name", "")))
@@ -484,35 +487,96 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
         raise ValueError(f"{at}: {msg[len(prefix):] if msg.startswith(prefix) else msg}") from None
     unknown_links = sorted(set(visuals) - set(mech.link_names))
     if unknown_links:
-        raise ValueError(f"{at}: <visual> link {unknown_links[0]!r} is not a link of the mechanism "
+        raise ValueError(f"{at}: <visual> link {shown(unknown_links[0])} is not a link of the mechanism "
                          f"(links: {', '.join(mech.link_names)})")
     return MechanismDocument(mech, description, source, {k: tuple(v) for k, v in visuals.items()})
 
 
+#: Largest model file read, in bytes (64 MiB); a bigger file is refused with one line (the models of
+#: the field are well below a megabyte; a mesh is read by trimesh or MuJoCo, not through this cap).
+MAX_FILE_BYTES = 64 * 2**20
+#: Longest echo of a value from a file in a message (:func:`shown`), in characters.
+ECHO_CHARS = 60
+
+
+def shown(value: object, limit: int = ECHO_CHARS) -> str:
+    """``repr(value)`` for a message, cut to about ``limit`` characters with an ellipsis and the length
+    (a 6 MB attribute is not echoed whole into a one-line error)."""
+    text = value if isinstance(value, str) else str(value)
+    if len(text) <= limit:
+        return repr(text) if isinstance(value, str) else text
+    head = text[:limit]
+    return (repr(head + "...") if isinstance(value, str) else head + "...") + f" ({len(text)} characters)"
+
+
+def xml_payload(data: bytes) -> bytes:
+    """The bytes of an XML document as parsed here: trailing NUL bytes dropped (C writers leave one; MuJoCo
+    and yourdfpy read such files)."""
+    if data.endswith((b"\0", b"\0\n", b"\0\r\n")):
+        return data.rstrip(b"\0\r\n\t ")
+    return data
+
+
+def _line_of(data: bytes, needle: bytes) -> int | None:
+    i = data.find(needle)
+    return data.count(b"\n", 0, i) + 1 if i >= 0 else None
+
+
 def parse_xml(data: bytes, filename: str) -> Element:
-    """Parse XML bytes safely (no entities, no network); a syntax error is one ``ValueError`` line."""
+    """Parse XML bytes safely; a syntax error is one ``ValueError`` line naming the file and line.
+
+    No network, no entity is expanded, and a document type declaration (``<!DOCTYPE``, which can declare
+    entities that the loaders would otherwise drop or expand differently) is refused. Trailing NUL bytes
+    are ignored (:func:`xml_payload`)."""
     etree = importlib.import_module("lxml.etree")  # lazy; lxml ships no type stubs
-    parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False)
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False, load_dtd=False)
+    data = xml_payload(data)
     try:
-        return etree.fromstring(data, parser)
+        root = etree.fromstring(data, parser)
     except etree.XMLSyntaxError as exc:
         msg = str(exc.msg if getattr(exc, "msg", None) else exc).splitlines()[0]
         line = exc.lineno if getattr(exc, "lineno", None) else None
         loc = f"{filename}:{line}" if line else filename
-        raise ValueError(f"{loc}: malformed XML: {msg}") from None
+        raise ValueError(f"{loc}: malformed XML: {msg[:200]}") from None
+    info = root.getroottree().docinfo
+    if info.doctype or info.internalDTD is not None or info.system_url or info.public_id:
+        line = _line_of(data, b"<!DOCTYPE")
+        loc = f"{filename}:{line}" if line else filename
+        raise ValueError(f"{loc}: a <!DOCTYPE> declaration (DTD, entities) is not supported; remove it "
+                         "and write the values out")
+    return root
 
 
 def read_bytes(path: PathLike, what: str) -> tuple[bytes, str]:
-    """The file's bytes and its name for messages; ``FileNotFoundError`` names the missing path."""
+    """The file's bytes and its name for messages; ``FileNotFoundError`` names the missing path.
+
+    Only a regular file is read (a folder, device, FIFO or socket is a ``ValueError``; ``/dev/zero`` and a
+    FIFO would read for ever or block), and at most :data:`MAX_FILE_BYTES` of it."""
     p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"{p}: no such {what} file")
-    if p.is_dir():
-        raise ValueError(f"{p}: is a folder, expected a {what} file")
     try:
-        return p.read_bytes(), str(p)
+        st = p.stat()
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{p}: no such {what} file") from None
     except OSError as exc:
         raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise ValueError(f"{p}: is a folder, expected a {what} file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"{p}: is not a regular file (a device, FIFO or socket), expected a {what} file")
+    too_big = f"{p}: larger than {MAX_FILE_BYTES // 2**20} MiB, the most a {what} file may have"
+    if st.st_size > MAX_FILE_BYTES:
+        raise ValueError(too_big)
+    try:
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with os.fdopen(fd, "rb") as handle:
+            if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):
+                raise ValueError(f"{p}: is not a regular file, expected a {what} file")
+            data = handle.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(too_big)
+    return data, str(p)
 
 
 def mechanism_from_xml(text: str | bytes, *, filename: str = "<string>") -> Mechanism:
@@ -553,4 +617,4 @@ def write_library(folder: PathLike) -> list[Path]:
 __all__ = ["FORMAT_VERSION", "STORM_NS", "MechanismDocument", "Where", "document_from_xml",
            "load_mechanism_xml",
            "mechanism_from_xml", "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document",
-           "save_mechanism", "tag_name", "write_library"]
+           "save_mechanism", "shown", "tag_name", "write_library", "xml_payload", "MAX_FILE_BYTES"]

@@ -91,6 +91,8 @@ def _analyze(args: argparse.Namespace) -> int:
     from storm_core import analysis_json, analyze, open_mechanism, write_csv
     from storm_core._files import registered_space
 
+    if args.csv:
+        _output(args.csv, None, "--csv")
     mechanism = open_mechanism(args.model)
     space = args.space or registered_space(args.model) or "spatial"
     analysis = analyze(mechanism, method=args.method, space=space)  # type: ignore[arg-type]  # argparse choices
@@ -101,27 +103,60 @@ def _analyze(args: argparse.Namespace) -> int:
 
 
 # ---- render, video, demo (issue 5) ----------------------------------------------------------------
+#: Image sizes allowed for ``render`` and ``video``, in pixels per side.
+SIZE_RANGE = (16, 4096)
+#: ``video``: the longest simulation (seconds), the frame-rate range (frames per second) and the most frames.
+VIDEO_SECONDS, VIDEO_FPS, VIDEO_FRAMES = 600.0, (1.0, 120.0), 20_000
+#: ``validate``: the longest run per seed (seconds), the most seeds, the most simulated seconds in all
+#: (seconds x seeds; every step of a run is kept in memory, about a megabyte per simulated second).
+VALIDATE_SECONDS, VALIDATE_SEEDS, VALIDATE_TOTAL = 120.0, 32, 600.0
+
+
 def _size(text: str, name: str = "size") -> tuple[int, int]:
-    """``"WxH"`` -> ``(W, H)``, both positive integers."""
+    """``"WxH"`` -> ``(W, H)``, both integers in :data:`SIZE_RANGE`."""
     parts = text.lower().split("x")
     try:
         width, height = (int(p) for p in parts)
     except ValueError:
-        raise ValueError(f"{name}: expected WIDTHxHEIGHT in pixels (e.g. 480x360), got {text!r}") from None
-    if width <= 0 or height <= 0 or width > 8192 or height > 8192:
-        raise ValueError(f"{name}: width and height must be in 1..8192 pixels, got {text!r}")
+        raise ValueError(f"{name}: expected WIDTHxHEIGHT in pixels (e.g. 480x360), got {text[:60]!r}"
+                         ) from None
+    lo, hi = SIZE_RANGE
+    if not (lo <= width <= hi and lo <= height <= hi):
+        raise ValueError(f"{name}: width and height must be in {lo}..{hi} pixels, got {text[:60]!r}")
     return width, height
 
 
-def _output(path: str, suffix: str) -> str:
+def _output(path: str, suffix: str | None, name: str = "output") -> str:
+    """``path`` as a file this command can write: the ``suffix`` (if given), not a folder, in an existing
+    folder, and writable (tried by opening it for appending; a file created by the trial is removed)."""
+    import os
     from pathlib import Path
 
     out = Path(path)
-    if out.suffix.lower() != suffix:
-        raise ValueError(f"output: {path!r} is not a {suffix} file")
+    if suffix is not None and out.suffix.lower() != suffix:
+        raise ValueError(f"{name}: {path!r} is not a {suffix} file")
+    if out.is_dir():
+        raise ValueError(f"{name}: {path!r} is a folder, expected a file name")
     if not out.parent.is_dir():
-        raise FileNotFoundError(f"output: folder {str(out.parent)!r} does not exist")
+        raise FileNotFoundError(f"{name}: folder {str(out.parent)!r} does not exist")
+    existed = out.exists()
+    try:
+        with open(out, "ab"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"{name}: cannot write {path!r} ({exc.strerror or exc})") from None
+    if not existed:
+        os.unlink(out)
     return path
+
+
+def _in_range(value: float, name: str, lo: float, hi: float, *, low_open: bool = False) -> None:
+    import math
+
+    ok = math.isfinite(value) and (lo < value if low_open else lo <= value) and value <= hi
+    if not ok:
+        interval = f"({lo:g}, {hi:g}]" if low_open else f"[{lo:g}, {hi:g}]"
+        raise ValueError(f"{name}: must be in {interval}, got {value!r}")
 
 
 def _rendering(run: Run) -> Run:
@@ -147,7 +182,9 @@ def _model_arguments(parser: argparse.ArgumentParser, suffix: str, size: str) ->
     parser.add_argument("--camera", metavar="CAM", default=None,
                         help="AZ,EL[,DIST] (degrees, degrees, multiples of the model size) or a camera name "
                              "of the MuJoCo model (default: a view framing the model)")
-    parser.add_argument("--size", metavar="WxH", default=size, help=f"image size in pixels (default {size})")
+    parser.add_argument("--size", metavar="WxH", default=size,
+                        help=f"image size in pixels, {SIZE_RANGE[0]} to {SIZE_RANGE[1]} a side "
+                             f"(default {size})")
 
 
 def _configure_render(parser: argparse.ArgumentParser) -> None:
@@ -178,8 +215,11 @@ def _render(args: argparse.Namespace) -> int:
 
 def _configure_video(parser: argparse.ArgumentParser) -> None:
     _model_arguments(parser, ".mp4", "480x360")
-    parser.add_argument("--seconds", type=float, default=3.0, help="simulated seconds (default 3)")
-    parser.add_argument("--fps", type=float, default=20.0, help="frames per second (default 20)")
+    parser.add_argument("--seconds", type=float, default=3.0,
+                        help=f"simulated seconds, up to {VIDEO_SECONDS:g} (default 3)")
+    parser.add_argument("--fps", type=float, default=20.0,
+                        help=f"frames per second, {VIDEO_FPS[0]:g} to {VIDEO_FPS[1]:g}, at most "
+                             f"{VIDEO_FRAMES} frames in all (default 20)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the random actuation (default 0)")
 
 
@@ -193,10 +233,11 @@ def _video(args: argparse.Namespace) -> int:
     size = _size(args.size)
     if size[0] % 2 or size[1] % 2:
         raise ValueError(f"size: width and height must be even for H.264 video, got {args.size!r}")
-    if not (math.isfinite(args.seconds) and 0 < args.seconds <= 3600):
-        raise ValueError(f"seconds: must be in (0, 3600], got {args.seconds!r}")
-    if not (math.isfinite(args.fps) and 0 < args.fps <= 240):
-        raise ValueError(f"fps: must be in (0, 240], got {args.fps!r}")
+    _in_range(args.seconds, "seconds", 0.0, VIDEO_SECONDS, low_open=True)
+    _in_range(args.fps, "fps", *VIDEO_FPS)
+    if args.seconds * args.fps > VIDEO_FRAMES:
+        raise ValueError(f"seconds x fps: at most {VIDEO_FRAMES} frames, got {args.seconds:g} s x "
+                         f"{args.fps:g} fps = {math.ceil(args.seconds * args.fps)}")
     out = _output(args.output, ".mp4")
     from storm_core import open_mechanism
     from storm_core._files import registered_space
@@ -240,9 +281,10 @@ def _configure_validate(parser: argparse.ArgumentParser) -> None:
                         help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
     parser.add_argument("--all", action="store_true", help="validate every registered model")
     parser.add_argument("--seconds", type=float, default=2.0, metavar="S",
-                        help="simulated seconds per seed (default: 2)")
+                        help=f"simulated seconds per seed, up to {VALIDATE_SECONDS:g} (default: 2)")
     parser.add_argument("--seeds", type=int, default=2, metavar="K",
-                        help="number of random seeds (default: 2)")
+                        help=f"number of random seeds, 1 to {VALIDATE_SEEDS}; seconds x seeds at most "
+                             f"{VALIDATE_TOTAL:g} (default: 2)")
     parser.add_argument("--json", metavar="FILE", help="also write every check's figures to FILE as JSON")
 
 
@@ -251,7 +293,6 @@ def _configure_validate(parser: argparse.ArgumentParser) -> None:
 def _validate(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast (MuJoCo is imported here).
     import json
-    import math
 
     from storm_core import library_names, open_mechanism
     from storm_sim._motion import Excitation
@@ -259,10 +300,14 @@ def _validate(args: argparse.Namespace) -> int:
 
     if args.all == (args.model is not None):
         raise ValueError("model: give either NAME|FILE or --all")
-    if not (math.isfinite(args.seconds) and args.seconds > 0):
-        raise ValueError(f"--seconds: must be a positive number of seconds, got {args.seconds!r}")
-    if args.seeds < 1:
-        raise ValueError(f"--seeds: must be at least 1, got {args.seeds}")
+    _in_range(args.seconds, "--seconds", 0.0, VALIDATE_SECONDS, low_open=True)
+    if not 1 <= args.seeds <= VALIDATE_SEEDS:
+        raise ValueError(f"--seeds: must be in 1..{VALIDATE_SEEDS}, got {args.seeds}")
+    if args.seconds * args.seeds > VALIDATE_TOTAL:
+        raise ValueError(f"--seconds x --seeds: at most {VALIDATE_TOTAL:g} simulated seconds in all, got "
+                         f"{args.seconds:g} x {args.seeds} = {args.seconds * args.seeds:g}")
+    if args.json:
+        _output(args.json, None, "--json")
     targets = list(library_names()) if args.all else [args.model]
     excitation = Excitation(seconds=args.seconds, seeds=tuple(range(args.seeds)))
     results = []
@@ -301,14 +346,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``storm`` with ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
+    import warnings
+
     parser = build_parser()
     args = parser.parse_args(argv)  # Usage errors exit 2 through argparse.
     run: Run = args.run
     try:
-        return run(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return run(args)
     except (ValueError, OSError) as error:  # FileNotFoundError is an OSError.
-        print(f"{PROG}: error: {error}", file=sys.stderr)
+        print(f"{PROG}: error: {_one_line(str(error))}", file=sys.stderr)
         return EXIT_USAGE
+
+
+#: Longest message the CLI prints on one line (a safety net; messages echo values through
+#: :func:`storm_core._xml.shown`, which already cuts them).
+MESSAGE_CHARS = 2000
+
+
+def _one_line(message: str) -> str:
+    """``message`` on one line (line breaks as spaces), cut to :data:`MESSAGE_CHARS` characters."""
+    text = " ".join(message.split("\n")).replace("\r", " ")
+    return text if len(text) <= MESSAGE_CHARS else text[:MESSAGE_CHARS] + "..."
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: object = None, line: str | None = None) -> None:
+    """Warnings (a mesh the analysis does not need, say) as one ``storm: warning: ...`` line on stderr."""
+    print(f"{PROG}: warning: {_one_line(str(message))}", file=sys.stderr)
 
 
 if __name__ == "__main__":

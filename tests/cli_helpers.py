@@ -22,3 +22,33 @@ def assert_one_line_error(result: subprocess.CompletedProcess[str], *needles: st
     assert len(lines) == 1 and lines[0].startswith("storm: error: "), result.stderr
     for needle in needles:
         assert needle in lines[0], (needle, lines[0])
+
+
+_BATCH = r"""
+import contextlib, io, json, sys, traceback
+from storm_sim.cli import main
+out = []
+for argv in json.load(sys.stdin):
+    o, e = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(o), contextlib.redirect_stderr(e):
+        try:
+            code = main(argv)
+        except SystemExit as stop:
+            code = stop.code if isinstance(stop.code, int) else 2
+        except BaseException:
+            traceback.print_exc()
+            code = 1
+    out.append([code, o.getvalue(), e.getvalue()])
+json.dump(out, sys.stdout)
+"""
+
+
+def storm_batch(argvs: list[list[str]], cwd: Path | None = None) -> list[subprocess.CompletedProcess[str]]:
+    """Each ``argvs[i]`` through ``storm_sim.cli.main`` (the command's entry point), all in one subprocess
+    of this interpreter (one start-up for a table of cases); a result per command, as :func:`storm` gives."""
+    import json
+
+    done = subprocess.run([sys.executable, "-c", _BATCH], input=json.dumps(argvs), capture_output=True,
+                          text=True, timeout=600, check=True, cwd=cwd)
+    return [subprocess.CompletedProcess(["storm", *argv], code, out, err)
+            for argv, (code, out, err) in zip(argvs, json.loads(done.stdout), strict=True)]

@@ -1,19 +1,26 @@
 """Bad input: a ValueError whose one-line message starts with the argument's name and says what is wrong.
 
-Also BatchReciprocal.uniform() on a batch of mixed orders (a clear message pointing at groups()).
+Also BatchReciprocal.uniform() on a batch of mixed orders (a clear message pointing at groups()), and
+hostile files and command lines (issue 10): one table run through the real ``storm`` command, each an
+exit code 2 with one ``storm: error:`` line naming the file or argument.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import subprocess
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 import sympy
+from cli_helpers import assert_one_line_error, storm, storm_batch
 
 import storm_core as sc
+from storm_core import _xml as sc_xml
 
 Z = [0.0, 0.0, 1.0]
 NAN = math.nan
@@ -228,3 +235,156 @@ def test_uniform_on_one_order() -> None:
     batch = np.array([[[0.0, 0, 1, 0, 0, 0]], [[0.0, 0, 0, 0, 0, 1]]])
     out = sc.batch_reciprocal(batch)
     assert out.uniform().shape == (2, 5, 6)
+
+
+# ---- files and the command line (issue 10): one table, run through the real `storm` command -------
+# Each case: a name, a function that writes its input into a temporary folder and returns the CLI
+# arguments, and fragments of the one-line error (exit code 2, no traceback).
+URDF_ONE_JOINT = ('<robot name="r"{extra}><link name="a"/><link name="b"/>'
+                  '<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>'
+                  '<limit lower="-1" upper="1"/></joint></robot>\n')
+SDF_TWO_LINKS = ('<?xml version="1.0"?>\n{doctype}<sdf version="1.7"><model name="m">\n'
+                 '<link name="a"/><link name="b"><pose>{pose}</pose></link>\n'
+                 '<joint name="w" type="fixed"><parent>world</parent><child>a</child></joint>\n'
+                 '<joint name="j" type="revolute"><parent>a</parent><child>b</child>'
+                 '<axis><xyz>0 0 1</xyz></axis></joint>\n</model></sdf>\n')
+FOUR_BAR = (Path(__file__).resolve().parents[1] / "assets" / "mechanisms" / "four-bar.xml")
+
+
+def _write(folder: Path, name: str, text: str | bytes) -> str:
+    path = folder / name
+    if isinstance(text, bytes):
+        path.write_bytes(text)
+    else:
+        path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def _fifo(folder: Path) -> list[str]:
+    path = folder / "pipe.urdf"
+    os.mkfifo(path)
+    return ["analyze", str(path)]
+
+
+def _sparse(folder: Path) -> list[str]:
+    path = folder / "huge.xml"
+    with open(path, "wb") as handle:
+        handle.truncate(sc_xml.MAX_FILE_BYTES + 1)  # sparse: no disk space, st_size over the cap
+    return ["analyze", str(path)]
+
+
+def _folder_mp4(folder: Path) -> list[str]:
+    (folder / "out.mp4").mkdir()
+    return ["video", "four-bar", "-o", str(folder / "out.mp4"), "--seconds", "0.1"]
+
+
+def _file_as_folder(folder: Path) -> list[str]:
+    _write(folder, "plain.txt", "not a folder")
+    return ["render", "four-bar", "-o", str(folder / "plain.txt" / "x.png")]
+
+
+def _entity_urdf(folder: Path) -> list[str]:
+    body = URDF_ONE_JOINT.format(extra="").replace('<link name="b"/>', '<link name="b">&e;</link>')
+    head = '<?xml version="1.0"?>\n<!DOCTYPE robot [<!ENTITY e SYSTEM "file:///etc/hostname">]>\n'
+    return ["analyze", _write(folder, "ext.urdf", head + body)]
+
+
+def _doctype_xml(folder: Path) -> list[str]:
+    body = FOUR_BAR.read_text(encoding="utf-8").split("\n", 1)[1]
+    return ["analyze", _write(folder, "dt.xml", "<!DOCTYPE mechanism>\n" + body)]
+
+
+FILE_CASES: list[tuple[str, Callable[[Path], list[str]], tuple[str, ...]]] = [
+    ("urdf external entity", _entity_urdf, ("ext.urdf:2:", "<!DOCTYPE>", "not supported")),
+    ("sdf internal entity",
+     lambda f: ["analyze", _write(f, "int.sdf", SDF_TWO_LINKS.format(
+         doctype='<!DOCTYPE sdf [<!ENTITY off "1 0 0 0 0 0">]>\n', pose="&off;"))],
+     ("int.sdf:2:", "<!DOCTYPE>")),
+    ("mechanism xml with a doctype", _doctype_xml, ("dt.xml:1:", "<!DOCTYPE>")),
+    ("/dev/zero", lambda f: ["analyze", "/dev/zero"], ("/dev/zero", "not a regular file")),
+    ("fifo", _fifo, ("pipe.urdf", "not a regular file")),
+    ("over the size cap", _sparse, ("huge.xml", "larger than 64 MiB")),
+    ("a folder", lambda f: ["analyze", str(f)], ("is a folder",)),
+    ("6 MB attribute echoed short",
+     lambda f: ["analyze", _write(f, "long.urdf", URDF_ONE_JOINT.format(extra="").replace(
+         'xyz="0 0 1"', 'xyz="' + "1 " * 3_000_000 + '"'))],
+     ("long.urdf", "expected 3 finite numbers", "...' (6000000 characters)")),
+    ("video into a folder", _folder_mp4, ("output:", "is a folder")),
+    ("render into a missing folder", _file_as_folder, ("output:", "does not exist")),
+    ("analyze --csv into a folder", lambda f: ["analyze", "four-bar", "--csv", str(f)],
+     ("--csv", "is a folder")),
+    ("validate --seconds 1e9", lambda f: ["validate", "four-bar", "--seconds", "1e9"],
+     ("--seconds", "must be in (0, 120]")),
+    ("validate --seeds 1e9", lambda f: ["validate", "four-bar", "--seeds", "1000000000"],
+     ("--seeds", "must be in 1..32")),
+    ("validate seconds x seeds", lambda f: ["validate", "four-bar", "--seconds", "100", "--seeds", "30"],
+     ("at most 600 simulated seconds",)),
+    ("validate --json into a folder", lambda f: ["validate", "four-bar", "--json", str(f)],
+     ("--json", "is a folder")),
+    ("video --fps 1e9", lambda f: ["video", "four-bar", "-o", str(f / "v.mp4"), "--fps", "1e9"],
+     ("fps", "must be in [1, 120]")),
+    ("video --seconds 1e9", lambda f: ["video", "four-bar", "-o", str(f / "v.mp4"), "--seconds", "1e9"],
+     ("seconds", "must be in (0, 600]")),
+    ("video too many frames", lambda f: ["video", "four-bar", "-o", str(f / "v.mp4"), "--seconds", "600",
+                                         "--fps", "100"], ("at most 20000 frames",)),
+    ("render --size 100000x3", lambda f: ["render", "four-bar", "-o", str(f / "r.png"), "--size", "100000x3"],
+     ("size", "16..4096")),
+]
+
+
+@pytest.fixture(scope="module")
+def file_case_results(tmp_path_factory: pytest.TempPathFactory
+                      ) -> dict[str, subprocess.CompletedProcess[str]]:
+    """Every case of :data:`FILE_CASES` through the command's entry point, in one subprocess."""
+    argvs = []
+    for name, make, _ in FILE_CASES:
+        argvs.append(make(tmp_path_factory.mktemp(name.replace(" ", "-").replace("/", ""))))
+    return dict(zip([c[0] for c in FILE_CASES], storm_batch(argvs), strict=True))
+
+
+@pytest.mark.parametrize(("name", "needles"), [(c[0], c[2]) for c in FILE_CASES],
+                         ids=[c[0] for c in FILE_CASES])
+def test_bad_files_and_arguments_are_one_line_errors(file_case_results: dict[str, Any], name: str,
+                                                     needles: tuple[str, ...]) -> None:
+    result = file_case_results[name]
+    assert_one_line_error(result, *needles)
+    assert len(result.stderr) < 400, result.stderr[:400]
+
+
+def test_the_table_holds_for_one_case_in_its_own_process(tmp_path: Path) -> None:
+    """The batch runner calls the entry point of ``python -m storm_sim.cli``: one case, for real."""
+    assert_one_line_error(storm("analyze", "/dev/zero"), "/dev/zero", "not a regular file")
+
+
+def test_a_refused_output_leaves_no_file_behind(tmp_path: Path) -> None:
+    result = storm("video", "four-bar", "-o", str(tmp_path / "v.mp4"), "--fps", "1e9")
+    assert result.returncode == 2 and not (tmp_path / "v.mp4").exists()
+
+
+def test_trailing_nul_and_version_zero_load(tmp_path: Path) -> None:
+    """As tolerant as MuJoCo and yourdfpy: a trailing NUL byte and ``version="0.0"`` on <robot>."""
+    path = _write(tmp_path, "nul.urdf", URDF_ONE_JOINT.format(extra=' version="0.0"').encode() + b"\0")
+    result = storm("analyze", path)
+    assert result.returncode == 0, result.stderr
+    assert "DOF 1" in result.stdout or "1 DOF" in result.stdout, result.stdout
+
+
+def test_csv_text_cells_cannot_run_as_spreadsheet_formulas(tmp_path: Path) -> None:
+    """Leg names that begin like formulas are written with a leading ``'``; numbers (-0.5) stay numbers."""
+    import csv
+
+    evil = {"leg1": '=HYPERLINK("http://example.invalid")', "leg2": "-2+3"}
+    text = FOUR_BAR.read_text(encoding="utf-8")
+    for old, new in evil.items():
+        text = text.replace(f'<leg name="{old}">', f'<leg name="{new.replace(chr(34), "&quot;")}">')
+    out = tmp_path / "four-bar.csv"
+    result = storm("analyze", _write(tmp_path, "evil.xml", text), "--csv", str(out))
+    assert result.returncode == 0, result.stderr
+    with open(out, newline="", encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    assert {r["leg"] for r in rows} >= {"'" + v for v in evil.values()}
+    for row in rows:
+        for column in ("system", "leg", "kind", "text"):
+            assert not row[column].startswith(("=", "+", "-", "@", "\t", "\r")), row
+    negative = [r[c] for r in rows for c in sc.CSV_COLUMNS[4:16] if r[c].startswith("-")]
+    assert negative and all(isinstance(float(x), float) for x in negative)  # still plain numbers

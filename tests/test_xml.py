@@ -303,8 +303,10 @@ def test_entities_are_not_expanded(tmp_path: Path) -> None:
             f"<leg>{GOOD_JOINT}</leg></mechanism>")
     path = tmp_path / "ent.xml"
     path.write_text(text, encoding="utf-8")
-    doc = read_mechanism_document(path)
-    assert "SECRET" not in doc.description
+    # refused outright (issue 10): every loader would otherwise drop or expand it differently
+    with pytest.raises(ValueError, match=r"ent\.xml:1: a <!DOCTYPE> declaration .* is not supported") as info:
+        read_mechanism_document(path)
+    assert "SECRET" not in str(info.value)
 
 
 # ---- the registered models as files ---------------------------------------------------------------
