@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from pathlib import Path
 
 from ._mechanism import Mechanism
-from ._xml import load_mechanism_xml, parse_xml, read_bytes, tag_name
+from ._xml import parse_xml, read_bytes, read_mechanism_document, tag_name
 
 PathLike = str | os.PathLike[str]
 
@@ -30,18 +31,24 @@ def file_kind(path: PathLike) -> str:
     return ROOTS[tag]
 
 
-def read_mechanism(path: PathLike) -> Mechanism:
-    """The mechanism of a mechanism XML, URDF or SDF file (see ``docs/mechanism-xml.md``)."""
+def read_mechanism(path: PathLike, *, package_paths: Iterable[PathLike] = (),
+                   allow_outside: bool = False) -> Mechanism:
+    """The mechanism of a mechanism XML, URDF or SDF file (see ``docs/mechanism-xml.md``).
+
+    Mesh files are looked for in the file's package or folder and in ``package_paths`` (then
+    ``ROS_PACKAGE_PATH``, ``GAZEBO_MODEL_PATH``), nowhere else unless ``allow_outside``
+    (:class:`storm_core._visuals.MeshSearch`); a mesh that cannot be used is a warning."""
     kind = file_kind(path)
     if kind == "xml":
-        return load_mechanism_xml(path)
+        doc = read_mechanism_document(path, package_paths=package_paths, allow_outside=allow_outside)
+        return doc.mechanism
     if kind == "urdf":
         from ._urdf import load_urdf
 
-        return load_urdf(path).mechanism
+        return load_urdf(path, package_paths=package_paths, allow_outside=allow_outside).mechanism
     from ._sdf import load_sdf
 
-    return load_sdf(path).mechanism
+    return load_sdf(path, package_paths=package_paths, allow_outside=allow_outside).mechanism
 
 
 def registered_names() -> tuple[str, ...]:
@@ -69,8 +76,10 @@ def registered_space(name: str) -> str | None:
     return LIBRARY[name].expected.space if name in LIBRARY else None
 
 
-def open_mechanism(name_or_path: str | os.PathLike[str]) -> Mechanism:
-    """A registered model by name, or else the mechanism of a file (XML, URDF, SDF).
+def open_mechanism(name_or_path: str | os.PathLike[str], *, package_paths: Iterable[PathLike] = (),
+                   allow_outside: bool = False) -> Mechanism:
+    """A registered model by name, or else the mechanism of a file (XML, URDF, SDF; ``package_paths`` and
+    ``allow_outside`` as in :func:`read_mechanism`).
 
     An argument that is neither a registered name nor an existing file is a ``FileNotFoundError``
     naming it and listing the registered names.
@@ -84,7 +93,7 @@ def open_mechanism(name_or_path: str | os.PathLike[str]) -> Mechanism:
     if not Path(text).exists():
         raise FileNotFoundError(f"{text}: no such file and no registered model of that name "
                                 f"(registered models: {', '.join(names)})")
-    return read_mechanism(text)
+    return read_mechanism(text, package_paths=package_paths, allow_outside=allow_outside)
 
 
 __all__ = ["file_kind", "open_mechanism", "read_mechanism", "registered_models", "registered_names",

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
@@ -39,9 +39,8 @@ from ._linkgraph import (
     pose_matrix,
     rpy_matrix,
 )
-from ._urdf import check_mesh, resolve_mesh
 from ._validate import FloatArray
-from ._visuals import Visual
+from ._visuals import MeshSearch, Visual, mesh_scale, mesh_visual
 from ._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 
 Element = Any
@@ -144,9 +143,12 @@ class _Frames:
         return out
 
 
-def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
-              check_meshes: bool = True) -> LinkGraph:
-    """The link graph of one model of an SDF file (world poses at the reference, joints, loops, meshes)."""
+def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_meshes: bool = True,
+              package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False,
+              require_meshes: bool = False) -> LinkGraph:
+    """The link graph of one model of an SDF file (world poses at the reference, joints, loops, meshes).
+
+    Meshes (``model://``, ``package://``, paths) as in :func:`storm_core._urdf.urdf_graph`."""
     data, fname = read_bytes(path, "SDF")
     root = parse_xml(data, fname)
     where = Where(fname)
@@ -328,7 +330,7 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
 
     tree = [graph_joint(k) for k in tree_idx]
     closures = [graph_joint(k) for k in closure_idx]
-    folder = Path(fname).resolve().parent
+    search = MeshSearch.for_file(fname, package_paths, allow_outside)
     graph_links: dict[str, GraphLink] = {}
     if base == "world":
         graph_links["world"] = GraphLink("world", np.eye(4), m_at)
@@ -342,25 +344,26 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
             vat = f"{at}: <visual> #{v_i + 1}" + (f" {vis.get('name')!r}" if vis.get("name") else "")
             uri = _text(mesh, "uri", vat)
             scale_el = mesh.find("scale")
-            scale = _vec3(scale_el, vat, "<scale>") if scale_el is not None else np.ones(3)
+            scale = mesh_scale(scale_el.text if scale_el is not None else None, f"{vat}: <mesh>")
             vpose, rel = parse_pose(vis.find("pose"), vat)
             vworld = (frames.world(rel, vat) if rel else lpose) @ vpose
-            resolved = resolve_mesh(uri, folder)
-            if check_meshes:
-                check_mesh(resolved, vat)
-            visuals.append(Visual(str(resolved), scale, vworld, name))
+            visuals.append(mesh_visual(uri, scale, vworld, name, vat, search, check=check_meshes,
+                                       require=require_meshes))
         graph_links[name] = GraphLink(name, lpose, at, visuals)
     return LinkGraph(fname, str(m_el.get("name", "")), base, graph_links, tree, closures,
                      platform[0] if platform else None, platform[1] if platform else "")
 
 
 def load_sdf(path: str | os.PathLike[str], *, model: str | None = None, tip: str | None = None,
-             check_meshes: bool = True) -> ImportedModel:
+             check_meshes: bool = True, package_paths: Iterable[str | os.PathLike[str]] = (),
+             allow_outside: bool = False, require_meshes: bool = False) -> ImportedModel:
     """Import one model of an SDF file: the mechanism, its link visuals, the file-link -> mechanism-link map.
 
     ``model`` picks a model when the file has several; ``tip`` picks a serial chain of a tree.
     """
-    return build_mechanism(sdf_graph(path, model=model, check_meshes=check_meshes), tip=tip)
+    graph = sdf_graph(path, model=model, check_meshes=check_meshes, package_paths=package_paths,
+                      allow_outside=allow_outside, require_meshes=require_meshes)
+    return build_mechanism(graph, tip=tip)
 
 
 __all__ = ["NO_LIMIT", "SDF_TYPES", "load_sdf", "parse_pose", "sdf_graph"]

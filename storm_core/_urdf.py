@@ -19,8 +19,9 @@ URDF has no closed loops, so loops are declared in the storm extension namespace
     <storm:actuated joint="J1"/>                         <!-- or a standard <transmission> -->
 
 Mesh visuals (``<visual><geometry><mesh filename scale>``) are kept as :class:`~storm_core.Visual`
-items per mechanism link, placed in the world; files are resolved against the URDF's folder
-and, with ``check_meshes=True``, read with trimesh.
+items per mechanism link, placed in the world; files are resolved inside the URDF's package or folder
+and the package paths (``package://``, see :class:`storm_core._visuals.MeshSearch`) and, with
+``check_meshes=True``, read with trimesh; a mesh that cannot be used is a warning, not an error.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from __future__ import annotations
 import importlib
 import io
 import os
-from pathlib import Path
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
@@ -43,8 +44,8 @@ from ._linkgraph import (
     rpy_matrix,
 )
 from ._validate import FloatArray
-from ._visuals import Visual
-from ._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
+from ._visuals import MeshSearch, check_mesh, mesh_scale, mesh_visual
+from ._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name, xml_payload
 
 Element = Any
 
@@ -136,8 +137,29 @@ def _named_joint_type(el: Element, at: str, names: set[str]) -> str:
     return str(jtype)
 
 
-def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> LinkGraph:
-    """The link graph of a URDF file (world poses at the reference, joints, loop closures, meshes)."""
+def _link_meshes(link: Element, at: str) -> list[tuple[str, str, FloatArray, FloatArray]]:
+    """``(where, filename, scale, pose in the link frame)`` of the mesh visuals of a ``<link>``."""
+    out = []
+    for v_i, vis in enumerate(link.findall("visual")):
+        vat = f"{at}: <visual> #{v_i + 1}"
+        origin = _origin(vis, vat)
+        mesh = vis.find("geometry/mesh")
+        if mesh is None:
+            continue
+        if not mesh.get("filename"):
+            raise ValueError(f"{vat}: <mesh>: missing attribute 'filename'")
+        out.append((vat, str(mesh.get("filename")), mesh_scale(mesh.get("scale"), f"{vat}: <mesh>"), origin))
+    return out
+
+
+def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True,
+               package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False,
+               require_meshes: bool = False) -> LinkGraph:
+    """The link graph of a URDF file (world poses at the reference, joints, loop closures, meshes).
+
+    Meshes are resolved as :class:`~storm_core._visuals.MeshSearch` says (``package_paths``,
+    ``allow_outside``) and read with trimesh when ``check_meshes``; one that cannot be used is a
+    :class:`~storm_core._visuals.MeshWarning` (an error when ``require_meshes``)."""
     data, fname = read_bytes(path, "URDF")
     root = parse_xml(data, fname)
     where = Where(fname)
@@ -145,6 +167,7 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
         raise ValueError(f"{where.at(root)}: the root element must be <robot>, got <{tag_name(root.tag)}>")
     links: dict[str, Element] = {}
     link_at: dict[str, str] = {}
+    link_meshes: dict[str, list[tuple[str, str, FloatArray, FloatArray]]] = {}
     joints: list[tuple[Element, str]] = []
     closures: list[tuple[Element, str]] = []
     platform: tuple[str, str] | None = None
@@ -162,15 +185,7 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
                 raise ValueError(f"{at}: link name {name!r} is used twice")
             links[name] = el
             link_at[name] = at
-            for v_i, vis in enumerate(el.findall("visual")):
-                vat = f"{at}: <visual> #{v_i + 1}"
-                _origin(vis, vat)
-                mesh = vis.find("geometry/mesh")
-                if mesh is not None:
-                    if not mesh.get("filename"):
-                        raise ValueError(f"{vat}: <mesh>: missing attribute 'filename'")
-                    if mesh.get("scale") is not None:
-                        _numbers(mesh, "scale", 3, f"{vat}: <mesh>")
+            link_meshes[name] = _link_meshes(el, at)
         elif el.tag == "joint":
             joints.append((el, at))
         elif el.tag == "transmission":
@@ -229,12 +244,12 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
     # numbers via yourdfpy (origins, axes, limits, visuals)
     yourdfpy = importlib.import_module("yourdfpy")
     try:
-        model = yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False,
+        model = yourdfpy.URDF.load(io.BytesIO(xml_payload(data)), build_scene_graph=False, load_meshes=False,
                                    build_collision_scene_graph=False, load_collision_meshes=False)
     except Exception as exc:  # yourdfpy raises whatever its parsing hits
-        raise ValueError(f"{fname}: yourdfpy cannot read the URDF ({type(exc).__name__}: {exc})") from None
+        raise ValueError(f"{fname}: yourdfpy cannot read the URDF ({type(exc).__name__}: {shown(str(exc))})"
+                         ) from None
     yjoints = {j.name: j for j in model.robot.joints}
-    ylinks = {ln.name: ln for ln in model.robot.links}
 
     pose: dict[str, FloatArray] = {base: np.eye(4)}
     tree: list[GraphJoint] = []
@@ -293,64 +308,26 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True) -> Li
                                          actuated=name in actuated))
 
     graph_links: dict[str, GraphLink] = {}
-    folder = Path(fname).resolve().parent
+    search = MeshSearch.for_file(fname, package_paths, allow_outside)
     for name in links:
-        visuals: list[Visual] = []
-        yl = ylinks[name]
-        for v_i, vis in enumerate(yl.visuals):
-            mesh = getattr(vis.geometry, "mesh", None) if vis.geometry is not None else None
-            if mesh is None or not mesh.filename:
-                continue
-            vpose = pose[name] @ (np.eye(4) if vis.origin is None else np.asarray(vis.origin, dtype=float))
-            scale = np.ones(3) if mesh.scale is None else np.broadcast_to(np.asarray(mesh.scale, float), (3,))
-            resolved = resolve_mesh(str(mesh.filename), folder)
-            at = f"{link_at[name]}: <visual> #{v_i + 1}"
-            if check_meshes:
-                check_mesh(resolved, at)
-            visuals.append(Visual(str(resolved), scale, vpose, name))
+        visuals = [mesh_visual(filename, scale, pose[name] @ origin, name, vat, search, check=check_meshes,
+                               require=require_meshes)
+                   for vat, filename, scale, origin in link_meshes[name]]
         graph_links[name] = GraphLink(name, pose[name], link_at[name], visuals)
     return LinkGraph(fname, str(root.get("name", "")), base, graph_links, tree, graph_closures,
                      platform[0] if platform else None, platform[1] if platform else "")
 
 
-def resolve_mesh(filename: str, folder: Path) -> Path:
-    """A mesh file name of a URDF/SDF as a path: ``file://`` stripped, relative names against ``folder``,
-    ``package://pkg/rest`` and ``model://pkg/rest`` looked up as ``folder/rest`` then ``folder/pkg/rest``."""
-    for scheme in ("package://", "model://"):
-        if filename.startswith(scheme):
-            pkg, _, rest = filename[len(scheme):].partition("/")
-            for cand in (folder / rest, folder / pkg / rest, folder.parent / pkg / rest):
-                if cand.is_file():
-                    return cand
-            return folder / rest
-    if filename.startswith("file://"):
-        filename = filename[len("file://"):]
-    p = Path(filename)
-    return p if p.is_absolute() else folder / p
-
-
-def check_mesh(path: Path, at: str) -> None:
-    """Read a mesh with trimesh; a missing or unreadable file is a ``ValueError`` naming the element."""
-    if not path.is_file():
-        raise ValueError(f"{at}: mesh file {str(path)!r} not found")
-    trimesh = importlib.import_module("trimesh")
-    try:
-        mesh = trimesh.load(str(path), force="mesh")
-    except Exception as exc:  # trimesh raises many kinds on a bad file
-        raise ValueError(f"{at}: mesh file {str(path)!r} cannot be read ({type(exc).__name__}: {exc})"
-                         ) from None
-    if len(getattr(mesh, "vertices", ())) == 0:
-        raise ValueError(f"{at}: mesh file {str(path)!r} has no vertices")
-
-
-def load_urdf(path: str | os.PathLike[str], *, tip: str | None = None,
-              check_meshes: bool = True) -> ImportedModel:
+def load_urdf(path: str | os.PathLike[str], *, tip: str | None = None, check_meshes: bool = True,
+              package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False,
+              require_meshes: bool = False) -> ImportedModel:
     """Import a URDF file: the mechanism, its link visuals and the file-link -> mechanism-link map.
 
     A chain becomes :meth:`Mechanism.serial`; ``tip`` picks the chain from the root to that link of a
     tree; declared loop closures give a loop or a parallel mechanism (see :mod:`storm_core._linkgraph`).
     """
-    return build_mechanism(urdf_graph(path, check_meshes=check_meshes), tip=tip)
+    return build_mechanism(urdf_graph(path, check_meshes=check_meshes, package_paths=package_paths,
+                                      allow_outside=allow_outside, require_meshes=require_meshes), tip=tip)
 
 
-__all__ = ["CLOSURE_TYPES", "URDF_TYPES", "check_mesh", "load_urdf", "resolve_mesh", "urdf_graph"]
+__all__ = ["CLOSURE_TYPES", "URDF_TYPES", "check_mesh", "load_urdf", "urdf_graph"]

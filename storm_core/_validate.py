@@ -54,3 +54,17 @@ def check_pitch(pitch: float, name: str = "pitch") -> float:
     if math.isnan(value):
         raise ValueError(f"{name}: is NaN")
     return value
+
+
+#: Longest echo of a value in a message (:func:`shown`), in characters.
+ECHO_CHARS = 60
+
+
+def shown(value: object, limit: int = ECHO_CHARS) -> str:
+    """``repr`` of a string (``str`` of anything else) for a message, cut to ``limit`` characters with an
+    ellipsis and the full length (a 6 MB attribute is not echoed whole into a one-line error)."""
+    text = value if isinstance(value, str) else str(value)
+    if len(text) <= limit:
+        return repr(text) if isinstance(value, str) else text
+    head = text[:limit] + "..."
+    return (repr(head) if isinstance(value, str) else head) + f" ({len(text)} characters)"

@@ -24,8 +24,8 @@ from __future__ import annotations
 import importlib
 import os
 import stat
-from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -33,8 +33,8 @@ import numpy as np
 
 from ._joint import FREEDOMS, KINDS, Joint
 from ._mechanism import TOPOLOGIES, Cable, Leg, Mechanism, SubLoop
-from ._validate import FloatArray
-from ._visuals import LinkVisuals, Visual
+from ._validate import FloatArray, shown
+from ._visuals import LinkVisuals, MeshSearch, Visual, resolve_visuals
 
 #: The format version this module writes and reads.
 FORMAT_VERSION = "1"
@@ -387,6 +387,19 @@ def _no_unknown(el: Element, allowed: set[str], at: str) -> None:
         raise ValueError(f"{at}: unknown attribute {shown(unknown[0])}")
 
 
+def _check_loop_size(loop_size: int, topology: str, legs: Sequence[Leg], at: str) -> None:
+    """``loop_size``: the number of joints of a "loop" (J1..Jn over its two legs); absent otherwise."""
+    n = sum(len(leg.joints) for leg in legs)
+    if topology == "loop":
+        if loop_size != n:
+            counts = " + ".join(str(len(leg.joints)) for leg in legs)
+            raise ValueError(f"{at}: loop_size: must be the loop's number of joints, {n} (legs: {counts}), "
+                             f"got {loop_size}")
+    elif loop_size != 0:
+        raise ValueError(f"{at}: loop_size: only a topology=\"loop\" mechanism has one, got {loop_size} "
+                         f"for topology {topology!r}")
+
+
 @dataclass(frozen=True)
 class MechanismDocument:
     """A mechanism file's content: the ``mechanism``, its ``description`` and ``source`` texts, and
@@ -474,10 +487,14 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
             pose = np.eye(4)
             if pose3 is not None:
                 pose[:3] = pose3
-            visuals.setdefault(link_name, []).append(
-                Visual(mesh, np.ones(3) if scale is None else scale, pose, child.get("source_link", "")))
+            try:
+                vis = Visual(mesh, np.ones(3) if scale is None else scale, pose, child.get("source_link", ""))
+            except ValueError as exc:
+                raise ValueError(f"{vat}: {str(exc).partition(': ')[2]}") from None
+            visuals.setdefault(link_name, []).append(vis)
     if not legs:
         raise ValueError(f"{at}: a mechanism needs at least one <leg>")
+    _check_loop_size(loop_size, topology, legs, at)
     mech_name = root.get("name", "")
     try:
         mech = Mechanism(tuple(legs), topology, carried, tuple(cables), mech_name, tuple(order), loop_size)
@@ -495,20 +512,6 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
 #: Largest model file read, in bytes (64 MiB); a bigger file is refused with one line (the models of
 #: the field are well below a megabyte; a mesh is read by trimesh or MuJoCo, not through this cap).
 MAX_FILE_BYTES = 64 * 2**20
-#: Longest echo of a value from a file in a message (:func:`shown`), in characters.
-ECHO_CHARS = 60
-
-
-def shown(value: object, limit: int = ECHO_CHARS) -> str:
-    """``repr(value)`` for a message, cut to about ``limit`` characters with an ellipsis and the length
-    (a 6 MB attribute is not echoed whole into a one-line error)."""
-    text = value if isinstance(value, str) else str(value)
-    if len(text) <= limit:
-        return repr(text) if isinstance(value, str) else text
-    head = text[:limit]
-    return (repr(head + "...") if isinstance(value, str) else head + "...") + f" ({len(text)} characters)"
-
-
 def xml_payload(data: bytes) -> bytes:
     """The bytes of an XML document as parsed here: trailing NUL bytes dropped (C writers leave one; MuJoCo
     and yourdfpy read such files)."""
@@ -596,10 +599,17 @@ def load_mechanism_xml(path: PathLike) -> Mechanism:
     return read_mechanism_document(path).mechanism
 
 
-def read_mechanism_document(path: PathLike) -> MechanismDocument:
-    """Read a mechanism XML file with its description, source and visuals."""
+def read_mechanism_document(path: PathLike, *, package_paths: Iterable[PathLike] = (),
+                            allow_outside: bool = False) -> MechanismDocument:
+    """Read a mechanism XML file with its description, source and visuals (their meshes resolved as
+    :class:`~storm_core._visuals.MeshSearch` says; one that may not be read keeps a ``problem`` and is a
+    :class:`~storm_core._visuals.MeshWarning`)."""
     data, name = read_bytes(path, "mechanism XML")
-    return _parse_root(parse_xml(data, name), name)
+    doc = _parse_root(parse_xml(data, name), name)
+    if not doc.visuals:
+        return doc
+    search = MeshSearch.for_file(name, package_paths, allow_outside)
+    return replace(doc, visuals=resolve_visuals(doc.visuals, search, name))
 
 
 # ---- the registered models as files -------------------------------------------------------

@@ -51,6 +51,7 @@ import numpy.typing as npt
 
 from storm_core import Joint, LinkVisuals, Mechanism, SubLoop
 from storm_core._dynamics import Dynamics
+from storm_core._visuals import require_usable
 from storm_sim._readouts import joint_screws
 
 FloatArray = npt.NDArray[np.float64]
@@ -1221,6 +1222,7 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
         raise ValueError(f"actuator: must be 'position' or 'motor', got {actuator!r}")
     if not (math.isfinite(timestep) and timestep > 0):
         raise ValueError(f"timestep: must be a positive number of seconds, got {timestep!r}")
+    require_usable(visuals)  # a mesh that was not found, not readable or refused (storm_core._visuals)
     if q is None:
         q0 = np.zeros(mechanism.nq)
     else:

@@ -49,6 +49,8 @@ slower twists are compliance, not motion, and are measured against ``u_min``):
 A hybrid also gets (a) for the end effector ("ee-free"); a cable chain the cable checks of
 :func:`storm_sim._cable_sim.cable_checks`. A :class:`Validation` holds the checks;
 :meth:`Validation.report` prints them, :meth:`Validation.to_dict` gives the figures (JSON-ready),
+:attr:`Validation.verdict` says "agrees", "DISAGREES" (a check failed) or "INCONCLUSIVE" (the run was too
+short to judge some checks: no full window, no probed state; ``storm validate`` exits 3),
 :func:`summary_table` one row per model. A wrong prediction (:meth:`Prediction.dropping`,
 :meth:`Prediction.adding`) is caught by (a)-(c).
 """
@@ -56,9 +58,11 @@ A hybrid also gets (a) for the end effector ("ee-free"); a cable chain the cable
 from __future__ import annotations
 
 import math
+import os
 import time
 import weakref
-from dataclasses import dataclass, field
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -326,7 +330,9 @@ def predict(observation: Observation) -> Prediction:
 class Check:
     """One comparison of the prediction with the simulation: ``name``, ``passed``, the ``predicted`` and
     ``observed`` statements, the figure compared (``value``) with its ``threshold`` (``value <=
-    threshold`` passes unless ``detail`` says otherwise), and the supporting ``figures``."""
+    threshold`` passes unless ``detail`` says otherwise), the supporting ``figures``, and ``decided``:
+    ``False`` when the run gave nothing to judge (too short: no full window, no probed state), in which
+    case ``passed`` is ``False`` too and the validation is inconclusive, not a disagreement."""
 
     name: str
     passed: bool
@@ -336,9 +342,10 @@ class Check:
     threshold: float
     detail: str
     figures: dict[str, Any] = field(default_factory=dict)
+    decided: bool = True
 
     def line(self) -> str:
-        mark = "ok  " if self.passed else "FAIL"
+        mark = ("ok  " if self.passed else "FAIL") if self.decided else "n/a "
         return (f"  [{mark}] {self.name:<8} predicted {self.predicted}; observed {self.observed} "
                 f"({self.detail})")
 
@@ -564,7 +571,28 @@ def compare(prediction: Prediction, observation: Observation, thresholds: Thresh
     fin = finite_check(observation, thr)
     if fin is not None:
         checks.append(fin)
-    return tuple(checks)
+    return tuple(_undecided(c, observation) for c in checks)
+
+
+#: Checks that judge the simulated motion (undecided on a run too short to show any).
+MOTION_CHECKS = ("freedoms", "span", "work", "ee-free", "finite")
+
+
+def _undecided(check: Check, obs: Observation) -> Check:
+    """``check`` marked undecided when the run gave it nothing to judge: no full window (the run is shorter
+    than the excitation's ``window``) for the motion checks, no probed state or only near-singular ones
+    for the span."""
+    ex = obs.excitation
+    reason = ""
+    if check.name in MOTION_CHECKS and (ex.seconds < ex.window or obs.samples.q.shape[0] == 0):
+        reason = f"run of {ex.seconds:g} s shorter than one window of {ex.window:g} s"
+    elif check.name == "span" and not check.passed and math.isinf(check.value):
+        probed = obs.probes.responses.shape[0]
+        reason = (f"no state was probed: runs shorter than {ex.probe_every:g} s" if probed == 0
+                  else "every probed state near a singularity")
+    if not reason:
+        return check
+    return replace(check, passed=False, decided=False, detail=f"inconclusive: {reason}")
 
 
 # ---- one validation ---------------------------------------------------------------------------
@@ -584,6 +612,14 @@ class Validation:
         """Every check agrees."""
         return all(c.passed for c in self.checks)
 
+    @property
+    def verdict(self) -> str:
+        """"agrees" (every check passes), "DISAGREES" (a decided check fails) or "INCONCLUSIVE" (the decided
+        checks pass, but the run was too short for some: :attr:`Check.decided`)."""
+        if any(c.decided and not c.passed for c in self.checks):
+            return "DISAGREES"
+        return "agrees" if self.passed else "INCONCLUSIVE"
+
     def check(self, name: str) -> Check:
         """The check called ``name``."""
         for c in self.checks:
@@ -596,7 +632,7 @@ class Validation:
         obs = self.observation
         ex = obs.excitation
         steps = obs.runs.steps * len(ex.seeds)
-        head = (f"{self.name}: {'agrees' if self.passed else 'DISAGREES'} — {len(ex.seeds)} seed(s) x "
+        head = (f"{self.name}: {self.verdict} — {len(ex.seeds)} seed(s) x "
                 f"{ex.seconds:g} s ({steps} steps), {obs.samples.q.shape[0]} windows, "
                 f"L = {obs.scale.length:.3g} m")
         return "\n".join([head, *(c.line() for c in self.checks)])
@@ -604,14 +640,15 @@ class Validation:
     def to_dict(self) -> dict[str, Any]:
         """The figures as plain data (JSON-ready)."""
         ex = self.observation.excitation
-        return {"name": self.name, "passed": self.passed,
+        return {"name": self.name, "passed": self.passed, "verdict": self.verdict,
                 "excitation": {"seconds": ex.seconds, "seeds": list(ex.seeds),
                                "acceleration": ex.acceleration, "window": ex.window, "every": ex.every,
                                "gravity": ex.gravity},
                 "length_scale": self.observation.scale.length,
                 "checks": [{"name": c.name, "passed": c.passed, "predicted": c.predicted,
                             "observed": c.observed, "value": c.value, "threshold": c.threshold,
-                            "detail": c.detail, "figures": c.figures} for c in self.checks],
+                            "detail": c.detail, "figures": c.figures, "decided": c.decided}
+                           for c in self.checks],
                 "seconds": dict(self.seconds)}
 
 
@@ -629,11 +666,12 @@ def summary_table(results: list[Validation] | tuple[Validation, ...]) -> str:
         obs = max(dims, key=lambda k: dims[k]) if dims else "-"
         fin = f"{c['finite'].value:8.3g}" if "finite" in c else f"{'-':>8}"
         others = [x for x in r.checks if x.name not in ("freedoms", "span", "work", "closure", "finite")]
-        other = ",".join(f"{x.name}:{'ok' if x.passed else 'FAIL'}" for x in others) or "-"
+        other = ",".join(f"{x.name}:{('ok' if x.passed else 'FAIL') if x.decided else 'n/a'}"
+                         for x in others) or "-"
         rho_d, rho_d1 = span.get("rho_d", math.nan), span.get("rho_d1", math.nan)
         lines.append(f"{r.name:<20} {dof:>4} {obs:>4} {c['freedoms'].value:9.2e} {rho_d:9.3f} {rho_d1:8.1e} "
                      f"{c['work'].value:8.1e} {c['closure'].value:7.1e} {fin}  {other:<20} "
-                     f"{'agrees' if r.passed else 'DISAGREES'}")
+                     f"{r.verdict}")
     return "\n".join(lines)
 
 
@@ -659,10 +697,12 @@ def validate(target: Mechanism | SimMechanism, excitation: Excitation | None = N
     return Validation(name or sim.mechanism.name or "mechanism", checks, obs, pred, seconds)
 
 
-def open_target(target: str) -> Mechanism | SimMechanism:
+def open_target(target: str, *, package_paths: Iterable[str | os.PathLike[str]] = (),
+                allow_outside: bool = False) -> Mechanism | SimMechanism:
     """What ``storm validate NAME|FILE`` validates: a registered model or a file's mechanism
-    (:func:`storm_core.open_mechanism`); a URDF is simulated with its own link masses, inertias and joint
-    damping (:func:`storm_core._dynamics.urdf_dynamics`, through :func:`storm_sim.build_sim`)."""
+    (:func:`storm_core.open_mechanism`; ``package_paths`` and ``allow_outside`` say where its meshes may be
+    read); a URDF is simulated with its own link masses, inertias and joint damping
+    (:func:`storm_core._dynamics.urdf_dynamics`, through :func:`storm_sim.build_sim`)."""
     from pathlib import Path
 
     from storm_core import load_urdf, open_mechanism
@@ -670,9 +710,10 @@ def open_target(target: str) -> Mechanism | SimMechanism:
     from storm_core._files import file_kind, registered_names
 
     if target not in registered_names() and Path(target).is_file() and file_kind(target) == "urdf":
-        imported = load_urdf(target, check_meshes=False)
+        imported = load_urdf(target, check_meshes=False, package_paths=package_paths,
+                             allow_outside=allow_outside)
         return build_sim(imported.mechanism, dynamics=urdf_dynamics(target, imported.links))
-    return open_mechanism(target)
+    return open_mechanism(target, package_paths=package_paths, allow_outside=allow_outside)
 
 
 def _mechanism(target: object) -> Mechanism:
@@ -682,6 +723,7 @@ def _mechanism(target: object) -> Mechanism:
     return target
 
 
-__all__ = ["Check", "FINITE_RATIO", "FREEDOM_TOL", "GAP_TOL", "NEAR_SINGULAR", "Observation", "Prediction",
+__all__ = ["Check", "FINITE_RATIO", "FREEDOM_TOL", "GAP_TOL", "MOTION_CHECKS", "NEAR_SINGULAR", "Observation",
+           "Prediction",
            "SPAN_TOL", "Thresholds", "Validation", "WORK_TOL", "compare", "full_cycle", "mobility_kind",
            "observe", "open_target", "predict", "summary_table", "validate"]

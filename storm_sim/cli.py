@@ -15,11 +15,17 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from storm_sim import __version__
 
+if TYPE_CHECKING:
+    from storm_core import Mechanism
+
 PROG = "storm"
 EXIT_USAGE = 2
+#: ``storm validate``: the run was too short to decide (no full window, no probed state).
+EXIT_INCONCLUSIVE = 3
 
 Run = Callable[[argparse.Namespace], int]
 Configure = Callable[[argparse.ArgumentParser], None]
@@ -72,9 +78,28 @@ def _list(args: argparse.Namespace) -> int:
     return 0
 
 
+def _mesh_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--package-path DIR`` (repeatable) and ``--allow-outside-paths``: where mesh files may be read."""
+    parser.add_argument("--package-path", metavar="DIR", action="append", default=[], dest="package_paths",
+                        help="a folder holding ROS packages / Gazebo models for package:// and model:// "
+                             "mesh URIs (repeatable; searched before ROS_PACKAGE_PATH and GAZEBO_MODEL_PATH)")
+    parser.add_argument("--allow-outside-paths", action="store_true",
+                        help="read mesh files wherever the model file points (default: only inside the "
+                             "model's package or folder and the package paths)")
+
+
+def _open(args: argparse.Namespace) -> Mechanism:
+    """The mechanism of ``args.model`` with the mesh options of :func:`_mesh_arguments`."""
+    from storm_core import open_mechanism
+
+    return open_mechanism(args.model, package_paths=args.package_paths,
+                          allow_outside=args.allow_outside_paths)
+
+
 def _configure_analyze(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("model", metavar="NAME|FILE",
                         help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
+    _mesh_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the whole analysis as JSON, not text")
     parser.add_argument("--csv", metavar="FILE", help="also write one CSV row per screw to FILE")
     parser.add_argument("--method", choices=("svd", "cofactor", "exact"), default="svd",
@@ -88,12 +113,12 @@ def _configure_analyze(parser: argparse.ArgumentParser) -> None:
             configure=_configure_analyze)
 def _analyze(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast.
-    from storm_core import analysis_json, analyze, open_mechanism, write_csv
+    from storm_core import analysis_json, analyze, write_csv
     from storm_core._files import registered_space
 
     if args.csv:
         _output(args.csv, None, "--csv")
-    mechanism = open_mechanism(args.model)
+    mechanism = _open(args)
     space = args.space or registered_space(args.model) or "spatial"
     analysis = analyze(mechanism, method=args.method, space=space)  # type: ignore[arg-type]  # argparse choices
     if args.csv:
@@ -182,6 +207,7 @@ def _model_arguments(parser: argparse.ArgumentParser, suffix: str, size: str) ->
     parser.add_argument("--camera", metavar="CAM", default=None,
                         help="AZ,EL[,DIST] (degrees, degrees, multiples of the model size) or a camera name "
                              "of the MuJoCo model (default: a view framing the model)")
+    _mesh_arguments(parser)
     parser.add_argument("--size", metavar="WxH", default=size,
                         help=f"image size in pixels, {SIZE_RANGE[0]} to {SIZE_RANGE[1]} a side "
                              f"(default {size})")
@@ -198,12 +224,11 @@ def _render(args: argparse.Namespace) -> int:
     size = _size(args.size)
     out = _output(args.output, ".png")
     # Lazy: keep `storm --help` fast.
-    from storm_core import open_mechanism
     from storm_core._files import registered_space
     from storm_sim._scenes import parse_camera
 
     camera = parse_camera(args.camera)
-    mechanism = open_mechanism(args.model)
+    mechanism = _open(args)
     from storm_sim._mjcf import build_sim
     from storm_sim._scenes import render_mechanism
 
@@ -235,16 +260,17 @@ def _video(args: argparse.Namespace) -> int:
         raise ValueError(f"size: width and height must be even for H.264 video, got {args.size!r}")
     _in_range(args.seconds, "seconds", 0.0, VIDEO_SECONDS, low_open=True)
     _in_range(args.fps, "fps", *VIDEO_FPS)
+    if not 0 <= args.seed < 2**32:
+        raise ValueError(f"seed: must be in 0..{2**32 - 1}, got {args.seed}")
     if args.seconds * args.fps > VIDEO_FRAMES:
         raise ValueError(f"seconds x fps: at most {VIDEO_FRAMES} frames, got {args.seconds:g} s x "
                          f"{args.fps:g} fps = {math.ceil(args.seconds * args.fps)}")
     out = _output(args.output, ".mp4")
-    from storm_core import open_mechanism
     from storm_core._files import registered_space
     from storm_sim._scenes import parse_camera
 
     camera = parse_camera(args.camera)
-    mechanism = open_mechanism(args.model)
+    mechanism = _open(args)
     from storm_sim._mjcf import build_sim
     from storm_sim._scenes import simulate_video
 
@@ -280,6 +306,7 @@ def _configure_validate(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("model", metavar="NAME|FILE", nargs="?",
                         help="a registered model (see `storm list`) or a mechanism XML, URDF or SDF file")
     parser.add_argument("--all", action="store_true", help="validate every registered model")
+    _mesh_arguments(parser)
     parser.add_argument("--seconds", type=float, default=2.0, metavar="S",
                         help=f"simulated seconds per seed, up to {VALIDATE_SECONDS:g} (default: 2)")
     parser.add_argument("--seeds", type=int, default=2, metavar="K",
@@ -288,8 +315,9 @@ def _configure_validate(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", metavar="FILE", help="also write every check's figures to FILE as JSON")
 
 
-@subcommand("validate", help="check the screw analysis against MuJoCo: freedoms, span, work, closure, cables",
-            configure=_configure_validate)
+@subcommand("validate", help="check the screw analysis against MuJoCo: freedoms, span, work, closure, cables "
+                             "(exit status 0 agrees, 1 disagrees, 2 bad input, 3 inconclusive: the run was "
+                             "too short to decide, give more --seconds)", configure=_configure_validate)
 def _validate(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast (MuJoCo is imported here).
     import json
@@ -312,19 +340,22 @@ def _validate(args: argparse.Namespace) -> int:
     excitation = Excitation(seconds=args.seconds, seeds=tuple(range(args.seeds)))
     results = []
     for target in targets:
-        result = validate(open_target(target), excitation, name=str(target))
+        sim = open_target(target, package_paths=args.package_paths, allow_outside=args.allow_outside_paths)
+        result = validate(sim, excitation, name=str(target))
         print(result.report(), flush=True)
         results.append(result)
+    failed = [r.name for r in results if r.verdict == "DISAGREES"]
+    unsure = [r.name for r in results if r.verdict == "INCONCLUSIVE"]
     if len(results) > 1:
-        failed = [r.name for r in results if not r.passed]
         print("\n" + summary_table(results))
-        print(f"{len(results) - len(failed)}/{len(results)} models agree"
-              + (f"; disagree: {', '.join(failed)}" if failed else ""))
+        print(f"{len(results) - len(failed) - len(unsure)}/{len(results)} models agree"
+              + (f"; disagree: {', '.join(failed)}" if failed else "")
+              + (f"; inconclusive: {', '.join(unsure)}" if unsure else ""))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as handle:
             json.dump([r.to_dict() for r in results], handle, indent=2, default=float)
             handle.write("\n")
-    return 0 if all(r.passed for r in results) else 1
+    return 1 if failed else EXIT_INCONCLUSIVE if unsure else 0
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -8,10 +8,15 @@ import sys
 from pathlib import Path
 
 
-def storm(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    """``python -m storm_sim.cli ARGS`` with this interpreter, output captured."""
+def storm(*args: str, cwd: Path | None = None,
+          env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    """``python -m storm_sim.cli ARGS`` with this interpreter, output captured (``env``: variables set on
+    top of this process's environment)."""
+    import os
+
+    environ = None if env is None else {**os.environ, **env}
     return subprocess.run([sys.executable, "-m", "storm_sim.cli", *args], capture_output=True, text=True,
-                          timeout=300, check=False, cwd=cwd)
+                          timeout=300, check=False, cwd=cwd, env=environ)
 
 
 def assert_one_line_error(result: subprocess.CompletedProcess[str], *needles: str) -> None:

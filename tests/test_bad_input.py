@@ -249,6 +249,8 @@ SDF_TWO_LINKS = ('<?xml version="1.0"?>\n{doctype}<sdf version="1.7"><model name
                  '<joint name="j" type="revolute"><parent>a</parent><child>b</child>'
                  '<axis><xyz>0 0 1</xyz></axis></joint>\n</model></sdf>\n')
 FOUR_BAR = (Path(__file__).resolve().parents[1] / "assets" / "mechanisms" / "four-bar.xml")
+SERIAL_XML = ('<mechanism version="1" topology="serial"{extra}><leg name="arm">'
+              '<joint type="R" name="j1" point="0 0 0" axis="0 0 1"/></leg></mechanism>\n')
 
 
 def _write(folder: Path, name: str, text: str | bytes) -> str:
@@ -302,6 +304,15 @@ FILE_CASES: list[tuple[str, Callable[[Path], list[str]], tuple[str, ...]]] = [
      ("int.sdf:2:", "<!DOCTYPE>")),
     ("mechanism xml with a doctype", _doctype_xml, ("dt.xml:1:", "<!DOCTYPE>")),
     ("/dev/zero", lambda f: ["analyze", "/dev/zero"], ("/dev/zero", "not a regular file")),
+    ("loop_size wrong", lambda f: ["render", _write(f, "ls.xml", FOUR_BAR.read_text(encoding="utf-8").replace(
+        'loop_size="4"', 'loop_size="5"')), "-o", str(f / "ls.png")],
+     ("ls.xml:2: <mechanism> 'four-bar': loop_size: must be the loop's number of joints, 4", "got 5")),
+    ("loop_size on a serial chain",
+     lambda f: ["analyze", _write(f, "ser.xml", SERIAL_XML.format(extra=' loop_size="3"'))],
+     ("ser.xml:1: <mechanism>", "loop_size: only a topology=\"loop\" mechanism has one")),
+    ("visual pose not rigid", lambda f: ["analyze", _write(f, "vis.xml", SERIAL_XML.format(extra="").replace(
+        "</mechanism>", '<visual link="link1" mesh="m.stl" pose="2 0 0 0; 0 1 0 0; 0 0 1 0"/></mechanism>'))],
+     ("vis.xml:1: <visual> #1: pose: not a rigid transform",)),
     ("fifo", _fifo, ("pipe.urdf", "not a regular file")),
     ("over the size cap", _sparse, ("huge.xml", "larger than 64 MiB")),
     ("a folder", lambda f: ["analyze", str(f)], ("is a folder",)),
@@ -323,6 +334,8 @@ FILE_CASES: list[tuple[str, Callable[[Path], list[str]], tuple[str, ...]]] = [
      ("--json", "is a folder")),
     ("video --fps 1e9", lambda f: ["video", "four-bar", "-o", str(f / "v.mp4"), "--fps", "1e9"],
      ("fps", "must be in [1, 120]")),
+    ("video --seed -1", lambda f: ["video", "four-bar", "-o", str(f / "v.mp4"), "--seed", "-1"],
+     ("seed", "must be in 0..4294967295")),
     ("video --seconds 1e9", lambda f: ["video", "four-bar", "-o", str(f / "v.mp4"), "--seconds", "1e9"],
      ("seconds", "must be in (0, 600]")),
     ("video too many frames", lambda f: ["video", "four-bar", "-o", str(f / "v.mp4"), "--seconds", "600",
@@ -388,3 +401,18 @@ def test_csv_text_cells_cannot_run_as_spreadsheet_formulas(tmp_path: Path) -> No
             assert not row[column].startswith(("=", "+", "-", "@", "\t", "\r")), row
     negative = [r[c] for r in rows for c in sc.CSV_COLUMNS[4:16] if r[c].startswith("-")]
     assert negative and all(isinstance(float(x), float) for x in negative)  # still plain numbers
+
+
+def test_validate_reports_a_run_too_short_to_decide_as_inconclusive_exit_3(tmp_path: Path) -> None:
+    out = tmp_path / "v.json"
+    result = storm("validate", "four-bar", "--seconds", "1e-9", "--seeds", "1", "--json", str(out))
+    assert result.returncode == 3, (result.stdout, result.stderr)
+    assert result.stdout.startswith("four-bar: INCONCLUSIVE"), result.stdout
+    assert "DISAGREES" not in result.stdout and "[FAIL]" not in result.stdout, result.stdout
+    assert "[n/a ] span" in result.stdout and "inconclusive: " in result.stdout
+    import json
+
+    (data,) = json.loads(out.read_text(encoding="utf-8"))
+    assert data["verdict"] == "INCONCLUSIVE" and data["passed"] is False
+    assert {c["name"] for c in data["checks"] if not c["decided"]} >= {"span", "freedoms"}
+    assert "3 inconclusive" in storm("validate", "--help").stdout
