@@ -44,6 +44,8 @@ from ._validate import FloatArray, as_float_array, shown
 
 #: Environment variables holding package / model search paths (``os.pathsep``-separated).
 PACKAGE_ENV: tuple[str, ...] = ("ROS_PACKAGE_PATH", "GAZEBO_MODEL_PATH")
+#: Longest echo of a file path in a message (paths are kept whole up to this length).
+PATH_CHARS = 240
 #: Files that mark a folder as a ROS package or a Gazebo model.
 MARKERS: tuple[str, ...] = ("package.xml", "model.config")
 #: How many folders above a model file are looked at for its package or model.
@@ -244,7 +246,7 @@ class MeshSearch:
             elif found is not None:
                 candidate = found
             else:
-                raise MeshError(f"{shown(uri)}: package {shown(name)} not found (looked in the file's "
+                raise MeshError(f"{shown(uri)}: {scheme} {shown(name)} not found (looked in the file's "
                                 f"folders, the package paths given and {' / '.join(PACKAGE_ENV)})")
         elif sep and scheme == "file":
             candidate = self.folder / rest  # an absolute path stays absolute
@@ -255,9 +257,9 @@ class MeshSearch:
             candidate = self.folder / text
         real = _real(candidate)
         if not self.allow_outside and not any(_inside(real, r) for r in allowed):
-            raise MeshError(f"{shown(uri)}: refused, {str(real)!r} is outside the model's folder "
-                            f"{str(self.root)!r} and the package paths (allow_outside=True or "
-                            "--allow-outside-paths reads it)")
+            raise MeshError(f"{shown(uri)}: refused, {shown(str(real), PATH_CHARS)} is outside the model's "
+                            f"folder {shown(str(self.root), PATH_CHARS)} and the package paths "
+                            "(allow_outside=True or --allow-outside-paths reads it)")
         return real
 
 
@@ -265,15 +267,15 @@ def check_mesh(path: Path, at: str) -> None:
     """Read a mesh with trimesh; a missing or unreadable file is a ``ValueError`` naming the element (the
     same message for both)."""
     if not (path.is_file() and os.access(path, os.R_OK)):
-        raise ValueError(f"{at}: mesh file {shown(str(path))} not found or not readable")
+        raise ValueError(f"{at}: mesh file {shown(str(path), PATH_CHARS)} not found or not readable")
     trimesh = importlib.import_module("trimesh")
     try:
         mesh = trimesh.load(str(path), force="mesh")
     except Exception as exc:  # trimesh raises many kinds on a bad file
-        raise ValueError(f"{at}: mesh file {shown(str(path))} cannot be read as a mesh "
+        raise ValueError(f"{at}: mesh file {shown(str(path), PATH_CHARS)} cannot be read as a mesh "
                          f"({type(exc).__name__}: {shown(str(exc))})") from None
     if len(getattr(mesh, "vertices", ())) == 0:
-        raise ValueError(f"{at}: mesh file {shown(str(path))} has no vertices")
+        raise ValueError(f"{at}: mesh file {shown(str(path), PATH_CHARS)} has no vertices")
 
 
 def mesh_scale(text: str | None, at: str) -> FloatArray:
@@ -325,5 +327,5 @@ def resolve_visuals(visuals: Mapping[str, Sequence[Visual]], search: MeshSearch,
 
 
 __all__ = ["CRAWL_DEPTH", "CRAWL_FOLDERS", "LinkVisuals", "MARKERS", "MeshError", "MeshSearch",
-           "MeshWarning", "PACKAGE_ENV", "PACKAGE_LEVELS", "Visual", "check_mesh", "mesh_scale",
-           "mesh_visual", "require_usable", "resolve_visuals", "search_paths"]
+           "MeshWarning", "PACKAGE_ENV", "PACKAGE_LEVELS", "PATH_CHARS", "Visual", "check_mesh",
+           "mesh_scale", "mesh_visual", "require_usable", "resolve_visuals", "search_paths"]

@@ -304,14 +304,22 @@ def test_urdf_closure_must_end_on_the_platform(tmp_path: Path) -> None:
 
 
 def test_missing_and_unreadable_mesh(tmp_path: Path) -> None:
+    """A mesh that cannot be used is a warning (the analysis does not need it) and the visual's problem;
+    an error with require_meshes=True."""
+    from storm_core._visuals import MeshWarning
+
     shutil.copy(DATA / "chain_3link_mesh.urdf", tmp_path / "c.urdf")
-    with pytest.raises(ValueError, match=r"<link> #3 'l2': <visual> #1: mesh file '.*box\.stl' not found"):
-        load_urdf(tmp_path / "c.urdf")
+    missing = r"<link> #3 'l2': <visual> #1: mesh file '.*box\.stl' not found or not readable"
+    with pytest.raises(ValueError, match=missing):
+        load_urdf(tmp_path / "c.urdf", require_meshes=True)
+    with pytest.warns(MeshWarning, match=missing):
+        (vis,) = load_urdf(tmp_path / "c.urdf").visuals["link2"]
+    assert vis.mesh.endswith("box.stl") and "not found" in vis.problem
     assert load_urdf(tmp_path / "c.urdf", check_meshes=False).visuals["link2"][0].mesh.endswith("box.stl")
     (tmp_path / "meshes").mkdir()
     (tmp_path / "meshes" / "box.stl").write_bytes(b"solid nothing here\nendsolid\n")
     with pytest.raises(ValueError, match=r"<link> #3 'l2': <visual> #1: mesh file '.*box\.stl' "):
-        load_urdf(tmp_path / "c.urdf")
+        load_urdf(tmp_path / "c.urdf", require_meshes=True)
 
 
 SDF_HEAD = '<?xml version="1.0"?>\n<sdf version="1.7">\n<model name="m"><link name="a"/><link name="b"/>\n'

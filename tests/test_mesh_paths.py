@@ -108,9 +108,9 @@ def test_python_refuses_outside_meshes_and_reads_them_when_allowed(
 
 
 def test_missing_and_unreadable_meshes_give_the_same_message(tmp_path: Path) -> None:
-    (tmp_path / "folder.stl").mkdir()  # not a readable file
+    (tmp_path / "fold.stl").mkdir()  # not a readable file
     messages = []
-    for mesh in ("none.stl", "folder.stl"):
+    for mesh in ("gone.stl", "fold.stl"):
         with pytest.raises(ValueError) as info:
             load_urdf(_urdf(tmp_path / "r.urdf", mesh), require_meshes=True)
         messages.append(str(info.value).replace(mesh, "MESH"))
@@ -190,7 +190,8 @@ def test_model_uri_resolves_through_gazebo_model_path(workspace: Path, monkeypat
     arm = workspace / "elsewhere" / "arm.sdf"
     monkeypatch.delenv("GAZEBO_MODEL_PATH", raising=False)
     monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
-    with pytest.raises(ValueError, match=r"arm\.sdf:3: <link> #2 'b': <visual> #1 'v': mesh 'model://arm/"):
+    with pytest.raises(ValueError, match=r"arm\.sdf:4: <link> #2 'b': <visual> #1 'v': mesh 'model://arm/"
+                                         r"meshes/box\.stl': model 'arm' not found"):
         load_sdf(arm, require_meshes=True)
     monkeypatch.setenv("GAZEBO_MODEL_PATH", str(workspace / "models"))
     assert _only_mesh(load_sdf(arm, require_meshes=True)) == \

@@ -198,7 +198,9 @@ def test_visuals_description_and_source_round_trip(tmp_path: Path) -> None:
     assert_same_mechanism(doc.mechanism, mech)
     assert (doc.description, doc.source) == ("a <2R> arm & cables", "Fig. 9c")
     (v,) = doc.visuals["link1"]
-    assert v.mesh == "meshes/upper.stl" and v.source_link == "upper"
+    # the mesh resolved against the file's folder (storm_core._visuals.MeshSearch), inside it: no problem
+    assert Path(v.mesh) == (tmp_path / "meshes" / "upper.stl").resolve() and v.problem == ""
+    assert v.source_link == "upper"
     assert np.array_equal(v.scale, [0.5, 0.5, 2.0]) and np.array_equal(v.pose, pose)
 
 
