@@ -124,9 +124,12 @@ def _inside(path: Path, root: Path) -> bool:
 
 
 def _package_name(folder: Path) -> str | None:
-    """The ``<name>`` of ``folder/package.xml`` (``None`` when there is none)."""
+    """The ``<name>`` of ``folder/package.xml`` (``None`` when there is none or it is no regular file)."""
+    path = folder / "package.xml"
+    if not path.is_file():  # a FIFO would block the open
+        return None
     try:
-        with open(folder / "package.xml", "rb") as handle:
+        with open(path, "rb") as handle:
             head = handle.read(65536).decode("utf-8", "replace")
     except OSError:
         return None
