@@ -387,6 +387,8 @@ class _Gains:
     load: dict[str, float]
     ranges: dict[str, tuple[float, float]]
     t_max: float
+    #: per joint, a damping the servo must overcome (a file's, N m s/rad or N s/m)
+    resisted: dict[str, float] = field(default_factory=dict)
 
 
 def _scale(plan: _Plan) -> tuple[FloatArray, float]:
@@ -495,7 +497,7 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
             continue
         own = dynamics.inertias.get(body.name) if dynamics is not None else None
         if own is not None:  # the file's mass properties; the capsules then only show the links
-            t = own.inertia
+            t = _regular_inertia(own.inertia, own.mass, radius)
             _sub(el, "inertial", pos=_v(own.com - body.origin), mass=_f(own.mass),
                  fullinertia=_v([t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2]]))
         _sub(el, "geom", class_="joint", **hidden)
@@ -584,6 +586,17 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
             key.set("ctrl", _v(ctrl))
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="unicode") + "\n", kinds
+
+
+def _regular_inertia(tensor: FloatArray, mass: float, radius: float) -> FloatArray:
+    """A file's inertia tensor with its principal values raised, if need be, to at least a solid sphere's
+    of the link radius (``0.4 m r²``): MuJoCo refuses a moving body without inertia (a point mass). Adding
+    a multiple of the identity keeps the principal axes and the triangle inequality."""
+    t = 0.5 * (tensor + tensor.T)
+    floor = 0.4 * mass * radius**2
+    low = float(np.linalg.eigvalsh(t)[0])
+    out: FloatArray = t + max(floor - low, 0.0) * np.eye(3)
+    return out
 
 
 def _mesh_names(visuals: LinkVisuals) -> dict[tuple[str, str], str]:
@@ -1126,9 +1139,11 @@ def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequenc
 def _servo_gains(gains: _Gains, name: str, timestep: float) -> tuple[float, float, float]:
     """``kp``, critically damped ``kv`` and the force limit of the position servo of joint ``name``."""
     lo, hi = gains.ranges[name]
-    # stiff enough that the gravity load sags the servo by at most a twentieth of its range,
+    # stiff enough that the gravity load sags the servo by at most a twentieth of its range, and that a
+    # heavily damped joint (a file's damping) still follows at SERVO_HZ (the slow pole kp / damping),
     # soft enough to stay well inside the explicit stability limit of the time step
-    kp = max(gains.kp[name], 20.0 * gains.load[name] / max(hi - lo, 1e-9))
+    kp = max(gains.kp[name], 20.0 * gains.load[name] / max(hi - lo, 1e-9),
+             2 * math.pi * SERVO_HZ * gains.resisted.get(name, 0.0))
     kp = min(kp, gains.inertia[name] * (0.25 / timestep) ** 2)
     fmax = max(2.0 * kp * (hi - lo), 3.0 * gains.load[name])
     return kp, 2.0 * math.sqrt(kp * gains.inertia[name]), fmax
@@ -1250,6 +1265,7 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
     gains.ranges.update(_servo_ranges(plan, q0, _scale(plan)[1]))
     if dynamics is not None:
         gains.damping.update(_file_damping(plan, dynamics))
+        gains.resisted.update(_file_damping(plan, dynamics))
     xml, kinds = _build_xml(plan, q0, qpos, gains, actuator, timestep, visuals, mesh_dir, dynamics)
     model = mujoco.MjModel.from_xml_string(xml)
     joints: list[str] = [""] * mechanism.nq
