@@ -7,6 +7,7 @@ The format is told by the file's content (its root element: ``<mechanism>``, ``<
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from dataclasses import replace
 
 from ._files import file_kind
@@ -16,14 +17,16 @@ PathLike = str | os.PathLike[str]
 
 
 def load(path: PathLike, *, tip: str | None = None, base: str | None = None, model: str | None = None,
-         check_meshes: bool = False) -> ImportedModel:
+         check_meshes: bool = False, package_paths: Iterable[PathLike] = (),
+         allow_outside: bool = False) -> ImportedModel:
     """The :class:`ImportedModel` of a mechanism XML, URDF or SDF file.
 
     ``tip`` / ``base``: links of a tree (URDF, SDF) between which the serial chain is analysed (default:
     from the root link to the one leaf, when there is one leaf; otherwise ``tip`` is required and the
     error lists the candidates); ``model``: the model of an SDF file with several; ``check_meshes``:
-    read every mesh with trimesh (an analysis does not need them). An MJCF file is a ``ValueError``
-    pointing to :func:`storm_sim.load` (storm_core imports no MuJoCo).
+    read every mesh with trimesh (an analysis does not need them); ``package_paths`` / ``allow_outside``:
+    where mesh files may be looked for (see :func:`storm_core.read_mechanism`). An MJCF file is a
+    ``ValueError`` pointing to :func:`storm_sim.load` (storm_core imports no MuJoCo).
     """
     kind = file_kind(path)
     p = os.fspath(path)
@@ -38,7 +41,7 @@ def load(path: PathLike, *, tip: str | None = None, base: str | None = None, mod
                              "as written (no tree to pick a chain from)")
         from ._xml import read_mechanism_document
 
-        doc = read_mechanism_document(p)
+        doc = read_mechanism_document(p, package_paths=package_paths, allow_outside=allow_outside)
         mech = doc.mechanism
         kinds = {j.name: (j.kind, j.dof) for j in mech.joints}
         return ImportedModel(mech, doc.visuals, {n: n for n in mech.link_names}, source=p, format="xml",
@@ -48,11 +51,13 @@ def load(path: PathLike, *, tip: str | None = None, base: str | None = None, mod
     if kind == "urdf":
         from ._urdf import urdf_graph
 
-        graph = urdf_graph(p, check_meshes=check_meshes)
+        graph = urdf_graph(p, check_meshes=check_meshes, package_paths=package_paths,
+                           allow_outside=allow_outside)
     else:
         from ._sdf import sdf_graph
 
-        graph = sdf_graph(p, model=model, check_meshes=check_meshes)
+        graph = sdf_graph(p, model=model, check_meshes=check_meshes, package_paths=package_paths,
+                          allow_outside=allow_outside)
     return replace(build_mechanism(graph, tip=tip, base=base), format=kind)
 
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
@@ -43,10 +43,9 @@ from ._linkgraph import (
 )
 from ._mechanism import Coupling
 from ._rank import written_precision
-from ._urdf import check_mesh, resolve_mesh
 from ._validate import FloatArray
-from ._visuals import Visual
-from ._xml import STORM_NS, Where, parse_xml, read_bytes, tag_name
+from ._visuals import MeshSearch, Visual, mesh_scale, mesh_visual
+from ._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 
 Element = Any
 
@@ -77,17 +76,17 @@ def parse_pose(el: Element | None, at: str) -> tuple[FloatArray, str | None]:
     try:
         v = np.array([float(t) for t in text.split()], dtype=float) if text else np.zeros(6)
     except ValueError:
-        raise ValueError(f"{at}: <pose>: cannot read {text!r} as numbers") from None
+        raise ValueError(f"{at}: <pose>: cannot read {shown(text)} as numbers") from None
     fmt = el.get("rotation_format", "euler_rpy")
     if fmt == "quat_xyzw":
         if v.shape != (7,) or not np.all(np.isfinite(v)) or float(np.linalg.norm(v[3:])) == 0.0:
             raise ValueError(f"{at}: <pose>: expected 'x y z qx qy qz qw' (a non-zero quaternion), "
-                             f"got {text!r}")
+                             f"got {shown(text)}")
         return pose_matrix(v[:3], _quat_matrix(v[3:])), rel
     if fmt != "euler_rpy":
         raise ValueError(f"{at}: <pose>: unknown rotation_format {fmt!r} (expected euler_rpy or quat_xyzw)")
     if v.shape != (6,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{at}: <pose>: expected 6 numbers 'x y z roll pitch yaw', got {text!r}")
+        raise ValueError(f"{at}: <pose>: expected 6 numbers 'x y z roll pitch yaw', got {shown(text)}")
     ang = v[3:]
     if el.get("degrees", "false").strip().lower() in ("true", "1"):
         ang = np.radians(ang)
@@ -106,9 +105,9 @@ def _vec3(el: Element, at: str, what: str) -> FloatArray:
     try:
         v = np.array([float(t) for t in text.split()], dtype=float)
     except ValueError:
-        raise ValueError(f"{at}: {what}: cannot read {text!r} as numbers") from None
+        raise ValueError(f"{at}: {what}: cannot read {shown(text)} as numbers") from None
     if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{at}: {what}: expected 3 finite numbers, got {text!r}")
+        raise ValueError(f"{at}: {what}: expected 3 finite numbers, got {shown(text)}")
     return v
 
 
@@ -148,9 +147,12 @@ class _Frames:
         return out
 
 
-def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
-              check_meshes: bool = True) -> LinkGraph:
-    """The link graph of one model of an SDF file (world poses at the reference, joints, loops, meshes)."""
+def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_meshes: bool = True,
+              package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False,
+              require_meshes: bool = False) -> LinkGraph:
+    """The link graph of one model of an SDF file (world poses at the reference, joints, loops, meshes).
+
+    Meshes (``model://``, ``package://``, paths) as in :func:`storm_core._urdf.urdf_graph`."""
     data, fname = read_bytes(path, "SDF")
     root = parse_xml(data, fname)
     where = Where(fname)
@@ -333,7 +335,7 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
     couplings = _mimics(info)
     tree = [graph_joint(k) for k in tree_idx]
     closures = [graph_joint(k) for k in closure_idx]
-    folder = Path(fname).resolve().parent
+    search = MeshSearch.for_file(fname, package_paths, allow_outside)
     graph_links: dict[str, GraphLink] = {}
     if base == "world":
         graph_links["world"] = GraphLink("world", np.eye(4), m_at)
@@ -347,13 +349,11 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None,
             vat = f"{at}: <visual> #{v_i + 1}" + (f" {vis.get('name')!r}" if vis.get("name") else "")
             uri = _text(mesh, "uri", vat)
             scale_el = mesh.find("scale")
-            scale = _vec3(scale_el, vat, "<scale>") if scale_el is not None else np.ones(3)
+            scale = mesh_scale(scale_el.text if scale_el is not None else None, f"{vat}: <mesh>")
             vpose, rel = parse_pose(vis.find("pose"), vat)
             vworld = (frames.world(rel, vat) if rel else lpose) @ vpose
-            resolved = resolve_mesh(uri, folder)
-            if check_meshes:
-                check_mesh(resolved, vat)
-            visuals.append(Visual(str(resolved), scale, vworld, name))
+            visuals.append(mesh_visual(uri, scale, vworld, name, vat, search, check=check_meshes,
+                                       require=require_meshes))
         graph_links[name] = GraphLink(name, lpose, at, visuals)
     placing = [m_el.find("pose")] + [el.find("pose") for el in m_el if el.tag in ("link", "joint", "frame")]
     placing += [x for el, _ in joints for x in (el.find("axis/xyz"), el.find("axis2/xyz"))]
@@ -392,12 +392,15 @@ def _mimics(info: list[tuple[Element, str, str, str, str, str]]) -> list[Couplin
 
 
 def load_sdf(path: str | os.PathLike[str], *, model: str | None = None, tip: str | None = None,
-             check_meshes: bool = True) -> ImportedModel:
+             check_meshes: bool = True, package_paths: Iterable[str | os.PathLike[str]] = (),
+             allow_outside: bool = False, require_meshes: bool = False) -> ImportedModel:
     """Import one model of an SDF file: the mechanism, its link visuals, the file-link -> mechanism-link map.
 
     ``model`` picks a model when the file has several; ``tip`` picks a serial chain of a tree.
     """
-    return build_mechanism(sdf_graph(path, model=model, check_meshes=check_meshes), tip=tip)
+    graph = sdf_graph(path, model=model, check_meshes=check_meshes, package_paths=package_paths,
+                      allow_outside=allow_outside, require_meshes=require_meshes)
+    return build_mechanism(graph, tip=tip)
 
 
 __all__ = ["NO_LIMIT", "SDF_TYPES", "load_sdf", "parse_pose", "sdf_graph"]

@@ -12,6 +12,7 @@ joint (the three R of :meth:`storm_core.Joint.spherical`). Keyframes are convert
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 
 import mujoco
 import numpy as np
@@ -31,17 +32,20 @@ _KINDS = {int(mujoco.mjtJoint.mjJNT_FREE): ("free", 6), int(mujoco.mjtJoint.mjJN
 
 
 def load(path: PathLike, *, tip: str | None = None, base: str | None = None, model: str | None = None,
-         platform: str | None = None, check_meshes: bool = False) -> ImportedModel:
+         platform: str | None = None, check_meshes: bool = False, package_paths: Iterable[PathLike] = (),
+         allow_outside: bool = False) -> ImportedModel:
     """The :class:`storm_core.ImportedModel` of a mechanism XML, URDF, SDF or MJCF file (told apart by the
     root element). ``tip`` / ``base``: the links (MJCF: bodies) between which a chain of a tree is
     analysed (see :func:`storm_core.load`); ``platform``: the platform body of an MJCF model with loops;
-    ``model``: the model of an SDF file with several."""
+    ``model``: the model of an SDF file with several; ``check_meshes``, ``package_paths``, ``allow_outside``:
+    as in :func:`storm_core.load` (MuJoCo reads an MJCF file's meshes itself)."""
     p = os.fspath(path)
     if file_kind(p) != "mjcf":
         if platform is not None:
             raise ValueError(f"{p}: platform: for URDF and SDF declare it in the file "
                              "(<storm:platform link=...>)")
-        return load_core(p, tip=tip, base=base, model=model, check_meshes=check_meshes)
+        return load_core(p, tip=tip, base=base, model=model, check_meshes=check_meshes,
+                         package_paths=package_paths, allow_outside=allow_outside)
     if model is not None:
         raise ValueError(f"{p}: model: only an SDF file holds several models")
     try:

@@ -21,6 +21,8 @@ from storm_sim import __version__
 
 PROG = "storm"
 EXIT_USAGE = 2
+#: ``storm validate``: the run was too short to decide (no full window, no probed state).
+EXIT_INCONCLUSIVE = 3
 
 Run = Callable[[argparse.Namespace], int]
 Configure = Callable[[argparse.ArgumentParser], None]
@@ -114,13 +116,15 @@ def _open_model(args: argparse.Namespace) -> Any:
     if not Path(name).exists():
         raise FileNotFoundError(f"{name}: no such file and no registered model of that name "
                                 f"(registered models: {', '.join(registered_names())})")
+    paths = tuple(getattr(args, "package_paths", ()))
+    outside = bool(getattr(args, "allow_outside_paths", False))
     if file_kind(name) == "mjcf":
         from storm_sim._load import load  # Lazy: MuJoCo only for MJCF.
 
-        return load(name, tip=tip, base=base)
+        return load(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
     from storm_core import load as load_core
 
-    return load_core(name, tip=tip, base=base)
+    return load_core(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
 
 
 def _pose(args: argparse.Namespace, model: Any) -> Any:
@@ -161,8 +165,19 @@ def _point(text: str | None) -> Any:
     return p
 
 
+def _mesh_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--package-path DIR`` (repeatable) and ``--allow-outside-paths``: where mesh files may be read."""
+    parser.add_argument("--package-path", metavar="DIR", action="append", default=[], dest="package_paths",
+                        help="a folder holding ROS packages / Gazebo models for package:// and model:// "
+                             "mesh URIs (repeatable; searched before ROS_PACKAGE_PATH and GAZEBO_MODEL_PATH)")
+    parser.add_argument("--allow-outside-paths", action="store_true",
+                        help="read mesh files wherever the model file points (default: only inside the "
+                             "model's package or folder and the package paths)")
+
+
 def _configure_analyze(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("model", metavar="NAME|FILE", help=MODEL_HELP)
+    _mesh_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the whole analysis as JSON, not text")
     parser.add_argument("--csv", metavar="FILE", help="also write one CSV row per screw to FILE")
     parser.add_argument("--method", choices=("svd", "cofactor", "exact"), default="svd",
@@ -186,6 +201,8 @@ def _analyze(args: argparse.Namespace) -> int:
     from storm_core._files import registered_space
     from storm_core._singular import pose_check
 
+    if args.csv:
+        _output(args.csv, None, "--csv")
     point = _point(args.point)
     model = _open_model(args)
     q = _pose(args, model)
@@ -204,27 +221,60 @@ def _analyze(args: argparse.Namespace) -> int:
 
 
 # ---- render, video, demo (issue 5) ----------------------------------------------------------------
+#: Image sizes allowed for ``render`` and ``video``, in pixels per side.
+SIZE_RANGE = (16, 4096)
+#: ``video``: the longest simulation (seconds), the frame-rate range (frames per second) and the most frames.
+VIDEO_SECONDS, VIDEO_FPS, VIDEO_FRAMES = 600.0, (1.0, 120.0), 20_000
+#: ``validate``: the longest run per seed (seconds), the most seeds, the most simulated seconds in all
+#: (seconds x seeds; every step of a run is kept in memory, about a megabyte per simulated second).
+VALIDATE_SECONDS, VALIDATE_SEEDS, VALIDATE_TOTAL = 120.0, 32, 600.0
+
+
 def _size(text: str, name: str = "size") -> tuple[int, int]:
-    """``"WxH"`` -> ``(W, H)``, both positive integers."""
+    """``"WxH"`` -> ``(W, H)``, both integers in :data:`SIZE_RANGE`."""
     parts = text.lower().split("x")
     try:
         width, height = (int(p) for p in parts)
     except ValueError:
-        raise ValueError(f"{name}: expected WIDTHxHEIGHT in pixels (e.g. 480x360), got {text!r}") from None
-    if width <= 0 or height <= 0 or width > 8192 or height > 8192:
-        raise ValueError(f"{name}: width and height must be in 1..8192 pixels, got {text!r}")
+        raise ValueError(f"{name}: expected WIDTHxHEIGHT in pixels (e.g. 480x360), got {text[:60]!r}"
+                         ) from None
+    lo, hi = SIZE_RANGE
+    if not (lo <= width <= hi and lo <= height <= hi):
+        raise ValueError(f"{name}: width and height must be in {lo}..{hi} pixels, got {text[:60]!r}")
     return width, height
 
 
-def _output(path: str, suffix: str) -> str:
+def _output(path: str, suffix: str | None, name: str = "output") -> str:
+    """``path`` as a file this command can write: the ``suffix`` (if given), not a folder, in an existing
+    folder, and writable (tried by opening it for appending; a file created by the trial is removed)."""
+    import os
     from pathlib import Path
 
     out = Path(path)
-    if out.suffix.lower() != suffix:
-        raise ValueError(f"output: {path!r} is not a {suffix} file")
+    if suffix is not None and out.suffix.lower() != suffix:
+        raise ValueError(f"{name}: {path!r} is not a {suffix} file")
+    if out.is_dir():
+        raise ValueError(f"{name}: {path!r} is a folder, expected a file name")
     if not out.parent.is_dir():
-        raise FileNotFoundError(f"output: folder {str(out.parent)!r} does not exist")
+        raise FileNotFoundError(f"{name}: folder {str(out.parent)!r} does not exist")
+    existed = out.exists()
+    try:
+        with open(out, "ab"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"{name}: cannot write {path!r} ({exc.strerror or exc})") from None
+    if not existed:
+        os.unlink(out)
     return path
+
+
+def _in_range(value: float, name: str, lo: float, hi: float, *, low_open: bool = False) -> None:
+    import math
+
+    ok = math.isfinite(value) and (lo < value if low_open else lo <= value) and value <= hi
+    if not ok:
+        interval = f"({lo:g}, {hi:g}]" if low_open else f"[{lo:g}, {hi:g}]"
+        raise ValueError(f"{name}: must be in {interval}, got {value!r}")
 
 
 def _rendering(run: Run) -> Run:
@@ -249,7 +299,10 @@ def _model_arguments(parser: argparse.ArgumentParser, suffix: str, size: str) ->
     parser.add_argument("--camera", metavar="CAM", default=None,
                         help="AZ,EL[,DIST] (degrees, degrees, multiples of the model size) or a camera name "
                              "of the MuJoCo model (default: a view framing the model)")
-    parser.add_argument("--size", metavar="WxH", default=size, help=f"image size in pixels (default {size})")
+    _mesh_arguments(parser)
+    parser.add_argument("--size", metavar="WxH", default=size,
+                        help=f"image size in pixels, {SIZE_RANGE[0]} to {SIZE_RANGE[1]} a side "
+                             f"(default {size})")
     _selection_arguments(parser)
 
 
@@ -282,8 +335,11 @@ def _render(args: argparse.Namespace) -> int:
 
 def _configure_video(parser: argparse.ArgumentParser) -> None:
     _model_arguments(parser, ".mp4", "480x360")
-    parser.add_argument("--seconds", type=float, default=3.0, help="simulated seconds (default 3)")
-    parser.add_argument("--fps", type=float, default=20.0, help="frames per second (default 20)")
+    parser.add_argument("--seconds", type=float, default=3.0,
+                        help=f"simulated seconds, up to {VIDEO_SECONDS:g} (default 3)")
+    parser.add_argument("--fps", type=float, default=20.0,
+                        help=f"frames per second, {VIDEO_FPS[0]:g} to {VIDEO_FPS[1]:g}, at most "
+                             f"{VIDEO_FRAMES} frames in all (default 20)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the random actuation (default 0)")
 
 
@@ -297,10 +353,13 @@ def _video(args: argparse.Namespace) -> int:
     size = _size(args.size)
     if size[0] % 2 or size[1] % 2:
         raise ValueError(f"size: width and height must be even for H.264 video, got {args.size!r}")
-    if not (math.isfinite(args.seconds) and 0 < args.seconds <= 3600):
-        raise ValueError(f"seconds: must be in (0, 3600], got {args.seconds!r}")
-    if not (math.isfinite(args.fps) and 0 < args.fps <= 240):
-        raise ValueError(f"fps: must be in (0, 240], got {args.fps!r}")
+    _in_range(args.seconds, "seconds", 0.0, VIDEO_SECONDS, low_open=True)
+    _in_range(args.fps, "fps", *VIDEO_FPS)
+    if not 0 <= args.seed < 2**32:
+        raise ValueError(f"seed: must be in 0..{2**32 - 1}, got {args.seed}")
+    if args.seconds * args.fps > VIDEO_FRAMES:
+        raise ValueError(f"seconds x fps: at most {VIDEO_FRAMES} frames, got {args.seconds:g} s x "
+                         f"{args.fps:g} fps = {math.ceil(args.seconds * args.fps)}")
     out = _output(args.output, ".mp4")
     from storm_core._files import registered_space
     from storm_sim._scenes import parse_camera
@@ -341,20 +400,22 @@ def _demo(args: argparse.Namespace) -> int:
 def _configure_validate(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("model", metavar="NAME|FILE", nargs="?", help=MODEL_HELP)
     parser.add_argument("--all", action="store_true", help="validate every registered model")
+    _mesh_arguments(parser)
     parser.add_argument("--seconds", type=float, default=2.0, metavar="S",
-                        help="simulated seconds per seed (default: 2)")
+                        help=f"simulated seconds per seed, up to {VALIDATE_SECONDS:g} (default: 2)")
     parser.add_argument("--seeds", type=int, default=2, metavar="K",
-                        help="number of random seeds (default: 2)")
+                        help=f"number of random seeds, 1 to {VALIDATE_SEEDS}; seconds x seeds at most "
+                             f"{VALIDATE_TOTAL:g} (default: 2)")
     parser.add_argument("--json", metavar="FILE", help="also write every check's figures to FILE as JSON")
     _selection_arguments(parser)
 
 
-@subcommand("validate", help="check the screw analysis against MuJoCo: freedoms, span, work, closure, cables",
-            configure=_configure_validate)
+@subcommand("validate", help="check the screw analysis against MuJoCo: freedoms, span, work, closure, cables "
+                             "(exit status 0 agrees, 1 disagrees, 2 bad input, 3 inconclusive: the run was "
+                             "too short to decide, give more --seconds)", configure=_configure_validate)
 def _validate(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast (MuJoCo is imported here).
     import json
-    import math
 
     from storm_core import library_names
     from storm_sim._motion import Excitation
@@ -362,27 +423,35 @@ def _validate(args: argparse.Namespace) -> int:
 
     if args.all == (args.model is not None):
         raise ValueError("model: give either NAME|FILE or --all")
-    if not (math.isfinite(args.seconds) and args.seconds > 0):
-        raise ValueError(f"--seconds: must be a positive number of seconds, got {args.seconds!r}")
-    if args.seeds < 1:
-        raise ValueError(f"--seeds: must be at least 1, got {args.seeds}")
+    _in_range(args.seconds, "--seconds", 0.0, VALIDATE_SECONDS, low_open=True)
+    if not 1 <= args.seeds <= VALIDATE_SEEDS:
+        raise ValueError(f"--seeds: must be in 1..{VALIDATE_SEEDS}, got {args.seeds}")
+    if args.seconds * args.seeds > VALIDATE_TOTAL:
+        raise ValueError(f"--seconds x --seeds: at most {VALIDATE_TOTAL:g} simulated seconds in all, got "
+                         f"{args.seconds:g} x {args.seeds} = {args.seconds * args.seeds:g}")
+    if args.json:
+        _output(args.json, None, "--json")
     targets = list(library_names()) if args.all else [args.model]
     excitation = Excitation(seconds=args.seconds, seeds=tuple(range(args.seeds)))
     results = []
     for target in targets:
-        result = validate(open_target(target, tip=args.tip, base=args.base), excitation, name=str(target))
+        sim = open_target(target, tip=args.tip, base=args.base, package_paths=args.package_paths,
+                          allow_outside=args.allow_outside_paths)
+        result = validate(sim, excitation, name=str(target))
         print(result.report(), flush=True)
         results.append(result)
+    failed = [r.name for r in results if r.verdict == "DISAGREES"]
+    unsure = [r.name for r in results if r.verdict == "INCONCLUSIVE"]
     if len(results) > 1:
-        failed = [r.name for r in results if not r.passed]
         print("\n" + summary_table(results))
-        print(f"{len(results) - len(failed)}/{len(results)} models agree"
-              + (f"; disagree: {', '.join(failed)}" if failed else ""))
+        print(f"{len(results) - len(failed) - len(unsure)}/{len(results)} models agree"
+              + (f"; disagree: {', '.join(failed)}" if failed else "")
+              + (f"; inconclusive: {', '.join(unsure)}" if unsure else ""))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as handle:
             json.dump([r.to_dict() for r in results], handle, indent=2, default=float)
             handle.write("\n")
-    return 0 if all(r.passed for r in results) else 1
+    return 1 if failed else EXIT_INCONCLUSIVE if unsure else 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -403,14 +472,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``storm`` with ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
+    import warnings
+
     parser = build_parser()
     args = parser.parse_args(argv)  # Usage errors exit 2 through argparse.
     run: Run = args.run
     try:
-        return run(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return run(args)
     except (ValueError, OSError) as error:  # FileNotFoundError is an OSError.
-        print(f"{PROG}: error: {error}", file=sys.stderr)
+        print(f"{PROG}: error: {_one_line(str(error))}", file=sys.stderr)
         return EXIT_USAGE
+
+
+#: Longest message the CLI prints on one line (a safety net; messages echo values through
+#: :func:`storm_core._xml.shown`, which already cuts them).
+MESSAGE_CHARS = 2000
+
+
+def _one_line(message: str) -> str:
+    """``message`` on one line (line breaks as spaces), cut to :data:`MESSAGE_CHARS` characters."""
+    text = " ".join(message.split("\n")).replace("\r", " ")
+    return text if len(text) <= MESSAGE_CHARS else text[:MESSAGE_CHARS] + "..."
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: object = None, line: str | None = None) -> None:
+    """Warnings (a mesh the analysis does not need, say) as one ``storm: warning: ...`` line on stderr."""
+    print(f"{PROG}: warning: {_one_line(str(message))}", file=sys.stderr)
 
 
 if __name__ == "__main__":
