@@ -185,7 +185,8 @@ def _in_range(value: float, name: str, lo: float, hi: float, *, low_open: bool =
 
 
 def _rendering(run: Run) -> Run:
-    """Report a missing off-screen OpenGL backend like the other errors: one line, exit code 2."""
+    """Report a missing off-screen OpenGL backend, and a video file that cannot be written after all
+    (a full disk), like the other errors: one line, exit code 2."""
 
     def wrapped(args: argparse.Namespace) -> int:
         from storm_sim._gl import RenderBackendError
@@ -194,6 +195,12 @@ def _rendering(run: Run) -> Run:
             return run(args)
         except RenderBackendError as error:
             print(f"{PROG}: error: {error}", file=sys.stderr)
+            return EXIT_USAGE
+        except RuntimeError as error:  # the video writer's (mediapy, ffmpeg) failure to write the file
+            if not str(error).startswith("Error writing"):
+                raise
+            first = str(error).strip().splitlines()[0]  # ffmpeg's log follows
+            print(f"{PROG}: error: output: {_one_line(first)}", file=sys.stderr)
             return EXIT_USAGE
 
     return wrapped

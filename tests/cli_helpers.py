@@ -30,10 +30,11 @@ def assert_one_line_error(result: subprocess.CompletedProcess[str], *needles: st
 
 
 _BATCH = r"""
-import contextlib, io, json, sys, traceback
+import contextlib, io, json, os, sys, traceback
 from storm_sim.cli import main
 out = []
-for argv in json.load(sys.stdin):
+for argv, env in json.load(sys.stdin):
+    os.environ.update(env)
     o, e = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(o), contextlib.redirect_stderr(e):
         try:
@@ -48,12 +49,15 @@ json.dump(out, sys.stdout)
 """
 
 
-def storm_batch(argvs: list[list[str]], cwd: Path | None = None) -> list[subprocess.CompletedProcess[str]]:
+def storm_batch(argvs: list[list[str]], cwd: Path | None = None,
+                envs: list[dict[str, str]] | None = None) -> list[subprocess.CompletedProcess[str]]:
     """Each ``argvs[i]`` through ``storm_sim.cli.main`` (the command's entry point), all in one subprocess
-    of this interpreter (one start-up for a table of cases); a result per command, as :func:`storm` gives."""
+    of this interpreter (one start-up for a table of cases); a result per command, as :func:`storm` gives.
+    ``envs[i]``: environment variables set before command ``i`` (they stay set for the later ones)."""
     import json
 
-    done = subprocess.run([sys.executable, "-c", _BATCH], input=json.dumps(argvs), capture_output=True,
+    cases = list(zip(argvs, envs if envs is not None else [{}] * len(argvs), strict=True))
+    done = subprocess.run([sys.executable, "-c", _BATCH], input=json.dumps(cases), capture_output=True,
                           text=True, timeout=600, check=True, cwd=cwd)
     return [subprocess.CompletedProcess(["storm", *argv], code, out, err)
             for argv, (code, out, err) in zip(argvs, json.loads(done.stdout), strict=True)]

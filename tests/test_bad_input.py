@@ -280,6 +280,12 @@ def _folder_mp4(folder: Path) -> list[str]:
     return ["video", "four-bar", "-o", str(folder / "out.mp4"), "--seconds", "0.1"]
 
 
+def _full_disk(folder: Path) -> list[str]:
+    """An output that opens fine and fails on the first write (``/dev/full``: "No space left on device")."""
+    (folder / "full.mp4").symlink_to("/dev/full")
+    return ["video", "four-bar", "-o", str(folder / "full.mp4"), "--seconds", "0.1", "--size", "64x48"]
+
+
 def _file_as_folder(folder: Path) -> list[str]:
     _write(folder, "plain.txt", "not a folder")
     return ["render", "four-bar", "-o", str(folder / "plain.txt" / "x.png")]
@@ -322,6 +328,7 @@ FILE_CASES: list[tuple[str, Callable[[Path], list[str]], tuple[str, ...]]] = [
      ("long.urdf", "expected 3 finite numbers", "...' (6000000 characters)")),
     ("video into a folder", _folder_mp4, ("output:", "is a folder")),
     ("render into a missing folder", _file_as_folder, ("output:", "does not exist")),
+    ("video onto a full disk", _full_disk, ("output:", "Error writing", "No space left on device")),
     ("analyze --csv into a folder", lambda f: ["analyze", "four-bar", "--csv", str(f)],
      ("--csv", "is a folder")),
     ("validate --seconds 1e9", lambda f: ["validate", "four-bar", "--seconds", "1e9"],

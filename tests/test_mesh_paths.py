@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_helpers import storm, storm_batch
+from cli_helpers import storm_batch
 
 from storm_core import load_sdf, load_urdf
 from storm_core._visuals import MeshWarning
@@ -198,18 +198,21 @@ def test_model_uri_resolves_through_gazebo_model_path(workspace: Path, monkeypat
         (workspace / "models" / "arm" / "meshes" / "box.stl").resolve()
 
 
-def test_cli_package_path_and_ros_package_path(workspace: Path) -> None:
-    robot = str(workspace / "elsewhere" / "robot.urdf")
+def test_cli_package_path_ros_package_path_and_gazebo_model_path(workspace: Path) -> None:
+    robot, arm = str(workspace / "elsewhere" / "robot.urdf"), str(workspace / "elsewhere" / "arm.sdf")
     clean = {"ROS_PACKAGE_PATH": "", "GAZEBO_MODEL_PATH": ""}
-    missing = storm("analyze", robot, env=clean)
-    assert missing.returncode == 0 and "DOF" in missing.stdout
-    assert missing.stderr.startswith("storm: warning: ") and "package 'my_pkg' not found" in missing.stderr
-    assert len(missing.stderr.strip().splitlines()) == 1
-    given = storm("analyze", robot, "--package-path", str(workspace / "nowhere"), "--package-path",
-                  str(workspace / "ws" / "src"), env=clean)
-    assert given.returncode == 0 and given.stderr == "", given.stderr
-    env = storm("analyze", robot, env={**clean, "ROS_PACKAGE_PATH": str(workspace / "ws" / "src")})
-    assert env.returncode == 0 and env.stderr == "", env.stderr
+    paths = ["--package-path", str(workspace / "nowhere"), "--package-path", str(workspace / "ws" / "src")]
+    missing, given, sdf_missing, env, sdf_env = storm_batch(
+        [["analyze", robot], ["analyze", robot, *paths], ["analyze", arm], ["analyze", robot],
+         ["analyze", arm]],
+        envs=[clean, {}, {}, {"ROS_PACKAGE_PATH": str(workspace / "ws" / "src")},
+              {"GAZEBO_MODEL_PATH": str(workspace / "models")}])
+    for result, what in ((missing, "package 'my_pkg'"), (sdf_missing, "model 'arm'")):
+        assert result.returncode == 0 and "DOF" in result.stdout, result.stderr
+        assert result.stderr.startswith("storm: warning: ") and f"{what} not found" in result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1
+    for result in (given, env, sdf_env):
+        assert result.returncode == 0 and result.stderr == "", result.stderr
 
 
 # ---- as tolerant as yourdfpy: a 4-number scale ------------------------------------------------------
