@@ -1,6 +1,8 @@
 """Mechanisms read from MuJoCo models this project did not build (an MJCF file, or a URDF MuJoCo compiles).
 
-The model's *current state* becomes the mechanism's reference configuration ``q = 0``: every joint
+(:func:`storm_sim.load` imports at ``qpos0``, so the mechanism's ``q`` is ``qpos - qpos0`` and one import
+serves every pose; the functions here build at any state.) The model's *current state* becomes the
+mechanism's reference configuration ``q = 0``: every joint
 is rebuilt from its screw read from the simulated state (``xanchor``, ``xaxis``, as
 :func:`storm_sim.joint_screws` reads them), so :func:`storm_core.analyze` works on the result at
 that state (STORM Sec. II: joint screws from the geometry; here the geometry is the simulation's).
@@ -696,7 +698,9 @@ def mechanism_from_file(path: str | os.PathLike[str], *, keyframe: int | str | N
                         qpos: Sequence[float] | None = None, platform: str | None = None,
                         end_body: str | None = None, close: bool = False) -> Mechanism:
     """:func:`mechanism_from_mujoco` of an MJCF or URDF file, at ``qpos0``, a keyframe (index or name)
-    or ``qpos``. A file MuJoCo cannot compile raises ``ValueError`` naming it."""
+    or ``qpos`` (that state is ``q = 0``: a sweep of poses is better served by one :func:`storm_sim.load`
+    and ``model.q(...)`` / ``model.keyframe(...)``). A file MuJoCo cannot compile raises ``ValueError``
+    naming it."""
     p = os.fspath(path)
     try:
         model = mujoco.MjModel.from_xml_path(p)

@@ -288,3 +288,22 @@ def test_bad_options_are_one_line_errors(args: list[str], needles: list[str],
 
 def test_a_model_without_joints_is_a_one_line_error() -> None:
     assert_one_line_error(storm("analyze", str(DM / "lqr.xml")), "lqr.xml", "no moving joint")
+
+
+def test_every_command_takes_an_mjcf_file_with_its_tip(tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    """render, video and validate read gymnasium's reacher (an MJCF file) the way analyze does."""
+    import mediapy
+
+    path = str(GYM / "reacher.xml")
+    png = tmp_path / "reacher.png"
+    assert main(["render", path, "--tip", "fingertip", "--q", "joint1=1.0", "-o", str(png),
+                 "--size", "120x90"]) == 0
+    assert mediapy.read_image(png).shape == (90, 120, 3)
+    mp4 = tmp_path / "reacher.mp4"
+    assert main(["video", path, "--end-body", "fingertip", "-o", str(mp4), "--seconds", "0.3", "--fps", "10",
+                 "--size", "96x64"]) == 0
+    assert mp4.stat().st_size > 0
+    assert main(["validate", path, "--tip", "fingertip", "--seconds", "0.5", "--seeds", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "agrees" in out and "DOF 2 (1T1R)" in out
