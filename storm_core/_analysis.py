@@ -747,17 +747,20 @@ class Analysis:
         return self.platform_decision.near_singular or any(leg.decision.near_singular for leg in self.legs)
 
     @cached_property
+    def nearby(self) -> tuple[Analysis, ...]:
+        """Analyses at a few nearby closed configurations: seeded random perturbations of ``q``, closed
+        again (:func:`storm_core._singular.nearby_analyses`, the one sampler of every generic-DOF answer)."""
+        from ._singular import nearby_analyses
+
+        return nearby_analyses(self)
+
+    @cached_property
     def generic_dof(self) -> int:
-        """DOF at nearby closed configurations (random perturbations of ``q``, closed again; the smallest)."""
-        rng = np.random.default_rng(12345)
-        qs = self.q[None] + 1e-3 * rng.standard_normal((8, self.q.size))
-        mech = self.mechanism
-        closed = mech.close(qs, fixed=[], tol=1e-12, max_iter=60)
-        ok = closed.converged
-        if not ok.any():
-            return self.dof
-        batch = analyze_batch(mech, closed.q[ok], tol=self.tol, space=self.space)  # type: ignore[arg-type]
-        return int(batch.dof.min())
+        """DOF at nearby closed configurations (:attr:`nearby`): the value most of them give (ties: the
+        larger); this DOF when none closes."""
+        from ._singular import most_common
+
+        return most_common(tuple(a.dof for a in self.nearby), self.dof)
 
     @property
     def constraint_singular(self) -> bool:

@@ -134,14 +134,18 @@ def _lost(here: FloatArray, there: FloatArray, count: int, tol: float) -> FloatA
     return out
 
 
-def _nearby(analysis: Analysis, samples: int, step: float, seed: int) -> FloatArray:
+def nearby_analyses(analysis: Analysis, samples: int = NEARBY_SAMPLES, step: float = NEARBY_STEP,
+                    seed: int = NEARBY_SEED) -> tuple[Analysis, ...]:
+    """Analyses at ``samples`` nearby poses ``q + step · N(0, 1)`` (seeded), closed again when the
+    mechanism has loops (those that do not close are left out)."""
     mech, q = analysis.mechanism, analysis.q
     rng = np.random.default_rng(seed)
     qs: FloatArray = q[None] + step * rng.standard_normal((samples, q.size))
     if mech.topology != "serial":
         closed = mech.close(qs, fixed=[], tol=1e-12, max_iter=60)
         qs = closed.q[np.asarray(closed.converged, bool)]
-    return qs
+    return tuple(analyze(mech, qq, method="svd", tol=analysis.tol, space=analysis.space)  # type: ignore[arg-type]
+                 for qq in qs)
 
 
 def pose_check(analysis: Analysis, model: ImportedModel | None = None, *, point: FloatArray | None = None,
@@ -154,10 +158,10 @@ def pose_check(analysis: Analysis, model: ImportedModel | None = None, *, point:
     size = _size(analysis)
     scale = np.array([size] * 3 + [1.0] * 3)  # twists [ω; v] with ω in metres per second, like v
     here = analysis.ee_rows * scale
-    others = [analyze(mech, qq, method="svd", tol=tol, space=analysis.space)  # type: ignore[arg-type]
-              for qq in _nearby(analysis, samples, step, seed)]
+    default = (samples, step, seed) == (NEARBY_SAMPLES, NEARBY_STEP, NEARBY_SEED)
+    others = analysis.nearby if default else nearby_analyses(analysis, samples, step, seed)
     nearby = tuple(a.end_effector_dof for a in others)
-    generic = _mode(nearby, analysis.end_effector_dof) if nearby else None
+    generic = most_common(nearby, analysis.end_effector_dof) if nearby else None
     lost: tuple[ScrewDescription, ...] = ()
     if generic is not None and generic > analysis.end_effector_dof:
         there = next(a for a in others if a.end_effector_dof == generic).ee_rows * scale
@@ -186,7 +190,7 @@ def pose_check(analysis: Analysis, model: ImportedModel | None = None, *, point:
     rows_here = _point_rows(analysis.ee_rows, pw)
     prank = _rank(rows_here, tol)
     ranks = [(_rank(_point_rows(a.ee_rows, world(a)), tol), a) for a in others]
-    pgen = _mode(tuple(r for r, _ in ranks), prank)
+    pgen = most_common(tuple(r for r, _ in ranks), prank)
     lost_point: tuple[FloatArray, ...] = ()
     if pgen > prank:
         a = next(a for r, a in ranks if r == pgen)
@@ -195,7 +199,8 @@ def pose_check(analysis: Analysis, model: ImportedModel | None = None, *, point:
                      lost_point, gained)
 
 
-def _mode(values: tuple[int, ...], default: int) -> int:
+def most_common(values: tuple[int, ...], default: int) -> int:
+    """The value most often in ``values`` (ties: the larger); ``default`` when there is none."""
     if not values:
         return default
     counts = Counter(values)
@@ -211,4 +216,5 @@ def _size(analysis: Analysis) -> float:
     return spread if spread > 0 else 1.0
 
 
-__all__ = ["NEARBY_SAMPLES", "NEARBY_SEED", "NEARBY_STEP", "PoseCheck", "pose_check"]
+__all__ = ["NEARBY_SAMPLES", "NEARBY_SEED", "NEARBY_STEP", "PoseCheck", "most_common", "nearby_analyses",
+           "pose_check"]
