@@ -49,7 +49,7 @@ from ._mechanism import Coupling
 from ._rank import written_precision
 from ._validate import FloatArray
 from ._visuals import MeshSearch, check_mesh, mesh_scale, mesh_visual
-from ._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name, xml_payload
+from ._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 
 Element = Any
 
@@ -139,6 +139,24 @@ def _named_joint_type(el: Element, at: str, names: set[str]) -> str:
     if jtype is None:
         raise ValueError(f"{at}: missing attribute 'type'")
     return str(jtype)
+
+
+def _skeleton(root: Element, links: dict[str, Element], joints: list[tuple[Element, str]]) -> bytes:
+    """The URDF reduced to what the kinematics reads: the robot (named "robot" when the file gives no
+    name, as MuJoCo accepts), its links by name, and each joint's name, type, parent, child, origin and
+    (for a moving joint) axis."""
+    etree = importlib.import_module("lxml.etree")
+    out = etree.Element("robot", name=str(root.get("name") or "robot"))
+    for name in links:
+        etree.SubElement(out, "link", name=name)
+    for el, _ in joints:
+        joint = etree.SubElement(out, "joint", name=str(el.get("name")), type=str(el.get("type")))
+        for tag in ("parent", "child", "origin") + (("axis",) if el.get("type") != "fixed" else ()):
+            child = el.find(tag)
+            if child is not None:
+                etree.SubElement(joint, tag, {k: str(v) for k, v in child.attrib.items()})
+    data: bytes = etree.tostring(out)
+    return data
 
 
 def _link_meshes(link: Element, at: str) -> list[tuple[str, str, FloatArray, FloatArray]]:
@@ -247,11 +265,14 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True,
 
     couplings = _mimics(joints, {str(el.get("name")): URDF_TYPES[str(el.get("type"))] for el, _ in joints})
 
-    # numbers via yourdfpy (origins, axes, limits, visuals)
+    # the joints' origins and axes via yourdfpy, from the kinematic skeleton of the file (checked above):
+    # what the analysis does not use (visual and collision geometry, materials, inertials, calibration)
+    # cannot stop it there
     yourdfpy = importlib.import_module("yourdfpy")
     try:
-        model = yourdfpy.URDF.load(io.BytesIO(xml_payload(data)), build_scene_graph=False, load_meshes=False,
-                                   build_collision_scene_graph=False, load_collision_meshes=False)
+        model = yourdfpy.URDF.load(io.BytesIO(_skeleton(root, links, joints)), build_scene_graph=False,
+                                   load_meshes=False, build_collision_scene_graph=False,
+                                   load_collision_meshes=False)
     except Exception as exc:  # yourdfpy raises whatever its parsing hits
         raise ValueError(f"{fname}: yourdfpy cannot read the URDF ({type(exc).__name__}: {shown(str(exc))})"
                          ) from None

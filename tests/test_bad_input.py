@@ -381,12 +381,32 @@ def test_a_refused_output_leaves_no_file_behind(tmp_path: Path) -> None:
     assert result.returncode == 2 and not (tmp_path / "v.mp4").exists()
 
 
-def test_trailing_nul_and_version_zero_load(tmp_path: Path) -> None:
-    """As tolerant as MuJoCo and yourdfpy: a trailing NUL byte and ``version="0.0"`` on <robot>."""
-    path = _write(tmp_path, "nul.urdf", URDF_ONE_JOINT.format(extra=' version="0.0"').encode() + b"\0")
-    result = storm("analyze", path)
-    assert result.returncode == 0, result.stderr
-    assert "DOF 1" in result.stdout or "1 DOF" in result.stdout, result.stdout
+#: Files MuJoCo or yourdfpy load, or whose flaws lie in parts the analysis does not read: each loads,
+#: ``(name, file content, the stderr expected: "" or a fragment of the one warning line)``.
+TOLERATED: list[tuple[str, bytes, str]] = [
+    ("trailing NUL and version 0.0", URDF_ONE_JOINT.format(extra=' version="0.0"').encode() + b"\0", ""),
+    ("no robot name", URDF_ONE_JOINT.format(extra="").replace(' name="r"', "").encode(), ""),
+    ("visual box without size", URDF_ONE_JOINT.format(extra="").replace(
+        '<link name="b"/>', '<link name="b"><visual><geometry><box/></geometry></visual></link>'
+    ).encode(), ""),
+    ("calibration not a number", URDF_ONE_JOINT.format(extra="").replace(
+        "</joint>", '<calibration rising="q"/></joint>').encode(), ""),
+    ("four-number mesh scale", URDF_ONE_JOINT.format(extra="").replace(
+        '<link name="b"/>', '<link name="b"><visual><geometry><mesh filename="none.stl" scale="1 1 1 1"/>'
+        "</geometry></visual></link>").encode(), "scale: 4 numbers"),
+]
+
+
+def test_tolerated_files_load(tmp_path: Path) -> None:
+    argvs = [["analyze", _write(tmp_path, f"t{i}.urdf", text)] for i, (_, text, _) in enumerate(TOLERATED)]
+    for (name, _, expected), result in zip(TOLERATED, storm_batch(argvs), strict=True):
+        assert result.returncode == 0, (name, result.stderr)
+        assert "1 DOF" in result.stdout or "DOF 1" in result.stdout, (name, result.stdout)
+        if expected:
+            assert expected in result.stderr, (name, result.stderr)
+            assert all(line.startswith("storm: warning: ") for line in result.stderr.splitlines())
+        else:
+            assert result.stderr == "", (name, result.stderr)
 
 
 def test_csv_text_cells_cannot_run_as_spreadsheet_formulas(tmp_path: Path) -> None:
