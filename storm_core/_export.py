@@ -212,18 +212,24 @@ def analysis_json(analysis: Analysis, *, indent: int | None = 2) -> str:
     return json.dumps(analysis_dict(analysis), indent=indent, allow_nan=False) + "\n"
 
 
+def _write(path: PathLike, text: str) -> Path:
+    """``text`` into ``path`` (UTF-8); a failure is an ``OSError`` naming the file."""
+    p = Path(path)
+    try:
+        p.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise OSError(f"{p}: cannot write the file ({exc.strerror or exc})") from None
+    return p
+
+
 def write_csv(analysis: Analysis, path: PathLike) -> Path:
     """Write :func:`analysis_csv` to ``path``; returns the path."""
-    p = Path(path)
-    p.write_text(analysis_csv(analysis), encoding="utf-8")
-    return p
+    return _write(path, analysis_csv(analysis))
 
 
 def write_json(analysis: Analysis, path: PathLike) -> Path:
     """Write :func:`analysis_json` to ``path``; returns the path."""
-    p = Path(path)
-    p.write_text(analysis_json(analysis), encoding="utf-8")
-    return p
+    return _write(path, analysis_json(analysis))
 
 
 __all__ = ["CSV_COLUMNS", "ExportedSystem", "FORMULA_STARTS", "JSON_FORMAT", "JSON_VERSION", "SYSTEMS",

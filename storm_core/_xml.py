@@ -549,9 +549,10 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
 MAX_FILE_BYTES = 64 * 2**20
 def xml_payload(data: bytes) -> bytes:
     """The bytes of an XML document as parsed here: trailing NUL bytes dropped (C writers leave one; MuJoCo
-    and yourdfpy read such files)."""
-    if data.endswith((b"\0", b"\0\n", b"\0\r\n")):
-        return data.rstrip(b"\0\r\n\t ")
+    and yourdfpy read such files), unless the document holds NULs elsewhere (UTF-16 text ends in one)."""
+    body = data.rstrip(b"\0\r\n\t ")
+    if b"\0" in data[len(body):] and b"\0" not in body:
+        return body
     return data
 
 

@@ -455,9 +455,12 @@ def _validate(args: argparse.Namespace) -> int:
               + (f"; disagree: {', '.join(failed)}" if failed else "")
               + (f"; inconclusive: {', '.join(unsure)}" if unsure else ""))
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as handle:
-            json.dump([r.to_dict() for r in results], handle, indent=2, default=float)
-            handle.write("\n")
+        text = json.dumps([r.to_dict() for r in results], indent=2, default=float) + "\n"
+        try:
+            with open(args.json, "w", encoding="utf-8") as handle:
+                handle.write(text)
+        except OSError as exc:
+            raise OSError(f"--json: cannot write {args.json!r} ({exc.strerror or exc})") from None
     return 1 if failed else EXIT_INCONCLUSIVE if unsure else 0
 
 

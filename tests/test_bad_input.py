@@ -337,6 +337,11 @@ FILE_CASES: list[tuple[str, Callable[[Path], list[str]], tuple[str, ...]]] = [
      ("--seeds", "must be in 1..32")),
     ("validate seconds x seeds", lambda f: ["validate", "four-bar", "--seconds", "100", "--seeds", "30"],
      ("at most 600 simulated seconds",)),
+    ("analyze --csv onto a full disk", lambda f: ["analyze", "four-bar", "--csv", "/dev/full"],
+     ("/dev/full: cannot write the file", "No space left on device")),
+    ("validate --json onto a full disk",
+     lambda f: ["validate", "four-bar", "--seconds", "1e-9", "--seeds", "1", "--json", "/dev/full"],
+     ("--json: cannot write '/dev/full'", "No space left on device")),
     ("validate --json into a folder", lambda f: ["validate", "four-bar", "--json", str(f)],
      ("--json", "is a folder")),
     ("video --fps 1e9", lambda f: ["video", "four-bar", "-o", str(f / "v.mp4"), "--fps", "1e9"],
@@ -385,6 +390,7 @@ def test_a_refused_output_leaves_no_file_behind(tmp_path: Path) -> None:
 #: ``(name, file content, the stderr expected: "" or a fragment of the one warning line)``.
 TOLERATED: list[tuple[str, bytes, str]] = [
     ("trailing NUL and version 0.0", URDF_ONE_JOINT.format(extra=' version="0.0"').encode() + b"\0", ""),
+    ("UTF-16 with a byte order mark", URDF_ONE_JOINT.format(extra="").encode("utf-16"), ""),
     ("no robot name", URDF_ONE_JOINT.format(extra="").replace(' name="r"', "").encode(), ""),
     ("visual box without size", URDF_ONE_JOINT.format(extra="").replace(
         '<link name="b"/>', '<link name="b"><visual><geometry><box/></geometry></visual></link>'
