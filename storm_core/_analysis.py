@@ -841,7 +841,7 @@ def analyze(
         # length at noise level
         return _analysis_of_run(mechanism, qq, method, t, space)
     if one.closure > CLOSURE_TOL:
-        _refuse(one.closure)
+        _refuse(mechanism, qq[0], one.closure)
     dof = 6 - one.plat_order
     rotations = one.rotations
     idle = sum(one.leg_idle)
@@ -864,8 +864,11 @@ def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, spac
     )
 
 
-def _refuse(err: float) -> None:
-    raise ValueError(f"q: the loops do not close (error {err:.3e}); solve them first with mechanism.close(q)")
+def _refuse(mech: Mechanism, q: FloatArray, err: float) -> None:
+    worst = max(mech.loop_gaps(q), key=lambda g: max(g.distance, g.angle), default=None)
+    gap = f"; {worst}" if worst is not None else ""
+    raise ValueError(f"q: the loops do not close (error {err:.3e}{gap}); solve them first with "
+                     "mechanism.close(q)")
 
 
 def _cgk_cached(mech: Mechanism, space: str) -> int:
@@ -883,7 +886,7 @@ def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float
     raw = _run(mechanism, qq, method, t, locked=False, ee=False)
     err = float(raw.closure[0])
     if err > CLOSURE_TOL:
-        _refuse(err)
+        _refuse(mechanism, qq[0], err)
     dof = 6 - int(raw.plat_con_order[0])
     rotations = int(raw.rotations[0])
     mobility = dof + int(raw.leg_idle[0].sum()) + sum(j.dof for j in mechanism.carried)

@@ -40,7 +40,7 @@ from ._analysis import motion_type
 from ._describe import ScrewDescription, describe_system
 from ._joint import Joint
 from ._kinematics import Program, solve_closure
-from ._mechanism import Coupling
+from ._mechanism import Coupling, LoopGap
 from ._rank import DEFAULT_RTOL, RankDecision, from_normalized, margin_values, normalization, to_normalized
 from ._validate import FloatArray, as_float_array, check_tolerance
 
@@ -57,21 +57,6 @@ class GraphEdge:
     parent: str
     child: str
     where: str = ""
-
-
-@dataclass(frozen=True)
-class LoopGap:
-    """How far the loop closed by joint ``joint`` is from assembled: ``distance`` (m) and ``angle``
-    (rad) between the two sides of the joint."""
-
-    joint: str
-    where: str
-    distance: float
-    angle: float
-
-    def __str__(self) -> str:
-        return (f"{self.where or self.joint}: loop gap {self.distance:.3g} m, "
-                f"{math.degrees(self.angle):.3g} deg")
 
 
 @dataclass(frozen=True)

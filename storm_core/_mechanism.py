@@ -11,6 +11,7 @@ the order of :attr:`Mechanism.coordinates`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -176,6 +177,21 @@ class Coupling:
               name: str = "", where: str = "") -> Coupling:
         """``q_follower = multiplier · q_leader + offset`` (URDF ``<mimic>``)."""
         return cls(((follower, 1.0), (leader, -float(multiplier))), float(offset), name or follower, where)
+
+
+@dataclass(frozen=True)
+class LoopGap:
+    """How far the loop closed by joint ``joint`` is from assembled: ``distance`` (m) and ``angle``
+    (rad) between the two sides of the joint."""
+
+    joint: str
+    where: str
+    distance: float
+    angle: float
+
+    def __str__(self) -> str:
+        return (f"{self.where or self.joint}: loop gap {self.distance:.3g} m, "
+                f"{math.degrees(self.angle):.3g} deg")
 
 
 @dataclass(frozen=True)
@@ -850,6 +866,40 @@ class Mechanism:
         """Largest entry of :meth:`closure_residual` (radians / metres); ``(...)`` for a batch."""
         e = closure_error(self.program.residual(self.program.poses(self._q(q))))
         return float(e) if e.ndim == 0 else e
+
+    @cached_property
+    def _closure_labels(self) -> tuple[tuple[str, FloatArray], ...]:
+        """Per closure of :attr:`program` (its order), a label and the world point of the joint closing it."""
+        out: list[tuple[str, FloatArray]] = []
+        for leg in self.legs:
+            for e in leg.elements:
+                if isinstance(e, SubLoop):
+                    out.extend((f"{leg.name}.{e.name} branch {b + 2}", br[-1].point)
+                               for b, br in enumerate(e.branches[1:]))
+        if self.topology != "serial":
+            for leg in self.legs[1:]:
+                last = leg.elements[-1]
+                point = last.point if isinstance(last, Joint) else last.branches[0][-1].point
+                label = f"{leg.name} (to the platform)" if self.topology != "loop" else "the loop"
+                out.append((label, point))
+        return tuple(out)
+
+    def loop_gaps(self, q: npt.ArrayLike | None = None) -> tuple[LoopGap, ...]:
+        """Per closure, the gap at the configuration ``q (nq,)`` between the two sides of the loop: the
+        distance between the closing joint's point as carried by each side, and the angle between them."""
+        qq = self._q(q)
+        if qq.ndim != 1:
+            raise ValueError(f"q: expected one configuration ({self.nq},), got {qq.shape}")
+        prog = self.program
+        g = prog.poses(qq)
+        k = prog.n_steps
+        angles = np.linalg.norm(prog.residual(g)[:, :3], axis=1)
+        out = []
+        for (a, b), (label, p), angle in zip(prog.closures, self._closure_labels, angles, strict=True):
+            ia, ib = (k if a < 0 else int(a)), (k if b < 0 else int(b))
+            gap = (g.rot[ia] @ p + g.pos[ia]) - (g.rot[ib] @ p + g.pos[ib])
+            out.append(LoopGap(label, label, float(np.linalg.norm(gap)), float(angle)))
+        return tuple(out)
 
     def is_closed(self, q: npt.ArrayLike | None = None, tol: float = 1e-9) -> bool | npt.NDArray[np.bool_]:
         """Whether every loop closes at ``q`` (largest residual <= ``tol``)."""

@@ -234,3 +234,18 @@ def test_a_graph_without_moving_joints_is_an_error(tmp_path: Path) -> None:
                     '<parent link="a"/><child link="b"/></joint></robot>')
     with pytest.raises(ValueError, match="'rigid': the model has no moving joint"):
         analyze_graph(load_graph(str(path)))
+
+
+def test_a_mechanism_at_an_open_pose_names_its_loop_gap() -> None:
+    """The four-bar as Mechanism.loop (platform: the coupler), the crank alone turned by 0.2 rad: leg 1
+    carries the coupler's C to Rz(0.2)·C, leg 2 leaves it at C: 2 |C| sin(0.1) = 0.4992 m, 11.46 deg."""
+    from storm_core import Mechanism, analyze
+
+    g = four_bar()
+    mech = Mechanism.loop([e.joint for e in g.edges], platform_link=2)
+    q = mech.configuration({"A": 0.2})
+    (gap,) = mech.loop_gaps(q)
+    assert gap.distance == pytest.approx(2 * 2.5 * np.sin(0.1)) and gap.angle == pytest.approx(0.2)
+    with pytest.raises(ValueError, match=r"the loop: loop gap 0\.499 m, 11\.5 deg\); solve them first"):
+        analyze(mech, q)
+    assert mech.loop_gaps(mech.close(q).q)[0].distance < 1e-9
