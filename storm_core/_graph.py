@@ -388,7 +388,7 @@ def analyze_graph(
     if screws.size:
         w[prog.coord] = np.linalg.norm(to_normalized(screws, centre, length), axis=1)
     w = np.where(w > 0.0, w, 1.0)
-    a_hat = np.concatenate([hat(a_mat[:n_loop_rows]), _unit(a_mat[n_loop_rows:] / w)]) / w
+    a_hat = np.concatenate([hat(a_mat[:n_loop_rows]) / w, _unit(a_mat[n_loop_rows:] / w)])
     r, kept, dropped, vt = _rank(a_hat, t)
     y = vt[r:].T  # (nq, mobility), orthonormal
     rates: FloatArray = y / w[:, None]
