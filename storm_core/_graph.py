@@ -304,6 +304,23 @@ class GraphAnalysis:
         ref = pts.mean(axis=0) if pts.size else np.zeros(3)
         return describe_system(self.twist_rows, "twist", ref)
 
+    def to_dict(self) -> dict[str, object]:
+        """The results as plain JSON-ready values."""
+        def decision(d: RankDecision) -> dict[str, object]:
+            return {"rank": d.rank, "tol": d.tol, "smallest_kept": _finite(d.smallest_kept),
+                    "largest_dropped": d.largest_dropped}
+
+        return {
+            "name": self.graph.name, "bodies": len(self.graph.bodies), "joints": len(self.graph.edges),
+            "coordinates": self.nq, "loops": self.n_loops, "couplings": len(self.graph.couplings),
+            "mobility": self.mobility, "mobility_decision": decision(self.mobility_decision),
+            "body": self.body, "relative_to": self.relative_to, "dof": self.dof,
+            "motion_type": self.motion_type, "decision": decision(self.decision),
+            "twists": [d.text for d in self.twist_descriptions],
+            "gaps": [{"joint": gp.joint, "distance": gp.distance, "angle": gp.angle} for gp in self.gaps],
+            "closed": self.closed, "q": [float(x) for x in self.q],
+        }
+
     def report(self) -> str:
         """A readable text report."""
         g = self.graph
@@ -423,6 +440,10 @@ def load_graph(path: str, *, model: str | None = None, check_meshes: bool = Fals
     if model is not None:
         raise ValueError(f"{fname}: model= chooses a model of an SDF file; this is not one")
     return joint_graph(urdf_graph(path, check_meshes=check_meshes))
+
+
+def _finite(x: float) -> float | None:
+    return x if math.isfinite(x) else None
 
 
 def _unit(rows: FloatArray) -> FloatArray:

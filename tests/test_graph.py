@@ -249,3 +249,12 @@ def test_a_mechanism_at_an_open_pose_names_its_loop_gap() -> None:
     with pytest.raises(ValueError, match=r"the loop: loop gap 0\.499 m, 11\.5 deg\); solve them first"):
         analyze(mech, q)
     assert mech.loop_gaps(mech.close(q).q)[0].distance < 1e-9
+
+
+def test_graph_analysis_as_json() -> None:
+    import json
+
+    a = analyze_graph(four_bar(), four_bar().configuration({"A": 0.2}), body="coupler", close=True)
+    data = json.loads(json.dumps(a.to_dict(), allow_nan=False))
+    assert (data["mobility"], data["dof"], data["motion_type"], data["loops"]) == (1, 1, "1R", 1)
+    assert data["closed"] and data["gaps"][0]["joint"] == "C" and len(data["twists"]) == 1
