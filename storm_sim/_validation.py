@@ -697,27 +697,31 @@ def validate(target: Mechanism | SimMechanism, excitation: Excitation | None = N
     return Validation(name or sim.mechanism.name or "mechanism", checks, obs, pred, seconds)
 
 
-def open_target(target: str, *, package_paths: Iterable[str | os.PathLike[str]] = (),
+def open_target(target: str, *, tip: str | None = None, base: str | None = None,
+                package_paths: Iterable[str | os.PathLike[str]] = (),
                 allow_outside: bool = False) -> Mechanism | SimMechanism:
     """What ``storm validate NAME|FILE`` validates: a registered model or a file's mechanism
-    (:func:`storm_core.open_mechanism`; ``package_paths`` and ``allow_outside`` say where its meshes may be
-    read); a URDF or SDF robot is simulated with its own link masses, inertias and joint damping
+    (:func:`storm_sim.load`, any format; ``tip`` / ``base`` pick a chain of a tree; ``package_paths`` and
+    ``allow_outside`` say where its meshes may be read); a URDF or SDF robot is simulated with its own
+    link masses, inertias and joint damping
     (:func:`storm_sim._file_dynamics.simulate_file`)."""
     from pathlib import Path
 
-    from storm_core import load_sdf, load_urdf, open_mechanism
-    from storm_core._files import file_kind, registered_names
+    from storm_core import open_mechanism
+    from storm_core._files import registered_names
     from storm_sim._file_dynamics import simulate_file
+    from storm_sim._load import load
 
     paths = tuple(package_paths)
     if target in registered_names() or not Path(target).is_file():
+        if tip is not None or base is not None:
+            flag = "--tip" if tip is not None else "--base"
+            raise ValueError(f"{flag}: {target!r} is not a file with a tree to pick a chain from")
         return open_mechanism(target, package_paths=paths, allow_outside=allow_outside)
-    kind = file_kind(target)
-    if kind in ("urdf", "sdf"):
-        load = load_urdf if kind == "urdf" else load_sdf
-        imported = load(target, check_meshes=False, package_paths=paths, allow_outside=allow_outside)
-        return simulate_file(imported.mechanism, target, kind, imported.links)
-    return open_mechanism(target, package_paths=paths, allow_outside=allow_outside)
+    imported = load(target, tip=tip, base=base, package_paths=paths, allow_outside=allow_outside)
+    if imported.format in ("urdf", "sdf"):
+        return simulate_file(imported.mechanism, target, imported.format, imported.links)
+    return imported.mechanism
 
 
 def _mechanism(target: object) -> Mechanism:
