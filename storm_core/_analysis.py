@@ -868,7 +868,7 @@ def _refuse(mech: Mechanism, q: FloatArray, err: float) -> None:
     worst = max(mech.loop_gaps(q), key=lambda g: max(g.distance, g.angle), default=None)
     gap = f"; {worst}" if worst is not None else ""
     raise ValueError(f"q: the loops do not close (error {err:.3e}{gap}); solve them first with "
-                     "mechanism.close(q)")
+                     "mechanism.close(q) (storm analyze --close)")
 
 
 def _cgk_cached(mech: Mechanism, space: str) -> int:

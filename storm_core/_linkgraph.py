@@ -174,7 +174,7 @@ def build_mechanism(graph: LinkGraph, tip: str | None = None, base: str | None =
         return _serial(g, t, tip, base, members)
     if base is not None:
         raise ValueError(f"{g.filename}: base {base!r}: a model with loop closures is analysed from its root "
-                         f"link {root!r}; base= picks the start of a chain of a tree")
+                         f"link {root!r}; base= picks the start of a chain of a tree" + _GRAPH_HINT)
     declared = t.link_body(g.platform, "platform") if g.platform is not None else None
     if declared is not None and declared == root:
         raise ValueError(f"{g.platform_where}: the platform cannot be the base link {root!r}")

@@ -189,6 +189,12 @@ def _configure_analyze(parser: argparse.ArgumentParser) -> None:
     _pose_arguments(parser)
     parser.add_argument("--point", metavar="X,Y,Z", default=None,
                         help="also report the velocity rank of this point of the tip (in the tip frame)")
+    parser.add_argument("--close", action="store_true",
+                        help="close the loops from the pose given first (the actuated joints held); without "
+                             "it a pose whose loops are open is refused with the gap")
+    parser.add_argument("--tol", type=float, default=None, metavar="TOL",
+                        help="relative tolerance of the rank decisions (default 1e-9; a file's rounded "
+                             "numbers raise it to their precision)")
 
 
 @subcommand("analyze", help="analyze a mechanism: constraint and freedom systems, DOF, motion type, CGK",
@@ -204,10 +210,22 @@ def _analyze(args: argparse.Namespace) -> int:
     if args.csv:
         _output(args.csv, None, "--csv")
     point = _point(args.point)
-    model = _open_model(args)
+    try:
+        model = _open_model(args)
+    except ValueError as exc:
+        if "analyse it as a graph" not in str(exc):
+            raise
+        return _analyze_graph(args)  # not a chain, a loop or legs to one platform: the whole graph
     q = _pose(args, model)
+    if args.close and model.mechanism.program.closures.shape[0]:
+        closed = model.mechanism.close(q)
+        if not bool(closed.converged):
+            raise ValueError(f"--close: the loops do not close from that pose (error "
+                             f"{float(closed.error):.2e})")
+        q = closed.q
     space = args.space or registered_space(args.model) or "spatial"
-    analysis = analyze(model.mechanism, q, method=args.method, space=space)  # type: ignore[arg-type]
+    tol = {} if args.tol is None else {"tol": args.tol}
+    analysis = analyze(model.mechanism, q, method=args.method, space=space, **tol)  # type: ignore[arg-type]
     check = pose_check(analysis, model, point=point)
     if args.csv:
         write_csv(analysis, args.csv)
@@ -217,6 +235,29 @@ def _analyze(args: argparse.Namespace) -> int:
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
         print("\n".join([analysis.report(), *check.lines()]))
+    return 0
+
+
+def _analyze_graph(args: argparse.Namespace) -> int:
+    """``storm analyze`` of a URDF/SDF file whose graph is none of the mechanism shapes: the whole-body
+    mobility and the twists of ``--tip`` (default: the last body) relative to ``--base`` (default: the root)
+    by :func:`storm_core.analyze_graph`; ``--q`` by coordinate name."""
+    import json
+
+    from storm_core import analyze_graph, load_graph
+    from storm_core._model import parse_assignments
+
+    for flag, value in (("--keyframe", args.keyframe), ("--random-pose", args.random_pose),
+                        ("--point", args.point), ("--csv", args.csv)):
+        if value is not None:
+            raise ValueError(f"{flag}: {args.model} is analysed as a graph of bodies and joints, which takes "
+                             "--q, --tip, --base, --close and --tol only")
+    graph = load_graph(str(args.model))
+    values = parse_assignments(args.q_values, f"{args.model}: --q") if args.q_values else {}
+    tol = {} if args.tol is None else {"tol": args.tol}
+    result = analyze_graph(graph, graph.configuration(values), body=args.tip, relative_to=args.base,
+                           close=args.close, **tol)
+    print(json.dumps(result.to_dict(), indent=2, allow_nan=False) if args.json else result.report())
     return 0
 
 

@@ -258,3 +258,32 @@ def test_graph_analysis_as_json() -> None:
     data = json.loads(json.dumps(a.to_dict(), allow_nan=False))
     assert (data["mobility"], data["dof"], data["motion_type"], data["loops"]) == (1, 1, "1R", 1)
     assert data["closed"] and data["gaps"][0]["joint"] == "C" and len(data["twists"]) == 1
+
+
+def test_cli_analyzes_a_graph_file_closes_loops_and_takes_tol(tmp_path: Path) -> None:
+    """``storm analyze`` of the biped (not a chain, a loop or legs to one platform) prints the graph
+    analysis; --tip/--base choose the bodies; an open knee is refused with its gap unless --close; the
+    four-bar URDF loop at an open --q likewise; --tol is the tolerance reported."""
+    import json
+
+    from cli_helpers import assert_one_line_error, storm_batch
+
+    biped = str(biped_urdf(tmp_path))
+    fourbar = str(Path(__file__).resolve().parent / "data" / "fourbar_closure.urdf")
+    runs = storm_batch([
+        ["analyze", biped, "--tip", "footL", "--base", "footR"],
+        ["analyze", biped, "--json", "--tip", "shankL", "--base", "thighL", "--q", "kneeAL=0.1"],
+        ["analyze", biped, "--json", "--tip", "shankL", "--base", "thighL", "--q", "kneeAL=0.1", "--close"],
+        ["analyze", biped, "--keyframe", "home"],
+        ["analyze", fourbar, "--q", "J1=0.3"],
+        ["analyze", fourbar, "--q", "J1=0.3", "--close", "--tol", "1e-6"],
+    ])
+    assert runs[0].returncode == 0, runs[0].stderr
+    assert "mobility 6" in runs[0].stdout and "footL relative to footR: DOF 3 (2T1R)" in runs[0].stdout
+    assert_one_line_error(runs[1], "kneeDL", "loop gap", "--close")
+    data = json.loads(runs[2].stdout)
+    assert (data["dof"], data["motion_type"], data["closed"]) == (1, "1R", True)
+    assert_one_line_error(runs[3], "--keyframe", "analysed as a graph")
+    assert_one_line_error(runs[4], "the loops do not close", "loop gap", "--close")
+    assert runs[5].returncode == 0, runs[5].stderr
+    assert "DOF 1" in runs[5].stdout and "tol 1.0e-06" in runs[5].stdout
