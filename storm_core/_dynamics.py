@@ -52,10 +52,12 @@ class LinkInertia:
 @dataclass(frozen=True)
 class Dynamics:
     """What a simulation takes from the file: ``inertias`` per link name (mechanism link names once
-    :meth:`per_link` has mapped them) and viscous joint ``damping`` per joint name (N m s/rad, N s/m)."""
+    :meth:`per_link` has mapped them), viscous joint ``damping`` per joint name (N m s/rad, N s/m) and the
+    rotor inertia ``armature`` per joint name (kg m², kg; MJCF)."""
 
     inertias: dict[str, LinkInertia] = field(default_factory=dict)
     damping: dict[str, float] = field(default_factory=dict)
+    armature: dict[str, float] = field(default_factory=dict)
 
     def per_link(self, links: Mapping[str, str]) -> Dynamics:
         """The inertias merged per mechanism link, ``links`` mapping each file link to its mechanism link
@@ -65,7 +67,8 @@ class Dynamics:
             if name in links:
                 groups.setdefault(links[name], []).append(inertia)
         merged = {k: LinkInertia.combine(v) for k, v in groups.items()}
-        return Dynamics({k: v for k, v in merged.items() if v.mass > 0.0}, dict(self.damping))
+        return Dynamics({k: v for k, v in merged.items() if v.mass > 0.0}, dict(self.damping),
+                        dict(self.armature))
 
 
 def _numbers(el: Element, attr: str, n: int, at: str, default: str | None = None) -> FloatArray:
@@ -216,14 +219,18 @@ def sdf_dynamics(path: str | os.PathLike[str], links: Mapping[str, str] | None =
     """:func:`urdf_dynamics` for an SDF file: each link's ``<inertial>`` (``<pose>`` in the link frame,
     ``<mass>``, ``<inertia><ixx>…``; SDFormat's defaults where absent) placed by the link's world pose
     (:func:`storm_core._sdf.sdf_graph`), and each joint's ``<axis><dynamics><damping>``; ``model``: the
-    model of a file with several."""
+    model of a file with several (default: the one that holds every link of ``links``)."""
     from ._sdf import sdf_graph
 
-    graph = sdf_graph(path, model=model, check_meshes=False)
     data, fname = read_bytes(path, "SDF")
     root = parse_xml(data, fname)
     where = Where(fname)
     models = list(root.findall("model")) + [m for w in root.findall("world") for m in w.findall("model")]
+    if model is None and len(models) > 1 and links:
+        # the model whose links the mechanism was built from
+        model = next((str(m.get("name")) for m in models
+                      if set(links) <= {str(ln.get("name")) for ln in m.findall("link")}), None)
+    graph = sdf_graph(path, model=model, check_meshes=False)
     m_el = next((m for m in models if model is None or m.get("name") == model), None)
     inertias: dict[str, LinkInertia] = {}
     damping: dict[str, float] = {}

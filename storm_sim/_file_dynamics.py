@@ -24,8 +24,8 @@ PathLike = str | os.PathLike[str]
 
 def mjcf_dynamics(path: PathLike) -> Dynamics:
     """Each body's mass, centre of mass and inertia tensor (world coordinates at ``qpos0``) as MuJoCo
-    compiles them (geoms' densities, ``<inertial>``), by body name, and each joint's damping by joint
-    name."""
+    compiles them (geoms' densities, ``<inertial>``), by body name, and each joint's damping and armature
+    by joint name."""
     model = mujoco.MjModel.from_xml_path(os.fspath(path))
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
@@ -39,11 +39,13 @@ def mjcf_dynamics(path: PathLike) -> Dynamics:
         tensor = rot @ np.diag(model.body_inertia[b]) @ rot.T
         inertias[name] = LinkInertia(mass, np.array(data.xipos[b]), 0.5 * (tensor + tensor.T))
     damping: dict[str, float] = {}
+    armature: dict[str, float] = {}
     for j in range(model.njnt):
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)
         if name:
             damping[name] = float(model.dof_damping[int(model.jnt_dofadr[j])])
-    return Dynamics(inertias, damping)
+            armature[name] = float(model.dof_armature[int(model.jnt_dofadr[j])])
+    return Dynamics(inertias, damping, armature)
 
 
 def file_dynamics(path: PathLike, kind: str, links: Mapping[str, str]) -> Dynamics | None:
@@ -64,4 +66,17 @@ def simulate_file(mechanism: Mechanism, path: PathLike, kind: str, links: Mappin
     return build_sim(mechanism, dynamics=file_dynamics(path, kind, links))
 
 
-__all__ = ["file_dynamics", "mjcf_dynamics", "simulate_file"]
+def simulated(imported: object) -> Mechanism | SimMechanism:
+    """What to validate of an imported model (:class:`storm_core.ImportedModel`): its mechanism simulated
+    with the file's dynamics when it came from a URDF, SDF or MJCF file (its ``format`` and ``source``),
+    else the mechanism itself (built by :func:`storm_sim.build_sim` as usual)."""
+    mechanism = getattr(imported, "mechanism", None)
+    if not isinstance(mechanism, Mechanism):
+        raise ValueError(f"imported: expected an ImportedModel, got {type(imported).__name__}")
+    kind, source = str(getattr(imported, "format", "")), str(getattr(imported, "source", ""))
+    if kind in ("urdf", "sdf", "mjcf") and source:
+        return simulate_file(mechanism, source, kind, getattr(imported, "links", {}))
+    return mechanism
+
+
+__all__ = ["file_dynamics", "mjcf_dynamics", "simulate_file", "simulated"]

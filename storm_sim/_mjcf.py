@@ -462,6 +462,7 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
         _sub(world, "site", name=f"{cname}:anchor", pos=_v(c.anchor))
 
     elements: dict[str, ET.Element] = {"": world}
+    armature = _per_mj_joint(plan, dynamics.armature) if dynamics is not None else {}
     for body in plan.bodies.values():
         parent_el = elements[body.parent]
         el = _sub(parent_el, "body", name=body.name, pos=_v(body.origin - plan.origin(body.parent)))
@@ -477,6 +478,8 @@ def _build_xml(plan: _Plan, q0: FloatArray, qpos: FloatArray | None, gains: _Gai
                 attrs["range"] = _v(mj.range)
             if gains is not None:
                 attrs["damping"] = _f(gains.damping.get(mj.name, 0.0), 4)
+            if armature.get(mj.name):
+                attrs["armature"] = _f(armature[mj.name], 4)
             ET.SubElement(el, "joint", attrs)
         meshes = () if body.closing or not visuals else tuple(visuals.get(body.name, ()))
         for vis in meshes:
@@ -1196,11 +1199,11 @@ def _servo_ranges(plan: _Plan, q0: FloatArray, size: float) -> dict[str, tuple[f
     return out
 
 
-def _file_damping(plan: _Plan, dynamics: Dynamics) -> dict[str, float]:
-    """The file's damping of each mechanism joint, on every MuJoCo joint that carries it."""
+def _per_mj_joint(plan: _Plan, values: dict[str, float]) -> dict[str, float]:
+    """A file's value per mechanism joint (damping, armature) on every MuJoCo joint that carries it."""
     out: dict[str, float] = {}
     for m in plan.maps:
-        d = dynamics.damping.get(m.joint.name)
+        d = values.get(m.joint.name)
         if d is None:
             continue
         for name in (*m.steps, *(n for n in m.slides if n)):
@@ -1224,9 +1227,9 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
     that ends in an unactuated S with a connect (else the S and a weld). ``visuals``: meshes per link
     name (they replace the capsules, which stay as hidden inertia); ``mesh_dir``: the compiler
     ``meshdir`` (mesh files are then referred to by file name). ``dynamics``: the file's mass properties
-    and joint damping (:func:`storm_core.urdf_dynamics`, by mechanism link and joint name): a link with
+    and joint damping (:mod:`storm_core._dynamics`, by mechanism link and joint name): a link with
     an inertia gets it instead of the capsules' (density :data:`DENSITY`), a joint with a damping gets
-    it instead of the default one (inertia / :data:`DAMPING_TIME`).
+    it instead of the default one (inertia / :data:`DAMPING_TIME`), and its armature.
     """
     if not isinstance(mechanism, Mechanism):
         raise ValueError(f"mechanism: expected a storm_core Mechanism, got {type(mechanism).__name__}")
@@ -1262,8 +1265,8 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
     gains = _measure_gains(model, data, _actuated_joint_names(plan))
     gains.ranges.update(_servo_ranges(plan, q0, _scale(plan)[1]))
     if dynamics is not None:
-        gains.damping.update(_file_damping(plan, dynamics))
-        gains.resisted.update(_file_damping(plan, dynamics))
+        gains.damping.update(_per_mj_joint(plan, dynamics.damping))
+        gains.resisted.update(_per_mj_joint(plan, dynamics.damping))
     xml, kinds = _build_xml(plan, q0, qpos, gains, actuator, timestep, visuals, mesh_dir, dynamics)
     model = mujoco.MjModel.from_xml_string(xml)
     joints: list[str] = [""] * mechanism.nq

@@ -209,12 +209,16 @@ def mobility_matrix(sim: SimMechanism, data: mujoco.MjData, scale: Scale, body: 
     return _mobility(model, data, scaled_jacobian(model, data, scale, body), _free_basis(model, data))
 
 
-def _mobility(model: mujoco.MjModel, data: mujoco.MjData, sj: FloatArray, basis: FloatArray) -> FloatArray:
+def _mobility(model: mujoco.MjModel, data: mujoco.MjData, sj: FloatArray, basis: FloatArray,
+              full: FloatArray | None = None) -> FloatArray:
+    """``G`` of :func:`mobility_matrix` from the scaled Jacobian, the free motions and (if given) the
+    joint-space inertia ``full`` at ``data``."""
     ju = sj @ basis
     if ju.shape[1] == 0:
         return np.zeros((6, 6))
-    full = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, data, full)
+    if full is None:
+        full = np.zeros((model.nv, model.nv))
+        mujoco.mj_fullM(model, data, full)
     k = basis.T @ full @ basis
     g: FloatArray = ju @ np.linalg.solve(k, ju.T)
     out: FloatArray = 0.5 * (g + g.T)
@@ -726,8 +730,7 @@ def probe_forces(model: mujoco.MjModel, data: mujoco.MjData, scale: Scale, body:
     k = np.arange(1, steps + 2, dtype=float)
     # direction b, step k: M a_b + D a_b (k + 1) h
     forces[:] = (full @ acc).T[:, None, :] + h * k[None, :, None] * (damping @ acc).T[:, None, :]
-    g = _mobility(model, data, sj, basis)
-    g_top = float(np.linalg.svd(g, compute_uv=False)[0])
+    g_top = float(np.linalg.eigvalsh(_mobility(model, data, sj, basis, full))[-1])
     if g_top > 0:
         forces += (load * a_ref / g_top * noise @ sj)[:, None, :]
     return forces, int(np.sum(keep))

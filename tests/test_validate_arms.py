@@ -376,3 +376,71 @@ def test_dropped_constraint_is_caught_on_an_arm(name: str, observations: dict[st
     assert np.all(wrong.dof == right.dof + 1)
     span = {c.name: c for c in compare(wrong, obs)}["span"]
     assert not span.passed and span.figures["rho_d"] < 0.1
+
+
+# ---- MJCF arms shipped with gymnasium ------------------------------------------------------------------
+
+def _gym_asset(name: str) -> Path:
+    import gymnasium
+
+    return Path(gymnasium.__file__).parent / "envs" / "mujoco" / "assets" / name
+
+
+def _chain_links(model: mujoco.MjModel, first: str) -> dict[str, str]:
+    """Body -> mechanism link of the serial chain from body ``first``: a body with a joint starts the next
+    link ("link1", ...), a body without one moves with its parent."""
+    start = model.body(first).id
+    links = {first: "link1"}
+    count = 1
+    for b in range(start + 1, model.nbody):  # MuJoCo numbers bodies depth first
+        parent = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, int(model.body_parentid[b]))
+        if parent not in links:
+            continue
+        if model.body_jntnum[b]:
+            count += 1
+        links[model.body(b).name] = f"link{count}" if model.body_jntnum[b] else links[parent]
+    return links
+
+
+def test_mjcf_dynamics_of_gymnasiums_reacher_by_hand() -> None:
+    """gymnasium's reacher: capsules of radius 0.01 m and length 0.1 m at density 1000 kg/m³, mass
+    ρ (π r² l + 4/3 π r³) = 0.035605 kg; the fingertip sphere (4/3 π r³ ρ = 0.004189 kg) rides on the
+    second link, 0.11 m from its joint; joint damping 1 and armature 1 (the file's defaults)."""
+    from storm_sim._file_dynamics import mjcf_dynamics
+    from storm_sim._from_mujoco import mechanism_from_file
+
+    path = _gym_asset("reacher.xml")
+    mech = mechanism_from_file(path, end_body="fingertip")
+    dyn = mjcf_dynamics(path).per_link({"body0": "link1", "body1": "link2", "fingertip": "link2"})
+    capsule = 1000 * (math.pi * 0.01**2 * 0.1 + 4 / 3 * math.pi * 0.01**3)
+    sphere = 1000 * 4 / 3 * math.pi * 0.01**3
+    assert dyn.inertias["link1"].mass == pytest.approx(capsule, rel=1e-6)
+    assert dyn.inertias["link2"].mass == pytest.approx(capsule + sphere, rel=1e-6)
+    np.testing.assert_allclose(dyn.inertias["link2"].com,
+                               [(capsule * 0.15 + sphere * 0.21) / (capsule + sphere), 0.0, 0.01], atol=1e-9)
+    sim = build_sim(mech, dynamics=dyn)
+    np.testing.assert_allclose(sim.model.body_mass[1:], [capsule, capsule + sphere], rtol=1e-6)
+    np.testing.assert_allclose(sim.model.dof_damping, [1.0, 1.0])
+    np.testing.assert_allclose(sim.model.dof_armature, [1.0, 1.0])
+
+
+def test_gymnasiums_7_joint_pusher_arm_validates_with_its_own_masses() -> None:
+    """gymnasium's pusher (a PR2-like 7R arm, 0.005-7.3 kg links, damping 0.1-1, armature 0.04, motors on
+    every joint): the end effector's twists span 6 of 6; an added constraint is caught."""
+    from storm_sim._file_dynamics import mjcf_dynamics
+    from storm_sim._from_mujoco import mechanism_from_file
+
+    path = _gym_asset("pusher_v5.xml")
+    mech = mechanism_from_file(path, end_body="tips_arm")
+    model = mujoco.MjModel.from_xml_path(str(path))
+    links = _chain_links(model, "r_shoulder_pan_link")
+    sim = build_sim(mech, dynamics=mjcf_dynamics(path).per_link(links))
+    chain = [model.body(b).id for b in links]
+    assert float(sim.model.body_mass.sum()) == pytest.approx(float(model.body_mass[chain].sum()), rel=1e-9)
+    obs = observe(sim, SHORT)
+    right = predict(obs)
+    assert np.all(right.dof == 6) and mech.nq == 7
+    checks = compare(right, obs)
+    assert all(c.passed for c in checks), [c.line() for c in checks]
+    wrong = {c.name: c for c in compare(right.adding(), obs)}
+    assert not wrong["work"].passed and not wrong["span"].passed
