@@ -66,17 +66,4 @@ def simulate_file(mechanism: Mechanism, path: PathLike, kind: str, links: Mappin
     return build_sim(mechanism, dynamics=file_dynamics(path, kind, links))
 
 
-def simulated(imported: object) -> Mechanism | SimMechanism:
-    """What to validate of an imported model (:class:`storm_core.ImportedModel`): its mechanism simulated
-    with the file's dynamics when it came from a URDF, SDF or MJCF file (its ``format`` and ``source``),
-    else the mechanism itself (built by :func:`storm_sim.build_sim` as usual)."""
-    mechanism = getattr(imported, "mechanism", None)
-    if not isinstance(mechanism, Mechanism):
-        raise ValueError(f"imported: expected an ImportedModel, got {type(imported).__name__}")
-    kind, source = str(getattr(imported, "format", "")), str(getattr(imported, "source", ""))
-    if kind in ("urdf", "sdf", "mjcf") and source:
-        return simulate_file(mechanism, source, kind, getattr(imported, "links", {}))
-    return mechanism
-
-
-__all__ = ["file_dynamics", "mjcf_dynamics", "simulate_file", "simulated"]
+__all__ = ["file_dynamics", "mjcf_dynamics", "simulate_file"]

@@ -702,9 +702,9 @@ def open_target(target: str, *, tip: str | None = None, base: str | None = None,
                 allow_outside: bool = False) -> Mechanism | SimMechanism:
     """What ``storm validate NAME|FILE`` validates: a registered model or a file's mechanism
     (:func:`storm_sim.load`, any format; ``tip`` / ``base`` pick a chain of a tree; ``package_paths`` and
-    ``allow_outside`` say where its meshes may be read); a URDF or SDF robot is simulated with its own
-    link masses, inertias and joint damping
-    (:func:`storm_sim._file_dynamics.simulate_file`)."""
+    ``allow_outside`` say where its meshes may be read); a URDF, SDF or MJCF robot is simulated with its
+    own link masses, inertias, joint damping (and MJCF armature),
+    :func:`storm_sim._file_dynamics.simulate_file`."""
     from pathlib import Path
 
     from storm_core import open_mechanism
@@ -719,7 +719,7 @@ def open_target(target: str, *, tip: str | None = None, base: str | None = None,
             raise ValueError(f"{flag}: {target!r} is not a file with a tree to pick a chain from")
         return open_mechanism(target, package_paths=paths, allow_outside=allow_outside)
     imported = load(target, tip=tip, base=base, package_paths=paths, allow_outside=allow_outside)
-    if imported.format in ("urdf", "sdf"):
+    if imported.format in ("urdf", "sdf", "mjcf"):
         return simulate_file(imported.mechanism, target, imported.format, imported.links)
     return imported.mechanism
 

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from cli_helpers import assert_one_line_error, storm
 
-from storm_core import load_sdf, load_urdf
+from storm_core import Mechanism, load_sdf, load_urdf
 from storm_core._dynamics import LinkInertia, urdf_dynamics
 from storm_sim import Excitation, Observation, build_sim, compare, observe, predict
 from storm_sim._motion import _body, mechanism_scale, probe_forces, relaxed_model
@@ -444,3 +444,25 @@ def test_gymnasiums_7_joint_pusher_arm_validates_with_its_own_masses() -> None:
     assert all(c.passed for c in checks), [c.line() for c in checks]
     wrong = {c.name: c for c in compare(right.adding(), obs)}
     assert not wrong["work"].passed and not wrong["span"].passed
+
+
+def test_storm_validate_takes_gymnasiums_pusher_with_its_masses(tmp_path: Path) -> None:
+    """The MJCF file through the CLI (``--tip`` picks the arm out of the scene's tree) is simulated with
+    the file's masses (the chain's bodies weigh what MuJoCo compiles them to) and agrees, 6 of 6."""
+    from storm_sim._validation import open_target
+
+    path = _gym_asset("pusher_v5.xml")
+    sim = open_target(str(path), tip="tips_arm")
+    assert not isinstance(sim, Mechanism)
+    model = mujoco.MjModel.from_xml_path(str(path))
+    chain = [model.body(b).id for b in _chain_links(model, "r_shoulder_pan_link")]
+    assert float(sim.model.body_mass.sum()) == pytest.approx(float(model.body_mass[chain].sum()), rel=1e-9)
+    np.testing.assert_allclose(sim.model.dof_armature, 0.04)
+    out = tmp_path / "pusher.json"
+    result = storm("validate", str(path), "--tip", "tips_arm", "--seconds", "1", "--seeds", "2",
+                   "--json", str(out))
+    assert result.returncode == 0, (result.stdout, result.stderr)
+    assert "predicted DOF 6 " in result.stdout
+    span = next(c for c in json.loads(out.read_text())[0]["checks"] if c["name"] == "span")
+    dims = span["figures"]["observed_dimensions"]
+    assert max(dims, key=lambda k: dims[k]) == "6", result.stdout
