@@ -64,7 +64,7 @@ def worked_examples_report() -> str:
 
 
 def _describe(system: ScrewSystem) -> list[str]:
-    lines = [f"{system.order}-system of {system.role}es"]
+    lines = [f"{system.order}-system of {dict(twist='twists', wrench='wrenches').get(system.role, 'screws')}"]
     batch = system.screws()
     for i in range(system.order):
         w = batch[i]

@@ -34,6 +34,9 @@ ROLES: tuple[str, ...] = ("screw", "twist", "wrench")
 METHODS: tuple[str, ...] = ("svd", "cofactor", "exact")
 _DUAL: dict[str, Role] = {"screw": "screw", "twist": "wrench", "wrench": "twist"}
 
+#: Plural of each role, for the text of a system ("2-system of wrenches").
+_PLURAL = {"twist": "twists", "wrench": "wrenches", "screw": "screws"}
+
 
 def _check_role(role: str) -> Role:
     if role not in ROLES:
@@ -243,7 +246,7 @@ class ScrewSystem:
         return self.order
 
     def __str__(self) -> str:
-        lines = [f"{self.order}-system of {self.role}s ({self.rank_decision})"]
+        lines = [f"{self.order}-system of {_PLURAL.get(self.role, self.role + 's')} ({self.rank_decision})"]
         for row in self.basis:
             lines.append("  [" + ", ".join(f"{x:+.4f}" for x in row) + "]")
         return "\n".join(lines)

@@ -13,9 +13,9 @@ four-bar of Figs. 5-6, the Exechon hybrid of Figs. 7-8, the cable chains of Fig.
   said so on the page; the Exechon and the cable chains simulated under random actuation with the
   overlays recomputed from the simulated state at every frame (cables coloured by tension);
 - the validation against MuJoCo (:func:`storm_sim._validation.validate`: checks and per-window
-  residuals plotted as SVG line plots); if that module cannot be used, the figures computed here from
-  a simulated run (loop-closure gaps, residual of the simulated platform twist outside the predicted
-  freedom system), and the page says so;
+  residuals plotted with matplotlib as SVG, :mod:`storm_sim._plots`); if that module cannot be used,
+  the figures computed here from a simulated run (loop-closure gaps, residual of the simulated platform
+  twist outside the predicted freedom system), and the page says so;
 
 then a still of every other library model, and ``index.html`` linking everything (paths relative to
 the folder). ``quick`` makes everything smaller and shorter (for tests).
@@ -30,7 +30,9 @@ select_backend()  # MUJOCO_GL must be set before the first `import mujoco`.
 import html  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
+import os  # noqa: E402
 import platform  # noqa: E402
+import re  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from collections.abc import Callable, Sequence  # noqa: E402
@@ -53,8 +55,15 @@ from storm_core import (  # noqa: E402
     library_names,
 )
 from storm_sim import __version__  # noqa: E402
-from storm_sim._mjcf import SimMechanism, build_sim, random_controls  # noqa: E402
-from storm_sim._readouts import body_twist  # noqa: E402
+from storm_sim._mjcf import SimMechanism, build_sim  # noqa: E402
+from storm_sim._plots import (  # noqa: E402
+    Plot,
+    Series,
+    is_identically_zero,
+    rollout_plots,
+    validation_plots,
+    write_plot,
+)
 from storm_sim._scenes import (  # noqa: E402
     GhostStates,
     SceneOptions,
@@ -72,11 +81,12 @@ HEADLINE: tuple[str, ...] = ("four-bar", "deployable-four-bar", "exechon", "cabl
 
 @dataclass(frozen=True)
 class DemoSettings:
-    """Sizes and durations of the demo: image ``size (width, height)``; videos of ``seconds`` at ``fps``;
-    validation runs of ``validate_seconds`` for each of ``seeds``; ``gallery``: stills of the other
-    library models too."""
+    """Sizes and durations of the demo: stills of ``still_size (width, height)``, videos of ``size`` for
+    ``seconds`` at ``fps``; validation runs of ``validate_seconds`` for each of ``seeds``; ``gallery``:
+    stills of the other library models too."""
 
-    size: tuple[int, int] = (480, 360)
+    size: tuple[int, int] = (640, 480)
+    still_size: tuple[int, int] = (960, 720)
     seconds: float = 3.0
     fps: float = 20.0
     validate_seconds: float = 2.0
@@ -85,34 +95,17 @@ class DemoSettings:
 
 
 #: ``--quick``: small images, one-second videos at 10 fps, short validation runs.
-QUICK = DemoSettings(size=(240, 180), seconds=1.0, fps=10.0, validate_seconds=0.5, seeds=(0,), gallery=True)
+QUICK = DemoSettings(size=(240, 180), still_size=(320, 240), seconds=1.0, fps=10.0, validate_seconds=0.5,
+                     seeds=(0,), gallery=True)
+
+#: Views of the headline stills and videos that read better than the default one: ``(azimuth, elevation)``
+#: (the distance fitted) and what to draw.
+VIEWS: dict[str, tuple[tuple[float, float] | None, SceneOptions]] = {
+    "deployable-four-bar": ((100.0, -35.0), SceneOptions(planes=False)),
+}
 
 
 # ---- results ----------------------------------------------------------------------------------
-@dataclass
-class Series:
-    """One plotted line: ``label``, ``x``, ``y`` and its colour."""
-
-    label: str
-    x: FloatArray
-    y: FloatArray
-    colour: str = "#c0392b"
-
-
-@dataclass
-class Plot:
-    """A line plot to write as SVG: ``name`` (file stem), ``title``, axis labels, the lines, an optional
-    pass ``threshold`` drawn dashed, and a ``caption`` for the page."""
-
-    name: str
-    title: str
-    xlabel: str
-    ylabel: str
-    series: list[Series]
-    threshold: float | None = None
-    caption: str = ""
-
-
 @dataclass
 class ModelResult:
     """Everything the page shows about one headline mechanism."""
@@ -130,6 +123,8 @@ class ModelResult:
     validation_json: str = ""
     validation_source: str = ""
     plots: list[tuple[str, str, str]] = field(default_factory=list)  # (file, title, caption)
+    flat: list[tuple[str, str]] = field(default_factory=list)  # identically zero figures: (title, why)
+    validation_report: str = ""
     notes: list[str] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
 
@@ -146,231 +141,6 @@ class DemoResult:
     gallery: dict[str, str]
     timings: dict[str, float]
     validation_module: bool
-
-
-# ---- SVG line plots ---------------------------------------------------------------------------
-def _fmt_tick(v: float) -> str:
-    if v == 0:
-        return "0"
-    e = math.log10(abs(v))
-    if abs(e - round(e)) < 1e-9 and abs(e) >= 3:
-        return f"1e{int(round(e))}"
-    return f"{v:.3g}"
-
-
-def svg_line_plot(plot: Plot, *, width: int = 460, height: int = 260, log: bool = True) -> str:
-    """A self-contained SVG line plot of ``plot`` (log ``y`` by default; zero and negative values are
-    drawn at the bottom of a log axis)."""
-    left, right, top, bottom = 64, 12, 28, 42
-    pw, ph = width - left - right, height - top - bottom
-    xs = [s.x for s in plot.series if s.x.size]
-    ys = [s.y for s in plot.series if s.y.size]
-    xall = np.concatenate(xs) if xs else np.zeros(1)
-    yall = np.concatenate(ys) if ys else np.ones(1)
-    if plot.threshold is not None:
-        yall = np.append(yall, plot.threshold)
-    x0, x1 = float(np.nanmin(xall)), float(np.nanmax(xall))
-    if x1 <= x0:
-        x1 = x0 + 1.0
-    finite = yall[np.isfinite(yall)]
-    if log:
-        pos = finite[finite > 0]
-        lo = math.floor(math.log10(float(pos.min()))) if pos.size else -1
-        hi = math.ceil(math.log10(float(pos.max()))) if pos.size else 0
-        lo = max(lo, hi - 16)
-        if hi <= lo:
-            hi = lo + 1
-        y0, y1 = float(lo), float(hi)
-
-        def ty(v: FloatArray) -> FloatArray:
-            out: FloatArray = np.log10(np.clip(v, 10.0**lo, None))
-            return out
-
-        step = max(1, int(math.ceil((hi - lo) / 6)))
-        ticks = [10.0**e for e in range(lo, hi + 1, step)]
-    else:
-        y0 = float(finite.min()) if finite.size else 0.0
-        y1 = float(finite.max()) if finite.size else 1.0
-        if y1 <= y0:
-            y1 = y0 + 1.0
-
-        def ty(v: FloatArray) -> FloatArray:
-            return np.asarray(v, dtype=float)
-
-        ticks = list(np.linspace(y0, y1, 5))
-
-    def px(x: FloatArray) -> FloatArray:
-        out: FloatArray = left + (np.asarray(x, dtype=float) - x0) / (x1 - x0) * pw
-        return out
-
-    def py(y: FloatArray) -> FloatArray:
-        out: FloatArray = top + ph - (ty(np.asarray(y, dtype=float)) - y0) / (y1 - y0) * ph
-        return out
-
-    e = html.escape
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-             f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="11">',
-             f'<rect width="{width}" height="{height}" fill="white"/>',
-             f'<text x="{left}" y="16" font-size="13">{e(plot.title)}</text>',
-             f'<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="#888"/>']
-    for t in ticks:
-        yy = float(py(np.array([t]))[0])
-        parts.append(f'<line x1="{left - 4}" y1="{yy:.1f}" x2="{left + pw}" y2="{yy:.1f}" stroke="#ddd"/>')
-        parts.append(f'<text x="{left - 6}" y="{yy + 4:.1f}" text-anchor="end">{e(_fmt_tick(t))}</text>')
-    for t in np.linspace(x0, x1, 5):
-        xx = float(px(np.array([t]))[0])
-        parts.append(f'<line x1="{xx:.1f}" y1="{top + ph}" x2="{xx:.1f}" y2="{top + ph + 4}" stroke="#888"/>')
-        parts.append(f'<text x="{xx:.1f}" y="{top + ph + 16}" text-anchor="middle">'
-                     f'{e(_fmt_tick(float(t)))}</text>')
-    parts.append(f'<text x="{left + pw / 2:.0f}" y="{height - 6}" text-anchor="middle">'
-                 f'{e(plot.xlabel)}</text>')
-    parts.append(f'<text x="12" y="{top + ph / 2:.0f}" text-anchor="middle" '
-                 f'transform="rotate(-90 12 {top + ph / 2:.0f})">{e(plot.ylabel)}</text>')
-    if plot.threshold is not None:
-        yy = float(py(np.array([plot.threshold]))[0])
-        parts.append(f'<line x1="{left}" y1="{yy:.1f}" x2="{left + pw}" y2="{yy:.1f}" stroke="#555" '
-                     f'stroke-dasharray="5,4"/>')
-        parts.append(f'<text x="{left + pw - 4}" y="{yy - 4:.1f}" text-anchor="end" fill="#555">'
-                     f'pass limit {e(_fmt_tick(plot.threshold))}</text>')
-    for k, s in enumerate(plot.series):
-        ok = np.isfinite(s.x) & np.isfinite(s.y)
-        if not np.any(ok):
-            continue
-        pts = " ".join(f"{a:.1f},{b:.1f}" for a, b in zip(px(s.x[ok]), py(s.y[ok]), strict=True))
-        parts.append(f'<polyline points="{pts}" fill="none" stroke="{s.colour}" stroke-width="1.5"/>')
-        ly = top + 14 + 14 * k
-        parts.append(f'<line x1="{left + 8}" y1="{ly - 4}" x2="{left + 26}" y2="{ly - 4}" '
-                     f'stroke="{s.colour}" stroke-width="2"/>')
-        parts.append(f'<text x="{left + 30}" y="{ly}">{e(s.label)}</text>')
-    parts.append("</svg>")
-    return "\n".join(parts) + "\n"
-
-
-# ---- validation figures -----------------------------------------------------------------------
-_COLOURS = ("#c0392b", "#2c3e50", "#2980b9", "#27ae60")
-
-
-def _orthonormal_outside(rows: FloatArray, order: npt.NDArray[np.int64], t: FloatArray) -> FloatArray:
-    """``|t − P t|`` per row for the span of the first ``order[k]`` rows of ``rows[k] (m, 6)``."""
-    out = np.zeros(t.shape[0])
-    for k in range(t.shape[0]):  # K windows of small SVDs: a few dozen
-        r = rows[k, : int(order[k])]
-        norms = np.linalg.norm(r, axis=1)
-        r = r[norms > 0] / norms[norms > 0, None]  # unit rows: a near-translation may come with a huge moment
-        if r.shape[0] == 0:
-            out[k] = float(np.linalg.norm(t[k]))
-            continue
-        u, sv, vt = np.linalg.svd(r, full_matrices=False)
-        keep = sv > 1e-9 * max(float(sv[0]), 1e-300)
-        basis = vt[keep]
-        out[k] = float(np.linalg.norm(t[k] - basis.T @ (basis @ t[k])))
-    return out
-
-
-def validation_plots(validation: Any, name: str) -> list[Plot]:
-    """Per-window residuals of a :class:`storm_sim._validation.Validation` (checks (a), (c), (d)): the
-    platform twist outside the predicted freedom system, the largest relative power of a predicted
-    constraint wrench, and the loop-closure gap, against simulated time (one line per seed)."""
-    obs, pred = validation.observation, validation.prediction
-    ex, sc, smp = obs.excitation, obs.scale, obs.samples
-    floor = max(ex.acceleration * sc.length * ex.window, 1e-300)
-    t = sc.twists(smp.centre_twists)
-    speed = np.maximum(np.linalg.norm(t, axis=1), floor)
-    freedom = _orthonormal_outside(sc.twists(pred.twists), pred.dof, t) / speed
-    w = sc.wrenches(pred.wrenches)
-    valid = np.arange(w.shape[1])[None, :] < pred.n_wrenches[:, None]
-    norms = np.linalg.norm(w, axis=2)
-    power = np.abs(np.einsum("kmi,ki->km", w, t)) / (np.where(norms > 0, norms, 1.0) * speed[:, None])
-    work = np.where(valid, power, 0.0).max(axis=1) if w.shape[1] else np.zeros(t.shape[0])
-    gap = smp.gap / sc.length + smp.gap_angle
-    limits = {c.name: c.threshold for c in validation.checks}
-    runs = sorted(set(int(r) for r in smp.run))
-
-    def lines(y: FloatArray) -> list[Series]:
-        return [Series(f"seed {ex.seeds[r] if r < len(ex.seeds) else r}", smp.times[smp.run == r],
-                       y[smp.run == r], _COLOURS[i % len(_COLOURS)]) for i, r in enumerate(runs)]
-
-    return [
-        Plot(f"{name}-freedoms", "platform twist outside the predicted freedom system", "simulated time (s)",
-             "|t − P t| / |t|", lines(freedom), limits.get("freedoms"),
-             "Check (a): per window, the simulated platform twist's relative component outside the span of "
-             "the predicted platform twists (scaled coordinates about the model centre)."),
-        Plot(f"{name}-work", "power of the predicted constraint wrenches", "simulated time (s)",
-             "max |w ∘ t| / (|w| |t|)", lines(work), limits.get("work"),
-             "Check (c): per window, the largest relative power of a predicted leg constraint wrench on the "
-             "simulated platform twist (eq. 3: zero if the wrench is reciprocal)."),
-        Plot(f"{name}-gaps", "loop-closure gap of the simulation", "simulated time (s)",
-             "gap / L + angle (rad)", lines(gap), limits.get("closure"),
-             "Check (d): the largest gap of the loop-closing equalities (distance over the model size L, "
-             "plus the weld angle) at each window's centre."),
-    ]
-
-
-#: Simulated time (s) skipped by :func:`rollout_plots` while the solver settles the assembled state.
-SETTLE = 0.05
-
-
-def rollout_plots(sim: SimMechanism, seconds: float, seed: int, name: str, every: int = 20) -> tuple[
-        list[Plot], dict[str, float]]:
-    """Simulation-against-prediction figures computed here (when the validation module is unavailable):
-    a run under random actuation, sampled every ``every`` steps after the first :data:`SETTLE` s: the
-    loop-closure gap, and the simulated
-    platform twist's relative residual outside the platform freedom system analysed at the sampled
-    state (scaled coordinates ``[L ω; v_c]`` about the model centre)."""
-    model = sim.model
-    mech = sim.mechanism
-    data = sim.make_data()
-    steps = int(round(seconds / model.opt.timestep))
-    ctrl = random_controls(model, steps, data.ctrl, seed=seed, hold=0.25)
-    centre, length = np.array(model.stat.center), float(model.stat.extent)
-    times, gaps = [], []
-    outside: list[float] = []
-    speeds: list[float] = []
-    q_hint = np.array(sim.q0)
-    for i in range(steps):
-        data.ctrl[:] = ctrl[i]
-        mujoco.mj_step(model, data)
-        if i % every or data.time < SETTLE:
-            continue
-        mujoco.mj_forward(model, data)
-        g = sim.closure_gaps(data)
-        times.append(float(data.time))
-        gaps.append(g.max_distance / length + g.max_angle)
-        q = sim.coordinates(data, hint=q_hint)
-        if mech.program.closures.shape[0] and float(mech.closure_error(q)) > 1e-9:
-            q = np.array(mech.close(q, fixed=[], tol=1e-12, max_iter=30).q)
-        try:
-            a = analyze(mech, q)
-        except ValueError:
-            outside.append(math.nan)
-            speeds.append(math.nan)
-            continue
-        q_hint = q
-        tw = body_twist(model, data, sim.platform).coords
-        scaled = np.concatenate([length * tw[:3], tw[3:] + np.cross(tw[:3], centre)])
-        rows = a.plat_rows
-        basis = np.concatenate([length * rows[:, :3], rows[:, 3:] + np.cross(rows[:, :3], centre)], axis=1)
-        outside.append(_orthonormal_outside(basis[None], np.array([basis.shape[0]]), scaled[None])[0])
-        speeds.append(float(np.linalg.norm(scaled)))
-    # relative to the speed, floored at 1% of the median speed (a mechanism at rest shows only noise)
-    sp = np.array(speeds)
-    floor = max(0.01 * float(np.nanmedian(sp)) if sp.size else 0.0, 1e-12 * length)
-    resid = np.array(outside) / np.maximum(sp, floor)
-    x = np.array(times)
-    plots = [
-        Plot(f"{name}-freedoms", "platform twist outside the predicted freedom system", "simulated time (s)",
-             "|t − P t| / |t|", [Series(f"seed {seed}", x, resid)], None,
-             "Per sample, the simulated platform twist's relative component outside the span of the platform "
-             "twists analysed at the simulated state."),
-        Plot(f"{name}-gaps", "loop-closure gap of the simulation", "simulated time (s)",
-             "gap / L + angle (rad)", [Series(f"seed {seed}", x, np.array(gaps), _COLOURS[1])], None,
-             "The largest gap of the loop-closing equalities (distance over the model extent L, plus the "
-             "weld angle)."),
-    ]
-    r = resid
-    figures = {"max_residual": float(np.nanmax(r)) if np.any(np.isfinite(r)) else math.nan,
-               "max_gap": float(np.max(gaps)) if gaps else 0.0}
-    return plots, figures
 
 
 def _validation_module() -> Callable[..., Any] | None:
@@ -426,50 +196,15 @@ def _model_result(name: str, out: Path, settings: DemoSettings, log: _Log,
     res.timings["analyse + build"] = time.perf_counter() - t0
 
     t = time.perf_counter()
-    render_mechanism(sim, out / "images" / f"{name}.png", size=settings.size, space=space)
+    camera, options = VIEWS.get(name, (None, SceneOptions()))
+    render_mechanism(sim, out / "images" / f"{name}.png", size=settings.still_size, space=space,
+                     camera=camera, options=options)
     res.image = f"images/{name}.png"
     res.timings["still"] = time.perf_counter() - t
     log(f"{name}: analysed (DOF {analysis.dof}, {analysis.motion_type}), still written")
 
     t = time.perf_counter()
-    n_frames = max(2, int(round(settings.seconds * settings.fps)))
-    video: SceneVideo
-    if name == "four-bar":
-        turn = np.linspace(0.0, 2.0 * math.pi, n_frames)[:, None]
-        qs = mech.follow(turn)
-        video = replay_video(sim, out / "videos" / f"{name}.mp4", qs, fps=settings.fps, size=settings.size,
-                             space=space, options=SceneOptions(trail=n_frames))
-        res.video_caption = ("The crank driven through a full turn (Mechanism.follow); at every frame the "
-                             "mechanism coordinates are read back from the MuJoCo state and analysed: the "
-                             "platform twist (black) is the rotation about the instantaneous centre, the "
-                             "intersection of the two leg constraint forces along the crank and the rocker; "
-                             "the grey trail is the path of that axis (the fixed centrode).")
-    elif name == "deployable-four-bar":
-        qs, note = _deployment(mech, n_frames)
-        video = replay_video(sim, out / "videos" / f"{name}.mp4", qs, fps=settings.fps, size=settings.size,
-                             space=space)
-        res.video_caption = "Deployment (Fig. 6)."
-        res.notes.append(note)
-        crank = qs[:, mech.actuated_indices[0]]
-        ends = [qs[int(np.argmin(crank))], qs[len(qs) // 2], qs[int(np.argmax(crank))]]
-        ghosts = GhostStates(sim.model, [sim.qpos(q) for q in ends],
-                             [(0.1, 0.1, 0.1, 0.55), (0.95, 0.8, 0.1, 0.55), (0.86, 0.1, 0.1, 0.55)])
-        render_mechanism(sim, out / "images" / f"{name}-motion.png", size=settings.size, space=space,
-                         options=SceneOptions(link_alpha=0.0), extra=ghosts)
-        res.extra_image = f"images/{name}-motion.png"
-        res.extra_caption = ("Motion pattern after Fig. 6: fully folded (black), partially folded (yellow) "
-                             "and fully deployed (red) states of the motion shown in the video, with the "
-                             "screws at the assembled state.")
-    else:
-        video = simulate_video(sim, out / "videos" / f"{name}.mp4", seconds=settings.seconds,
-                               fps=settings.fps, size=settings.size, space=space)
-        res.video_caption = (
-            "MuJoCo simulation under random actuation (servo set points"
-            + (", cable tensions" if mech.cables else "") + " drawn in the actuator ranges); at every frame "
-            "the mechanism coordinates are read from the simulated state, the loops closed and the mechanism "
-            "analysed, and the overlays drawn from that analysis"
-            + ("; cables coloured blue (slack) to red (full tension) by the simulated tension."
-               if mech.cables else "."))
+    video = _model_video(res, sim, out, settings, space, camera, options)
     if video.stale:
         res.notes.append(f"{video.stale} of {video.frames} video frames had a state whose loops could not be "
                          "closed; the previous overlays were drawn on them.")
@@ -478,15 +213,73 @@ def _model_result(name: str, out: Path, settings: DemoSettings, log: _Log,
     log(f"{name}: video written ({video.frames} frames, {video.seconds:.1f} s)")
 
     t = time.perf_counter()
-    plots: list[Plot]
+    _model_validation(res, sim, out, settings, validator)
+    res.timings["validation"] = time.perf_counter() - t
+    log(f"{name}: validation ({res.validation_source}) in {res.timings['validation']:.1f} s")
+    return res
+
+
+def _model_video(res: ModelResult, sim: SimMechanism, out: Path, settings: DemoSettings, space: str,
+                 camera: tuple[float, float] | None, options: SceneOptions) -> SceneVideo:
+    """The video of one headline mechanism (and, for the deployable four-bar, the motion-pattern still)."""
+    name, mech = res.name, sim.mechanism
+    path = out / "videos" / f"{name}.mp4"
+    n_frames = max(2, int(round(settings.seconds * settings.fps)))
+    if name == "four-bar":
+        qs = mech.follow(np.linspace(0.0, 2.0 * math.pi, n_frames)[:, None])
+        res.video_caption = ("The crank driven through a full turn (Mechanism.follow); at every frame the "
+                             "mechanism coordinates are read back from the MuJoCo state and analysed: the "
+                             "platform twist (black) is the rotation about the instantaneous centre, the "
+                             "intersection of the two leg constraint forces along the crank and the rocker; "
+                             "the grey trail is the path of that axis (the fixed centrode).")
+        return replay_video(sim, path, qs, fps=settings.fps, size=settings.size, space=space, camera=camera,
+                            options=SceneOptions(trail=n_frames))
+    if name == "deployable-four-bar":
+        qs, note = _deployment(mech, n_frames)
+        video = replay_video(sim, path, qs, fps=settings.fps, size=settings.size, space=space, camera=camera,
+                             options=options)
+        res.video_caption = "Deployment (Fig. 6)."
+        res.notes.append(note)
+        crank = qs[:, mech.actuated_indices[0]]
+        ends = [qs[int(np.argmin(crank))], qs[len(qs) // 2], qs[int(np.argmax(crank))]]
+        ghosts = GhostStates(sim.model, [sim.qpos(q) for q in ends],
+                             [(0.1, 0.1, 0.1, 0.55), (0.95, 0.8, 0.1, 0.55), (0.86, 0.1, 0.1, 0.55)])
+        render_mechanism(sim, out / "images" / f"{name}-motion.png", size=settings.still_size, space=space,
+                         camera=camera, options=SceneOptions(link_alpha=0.0, planes=options.planes),
+                         extra=ghosts, frame=np.array(ends))
+        res.extra_image = f"images/{name}-motion.png"
+        res.extra_caption = ("Motion pattern after Fig. 6: fully folded (black), partially folded (yellow) "
+                             "and fully deployed (red) states of the motion shown in the video, with the "
+                             "screws at the assembled state.")
+        return video
+    res.video_caption = (
+        "MuJoCo simulation under random actuation (servo set points"
+        + (", cable tensions" if mech.cables else "") + " drawn in the actuator ranges); at every frame "
+        "the mechanism coordinates are read from the simulated state, the loops closed and the mechanism "
+        "analysed, and the overlays drawn from that analysis"
+        + ("; cables coloured blue (slack) to red (full tension) by the simulated tension."
+           if mech.cables else "."))
+    return simulate_video(sim, path, seconds=settings.seconds, fps=settings.fps, size=settings.size,
+                          space=space, camera=camera, options=options)
+
+
+def _model_validation(res: ModelResult, sim: SimMechanism, out: Path, settings: DemoSettings,
+                      validator: Callable[..., Any] | None) -> None:
+    """The validation of one headline mechanism: its checks, report, JSON and plots (identically zero
+    figures listed in words instead)."""
+    name = res.name
+    plots: list[Plot] = []
     if validator is not None:
         try:
             v = validator(sim, settings.validate_seconds, settings.seeds, name)
-            res.validation_rows = [(c.name, bool(c.passed), c.predicted, c.observed, c.detail)
-                                   for c in v.checks]
-            res.validation_text = v.report()
+            res.validation_rows = [(c.name, bool(c.passed), _text(c.predicted), _text(c.observed),
+                                    _text(c.detail)) for c in v.checks]
+            report = v.report()
+            res.validation_text = report.splitlines()[0] if report else ""
+            (out / "reports" / f"{name}-validation.txt").write_text(report + "\n", encoding="utf-8")
+            res.validation_report = f"reports/{name}-validation.txt"
             (out / "reports" / f"{name}-validation.json").write_text(
-                json.dumps(v.to_dict(), indent=1, default=float) + "\n", encoding="utf-8")
+                json.dumps(v.to_dict(), indent=1, default=_json_default) + "\n", encoding="utf-8")
             res.validation_json = f"reports/{name}-validation.json"
             res.validation_source = "storm_sim._validation"
             plots = validation_plots(v, name)
@@ -500,12 +293,38 @@ def _model_result(name: str, out: Path, settings: DemoSettings, log: _Log,
         res.validation_text = ("simulation against prediction, computed by the demo: largest twist residual "
                                f"{figures['max_residual']:.2e}, largest loop gap {figures['max_gap']:.2e}")
     for p in plots:
-        path = out / "plots" / f"{p.name}.svg"
-        path.write_text(svg_line_plot(p), encoding="utf-8")
+        if is_identically_zero(p):
+            res.flat.append((p.title, _FLAT_REASON.get(p.name.rsplit("-", 1)[-1], "")))
+            continue
+        write_plot(p, out / "plots" / f"{p.name}.svg")
         res.plots.append((f"plots/{p.name}.svg", p.title, p.caption))
-    res.timings["validation"] = time.perf_counter() - t
-    log(f"{name}: validation ({res.validation_source}) in {res.timings['validation']:.1f} s")
-    return res
+
+
+#: Why a validation figure can be identically zero (by the plot name's last word).
+_FLAT_REASON = {
+    "gaps": "the model has no loop-closing equality (an open chain)",
+    "work": "no leg transmits a constraint wrench to the platform",
+    "freedoms": "the simulated twist lies exactly in the predicted freedom system",
+}
+
+
+def _text(value: object) -> str:
+    """A table cell: numbers and arrays as rounded text (never a NumPy repr such as ``array(...)``)."""
+    if isinstance(value, str):
+        return re.sub(r"(?:np\.float64|array)\(([^()]*)\)", r"\1", value)
+    if isinstance(value, (float, np.floating)):
+        return f"{float(value):.3g}"
+    if isinstance(value, np.ndarray):
+        return ", ".join(f"{float(x):.3g}" for x in value.ravel())
+    return str(value)
+
+
+def _json_default(value: object) -> object:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (np.integer, np.floating, np.bool_)):
+        return value.item()
+    return str(value)
 
 
 def run_demo(out: str | Path = "demo-output", *, quick: bool = False, settings: DemoSettings | None = None,
@@ -538,7 +357,7 @@ def run_demo(out: str | Path = "demo-output", *, quick: bool = False, settings: 
         for name in library_names():
             file = f"images/{name}.png"
             if name not in names:
-                render_mechanism(build_sim(LIBRARY.build(name)), folder / file, size=cfg.size,
+                render_mechanism(build_sim(LIBRARY.build(name)), folder / file, size=cfg.still_size,
                                  space=_space(name))
             gallery[name] = file
         timings["gallery stills"] = time.perf_counter() - t
@@ -547,7 +366,6 @@ def run_demo(out: str | Path = "demo-output", *, quick: bool = False, settings: 
     index = folder / "index.html"
     index.write_text(_page(models, gallery, cfg, timings, validator is not None, quick), encoding="utf-8")
     files = sorted(p for p in folder.rglob("*") if p.is_file())
-    say(f"wrote {index} ({len(files)} files) in {timings['total']:.1f} s")
     return DemoResult(folder, index, files, models, gallery, timings, validator is not None)
 
 
@@ -559,6 +377,9 @@ th, td { border: 1px solid #ccc; padding: 3px 8px; text-align: left; vertical-al
 th { background: #f3f3f3; }
 .ok { color: #1e7e34; font-weight: bold; } .bad { color: #b00020; font-weight: bold; }
 figure { display: inline-block; margin: 0 1em 1em 0; vertical-align: top; max-width: 480px; }
+figure.still { max-width: 720px; } figure.still img, figure.still video { width: 720px; max-width: 100%; }
+figure.plot { max-width: 560px; } figure.plot img { width: 540px; max-width: 100%; }
+table.checks td { max-width: 22em; overflow-wrap: anywhere; }
 figcaption { font-size: 0.85em; color: #444; }
 .note { background: #fff6d5; border-left: 4px solid #e0b000; padding: 0.4em 0.8em; margin: 0.5em 0; }
 .gallery figure { max-width: 250px; } .gallery img { width: 240px; }
@@ -582,7 +403,7 @@ def _expected_ok(name: str, a: Analysis) -> bool:
             and a.redundant_constraints == x.redundant_constraints)
 
 
-def _analysis_table(name: str, a: Analysis) -> str:
+def _analysis_table(name: str, a: Analysis, time_text: str = "") -> str:
     e = html.escape
     x = LIBRARY[name].expected if name in LIBRARY else None
     def verdict(count: int) -> str:
@@ -604,6 +425,8 @@ def _analysis_table(name: str, a: Analysis) -> str:
     if a.mechanism.carried:
         rows.append(("end effector", f"DOF {a.end_effector_dof} ({e(a.end_effector_motion_type)})"))
     rows.append(("matches the library's literature values", _mark(_expected_ok(name, a))))
+    if time_text:
+        rows.append(("time on this machine", e(time_text)))
     body = "".join(f"<tr><th>{k}</th><td>{v}</td></tr>" for k, v in rows)
     screws = ["<table><tr><th>system</th><th>screw</th></tr>"]
     for leg in a.legs:
@@ -623,24 +446,28 @@ def _analysis_table(name: str, a: Analysis) -> str:
 def _section(r: ModelResult) -> str:
     e = html.escape
     entry = LIBRARY[r.name]
-    parts = [f'<h2 id="{e(r.name)}">{e(r.name)}</h2>',
+    time_text = ", ".join(f"{k} {v:.1f} s" for k, v in r.timings.items())
+    parts = [f'<section id="{e(r.name)}"><h2>{e(r.name)}</h2>',
              f"<p>{e(entry.description)} <i>Source: {e(entry.source)}.</i> "
              f'Full report: <a href="{e(r.report)}">{e(r.report)}</a>.</p>',
-             _analysis_table(r.name, r.analysis)]
+             _analysis_table(r.name, r.analysis, time_text)]
     for note in r.notes:
         parts.append(f'<p class="note">{e(note)}</p>')
-    parts.append(f'<figure><img src="{e(r.image)}" alt="{e(r.name)} with its screw systems">'
-                 "<figcaption>Leg constraint wrenches (red), platform twists (black; translucent: finite "
-                 "pitch), planes of the joints, at the assembled configuration.</figcaption></figure>")
+    parts.append(f'<figure class="still"><img src="{e(r.image)}" alt="{e(r.name)} with its screw systems">'
+                 "<figcaption>Leg constraint wrenches (red), platform twists (black; a translucent helix: "
+                 "finite pitch), planes of the joints and the ground link, at the assembled configuration; "
+                 "the legend is drawn on the picture.</figcaption></figure>")
     if r.extra_image:
-        parts.append(f'<figure><img src="{e(r.extra_image)}" alt="{e(r.name)} motion pattern">'
+        parts.append(f'<figure class="still"><img src="{e(r.extra_image)}" alt="{e(r.name)} motion pattern">'
                      f"<figcaption>{e(r.extra_caption)}</figcaption></figure>")
-    parts.append(f'<figure><video src="{e(r.video)}" controls loop muted autoplay playsinline></video>'
-                 f"<figcaption>{e(r.video_caption)}</figcaption></figure>")
+    parts.append(f'<figure class="still"><video src="{e(r.video)}" controls loop muted autoplay playsinline>'
+                 f"</video><figcaption>{e(r.video_caption)}</figcaption></figure>")
     parts.append(f"<h3>Validation against the simulation ({e(r.validation_source)})</h3>")
+    if r.validation_text:
+        parts.append(f"<p><b>{e(r.validation_text)}</b></p>")
     if r.validation_rows:
-        parts.append("<table><tr><th>check</th><th>agrees</th><th>predicted</th><th>observed</th>"
-                     "<th>figure</th></tr>")
+        parts.append('<table class="checks"><tr><th>check</th><th>agrees</th><th>predicted</th>'
+                     "<th>observed</th><th>figure</th></tr>")
         for name, ok, pred, obs, detail in r.validation_rows:
             parts.append(f"<tr><td>{e(name)}</td><td>{_mark(ok)}</td><td>{e(pred)}</td><td>{e(obs)}</td>"
                          f"<td>{e(detail)}</td></tr>")
@@ -648,14 +475,17 @@ def _section(r: ModelResult) -> str:
     else:
         parts.append('<p class="note">The validation module (storm_sim._validation) was not used: the '
                      "figures below are computed by the demo from one simulated run.</p>")
-    if r.validation_text:
-        parts.append(f"<pre>{e(r.validation_text)}</pre>")
-    if r.validation_json:
-        parts.append(f'<p>Figures as JSON: <a href="{e(r.validation_json)}">{e(r.validation_json)}</a></p>')
+    links = [(r.validation_report, "the full validation report"), (r.validation_json, "its figures as JSON")]
+    shown = [f'<a href="{e(f)}">{e(label)}</a>' for f, label in links if f]
+    if shown:
+        parts.append("<p>See " + " and ".join(shown) + ".</p>")
+    for title, why in r.flat:
+        parts.append(f"<p>{e(title[:1].upper() + title[1:])}: identically zero over the whole run"
+                     + (f" ({e(why)})" if why else "") + "; not plotted.</p>")
     for file, title, caption in r.plots:
-        parts.append(f'<figure><img src="{e(file)}" alt="{e(title)}">'
+        parts.append(f'<figure class="plot"><img src="{e(file)}" alt="{e(title)}">'
                      f"<figcaption>{e(caption)}</figcaption></figure>")
-    parts.append("<p>Time: " + ", ".join(f"{k} {v:.1f} s" for k, v in r.timings.items()) + "</p>")
+    parts.append("</section>")
     return "\n".join(parts)
 
 
@@ -666,21 +496,24 @@ def _page(models: list[ModelResult], gallery: dict[str, str], cfg: DemoSettings,
             f"<style>{_CSS}</style></head><body>\n<h1>STORM-Sim demo</h1>\n"
             f"<p>Screw-theory analysis of the STORM paper's case studies, checked against MuJoCo and drawn "
             f"as screw overlays (Table I: zero pitch — axis with a curved arrow; infinite pitch — arrow with "
-            f"a pyramid head; red constraints, black freedoms). storm-sim {e(__version__)}, Python "
-            f"{e(platform.python_version())}, mujoco {e(mujoco.__version__)}; "
-            f"{'quick' if quick else 'full'} settings: images {cfg.size[0]}x{cfg.size[1]}, videos "
+            f"a pyramid head; finite pitch — axis with a translucent helix; red constraints, black "
+            f"freedoms). storm-sim {e(__version__)}, Python {e(platform.python_version())}, mujoco "
+            f"{e(mujoco.__version__)}; {'quick' if quick else 'full'} settings: stills "
+            f"{cfg.still_size[0]}x{cfg.still_size[1]}, videos "
+            f"{cfg.size[0]}x{cfg.size[1]}, "
             f"{cfg.seconds:g} s at {cfg.fps:g} fps, validation {len(cfg.seeds)} x {cfg.validate_seconds:g} s."
             f" Validation: {'storm_sim._validation' if validation else 'not available, computed here'}"
             ".</p>\n")
     summary = ["<table><tr><th>mechanism</th><th>DOF</th><th>motion type</th><th>CGK</th>"
-               "<th>literature values</th><th>validation agrees</th></tr>"]
+               "<th>literature values</th><th>validation agrees</th><th>time (s)</th></tr>"]
     for r in models:
         a = r.analysis
         agree = all(ok for _, ok, *_ in r.validation_rows) if r.validation_rows else None
         summary.append(f'<tr><td><a href="#{e(r.name)}">{e(r.name)}</a></td><td>{a.dof}</td>'
                        f"<td>{e(a.motion_type)}</td><td>{cgk_count(a.mechanism, 'spatial')}</td>"
                        f"<td>{_mark(_expected_ok(r.name, a))}</td>"
-                       f"<td>{_mark(agree) if agree is not None else 'n/a'}</td></tr>")
+                       f"<td>{_mark(agree) if agree is not None else 'n/a'}</td>"
+                       f"<td>{sum(r.timings.values()):.1f}</td></tr>")
     summary.append("</table>")
     body = [head, "\n".join(summary)] + [_section(r) for r in models]
     if gallery:
@@ -693,12 +526,13 @@ def _page(models: list[ModelResult], gallery: dict[str, str], cfg: DemoSettings,
                         "literature values "
                         f"{_mark(_expected_ok(name, a))}</figcaption></figure>")
         body.append("</div>")
-    body.append("<h2>Timings</h2><p>" + ", ".join(f"{k} {v:.1f} s" for k, v in timings.items()) +
-                f" (on {e(sys.platform)}).</p>")
+    whole = ", ".join(f"{k} {v:.1f} s" for k, v in timings.items())
+    body.append(f"<h2>Timings</h2><p>The whole page: {whole} (on {e(sys.platform)}, {os.cpu_count() or 1} "
+                "CPUs); each mechanism's own times are in its section.</p>")
     body.append("</body></html>\n")
     return "\n".join(body)
 
 
-__all__ = ["DemoResult", "DemoSettings", "HEADLINE", "ModelResult", "Plot", "QUICK", "Series",
-           "rollout_plots", "run_demo", "svg_line_plot", "validation_plots"]
+__all__ = ["DemoResult", "DemoSettings", "HEADLINE", "ModelResult", "Plot", "QUICK", "Series", "VIEWS",
+           "rollout_plots", "run_demo", "validation_plots"]
 

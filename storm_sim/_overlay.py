@@ -4,8 +4,9 @@ Table I of the STORM paper (Sec. II-A) fixes the visual language:
 
 - zero pitch: the axis line with a curved arrow around it;
 - infinite pitch: a line with a pyramid arrowhead (no axis position: drawn at an anchor point);
-- finite pitch: the axis with a transparent curved arrow (here a short helix whose sense and
-  advance follow the pitch's sign);
+- finite pitch: the axis with a transparent curved arrow, here a helix of a few turns wound about
+  the axis and ending in an arrowhead, its lead per turn ``2π·h`` (clipped to a visible range) and
+  its hand following the pitch's sign: a coil at a glance, where a zero-pitch screw has one arc;
 - red for constraints (wrenches), black (dark grey) for freedoms (twists);
 - translucent planes for the planes of joints; pencils and bundles as fans of member lines.
 
@@ -46,7 +47,7 @@ class GeomType(enum.IntEnum):
 
 
 # ---- settings -----------------------------------------------------------------------------------
-_COUNTS = ("arc_segments", "pencil_count", "bundle_count")
+_COUNTS = ("arc_segments", "helix_segments", "pencil_count", "bundle_count")
 _UNIT_RANGE = ("finite_alpha", "emission", "specular")
 
 
@@ -60,7 +61,9 @@ class OverlayStyle:
     spanning ``arc_angle`` radians counter-clockwise about the screw direction (right-hand rule),
     centred on the axis at ``arc_position`` of the half-length towards ``+s``, ending in a flat
     double arrowhead (two crossed triangles) of ``head_length`` and ``head_width``; a finite-pitch
-    arc advances along the axis by ``pitch · arc_angle``, clipped to ``helix_advance``; the
+    screw has instead a helix of ``helix_turns`` turns in ``helix_segments`` lines, of the same radius,
+    centred at the same place, whose lead per turn is ``2π·pitch`` clipped to ``helix_lead_min`` ..
+    ``helix_lead_max`` (right-handed for a positive pitch), ending in the same arrowhead; the
     infinite-pitch pyramid ``pyramid_length`` by ``pyramid_width``; planes of half-side
     ``plane_size``. Line widths (``line_width``, ``arc_width``, ``pencil_width``) are pixels at an
     image height of 480 and scale with the image height.
@@ -79,7 +82,10 @@ class OverlayStyle:
     arc_angle: float = 1.5 * math.pi
     arc_segments: int = 6
     arc_position: float = 0.6
-    helix_advance: float = 0.06
+    helix_turns: float = 2.5
+    helix_segments: int = 20
+    helix_lead_min: float = 0.025
+    helix_lead_max: float = 0.08
     head_length: float = 0.04
     head_width: float = 0.035
     pyramid_length: float = 0.07
@@ -100,9 +106,12 @@ class OverlayStyle:
                     raise ValueError(f"style.{f.name}: must be a positive integer, got {value!r}")
             else:
                 v = _number(value, f"style.{f.name}")
-                ok = v >= 0.0 if f.name in (*_UNIT_RANGE, "helix_advance", "arc_position") else v > 0.0
+                ok = v >= 0.0 if f.name in (*_UNIT_RANGE, "arc_position") else v > 0.0
                 if not ok or (f.name in _UNIT_RANGE and v > 1.0):
                     raise ValueError(f"style.{f.name}: out of range, got {value!r}")
+        if self.helix_lead_min > self.helix_lead_max:
+            raise ValueError(f"style.helix_lead_min: must not exceed helix_lead_max "
+                             f"({self.helix_lead_max!r}), got {self.helix_lead_min!r}")
 
     def role_rgba(self, role: str) -> RGBA:
         """The colour of a role: red for wrenches, dark grey for twists, blue for plain screws."""
@@ -351,53 +360,75 @@ def _classify(coords: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, n
 
 
 # ---- the glyph engine ---------------------------------------------------------------------------
-# Every screw row is drawn from one template of M = n + 13 points (n = style.arc_segments) in its
-# axis frame (e1, e2, u) = frames(direction), with origin c the axis point nearest the row's reference
-# (the reference itself for infinite pitch):
+# Every screw row is drawn from one template of M = n + 13 points (n = style.arc_segments; M = n + h + 19
+# when some row has a finite pitch, h = style.helix_segments) in its axis frame (e1, e2, u) =
+# frames(direction), with origin c the axis point nearest the row's reference (the reference itself for
+# infinite pitch):
 #   0, 1             the axis segment (0, 0, -half) -> (0, 0, end); end = half, or the pyramid's base
 #                    half - tall for infinite pitch
 #   2 .. n + 2       the curved arrow (ρ cos φ, ρ sin φ, a·half + rate·φ), φ evenly over [0, angle],
-#                    a = style.arc_position, rate = the helix advance per radian (0 for zero pitch)
+#                    a = style.arc_position, rate = the advance per radian (0 for zero pitch)
 #   n + 3            the arrow's tip: the arc's end + g (-ρ sin angle, ρ cos angle, rate), g = head
 #                    length / |tangent|
 #   n + 4 .. n + 7   the arc's end ± hw along the radius and ± hw along u (the arrowhead bases)
 #   n + 8 .. n + 11  the pyramid's base corners (± w/2, ± w/2, end), counter-clockwise about u
 #   n + 12           the pyramid's apex (0, 0, half)
+#   H = n + 13 ..    the finite-pitch helix: h + 1 points (ρ cos φ, ρ sin φ, a·half + rate·(φ - Φ/2)),
+#                    φ evenly over [0, Φ], Φ = 2π·turns (centred where the arc is), then its tip and
+#                    arrowhead bases as for the arc (H + h + 1 .. H + h + 5)
 # Each point is linear in the row's coefficients (1, half, end, rate, g, g·rate): the points of all
 # rows are one matrix product with a cached basis and one batched rotation into place. The lines and
 # triangles are then gathered from the points with index arrays that depend only on which rows are
 # of which kind (cached on that), never on coordinates.
 _N_COEFF = 6
 _EXTRA_POINTS = 13
+_HELIX_EXTRA = 6
+
+
+def _template_points(n: int, nh: int) -> int:
+    """M, the template's point count, for ``n`` arc segments and ``nh`` helix segments (0: no helix)."""
+    return n + _EXTRA_POINTS + (nh + _HELIX_EXTRA if nh else 0)
+
+
+def _curve_into(b: FloatArray, start: int, n: int, angle: float, rho: float, hw: float, arc_position: float,
+                shift: float) -> None:
+    """Write the template rows of a curved arrow (``n + 6`` points from ``start``: ``n + 1`` on the curve
+    ``(ρ cos φ, ρ sin φ, a·half + rate·(φ - shift))``, φ over [0, angle], the tip, the 4 arrowhead bases)."""
+    one, half, _, rate, g, g_rate = range(_N_COEFF)
+    phi = np.linspace(0.0, angle, n + 1)
+    curve, tail = slice(start, start + n + 1), slice(start + n + 1, start + n + 6)
+    end, tip = start + n, start + n + 1
+    b[one, curve, 0] = rho * np.cos(phi)
+    b[one, curve, 1] = rho * np.sin(phi)
+    b[half, curve, 2] = arc_position
+    b[rate, curve, 2] = phi - shift
+    b[one, tail, :2] = b[one, end, :2]  # tip and arrowhead corners start from the curve's end
+    b[half, tail, 2] = arc_position
+    b[rate, tail, 2] = angle - shift
+    b[g, tip, :2] = (-rho * math.sin(angle), rho * math.cos(angle))
+    b[g_rate, tip, 2] = 1.0
+    radial = hw * np.array([math.cos(angle), math.sin(angle)])
+    b[one, tip + 1, :2] += radial
+    b[one, tip + 2, :2] -= radial
+    b[one, tip + 3, 2] += hw
+    b[one, tip + 4, 2] -= hw
 
 
 @functools.lru_cache(maxsize=32)
-def _point_basis(n: int, angle: float, rho: float, hw: float, half_width: float, arc_position: float
-                 ) -> FloatArray:
-    """The template above as ``(6, M · 3)``: row ``j`` multiplies the ``j``-th coefficient (read-only)."""
-    one, half, end, rate, g, g_rate = range(_N_COEFF)
-    b = np.zeros((_N_COEFF, n + _EXTRA_POINTS, 3))
+def _point_basis(n: int, angle: float, rho: float, hw: float, half_width: float, arc_position: float,
+                 nh: int = 0, helix_angle: float = 5.0 * math.pi) -> FloatArray:
+    """The template above as ``(6, M · 3)``: row ``j`` multiplies the ``j``-th coefficient (read-only);
+    with the helix of ``nh`` segments over ``helix_angle`` radians if ``nh`` > 0."""
+    one, half, end = 0, 1, 2
+    b = np.zeros((_N_COEFF, _template_points(n, nh), 3))
     b[half, 0, 2] = -1.0
     b[end, 1, 2] = 1.0
-    phi = np.linspace(0.0, angle, n + 1)
-    arc, tail = slice(2, n + 3), slice(n + 3, n + 8)
-    b[one, arc, 0] = rho * np.cos(phi)
-    b[one, arc, 1] = rho * np.sin(phi)
-    b[half, arc, 2] = arc_position
-    b[rate, arc, 2] = phi
-    b[one, tail, :2] = b[one, n + 2, :2]  # tip and arrowhead corners start from the arc's end
-    b[half, tail, 2] = arc_position
-    b[rate, tail, 2] = angle
-    b[g, n + 3, :2] = (-rho * math.sin(angle), rho * math.cos(angle))
-    b[g_rate, n + 3, 2] = 1.0
-    radial = hw * np.array([math.cos(angle), math.sin(angle)])
-    b[one, n + 4, :2] += radial
-    b[one, n + 5, :2] -= radial
-    b[one, n + 6, 2] += hw
-    b[one, n + 7, 2] -= hw
+    _curve_into(b, 2, n, angle, rho, hw, arc_position, 0.0)
     b[one, n + 8:n + 12, :2] = half_width * _SQUARE
     b[end, n + 8:n + 12, 2] = 1.0
     b[half, n + 12, 2] = 1.0
+    if nh:
+        _curve_into(b, n + _EXTRA_POINTS, nh, helix_angle, rho, hw, arc_position, helix_angle / 2.0)
     out = b.reshape(_N_COEFF, -1)
     out.setflags(write=False)
     return out
@@ -405,11 +436,13 @@ def _point_basis(n: int, angle: float, rho: float, hw: float, half_width: float,
 
 @functools.lru_cache(maxsize=32)
 def _point_basis_homogeneous(n: int, angle: float, rho: float, hw: float, half_width: float,
-                             arc_position: float) -> FloatArray:
+                             arc_position: float, nh: int = 0, helix_angle: float = 5.0 * math.pi
+                             ) -> FloatArray:
     """:func:`_point_basis` with a fourth coordinate, 1 (from the constant coefficient), per point:
     ``(6, M · 4)``, so that one matrix product with ``[Rᵀ; origin]`` places the points (read-only)."""
-    b = np.zeros((_N_COEFF, n + _EXTRA_POINTS, 4))
-    b[:, :, :3] = _point_basis(n, angle, rho, hw, half_width, arc_position).reshape(_N_COEFF, -1, 3)
+    b = np.zeros((_N_COEFF, _template_points(n, nh), 4))
+    b[:, :, :3] = _point_basis(n, angle, rho, hw, half_width, arc_position, nh, helix_angle).reshape(
+        _N_COEFF, -1, 3)
     b[0, :, 3] = 1.0
     out = b.reshape(_N_COEFF, -1)
     out.setflags(write=False)
@@ -424,10 +457,13 @@ class _Gather:
     index the point pool (line start/end; triangle ``v0``/``v1``), ``third[t]`` the triangles'
     ``v2``; ``colour[p]`` indexes the colour pool; ``arc_lines`` lines after the rows' axes are arcs.
     ``infinite``/``finite`` mark the rows of infinite/finite pitch (``infinite_column`` as ``(k, 1)``),
-    ``two_sided_column`` the two-sided triangles as ``(triangles, 1)``.
+    ``two_sided_column`` the two-sided triangles as ``(triangles, 1)``; ``points``: the template's
+    points per row (M), ``helix_segments``: the helix segments in it (0: no helix).
     """
 
     lines: int
+    points: int
+    helix_segments: int
     first: npt.NDArray[np.intp]
     second: npt.NDArray[np.intp]
     third: npt.NDArray[np.intp]
@@ -445,40 +481,48 @@ class _Gather:
 
 
 @functools.lru_cache(maxsize=256)
-def _gather(codes: bytes, curved: bytes, n: int, planes: int) -> _Gather:
+def _gather(codes: bytes, curved: bytes, n: int, planes: int, nh: int = 20) -> _Gather:
     """:class:`_Gather` for rows whose kind codes (0 zero, 1 finite, 2 infinite pitch) and curved-arrow
-    flags (1.0 or 0.0) are the bytes of float arrays ``codes`` and ``curved``, ``n`` arc segments, then
-    ``planes`` squares."""
+    flags (1.0 or 0.0) are the bytes of float arrays ``codes`` and ``curved``, ``n`` arc segments (``nh``
+    helix segments for the curved finite-pitch rows), then ``planes`` squares."""
     code = np.frombuffer(codes, dtype=np.float64)
     inf = code == 2.0
-    arcs = np.flatnonzero((np.frombuffer(curved, dtype=np.float64) != 0.0) & ~inf)
+    finite = code == 1.0
+    curved_rows = (np.frombuffer(curved, dtype=np.float64) != 0.0) & ~inf
+    arcs = np.flatnonzero(curved_rows & ~finite)
+    helices = np.flatnonzero(curved_rows & finite)
     pyr = np.flatnonzero(inf)
-    k, m = inf.shape[0], n + _EXTRA_POINTS
+    k, m = inf.shape[0], _template_points(n, nh if finite.any() else 0)
     rows = np.arange(k)
     start = rows * m
-    seg = np.arange(n)
-    arc_a = (arcs[:, None] * m + 2 + seg).ravel()
+    arc_a = (arcs[:, None] * m + 2 + np.arange(n)).ravel()
+    hb = n + _EXTRA_POINTS  # the helix's first point
+    helix_a = (helices[:, None] * m + hb + np.arange(nh)).ravel()
     heads = np.array([[n + 4, n + 5, n + 3], [n + 6, n + 7, n + 3]])  # (head, vertex), face-major below
     head_v = (heads.T[:, :, None] + arcs * m).reshape(3, -1)
+    tip = hb + nh + 1
+    helix_heads = np.array([[tip + 1, tip + 2, tip], [tip + 3, tip + 4, tip]])
+    helix_v = (helix_heads.T[:, :, None] + helices * m).reshape(3, -1)
     pyr_v = ((_PYRAMID_FACES + n + 8)[:, :, None] + pyr * m).reshape(3, -1)
     plane_base = k * m + 4 * np.arange(planes)
     plane_v = (_PLANE_FACES.T[:, :, None] + plane_base).reshape(3, -1)
-    tri_v = np.concatenate([head_v, pyr_v, plane_v], axis=1)
-    lines = k + arc_a.shape[0]
-    finite = code == 1.0
-    two_sided = np.concatenate([np.zeros(lines, bool), np.ones(head_v.shape[1], bool),
+    tri_v = np.concatenate([head_v, helix_v, pyr_v, plane_v], axis=1)
+    lines = k + arc_a.shape[0] + helix_a.shape[0]
+    two_sided = np.concatenate([np.zeros(lines, bool), np.ones(head_v.shape[1] + helix_v.shape[1], bool),
                                 np.zeros(pyr_v.shape[1], bool), np.ones(plane_v.shape[1], bool)])
     out = _Gather(
         lines=lines,
-        first=np.concatenate([start, arc_a, tri_v[0]]),
-        second=np.concatenate([start + 1, arc_a + 1, tri_v[1]]),
+        points=m,
+        helix_segments=nh if finite.any() else 0,
+        first=np.concatenate([start, arc_a, helix_a, tri_v[0]]),
+        second=np.concatenate([start + 1, arc_a + 1, helix_a + 1, tri_v[1]]),
         third=tri_v[2].copy(),
-        colour=np.concatenate([rows, np.repeat(arcs, n), np.tile(arcs, 2), np.tile(pyr, 6),
-                               np.tile(k + np.arange(planes), 2)]),
+        colour=np.concatenate([rows, np.repeat(arcs, n), np.repeat(helices, nh), np.tile(arcs, 2),
+                               np.tile(helices, 2), np.tile(pyr, 6), np.tile(k + np.arange(planes), 2)]),
         types=np.repeat(np.array([_LINE_CODE, _TRIANGLE_CODE], np.int32), [lines, tri_v.shape[1]]),
         two_sided=two_sided,
         sizes=np.repeat(np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]]), [lines, tri_v.shape[1]], axis=0),
-        any_two_sided=bool(arcs.size or planes),
+        any_two_sided=bool(arcs.size or helices.size or planes),
         two_sided_column=two_sided[lines:, None].copy(),
         infinite=inf,
         infinite_column=inf[:, None].copy(),
@@ -530,12 +574,14 @@ def _glyph_points(axes: FloatArray, table: FloatArray, idx: _Gather, style: Over
     direction, point, ref = axes[:, 0:3], axes[:, 3:6], table[:, 0:3]
     angle = float(style.arc_angle)
     rho, head = style.arc_radius * scale, style.head_length * scale
-    advance = style.helix_advance * scale
     coef = table[:, _COEF]  # 1, half, end (= half) from the overlays; the rest per screw
-    rate = coef[:, 3]
-    np.multiply(axes[:, 6], angle, out=rate)  # the advance over the arc, clipped, per radian
-    np.minimum(np.maximum(rate, -advance, out=rate), advance, out=rate)  # np.clip, without its overhead
-    rate /= angle
+    rate = coef[:, 3]  # 0 from the overlays: zero pitch
+    helix_angle = 2.0 * math.pi * float(style.helix_turns)
+    if idx.any_finite:  # the helix advances by the pitch per radian, clipped to the visible leads
+        per_radian = scale / (2.0 * math.pi)
+        lo, hi = style.helix_lead_min * per_radian, style.helix_lead_max * per_radian
+        pitch = np.where(idx.finite, axes[:, 6], 0.0)
+        np.copysign(np.minimum(np.maximum(np.abs(pitch), lo), hi), pitch, out=rate, where=idx.finite)
     g = coef[:, 4]
     np.divide(head, np.sqrt(rho * rho + rate * rate), out=g)
     np.multiply(g, rate, out=coef[:, 5])
@@ -546,7 +592,8 @@ def _glyph_points(axes: FloatArray, table: FloatArray, idx: _Gather, style: Over
         r = point
     origin = r + np.vecdot(ref - r, direction)[:, None] * direction
     basis = _point_basis_homogeneous(style.arc_segments, angle, rho, style.head_width * scale / 2.0,
-                                     style.pyramid_width * scale / 2.0, float(style.arc_position))
+                                     style.pyramid_width * scale / 2.0, float(style.arc_position),
+                                     idx.helix_segments, helix_angle)
     local = (coef @ basis).reshape(k, -1, 4)  # (x, y, z, 1) in each row's axis frame
     place = np.empty((k, 4, 3))  # [Rᵀ; origin]: world = local @ place
     _frames_into(direction, place[:, :3, :].transpose(0, 2, 1))
@@ -561,9 +608,10 @@ def _build(axes: FloatArray | None, table: FloatArray | None, planes: Sequence[P
     ``eye``, as :meth:`Primitives.facing` of that.
 
     A zero- or finite-pitch screw is drawn as its axis segment of ``length`` metres centred at the axis
-    point nearest its reference point, plus (``curved``) the curved arrow: an arc (a helix for finite
-    pitch, advancing ``pitch · arc_angle`` clipped to ``helix_advance``) of radius ``arc_radius`` about
-    the axis at ``arc_position`` of the half-length towards ``+s``, ending in a flat double arrowhead; an
+    point nearest its reference point, plus (``curved``) the curved arrow: an arc (for finite pitch a
+    helix of ``helix_turns`` turns advancing ``pitch`` per radian, the lead clipped to ``helix_lead_min``
+    .. ``helix_lead_max``) of radius ``arc_radius`` about the axis at ``arc_position`` of the half-length
+    towards ``+s``, ending in a flat double arrowhead; an
     infinite-pitch screw as a segment through its reference point ending in a square pyramid.
     Finite-pitch rows get their alpha multiplied by ``style.finite_alpha``. Line widths are multiplied
     by ``pixel_scale``. All rows in one pass (see the template above).
@@ -573,18 +621,20 @@ def _build(axes: FloatArray | None, table: FloatArray | None, planes: Sequence[P
     n_planes = len(planes)
     if k == 0 and not n_planes:
         return Primitives.empty()
-    km = k * (n + _EXTRA_POINTS)
+    if k:
+        assert axes is not None and table is not None
+        idx = _gather(axes[:, 7].tobytes(), table[:, 9].tobytes(), n, n_planes, style.helix_segments)
+    else:
+        idx = _gather(b"", b"", n, n_planes, style.helix_segments)
+    km = k * idx.points
     pool = np.empty((km + 4 * n_planes, 3))
     colours = np.empty((k + n_planes, 4))
     if k:
         assert axes is not None and table is not None
-        idx = _gather(axes[:, 7].tobytes(), table[:, 9].tobytes(), n, n_planes)
         _glyph_points(axes, table, idx, style, scale, pool[:km])
         colours[:k] = table[:, 5:9]
         if idx.any_finite:  # finite pitch: translucent
             colours[:k, 3] *= np.where(idx.finite, float(style.finite_alpha), 1.0)
-    else:
-        idx = _gather(b"", b"", n, n_planes)
     if n_planes:
         _plane_corners_into(planes, style, scale, pool[km:], colours[k:])
     nl = idx.lines

@@ -45,6 +45,8 @@ import numpy.typing as npt  # noqa: E402
 from tqdm import tqdm  # type: ignore[import-untyped]  # noqa: E402
 
 from storm_core import Analysis, Mechanism, analyze  # noqa: E402
+from storm_sim._framing import box_of, clip_axis, fit_camera, geom_points, primitive_points  # noqa: E402
+from storm_sim._legend import composite, draw_legend, legend_entries, legend_fraction, legend_strip  # noqa: E402
 from storm_sim._mjcf import SimMechanism, random_controls  # noqa: E402
 from storm_sim._overlay import (  # noqa: E402
     Overlay,
@@ -87,8 +89,15 @@ SLACK_RGBA: RGBA = (0.10, 0.30, 0.95, 1.0)
 TAUT_RGBA: RGBA = (0.95, 0.10, 0.05, 1.0)
 #: Colour of the instantaneous-axis trail.
 TRAIL_RGBA: RGBA = (0.25, 0.25, 0.25, 0.8)
-#: Default image size (width, height) of stills and videos.
+#: Colour of the ground link drawn through the fixed joints.
+GROUND_RGBA: RGBA = (0.33, 0.33, 0.33, 1.0)
+#: Pad of the view box around the mechanism's visible geoms, as a fraction of the scene scale: screw axes
+#: are clipped to that box.
+VIEW_PAD = 0.35
+#: Default image size (width, height) of videos.
 SCENE_SIZE: tuple[int, int] = (480, 360)
+#: Default image size (width, height) of stills.
+STILL_SIZE: tuple[int, int] = (960, 720)
 #: Closure error (radians / metres) above which a simulated state is closed again before analysis: well
 #: below the rank tolerance, since a closure error e perturbs the singular values of the systems by ~e
 #: (decisive for mechanisms that are mobile by a geometric coincidence, like the deployable four-bar).
@@ -111,7 +120,8 @@ class SceneOptions:
     translation along one direction, both stay visible); ``link_alpha``: opacity given to the model's
     moving geoms (``None``: as modelled; the base stays opaque); ``trail``: draw the last this many
     points of the platform's instantaneous axis (0: none); ``cable_width``: pixels at 480 rows;
-    ``tension_max``: tension (N) drawn full red (``None``: the largest cable actuator's ``ctrlrange``).
+    ``tension_max``: tension (N) drawn full red (``None``: the largest cable actuator's ``ctrlrange``);
+    ``ground``: draw the ground link, a thick grey line through the fixed joints (the base).
     """
 
     constraints: bool = True
@@ -127,6 +137,7 @@ class SceneOptions:
     trail: int = 0
     cable_width: float = 4.0
     tension_max: float | None = None
+    ground: bool = True
 
     def __post_init__(self) -> None:
         for name in ("max_planes", "trail"):
@@ -152,19 +163,40 @@ def _split(rows: FloatArray) -> tuple[FloatArray, FloatArray]:
     return rows[~inf], rows[inf]
 
 
+Box = tuple[FloatArray, FloatArray]
+
+
 def _screw_overlays(rows: FloatArray, role: str, anchor: FloatArray, scale: float,
-                    options: SceneOptions) -> list[Overlay]:
+                    options: SceneOptions, view: Box | None = None) -> tuple[list[Overlay], int]:
+    """The overlays of ``rows`` near ``anchor``, and how many of them were left out: with a ``view`` box,
+    each axis segment is moved along its line into the box and shortened to it (:func:`clip_axis`), and an
+    axis that misses the box is not drawn."""
     out: list[Overlay] = []
     axial, infinite = _split(rows)
     twist = role == "twist"
-    line = options.twist_line_length if twist else options.line_length
+    line = (options.twist_line_length if twist else options.line_length) * scale
     arrow = options.twist_arrow_length if twist else options.arrow_length
-    if axial.shape[0]:
-        out.append(ScrewOverlay(axial, role=role, anchor=anchor, length=line * scale))  # type: ignore[arg-type]
+    hidden = 0
+    if axial.shape[0] and view is None:
+        out.append(ScrewOverlay(axial, role=role, anchor=anchor, length=line))  # type: ignore[arg-type]
+    elif axial.shape[0] and view is not None:
+        lo, hi = view
+        w, v = axial[:, :3], axial[:, 3:]
+        ww = np.einsum("ij,ij->i", w, w)
+        u = w / np.sqrt(ww)[:, None]
+        p = np.cross(w, v) / ww[:, None]
+        p = p + np.einsum("ij,ij->i", anchor - p, u)[:, None] * u  # the point nearest the anchor
+        for row, point, direction in zip(axial, p, u, strict=True):
+            clipped = clip_axis(point, direction, line, lo, hi)
+            if clipped is None:
+                hidden += 1
+                continue
+            centre, length = clipped
+            out.append(ScrewOverlay(row, role=role, anchor=centre, length=length))  # type: ignore[arg-type]
     if infinite.shape[0]:
         out.append(ScrewOverlay(infinite, role=role, anchor=anchor,  # type: ignore[arg-type]
                                 length=arrow * scale))
-    return out
+    return out, hidden
 
 
 def _leg_axes(mechanism: Mechanism, analysis: Analysis) -> list[tuple[FloatArray, FloatArray, bool]]:
@@ -238,22 +270,34 @@ def joint_planes(mechanism: Mechanism, analysis: Analysis, scale: float,
     return out[:max_planes]
 
 
-def analysis_overlays(analysis: Analysis, scale: float, options: SceneOptions | None = None) -> list[Overlay]:
+def analysis_overlays(analysis: Analysis, scale: float, options: SceneOptions | None = None,
+                      view: Box | None = None) -> list[Overlay]:
     """The overlays of ``analysis``: leg constraint wrenches (red, near each leg's joints), platform
-    twists (black, near all joints) and joint planes, sized for a scene of ``scale`` metres."""
+    twists (black, near all joints) and joint planes, sized for a scene of ``scale`` metres; with a
+    ``view`` box ``(lo, hi)``, axes clipped to it (those that miss it left out)."""
+    return _analysis_overlays(analysis, scale, options, view)[0]
+
+
+def _analysis_overlays(analysis: Analysis, scale: float, options: SceneOptions | None,
+                       view: Box | None) -> tuple[list[Overlay], int]:
     opts = options or SceneOptions()
     out: list[Overlay] = []
+    hidden = 0
     if opts.planes and opts.max_planes:
         out.extend(joint_planes(analysis.mechanism, analysis, scale, opts.max_planes))
     if opts.constraints:
         for leg in analysis.legs:
             if leg.constraint_rows.shape[0]:  # the readable basis of legs[i].constraints
                 rows = np.array([d.coords for d in leg.constraint_descriptions]).reshape(-1, 6)
-                out.extend(_screw_overlays(rows, "wrench", leg.ref, scale, opts))
+                drawn, left = _screw_overlays(rows, "wrench", leg.ref, scale, opts, view)
+                out.extend(drawn)
+                hidden += left
     if opts.twists and analysis.dof:  # the readable basis of platform_twists
         rows = np.array([d.coords for d in analysis.platform_twist_descriptions]).reshape(-1, 6)
-        out.extend(_screw_overlays(rows, "twist", analysis.ref, scale, opts))
-    return out
+        drawn, left = _screw_overlays(rows, "twist", analysis.ref, scale, opts, view)
+        out.extend(drawn)
+        hidden += left
+    return out, hidden
 
 
 def tension_rgba(tensions: npt.ArrayLike, tension_max: float) -> FloatArray:
@@ -264,6 +308,58 @@ def tension_rgba(tensions: npt.ArrayLike, tension_max: float) -> FloatArray:
 
 
 # ---- the scene callback -----------------------------------------------------------------------
+def mechanism_view(sim: SimMechanism, qs: npt.ArrayLike | None = None, *, scale: float | None = None,
+                   pad: float = VIEW_PAD) -> Box:
+    """The box ``(lo, hi)`` around the visible geoms of ``sim`` and the platform's instantaneous axes near
+    them (within 0.9 model extents of the model centre: an instantaneous centre of a planar linkage) at the
+    assembled state and at the configurations ``qs (n, nq)``, grown by ``pad`` times ``scale`` (default
+    the model's extent)."""
+    model = sim.model
+    size = float(model.stat.extent) if scale is None else float(scale)
+    centre, extent = np.array(model.stat.center, dtype=float), float(model.stat.extent)
+    data = sim.make_data()
+    pts = []
+    for q in [np.array(sim.q0)] + ([] if qs is None else list(np.asarray(qs, dtype=float))):
+        data.qpos[:] = sim.qpos(q)
+        mujoco.mj_kinematics(model, data)
+        pts.append(geom_points(model, data))
+        try:
+            a = analyze(sim.mechanism, q)
+        except ValueError:
+            continue
+        for row in a.plat_rows:
+            w, v = row[:3], row[3:]
+            ww = float(w @ w)
+            if ww > 1e-12 * float(row @ row):
+                p = np.cross(w, v) / ww
+                p = p + float((a.ref - p) @ w) / ww * w
+                if np.linalg.norm(p - centre) < 0.9 * extent:
+                    pts.append(p[None])
+    allpts = np.concatenate(pts)
+    if allpts.shape[0] == 0:
+        return centre - size, centre + size
+    return box_of(allpts, pad * size)
+
+
+def _ground_points(sim: SimMechanism) -> FloatArray:
+    """The fixed joints (the world body's ``base`` geoms) in drawing order: the two ends of a ground link,
+    or the closed polygon around three or more (ordered by angle in their best-fit plane)."""
+    model = sim.model
+    pts = [np.array(model.geom_pos[i], dtype=float) for i in range(model.ngeom)
+           if int(model.geom_bodyid[i]) == 0
+           and (mujoco.mj_id2name(model, _GEOM, i) or "").startswith("base")]
+    if len(pts) < 2:
+        return np.zeros((0, 3))
+    p = np.array(pts)
+    if len(pts) == 2:
+        return p
+    c = p.mean(axis=0)
+    _, _, vt = np.linalg.svd(p - c)
+    ang = np.arctan2((p - c) @ vt[1], (p - c) @ vt[0])
+    ring = p[np.argsort(ang)]
+    return np.concatenate([ring, ring[:1]])
+
+
 def _cable_sites(sim: SimMechanism) -> tuple[list[int], list[int]]:
     model = sim.model
     anchors, attachments = [], []
@@ -290,14 +386,16 @@ class MechanismScene:
     ``options`` / ``style``: what and how to draw; ``scale``: glyph scale in metres (default the
     model's ``stat.extent``); ``fixed``: an analysis to draw at every frame instead of analysing
     the state (used for motions that do not close). ``pixel_scale`` multiplies line widths (set it
-    to image height / 480). After each frame: ``analysis`` (the last one), ``frames``, ``stale``
-    (frames whose state could not be closed: previous overlays drawn), ``seconds`` (time spent in
-    reading, closing and analysing states).
+    to image height / 480). ``view``: the box ``(lo, hi)`` the screw axes are clipped to (default: the
+    visible geoms at the assembled state, grown by :data:`VIEW_PAD` of the scale; :func:`mechanism_view`).
+    After each frame: ``analysis`` (the last one), ``frames``, ``stale`` (frames whose state could not be
+    closed: previous overlays drawn), ``hidden`` (screws of the last frame whose axes miss the view),
+    ``seconds`` (time spent in reading, closing and analysing states).
     """
 
     def __init__(self, sim: SimMechanism, *, space: str = "spatial", options: SceneOptions | None = None,
                  style: OverlayStyle | None = None, scale: float | None = None, fixed: Analysis | None = None,
-                 pixel_scale: float = 1.0) -> None:
+                 pixel_scale: float = 1.0, view: Box | None = None) -> None:
         if not isinstance(sim, SimMechanism):
             raise ValueError(f"sim: expected a SimMechanism (storm_sim.build_sim), got {type(sim).__name__}")
         self.sim = sim
@@ -315,9 +413,25 @@ class MechanismScene:
         self.stale = 0
         self.seconds = 0.0
         self.trail: list[FloatArray] = []
+        self.view: Box = view if view is not None else mechanism_view(sim, scale=self.scale)
+        self.hidden = 0
         self._overlays: list[Overlay] | None = None
         self._sites = _cable_sites(sim)
         self._tension_max = self.options.tension_max or _tension_max(sim)
+        self._ground = _ground_points(sim) if self.options.ground else np.zeros((0, 3))
+
+    def legend_kinds(self) -> list[str]:
+        """The legend entries (:mod:`storm_sim._legend`) of what this scene draws."""
+        kinds = ["wrench", "twist", "zero", "infinite", "finite"]
+        if self.options.planes and self.options.max_planes:
+            kinds.append("plane")
+        if self._ground.shape[0] > 1:
+            kinds.append("ground")
+        if self.options.cables and self._sites[0]:
+            kinds.append("cable")
+        if self.options.trail:
+            kinds.append("trail")
+        return kinds
 
     # ---- state -> analysis -> overlays ---------------------------------------------------------
     def configuration(self, data: Any) -> FloatArray | None:
@@ -352,7 +466,8 @@ class MechanismScene:
                 except ValueError:
                     self.stale += 1
         if self._overlays is None and self.analysis is not None:
-            self._overlays = analysis_overlays(self.analysis, self.scale, self.options)
+            self._overlays, self.hidden = _analysis_overlays(self.analysis, self.scale, self.options,
+                                                             self.view)
             if self.options.trail:
                 self._extend_trail(self.analysis)
         self.seconds += time.perf_counter() - t0
@@ -380,10 +495,16 @@ class MechanismScene:
             b = np.array(data.site_xpos[attachments], dtype=float)
             rgba = tension_rgba(self.sim.tensions(data), self._tension_max)
             parts.append(lines(a, b, width, rgba))
+        if self._ground.shape[0] > 1:
+            g = self._ground
+            parts.append(lines(g[:-1], g[1:], 2.2 * width, np.array(GROUND_RGBA)))
         if len(self.trail) > 1:
             pts = np.array(self.trail)
             a, b = pts[:-1], pts[1:]
-            keep = np.linalg.norm(b - a, axis=1) < 0.5 * self.scale  # skip jumps through infinity
+            lo, hi = self.view
+            inside = np.all((pts >= lo) & (pts <= hi), axis=1)
+            # skip jumps through infinity and the parts outside the view
+            keep = (np.linalg.norm(b - a, axis=1) < 0.5 * self.scale) & inside[:-1] & inside[1:]
             if np.any(keep):
                 parts.append(lines(a[keep], b[keep], 0.6 * width, np.array(TRAIL_RGBA)))
         return Primitives.concatenate(parts).facing(eye)
@@ -458,55 +579,45 @@ def planar_normal(mechanism: Mechanism, q: npt.ArrayLike | None = None) -> Float
     return out
 
 
-def _framed_points(sim: SimMechanism, qs: npt.ArrayLike | None = None) -> FloatArray:
-    """Points a default view must show: the bodies, sites (cable anchors and attachments) and joint
-    anchors at the assembled state (and at every configuration of ``qs (n, nq)``), and, near them, the
-    axis points of the platform twists there (an instantaneous centre)."""
+def framed_points(sim: SimMechanism, qs: npt.ArrayLike | None = None, scene: MechanismScene | None = None
+                  ) -> FloatArray:
+    """Points a default view must show: the corners of the visible geoms, the sites (cable anchors and
+    attachments) and the overlay shapes of ``scene`` (default: a :class:`MechanismScene` of ``sim``; its
+    axes clipped to its view) at the assembled state and at every configuration of ``qs (n, nq)``."""
     model = sim.model
     data = sim.make_data()
+    cb = scene if scene is not None else MechanismScene(sim, view=mechanism_view(sim, qs))
+    saved = (cb.q_hint, cb.analysis, cb._overlays, list(cb.trail), cb.frames, cb.stale, cb.seconds, cb.hidden)
     states = [np.array(sim.q0)] + ([] if qs is None else list(np.asarray(qs, dtype=float)))
     pts = []
-    centre, extent = np.array(model.stat.center), float(model.stat.extent)
     for q in states:
         data.qpos[:] = sim.qpos(q)
-        mujoco.mj_kinematics(model, data)
-        pts += [np.array(data.xpos[1:]).reshape(-1, 3), np.array(data.site_xpos).reshape(-1, 3),
-                np.array(data.xanchor).reshape(-1, 3)]
-        try:
-            a = analyze(sim.mechanism, q)
-        except ValueError:
-            continue
-        for row in a.plat_rows:
-            w, v = row[:3], row[3:]
-            ww = float(w @ w)
-            if ww > 1e-12:
-                p = np.cross(w, v) / ww
-                p = p + float((a.ref - p) @ w) / ww * w
-                if np.linalg.norm(p - centre) < 0.9 * extent:
-                    pts.append(p[None])
+        mujoco.mj_forward(model, data)
+        pts += [geom_points(model, data), np.array(data.site_xpos).reshape(-1, 3)]
+        pts.append(primitive_points(cb.primitives(model, data)))
+    cb.q_hint, cb.analysis, cb._overlays, cb.trail, cb.frames, cb.stale, cb.seconds, cb.hidden = saved
     return np.concatenate(pts)
 
 
-def default_camera(sim: SimMechanism, qs: npt.ArrayLike | None = None) -> Any:
-    """A free camera framing the model (at the assembled state and at the configurations ``qs``) and the
-    platform's instantaneous axes near it: from above at 60° for a planar mechanism in the ``xy`` plane,
-    else an oblique view."""
+def default_camera(sim: SimMechanism, qs: npt.ArrayLike | None = None, *, aspect: float = 1.0,
+                   bottom: float = 0.0, scene: MechanismScene | None = None, azimuth: float | None = None,
+                   elevation: float | None = None) -> Any:
+    """A free camera fitted (:func:`storm_sim._framing.fit_camera`) to :func:`framed_points` in an image
+    of ``aspect`` = width / height with the lowest ``bottom`` fraction kept free (for a legend), from
+    ``azimuth``, ``elevation`` (degrees; default: from above at 60° for a planar mechanism in the ``xy``
+    plane, else an oblique view)."""
     n = planar_normal(sim.mechanism, sim.q0)
-    pts = _framed_points(sim, qs)
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    extent = float(sim.model.stat.extent)
-    size = max(float(np.linalg.norm(hi - lo)), 0.3 * extent)
-    if n is not None and abs(float(n[2])) > 0.9:
-        cam = frame_camera(sim.model, azimuth=120.0, elevation=-60.0, lookat=0.5 * (lo + hi))
-    else:
-        cam = frame_camera(sim.model, azimuth=135.0, elevation=-22.0, lookat=0.5 * (lo + hi))
-    cam.distance = 1.5 * size
-    return cam
+    planar = n is not None and abs(float(n[2])) > 0.9
+    az = azimuth if azimuth is not None else (120.0 if planar else 135.0)
+    el = elevation if elevation is not None else (-60.0 if planar else -22.0)
+    pts = framed_points(sim, qs, scene)
+    return fit_camera(sim.model, pts, azimuth=az, elevation=el, aspect=aspect, bottom=bottom)
 
 
 def parse_camera(text: str | None) -> str | tuple[float, ...] | None:
-    """A camera given on the command line: ``None``/"" (the default view), ``"AZ,EL"`` or
-    ``"AZ,EL,DIST"`` (degrees, degrees, multiples of the model extent), or a model camera name."""
+    """A camera given on the command line: ``None``/"" (the default view), ``"AZ,EL"`` (degrees; the
+    distance fitted to the model) or ``"AZ,EL,DIST"`` (degrees, degrees, multiples of the model extent),
+    or a model camera name."""
     if text is None or not text.strip():
         return None
     parts = [s.strip() for s in text.split(",")]
@@ -523,17 +634,29 @@ def parse_camera(text: str | None) -> str | tuple[float, ...] | None:
     return values
 
 
-def scene_camera(sim: SimMechanism, camera: CameraArg = None,
-                 qs: npt.ArrayLike | None = None) -> Any:
-    """The camera to render ``sim`` from: ``None`` (:func:`default_camera`, framing the configurations
-    ``qs`` too), ``(az, el[, dist])``, a model camera name or id, or a ``mujoco.MjvCamera``."""
+def scene_camera(sim: SimMechanism, camera: CameraArg = None, qs: npt.ArrayLike | None = None, *,
+                 aspect: float = 1.0, bottom: float = 0.0, scene: MechanismScene | None = None) -> Any:
+    """The camera to render ``sim`` from: ``None`` or ``(az, el)`` (:func:`default_camera`, fitted to the
+    model at the configurations ``qs`` too, for an image of ``aspect`` with ``bottom`` kept free),
+    ``(az, el, dist)`` (``dist`` model extents from the model centre), a model camera name or id, or a
+    ``mujoco.MjvCamera``."""
     if camera is None:
-        return default_camera(sim, qs)
+        return default_camera(sim, qs, aspect=aspect, bottom=bottom, scene=scene)
     if isinstance(camera, tuple):
         az, el = float(camera[0]), float(camera[1])
-        dist = float(camera[2]) if len(camera) > 2 else 1.6
-        return frame_camera(sim.model, azimuth=az, elevation=el, distance=dist)
+        if len(camera) == 2:
+            return default_camera(sim, qs, aspect=aspect, bottom=bottom, scene=scene, azimuth=az,
+                                  elevation=el)
+        return frame_camera(sim.model, azimuth=az, elevation=el, distance=float(camera[2]))
     return resolve_camera(sim.model, camera)
+
+
+def _fitted_camera(sim: SimMechanism, camera: CameraArg, scene: MechanismScene, qs: FloatArray | None,
+                   aspect: float, bottom: float) -> Any:
+    """:func:`scene_camera`; a fitted one clips the scene's axes to the view of the states ``qs`` first."""
+    if camera is None or (isinstance(camera, tuple) and len(camera) == 2):
+        scene.view = mechanism_view(sim, qs, scale=scene.scale)
+    return scene_camera(sim, camera, qs, aspect=aspect, bottom=bottom, scene=scene)
 
 
 def _scene_option(sim: SimMechanism, options: SceneOptions) -> Any:
@@ -545,21 +668,33 @@ def _scene_option(sim: SimMechanism, options: SceneOptions) -> Any:
 
 # ---- stills -----------------------------------------------------------------------------------
 def render_mechanism(sim: SimMechanism, path: str | Path | None = None, *, data: Any = None,
-                     q: npt.ArrayLike | None = None, size: tuple[int, int] = SCENE_SIZE,
+                     q: npt.ArrayLike | None = None, size: tuple[int, int] = STILL_SIZE,
                      camera: CameraArg = None, space: str = "spatial",
                      options: SceneOptions | None = None, style: OverlayStyle | None = None,
-                     extra: SceneCallback | None = None) -> npt.NDArray[np.uint8]:
+                     extra: SceneCallback | None = None, legend: bool = True,
+                     frame: npt.ArrayLike | None = None) -> npt.NDArray[np.uint8]:
     """An image ``(height, width, 3)`` of the mechanism at the state of ``data`` (default: a fresh state at
     configuration ``q``, else the assembled one) with its screw overlays; a PNG at ``path`` if given.
-    ``extra``: a further scene callback run after the overlays (e.g. :class:`GhostStates`)."""
+    ``extra``: a further scene callback run after the overlays (e.g. :class:`GhostStates`); ``legend``: the
+    legend strip along the bottom (:mod:`storm_sim._legend`); ``frame``: further configurations
+    ``(n, nq)`` the default camera frames (the states an ``extra`` callback draws)."""
     width, height = check_size(size)
     d = data if data is not None else sim.make_data(q)
     opts = options or SceneOptions()
     scene_cb = MechanismScene(sim, space=space, options=opts, style=style, pixel_scale=height / 480.0)
-    cam = scene_camera(sim, camera)
+    entries = legend_entries(scene_cb.legend_kinds())
+    bottom = legend_fraction(height, entries, width) if legend else 0.0
+    shown = [] if frame is None else list(np.atleast_2d(np.asarray(frame, dtype=float)))
+    here = scene_cb.configuration(d)
+    if here is not None:
+        shown.append(here)
+        scene_cb.q_hint = np.array(sim.q0)
+    cam = _fitted_camera(sim, camera, scene_cb, np.array(shown) if shown else None, width / height, bottom)
     with OverlayRenderer(sim.model, (width, height)) as renderer:
         image = renderer.render(d, camera=cam, scene_option=_scene_option(sim, opts),
                                 scene_callback=chain_callbacks(scene_cb, extra))
+    if legend:
+        image = draw_legend(image, entries)
     if path is not None:
         write_png(path, image)
     return image
@@ -585,11 +720,14 @@ class SceneVideo:
 def _write_video(sim: SimMechanism, out: Path, n_frames: int, fps: float, size: tuple[int, int],
                  camera: Any, scene_cb: MechanismScene, advance: Callable[[int], None], data: Any,
                  progress: bool | None, extra: SceneCallback | None = None,
-                 qs: FloatArray | None = None) -> SceneVideo:
+                 qs: FloatArray | None = None, legend: bool = True) -> SceneVideo:
     t0 = time.perf_counter()
     _ensure_ffmpeg()
     show = n_frames >= PROGRESS_FROM_FRAMES if progress is None else bool(progress)
-    cam = scene_camera(sim, camera, qs)
+    width, height = size
+    kinds = scene_cb.legend_kinds()
+    strip = legend_strip(width, height, legend_entries(kinds)) if legend else np.zeros((0, width, 4))
+    cam = _fitted_camera(sim, camera, scene_cb, qs, width / height, strip.shape[0] / height)
     opt = _scene_option(sim, scene_cb.options)
     callback = chain_callbacks(scene_cb, extra)
     dofs = []
@@ -598,7 +736,8 @@ def _write_video(sim: SimMechanism, out: Path, n_frames: int, fps: float, size: 
         with mediapy.VideoWriter(out, shape=(renderer.height, renderer.width), fps=fps) as writer:
             for i in tqdm(range(n_frames), desc=f"render {out.name}", unit="frame", disable=not show):
                 advance(i)
-                writer.add_image(renderer.render(data, camera=cam, scene_option=opt, scene_callback=callback))
+                frame = renderer.render(data, camera=cam, scene_option=opt, scene_callback=callback)
+                writer.add_image(composite(frame, strip) if strip.shape[0] else frame)
                 dofs.append(scene_cb.analysis.dof if scene_cb.analysis is not None else -1)
     return SceneVideo(out, n_frames, fps, (renderer.width, renderer.height), scene_cb.stale, scene_cb.seconds,
                       time.perf_counter() - t0, tuple(dofs))
@@ -696,7 +835,8 @@ def instantaneous_motion(mechanism: Mechanism, q: npt.ArrayLike | None = None,
 
 
 __all__ = [
-    "AXIS_PLANE_RGBA", "GhostStates", "MOTION_PLANE_RGBA", "MechanismScene", "SCENE_SIZE", "SceneOptions",
+    "AXIS_PLANE_RGBA", "GhostStates", "MOTION_PLANE_RGBA", "MechanismScene", "SCENE_SIZE", "STILL_SIZE",
+    "SceneOptions", "framed_points", "mechanism_view",
     "SceneVideo", "analysis_overlays", "chain_callbacks", "closure_jacobian", "default_camera",
     "instantaneous_motion", "joint_planes", "parse_camera", "planar_normal", "render_mechanism",
     "replay_video", "scene_camera", "simulate_video", "tension_rgba",

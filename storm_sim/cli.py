@@ -151,7 +151,7 @@ def _model_arguments(parser: argparse.ArgumentParser, suffix: str, size: str) ->
 
 
 def _configure_render(parser: argparse.ArgumentParser) -> None:
-    _model_arguments(parser, ".png", "640x480")
+    _model_arguments(parser, ".png", "960x720")
 
 
 @subcommand("render", help="render a still of a mechanism with its leg constraint wrenches and platform "

@@ -30,6 +30,13 @@ def test_render_writes_a_png(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     assert "wrote" in capsys.readouterr().out
 
 
+def test_render_default_size_is_960x720(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "cable.png"
+    assert cli.main(["render", "cable-2r", "-o", str(out)]) == 0
+    assert mediapy.read_image(out).shape == (720, 960, 3)
+    assert "960x720" in capsys.readouterr().out
+
+
 def test_render_a_file(tmp_path: Path) -> None:
     model = Path(__file__).parent / "data" / "planar_2r.urdf"
     out = tmp_path / "urdf.png"

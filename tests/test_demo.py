@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import math
 import xml.etree.ElementTree as ET
 from html.parser import HTMLParser
@@ -12,7 +13,11 @@ import numpy as np
 import pytest
 
 from storm_core import LIBRARY, library_names
-from storm_sim._demo import HEADLINE, QUICK, DemoResult, DemoSettings, Plot, Series, run_demo, svg_line_plot
+from storm_sim import build_sim
+from storm_sim._demo import HEADLINE, QUICK, DemoResult, DemoSettings, run_demo
+from storm_sim._legend import draw_legend, legend_entries
+from storm_sim._plots import Plot, Series, is_identically_zero, write_plot
+from storm_sim._scenes import MechanismScene
 from storm_sim._video import _ensure_ffmpeg
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.render]
@@ -25,6 +30,7 @@ class Links(HTMLParser):
         super().__init__()
         self.links: list[tuple[str, str]] = []
         self.tags: list[str] = []
+        self.log = ""
 
     def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
         self.tags.append(tag)
@@ -36,8 +42,10 @@ class Links(HTMLParser):
 @pytest.fixture(scope="module")
 def demo(tmp_path_factory: pytest.TempPathFactory) -> tuple[DemoResult, Links]:
     out = tmp_path_factory.mktemp("demo")
-    result = run_demo(out, quick=True)
+    log = io.StringIO()
+    result = run_demo(out, quick=True, log=log)
     page = Links()
+    page.log = log.getvalue()
     page.feed(result.index.read_text(encoding="utf-8"))
     return result, page
 
@@ -61,10 +69,48 @@ def test_page_shows_images_videos_and_plots(demo: tuple[DemoResult, Links]) -> N
     assert {f"images/{n}.png" for n in library_names()} <= images  # every library model has a still
     svgs = [v for v in images if v.endswith(".svg")]
     assert len(svgs) >= 2 * len(HEADLINE)
-    for v in svgs:  # each plot is well-formed SVG with at least one line
-        root = ET.fromstring((result.out / v).read_text(encoding="utf-8"))
+    for v in svgs:  # each plot is an SVG drawn by matplotlib, with at least one line
+        text = (result.out / v).read_text(encoding="utf-8")
+        assert "Matplotlib v" in text, v
+        root = ET.fromstring(text)
         assert root.tag.endswith("svg")
-        assert root.findall(".//{http://www.w3.org/2000/svg}polyline")
+        assert root.findall(".//{http://www.w3.org/2000/svg}path")
+
+
+def test_stills_are_large_with_a_legend(demo: tuple[DemoResult, Links]) -> None:
+    result, _ = demo
+    for name in HEADLINE:
+        img = mediapy.read_image(result.out / "images" / f"{name}.png")
+        assert img.shape[:2] == (QUICK.still_size[1], QUICK.still_size[0]), name
+    # the four-bar's still carries its legend: where the legend alone draws ink on white, the still shows it
+    img = mediapy.read_image(result.out / "images" / "four-bar.png")
+    kinds = MechanismScene(build_sim(LIBRARY.build("four-bar"))).legend_kinds()
+    assert "ground" in kinds and "plane" in kinds
+    alone = draw_legend(np.full_like(img, 255), legend_entries(kinds)).astype(int)
+    ink = alone.min(axis=2) < 120
+    assert ink.sum() > 200
+    assert np.mean(np.abs(img.astype(int) - alone).max(axis=2)[ink] < 12) > 0.95
+
+
+def test_page_is_clean(demo: tuple[DemoResult, Links]) -> None:
+    result, page = demo
+    assert "[demo] cable-3r" in page.log and "index.html" not in page.log  # `storm demo` says "wrote" once
+    text = result.index.read_text(encoding="utf-8")
+    assert "array(" not in text and "np.float64" not in text  # no NumPy reprs in the tables
+    assert "<pre>" not in text  # the validation report is a table and a link, shown once
+    for r in result.models:
+        assert text.count(f"<h3>Validation against the simulation") == len(result.models)
+        if r.validation_report:
+            assert (result.out / r.validation_report).is_file()
+            for check, *_ in r.validation_rows:  # each check in the page once, in its table
+                assert text.count(f"<tr><td>{check}</td>") >= 1
+        # this mechanism's timings sit in its own section
+        section = text.split(f'<section id="{r.name}">')[1].split("</section>")[0]
+        assert "time on this machine" in section and "analyse + build" in section
+    cable = next(r for r in result.models if r.name == "cable-2r")  # an open chain: no loop gap at all
+    assert not any("gaps" in f for f, *_ in cable.plots)
+    assert any("identically zero" in t or "loop" in t for t, _ in cable.flat) or cable.flat
+    assert "identically zero over the whole run" in text
 
 
 def test_videos_read_back(demo: tuple[DemoResult, Links]) -> None:
@@ -92,7 +138,7 @@ def test_report_tables_carry_the_analysis(demo: tuple[DemoResult, Links]) -> Non
     # Sec. III-A: the spatial CGK count -2 fails the planar four-bar; the planar count (λ = 3) gives 1
     assert ("CGK count</th><td>spatial -2 (disagrees with the mobility 1); planar (λ = 3) 1 (agrees)"
             in text)
-    assert text.count('<span class="ok">yes</span></td></tr></table>') >= len(HEADLINE)  # literature match
+    assert text.count('literature values</th><td><span class="ok">yes</span></td></tr>') >= len(HEADLINE)
     assert four.validation_rows and four.validation_source == "storm_sim._validation"
 
 
@@ -106,12 +152,15 @@ def test_deployable_four_bar_says_how_it_moves(demo: tuple[DemoResult, Links]) -
 
 
 def test_fallback_figures_without_the_validation_module(tmp_path: Path) -> None:
-    cfg = DemoSettings(size=(160, 120), seconds=0.5, fps=8, validate_seconds=0.3, seeds=(0,), gallery=False)
+    cfg = DemoSettings(size=(160, 120), still_size=(160, 120), seconds=0.5, fps=8, validate_seconds=0.3,
+                       seeds=(0,), gallery=False)
     result = run_demo(tmp_path, settings=cfg, names=("cable-2r",), use_validation=False)
     text = result.index.read_text(encoding="utf-8")
     assert "was not used" in text and not result.validation_module
     r = result.models[0]
-    assert r.validation_source == "demo rollout" and len(r.plots) == 2
+    # an open chain: the loop gap is identically zero, said in words instead of an empty plot
+    assert r.validation_source == "demo rollout" and len(r.plots) == 1 and len(r.flat) == 1
+    assert "loop-closing equality" in r.flat[0][1] and "identically zero" in text
     for file, _, _ in r.plots:
         assert (tmp_path / file).is_file()
     # an open chain: the simulated end-link twist lies in the chain's twist system (to rounding)
@@ -120,21 +169,19 @@ def test_fallback_figures_without_the_validation_module(tmp_path: Path) -> None:
     assert residual < 1e-6
 
 
-def test_svg_line_plot_scales_log_axes() -> None:
+def test_plots_are_matplotlib_svgs_and_zero_lines_are_not_plotted(tmp_path: Path) -> None:
     x = np.linspace(0.0, 1.0, 5)
     plot = Plot("p", "a <title>", "t (s)", "r", [Series("one", x, 10.0 ** -np.arange(5.0)),
                                                  Series("two", x, np.zeros(5), "#000")], threshold=0.05)
-    root = ET.fromstring(svg_line_plot(plot))
-    lines = root.findall(".//{http://www.w3.org/2000/svg}polyline")
-    assert len(lines) == 2
-    pts = [tuple(float(v) for v in p.split(",")) for p in lines[0].get("points", "").split()]
-    ys = [p[1] for p in pts]
-    steps = np.diff(ys)
-    assert np.allclose(steps, steps[0]) and steps[0] > 0  # one decade per point: even steps downwards
-    assert math.isclose(pts[0][0], 64.0) and pts[-1][0] > pts[0][0]
-    zeros = [float(p.split(",")[1]) for p in lines[1].get("points", "").split()]
-    assert max(zeros) == pytest.approx(max(ys), abs=0.2)  # zeros sit at the bottom of the log axis
-    assert "a &lt;title&gt;" in svg_line_plot(plot)
+    assert not is_identically_zero(plot)
+    out = write_plot(plot, tmp_path / "p.svg")
+    text = out.read_text(encoding="utf-8")
+    assert "Matplotlib v" in text and "a &lt;title&gt;" in text
+    root = ET.fromstring(text)
+    assert root.tag.endswith("svg")
+    flat = Plot("q", "gap", "t", "g", [Series("one", x, np.zeros(5)), Series("two", x, np.full(5, np.nan))])
+    assert is_identically_zero(flat)
+    assert not is_identically_zero(Plot("r", "t", "t", "y", [Series("one", x, np.array([0, 0, 1e-300, 0, 0]))]))
 
 
 def test_bad_arguments(tmp_path: Path) -> None:

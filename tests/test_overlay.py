@@ -127,13 +127,46 @@ def test_infinite_pitch_pyramid_at_the_anchor() -> None:
     assert np.all(np.einsum("ij,ij->i", normals, vertices(tri).mean(1) - centroid) > 0)
 
 
-@pytest.mark.parametrize(("pitch", "advance"), [(0.005, 0.005 * 1.5 * math.pi), (-0.1, -0.06)])
-def test_finite_pitch_helix_and_transparency(pitch: float, advance: float) -> None:
-    # Helix advance = pitch x arc_angle, clipped to helix_advance (0.06); alpha = 0.4 x 1.
+@pytest.mark.parametrize(("pitch", "lead"), [(0.005, 2 * math.pi * 0.005), (0.001, 0.025), (-0.1, -0.08)])
+def test_finite_pitch_helix_and_transparency(pitch: float, lead: float) -> None:
+    # Table I: a finite pitch is the axis with a transparent curved arrow, drawn as a helix of 2.5 turns
+    # (20 lines) of radius 0.05 about the axis, lead per turn 2π h clipped to 0.025 .. 0.08 (hand values
+    # from the style's documented defaults), centred where the zero-pitch arc sits (0.6 x 0.35 = 0.21);
+    # right-handed for h > 0; alpha 0.4 x 1.
     p = ScrewOverlay(Screw.helical([0, 0, 0], [0, 0, 1], pitch)).primitives(STYLE, 1.0, ORIGIN)
     assert np.allclose(p.rgba[:, 3], 0.4)
-    a, b = line_ends(of_type(p, GeomType.LINE))
-    assert b[-1, 2] - a[1, 2] == pytest.approx(advance)
+    lines = of_type(p, GeomType.LINE)
+    assert lines.count == 1 + STYLE.helix_segments and of_type(p, GeomType.TRIANGLE).count == 2
+    a, b = line_ends(lines)
+    helix_a, helix_b = a[1:], b[1:]
+    assert np.allclose(helix_a[1:], helix_b[:-1])  # a connected polyline
+    assert np.allclose(np.linalg.norm(helix_a[:, :2], axis=1), STYLE.arc_radius)
+    assert b[-1, 2] - a[1, 2] == pytest.approx(2.5 * lead)  # 2.5 turns of the lead
+    assert (a[1, 2] + b[-1, 2]) / 2 == pytest.approx(0.21)
+    turn = helix_a[:, 0] * helix_b[:, 1] - helix_a[:, 1] * helix_b[:, 0]  # counter-clockwise about +z
+    assert np.all(turn > 0)
+    assert np.all(np.sign(helix_b[:, 2] - helix_a[:, 2]) == np.sign(pitch))  # hand of the helix
+    swept = np.arctan2(turn, np.vecdot(helix_a[:, :2], helix_b[:, :2])).sum()
+    assert swept == pytest.approx(2 * math.pi * STYLE.helix_turns)
+
+
+def test_finite_and_zero_pitch_glyphs_differ_at_a_glance() -> None:
+    # Same axis, same role: the zero-pitch arc is one 270° turn in one plane, the finite-pitch curve
+    # several turns spread along the axis.
+    zero = of_type(ScrewOverlay(Screw.revolute([0, 0, 0], [0, 0, 1])).primitives(STYLE, 1.0, ORIGIN),
+                   GeomType.LINE)
+    finite = of_type(ScrewOverlay(Screw.helical([0, 0, 0], [0, 0, 1], 0.01)).primitives(STYLE, 1.0, ORIGIN),
+                     GeomType.LINE)
+    drawn = lambda p: float(p.sizes[1:, 2].sum())  # noqa: E731 — length of the curved part
+    assert drawn(finite) > 2.5 * drawn(zero)
+    assert np.ptp(line_ends(zero)[0][1:, 2]) == 0.0 and np.ptp(line_ends(finite)[0][1:, 2]) > 0.05
+
+
+def test_helix_style_is_checked() -> None:
+    with pytest.raises(ValueError, match="helix_lead_min"):
+        OverlayStyle(helix_lead_min=0.2, helix_lead_max=0.1)
+    with pytest.raises(ValueError, match="helix_segments"):
+        OverlayStyle(helix_segments=0)
 
 
 def test_glyph_sizes_follow_the_scale() -> None:

@@ -219,6 +219,37 @@ def test_mjr_render_decides_transparency_by_alpha(model: mujoco.MjModel, data: m
     assert np.abs(forced.astype(int) - two_pass.astype(int)).max() <= 1
 
 
+def test_finite_pitch_draws_a_helix_where_zero_pitch_draws_one_arc(
+        model: mujoco.MjModel, data: mujoco.MjData, renderer: OverlayRenderer) -> None:
+    # Table I: zero pitch = axis with a curved arrow; finite pitch = axis with a transparent curved
+    # arrow, here a helix of 2.5 turns. The same vertical axis (x = -0.5, along z, 1.2 long) drawn
+    # both ways: the two pictures differ by much more than the arc, and only around the axis, near
+    # the curved arrow (centred at z = 0.6 x 0.6 = 0.36, radius 0.2; the helix spans 2.5 leads of at
+    # most 0.08).
+    axis = dict(anchor=[-0.5, 0.0, 0.0], length=1.2)
+    zero = renderer.render(data, [ScrewOverlay(Screw.from_axis([-0.5, 0, 0], [0, 0, 1], 0.0), role="twist",
+                                               **axis)], camera="front", style=STYLE, scale=1.0)
+    finite = renderer.render(data, [ScrewOverlay(Screw.from_axis([-0.5, 0, 0], [0, 0, 1], 0.05), role="twist",
+                                                 **axis)], camera="front", style=STYLE, scale=1.0)
+    drawn = lambda img: img.min(axis=2) < 235  # noqa: E731 — not the white backdrop
+    changed = np.abs(finite.astype(int) - zero.astype(int)).max(axis=2) > 40
+    u0, v_top = project(np.array([-0.5 - 0.25, 0, 0.36 + 0.25]))
+    u1, v_bottom = project(np.array([-0.5 + 0.25, 0, 0.36 - 0.25]))
+    box = np.zeros_like(changed)
+    box[int(v_top):int(v_bottom) + 1, int(u0):int(u1) + 1] = True
+    column = int(project(np.array([-0.5, 0, 0]))[0])
+    off_axis = box.copy()
+    off_axis[:, column - 4:column + 5] = False  # the axis line itself differs too (translucent)
+    on_axis = np.zeros_like(box)
+    on_axis[:, column - 4:column + 5] = True
+    assert changed[off_axis].sum() > 150, changed[off_axis].sum()  # a substantial difference ...
+    assert changed[~box & ~on_axis].sum() == 0  # ... all of it around the axis, at the curved arrow
+    # the helix covers far more of that box than the single arc (apart from the shared axis line)
+    assert drawn(finite)[off_axis].sum() > 2 * drawn(zero)[off_axis].sum()
+    # and it is translucent: no pixel of the helix is as dark as the opaque zero-pitch arc
+    assert finite[off_axis & drawn(finite)].min() > zero[off_axis & drawn(zero)].min() + 60
+
+
 def test_pencil_lines_through_the_point(model: mujoco.MjModel, data: mujoco.MjData,
                                         renderer: OverlayRenderer) -> None:
     # Planar pencil in the image plane (normal y) through (-0.5, 0, 0): 4 lines at 0°, 45°, 90°, 135°

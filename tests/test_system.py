@@ -181,6 +181,11 @@ def test_span_of_twists_with_wrenches_is_refused() -> None:
 def test_str_names_order_and_role() -> None:
     s = sc.ScrewSystem.from_screws([sc.Screw.revolute([0, 0, 0], Z), sc.Screw.prismatic(X)])
     assert str(s).startswith("2-system of twists")
+    assert str(s.reciprocal()).startswith("4-system of wrenches")  # not "wrenchs"
+    from storm_core._examples import worked_examples_report
+
+    report = worked_examples_report()
+    assert "wrenches" in report and "wrenchs" not in report and "twistes" not in report
 
 
 # ---- tolerances and near-singular systems -------------------------------------------------------
