@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import io
-import math
 import xml.etree.ElementTree as ET
 from html.parser import HTMLParser
 from pathlib import Path
@@ -99,7 +98,7 @@ def test_page_is_clean(demo: tuple[DemoResult, Links]) -> None:
     assert "array(" not in text and "np.float64" not in text  # no NumPy reprs in the tables
     assert "<pre>" not in text  # the validation report is a table and a link, shown once
     for r in result.models:
-        assert text.count(f"<h3>Validation against the simulation") == len(result.models)
+        assert text.count("<h3>Validation against the simulation") == len(result.models)
         if r.validation_report:
             assert (result.out / r.validation_report).is_file()
             for check, *_ in r.validation_rows:  # each check in the page once, in its table
@@ -181,7 +180,8 @@ def test_plots_are_matplotlib_svgs_and_zero_lines_are_not_plotted(tmp_path: Path
     assert root.tag.endswith("svg")
     flat = Plot("q", "gap", "t", "g", [Series("one", x, np.zeros(5)), Series("two", x, np.full(5, np.nan))])
     assert is_identically_zero(flat)
-    assert not is_identically_zero(Plot("r", "t", "t", "y", [Series("one", x, np.array([0, 0, 1e-300, 0, 0]))]))
+    tiny = Series("one", x, np.array([0, 0, 1e-300, 0, 0]))
+    assert not is_identically_zero(Plot("r", "t", "t", "y", [tiny]))
 
 
 def test_bad_arguments(tmp_path: Path) -> None:
