@@ -63,6 +63,9 @@ _EXPORTS: dict[str, str] = {
     "render_mechanism": "storm_sim._scenes",
     "replay_video": "storm_sim._scenes",
     "simulate_video": "storm_sim._scenes",
+    "RobotRender": "storm_sim._foreign",
+    "render_robot_file": "storm_sim._foreign",
+    "fit_camera": "storm_sim._framing",
     "DemoSettings": "storm_sim._demo",
     "run_demo": "storm_sim._demo",
     # Validation by simulation (issue 4): readouts, excitation, checks, motion pattern, cables.

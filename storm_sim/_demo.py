@@ -302,8 +302,8 @@ def _model_validation(res: ModelResult, sim: SimMechanism, out: Path, settings: 
 
 #: Why a validation figure can be identically zero (by the plot name's last word).
 _FLAT_REASON = {
-    "gaps": "the model has no loop-closing equality (an open chain)",
-    "work": "no leg transmits a constraint wrench to the platform",
+    "gaps": "an open chain: the model has no loop-closing equality",
+    "work": "no leg constraint wrench acts on the platform",
     "freedoms": "the simulated twist lies exactly in the predicted freedom system",
 }
 
@@ -521,7 +521,8 @@ def _page(models: list[ModelResult], gallery: dict[str, str], cfg: DemoSettings,
         for name, file in gallery.items():
             found = [r.analysis for r in models if r.name == name]
             a = found[0] if found else analyze(LIBRARY.build(name), space=_space(name))  # type: ignore[arg-type]
-            body.append(f'<figure><img src="{e(file)}" alt="{e(name)}"><figcaption><b>{e(name)}</b>: '
+            body.append(f'<figure><a href="{e(file)}"><img src="{e(file)}" alt="{e(name)}"></a>'
+                        f'<figcaption><b>{e(name)}</b>: '
                         f"DOF {a.dof} ({e(a.motion_type)}), CGK {cgk_count(a.mechanism, 'spatial')}, "
                         "literature values "
                         f"{_mark(_expected_ok(name, a))}</figcaption></figure>")

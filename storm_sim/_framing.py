@@ -31,10 +31,11 @@ _SIGNS = np.array([[sx, sy, sz] for sx in (-1.0, 1.0) for sy in (-1.0, 1.0) for 
 _UNBOUNDED = (int(mujoco.mjtGeom.mjGEOM_PLANE), int(mujoco.mjtGeom.mjGEOM_HFIELD))
 
 
-def geom_points(model: Any, data: Any, option: Any = None) -> FloatArray:
+def geom_points(model: Any, data: Any, option: Any = None, *, world: bool = True) -> FloatArray:
     """World corners ``(8 n, 3)`` of the local bounding boxes (``model.geom_aabb``) of the geoms drawn with
     ``option`` (default ``mujoco.MjvOption()``: groups 0-2) at the state of ``data`` (kinematics done);
-    not planes, height fields or fully transparent geoms."""
+    not planes, height fields or fully transparent geoms; ``world=False``: not the world body's geoms
+    either (a model's arena, walls and floor), unless it has no other."""
     opt = option if option is not None else mujoco.MjvOption()
     groups = np.asarray(opt.geomgroup, dtype=bool)
     g = np.asarray(model.geom_group, dtype=np.int64)
@@ -42,6 +43,9 @@ def geom_points(model: Any, data: Any, option: Any = None) -> FloatArray:
     shown[shown] &= groups[g[shown]]
     shown &= ~np.isin(np.asarray(model.geom_type), _UNBOUNDED)
     shown &= np.asarray(model.geom_rgba)[:, 3] > 0.0
+    if not world:
+        robot = shown & (np.asarray(model.geom_bodyid) != 0)
+        shown = robot if robot.any() else shown
     idx = np.flatnonzero(shown)
     if idx.size == 0:
         return np.zeros((0, 3))
@@ -87,27 +91,31 @@ def fit_camera(model: Any, points: npt.ArrayLike, *, azimuth: float = 135.0, ele
         cam.lookat[:] = np.array(model.stat.center)
         cam.distance = 1.6 * float(model.stat.extent)
         return cam
+    bottom = min(max(float(bottom), 0.0), 0.4)
     forward, right, up = camera_axes(azimuth, elevation)
     ty = math.tan(math.radians(float(model.vis.global_.fovy)) / 2.0)
     tx = ty * float(aspect)
-    half_x = tx * (1.0 - margin)  # window half-sizes in tangent units
-    half_y = ty * (1.0 - margin - bottom)
+    # the window, in tangent units of the image plane: x in [x0, x1], y in [y0, y1] (y up)
+    x0, x1 = -tx * (1.0 - margin), tx * (1.0 - margin)
+    y0, y1 = ty * (-1.0 + margin + 2.0 * bottom), ty * (1.0 - margin)
     lookat = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
     size = max(float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))), 1e-6)
     distance = size
-    for _ in range(6):  # centre the projection, then the distance at which it fits; converges in a few
+    for _ in range(30):  # centre the projection in the window, then the distance at which it fits
         rel = pts - lookat
         x, y, z = rel @ right, rel @ up, rel @ forward
-        distance = float(max(np.max(np.abs(x) / half_x - z), np.max(np.abs(y) / half_y - z),
-                             np.max(-z) + 0.05 * size))
+        # a point at (x, y) and depth D + z is inside when x0 <= x / (D + z) <= x1 (and so for y)
+        need = [np.max(-z) + 0.05 * size]
+        for c, lo, hi in ((x, x0, x1), (y, y0, y1)):
+            need.append(float(np.max(np.where(c > 0, c / hi, c / lo) - z)))
+        distance = float(max(need))
         depth = distance + z
         u, v = x / depth, y / depth
-        du, dv = 0.5 * (u.min() + u.max()), 0.5 * (v.min() + v.max())
+        du = 0.5 * (u.min() + u.max()) - 0.5 * (x0 + x1)
+        dv = 0.5 * (v.min() + v.max()) - 0.5 * (y0 + y1)
         if abs(du) < 1e-4 * tx and abs(dv) < 1e-4 * ty:
             break
         lookat = lookat + distance * (du * right + dv * up)
-    # the window's centre sits `bottom` above the image centre: move the camera's aim down by that much
-    lookat = lookat - distance * ty * bottom * up
     cam.lookat[:] = lookat
     cam.distance = distance
     return cam

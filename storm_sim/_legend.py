@@ -108,7 +108,7 @@ def legend_strip(width: int, height: int, entries: Sequence[LegendEntry]) -> npt
     dpi = 100.0
     fig = Figure(figsize=(width / dpi, strip / dpi), dpi=dpi)
     canvas = FigureCanvasAgg(fig)
-    fig.patch.set_alpha(0.0)
+    fig.patch.set_facecolor((1.0, 1.0, 1.0, 0.8))  # readable over a model's own dark sky or floor
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     ax.set_xlim(0, width)
     ax.set_ylim(0, strip)

@@ -161,11 +161,20 @@ def _render(args: argparse.Namespace) -> int:
     size = _size(args.size)
     out = _output(args.output, ".png")
     # Lazy: keep `storm --help` fast.
+    from pathlib import Path
+
     from storm_core import open_mechanism
-    from storm_core._files import registered_space
+    from storm_core._files import registered_names, registered_space
     from storm_sim._scenes import parse_camera
 
     camera = parse_camera(args.camera)
+    if args.model not in registered_names() and Path(args.model).is_file():
+        # a file: robots (MJCF, URDF) with their own geoms and meshes (storm_sim._foreign)
+        from storm_sim._foreign import render_file
+
+        note = render_file(args.model, out, size=size, camera=camera)
+        print(f"wrote {out} ({size[0]}x{size[1]})" + (f"; {note}" if note else ""))
+        return 0
     mechanism = open_mechanism(args.model)
     from storm_sim._mjcf import build_sim
     from storm_sim._scenes import render_mechanism

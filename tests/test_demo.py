@@ -159,7 +159,7 @@ def test_fallback_figures_without_the_validation_module(tmp_path: Path) -> None:
     r = result.models[0]
     # an open chain: the loop gap is identically zero, said in words instead of an empty plot
     assert r.validation_source == "demo rollout" and len(r.plots) == 1 and len(r.flat) == 1
-    assert "loop-closing equality" in r.flat[0][1] and "identically zero" in text
+    assert "open chain" in r.flat[0][1] and "identically zero" in text
     for file, _, _ in r.plots:
         assert (tmp_path / file).is_file()
     # an open chain: the simulated end-link twist lies in the chain's twist system (to rounding)

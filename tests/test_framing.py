@@ -104,3 +104,39 @@ def test_default_still_draws_the_ground_link_inside_a_fitted_view() -> None:
     drawn = np.argwhere(img.min(axis=2) < 230)
     (v0, u0), (v1, u1) = drawn.min(axis=0), drawn.max(axis=0)
     assert (u1 - u0) > 0.6 * 320 or (v1 - v0) > 0.6 * 240  # the mechanism fills the frame
+
+
+def test_import_storm_sim_does_not_load_matplotlib() -> None:
+    import subprocess
+    import sys
+
+    code = ("import sys, storm_sim, storm_sim._legend, storm_sim._plots, storm_sim._framing\n"
+            "assert 'matplotlib' not in sys.modules, 'matplotlib imported'\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env={**__import__("os").environ, "MUJOCO_GL": "egl"})
+    assert done.returncode == 0, done.stderr
+
+
+@pytest.mark.render
+def test_four_bar_video_labels_the_centrode(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import mediapy
+
+    from storm_sim._legend import draw_legend, legend_entries
+    from storm_sim._scenes import replay_video
+    from storm_sim._video import _ensure_ffmpeg
+
+    mech = load_mechanism("four-bar")
+    sim = build_sim(mech)
+    qs = mech.follow(np.linspace(0.0, 1.0, 4)[:, None])
+    options = SceneOptions(trail=4)
+    kinds = MechanismScene(sim, options=options).legend_kinds()
+    entries = legend_entries(kinds)
+    assert any("centrode" in e.text for e in entries if e.kind == "trail")
+    out = tmp_path / "turn.mp4"
+    replay_video(sim, out, qs, fps=4, size=(320, 240), options=options, progress=False)
+    _ensure_ffmpeg()
+    frame = mediapy.read_video(out)[-1].astype(int)
+    alone = draw_legend(np.full((240, 320, 3), 255, np.uint8), entries).astype(int)
+    ink = alone.min(axis=2) < 100
+    assert ink.sum() > 100
+    assert np.mean(np.abs(frame - alone).max(axis=2)[ink] < 60) > 0.8  # the legend is in the video (H.264)
