@@ -52,8 +52,8 @@ def geom_points(model: Any, data: Any, option: Any = None, *, world: bool = True
     aabb = np.asarray(model.geom_aabb)[idx]
     local = aabb[:, None, :3] + aabb[:, None, 3:] * _SIGNS[None]  # (n, 8, 3) in each geom's frame
     rot = np.asarray(data.geom_xmat)[idx].reshape(-1, 3, 3)
-    world = np.einsum("nij,nkj->nki", rot, local) + np.asarray(data.geom_xpos)[idx][:, None, :]
-    out: FloatArray = world.reshape(-1, 3)
+    world = np.matmul(local, rot.transpose(0, 2, 1)) + np.asarray(data.geom_xpos)[idx][:, None, :]
+    out: FloatArray = np.asarray(world, dtype=float).reshape(-1, 3)
     return out
 
 
