@@ -183,7 +183,7 @@ def render_robot_file(path: str | Path, out: str | Path | None = None, *, size: 
     with OverlayRenderer(model, (width, height)) as renderer:
         image = renderer.render(data, overlays or None, camera=cam, style=st, scale=size_m)
     if entries:
-        image = draw_legend(image, entries)
+        image = draw_legend(image, entries, panel=0.8)  # readable over a model's own dark sky or floor
     if out is not None:
         write_png(out, image)
     return RobotRender(image, analysis, note, int(model.ngeom))

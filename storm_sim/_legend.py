@@ -75,10 +75,12 @@ def _strip_height(entries: Sequence[LegendEntry], width: int, height: int) -> in
     return int(min(height, round(rows * _row_height(height) + 0.012 * height)))
 
 
-def draw_legend(image: npt.NDArray[np.uint8], entries: Sequence[LegendEntry]) -> npt.NDArray[np.uint8]:
-    """A copy of ``image (H, W, 3)`` with the legend of ``entries`` drawn along its bottom."""
+def draw_legend(image: npt.NDArray[np.uint8], entries: Sequence[LegendEntry], panel: float = 0.0
+                ) -> npt.NDArray[np.uint8]:
+    """A copy of ``image (H, W, 3)`` with the legend of ``entries`` drawn along its bottom, on a white
+    panel of opacity ``panel`` (0: the icons and text only, over the white backdrop of a scene)."""
     height, width = np.asarray(image).shape[:2]
-    return composite(image, legend_strip(width, height, entries))
+    return composite(image, legend_strip(width, height, entries, panel))
 
 
 def composite(image: npt.NDArray[np.uint8], strip: npt.NDArray[np.float64]) -> npt.NDArray[np.uint8]:
@@ -95,8 +97,10 @@ def composite(image: npt.NDArray[np.uint8], strip: npt.NDArray[np.float64]) -> n
     return img
 
 
-def legend_strip(width: int, height: int, entries: Sequence[LegendEntry]) -> npt.NDArray[np.float64]:
-    """The legend of ``entries`` for an image ``width`` x ``height`` as RGBA ``(h, width, 4)`` in [0, 1]."""
+def legend_strip(width: int, height: int, entries: Sequence[LegendEntry], panel: float = 0.0
+                 ) -> npt.NDArray[np.float64]:
+    """The legend of ``entries`` for an image ``width`` x ``height`` as RGBA ``(h, width, 4)`` in [0, 1], on
+    a white panel of opacity ``panel``."""
     if not entries:
         return np.zeros((0, width, 4))
     from matplotlib.backends.backend_agg import FigureCanvasAgg  # the Agg canvas: no GUI backend chosen
@@ -108,7 +112,7 @@ def legend_strip(width: int, height: int, entries: Sequence[LegendEntry]) -> npt
     dpi = 100.0
     fig = Figure(figsize=(width / dpi, strip / dpi), dpi=dpi)
     canvas = FigureCanvasAgg(fig)
-    fig.patch.set_facecolor((1.0, 1.0, 1.0, 0.8))  # readable over a model's own dark sky or floor
+    fig.patch.set_facecolor((1.0, 1.0, 1.0, float(panel)))
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     ax.set_xlim(0, width)
     ax.set_ylim(0, strip)

@@ -78,6 +78,8 @@ def test_page_shows_images_videos_and_plots(demo: tuple[DemoResult, Links]) -> N
 
 def test_stills_are_large_with_a_legend(demo: tuple[DemoResult, Links]) -> None:
     result, _ = demo
+    full = DemoSettings()
+    assert full.still_size[0] >= 960 and full.still_size[1] >= 720  # the full demo's stills
     for name in HEADLINE:
         img = mediapy.read_image(result.out / "images" / f"{name}.png")
         assert img.shape[:2] == (QUICK.still_size[1], QUICK.still_size[0]), name
