@@ -16,6 +16,8 @@ from storm_sim._gl import select_backend
 
 select_backend()  # MUJOCO_GL must be set before the first `import mujoco`.
 
+import os  # noqa: E402
+from collections.abc import Iterable  # noqa: E402
 from dataclasses import dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
@@ -48,6 +50,14 @@ class RobotRender:
     geoms: int
 
 
+class NoGeometryError(ValueError):
+    """The model has no visible geom (a URDF of bare links and joints)."""
+
+
+class CompileError(ValueError):
+    """MuJoCo cannot compile the file (the message names it and gives the compiler's first line)."""
+
+
 def root_tag(path: str | Path) -> str:
     """The root element's tag of an XML file (``mujoco``, ``robot``, ``sdf``, ``mechanism``...)."""
     import xml.etree.ElementTree as ET
@@ -60,19 +70,22 @@ def root_tag(path: str | Path) -> str:
     return ""
 
 
-def compile_urdf(path: str | Path) -> Any:
-    """The MuJoCo model of a URDF file with its visual geoms (see the module docstring)."""
-    from storm_core._urdf import resolve_mesh
+def compile_urdf(path: str | Path, *, package_paths: Iterable[str | os.PathLike[str]] = (),
+                 allow_outside: bool = False) -> Any:
+    """The MuJoCo model of a URDF file with its visual geoms (see the module docstring); mesh files are
+    found as ``storm_core`` finds them (:class:`storm_core._visuals.MeshSearch`: ``package_paths``, and
+    nothing outside the model's package or folder unless ``allow_outside``)."""
+    from storm_core._visuals import MeshSearch
 
     p = Path(path)
+    search = MeshSearch.for_file(p, package_paths, allow_outside)
     text = p.read_text(encoding="utf-8")
     # MuJoCo's URDF reader keeps the <visual> geoms only when told so before parsing
     head = text.find(">", text.find("<robot"))
     extension = '<mujoco><compiler discardvisual="false" strippath="false" fusestatic="false"/></mujoco>'
     spec = mujoco.MjSpec.from_string(text[:head + 1] + extension + text[head + 1:])
-    folder = p.resolve().parent
     for mesh in spec.meshes:
-        mesh.file = str(resolve_mesh(str(mesh.file), folder))
+        mesh.file = str(search.resolve(str(mesh.file)))
     mass, inertia = MASSLESS_LINK
     for body in spec.bodies[1:]:
         if not body.explicitinertial and body.mass <= 0.0:
@@ -80,19 +93,24 @@ def compile_urdf(path: str | Path) -> Any:
     return spec.compile()
 
 
-def load_robot_model(path: str | Path) -> tuple[Any, str]:
+def load_robot_model(path: str | Path, *, package_paths: Iterable[str | os.PathLike[str]] = (),
+                     allow_outside: bool = False) -> tuple[Any, str]:
     """``(model, kind)``: the MuJoCo model of an MJCF (``kind`` "mjcf") or URDF ("urdf") file; a
     ``ValueError`` naming the file for anything else or when MuJoCo cannot compile it."""
+    from storm_core._visuals import MeshError
+
     p = Path(path)
     tag = root_tag(p)
     try:
         if tag == "mujoco":
             return mujoco.MjModel.from_xml_path(str(p)), "mjcf"
         if tag == "robot":
-            return compile_urdf(p), "urdf"
+            return compile_urdf(p, package_paths=package_paths, allow_outside=allow_outside), "urdf"
+    except MeshError as exc:
+        raise ValueError(f"{p}: mesh {exc}") from None
     except ValueError as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise ValueError(f"{p}: MuJoCo cannot compile the model: {first}") from None
+        raise CompileError(f"{p}: MuJoCo cannot compile the model: {first}") from None
     raise ValueError(f"{p}: root element <{tag}> is not an MJCF (<mujoco>) or URDF (<robot>) file")
 
 
@@ -115,7 +133,7 @@ def robot_mechanism(path: Path, kind: str, model: Any, data: Any) -> tuple[Mecha
         if kind == "urdf":
             from storm_core._urdf import load_urdf
 
-            return load_urdf(path, check_meshes=False).mechanism, ""
+            return load_urdf(path, check_meshes=False, allow_outside=True).mechanism, ""  # meshes not read
         from storm_sim._from_mujoco import mechanism_from_mujoco
 
         try:
@@ -129,20 +147,18 @@ def robot_mechanism(path: Path, kind: str, model: Any, data: Any) -> tuple[Mecha
         return None, f"no screw overlays: {str(exc).splitlines()[0]}"
 
 
-class NoGeometryError(ValueError):
-    """The model has no visible geom (a URDF of bare links and joints)."""
-
-
 def render_robot_file(path: str | Path, out: str | Path | None = None, *, size: tuple[int, int] = (960, 720),
-                      camera: Any = None, legend: bool = True, style: OverlayStyle | None = None
+                      camera: Any = None, legend: bool = True, style: OverlayStyle | None = None,
+                      package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False
                       ) -> RobotRender:
     """Render an MJCF or URDF file with its own geoms and meshes and its screw systems (see the module
     docstring), from ``camera``: ``None`` or ``(azimuth, elevation)`` degrees (default an oblique view; the
     distance fitted to the robot), ``(az, el, dist)`` (model extents) or a camera of the model (name or
-    id); a PNG at ``out`` if given."""
+    id); a PNG at ``out`` if given. ``package_paths``, ``allow_outside``: where a URDF's meshes may be read
+    (:func:`compile_urdf`)."""
     p = Path(path)
     width, height = check_size(size)
-    model, kind = load_robot_model(p)
+    model, kind = load_robot_model(p, package_paths=package_paths, allow_outside=allow_outside)
     if model.nlight == 0:  # a URDF has no lights: a brighter headlight, as a viewer would give
         model.vis.headlight.ambient[:] = 0.35
         model.vis.headlight.diffuse[:] = 0.65
@@ -190,40 +206,44 @@ def render_robot_file(path: str | Path, out: str | Path | None = None, *, size: 
 
 
 def render_file(path: str | Path, out: str | Path, *, size: tuple[int, int] = (960, 720), camera: Any = None,
-                space: str = "spatial") -> str:
+                space: str = "spatial", package_paths: Iterable[str | os.PathLike[str]] = (),
+                allow_outside: bool = False) -> str:
     """Render any robot or mechanism file for ``storm render``: MJCF and URDF with their own geoms and meshes
     (:func:`render_robot_file`; a URDF without any geometry, or one MuJoCo cannot compile, as the model
     :func:`storm_sim.build_sim` makes of its mechanism, with its meshes), SDF and the mechanism XML through
-    :func:`storm_sim.build_sim` with the file's meshes. Returns a note for the user ("" if none)."""
+    :func:`storm_sim.build_sim` with the file's meshes (found as ``package_paths`` and ``allow_outside``
+    say). Returns a note for the user ("" if none)."""
     from storm_core import open_mechanism
     from storm_sim._mjcf import build_sim
     from storm_sim._scenes import render_mechanism
 
     p = Path(path)
     tag = root_tag(p)
+    paths = tuple(package_paths)
     if tag == "mujoco":
         return render_robot_file(p, out, size=size, camera=camera).note
     note = ""
     visuals = None
     if tag == "robot":
         try:
-            return render_robot_file(p, out, size=size, camera=camera).note
-        except ValueError as exc:  # no geometry, or MuJoCo cannot compile it: the mechanism's own model
+            return render_robot_file(p, out, size=size, camera=camera, package_paths=paths,
+                                     allow_outside=allow_outside).note
+        except (NoGeometryError, CompileError) as exc:  # drawn as the mechanism's own model instead
             note = f"drawn as its joints and links ({str(exc).split(': ', 1)[-1]})"
         from storm_core._urdf import load_urdf
 
-        imported = load_urdf(p)
+        imported = load_urdf(p, package_paths=paths, allow_outside=allow_outside)
         mech, visuals = imported.mechanism, imported.visuals
     elif tag == "sdf":
         from storm_core._sdf import load_sdf
 
-        imported = load_sdf(p)
+        imported = load_sdf(p, package_paths=paths, allow_outside=allow_outside)
         mech, visuals = imported.mechanism, imported.visuals
     else:
-        mech = open_mechanism(str(p))
+        mech = open_mechanism(str(p), package_paths=paths, allow_outside=allow_outside)
     render_mechanism(build_sim(mech, visuals=visuals or None), out, size=size, camera=camera, space=space)
     return note
 
 
-__all__ = ["MASSLESS_LINK", "NoGeometryError", "RobotRender", "compile_urdf", "load_robot_model",
-           "render_file", "render_robot_file", "root_tag"]
+__all__ = ["MASSLESS_LINK", "CompileError", "NoGeometryError", "RobotRender", "compile_urdf",
+           "load_robot_model", "render_file", "render_robot_file", "root_tag"]

@@ -109,3 +109,20 @@ def test_a_file_mujoco_cannot_compile_is_a_one_line_error(tmp_path: Path,
     assert cli.main(["render", str(bad), "-o", str(tmp_path / "x.png"), "--size", "64x48"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("storm: error: ") and err.count("\n") == 1 and "bad.xml" in err
+
+
+def test_a_urdf_mesh_outside_its_folder_is_refused_unless_allowed(tmp_path: Path,
+                                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    outside = tmp_path / "elsewhere"
+    outside.mkdir()
+    trimesh.creation.box(extents=[0.1, 0.1, 0.1]).export(outside / "m.stl")
+    folder = tmp_path / "robot"
+    folder.mkdir()
+    (folder / "r.urdf").write_text(ARM.replace("meshes/upper.stl", "../elsewhere/m.stl"), encoding="utf-8")
+    out = tmp_path / "r.png"
+    assert cli.main(["render", str(folder / "r.urdf"), "-o", str(out), "--size", "64x48"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("storm: error: ") and err.count("\n") == 1 and "m.stl" in err
+    assert not out.exists()
+    assert cli.main(["render", str(folder / "r.urdf"), "-o", str(out), "--size", "64x48",
+                     "--allow-outside-paths"]) == 0
