@@ -40,7 +40,7 @@ from ._analysis import motion_type
 from ._describe import ScrewDescription, describe_system
 from ._joint import Joint
 from ._kinematics import Program, solve_closure
-from ._mechanism import Coupling
+from ._mechanism import Coupling, LoopGap
 from ._rank import DEFAULT_RTOL, RankDecision, from_normalized, margin_values, normalization, to_normalized
 from ._validate import FloatArray, as_float_array, check_tolerance
 
@@ -57,21 +57,6 @@ class GraphEdge:
     parent: str
     child: str
     where: str = ""
-
-
-@dataclass(frozen=True)
-class LoopGap:
-    """How far the loop closed by joint ``joint`` is from assembled: ``distance`` (m) and ``angle``
-    (rad) between the two sides of the joint."""
-
-    joint: str
-    where: str
-    distance: float
-    angle: float
-
-    def __str__(self) -> str:
-        return (f"{self.where or self.joint}: loop gap {self.distance:.3g} m, "
-                f"{math.degrees(self.angle):.3g} deg")
 
 
 @dataclass(frozen=True)
@@ -319,6 +304,23 @@ class GraphAnalysis:
         ref = pts.mean(axis=0) if pts.size else np.zeros(3)
         return describe_system(self.twist_rows, "twist", ref)
 
+    def to_dict(self) -> dict[str, object]:
+        """The results as plain JSON-ready values."""
+        def decision(d: RankDecision) -> dict[str, object]:
+            return {"rank": d.rank, "tol": d.tol, "smallest_kept": _finite(d.smallest_kept),
+                    "largest_dropped": d.largest_dropped}
+
+        return {
+            "name": self.graph.name, "bodies": len(self.graph.bodies), "joints": len(self.graph.edges),
+            "coordinates": self.nq, "loops": self.n_loops, "couplings": len(self.graph.couplings),
+            "mobility": self.mobility, "mobility_decision": decision(self.mobility_decision),
+            "body": self.body, "relative_to": self.relative_to, "dof": self.dof,
+            "motion_type": self.motion_type, "decision": decision(self.decision),
+            "twists": [d.text for d in self.twist_descriptions],
+            "gaps": [{"joint": gp.joint, "distance": gp.distance, "angle": gp.angle} for gp in self.gaps],
+            "closed": self.closed, "q": [float(x) for x in self.q],
+        }
+
     def report(self) -> str:
         """A readable text report."""
         g = self.graph
@@ -403,7 +405,7 @@ def analyze_graph(
     if screws.size:
         w[prog.coord] = np.linalg.norm(to_normalized(screws, centre, length), axis=1)
     w = np.where(w > 0.0, w, 1.0)
-    a_hat = np.concatenate([hat(a_mat[:n_loop_rows]), _unit(a_mat[n_loop_rows:] / w)]) / w
+    a_hat = np.concatenate([hat(a_mat[:n_loop_rows]) / w, _unit(a_mat[n_loop_rows:] / w)])
     r, kept, dropped, vt = _rank(a_hat, t)
     y = vt[r:].T  # (nq, mobility), orthonormal
     rates: FloatArray = y / w[:, None]
@@ -438,6 +440,10 @@ def load_graph(path: str, *, model: str | None = None, check_meshes: bool = Fals
     if model is not None:
         raise ValueError(f"{fname}: model= chooses a model of an SDF file; this is not one")
     return joint_graph(urdf_graph(path, check_meshes=check_meshes))
+
+
+def _finite(x: float) -> float | None:
+    return x if math.isfinite(x) else None
 
 
 def _unit(rows: FloatArray) -> FloatArray:
