@@ -140,15 +140,18 @@ main() {
     -h|--help) usage; exit 0 ;;
     *) usage; exit 2 ;;
   esac
+  local start=$SECONDS
   ensure_venv
   ensure_render_libs
   ensure_build_tools
   install_project
+  log "set-up took $((SECONDS - start)) s (venv, Debian packages, pip install)"
   export MUJOCO_GL="${MUJOCO_GL:-egl}"
   export PATH="$VENV/bin:$PATH"
+  start=$SECONDS
   case "$job" in
     main) run_main ;;
-    test) run_tests ;;
+    test) run_tests; log "tests took $((SECONDS - start)) s (ruff, mypy, pytest)" ;;
   esac
 }
 

@@ -27,16 +27,20 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
-from scipy import sparse
-from scipy.optimize import linprog
 
 from ._convention import reciprocal_product_array
 from ._rank import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR, RankDecision
 from ._screw import Screw, Wrench
 from ._validate import BoolArray, FloatArray, IntArray, as_float_array, as_vector3, check_tolerance
+
+# scipy.sparse and scipy.optimize are imported where the LPs are built: they take about half a second
+# to import, which `import storm_core` should not pay for.
+if TYPE_CHECKING:
+    from scipy import sparse
 
 #: A positive null vector counts only when its min/max tension ratio exceeds this (see :func:`force_closure`).
 CLOSURE_MARGIN_TOL = 1e-9
@@ -204,6 +208,8 @@ def _unit_rows(a: FloatArray, tol: float) -> tuple[FloatArray, FloatArray, BoolA
 
 def _block_diagonal(blocks: FloatArray) -> sparse.csr_matrix:
     """Sparse block-diagonal matrix ``(N r, N v)`` of ``blocks (N, r, v)``, built without a loop over N."""
+    from scipy import sparse
+
     n_sys, r, v = blocks.shape
     rows = np.broadcast_to(np.arange(r)[None, :, None] + r * np.arange(n_sys)[:, None, None], blocks.shape)
     cols = np.broadcast_to(np.arange(v)[None, None, :] + v * np.arange(n_sys)[:, None, None], blocks.shape)
@@ -219,6 +225,8 @@ def _positive_null_lp(null: FloatArray, valid: BoolArray) -> FloatArray:
     its own optimum. Variables per block ``[c (m); s]``: maximize ``s`` with ``s ≤ (N c)_r ≤ 1``.
     ``c = 0, s = 0`` is always feasible and ``s ≤ 1``, so the LP is feasible and bounded.
     """
+    from scipy.optimize import linprog
+
     n_sys, m = null.shape[0], null.shape[1]
     nv = m + 1
     block = np.zeros((n_sys, 2 * m, nv))
@@ -535,6 +543,8 @@ def _block_lp(
 
     Shapes: ``a_blocks (N, r, v)``, ``b_eq (N, r)``, ``cost``/``lo``/``hi`` ``(N, v)``. Returns ``x (N, v)``.
     """
+    from scipy.optimize import linprog
+
     n_sys, _, v = a_blocks.shape
     bounds = np.stack([lo.ravel(), hi.ravel()], 1)
     a_eq = _block_diagonal(a_blocks)

@@ -12,13 +12,17 @@ import itertools
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import sympy
 
 from ._convention import SWAP
 from ._validate import FloatArray
+
+# sympy is imported inside each function that uses it: it takes about a second to import, and
+# `import storm_core` (and `storm analyze`, the float path) should not pay for it.
+if TYPE_CHECKING:
+    import sympy
 
 
 @dataclass(frozen=True)
@@ -33,6 +37,8 @@ class ExactReciprocal:
         """The basis as floats; only for numeric (symbol-free) results. ``orthogonal``: Gram-Schmidt,
         exactly, before rounding (a row-echelon basis of float data can be badly conditioned: rows that
         differ by a rounding-level multiple of a couple)."""
+        import sympy
+
         if self.basis.free_symbols:
             raise ValueError("basis: has free symbols; substitute values before converting to float")
         basis = self.basis
@@ -45,6 +51,8 @@ class ExactReciprocal:
 def rational(value: float) -> sympy.Rational:
     """The float as a rational: the simple fraction it rounds (denominator ≤ 10⁶) if there is one,
     else its exact binary value. So ``0.1`` becomes ``1/10`` and ``1/3`` survives a float round trip."""
+    import sympy
+
     if not math.isfinite(value):
         raise ValueError(f"coords: cannot make a rational of {value!r}")
     exact = Fraction(value)
@@ -55,11 +63,15 @@ def rational(value: float) -> sympy.Rational:
 
 
 def _entry(x: Any) -> Any:
+    import sympy
+
     return rational(float(x)) if isinstance(x, (float, np.floating)) else sympy.sympify(x)
 
 
 def as_sympy_rows(rows: Any) -> Any:
     """``rows`` (a sympy Matrix, nested lists or an array of shape ``(k, 6)``) as a sympy Matrix."""
+    import sympy
+
     if isinstance(rows, sympy.MatrixBase):
         mat = sympy.Matrix(rows)
     else:
@@ -78,6 +90,8 @@ def as_sympy_rows(rows: Any) -> Any:
 
 def _rank_drops(mat: Any, order: int) -> set[Any]:
     """Factors whose vanishing makes every ``order × order`` minor vanish (the order drops there)."""
+    import sympy
+
     if order == 0 or not mat.free_symbols:
         return set()
     minors = []
@@ -96,6 +110,8 @@ def exact_reciprocal(rows: Any) -> ExactReciprocal:
     Each basis row is a screw ``x`` with ``a ∘ x = 0`` for every row ``a`` (eq. 8), with
     denominators cleared and common factors removed.
     """
+    import sympy
+
     mat = as_sympy_rows(rows)
     if mat.rows == 0:
         return ExactReciprocal(sympy.eye(6), 0)

@@ -177,8 +177,9 @@ def canonical_null(null: FloatArray, counts: IntArray) -> FloatArray:
     as many couples as its null space holds. Works in place and returns ``null``. Applied wherever an
     SVD null space becomes a reciprocal basis (rank decisions alone do not need it).
     """
-    for k in np.unique(counts):  # a handful of sizes, not a loop over systems
-        k = int(k)
+    # A handful of sizes, not a loop over systems (a set, not np.unique: that imports numpy.ma, ~10 ms
+    # of every `storm analyze`).
+    for k in sorted(set(np.asarray(counts).ravel().tolist())):
         if k < 2:
             continue
         idx = np.flatnonzero(counts == k)

@@ -4,13 +4,6 @@ The screw-theory math lives in :mod:`storm_core`, which imports no MuJoCo; this 
 MuJoCo models (joint screws from simulation state, cable tensions, platform twists, rendering).
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__: str = version("storm-sim")
-except PackageNotFoundError:  # Running from a source tree that was never installed.
-    __version__ = "0.0.0+unknown"
-
 from typing import TYPE_CHECKING, Any
 
 # Public names and the private module each lives in. They are imported on first use, so that
@@ -107,13 +100,27 @@ _EXPORTS: dict[str, str] = {
 }
 
 if TYPE_CHECKING:
+    __version__: str
     from storm_sim._readouts import JointScrews as JointScrews
     from storm_sim._readouts import body_twist as body_twist
     from storm_sim._readouts import body_twist_jacobian as body_twist_jacobian
     from storm_sim._readouts import joint_screws as joint_screws
 
 
+def _version() -> str:
+    # importlib.metadata takes some 50 ms to import: looked up on first use, like the names above.
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("storm-sim")
+    except PackageNotFoundError:  # Running from a source tree that was never installed.
+        return "0.0.0+unknown"
+
+
 def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        globals()["__version__"] = value = _version()
+        return value
     if name in _EXPORTS:
         import importlib
 
