@@ -7,7 +7,8 @@
 # `pip install ".[test]"` of this repo, then runs the job:
 #   main  the main job (the command in MAIN_CMD below)
 #   test  ruff, mypy (strict on storm_core) and pytest, run from a temporary folder so that the tests
-#         import the installed packages, not the source tree
+#         import the installed packages, not the source tree; then the tests marked `numerics` again
+#         under another OpenBLAS kernel the CPU supports (OPENBLAS_CORETYPE, scripts/blas_kernel.py)
 set -euo pipefail
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -118,7 +119,14 @@ run_main() {
   "${MAIN_CMD[@]}"
 }
 
+finish_tests() {
+  # finish_tests WORK START: on exit, pass or fail: remove the temporary folder, say how long it took.
+  rm -rf "$1"
+  log "tests took $((SECONDS - $2)) s"
+}
+
 run_tests() {
+  local start=$SECONDS
   log "ruff check"
   (cd "$REPO" && ruff check .)
   log "mypy (strict on storm_core)"
@@ -126,10 +134,22 @@ run_tests() {
   log "pytest (installed packages, from a temporary folder)"
   local work
   work="$(mktemp -d)"
-  # shellcheck disable=SC2064  # Expand $work now.
-  trap "rm -rf '$work'" EXIT
-  (cd "$work" && python -m pytest -q -p no:cacheprovider -c "$REPO/pyproject.toml" --rootdir "$REPO" \
-    "$REPO/tests")
+  # shellcheck disable=SC2064  # Expand $work and $start now.
+  trap "finish_tests '$work' $start" EXIT
+  local pytest=(python -m pytest -q -p no:cacheprovider -c "$REPO/pyproject.toml" --rootdir "$REPO")
+  (cd "$work" && "${pytest[@]}" "$REPO/tests")
+  # The numerics-sensitive tests again under another OpenBLAS kernel: last bits of floats differ
+  # between kernels, and no test may depend on them (scripts/blas_kernel.py picks the kernel).
+  local coretype status=0
+  coretype="$(python "$REPO/scripts/blas_kernel.py" --alternative)" || status=$?
+  if [[ "$status" -eq 3 ]]; then
+    log "no other OpenBLAS kernel on this CPU: the numerics tests ran once"
+  elif [[ "$status" -ne 0 ]]; then
+    die "scripts/blas_kernel.py failed (exit $status)"
+  else
+    log "pytest -m numerics again, with OPENBLAS_CORETYPE=$coretype"
+    (cd "$work" && OPENBLAS_CORETYPE="$coretype" "${pytest[@]}" -m numerics "$REPO/tests")
+  fi
 }
 
 main() {
@@ -148,10 +168,9 @@ main() {
   log "set-up took $((SECONDS - start)) s (venv, Debian packages, pip install)"
   export MUJOCO_GL="${MUJOCO_GL:-egl}"
   export PATH="$VENV/bin:$PATH"
-  start=$SECONDS
   case "$job" in
     main) run_main ;;
-    test) run_tests; log "tests took $((SECONDS - start)) s (ruff, mypy, pytest)" ;;
+    test) run_tests ;;
   esac
 }
 

@@ -37,6 +37,8 @@ from storm_core import (
 )
 from storm_core._analysis import _svd_small
 
+pytestmark = pytest.mark.numerics
+
 X, Y, Z = np.eye(3)
 METHODS = ("svd", "cofactor", "exact")
 

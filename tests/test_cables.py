@@ -32,6 +32,8 @@ from storm_core import (
     torques_for_wrench,
 )
 
+pytestmark = pytest.mark.numerics
+
 Z = (0.0, 0.0, 1.0)
 
 # ---- the planar 2R chain of Fig. 9(c): joints at (0,0,0) and (1,0,0) about z, links of length 1 ----

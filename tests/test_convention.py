@@ -19,6 +19,8 @@ from strategies import reals
 
 import storm_core as sc
 
+pytestmark = pytest.mark.numerics
+
 
 def velocity(twist: sc.Twist, p: np.ndarray) -> np.ndarray:
     """Velocity of the body point ``p`` under the twist ``[ω; v]``: ``v + ω × p``."""

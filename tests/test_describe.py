@@ -8,6 +8,8 @@ import pytest
 from storm_core import ScrewSystem
 from storm_core._describe import ScrewDescription, _num, describe_system
 
+pytestmark = pytest.mark.numerics
+
 REF = np.array([0.3, 0.2, 0.1])
 
 

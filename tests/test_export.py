@@ -27,6 +27,8 @@ from storm_core import (
     write_json,
 )
 
+pytestmark = pytest.mark.numerics
+
 Z = [0.0, 0.0, 1.0]
 J1, J2 = np.array([0.0, 0, 0]), np.array([1.0, 2, 0])
 J3, J4 = np.array([4.0, 2.5, 0]), np.array([3.5, 0.0, 0])

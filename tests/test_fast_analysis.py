@@ -27,6 +27,8 @@ from storm_core._kernels import (
     cofactor_finish,
 )
 
+pytestmark = pytest.mark.numerics
+
 BUILDERS = {
     "3-RPS": models.three_rps,
     "Exechon": models.exechon,

@@ -14,7 +14,7 @@ from storm_core import LIBRARY, Joint, SubLoop, analyze, library_names, load_mec
 from storm_sim._from_mujoco import mechanism_from_file, mechanism_from_mujoco, model_name
 from storm_sim._mjcf import build_sim
 
-pytestmark = pytest.mark.mujoco
+pytestmark = [pytest.mark.mujoco, pytest.mark.numerics]
 
 #: Planar four-bar A = 0, B = (1, 2), C = (4, 2.5), D = (3.5, 0), closed at C by a connect.
 FOUR_BAR = """<mujoco model="four-bar-mjcf"><worldbody>

@@ -26,6 +26,8 @@ from strategies import couple, line, move, reals, rigid_motions, unit_screws
 import storm_core as sc
 from storm_core import Reciprocity as R
 
+pytestmark = pytest.mark.numerics
+
 
 def screw(row: np.ndarray) -> sc.Screw:
     return sc.Screw.from_plucker(row)

@@ -20,6 +20,8 @@ from strategies import ORIGIN, X, Y, Z, couple, line
 
 import storm_core as sc
 
+pytestmark = pytest.mark.numerics
+
 METHODS = ("svd", "cofactor", "exact")
 
 

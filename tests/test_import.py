@@ -24,6 +24,8 @@ from storm_core import (
     save_mechanism,
 )
 
+pytestmark = pytest.mark.numerics
+
 DATA = Path(__file__).resolve().parent / "data"
 BOX_EXTENTS = 0.1  # the fixture mesh: a cube of side 0.1 m centred on its frame
 

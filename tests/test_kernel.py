@@ -17,7 +17,8 @@ from hypothesis.extra import numpy as hnp
 
 from storm_core._single import kernel_available, kernel_svd
 
-pytestmark = pytest.mark.skipif(not kernel_available(), reason="storm_core._kernel not built")
+pytestmark = [pytest.mark.skipif(not kernel_available(), reason="storm_core._kernel not built"),
+              pytest.mark.numerics]
 
 _ENTRIES = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
 

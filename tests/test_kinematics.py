@@ -19,6 +19,8 @@ from hypothesis import strategies as st
 from storm_core import Joint, Mechanism, analyze, library_names, load_mechanism
 from storm_core._kinematics import exp_twists
 
+pytestmark = pytest.mark.numerics
+
 Z = np.array([0.0, 0.0, 1.0])
 
 

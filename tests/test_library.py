@@ -36,6 +36,8 @@ from storm_core import (
 )
 from storm_core import analyze as _analyze
 
+pytestmark = pytest.mark.numerics
+
 Method = Literal["svd", "cofactor"]
 METHODS: tuple[Method, ...] = ("svd", "cofactor")
 

@@ -15,6 +15,8 @@ from hypothesis import strategies as st
 
 from storm_core import Cable, Joint, Leg, Mechanism, SubLoop
 
+pytestmark = pytest.mark.numerics
+
 X, Y, Z = np.eye(3)
 
 

@@ -25,7 +25,7 @@ from storm_sim._mjcf import (
     warning_counts,
 )
 
-pytestmark = pytest.mark.mujoco
+pytestmark = [pytest.mark.mujoco, pytest.mark.numerics]
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
 Z = [0.0, 0.0, 1.0]

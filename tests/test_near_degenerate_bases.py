@@ -20,6 +20,8 @@ from hypothesis import strategies as st
 
 from storm_core import ScrewSystem, analyze, analyze_batch, batch_reciprocal, load_mechanism
 
+pytestmark = pytest.mark.numerics
+
 # Crank 1 at π/3 − 5.5e-4 rad (the cranks just short of vertical), closed from a simulated state: the
 # joint axes are tilted from their exact directions by rounding-level amounts (1e-14 … 1e-16).
 Q_TOP = [1.046650542609388, -1.0466505426093728, 1.0466505426093906, -1.0466505426093755,

@@ -25,6 +25,8 @@ from strategies import SystemCase, exact_systems, move, rigid_motions, scale_mom
 
 import storm_core as sc
 
+pytestmark = pytest.mark.numerics
+
 SETTINGS = settings(max_examples=80, deadline=None)
 
 #: Tolerance for comparing two float computations of one subspace (the order decisions themselves use

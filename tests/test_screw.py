@@ -19,6 +19,8 @@ from strategies import directions, line, move, reals, rigid_motions, rotations, 
 
 import storm_core as sc
 
+pytestmark = pytest.mark.numerics
+
 SHAPES = [(), (1,), (3, 2)]
 
 

@@ -33,6 +33,8 @@ from storm_core import (
 from storm_core._analysis import _analysis_of_run, _SingleParts
 from storm_core._single import Single, kernel_available, plan_of, single_compiled, single_numpy
 
+pytestmark = pytest.mark.numerics
+
 TOL = 1e-9
 SINGULAR_IDS = [f"{name}/{case.name}" for name in library_names() for case in LIBRARY.get(name).singular]
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|inf")

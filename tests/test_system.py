@@ -16,6 +16,8 @@ from strategies import ORIGIN, X, Y, Z, couple, line, move, rodrigues
 
 import storm_core as sc
 
+pytestmark = pytest.mark.numerics
+
 A = line(ORIGIN, X)  # the x axis
 B = line(ORIGIN, Y)  # the y axis
 C = line([0, 0, 1], X)  # parallel to A through (0, 0, 1)

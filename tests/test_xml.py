@@ -27,6 +27,8 @@ from storm_core import (
     write_library,
 )
 
+pytestmark = pytest.mark.numerics
+
 X, Y, Z = [1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]
 
 
