@@ -312,7 +312,7 @@ def _model_arguments(parser: argparse.ArgumentParser, suffix: str, size: str) ->
 
 
 def _configure_render(parser: argparse.ArgumentParser) -> None:
-    _model_arguments(parser, ".png", "640x480")
+    _model_arguments(parser, ".png", "960x720")
     _pose_arguments(parser)
 
 
@@ -323,10 +323,21 @@ def _render(args: argparse.Namespace) -> int:
     size = _size(args.size)
     out = _output(args.output, ".png")
     # Lazy: keep `storm --help` fast.
-    from storm_core._files import registered_space
+    from pathlib import Path
+
+    from storm_core._files import registered_names, registered_space
     from storm_sim._scenes import parse_camera
 
     camera = parse_camera(args.camera)
+    chosen = [args.tip, args.base, args.q_values, args.keyframe, args.random_pose]
+    if all(v is None for v in chosen) and args.model not in registered_names() and Path(args.model).is_file():
+        # a file at its own pose: robots (MJCF, URDF) with their own geoms and meshes (storm_sim._foreign)
+        from storm_sim._foreign import render_file
+
+        note = render_file(args.model, out, size=size, camera=camera, package_paths=args.package_paths,
+                           allow_outside=args.allow_outside_paths)
+        print(f"wrote {out} ({size[0]}x{size[1]})" + (f"; {note}" if note else ""))
+        return 0
     model = _open_model(args)
     q = _pose(args, model)
     from storm_sim._mjcf import build_sim
