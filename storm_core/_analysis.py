@@ -15,6 +15,8 @@ configuration and N configurations run the same code and no Python loop runs ove
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Literal
@@ -30,8 +32,10 @@ from ._kinematics import _cross, closure_error
 from ._mechanism import Mechanism
 from ._rank import (
     DEFAULT_RTOL,
+    NEAR_SINGULAR_FACTOR,
     RankDecision,
     canonical_null,
+    check_analysis_tolerance,
     length_scale,
     normalized_columns,
     restored_columns,
@@ -40,7 +44,7 @@ from ._rank import (
 )
 from ._single import Single, SinglePlan, plan_of, single
 from ._system import Role, ScrewSystem, batch_reciprocal
-from ._validate import BoolArray, FloatArray, IntArray, as_float_array, check_tolerance
+from ._validate import BoolArray, FloatArray, IntArray, as_float_array, check_coordinates
 
 Method = Literal["svd", "cofactor", "exact"]
 Space = Literal["spatial", "planar", "spherical"]
@@ -470,6 +474,19 @@ def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: floa
     return ScrewSystem(np.array([d.coords for d in descriptions]).reshape(-1, 6), role, tol)
 
 
+def rotation_count(dof: npt.ArrayLike, rotations: npt.ArrayLike) -> IntArray:
+    """``rotations`` within what a ``dof``-system of twists can have: the rank of its rotation parts is at
+    most ``min(3, dof)`` and at least ``dof − 3`` (at most three independent translations).
+
+    The count is a difference of two rank decisions (with and without the three couples); near a
+    singularity the two can disagree by one, which would give a motion type such as "6T" or "-1R". The
+    clamp keeps ``translations + rotations = dof`` with both in 0..3; such a configuration is flagged
+    near-singular by its margins anyway."""
+    d = np.asarray(dof, np.int64)
+    out: IntArray = np.clip(np.asarray(rotations, np.int64), np.maximum(d - 3, 0), np.minimum(d, 3))
+    return out
+
+
 def motion_type(translations: int, rotations: int) -> str:
     """``"nTmR"`` with the zero part left out, ``"0"`` when rigid (preamble convention)."""
     parts = (f"{translations}T" if translations else "") + (f"{rotations}R" if rotations else "")
@@ -483,7 +500,7 @@ def _check(mech: object, method: str, tol: float, space: str, allowed: tuple[str
         raise ValueError(f"method: must be one of {', '.join(allowed)}, got {method!r}")
     if space not in _LAMBDA:
         raise ValueError(f"space: must be one of {', '.join(_LAMBDA)}, got {space!r}")
-    return check_tolerance(tol)
+    return check_analysis_tolerance(tol)
 
 
 def cgk_count(mech: Mechanism, space: str = "spatial") -> int:
@@ -501,7 +518,8 @@ class _Locked:
 
     @cached_property
     def raw(self) -> _Raw:
-        return _run(self.mech, self.q, self.method, self.tol, points=False, locked=True)
+        with _named_failures(self.mech):
+            return _run(self.mech, self.q, self.method, self.tol, points=False, locked=True)
 
     def leg_rows(self, i: int) -> FloatArray:
         out: FloatArray = self.raw.leg_act[0, i, : 6 - int(self.raw.leg_locked_order[0, i])]
@@ -678,7 +696,8 @@ class Analysis:
     @property
     def end_effector_motion_type(self) -> str:
         """Motion type of the end effector ("3T3R", ...)."""
-        dof, rot = self._end_effector[1], self._end_effector[2]
+        dof = self._end_effector[1]
+        rot = int(rotation_count(dof, self._end_effector[2]))
         return motion_type(dof - rot, rot)
 
     @property
@@ -776,6 +795,8 @@ class Analysis:
                 f"leg {leg.name}: {leg.twists.order}-system of twists, "
                 f"{len(leg.constraint_descriptions)}-system of constraint wrenches"
             )
+            if leg.decision.near_singular:  # the margin of its order is close to tol: say so, with tol
+                lines.append(f"  NEAR-SINGULAR leg twist system: {leg.decision}")
             lines.extend(f"  constraint: {d.text}" for d in leg.constraint_descriptions)
             lines.extend(f"  actuation:  {d.text}" for d in leg.actuation_descriptions)
         lines.append(f"platform constraints ({len(self.platform_constraint_descriptions)}):")
@@ -803,10 +824,10 @@ def _q_batch(mech: Mechanism, q: npt.ArrayLike | None, name: str) -> FloatArray:
         return np.zeros((1, mech.nq))
     arr = as_float_array(q, name)
     if arr.ndim == 1:
-        arr = arr[None]
+        arr = arr[None] if arr.size or not mech.nq else np.zeros((0, mech.nq))  # []: no configuration
     if arr.ndim != 2 or arr.shape[1] != mech.nq:
         raise ValueError(f"{name}: expected shape ({mech.nq},) or (N, {mech.nq}), got {arr.shape}")
-    return arr
+    return check_coordinates(arr, name)  # angles (rad) and lengths: beyond 1e9 nothing is meaningful
 
 
 def analyze(
@@ -831,12 +852,30 @@ def analyze(
         raise ValueError(
             f"q: expected one configuration ({mechanism.nq},), got {qq.shape}; use analyze_batch"
         )
+    with _named_failures(mechanism):
+        return _analyze_one(mechanism, qq, method, t, space)
+
+
+@contextmanager
+def _named_failures(mech: Mechanism) -> Iterator[None]:
+    """A LAPACK / kernel failure ("SVD did not converge": non-finite or pathological numbers) as a one-line
+    ``ValueError`` naming the mechanism."""
+    try:
+        yield
+    except np.linalg.LinAlgError as exc:
+        label = f"mechanism {mech.name!r}" if mech.name else "mechanism"
+        raise ValueError(f"{label}: the screw systems cannot be decomposed ({exc}): its numbers are not "
+                         "finite or out of range at this configuration") from None
+
+
+def _analyze_one(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str) -> Analysis:
+    """:func:`analyze` of the checked arguments."""
     plan = plan_of(mechanism) if method == "svd" else None
     one = single(mechanism, plan, qq[0], t) if plan is not None else None
     if plan is None or one is None:  # methods "cofactor" and "exact"; without the kernel: sub-loops, a
         # length at noise level
         return _analysis_of_run(mechanism, qq, method, t, space)
-    if one.closure > CLOSURE_TOL:
+    if not one.closure <= CLOSURE_TOL:
         _refuse(one.closure)
     dof = 6 - one.plat_order
     rotations = one.rotations
@@ -853,6 +892,7 @@ def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, spac
                rotations: int, redundant: int, mobility: int, cgk: int, decision: RankDecision,
                closure: float, twists: FloatArray, constraints: FloatArray, parts: _Parts) -> Analysis:
     """The :class:`Analysis` of one configuration from its numbers (both paths of :func:`analyze`)."""
+    rotations = int(rotation_count(dof, rotations))
     return Analysis(
         mechanism, qq[0], method, t, space, dof, rotations, dof - rotations,
         motion_type(dof - rotations, rotations), redundant, mobility, cgk, cgk != mobility, decision,
@@ -878,7 +918,7 @@ def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float
     """:func:`analyze` by the reference path (:func:`_run` on the one configuration)."""
     raw = _run(mechanism, qq, method, t, locked=False, ee=False)
     err = float(raw.closure[0])
-    if err > CLOSURE_TOL:
+    if not err <= CLOSURE_TOL:
         _refuse(err)
     dof = 6 - int(raw.plat_con_order[0])
     rotations = int(raw.rotations[0])
@@ -1078,12 +1118,15 @@ def analyze_batch(
     are analysed as given and reported in ``closure_error``."""
     t = _check(mechanism, method, tol, space, ("svd", "cofactor"))
     qq = _q_batch(mechanism, qs, "qs")
+    n = qq.shape[0]
+    work = qq if n else np.zeros((1, mechanism.nq))  # no configuration: the arrays of one, cut to none
     parts = []
-    for a in range(0, max(qq.shape[0], 1), BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
-        block = qq[a : a + BATCH_CHUNK]
-        fast = fast_batch(mechanism, block, t, actuation) if method == "cofactor" and block.shape[0] else None
-        # sub-loops, or method "svd": the reference path (the same fields)
-        r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=False)
+    for a in range(0, work.shape[0], BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
+        block = work[a : a + BATCH_CHUNK]
+        with _named_failures(mechanism):
+            fast = fast_batch(mechanism, block, t, actuation) if method == "cofactor" else None
+            # sub-loops, or method "svd": the reference path (the same fields)
+            r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=False)
         parts.append(
             (
                 r.plat_con_order,
@@ -1111,7 +1154,7 @@ def analyze_batch(
         leg_kept,
         leg_dropped,
         closure,
-    ) = (np.concatenate(x) for x in zip(*parts, strict=True))
+    ) = (np.concatenate(x)[:n] for x in zip(*parts, strict=True))
     raw = _BatchRaw(
         plat_con_order,
         rotations,
@@ -1127,13 +1170,15 @@ def analyze_batch(
     )
     dof = 6 - raw.plat_con_order
     mobility = dof + raw.leg_idle.sum(axis=1) + sum(j.dof for j in mechanism.carried)
-    near = (raw.plat_kept < 1e3 * t) | (raw.plat_dropped * 1e3 > t)
-    near |= np.any((raw.leg_kept < 1e3 * t) | (raw.leg_dropped * 1e3 > t), axis=1)
+    f = NEAR_SINGULAR_FACTOR
+    near = (raw.plat_kept < f * t) | (raw.plat_dropped * f > t)
+    near |= np.any((raw.leg_kept < f * t) | (raw.leg_dropped * f > t), axis=1)
     n_act = int(mechanism.actuated_indices.size)
+    rotations = rotation_count(dof, raw.rotations)
     return BatchAnalysis(
         dof,
-        raw.rotations,
-        dof - raw.rotations,
+        rotations,
+        dof - rotations,
         raw.leg_order,
         (6 - raw.leg_order).sum(axis=1) - raw.plat_con_order,
         mobility,

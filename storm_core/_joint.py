@@ -20,7 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._kinematics import chain_screws
-from ._validate import FloatArray, as_float_array, check_pitch
+from ._validate import MAX_COORDINATE, FloatArray, as_float_array, check_coordinates, check_pitch, unit_vector
 
 #: Joint kinds and their elementary freedoms, in order.
 FREEDOMS: dict[str, tuple[str, ...]] = {
@@ -53,10 +53,9 @@ def _unit(v: object, what: str, label: str) -> FloatArray:
         raise ValueError(f"{label}: {exc}") from None
     if arr.shape != (3,):
         raise ValueError(f"{label}: {what}: expected a 3-vector, got shape {arr.shape}")
-    n = float(np.linalg.norm(arr))
+    out, n = unit_vector(arr)
     if n == 0.0:
         raise ValueError(f"{label}: {what}: zero-length direction")
-    out: FloatArray = arr / n
     return out
 
 
@@ -98,7 +97,7 @@ class Joint:
             )
         label = _label(self.name, kind)
         try:
-            point = as_float_array(self.point, "point", last_dim=3)
+            point = check_coordinates(as_float_array(self.point, "point", last_dim=3), "point")
         except ValueError as exc:
             raise ValueError(f"{label}: {exc}") from None
         if point.shape != (3,):
@@ -119,6 +118,9 @@ class Joint:
         pitch = check_pitch(self.pitch, f"{label}: pitch")
         if kind == "H" and not math.isfinite(pitch):
             raise ValueError(f"{label}: pitch: a helical joint needs a finite pitch (use a prismatic joint)")
+        if abs(pitch) > MAX_COORDINATE:
+            raise ValueError(f"{label}: pitch: {pitch:.3g} is outside the meaningful range "
+                             f"|h| <= {MAX_COORDINATE:.0e} (model length units per radian)")
         if kind != "H" and pitch != 0.0:
             raise ValueError(f"{label}: pitch: only a helical joint has a pitch")
         dof = len(FREEDOMS[kind])

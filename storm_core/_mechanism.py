@@ -21,7 +21,7 @@ import numpy.typing as npt
 
 from ._joint import Joint
 from ._kinematics import Poses, Program, closure_error, solve_closure
-from ._validate import FloatArray, IntArray, as_float_array
+from ._validate import FloatArray, IntArray, as_float_array, check_coordinates
 
 Topology = Literal["serial", "parallel", "loop", "hybrid"]
 TOPOLOGIES: tuple[str, ...] = ("serial", "parallel", "loop", "hybrid")
@@ -103,7 +103,7 @@ class Cable:
         label = f"cable {self.name!r}" if self.name else "cable"
         for what in ("anchor", "attachment"):
             try:
-                arr = np.array(as_float_array(getattr(self, what), what, last_dim=3))
+                arr = np.array(check_coordinates(as_float_array(getattr(self, what), what, last_dim=3), what))
             except ValueError as exc:
                 raise ValueError(f"{label}: {exc}") from None
             if arr.shape != (3,):

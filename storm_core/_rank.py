@@ -334,6 +334,29 @@ def unit_screws(rows: FloatArray) -> FloatArray:
 HAT_ZERO = 1e-10
 
 
+#: The tolerance of a mechanism analysis (:func:`storm_core.analyze`) lies in this range. Above the top,
+#: a well-conditioned system counts as singular (1e-2 is, for one, a 1 mm offset on a 10 cm leg), and the
+#: decisions of one analysis stop agreeing with one another (``tol=1`` made every system rank 0: motion
+#: type "6T"). Below the bottom, ten times ``HAT_ZERO``, the clearing of noise entries of the reciprocal
+#: screws (each analysis step feeds the next) would itself decide orders.
+ANALYSIS_RTOL_RANGE = (10 * HAT_ZERO, 1e-2)
+
+
+def check_analysis_tolerance(tol: object) -> float:
+    """``tol`` as a float within :data:`ANALYSIS_RTOL_RANGE`; else a one-line ``ValueError``."""
+    lo, hi = ANALYSIS_RTOL_RANGE
+    try:
+        value = float(tol)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ValueError(f"tol: must be a number, got {tol!r}") from None
+    if not lo * (1 - 1e-12) <= value <= hi:
+        raise ValueError(
+            f"tol: must be between {lo:.0e} and {hi:.0e} (relative singular value of a rank decision), "
+            f"got {tol!r}"
+        )
+    return value
+
+
 def clean_normalized(hat: FloatArray) -> FloatArray:
     """Zero the entries of unit-norm normalized screws below ``HAT_ZERO`` (rounding noise)."""
     out: FloatArray = np.where(np.abs(hat) < HAT_ZERO, 0.0, hat)

@@ -26,7 +26,14 @@ from ._rank import (
     unit_rows,
 )
 from ._screw import Screw, Twist, Wrench
-from ._validate import BoolArray, FloatArray, IntArray, as_float_array, check_tolerance
+from ._validate import (
+    BoolArray,
+    FloatArray,
+    IntArray,
+    as_float_array,
+    check_screw_magnitudes,
+    check_tolerance,
+)
 
 Role = Literal["screw", "twist", "wrench"]
 Method = Literal["svd", "cofactor", "exact"]
@@ -59,8 +66,10 @@ def _rows_of(screws: object, name: str) -> tuple[FloatArray, Role]:
             return np.zeros((0, 6)), "screw"
         if arr.ndim != 2 or arr.shape[1] != 6:
             raise ValueError(f"{name}: expected shape (k, 6), got {arr.shape}")
-        return arr, "screw"
-    rows = np.concatenate([np.atleast_2d(s.coords) for s in items if isinstance(s, Screw)], axis=0)
+        return check_screw_magnitudes(arr, name), "screw"
+    rows = check_screw_magnitudes(
+        np.concatenate([np.atleast_2d(s.coords) for s in items if isinstance(s, Screw)], axis=0), name
+    )
     role: Role = "screw"
     if all(isinstance(s, Twist) for s in items):
         role = "twist"
@@ -330,6 +339,7 @@ def batch_reciprocal(
     arr = as_float_array(screws, "screws")
     if arr.ndim != 3 or arr.shape[2] != 6:
         raise ValueError(f"screws: expected shape (N, k, 6), got {arr.shape}")
+    check_screw_magnitudes(arr, "screws")
     n_sys = arr.shape[0]
     coords = np.zeros((n_sys, 6, 6))
     order = np.empty(n_sys, np.int64)

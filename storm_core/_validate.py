@@ -26,6 +26,68 @@ def as_float_array(value: object, name: str, last_dim: int | None = None) -> Flo
     return arr
 
 
+#: Largest magnitude of a point coordinate of a mechanism (joint points, cable anchors and attachments),
+#: in the model's length unit. The analysis works about a reference point near the mechanism (see
+#: :class:`storm_core._kinematics.Program`), so where the mechanism sits does not change its answers;
+#: but a coordinate ``x`` is only resolved to ``eps |x|`` (2e-7 at 1e9), and beyond about 1e154 the
+#: squares of moments overflow. Larger coordinates are refused, not rounded into a wrong answer.
+MAX_COORDINATE = 1e9
+
+
+def check_coordinates(arr: FloatArray, name: str) -> FloatArray:
+    """``arr`` (finite) with every entry within ``±MAX_COORDINATE``; else a one-line ``ValueError``."""
+    big = float(np.max(np.abs(arr))) if arr.size else 0.0
+    if big > MAX_COORDINATE:
+        raise ValueError(
+            f"{name}: coordinate {big:.3g} is outside the meaningful range |x| <= {MAX_COORDINATE:.0e} "
+            "(model length units)"
+        )
+    return arr
+
+
+#: Screw coordinates (of a system, or given to :func:`storm_core.batch_reciprocal`) are refused beyond this
+#: magnitude, and nonzero rows whose every entry is below its inverse: their squares would overflow or
+#: underflow in the normalization (``1e300`` gave "SVD did not converge"). A screw's amplitude carries no
+#: geometry: scale such a row.
+MAX_SCREW_ENTRY = 1e150
+
+
+def check_screw_magnitudes(rows: FloatArray, name: str) -> FloatArray:
+    """``rows (..., 6)`` (finite) with entries within the range of :data:`MAX_SCREW_ENTRY`."""
+    if rows.size == 0:
+        return rows
+    big = np.max(np.abs(rows), axis=-1)
+    bad = (big > MAX_SCREW_ENTRY) | ((big > 0.0) & (big < 1.0 / MAX_SCREW_ENTRY))
+    if bad.any():
+        at = tuple(int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(
+            f"{name}: row {at[0] if len(at) == 1 else at} has entries of magnitude {float(big[at]):.3g}, "
+            f"outside {1.0 / MAX_SCREW_ENTRY:.0e}..{MAX_SCREW_ENTRY:.0e} where their squares are finite: "
+            "scale the row (a screw's amplitude carries no geometry)"
+        )
+    return rows
+
+
+def unit_vector(arr: FloatArray) -> tuple[FloatArray, float]:
+    """``arr / |arr|`` for a finite 3-vector, and ``|arr|`` (0.0: the zero vector, returned as is).
+
+    Components beyond the range where squares are safe (``1e200 1e200 0``, ``1e-200 0 0``) are scaled
+    by the largest first, so the direction neither overflows to zero nor underflows to "zero length";
+    other vectors are divided by their norm as computed directly (the same bits as before).
+    """
+    big = float(np.max(np.abs(arr)))
+    if 1e-150 < big < 1e150:
+        n = float(np.linalg.norm(arr))
+        out: FloatArray = arr / n
+        return out, n
+    if big == 0.0:
+        return arr, 0.0
+    scaled = arr / big
+    m = float(np.linalg.norm(scaled))
+    out = scaled / m
+    return out, big * m
+
+
 def as_vector3(value: object, name: str, nonzero: bool = False) -> FloatArray:
     """A finite 3-vector (or a batch ``(..., 3)``); ``nonzero`` rejects zero-length vectors."""
     arr = as_float_array(value, name, last_dim=3)

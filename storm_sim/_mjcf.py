@@ -994,6 +994,8 @@ def random_controls(model: mujoco.MjModel, steps: int, start: npt.ArrayLike, *, 
                     hold: float = 0.25) -> FloatArray:
     """``(steps, nu)`` controls: piecewise linear from ``start`` through points drawn uniformly in each
     actuator's ``ctrlrange`` every ``hold`` seconds (so servos see ramps, not steps)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed: must be a non-negative integer (of the random actuation), got {seed!r}")
     rng = np.random.default_rng(seed)
     lo, hi = model.actuator_ctrlrange[:, 0], model.actuator_ctrlrange[:, 1]
     every = max(1, int(round(hold / model.opt.timestep)))

@@ -147,6 +147,8 @@ class Excitation:
         seeds = tuple(int(s) for s in self.seeds)
         if not seeds:
             raise ValueError("seeds: need at least one seed")
+        if min(seeds) < 0:
+            raise ValueError(f"seeds: must be non-negative integers, got {min(seeds)}")
         object.__setattr__(self, "seeds", seeds)
 
 
