@@ -247,7 +247,7 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         half = 0.5 * (self.ctrl_high - self.ctrl_low)
         self.force_scale = np.where(self.is_cable, self.ctrl_high, np.abs(kp) * half)
         self.force_scale = np.where(self.force_scale > 0, self.force_scale, 1.0)
-        pts = [np.asarray(mechanism.program.points, dtype=float).reshape(-1, 3)]
+        pts = [np.asarray(mechanism.joint_points(), dtype=float).reshape(-1, 3)]
         if mechanism.cables:
             pts.append(np.array([c.anchor for c in mechanism.cables], dtype=float))
         self.scale: Scale = Scale.of_points(np.concatenate(pts))

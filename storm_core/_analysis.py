@@ -36,6 +36,7 @@ from ._rank import (
     RankDecision,
     canonical_null,
     check_analysis_tolerance,
+    check_geometry_scale,
     length_scale,
     normalized_columns,
     restored_columns,
@@ -278,13 +279,16 @@ def _run(
     locked: bool = True,
     rows: bool = True,
     ee: bool = True,
+    world: bool = True,
 ) -> _Raw:
     """The analysis arrays for configurations ``q (N, nq)``; ``locked`` adds the systems with the
     actuated joints locked (actuation), ``points`` the joint points (for descriptions); without
     ``rows`` (orders and margins only: :func:`analyze_batch`) the platform and end-effector bases
     ``plat_twists``, ``locked_twists`` may be left zero with method "cofactor". Without ``ee`` (and
     not ``locked``) a hybrid's end-effector systems are left out (``ee_*`` hold the platform's; see
-    :func:`_end_effector`)."""
+    :func:`_end_effector`). The systems are computed in the frame of the program (about its origin, see
+    :class:`storm_core._kinematics.Program`); ``world`` maps the screws and points of the result to world
+    coordinates, else they stay in that frame."""
     prog = mech.program
     n = q.shape[0]
     if q.any() and not points:  # batches: poses stored by columns
@@ -419,31 +423,36 @@ def _run(
     # idle freedoms per leg: joint-space motions that do not move the platform
     idle = gp.leg_joints + sub_order @ gp.sub_leg + (gp.branch_len - branch_rank) @ gp.branch_leg - leg_order
 
+    w, wp = (prog.world_screws, prog.world_points) if world else (_same, _same)
     return _Raw(
-        screws,
-        pts,
+        w(screws),
+        wp(pts),
         closure,
-        both_legs[:, :n_legs],
+        w(both_legs[:, :n_legs]),
         leg_order,
-        leg_con,
+        w(leg_con),
         rl.kept.reshape(n, -1)[:, :n_legs],
         rl.dropped.reshape(n, -1)[:, :n_legs],
         leg_locked_order,
-        leg_act,
+        w(leg_act),
         idle,
         porder[:, 0],
-        plat_twists,
+        w(plat_twists),
         pkept[:, 0],
         pdropped[:, 0],
         rotations,
         locked_order,
-        locked_twists,
+        w(locked_twists),
         lk,
         ld,
-        ee_rows,
+        w(ee_rows),
         ee_order,
         ee_rotations,
     )
+
+
+def _same(x: FloatArray) -> FloatArray:
+    return x
 
 
 def _end_effector(
@@ -500,7 +509,10 @@ def _check(mech: object, method: str, tol: float, space: str, allowed: tuple[str
         raise ValueError(f"method: must be one of {', '.join(allowed)}, got {method!r}")
     if space not in _LAMBDA:
         raise ValueError(f"space: must be one of {', '.join(_LAMBDA)}, got {space!r}")
-    return check_analysis_tolerance(tol)
+    t = check_analysis_tolerance(tol)
+    extent, distance = mech.program.size
+    check_geometry_scale(extent, distance, t, f"mechanism {mech.name!r}" if mech.name else "mechanism")
+    return t
 
 
 def cgk_count(mech: Mechanism, space: str = "spatial") -> int:
@@ -518,10 +530,11 @@ class _Locked:
 
     @cached_property
     def raw(self) -> _Raw:
-        with _named_failures(self.mech):
+        with _named_failures(self.mech):  # world coordinates: only reported, nothing is built on them
             return _run(self.mech, self.q, self.method, self.tol, points=False, locked=True)
 
     def leg_rows(self, i: int) -> FloatArray:
+        """Leg ``i``'s wrenches reciprocal to its unactuated screws (world coordinates)."""
         out: FloatArray = self.raw.leg_act[0, i, : 6 - int(self.raw.leg_locked_order[0, i])]
         return out
 
@@ -673,7 +686,7 @@ class Analysis:
     @cached_property
     def points(self) -> FloatArray:
         """``(J, 3)``: the joint points at ``q``."""
-        return self.parts.points()
+        return self.parts.world_points(self.mechanism)
 
     @cached_property
     def _end_effector(self) -> tuple[FloatArray, int, int]:
@@ -681,7 +694,7 @@ class Analysis:
             return self.plat_rows, self.dof, self.rotations
         screws, plat = self.parts.screws[None], self.parts.plat_twists[None]
         rows, order, rot = _end_effector(self.mechanism, screws, plat, self.method, self.tol)
-        return rows[0], int(order[0]), int(rot[0])
+        return self.mechanism.program.world_screws(rows[0]), int(order[0]), int(rot[0])
 
     @property
     def ee_rows(self) -> FloatArray:
@@ -893,10 +906,11 @@ def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, spac
                closure: float, twists: FloatArray, constraints: FloatArray, parts: _Parts) -> Analysis:
     """The :class:`Analysis` of one configuration from its numbers (both paths of :func:`analyze`)."""
     rotations = int(rotation_count(dof, rotations))
+    w = mechanism.program.world_screws  # computed about the program's origin, reported in world coordinates
     return Analysis(
         mechanism, qq[0], method, t, space, dof, rotations, dof - rotations,
         motion_type(dof - rotations, rotations), redundant, mobility, cgk, cgk != mobility, decision,
-        _Locked(mechanism, qq, method, t), closure, twists, constraints, parts,
+        _Locked(mechanism, qq, method, t), closure, w(twists), w(constraints), parts,
     )
 
 
@@ -916,7 +930,7 @@ def _cgk_cached(mech: Mechanism, space: str) -> int:
 
 def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str) -> Analysis:
     """:func:`analyze` by the reference path (:func:`_run` on the one configuration)."""
-    raw = _run(mechanism, qq, method, t, locked=False, ee=False)
+    raw = _run(mechanism, qq, method, t, locked=False, ee=False, world=False)
     err = float(raw.closure[0])
     if not err <= CLOSURE_TOL:
         _refuse(err)
@@ -934,15 +948,21 @@ def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float
 class _Parts:
     """Per-leg arrays and joint points of one analysed configuration, made into objects on request.
 
-    ``screws (K, 6)`` and ``plat_twists (6, 6)`` (first dof rows valid) feed the end-effector systems.
+    ``screws (K, 6)`` and ``plat_twists (6, 6)`` (first dof rows valid) feed the end-effector systems; they
+    and the arrays of :meth:`leg_arrays` and :meth:`points` are in the frame of the mechanism's program
+    (:meth:`legs` and :meth:`world_points` map them to world coordinates).
     """
 
     screws: FloatArray
     plat_twists: FloatArray
 
     def points(self) -> FloatArray:
-        """``(J, 3)``: the joint points."""
+        """``(J, 3)``: the joint points (program frame)."""
         raise NotImplementedError
+
+    def world_points(self, mech: Mechanism) -> FloatArray:
+        """``(J, 3)``: the joint points in world coordinates."""
+        return mech.program.world_points(self.points())
 
     def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
         """Leg ``i``: twist generators ``(k, 6)``, constraint wrenches ``(6 − order, 6)``, order, the margins
@@ -954,8 +974,10 @@ class _Parts:
     ) -> tuple[LegAnalysis, ...]:
         """The :class:`LegAnalysis` of every leg."""
         out = []
+        w = mech.program.world_screws
         for i, (leg, plan) in enumerate(zip(mech.legs, mech.leg_plans, strict=True)):
             rows, con, order, kept, dropped, idle = self.leg_arrays(i)
+            rows, con = w(rows), w(con)
             freedoms = len(plan.joints) + sum(len(b) for sub in plan.subloops for b in sub)
             out.append(
                 LegAnalysis(
@@ -1126,7 +1148,8 @@ def analyze_batch(
         with _named_failures(mechanism):
             fast = fast_batch(mechanism, block, t, actuation) if method == "cofactor" else None
             # sub-loops, or method "svd": the reference path (the same fields)
-            r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=False)
+            r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=False,
+                             world=False)
         parts.append(
             (
                 r.plat_con_order,

@@ -363,7 +363,12 @@ class Joint:
     @cached_property
     def _reference_screws(self) -> FloatArray:
         """:meth:`reference_screws`, computed once (a joint is immutable; callers get copies)."""
-        p = self.point
+        out = self._screws_through(self.point)
+        out.flags.writeable = False
+        return out
+
+    def _screws_through(self, p: FloatArray) -> FloatArray:
+        """The freedoms' unit twists ``(dof, 6)`` with the joint's point at ``p`` (its axes as they are)."""
         rows = []
         if self.kind in ("R", "H"):
             a = self.axes[0]
@@ -382,16 +387,20 @@ class Joint:
             rows.append(np.concatenate([np.zeros(3), v]))
             rows.append(np.concatenate([n, np.cross(p, n)]))
         out: FloatArray = np.array(rows)
-        out.flags.writeable = False
         return out
 
-    def elementary(self) -> tuple[tuple[int, ...], FloatArray]:
+    def elementary(self, origin: FloatArray | None = None) -> tuple[tuple[int, ...], FloatArray]:
         """Elementary steps in traversal order: ``(freedom index per step, screws (dof, 6))``.
 
         For an inverted joint the order is reversed and the screws negated (the inverse of
-        ``exp(ξ1 q1) … exp(ξk qk)`` is ``exp(−ξk qk) … exp(−ξ1 q1)``).
+        ``exp(ξ1 q1) … exp(ξk qk)`` is ``exp(−ξk qk) … exp(−ξ1 q1)``). With ``origin (3,)`` the screws
+        are in the frame translated to it: moments about ``origin``, from ``point − origin`` (exact
+        where the world moments would round at ``eps |point|``).
         """
-        s = self.reference_screws()
+        if origin is None or not origin.any():
+            s = self.reference_screws()
+        else:
+            s = self._screws_through(self.point - origin)
         idx = tuple(range(self.dof))
         if self.inverted:
             out: FloatArray = -s[::-1]

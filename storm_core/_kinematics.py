@@ -133,9 +133,32 @@ def rotation_log(rot: FloatArray) -> FloatArray:
     return out
 
 
+def reference_point(points: FloatArray) -> FloatArray:
+    """The point a mechanism is computed about (the origin of its :class:`Program`), from its joint points
+    ``points (J, 3)`` in world coordinates.
+
+    The centroid ``c`` of the points, rounded to a multiple of ``g``, the smallest power of two at least
+    four times the mechanism's extent ``e`` (the largest distance of a point from ``c``): within ``g/2``
+    (per axis) of the centroid, so every computation runs on coordinates of the mechanism's own size
+    wherever the mechanism is (a rigid motion does not change any answer: a mechanism 3 km away is not
+    a mechanism whose moments are 3 km long); exact in binary; and the world origin itself for a
+    mechanism within about ``2 e`` of it, whose computation is then the one in world coordinates, bit
+    for bit. A mechanism of one point is computed about that point.
+    """
+    if not points.size:
+        return np.zeros(3)
+    c: FloatArray = points.mean(axis=0) + 0.0
+    extent = float(np.sqrt(np.max(np.einsum("ij,ij->i", points - c, points - c))))
+    if extent == 0.0:
+        return c
+    g = 2.0 ** math.ceil(math.log2(4.0 * extent))
+    out: FloatArray = np.round(c / g) * g + 0.0  # + 0.0: no negative zeros
+    return out
+
+
 @dataclass(frozen=True)
 class Program:
-    """A mechanism compiled for batched kinematics.
+    """A mechanism compiled for batched kinematics, in the frame of ``origin`` (see below).
 
     ``screws (K, 6)``: reference unit twists of the elementary steps, in topological order;
     ``coord (K,)``: the coordinate driving each step; ``parent (K,)``: the previous step on the
@@ -146,6 +169,12 @@ class Program:
     ``centre (3,)``: the point whose displacement the closure residual measures;
     ``points (J, 3)`` and ``point_parent (J,)``: a point of each joint and the step whose
     displacement carries it (``-1``: the base).
+
+    Every array and every result of the methods is in the frame translated to ``origin (3,)``, the
+    :func:`reference_point` of the mechanism (world ``x`` is ``x − origin`` here; moments are about
+    ``origin``); :meth:`world_screws`, :meth:`world_points` and :meth:`world_poses` map results back to
+    world coordinates. Displacements relative to the reference configuration, joint angles and the
+    closure residual are the same in both frames.
     """
 
     screws: FloatArray
@@ -158,6 +187,7 @@ class Program:
     nq: int
     points: FloatArray
     point_parent: IntArray
+    origin: FloatArray
 
     @classmethod
     def build(
@@ -169,8 +199,10 @@ class Program:
         nq: int,
         points: FloatArray,
         point_parent: list[int],
+        origin: FloatArray | None = None,
     ) -> Program:
-        """From the steps in topological order (parents before children)."""
+        """From the steps in topological order (parents before children), in the frame of ``origin``
+        (default: the world's)."""
         k = len(coord)
         par = np.array(parent, np.int64).reshape(k)
         depth = np.zeros(k, np.int64)
@@ -202,7 +234,52 @@ class Program:
             nq,
             pts,
             np.array(point_parent, np.int64).reshape(-1),
+            np.zeros(3) if origin is None else np.array(origin, float).reshape(3),
         )
+
+    @cached_property
+    def size(self) -> tuple[float, float]:
+        """``(extent, distance)``: the largest distance of a joint point from their centroid, and of a joint
+        point from the world origin (world units)."""
+        if not self.points.size:
+            return 0.0, 0.0
+        d = self.points - self.points.mean(axis=0)
+        far = self.points + self.origin
+        return (float(np.sqrt(np.max(np.einsum("ij,ij->i", d, d)))),
+                float(np.sqrt(np.max(np.einsum("ij,ij->i", far, far)))))
+
+    def world_screws(self, x: FloatArray) -> FloatArray:
+        """Screws ``x (..., 6)`` of this frame in world coordinates: ``[s; s0 + origin × s]``.
+
+        Moment entries at the rounding of that shift (``8 eps (|origin| |s| + |s0|)``) are set to zero,
+        as :func:`storm_core._rank.restored_rows` does, so exact zeros stay zeros; the direction part and
+        the moment of a couple are unchanged (unit screws stay unit). Identity when ``origin`` is zero.
+        """
+        o = self.origin
+        if not o.any() or x.size == 0:
+            return x
+        s = x[..., :3]
+        moment = x[..., 3:] + _cross(np.broadcast_to(o, s.shape), s)
+        eps = np.finfo(float).eps
+        size = np.sqrt(np.einsum("...i,...i->...", s, s)) * float(np.sqrt(o @ o))
+        size += np.sqrt(np.einsum("...i,...i->...", x[..., 3:], x[..., 3:]))
+        moment[np.abs(moment) <= 8 * eps * size[..., None]] = 0.0
+        out: FloatArray = np.concatenate([s, moment], axis=-1)
+        return out
+
+    def world_points(self, p: FloatArray) -> FloatArray:
+        """Points ``p (..., 3)`` of this frame in world coordinates (identity when ``origin`` is zero)."""
+        if not self.origin.any():
+            return p
+        out: FloatArray = p + self.origin
+        return out
+
+    def world_poses(self, g: Poses) -> Poses:
+        """Displacements ``g`` of this frame as world displacements: ``T g T⁻¹`` with ``T`` the translation
+        to ``origin`` (the rotation is the same; the translation ``p + origin − R origin``)."""
+        if not self.origin.any():
+            return g
+        return Poses(g.rot, g.pos + self.origin - _matvec(g.rot, self.origin))
 
     @cached_property
     def memo(self) -> dict[str, object]:

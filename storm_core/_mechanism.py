@@ -20,7 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._joint import Joint
-from ._kinematics import Poses, Program, closure_error, solve_closure
+from ._kinematics import Poses, Program, closure_error, reference_point, solve_closure
 from ._validate import FloatArray, IntArray, as_float_array, check_coordinates
 
 Topology = Literal["serial", "parallel", "loop", "hybrid"]
@@ -518,11 +518,13 @@ class Mechanism:
         parent: list[int] = []
         points: list[FloatArray] = []
         point_parent: list[int] = []
+        # the frame of the computation: world translated to a point near the mechanism (reference_point)
+        origin = reference_point(np.array([j.point for j in self._leg_order_joints()]))
 
         def add(joint: Joint, par: int) -> tuple[int, list[int]]:
-            points.append(joint.point)
+            points.append(joint.point - origin)
             point_parent.append(par)
-            idx, rows = joint.elementary()
+            idx, rows = joint.elementary(origin)
             steps = []
             for f, row in zip(idx, rows, strict=True):
                 screws.append(row)
@@ -616,7 +618,7 @@ class Mechanism:
             link_names = [link_names[i] for i in order]
             link_steps = [link_steps[i] for i in order]
         program = Program.build(
-            np.array(screws), coord, parent, closures, self.nq, np.array(points), point_parent
+            np.array(screws), coord, parent, closures, self.nq, np.array(points), point_parent, origin
         )
         return program, tuple(plans), tuple(link_names), tuple(link_steps), (carried_end,)
 
@@ -653,7 +655,7 @@ class Mechanism:
 
     def step_displacements(self, q: npt.ArrayLike | None = None) -> FloatArray:
         """``(..., K + 1, 4, 4)``: displacement after each elementary step (last entry: base)."""
-        return self.program.poses(self._q(q)).matrices()
+        return self.program.world_poses(self.program.poses(self._q(q))).matrices()
 
     def link_displacements(self, q: npt.ArrayLike | None = None) -> FloatArray:
         """``(..., n_links, 4, 4)``: displacement of each link from its reference pose (``link_names`` order).
@@ -661,7 +663,7 @@ class Mechanism:
         Links after a sub-loop or on the platform are placed by the first branch / first leg;
         they agree with the others when ``q`` closes the loops.
         """
-        g = self.program.poses(self._q(q))
+        g = self.program.world_poses(self.program.poses(self._q(q)))
         steps = np.array(self._links[1], np.int64)
         idx = np.where(steps < 0, self.program.n_steps, steps)
         return Poses(g.rot[..., idx, :, :], g.pos[..., idx, :]).matrices()
@@ -669,12 +671,19 @@ class Mechanism:
     def end_displacement(self, q: npt.ArrayLike | None = None) -> FloatArray:
         """``(..., 4, 4)``: displacement of the platform (parallel, loop), end link (serial) or end of the
         carried chain (hybrid), by the product of exponentials along the first leg."""
-        g = self.program.poses(self._q(q))
+        g = self.program.world_poses(self.program.poses(self._q(q)))
         return Poses(g.rot[..., self.end_step, :, :], g.pos[..., self.end_step, :]).matrices()
 
     def joint_screws(self, q: npt.ArrayLike | None = None) -> FloatArray:
         """``(..., K, 6)``: every elementary screw at ``q`` (program order), ``ξ_i(q) = Ad(G_{i−1}) ξ_i``."""
-        return self.program.screws_at(self.program.poses(self._q(q)))
+        prog = self.program
+        return prog.world_screws(prog.screws_at(prog.poses(self._q(q))))
+
+    def joint_points(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., J, 3)``: a point of each joint (its ``point``: on the axis, the centre) at ``q``, moved
+        with the link before it; at the reference configuration the joints' own points (program order)."""
+        prog = self.program
+        return prog.world_points(prog.joint_points(prog.poses(self._q(q))))
 
     def leg_screws(self, q: npt.ArrayLike | None = None) -> list[FloatArray]:
         """Per leg ``(..., k_L, 6)``: the screws at ``q`` of its joints (sub-loops: first branch)."""

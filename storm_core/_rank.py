@@ -357,6 +357,40 @@ def check_analysis_tolerance(tol: object) -> float:
     return value
 
 
+#: A mechanism smaller than this (largest distance of a joint point from their centroid, in its length
+#: unit) is refused by the analysis: its offsets would approach ``ABSOLUTE_LENGTH_NOISE``, below which
+#: lengths count as rounding noise (give its lengths in a smaller unit). A hundred times that noise.
+MIN_EXTENT = 1e-4
+
+#: The analysis refuses a mechanism whose coordinates resolve its geometry (``eps (|x| + e) / e`` for a
+#: mechanism of extent ``e`` at distance ``|x|`` from the world origin) to worse than this fraction of
+#: ``tol``: its rank decisions would be deciding rounding noise. (The computation itself runs about a
+#: point near the mechanism; only the rounding of the coordinates as given remains.) With the default
+#: ``tol`` a mechanism 0.4 m across is analysed up to ~200 km from the origin.
+RESOLUTION_OF_TOL = 0.1
+
+
+def check_geometry_scale(extent: float, distance: float, tol: float, label: str) -> None:
+    """Refuse, with one line naming ``label``, a mechanism of ``extent`` at ``distance`` from the world
+    origin that is too small for the rank rule (:data:`MIN_EXTENT`) or too far for its size at ``tol``
+    (:data:`RESOLUTION_OF_TOL`). A mechanism of one point (extent 0) has no length to resolve."""
+    if extent <= 0.0:
+        return
+    if extent < MIN_EXTENT:
+        raise ValueError(
+            f"{label}: it is {extent:.3g} across, below {MIN_EXTENT:.0e}: lengths below "
+            f"{ABSOLUTE_LENGTH_NOISE:.0e} count as rounding noise in the rank decisions; give its lengths in "
+            "a smaller unit"
+        )
+    resolution = float(np.finfo(float).eps) * (distance + extent) / extent
+    if resolution > RESOLUTION_OF_TOL * tol:
+        raise ValueError(
+            f"{label}: {distance:.3g} from the origin and {extent:.3g} across, its coordinates resolve its "
+            f"geometry only to {resolution:.1e} of its size, above {RESOLUTION_OF_TOL:g} tol = "
+            f"{RESOLUTION_OF_TOL * tol:.1e}: move it nearer the origin (or raise tol)"
+        )
+
+
 def clean_normalized(hat: FloatArray) -> FloatArray:
     """Zero the entries of unit-norm normalized screws below ``HAT_ZERO`` (rounding noise)."""
     out: FloatArray = np.where(np.abs(hat) < HAT_ZERO, 0.0, hat)

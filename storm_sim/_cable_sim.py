@@ -165,7 +165,7 @@ def random_wrenches(mech: Mechanism, count: int, *, seed: int = 0, force: float 
     times the chain's reach."""
     _check_chain(mech)
     rng = np.random.default_rng(seed)
-    pts = np.asarray(mech.program.points)
+    pts = np.asarray(mech.joint_points())
     reach = float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) or 1.0
     f = force * rng.standard_normal((count, 3))
     p = pts.min(axis=0) + rng.uniform(0.0, 1.0, (count, 3)) * (pts.max(axis=0) - pts.min(axis=0))

@@ -96,7 +96,7 @@ def mechanism_scale(sim: SimMechanism) -> Scale:
     """:class:`Scale` of a simulated mechanism: centroid and RMS spread of its joint points and cable
     anchors at the reference configuration."""
     mech = sim.mechanism
-    pts = [np.asarray(mech.program.points).reshape(-1, 3)]
+    pts = [np.asarray(mech.joint_points()).reshape(-1, 3)]
     if mech.cables:
         pts.append(np.array([c.anchor for c in mech.cables]))
         pts.append(np.array([c.attachment for c in mech.cables]))

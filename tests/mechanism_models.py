@@ -5,9 +5,11 @@ Each builder states its source and the geometry; the expected numbers are derive
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
-from storm_core import Cable, Joint, Mechanism, SubLoop
+from storm_core import Cable, Joint, Leg, Mechanism, SubLoop
 
 Z = np.array([0.0, 0.0, 1.0])
 
@@ -236,3 +238,27 @@ def exechon(h: float = 1.0) -> Mechanism:
         Joint.revolute(w + [0.1, 0, -0.1], Z, name="wrist.R", actuated=True),
     ]
     return Mechanism.hybrid([rrpr(a1, c1), rrpr(a2, c2), spr], wrist, name="Exechon")
+
+
+def moved(mech: Mechanism, rotation: np.ndarray, translation: np.ndarray, scale: float = 1.0) -> Mechanism:
+    """``mech`` displaced rigidly (``x ↦ scale · R x + t``; ``scale`` 1: a rigid motion, else also scaled):
+    every joint's point and axes, the cables' anchors and attachments; names, order and flags kept."""
+    r = np.asarray(rotation, float)
+    t = np.asarray(translation, float)
+
+    def joint(j: Joint) -> Joint:
+        return dataclasses.replace(j, point=place(j.point), axes=j.axes @ r.T, pitch=scale * j.pitch)
+
+    def place(p: np.ndarray) -> np.ndarray:
+        out: np.ndarray = scale * (r @ p) + t
+        return out
+
+    def element(e: Joint | SubLoop) -> Joint | SubLoop:
+        if isinstance(e, Joint):
+            return joint(e)
+        return SubLoop(tuple(tuple(joint(j) for j in b) for b in e.branches), e.name)
+
+    legs = tuple(Leg(tuple(element(e) for e in leg.elements), leg.name) for leg in mech.legs)
+    cables = tuple(dataclasses.replace(c, anchor=place(c.anchor), attachment=place(c.attachment))
+                   for c in mech.cables)
+    return dataclasses.replace(mech, legs=legs, carried=tuple(joint(j) for j in mech.carried), cables=cables)

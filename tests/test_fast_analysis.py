@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
 
 from storm_core import Mechanism, analyze_batch, load_mechanism
 from storm_core._analysis import _run
@@ -77,6 +78,13 @@ def test_fast_batch_takes_the_reference_decisions(name: str) -> None:
     generic = name != "3-UPU near equal radii"
     _assert_same(m, qs, svd=generic)
     _assert_same(m, qs, locked=False, svd=generic)
+
+
+@pytest.mark.parametrize("name", ["3-RPS", "Exechon", "four-bar", "3-UPU", "3-RRR spherical", "Sarrus"])
+def test_fast_batch_takes_the_reference_decisions_3_km_away(name: str) -> None:
+    # both compute about the program's origin near the mechanism, not the world origin
+    m = models.moved(BUILDERS[name](), Rotation.random(random_state=3).as_matrix(), [2400.0, 1800.0, -600.0])
+    _assert_same(m, _configurations(m, 10, 0.05, 4))
 
 
 def test_fast_batch_at_and_next_to_the_3upu_singularity() -> None:

@@ -14,10 +14,12 @@ from __future__ import annotations
 
 import re
 
+import mechanism_models as models
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
 
 from storm_core import (
     LIBRARY,
@@ -177,6 +179,23 @@ def test_lean_path_equals_the_reference_on_every_model(name: str, backend: str) 
         # where the two reference paths already differ, as on the first-order deployable four-bar)
         by_cofactor = analyze(m, q, method="cofactor")
         _assert_same(one, by_cofactor, margins=False, texts=False)
+
+
+PLACED = (Rotation.random(random_state=7).as_matrix(), np.array([1800.0, -1440.0, 1920.0]))  # 3 km away
+
+
+@pytest.mark.parametrize("name", library_names())
+def test_lean_path_equals_the_reference_on_models_3_km_away(name: str, backend: str) -> None:
+    # every path computes about the program's origin near the mechanism (storm_core._kinematics
+    # .reference_point): far from the world origin they still agree, in world coordinates
+    m = models.moved(load_mechanism(name), *PLACED)
+    assert np.linalg.norm(m.program.origin) > 2000.0
+    for q in _configurations(m, 1, 5):
+        one = analyze(m, q)
+        ref = _reference(m, q)
+        unique = not _non_unique_leg_bases(ref)
+        _assert_same(one, ref, plat_margins=unique, texts=unique or backend == "numpy")
+        _assert_same(one, analyze(m, q, method="cofactor"), margins=False, texts=False)
 
 
 def test_lean_path_is_taken_for_the_benchmark_models(backend: str) -> None:
