@@ -143,14 +143,16 @@ def reference_point(points: FloatArray) -> FloatArray:
     wherever the mechanism is (a rigid motion does not change any answer: a mechanism 3 km away is not
     a mechanism whose moments are 3 km long); exact in binary; and the world origin itself for a
     mechanism within about ``2 e`` of it, whose computation is then the one in world coordinates, bit
-    for bit. A mechanism of one point is computed about that point.
+    for bit. A mechanism of one point (all joints at one point: a spherical chain) is computed about
+    that point.
     """
     if not points.size:
         return np.zeros(3)
-    c: FloatArray = points.mean(axis=0) + 0.0
+    if np.all(points == points[0]):  # one point: computed about it (its moments are then exact zeros)
+        one: FloatArray = points[0] + 0.0
+        return one
+    c = points.mean(axis=0)
     extent = float(np.sqrt(np.max(np.einsum("ij,ij->i", points - c, points - c))))
-    if extent == 0.0:
-        return c
     g = 2.0 ** math.ceil(math.log2(4.0 * extent))
     out: FloatArray = np.round(c / g) * g + 0.0  # + 0.0: no negative zeros
     return out
@@ -164,8 +166,10 @@ class Program:
     ``coord (K,)``: the coordinate driving each step; ``parent (K,)``: the previous step on the
     way from the base (``-1`` = the base); ``levels``: step indices grouped by depth;
     ``closures (P, 2)``: step pairs ending on one body (``-1`` = the base);
-    ``closure_map (2, P, K, nq)``: 1 where a step of the first / second path of a closure is
-    driven by a coordinate (the path's twist Jacobian is ``Σ_k map[., p, k, j] ξ_k(q)``);
+    ``closure_terms (E, 3)``: rows ``(closure p, step k, side)`` for every step ``k`` on the first
+    (side 0) or second (side 1) path of closure ``p`` from their common ancestor (steps shared by both
+    paths cancel): the path's twist Jacobian is ``Σ ξ_k(q)`` into column ``coord[k]``, a list that grows
+    with the mechanism (a dense ``(2, P, K, nq)`` map would grow with the square of its legs);
     ``centre (3,)``: the point whose displacement the closure residual measures;
     ``points (J, 3)`` and ``point_parent (J,)``: a point of each joint and the step whose
     displacement carries it (``-1``: the base).
@@ -182,7 +186,7 @@ class Program:
     parent: IntArray
     levels: tuple[IntArray, ...]
     closures: IntArray
-    closure_map: FloatArray
+    closure_terms: IntArray
     centre: FloatArray
     nq: int
     points: FloatArray
@@ -208,19 +212,25 @@ class Program:
         depth = np.zeros(k, np.int64)
         for i in range(k):
             depth[i] = 0 if par[i] < 0 else depth[par[i]] + 1
-        levels = tuple(np.flatnonzero(depth == d) for d in range(int(depth.max()) + 1 if k else 0))
-        ancestors = np.zeros((k + 1, k))  # row k: the base (no steps)
-        for i in range(k):
-            if par[i] >= 0:
-                ancestors[i] = ancestors[par[i]]
-            ancestors[i, i] = 1.0
+        order = np.argsort(depth, kind="stable")
+        bounds = np.searchsorted(depth[order], np.arange(int(depth.max()) + 2 if k else 1))
+        levels = tuple(order[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True))
         pairs = np.array(closures, np.int64).reshape(-1, 2)
-        onehot = np.zeros((k, nq))
-        onehot[np.arange(k), np.array(coord, np.int64)] = 1.0
-        mem_a = ancestors[np.where(pairs[:, 0] < 0, k, pairs[:, 0])]
-        mem_b = ancestors[np.where(pairs[:, 1] < 0, k, pairs[:, 1])]
-        common = mem_a * mem_b  # steps shared by both paths cancel exactly
-        cmap = np.stack([mem_a - common, mem_b - common])[:, :, :, None] * onehot[None, None]
+        plist = par.tolist()
+
+        def path(step: int) -> list[int]:
+            out = []
+            while step >= 0:
+                out.append(step)
+                step = plist[step]
+            return out
+
+        terms: list[tuple[int, int, int]] = []
+        for p, (a, b) in enumerate(pairs.tolist()):
+            pa, pb = path(a), path(b)
+            shared = set(pa) & set(pb)  # steps on both paths cancel exactly
+            terms.extend((p, step, 0) for step in pa if step not in shared)
+            terms.extend((p, step, 1) for step in pb if step not in shared)
         pts = np.asarray(points, float).reshape(-1, 3)
         centre = pts.mean(axis=0) if pts.size else np.zeros(3)
         return cls(
@@ -229,7 +239,7 @@ class Program:
             par,
             levels,
             pairs,
-            cmap,
+            np.array(terms, np.int64).reshape(-1, 3),
             centre,
             nq,
             pts,
@@ -661,7 +671,22 @@ class Program:
         return out
 
     def linearize(self, g: Poses) -> tuple[FloatArray, FloatArray]:
-        """Residual ``(..., P, 6)`` and its Jacobian ``(..., P, 6, nq)`` at the poses ``g``.
+        """Residual ``(..., P, 6)`` and its Jacobian ``(..., P, 6, nq)`` at the poses ``g`` (dense: see
+        :meth:`linearize_terms` for its nonzero columns only)."""
+        r, vals = self.linearize_terms(g)
+        p, k, _ = self.closure_terms.T
+        lead = r.shape[:-2]
+        m = math.prod(lead)
+        flat = np.zeros((m, self.closures.shape[0] * self.nq, 6))
+        where = (p * self.nq + self.coord[k])[None, :]
+        np.add.at(flat, (np.arange(m)[:, None], where), vals.reshape(m, -1, 6))
+        jac: FloatArray = np.swapaxes(flat.reshape(*lead, -1, self.nq, 6), -1, -2)
+        return r, jac
+
+    def linearize_terms(self, g: Poses) -> tuple[FloatArray, FloatArray]:
+        """Residual ``(..., P, 6)`` and the Jacobian's terms ``(..., E, 6)``: term ``e`` of
+        :attr:`closure_terms` (closure ``p``, step ``k``) is column ``coord[k]`` of closure ``p``'s
+        rows (the Jacobian holds nothing else; a coordinate on no path of a closure is no column of it).
 
         With ``V_a = J_a q̇`` and ``V_b = J_b q̇`` the spatial twists of the two paths, the spatial
         twist of ``D = G_a G_b⁻¹`` is ``V_D = V_a − Ad(D) V_b``; then ``d(D c) = v_D + ω_D × D c`` and
@@ -670,12 +695,16 @@ class Program:
         screws_q = self.screws_at(g)
         d = self._relative(g)
         r = self._residual_of(d)
-        ja = np.einsum("...kd,pkj->...pjd", screws_q, self.closure_map[0])
-        jb = np.einsum("...kd,pkj->...pjd", screws_q, self.closure_map[1])
-        vd = ja - displace_screws(Poses(d.rot[..., None, :, :], d.pos[..., None, :]), jb)  # (..., P, nq, 6)
-        w, v = vd[..., :3], vd[..., 3:]
-        dc = r[..., 3:] + self.centre  # D c
-        dmoved = v + np.cross(w, dc[..., None, :])
+        p, k, side = self.closure_terms.T
+        xi = screws_q[..., k, :]  # (..., E, 6)
+        second = side == 1
+        if second.any():
+            pb = p[second]
+            xi[..., second, :] = -displace_screws(Poses(d.rot[..., pb, :, :], d.pos[..., pb, :]),
+                                                  xi[..., second, :])
+        w, v = xi[..., :3], xi[..., 3:]
+        dc = (r[..., 3:] + self.centre)[..., p, :]  # D c
+        dmoved = v + _cross(w, dc)
         phi = r[..., :3]
         theta = np.linalg.norm(phi, axis=-1)
         small = theta < 1e-6
@@ -687,9 +716,9 @@ class Program:
         )
         kphi = skew(phi)
         jinv = np.eye(3) - 0.5 * kphi + coef[..., None, None] * (kphi @ kphi)
-        dphi = np.einsum("...ij,...nj->...ni", jinv, w)
-        jac: FloatArray = np.swapaxes(np.concatenate([dphi, dmoved], axis=-1), -1, -2)
-        return r, jac
+        dphi = _matvec(jinv[..., p, :, :], w)
+        vals: FloatArray = np.concatenate([dphi, dmoved], axis=-1)
+        return r, vals
 
 
 def _combine(
@@ -810,6 +839,55 @@ def closure_error(residual: FloatArray) -> FloatArray:
     return out
 
 
+#: Up to this many free coordinates a closure step solves the normal equations dense (batched over the
+#: configurations); above, as one sparse system (block-diagonal over the configurations, scipy.sparse):
+#: the Jacobian of a parallel mechanism has a leg's columns in its closure's rows only (and the first
+#: leg's in all), so the work grows with the number of legs, not with its cube.
+DENSE_CLOSURE = 96
+
+
+def _lm_step(
+    program: Program, qa: FloatArray, free: IntArray, lam: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The residual ``(M, 6 P)`` at ``qa (M, nq)`` and the damped Gauss-Newton steps ``(M, n_free)``:
+    ``(JᵀJ + λ (1 + |J|²/n) I) Δ = −Jᵀ r`` per configuration (see :func:`solve_closure`)."""
+    m, p = qa.shape[0], program.closures.shape[0]
+    g = program.poses(qa)
+    nf = free.size
+    if nf <= DENSE_CLOSURE:
+        ra, jac = program.linearize(g)
+        ra = ra.reshape(m, 6 * p)
+        jac = jac.reshape(m, 6 * p, program.nq)[:, :, free]
+        jt = np.swapaxes(jac, 1, 2)
+        jtj = jt @ jac
+        damp = lam * (1.0 + np.trace(jtj, axis1=1, axis2=2) / nf)
+        rhs = -np.einsum("nij,nj->ni", jt, ra)
+        step: FloatArray = np.linalg.solve(jtj + damp[:, None, None] * np.eye(nf), rhs[..., None])[..., 0]
+        return ra, step
+    from scipy.sparse import csc_matrix, diags
+    from scipy.sparse.linalg import splu
+
+    r, vals = program.linearize_terms(g)
+    ra = r.reshape(m, 6 * p)
+    column = np.full(program.nq, -1, np.int64)
+    column[free] = np.arange(nf)
+    pt, kt, _ = program.closure_terms.T
+    cols = column[program.coord[kt]]
+    keep = cols >= 0  # terms of fixed coordinates are no columns
+    data = vals[:, keep, :]  # (M, E, 6)
+    at = np.arange(m)[:, None, None]
+    rows = at * (6 * p) + 6 * pt[keep][None, :, None] + np.arange(6)[None, None, :]
+    cc = np.broadcast_to(at * nf + cols[keep][None, :, None], rows.shape)
+    jac = csc_matrix((data.ravel(), (rows.ravel(), cc.ravel())), shape=(m * 6 * p, m * nf))
+    damp = lam * (1.0 + np.einsum("mei,mei->m", data, data) / nf)
+    lhs = (jac.T @ jac + diags(np.repeat(damp, nf))).tocsc()
+    # symmetric positive definite (λ > 0): a symmetric ordering and no pivoting keep the fill of the
+    # arrow (the first leg's columns meet every closure) small; partial pivoting would spread it
+    lu = splu(lhs, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    step = np.asarray(lu.solve(-(jac.T @ ra.reshape(-1))), float)
+    return ra, step.reshape(m, nf)
+
+
 def solve_closure(
     program: Program,
     q0: FloatArray,
@@ -835,21 +913,13 @@ def solve_closure(
         return q, err, err <= tol, 0
     cost = np.einsum("ni,ni->n", r, r)
     lam = np.full(n, 1e-6)
-    eye = np.eye(free.size)
     it = 0
     for it in range(1, max_iter + 1):
         active = np.flatnonzero((err > tol) & (lam < 1e8))  # λ that large: no progress possible
         if active.size == 0:
             return q, err, err <= tol, it - 1
         qa = q[active]
-        ra, jac = program.linearize(program.poses(qa))
-        ra = ra.reshape(active.size, 6 * p)
-        jac = jac.reshape(active.size, 6 * p, program.nq)[:, :, free]
-        jt = np.swapaxes(jac, 1, 2)
-        jtj = jt @ jac
-        damp = lam[active] * (1.0 + np.trace(jtj, axis1=1, axis2=2) / free.size)
-        rhs = -np.einsum("nij,nj->ni", jt, ra)
-        step = np.linalg.solve(jtj + damp[:, None, None] * eye, rhs[..., None])[..., 0]
+        _, step = _lm_step(program, qa, free, lam[active])
         trial = qa.copy()
         trial[:, free] += step
         rt = program.residual(program.poses(trial)).reshape(active.size, 6 * p)

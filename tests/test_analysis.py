@@ -17,6 +17,7 @@ Each expected value is derived in the test from the geometry, with its source:
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import mechanism_models as models
 import numpy as np
@@ -387,11 +388,20 @@ def test_results_do_not_depend_on_the_method(name: str) -> None:
 
 def test_exact_method_refuses_inexact_coordinates() -> None:
     # unit axes such as (0.3, 1, 0)/|.| are irrational: the floats are not exactly concurrent, so exact
-    # arithmetic finds the nine constraint forces of the spherical 3-RRR independent (rank 6, not 3)
+    # arithmetic finds the nine constraint forces of the spherical 3-RRR independent (rank 6, not 3).
+    # The joints' points are spread along their axes (0.2 from the centre): with all nine at the centre
+    # the mechanism is one point, computed about it, and its moments are exact zeros (rank 3 exactly).
+    m = models.three_rrr_spherical()
+    spread = Mechanism.parallel(
+        [[replace(j, point=j.point + 0.2 * j.axes[0]) for j in leg.joints] for leg in m.legs], name="spread"
+    )
+    assert not spread.program.origin.any()
     with pytest.raises(
         ValueError, match="method: the exact rank 6 of a screw system differs from its numeric rank 3"
     ):
-        analyze(models.three_rrr_spherical(), method="exact")
+        analyze(spread, method="exact")
+    exact = analyze(m, method="exact")  # about its centre: concurrent to the last bit
+    assert (exact.dof, exact.motion_type) == (3, "3R")
 
 
 def _random_closed(m: Mechanism, n: int, scale: float, seed: int) -> np.ndarray:
