@@ -511,15 +511,11 @@ def _check(mech: object, method: str, tol: float, space: str, allowed: tuple[str
         raise ValueError(f"method: must be one of {', '.join(allowed)}, got {method!r}")
     if space not in _LAMBDA:
         raise ValueError(f"space: must be one of {', '.join(_LAMBDA)}, got {space!r}")
-<<<<<<< HEAD
-    t = check_analysis_tolerance(tol)
+    # the precision of the mechanism's data (an imported file's rounded numbers) floors the tolerance
+    t = max(check_analysis_tolerance(tol), mech.precision)
     extent, distance = mech.program.size
     check_geometry_scale(extent, distance, t, f"mechanism {mech.name!r}" if mech.name else "mechanism")
     return t
-=======
-    # the precision of the mechanism's data (an imported file's rounded numbers) floors the tolerance
-    return max(check_tolerance(tol), mech.precision)
->>>>>>> main
 
 
 def cgk_count(mech: Mechanism, space: str = "spatial") -> int:
