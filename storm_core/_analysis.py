@@ -909,7 +909,7 @@ def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, spac
                rotations: int, redundant: int, mobility: int, cgk: int, decision: RankDecision,
                closure: float, twists: FloatArray, constraints: FloatArray, parts: _Parts) -> Analysis:
     """The :class:`Analysis` of one configuration from its numbers (both paths of :func:`analyze`)."""
-    rotations = int(rotation_count(dof, rotations))
+    rotations = min(max(rotations, dof - 3, 0), dof, 3)  # rotation_count of one configuration
     w = mechanism.program.world_screws  # computed about the program's origin, reported in world coordinates
     return Analysis(
         mechanism, qq[0], method, t, space, dof, rotations, dof - rotations,
