@@ -113,7 +113,7 @@ def mechanism_scale(sim: SimMechanism) -> Scale:
     """:class:`Scale` of a simulated mechanism: centroid and RMS spread of its joint points and cable
     anchors at the reference configuration."""
     mech = sim.mechanism
-    pts = [np.asarray(mech.program.points).reshape(-1, 3)]
+    pts = [np.asarray(mech.joint_points()).reshape(-1, 3)]
     if mech.cables:
         pts.append(np.array([c.anchor for c in mech.cables]))
         pts.append(np.array([c.attachment for c in mech.cables]))
@@ -164,6 +164,8 @@ class Excitation:
         seeds = tuple(int(s) for s in self.seeds)
         if not seeds:
             raise ValueError("seeds: need at least one seed")
+        if min(seeds) < 0:
+            raise ValueError(f"seeds: must be non-negative integers, got {min(seeds)}")
         object.__setattr__(self, "seeds", seeds)
 
 
