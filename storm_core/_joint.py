@@ -20,7 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._kinematics import chain_screws
-from ._validate import FloatArray, as_float_array, check_pitch
+from ._validate import MAX_COORDINATE, FloatArray, as_float_array, check_coordinates, check_pitch, unit_vector
 
 #: Joint kinds and their elementary freedoms, in order.
 FREEDOMS: dict[str, tuple[str, ...]] = {
@@ -53,10 +53,9 @@ def _unit(v: object, what: str, label: str) -> FloatArray:
         raise ValueError(f"{label}: {exc}") from None
     if arr.shape != (3,):
         raise ValueError(f"{label}: {what}: expected a 3-vector, got shape {arr.shape}")
-    n = float(np.linalg.norm(arr))
+    out, n = unit_vector(arr)
     if n == 0.0:
         raise ValueError(f"{label}: {what}: zero-length direction")
-    out: FloatArray = arr / n
     return out
 
 
@@ -98,7 +97,7 @@ class Joint:
             )
         label = _label(self.name, kind)
         try:
-            point = as_float_array(self.point, "point", last_dim=3)
+            point = check_coordinates(as_float_array(self.point, "point", last_dim=3), "point")
         except ValueError as exc:
             raise ValueError(f"{label}: {exc}") from None
         if point.shape != (3,):
@@ -119,6 +118,9 @@ class Joint:
         pitch = check_pitch(self.pitch, f"{label}: pitch")
         if kind == "H" and not math.isfinite(pitch):
             raise ValueError(f"{label}: pitch: a helical joint needs a finite pitch (use a prismatic joint)")
+        if abs(pitch) > MAX_COORDINATE:
+            raise ValueError(f"{label}: pitch: {pitch:.3g} is outside the meaningful range "
+                             f"|h| <= {MAX_COORDINATE:.0e} (model length units per radian)")
         if kind != "H" and pitch != 0.0:
             raise ValueError(f"{label}: pitch: only a helical joint has a pitch")
         dof = len(FREEDOMS[kind])
@@ -361,7 +363,12 @@ class Joint:
     @cached_property
     def _reference_screws(self) -> FloatArray:
         """:meth:`reference_screws`, computed once (a joint is immutable; callers get copies)."""
-        p = self.point
+        out = self._screws_through(self.point)
+        out.flags.writeable = False
+        return out
+
+    def _screws_through(self, p: FloatArray) -> FloatArray:
+        """The freedoms' unit twists ``(dof, 6)`` with the joint's point at ``p`` (its axes as they are)."""
         rows = []
         if self.kind in ("R", "H"):
             a = self.axes[0]
@@ -380,16 +387,20 @@ class Joint:
             rows.append(np.concatenate([np.zeros(3), v]))
             rows.append(np.concatenate([n, np.cross(p, n)]))
         out: FloatArray = np.array(rows)
-        out.flags.writeable = False
         return out
 
-    def elementary(self) -> tuple[tuple[int, ...], FloatArray]:
+    def elementary(self, origin: FloatArray | None = None) -> tuple[tuple[int, ...], FloatArray]:
         """Elementary steps in traversal order: ``(freedom index per step, screws (dof, 6))``.
 
         For an inverted joint the order is reversed and the screws negated (the inverse of
-        ``exp(ξ1 q1) … exp(ξk qk)`` is ``exp(−ξk qk) … exp(−ξ1 q1)``).
+        ``exp(ξ1 q1) … exp(ξk qk)`` is ``exp(−ξk qk) … exp(−ξ1 q1)``). With ``origin (3,)`` the screws
+        are in the frame translated to it: moments about ``origin``, from ``point − origin`` (exact
+        where the world moments would round at ``eps |point|``).
         """
-        s = self.reference_screws()
+        if origin is None or not origin.any():
+            s = self.reference_screws()
+        else:
+            s = self._screws_through(self.point - origin)
         idx = tuple(range(self.dof))
         if self.inverted:
             out: FloatArray = -s[::-1]
