@@ -10,7 +10,7 @@ with them (what ``storm validate FILE`` validates).
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 
 import mujoco
 import numpy as np
@@ -18,15 +18,18 @@ import numpy as np
 from storm_core import Mechanism
 from storm_core._dynamics import Dynamics, LinkInertia, sdf_dynamics, urdf_dynamics
 from storm_sim._mjcf import SimMechanism, build_sim
+from storm_sim._mjcf_file import compile_mjcf
 
 PathLike = str | os.PathLike[str]
 
 
-def mjcf_dynamics(path: PathLike) -> Dynamics:
+def mjcf_dynamics(path: PathLike, *, package_paths: Iterable[PathLike] = (),
+                  allow_outside: bool = False) -> Dynamics:
     """Each body's mass, centre of mass and inertia tensor (world coordinates at ``qpos0``) as MuJoCo
     compiles them (geoms' densities, ``<inertial>``), by body name, and each joint's damping and armature
-    by joint name."""
-    model = mujoco.MjModel.from_xml_path(os.fspath(path))
+    by joint name (``package_paths``, ``allow_outside``: where its files may be read,
+    :func:`storm_sim._mjcf_file.compile_mjcf`)."""
+    model = compile_mjcf(path, package_paths=package_paths, allow_outside=allow_outside)
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     inertias: dict[str, LinkInertia] = {}
@@ -48,7 +51,8 @@ def mjcf_dynamics(path: PathLike) -> Dynamics:
     return Dynamics(inertias, damping, armature)
 
 
-def file_dynamics(path: PathLike, kind: str, links: Mapping[str, str]) -> Dynamics | None:
+def file_dynamics(path: PathLike, kind: str, links: Mapping[str, str], *,
+                  package_paths: Iterable[PathLike] = (), allow_outside: bool = False) -> Dynamics | None:
     """The mass properties of a robot file of format ``kind`` ("urdf", "sdf", "mjcf"; a mechanism XML
     has none: ``None``) merged per mechanism link (``links``: file link -> mechanism link)."""
     if kind == "urdf":
@@ -56,14 +60,16 @@ def file_dynamics(path: PathLike, kind: str, links: Mapping[str, str]) -> Dynami
     if kind == "sdf":
         return sdf_dynamics(path, links)
     if kind == "mjcf":
-        return mjcf_dynamics(path).per_link(links)
+        return mjcf_dynamics(path, package_paths=package_paths, allow_outside=allow_outside).per_link(links)
     return None
 
 
-def simulate_file(mechanism: Mechanism, path: PathLike, kind: str, links: Mapping[str, str]) -> SimMechanism:
+def simulate_file(mechanism: Mechanism, path: PathLike, kind: str, links: Mapping[str, str], *,
+                  package_paths: Iterable[PathLike] = (), allow_outside: bool = False) -> SimMechanism:
     """:func:`storm_sim.build_sim` of an imported ``mechanism`` with its file's dynamics
     (:func:`file_dynamics`)."""
-    return build_sim(mechanism, dynamics=file_dynamics(path, kind, links))
+    return build_sim(mechanism, dynamics=file_dynamics(path, kind, links, package_paths=package_paths,
+                                                       allow_outside=allow_outside))
 
 
 __all__ = ["file_dynamics", "mjcf_dynamics", "simulate_file"]

@@ -101,9 +101,11 @@ def load_robot_model(path: str | Path, *, package_paths: Iterable[str | os.PathL
 
     p = Path(path)
     tag = root_tag(p)
+    if tag == "mujoco":  # its own one-line errors: a refused file, or MuJoCo's first message
+        from storm_sim._mjcf_file import compile_mjcf
+
+        return compile_mjcf(p, package_paths=package_paths, allow_outside=allow_outside), "mjcf"
     try:
-        if tag == "mujoco":
-            return mujoco.MjModel.from_xml_path(str(p)), "mjcf"
         if tag == "robot":
             return compile_urdf(p, package_paths=package_paths, allow_outside=allow_outside), "urdf"
     except MeshError as exc:
@@ -221,7 +223,8 @@ def render_file(path: str | Path, out: str | Path, *, size: tuple[int, int] = (9
     tag = root_tag(p)
     paths = tuple(package_paths)
     if tag == "mujoco":
-        return render_robot_file(p, out, size=size, camera=camera).note
+        return render_robot_file(p, out, size=size, camera=camera, package_paths=paths,
+                                 allow_outside=allow_outside).note
     note = ""
     visuals = None
     if tag == "robot":

@@ -37,7 +37,7 @@ transmission) are flagged actuated; hinge and slide ranges become limits.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -694,14 +694,17 @@ def _components(adj: dict[int, list[tuple[int, bool, int]]], nodes: set[int]) ->
 
 def mechanism_from_file(path: str | os.PathLike[str], *, keyframe: int | str | None = None,
                         qpos: Sequence[float] | None = None, platform: str | None = None,
-                        end_body: str | None = None, close: bool = False) -> Mechanism:
+                        end_body: str | None = None, close: bool = False,
+                        package_paths: Iterable[str | os.PathLike[str]] = (),
+                        allow_outside: bool = False) -> Mechanism:
     """:func:`mechanism_from_mujoco` of an MJCF or URDF file, at ``qpos0``, a keyframe (index or name)
-    or ``qpos``. A file MuJoCo cannot compile raises ``ValueError`` naming it."""
+    or ``qpos``. A file MuJoCo cannot compile raises ``ValueError`` naming it; so does an MJCF file that
+    names a file outside the model (:func:`storm_sim._mjcf_file.compile_mjcf`: ``package_paths``,
+    ``allow_outside``)."""
+    from storm_sim._mjcf_file import compile_mjcf
+
     p = os.fspath(path)
-    try:
-        model = mujoco.MjModel.from_xml_path(p)
-    except Exception as exc:  # mujoco raises ValueError with the compiler's message
-        raise ValueError(f"{p}: MuJoCo cannot compile the model: {exc}") from None
+    model = compile_mjcf(p, package_paths=package_paths, allow_outside=allow_outside)
     data = mujoco.MjData(model)
     if keyframe is not None:
         if isinstance(keyframe, int):

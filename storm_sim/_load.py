@@ -48,11 +48,9 @@ def load(path: PathLike, *, tip: str | None = None, base: str | None = None, mod
                          package_paths=package_paths, allow_outside=allow_outside)
     if model is not None:
         raise ValueError(f"{p}: model: only an SDF file holds several models")
-    try:
-        mj = mujoco.MjModel.from_xml_path(p)
-    except Exception as exc:  # mujoco raises ValueError with the compiler's message
-        first = str(exc).strip().splitlines()
-        raise ValueError(f"{p}: MuJoCo cannot compile the model: {' '.join(first[:2])}") from None
+    from storm_sim._mjcf_file import compile_mjcf
+
+    mj = compile_mjcf(p, package_paths=package_paths, allow_outside=allow_outside)
     return model_from_mujoco(mj, source=p, tip=tip, base=base, platform=platform)
 
 

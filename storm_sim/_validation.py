@@ -720,7 +720,8 @@ def open_target(target: str, *, tip: str | None = None, base: str | None = None,
         return open_mechanism(target, package_paths=paths, allow_outside=allow_outside)
     imported = load(target, tip=tip, base=base, package_paths=paths, allow_outside=allow_outside)
     if imported.format in ("urdf", "sdf", "mjcf"):
-        return simulate_file(imported.mechanism, target, imported.format, imported.links)
+        return simulate_file(imported.mechanism, target, imported.format, imported.links,
+                             package_paths=paths, allow_outside=allow_outside)
     return imported.mechanism
 
 
