@@ -892,8 +892,8 @@ def _analyze_one(mechanism: Mechanism, qq: FloatArray, method: str, t: float, sp
     if plan is None or one is None:  # methods "cofactor" and "exact"; without the kernel: sub-loops, a
         # length at noise level
         return _analysis_of_run(mechanism, qq, method, t, space)
-    if not one.closure <= CLOSURE_TOL:
-        _refuse(one.closure)
+    if not one.closure <= CLOSURE_TOL:  # NaN too
+        _refuse(mechanism, qq[0], one.closure)
     dof = 6 - one.plat_order
     rotations = one.rotations
     idle = sum(one.leg_idle)
@@ -918,8 +918,11 @@ def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, spac
     )
 
 
-def _refuse(err: float) -> None:
-    raise ValueError(f"q: the loops do not close (error {err:.3e}); solve them first with mechanism.close(q)")
+def _refuse(mech: Mechanism, q: FloatArray, err: float) -> None:
+    worst = max(mech.loop_gaps(q), key=lambda g: max(g.distance, g.angle), default=None)
+    gap = f"; {worst}" if worst is not None else ""
+    raise ValueError(f"q: the loops do not close (error {err:.3e}{gap}); solve them first with "
+                     "mechanism.close(q) (storm analyze --close)")
 
 
 def _cgk_cached(mech: Mechanism, space: str) -> int:
@@ -936,8 +939,8 @@ def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float
     """:func:`analyze` by the reference path (:func:`_run` on the one configuration)."""
     raw = _run(mechanism, qq, method, t, locked=False, ee=False, world=False)
     err = float(raw.closure[0])
-    if not err <= CLOSURE_TOL:
-        _refuse(err)
+    if not err <= CLOSURE_TOL:  # NaN too
+        _refuse(mechanism, qq[0], err)
     dof = 6 - int(raw.plat_con_order[0])
     rotations = int(raw.rotations[0])
     mobility = dof + int(raw.leg_idle[0].sum()) + sum(j.dof for j in mechanism.carried)

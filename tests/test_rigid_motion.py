@@ -164,3 +164,15 @@ def test_too_small_for_the_length_rule_is_refused() -> None:
     # one point is no length: a lone spherical joint anywhere is analysed (3R)
     lone = sc.Mechanism.serial([sc.Joint.spherical([2000.0, 0.0, 0.0])])
     assert sc.analyze(lone).motion_type == "3R"
+
+
+def test_loop_gaps_are_the_same_wherever_the_mechanism_is() -> None:
+    m = sc.LIBRARY.build("delta")
+    placed = models.moved(m, ROTATION, 3000.0 * DIRECTION)
+    q = np.zeros(m.nq)
+    q[m.actuated_indices] = 0.02  # the hips turned, the rest not: the loops open
+    gaps, there = m.loop_gaps(q), placed.loop_gaps(q)
+    assert max(g.distance for g in gaps) > 1e-3
+    for a, b in zip(gaps, there, strict=True):
+        assert a.joint == b.joint
+        assert abs(a.distance - b.distance) < 1e-9 and abs(a.angle - b.angle) < 1e-12
