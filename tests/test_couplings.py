@@ -13,6 +13,8 @@ from storm_core import Coupling, Joint, Mechanism, analyze, analyze_batch, cgk_c
 from storm_core._fast import fast_batch
 from storm_core._single import plan_of
 
+pytestmark = pytest.mark.numerics
+
 
 def planar_3r() -> list[Joint]:
     """Three parallel z axes through (0,0,0), (1,0,0), (2,0,0): a planar 3R chain (2T1R, 3 DOF off the

@@ -11,6 +11,8 @@ import pytest
 
 from storm_core import Joint, JointGraph, analyze_graph, load_graph
 
+pytestmark = pytest.mark.numerics
+
 Y = [0.0, 1.0, 0.0]
 Z = [0.0, 0.0, 1.0]
 
