@@ -900,9 +900,10 @@ class Mechanism:
         if qq.ndim != 1:
             raise ValueError(f"q: expected one configuration ({self.nq},), got {qq.shape}")
         prog = self.program
-        g = prog.poses(qq)
+        local = prog.poses(qq)
+        g = prog.world_poses(local)  # the labels' points are world points
         k = prog.n_steps
-        angles = np.linalg.norm(prog.residual(g)[:, :3], axis=1)
+        angles = np.linalg.norm(prog.residual(local)[:, :3], axis=1)
         out = []
         for (a, b), (label, p), angle in zip(prog.closures, self._closure_labels, angles, strict=True):
             ia, ib = (k if a < 0 else int(a)), (k if b < 0 else int(b))
