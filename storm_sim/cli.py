@@ -426,7 +426,9 @@ def _video(args: argparse.Namespace) -> int:
     from storm_sim._mjcf import build_sim
     from storm_sim._scenes import simulate_video
 
-    sim = build_sim(model.mechanism)
+    # a URDF or SDF robot moves with its own meshes (they replace the capsules; a mesh that cannot be
+    # used stops here with its message, as in `storm render`)
+    sim = build_sim(model.mechanism, visuals=getattr(model, "visuals", None) or None)
     video = simulate_video(sim, out, seconds=args.seconds, fps=args.fps, size=size, camera=camera,
                            seed=args.seed, space=registered_space(args.model) or "spatial")
     stale = f", {video.stale} frames drew the previous overlays" if video.stale else ""

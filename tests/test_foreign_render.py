@@ -126,3 +126,18 @@ def test_a_urdf_mesh_outside_its_folder_is_refused_unless_allowed(tmp_path: Path
     assert not out.exists()
     assert cli.main(["render", str(folder / "r.urdf"), "-o", str(out), "--size", "64x48",
                      "--allow-outside-paths"]) == 0
+
+
+def test_urdf_arm_video_moves_its_meshes(arm: Path, tmp_path: Path) -> None:
+    """`storm video FILE.urdf` draws the file's meshes (the upper link's 0.1 m box), not only capsules."""
+    bare = tmp_path / "bare.urdf"
+    mesh_visual = ('<visual><origin xyz="0 0 0.25"/><geometry><mesh filename="meshes/upper.stl"/>'
+                   "</geometry></visual>")
+    assert mesh_visual in ARM
+    bare.write_text(ARM.replace(mesh_visual, ""), encoding="utf-8")
+    with_mesh, without = tmp_path / "mesh.mp4", tmp_path / "bare.mp4"
+    args = ["--seconds", "0.2", "--fps", "10", "--size", f"{W}x{H}", "--camera", "45,-20"]
+    assert cli.main(["video", str(arm), "-o", str(with_mesh), *args]) == 0
+    assert cli.main(["video", str(bare), "-o", str(without), *args]) == 0
+    first_mesh, first_bare = mediapy.read_video(with_mesh)[0], mediapy.read_video(without)[0]
+    assert drawn(first_mesh).sum() > 1.3 * drawn(first_bare).sum()
