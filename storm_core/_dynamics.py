@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from ._linkgraph import pose_matrix, rpy_matrix
-from ._validate import FloatArray
+from ._urdf import _numbers, _origin
+from ._validate import FloatArray, shown
 from ._xml import Where, parse_xml, read_bytes
 
 Element = Any
@@ -69,30 +69,6 @@ class Dynamics:
         merged = {k: LinkInertia.combine(v) for k, v in groups.items()}
         return Dynamics({k: v for k, v in merged.items() if v.mass > 0.0}, dict(self.damping),
                         dict(self.armature))
-
-
-def _numbers(el: Element, attr: str, n: int, at: str, default: str | None = None) -> FloatArray:
-    text = el.get(attr, default)
-    if text is None:
-        raise ValueError(f"{at}: missing attribute {attr!r}")
-    try:
-        v = np.array([float(t) for t in str(text).split()], dtype=float)
-    except ValueError:
-        raise ValueError(f"{at}: {attr}: cannot read {str(text)[:40]!r} as numbers") from None
-    if v.shape != (n,) or not np.all(np.isfinite(v)):
-        plural = "s" if n > 1 else ""
-        raise ValueError(f"{at}: {attr}: expected {n} finite number{plural}, got {str(text)[:40]!r}")
-    return v
-
-
-def _origin(el: Element, at: str) -> FloatArray:
-    """The 4x4 pose of an element's ``<origin xyz rpy>`` (identity when absent)."""
-    o = el.find("origin")
-    if o is None:
-        return np.eye(4)
-    where = f"{at}: <origin>"
-    xyz, rpy = _numbers(o, "xyz", 3, where, "0 0 0"), _numbers(o, "rpy", 3, where, "0 0 0")
-    return pose_matrix(xyz, rpy_matrix(rpy))
 
 
 def _inertial(el: Element, at: str) -> tuple[float, FloatArray, FloatArray] | None:
@@ -181,9 +157,9 @@ def _sdf_number(el: Element, tag: str, at: str, default: float) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise ValueError(f"{at}: <{tag}>: cannot read {text[:40]!r} as a number") from None
+        raise ValueError(f"{at}: <{tag}>: cannot read {shown(text)} as a number") from None
     if not math.isfinite(v):
-        raise ValueError(f"{at}: <{tag}>: expected a finite number, got {text[:40]!r}")
+        raise ValueError(f"{at}: <{tag}>: expected a finite number, got {shown(text)}")
     return v
 
 

@@ -76,7 +76,8 @@ def _numbers(el: Element, attr: str, n: int, at: str, default: str | None = None
     except ValueError:
         raise ValueError(f"{at}: {attr}: cannot read {shown(text)} as numbers") from None
     if v.shape != (n,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{at}: {attr}: expected {n} finite numbers, got {shown(text)}")
+        plural = "s" if n > 1 else ""
+        raise ValueError(f"{at}: {attr}: expected {n} finite number{plural}, got {shown(text)}")
     return v
 
 

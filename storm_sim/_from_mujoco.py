@@ -517,16 +517,25 @@ def mechanism_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = No
                          base_body=base_body).mechanism
 
 
-def import_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = None, *, platform: str | None = None,
-                  end_body: str | None = None, name: str | None = None, close: bool = False,
-                  base_body: str | None = None) -> Imported:
-    """:func:`mechanism_from_mujoco` with the body -> mechanism link map and the tip body."""
+def _graph_at(model: mujoco.MjModel, data: mujoco.MjData | None, close: bool
+              ) -> tuple[str, mujoco.MjData, _Links, list[_Edge], list[Coupling]]:
+    """The model's name for messages, the state (default ``qpos0``; kinematics run, loops checked or
+    closed) and the graph of links, edges and couplings at it (shared by :func:`import_mujoco` and
+    :func:`graph_from_mujoco`)."""
     where = f"model {model_name(model) or '(unnamed)'}"
     if data is None:
         data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     _assembled(model, data, where, close)
     links, edges, couplings = _build_graph(model, data, where)
+    return where, data, links, edges, couplings
+
+
+def import_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = None, *, platform: str | None = None,
+                  end_body: str | None = None, name: str | None = None, close: bool = False,
+                  base_body: str | None = None) -> Imported:
+    """:func:`mechanism_from_mujoco` with the body -> mechanism link map and the tip body."""
+    where, data, links, edges, couplings = _graph_at(model, data, close)
     base = links.find(0)
 
     def body_link(body: str, what: str) -> int:
@@ -653,12 +662,7 @@ def graph_from_mujoco(model: mujoco.MjModel, data: mujoco.MjData | None = None, 
     (a body with several joints gets intermediate bodies ``"<body>#<i>"``), connects as S joints, the
     joint-rate couplings of rule 2. For :func:`storm_core.analyze_graph`: the whole-body mobility, any
     body relative to any other, loops of any shape. Open loops: as :func:`mechanism_from_mujoco`."""
-    where = f"model {model_name(model) or '(unnamed)'}"
-    if data is None:
-        data = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, data)
-    _assembled(model, data, where, close)
-    links, edges, couplings = _build_graph(model, data, where)
+    where, data, links, edges, couplings = _graph_at(model, data, close)
     base = links.find(0)
 
     def body(i: int) -> str:
