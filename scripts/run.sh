@@ -46,7 +46,8 @@ apt_install() {
     APT_UPDATED=1
   fi
   log "apt-get install $*"
-  apt-get install -y -qq --no-install-recommends "$@" >/dev/null
+  # -f: a half-removed package set (dependents of these left behind) is repaired by installing them
+  apt-get install -y -qq -f --no-install-recommends "$@" >/dev/null
 }
 
 deb_installed() {
