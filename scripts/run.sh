@@ -46,8 +46,13 @@ apt_install() {
     APT_UPDATED=1
   fi
   log "apt-get install $*"
-  # -f: a half-removed package set (dependents of these left behind) is repaired by installing them
-  apt-get install -y -qq -f --no-install-recommends "$@" >/dev/null
+  if ! apt-get install -y -qq --no-install-recommends "$@" >/dev/null; then
+    # "Unmet dependencies": packages removed with their dependents left behind (or a mirror ahead of the
+    # installed ones). apt's repair with no package named resolves them; then try once more.
+    log "apt-get install -f (repairing unmet dependencies), then apt-get install $* again"
+    apt-get install -y -qq -f --no-install-recommends >/dev/null || return 1
+    apt-get install -y -qq --no-install-recommends "$@" >/dev/null
+  fi
 }
 
 deb_installed() {
