@@ -1,7 +1,8 @@
-"""Build of the one compiled part, :mod:`storm_core._kernel` (the lean single-configuration analysis).
+"""Build of the one compiled part, :mod:`storm_core.analysis._kernel`
+(the lean single-configuration analysis).
 
 Everything else is in pyproject.toml. The extension is optional: without a C compiler the install goes on
-and :mod:`storm_core._single` computes the same with numpy (slower). ``scripts/run.sh`` installs the
+and :mod:`storm_core.analysis._single` computes the same with numpy (slower). ``scripts/run.sh`` installs the
 compiler on Debian, and a test checks that the kernel is installed.
 """
 
@@ -10,8 +11,8 @@ from setuptools import Extension, setup
 setup(
     ext_modules=[
         Extension(
-            "storm_core._kernel",
-            sources=["storm_core/_kernel.c"],
+            "storm_core.analysis._kernel",
+            sources=["storm_core/analysis/_kernel.c"],
             extra_compile_args=["-O2", "-std=c99"],
             optional=True,
         )

@@ -14,8 +14,9 @@ closes random actuated values, tiles them to N configurations and measures, in t
   end effector of a hybrid, the locked systems are built on first access, so the figure includes
   building the two platform systems (from their computed rows; their readable bases, the
   descriptions, are built only when read); the time of the call alone is printed after the table, for
-  information), by the compiled kernel ``storm_core/_kernel.c`` — and, as its baseline in the same run,
-  by the numpy implementation of the same steps (``storm_core._single.single_numpy``, what an install
+  information), by the compiled kernel ``storm_core/analysis/_kernel.c`` — and, as its baseline in the same
+  run,
+  by the numpy implementation of the same steps (``storm_core.analysis._single.single_numpy``, what an install
   without a C compiler runs).
 
 The script measures the source tree, so the kernel must be built in place first
@@ -49,7 +50,7 @@ _REPO = Path(__file__).resolve().parent.parent
 if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
-import storm_core._single as _single  # noqa: E402
+import storm_core.analysis._single as _single  # noqa: E402
 from storm_core import Mechanism, analyze, analyze_batch, batch_reciprocal, load_mechanism  # noqa: E402
 
 MODELS = ("exechon", "3-rps")

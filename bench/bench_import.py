@@ -6,7 +6,8 @@ The script writes a 7-joint URDF arm (axes z y z y z y z, 0.3 m apart, a fixed t
 MuJoCo compiles it too) into a temporary folder and times, best of ``--repeat``:
 
 - in Python: ``storm_core.load`` of the URDF (parse, link graph, mechanism), one ``analyze`` at a random
-  pose, and the singularity check of that pose (:func:`storm_core._singular.pose_check`: six nearby poses
+  pose, and the singularity check of that pose (:func:`storm_core.analysis._singular.pose_check`: six
+  nearby poses
   analysed); the same ``analyze`` + check of the library model ``3-rps``; ``storm_sim.load`` of
   gymnasium's ``pusher.xml`` (MuJoCo compiles it) for comparison;
 - the command: ``storm analyze FILE`` (the URDF, in a fresh interpreter: start-up, imports, import,
@@ -60,11 +61,11 @@ def best(fn: Callable[[], object], repeat: int, inner: int = 1) -> float:
 
 
 def command(args: list[str], repeat: int) -> float:
-    """Best wall time of ``python -m storm_sim.cli ARGS`` (output discarded; a failure stops the run)."""
+    """Best wall time of ``python -m storm_sim.app.cli ARGS`` (output discarded; a failure stops the run)."""
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
 
     def run() -> None:
-        result = subprocess.run([sys.executable, "-m", "storm_sim.cli", *args], capture_output=True,
+        result = subprocess.run([sys.executable, "-m", "storm_sim.app.cli", *args], capture_output=True,
                                 text=True, check=False, env=env)
         if result.returncode != 0:
             raise SystemExit(f"storm {' '.join(args)} failed: {result.stderr.strip()}")
@@ -82,7 +83,7 @@ def main() -> int:
 
     import storm_core
     from storm_core import analyze, load_mechanism
-    from storm_core._singular import pose_check
+    from storm_core.analysis._singular import pose_check
 
     folder = Path(tempfile.mkdtemp(prefix="bench_import_"))
     urdf = folder / "arm7.urdf"

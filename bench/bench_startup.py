@@ -53,9 +53,9 @@ class Timing:
 
 
 def _storm_script() -> tuple[str, ...]:
-    """How to run ``storm``: the console script beside this interpreter, else ``-m storm_sim.cli``."""
+    """How to run ``storm``: the console script beside this interpreter, else ``-m storm_sim.app.cli``."""
     script = Path(sys.executable).parent / "storm"
-    return (str(script),) if script.is_file() else ("-m", "storm_sim.cli")
+    return (str(script),) if script.is_file() else ("-m", "storm_sim.app.cli")
 
 
 def commands() -> list[Command]:

@@ -2,7 +2,8 @@
 
 Usage: ``python bench/bench_validate.py [--quick] [--seconds S] [--seeds K] [--repeat R]`` from the
 repository root (``PYTHONPATH=.``). For each registered model: the mobility validation
-(:func:`storm_sim._validation.observe`, ``predict``, ``compare``: the runs with their readouts, the probes,
+(:func:`storm_sim.validation._validation.observe`, ``predict``, ``compare``: the runs with their readouts,
+the probes,
 the closure projection and the batched analysis) against *bare* ``mj_step`` — a Python loop stepping
 ``sim.model`` through the very same control sequence (actuator commands and ``xfrc_applied``), from the
 same keyframe, which reproduces the validation's trajectory (checked: the last state agrees). Also shown:
@@ -25,9 +26,9 @@ import numpy as np
 from mujoco import rollout
 
 from storm_core import library_names, load_mechanism
-from storm_sim._mjcf import SimMechanism, build_sim
-from storm_sim._motion import _CTRL_XFRC, _FULL, Excitation
-from storm_sim._validation import Observation, compare, observe, predict
+from storm_sim.model._mjcf import SimMechanism, build_sim
+from storm_sim.validation._motion import _CTRL_XFRC, _FULL, Excitation
+from storm_sim.validation._validation import Observation, compare, observe, predict
 
 TARGET = 1.5
 
@@ -75,7 +76,7 @@ def validation(sim: SimMechanism, ex: Excitation) -> tuple[float, Observation, b
 
 
 def cable_time(sim: SimMechanism) -> float:
-    from storm_sim._cable_sim import cable_checks
+    from storm_sim.validation._cable_sim import cable_checks
 
     t0 = time.perf_counter()
     cable_checks(sim)

@@ -11,7 +11,7 @@ central difference of the coordinates along ``qvel``), the platform pose and its
 (:func:`storm_core.analyze`: DOF, motion type, platform freedom system) and measures the relative residual
 of the observed platform twist against the predicted freedoms, in the scaled units of
 :class:`storm_sim.Scale` (twists ``[L ω; v_c]`` about the model's centre), as ``storm validate`` does
-(storm_sim/_validation.py, check (a)).
+(storm_sim/validation/_validation.py, check (a)).
 
 Rendering is off-screen (``render_mode="rgb_array"``) through :class:`storm_sim.OverlayRenderer`, with the
 screw overlays of :class:`storm_sim.MechanismScene` (constraint wrenches, platform twists, cable tensions)
@@ -38,7 +38,7 @@ from storm_core import Analysis, Mechanism, analyze, library_names, load_mechani
 from storm_sim import RECLOSE_TOL, Scale, Thresholds, body_twist, build_sim  # noqa: E402
 
 if TYPE_CHECKING:
-    from storm_sim._mjcf import SimMechanism
+    from storm_sim.model._mjcf import SimMechanism
 
 FloatArray = npt.NDArray[np.float64]
 ActionArray = npt.NDArray[np.float32]

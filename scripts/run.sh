@@ -3,7 +3,7 @@
 #
 # Sets up a fresh Debian 12 machine that has only python3 (as root): python3-venv if `python3 -m venv`
 # cannot make a venv, the Debian libraries for off-screen MuJoCo rendering (EGL), a C compiler and Python's
-# headers (for the compiled kernel storm_core._kernel), a venv in .venv with a NON-editable
+# headers (for the compiled kernel storm_core.analysis._kernel), a venv in .venv with a NON-editable
 # `pip install ".[test]"` of this repo, then runs the job:
 #   main  the main job (the command in MAIN_CMD below)
 #   test  ruff, mypy (strict on storm_core) and pytest, run from a temporary folder so that the tests
@@ -74,7 +74,7 @@ ensure_render_libs() {
 }
 
 ensure_build_tools() {
-  # The compiled kernel (storm_core._kernel, setup.py) needs a C compiler and the headers of the venv's
+  # The compiled kernel (storm_core.analysis._kernel, setup.py) needs a C compiler and the headers of the venv's
   # Python. Without them the install still succeeds (the extension is optional) but a test fails.
   local include deb debs=()
   command -v cc >/dev/null 2>&1 || debs+=(gcc libc6-dev)
@@ -91,7 +91,7 @@ ensure_build_tools() {
     for deb in "${debs[@]}"; do
       if [[ "$deb" == libc6-dev && -n "$libc" ]]; then pinned+=("libc6-dev=$libc"); else pinned+=("$deb"); fi
     done
-    apt_install "${pinned[@]}" || log "continuing without ${debs[*]}: storm_core._kernel will not be built"
+    apt_install "${pinned[@]}" || log "continuing without ${debs[*]}: storm_core.analysis._kernel will not be built"
   fi
 }
 

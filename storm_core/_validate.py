@@ -28,7 +28,8 @@ def as_float_array(value: object, name: str, last_dim: int | None = None) -> Flo
 
 #: Largest magnitude of a point coordinate of a mechanism (joint points, cable anchors and attachments),
 #: in the model's length unit. The analysis works about a reference point near the mechanism (see
-#: :class:`storm_core._kinematics.Program`), so where the mechanism sits does not change its answers;
+#: :class:`storm_core.mechanism._kinematics.Program`), so where the mechanism sits does not change its
+#: answers;
 #: but a coordinate ``x`` is only resolved to ``eps |x|`` (2e-7 at 1e9), and beyond about 1e154 the
 #: squares of moments overflow. Larger coordinates are refused, not rounded into a wrong answer.
 MAX_COORDINATE = 1e9

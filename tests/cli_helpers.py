@@ -10,12 +10,12 @@ from pathlib import Path
 
 def storm(*args: str, cwd: Path | None = None,
           env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
-    """``python -m storm_sim.cli ARGS`` with this interpreter, output captured (``env``: variables set on
+    """``python -m storm_sim.app.cli ARGS`` with this interpreter, output captured (``env``: variables set on
     top of this process's environment)."""
     import os
 
     environ = None if env is None else {**os.environ, **env}
-    return subprocess.run([sys.executable, "-m", "storm_sim.cli", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "storm_sim.app.cli", *args], capture_output=True, text=True,
                           timeout=300, check=False, cwd=cwd, env=environ)
 
 
@@ -31,7 +31,7 @@ def assert_one_line_error(result: subprocess.CompletedProcess[str], *needles: st
 
 _BATCH = r"""
 import contextlib, io, json, os, sys, traceback
-from storm_sim.cli import main
+from storm_sim.app.cli import main
 out = []
 for argv, env in json.load(sys.stdin):
     os.environ.update(env)
@@ -51,7 +51,7 @@ json.dump(out, sys.stdout)
 
 def storm_batch(argvs: list[list[str]], cwd: Path | None = None,
                 envs: list[dict[str, str]] | None = None) -> list[subprocess.CompletedProcess[str]]:
-    """Each ``argvs[i]`` through ``storm_sim.cli.main`` (the command's entry point), all in one subprocess
+    """Each ``argvs[i]`` through ``storm_sim.app.cli.main`` (the command's entry point), all in one subprocess
     of this interpreter (one start-up for a table of cases); a result per command, as :func:`storm` gives.
     ``envs[i]``: environment variables set before command ``i`` (they stay set for the later ones)."""
     import json

@@ -9,7 +9,7 @@ TESTS = str(Path(__file__).resolve().parent)
 if TESTS not in sys.path:
     sys.path.insert(0, TESTS)
 
-# Off-screen rendering (storm_sim._render, tests/test_render.py): MuJoCo reads MUJOCO_GL when it is
+# Off-screen rendering (storm_sim.render._render, tests/test_render.py): MuJoCo reads MUJOCO_GL when it is
 # first imported, so set it here, before any test module imports mujoco.
 import os  # noqa: E402
 

@@ -20,7 +20,7 @@ import sympy
 from cli_helpers import assert_one_line_error, storm, storm_batch
 
 import storm_core as sc
-from storm_core import _xml as sc_xml
+from storm_core.io import _xml as sc_xml
 
 Z = [0.0, 0.0, 1.0]
 NAN = math.nan
@@ -377,7 +377,7 @@ def test_bad_files_and_arguments_are_one_line_errors(file_case_results: dict[str
 
 
 def test_the_table_holds_for_one_case_in_its_own_process(tmp_path: Path) -> None:
-    """The batch runner calls the entry point of ``python -m storm_sim.cli``: one case, for real."""
+    """The batch runner calls the entry point of ``python -m storm_sim.app.cli``: one case, for real."""
     assert_one_line_error(storm("analyze", "/dev/zero"), "/dev/zero", "not a regular file")
 
 

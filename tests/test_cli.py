@@ -55,7 +55,7 @@ def test_no_subcommand_exits_2() -> None:
 def test_subcommand_error_is_one_line_without_traceback(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from storm_sim import cli
+    from storm_sim.app import cli
 
     def fail(args: object) -> int:
         raise FileNotFoundError("model.xml: no such file")
@@ -66,7 +66,7 @@ def test_subcommand_error_is_one_line_without_traceback(
 
 
 def test_registering_a_subcommand_twice_is_an_error() -> None:
-    from storm_sim import cli
+    from storm_sim.app import cli
 
     with pytest.raises(ValueError, match="report"):
         cli.subcommand("report", help="again")(lambda args: 0)

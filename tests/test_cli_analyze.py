@@ -1,6 +1,6 @@
 """`storm list` and `storm analyze` (the STORM GUI's "library of mechanisms" and its analysis, as a command).
 
-Run as ``python -m storm_sim.cli`` with this interpreter, so that the tests use whatever storm_sim this
+Run as ``python -m storm_sim.app.cli`` with this interpreter, so that the tests use whatever storm_sim this
 interpreter imports (the installed package, or the source tree with PYTHONPATH).
 """
 
@@ -19,7 +19,7 @@ DATA = Path(__file__).resolve().parent / "data"
 
 
 def test_list_prints_every_registered_model_with_its_description() -> None:
-    from storm_core._library import LIBRARY
+    from storm_core.library._library import LIBRARY
 
     result = storm("list")
     assert result.returncode == 0, result.stderr

@@ -1,4 +1,4 @@
-"""`storm render`, `storm video` and `storm demo` (storm_sim.cli), run in-process through ``cli.main``."""
+"""`storm render`, `storm video` and `storm demo` (storm_sim.app.cli), run in-process through ``cli.main``."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ from pathlib import Path
 import mediapy
 import pytest
 
-from storm_sim import cli
-from storm_sim._video import _ensure_ffmpeg
+from storm_sim.app import cli
+from storm_sim.render._video import _ensure_ffmpeg
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.render]
 

@@ -1,5 +1,5 @@
 """`storm validate`: each check, prediction against simulation, exit 0 on agreement, 1 on disagreement,
-2 on bad input (one line on stderr). Run as ``python -m storm_sim.cli`` with this interpreter."""
+2 on bad input (one line on stderr). Run as ``python -m storm_sim.app.cli`` with this interpreter."""
 
 from __future__ import annotations
 

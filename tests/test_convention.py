@@ -1,4 +1,5 @@
-"""The screw convention, pinned with hand-computed numbers (storm_core/_convention.py; STORM eqs. 1-3, 6).
+"""The screw convention, pinned with hand-computed numbers
+(storm_core/screws/_convention.py; STORM eqs. 1-3, 6).
 
 * a screw is ``[s; r × s + h s]`` (eq. 1); infinite pitch is ``[0; s]``;
 * a twist is ``[ω; v]``: the velocity of the body point ``p`` is ``v + ω × p``;

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from storm_core import Coupling, Joint, Mechanism, analyze, analyze_batch, cgk_count, load_urdf
-from storm_core._fast import fast_batch
-from storm_core._single import plan_of
+from storm_core.analysis._fast import fast_batch
+from storm_core.analysis._single import plan_of
 
 pytestmark = pytest.mark.numerics
 
@@ -215,7 +215,7 @@ ROUNDED_SDF = "".join([
 
 
 def test_written_precision_rule() -> None:
-    from storm_core._rank import written_precision
+    from storm_core.screws._rank import written_precision
 
     assert written_precision(["1.5708"]) == pytest.approx(5e-5)
     assert written_precision(["3.14159", "0", "1", "0.5", "-0.25"]) == pytest.approx(5e-6)
@@ -233,8 +233,8 @@ def test_rounded_urdf_and_sdf_give_the_same_dof(tmp_path: Path) -> None:
     from dataclasses import replace
 
     from storm_core import load_sdf
-    from storm_core._linkgraph import build_mechanism
-    from storm_core._sdf import sdf_graph
+    from storm_core.io._linkgraph import build_mechanism
+    from storm_core.io._sdf import sdf_graph
 
     (tmp_path / "r.urdf").write_text(ROUNDED_URDF)
     (tmp_path / "r.sdf").write_text(ROUNDED_SDF)

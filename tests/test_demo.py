@@ -1,4 +1,5 @@
-"""The demo job (storm_sim._demo): one quick run into a temporary folder, its page and the files it links."""
+"""The demo job (storm_sim.app._demo): one quick run into a temporary folder, its page and the files it
+links."""
 
 from __future__ import annotations
 
@@ -13,11 +14,11 @@ import pytest
 
 from storm_core import LIBRARY, library_names
 from storm_sim import build_sim
-from storm_sim._demo import HEADLINE, QUICK, DemoResult, DemoSettings, run_demo
-from storm_sim._legend import draw_legend, legend_entries
-from storm_sim._plots import Plot, Series, is_identically_zero, write_plot
-from storm_sim._scenes import MechanismScene
-from storm_sim._video import _ensure_ffmpeg
+from storm_sim.app._demo import HEADLINE, QUICK, DemoResult, DemoSettings, run_demo
+from storm_sim.render._legend import draw_legend, legend_entries
+from storm_sim.render._plots import Plot, Series, is_identically_zero, write_plot
+from storm_sim.render._scenes import MechanismScene
+from storm_sim.render._video import _ensure_ffmpeg
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.render]
 
@@ -140,7 +141,7 @@ def test_report_tables_carry_the_analysis(demo: tuple[DemoResult, Links]) -> Non
     assert ("CGK count</th><td>spatial -2 (disagrees with the mobility 1); planar (λ = 3) 1 (agrees)"
             in text)
     assert text.count('literature values</th><td><span class="ok">yes</span></td></tr>') >= len(HEADLINE)
-    assert four.validation_rows and four.validation_source == "storm_sim._validation"
+    assert four.validation_rows and four.validation_source == "storm_sim.validation._validation"
 
 
 def test_deployable_four_bar_says_how_it_moves(demo: tuple[DemoResult, Links]) -> None:

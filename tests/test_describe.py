@@ -1,4 +1,4 @@
-"""Readable bases of screw systems (storm_core._describe): hand-checked cases and regressions."""
+"""Readable bases of screw systems (storm_core.screws._describe): hand-checked cases and regressions."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from storm_core import ScrewSystem
-from storm_core._describe import ScrewDescription, _num, describe_system
+from storm_core.screws._describe import ScrewDescription, _num, describe_system
 
 pytestmark = pytest.mark.numerics
 

@@ -157,7 +157,7 @@ def test_json_of_3rps_has_one_constraint_force_per_leg() -> None:
     # 3-RPS (Hunt 1983): each R-P-S leg has 5 freedoms and one constraint, the force through the S centre
     # parallel to the R axis (it meets the S centre, so it is reciprocal to the three S rotations; it is
     # parallel to the R axis and normal to the P direction). Derived here from the model's own joints.
-    from storm_core._library import load_mechanism
+    from storm_core.library._library import load_mechanism
 
     mech = load_mechanism("3-rps")
     doc = analysis_dict(analyze(mech))
@@ -182,7 +182,7 @@ def test_write_csv_and_json_files(tmp_path: Path) -> None:
 
 
 def test_hybrid_exports_end_effector_twists() -> None:
-    from storm_core._library import load_mechanism
+    from storm_core.library._library import load_mechanism
 
     a = analyze(load_mechanism("exechon"))
     names = [s.name for s in exported_systems(a)]

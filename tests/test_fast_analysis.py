@@ -1,6 +1,6 @@
-"""The fast batch path (storm_core._fast, default of analyze_batch) against the reference path.
+"""The fast batch path (storm_core.analysis._fast, default of analyze_batch) against the reference path.
 
-The reference is storm_core._analysis._run with method "cofactor" (every system computed, world rows
+The reference is storm_core.analysis._analysis._run with method "cofactor" (every system computed, world rows
 restored and re-normalized, one kernel call per system) and, for the orders, method "svd". The fast path
 must take the same decisions (orders, rotations, idle freedoms, locked and end-effector orders) on random
 closed configurations, at exact singularities (3-UPU with equal radii: DOF 5) and next to them (a radius
@@ -17,9 +17,9 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from storm_core import Mechanism, analyze_batch, load_mechanism
-from storm_core._analysis import _run
-from storm_core._fast import fast_batch
-from storm_core._kernels import (
+from storm_core.analysis._analysis import _run
+from storm_core.analysis._fast import fast_batch
+from storm_core.screws._kernels import (
     CofactorState,
     _null_from_minors,
     cofactor_advance,
@@ -121,7 +121,7 @@ def test_batch_falls_back_for_sub_loops() -> None:
 
 
 def test_batch_blocks_give_the_same_results(monkeypatch: pytest.MonkeyPatch) -> None:
-    import storm_core._analysis as analysis
+    import storm_core.analysis._analysis as analysis
 
     m = models.exechon()
     qs = _configurations(m, 30, 0.05, 4)

@@ -19,7 +19,7 @@ from cli_helpers import assert_one_line_error, storm
 
 from storm_core import analyze
 from storm_sim import load
-from storm_sim.cli import main
+from storm_sim.app.cli import main
 
 
 def _package(name: str) -> Path:

@@ -1,5 +1,5 @@
-"""Renders of robot files nobody here wrote (storm_sim._foreign, `storm render FILE`): their own geoms and
-meshes, the camera framed to the robot, the screw systems on it."""
+"""Renders of robot files nobody here wrote (storm_sim.render._foreign, `storm render FILE`): their own geoms
+and meshes, the camera framed to the robot, the screw systems on it."""
 
 from __future__ import annotations
 
@@ -12,9 +12,10 @@ import pytest
 import trimesh
 
 from storm_core import load_urdf
-from storm_sim import build_sim, cli
-from storm_sim._foreign import compile_urdf, render_robot_file
-from storm_sim._scenes import render_mechanism
+from storm_sim import build_sim
+from storm_sim.app import cli
+from storm_sim.render._foreign import compile_urdf, render_robot_file
+from storm_sim.render._scenes import render_mechanism
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.render]
 

@@ -1,5 +1,5 @@
-"""Framing (storm_sim._framing): cameras fitted to what a picture must show, axes clipped to the view;
-and the scenes that use them (storm_sim._scenes: fitted stills, clipped glyphs, the ground link)."""
+"""Framing (storm_sim.render._framing): cameras fitted to what a picture must show, axes clipped to the view;
+and the scenes that use them (storm_sim.render._scenes: fitted stills, clipped glyphs, the ground link)."""
 
 from __future__ import annotations
 
@@ -11,8 +11,14 @@ import pytest
 
 from storm_core import Screw, load_mechanism
 from storm_sim import OverlayRenderer, ScrewOverlay, build_sim
-from storm_sim._framing import camera_axes, clip_axis, fit_camera, geom_points
-from storm_sim._scenes import GROUND_RGBA, MechanismScene, SceneOptions, _screw_overlays, render_mechanism
+from storm_sim.render._framing import camera_axes, clip_axis, fit_camera, geom_points
+from storm_sim.render._scenes import (
+    GROUND_RGBA,
+    MechanismScene,
+    SceneOptions,
+    _screw_overlays,
+    render_mechanism,
+)
 
 pytestmark = [pytest.mark.mujoco]
 
@@ -110,7 +116,8 @@ def test_import_storm_sim_does_not_load_matplotlib() -> None:
     import subprocess
     import sys
 
-    code = ("import sys, storm_sim, storm_sim._legend, storm_sim._plots, storm_sim._framing\n"
+    code = ("import sys, storm_sim, storm_sim.render._legend, storm_sim.render._plots\n"
+            "import storm_sim.render._framing\n"
             "assert 'matplotlib' not in sys.modules, 'matplotlib imported'\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           env={**__import__("os").environ, "MUJOCO_GL": "egl"})
@@ -121,9 +128,9 @@ def test_import_storm_sim_does_not_load_matplotlib() -> None:
 def test_four_bar_video_labels_the_centrode(tmp_path) -> None:  # type: ignore[no-untyped-def]
     import mediapy
 
-    from storm_sim._legend import draw_legend, legend_entries
-    from storm_sim._scenes import replay_video
-    from storm_sim._video import _ensure_ffmpeg
+    from storm_sim.render._legend import draw_legend, legend_entries
+    from storm_sim.render._scenes import replay_video
+    from storm_sim.render._video import _ensure_ffmpeg
 
     mech = load_mechanism("four-bar")
     sim = build_sim(mech)

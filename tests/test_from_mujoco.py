@@ -1,4 +1,4 @@
-"""Mechanisms read back from MuJoCo models (storm_sim._from_mujoco): hand-written MJCF and URDF files,
+"""Mechanisms read back from MuJoCo models (storm_sim.model._from_mujoco): hand-written MJCF and URDF files,
 and every library model through the MJCF builder, analysed against literature values."""
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from storm_core import LIBRARY, Joint, SubLoop, analyze, library_names, load_mechanism
-from storm_sim._from_mujoco import mechanism_from_file, mechanism_from_mujoco, model_name
-from storm_sim._mjcf import build_sim
+from storm_sim.model._from_mujoco import mechanism_from_file, mechanism_from_mujoco, model_name
+from storm_sim.model._mjcf import build_sim
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.numerics]
 

@@ -286,7 +286,7 @@ def test_exact_reciprocal_symbolic_revolutes() -> None:
 
 def test_exact_reciprocal_reports_what_it_divided_by() -> None:
     # At a = 0 the two revolutes coincide and the order drops to 1, so the generic answer (order 2)
-    # holds only for a ≠ 0: `divided_by` must name a (documented in storm_core/_exact.py).
+    # holds only for a ≠ 0: `divided_by` must name a (documented in storm_core/screws/_exact.py).
     a = sympy.Symbol("a")
     rows = sympy.Matrix([[0, 0, 1, 0, -a, 0], [0, 0, 1, 0, 0, 0]])
     assert sc.exact_reciprocal(rows.subs(a, 0)).order == 1

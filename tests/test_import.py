@@ -308,7 +308,7 @@ def test_urdf_closure_must_end_on_the_platform(tmp_path: Path) -> None:
 def test_missing_and_unreadable_mesh(tmp_path: Path) -> None:
     """A mesh that cannot be used is a warning (the analysis does not need it) and the visual's problem;
     an error with require_meshes=True."""
-    from storm_core._visuals import MeshWarning
+    from storm_core.io._visuals import MeshWarning
 
     shutil.copy(DATA / "chain_3link_mesh.urdf", tmp_path / "c.urdf")
     missing = r"<link> #3 'l2': <visual> #1: mesh file '.*box\.stl' not found or not readable"

@@ -1,4 +1,4 @@
-"""The compiled kernel's own SVD (one-sided Jacobi, storm_core/_kernel.c) against numpy's LAPACK SVD.
+"""The compiled kernel's own SVD (one-sided Jacobi, storm_core/analysis/_kernel.c) against numpy's LAPACK SVD.
 
 The kernel decides every rank of the single-configuration analysis from these singular values and takes
 every null space from these vectors, so they are checked as an SVD: singular values equal to LAPACK's to
@@ -15,9 +15,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from storm_core._single import kernel_available, kernel_svd
+from storm_core.analysis._single import kernel_available, kernel_svd
 
-pytestmark = [pytest.mark.skipif(not kernel_available(), reason="storm_core._kernel not built"),
+pytestmark = [pytest.mark.skipif(not kernel_available(), reason="storm_core.analysis._kernel not built"),
               pytest.mark.numerics]
 
 _ENTRIES = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
@@ -94,7 +94,7 @@ def test_non_finite_entries_raise() -> None:
 def test_tables_out_of_range_are_refused_not_read() -> None:
     # the kernel checks the plan's indices before it reads through them (no read outside the buffers)
     from storm_core import load_mechanism
-    from storm_core._single import _kernel, plan_of
+    from storm_core.analysis._single import _kernel, plan_of
 
     m = load_mechanism("3-rps")
     plan = plan_of(m)

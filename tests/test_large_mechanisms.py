@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 import storm_core as sc
-from storm_core import _kinematics
-from storm_core._single import kernel_available
+from storm_core.analysis._single import kernel_available
+from storm_core.mechanism import _kinematics
 
 Z = np.array([0.0, 0.0, 1.0])
 

@@ -14,7 +14,7 @@ import pytest
 import storm_core
 import storm_sim
 from storm_core import analyze
-from storm_sim.cli import main
+from storm_sim.app.cli import main
 
 INERTIAL = ('<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/>'
             "</inertial>")
@@ -188,7 +188,7 @@ def test_pose_is_an_argument_of_the_analysis(files: dict[str, Path]) -> None:
 def test_pose_check_finds_the_librarys_constraint_singularities(name: str, case: str) -> None:
     """The library's constraint-singular geometries (literature values: the four-bar flat at crank angle
     π, the 3-UPU with equal radii): DOF here as recorded, generic DOF the entry's own."""
-    from storm_core._singular import pose_check
+    from storm_core.analysis._singular import pose_check
 
     entry = storm_core.LIBRARY[name]
     c = entry.singular_case(case)

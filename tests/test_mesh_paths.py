@@ -14,7 +14,7 @@ import pytest
 from cli_helpers import storm_batch
 
 from storm_core import load_sdf, load_urdf
-from storm_core._visuals import MeshWarning
+from storm_core.io._visuals import MeshWarning
 
 URDF = ('<robot name="r"><link name="a"/><link name="b"><visual><geometry>'
         '<mesh filename="{mesh}"{scale}/></geometry></visual></link>'

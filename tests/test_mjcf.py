@@ -1,4 +1,4 @@
-"""MuJoCo models built from storm_core mechanisms (storm_sim._mjcf): joint mapping, screw readouts
+"""MuJoCo models built from storm_core mechanisms (storm_sim.model._mjcf): joint mapping, screw readouts
 against the mechanism's product of exponentials, loop closure under random actuation, cables, and
 the menagerie folders in assets/."""
 
@@ -14,7 +14,7 @@ import pytest
 from text_compare import assert_same_text
 
 from storm_core import LIBRARY, Cable, Joint, Mechanism, SubLoop, library_names, load_mechanism
-from storm_sim._mjcf import (
+from storm_sim.model._mjcf import (
     SimMechanism,
     build_sim,
     closure_gaps,
@@ -400,7 +400,7 @@ def test_menagerie_folder_is_complete_up_to_date_and_compiles(name: str) -> None
     assert sorted(files) == sorted([f"{name}.xml", "scene.xml", "README.md"])
     for fname, text in files.items():
         path = folder / fname
-        assert path.is_file(), f"{path} missing: run PYTHONPATH=. python -m storm_sim._mjcf"
+        assert path.is_file(), f"{path} missing: run PYTHONPATH=. python -m storm_sim.model._mjcf"
         assert_same_text(text, path.read_text(encoding="utf-8"),
                          f"{path} is stale (regenerate: see its README)")
     scene = (folder / "scene.xml").read_text(encoding="utf-8")

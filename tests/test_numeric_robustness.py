@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import storm_core as sc
-from storm_core._analysis import _named_failures, rotation_count
-from storm_core._rank import ANALYSIS_RTOL_RANGE
+from storm_core.analysis._analysis import _named_failures, rotation_count
+from storm_core.screws._rank import ANALYSIS_RTOL_RANGE
 
 Z = [0.0, 0.0, 1.0]
 FOUR_BAR_XML = sc.mechanism_to_xml(sc.LIBRARY.build("four-bar"))
@@ -180,8 +180,8 @@ def test_a_near_singular_leg_is_reported_with_the_tolerance() -> None:
 def test_a_negative_seed_is_refused_naming_the_seed() -> None:
     import mujoco
 
-    from storm_sim._mjcf import random_controls
-    from storm_sim._motion import Excitation
+    from storm_sim.model._mjcf import random_controls
+    from storm_sim.validation._motion import Excitation
 
     model = mujoco.MjModel.from_xml_string("<mujoco/>")
     with pytest.raises(ValueError, match="^seed: must be a non-negative integer"):

@@ -1,4 +1,5 @@
-"""Off-screen rendering of screw overlays (storm_sim._render, storm_sim._video) with real MuJoCo.
+"""Off-screen rendering of screw overlays (storm_sim.render._render, storm_sim.render._video)
+with real MuJoCo.
 
 The scene is seen from a fixed camera at (0, -3, 0) looking along +y (x right, z up, fovy 45°).
 Each check projects a known 3D point of an overlay to its pixel with the pinhole model derived
@@ -35,7 +36,7 @@ from storm_sim import (
     render_video,
     write_png,
 )
-from storm_sim._gl import active_backend
+from storm_sim.render._gl import active_backend
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.render]
 
@@ -410,7 +411,7 @@ def run_child(code: str, env: dict[str, str]) -> str:
 
 CHILD = """
     import mujoco, storm_sim
-    from storm_sim._gl import active_backend
+    from storm_sim.render._gl import active_backend
     from storm_sim import render_still, RenderBackendError
     m = mujoco.MjModel.from_xml_string("<mujoco/>")
     try:
@@ -431,7 +432,7 @@ def child_env(**extra: str) -> dict[str, str]:
 def test_broken_egl_falls_back_or_names_what_to_install() -> None:
     # No EGL vendor library: EGL cannot make a context. storm_sim is imported first, so it probes
     # EGL, then OSMesa; either OSMesa renders, or the error names the packages for both.
-    code = CHILD.replace("import mujoco, storm_sim", "import storm_sim._render\n    import mujoco")
+    code = CHILD.replace("import mujoco, storm_sim", "import storm_sim.render._render\n    import mujoco")
     out = run_child(code, child_env(__EGL_VENDOR_LIBRARY_FILENAMES="/nonexistent/none.json"))
     if out.startswith("OK"):
         assert out.startswith("OK osmesa")
@@ -449,7 +450,7 @@ def test_error_type_is_exported() -> None:
     assert issubclass(RenderBackendError, RuntimeError)
 
 
-# ---- the bulk geom writer (storm_sim._overlay_geoms) ----------------------------------------------
+# ---- the bulk geom writer (storm_sim.render._overlay_geoms) ----------------------------------------------
 GEOM_FIELDS = ("type", "dataid", "objtype", "objid", "category", "matid", "texid", "texuniform", "texcoord",
                "segid", "size", "pos", "mat", "rgba", "emission", "specular", "shininess", "reflectance",
                "label", "castshadow", "transparent")
@@ -459,9 +460,9 @@ def test_bulk_write_leaves_the_geoms_as_mjv_init_geom_does(model: mujoco.MjModel
     # The same shapes (lines, one-/two-sided and translucent triangles) written geom by geom through
     # mujoco.mjv_initGeom and in bulk into the geom buffer: every field of the written geoms, read
     # back through the bindings, must be equal; the geoms before and after must be untouched.
-    from storm_sim._overlay import build_primitives
-    from storm_sim._overlay_geoms import geom_writer
-    from storm_sim._render import write_primitives
+    from storm_sim.render._overlay import build_primitives
+    from storm_sim.render._overlay_geoms import geom_writer
+    from storm_sim.render._render import write_primitives
 
     assert geom_writer() is not None  # this MuJoCo build's layout is understood
     items = SCENE + [PlaneOverlay([0, 0, 0], [0, 1, 1.0], rgba=(0.2, 0.4, 0.6, 0.5)),

@@ -1,5 +1,6 @@
 """Where a mechanism sits must not change any answer (issue 10): the analysis runs about a reference point
-near the mechanism (storm_core._kinematics.reference_point), and reports screws in world coordinates.
+near the mechanism (storm_core.mechanism._kinematics.reference_point), and reports screws in world
+coordinates.
 
 Every library model, translated 1 km and 3 km along a generic direction and turned by a random rotation,
 keeps its literature values (DOF, motion type, mobility, CGK, redundant constraints, end effector,
@@ -16,8 +17,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import storm_core as sc
-from storm_core._kinematics import reference_point
-from storm_core._rank import MIN_EXTENT, unit_screws
+from storm_core.mechanism._kinematics import reference_point
+from storm_core.screws._rank import MIN_EXTENT, unit_screws
 
 ROTATION = Rotation.random(random_state=20261218).as_matrix()
 DIRECTION = np.array([0.6, -0.48, 0.64])  # unit, generic

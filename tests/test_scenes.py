@@ -1,4 +1,4 @@
-"""Mechanism scenes (storm_sim._scenes): overlays drawn from the analysis at the simulated state.
+"""Mechanism scenes (storm_sim.render._scenes): overlays drawn from the analysis at the simulated state.
 
 Pixel checks render library models from a free camera (azimuth AZ, elevation EL, distance D, looking at
 LOOKAT) and project known 3D points with the pinhole model derived here (not from the overlay code): as in
@@ -22,7 +22,7 @@ import pytest
 
 from storm_core import load_mechanism
 from storm_sim import OverlayStyle, build_sim, frame_camera
-from storm_sim._scenes import (
+from storm_sim.render._scenes import (
     AXIS_PLANE_RGBA,
     MechanismScene,
     SceneOptions,
@@ -34,7 +34,7 @@ from storm_sim._scenes import (
     simulate_video,
     tension_rgba,
 )
-from storm_sim._video import _ensure_ffmpeg
+from storm_sim.render._video import _ensure_ffmpeg
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.render]
 

@@ -1,6 +1,6 @@
-"""The lean single-configuration path of ``analyze`` (storm_core._single) against the reference path.
+"""The lean single-configuration path of ``analyze`` (storm_core.analysis._single) against the reference path.
 
-The reference is the batched ``_run`` of storm_core._analysis on the one configuration, with method
+The reference is the batched ``_run`` of storm_core.analysis._analysis on the one configuration, with method
 "svd" (``_analysis_of_run``: the same normalization and kernel, so the same decisions and, to rounding,
 the same margins) and with method "cofactor" (Algorithm 1: the same orders and systems, margins of its
 own kind). Every library model is checked at its reference configuration and at random closed
@@ -27,13 +27,13 @@ from storm_core import (
     Joint,
     Mechanism,
     ScrewSystem,
-    _single,
     analyze,
     library_names,
     load_mechanism,
 )
-from storm_core._analysis import _analysis_of_run, _SingleParts
-from storm_core._single import Single, kernel_available, plan_of, single_compiled, single_numpy
+from storm_core.analysis import _single
+from storm_core.analysis._analysis import _analysis_of_run, _SingleParts
+from storm_core.analysis._single import Single, kernel_available, plan_of, single_compiled, single_numpy
 
 pytestmark = pytest.mark.numerics
 
@@ -135,14 +135,15 @@ def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> 
     if request.param == "numpy":
         monkeypatch.setattr(_single, "_KERNEL", None)
     elif not kernel_available():  # test_the_compiled_kernel_is_installed fails
-        pytest.skip("storm_core._kernel is not installed")
+        pytest.skip("storm_core.analysis._kernel is not installed")
     return str(request.param)
 
 
 def test_the_compiled_kernel_is_installed() -> None:
     # setup.py builds it with the install when a C compiler and Python's headers are there (scripts/run.sh
     # installs them on Debian); without it analyze is correct but about four times slower (bench/)
-    assert kernel_available(), "storm_core._kernel missing: install gcc and python3-dev, then reinstall"
+    assert kernel_available(), (
+        "storm_core.analysis._kernel missing: install gcc and python3-dev, then reinstall")
     assert _single._KERNEL is not None and _single._KERNEL.__file__.endswith(".so")
 
 
@@ -188,7 +189,7 @@ PLACED = (Rotation.random(random_state=7).as_matrix(), np.array([1800.0, -1440.0
 
 @pytest.mark.parametrize("name", library_names())
 def test_lean_path_equals_the_reference_on_models_3_km_away(name: str, backend: str) -> None:
-    # every path computes about the program's origin near the mechanism (storm_core._kinematics
+    # every path computes about the program's origin near the mechanism (storm_core.mechanism._kinematics
     # .reference_point): far from the world origin they still agree, in world coordinates
     m = models.moved(load_mechanism(name), *PLACED)
     assert np.linalg.norm(m.program.origin) > 2000.0
@@ -288,7 +289,8 @@ def _assert_same_arrays(c: Single, n: Single) -> None:
 LEAN_MODELS = [n for n in library_names() if not any(p.subloops for p in load_mechanism(n).leg_plans)]
 
 
-_NEEDS_KERNEL = pytest.mark.skipif(not kernel_available(), reason="storm_core._kernel is not installed")
+_NEEDS_KERNEL = pytest.mark.skipif(not kernel_available(),
+                                   reason="storm_core.analysis._kernel is not installed")
 
 
 @_NEEDS_KERNEL
@@ -352,7 +354,7 @@ def test_sub_loops_by_the_kernel(name: str) -> None:
     # the Delta's parallelograms, the deployable four-bar's crank units: each sub-loop's twist system is
     # the intersection of its branches' (a 1-system of translations for a parallelogram: hand value)
     if not kernel_available():
-        pytest.skip("storm_core._kernel is not installed")
+        pytest.skip("storm_core.analysis._kernel is not installed")
     m = load_mechanism(name)
     plan = plan_of(m)
     assert plan is not None and plan.subloops

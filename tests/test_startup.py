@@ -24,7 +24,7 @@ HEAVY = ("sympy", "scipy", "mujoco", "dm_control", "matplotlib", "trimesh", "you
 #: last line (stdout carries the command's own output).
 _WRAPPER = """
 import json, sys
-from storm_sim.cli import main
+from storm_sim.app.cli import main
 try:
     code = main(sys.argv[1:])
 except SystemExit as stop:  # --help

@@ -184,7 +184,7 @@ def test_str_names_order_and_role() -> None:
     s = sc.ScrewSystem.from_screws([sc.Screw.revolute([0, 0, 0], Z), sc.Screw.prismatic(X)])
     assert str(s).startswith("2-system of twists")
     assert str(s.reciprocal()).startswith("4-system of wrenches")  # not "wrenchs"
-    from storm_core._examples import worked_examples_report
+    from storm_core.library._examples import worked_examples_report
 
     report = worked_examples_report()
     assert "wrenches" in report and "wrenchs" not in report and "twistes" not in report
@@ -287,7 +287,7 @@ def test_reciprocal_of_a_single_line_with_noise_in_its_moment() -> None:
 @pytest.mark.parametrize("tilt", [1e-3, 1e-5, 1e-7, 1e-9, 1e-12])
 def test_reciprocal_of_reciprocal_of_a_slightly_tilted_revolute(tilt: float) -> None:
     # An SVD basis of the reciprocal may mix a couple with a force by a coefficient ~tilt (a wrench of
-    # pitch ~1/tilt, which would dominate the next length scale); storm_core._rank.canonical_null turns
+    # pitch ~1/tilt, which would dominate the next length scale); storm_core.screws._rank.canonical_null turns
     # the basis so that the couples stay couples, and reciprocal-of-reciprocal gives the revolute back.
     s = sc.ScrewSystem.from_screws([sc.Screw.revolute([0, 1, 0], [1, 0, tilt])])
     rec = s.reciprocal()

@@ -200,7 +200,7 @@ def test_visuals_description_and_source_round_trip(tmp_path: Path) -> None:
     assert_same_mechanism(doc.mechanism, mech)
     assert (doc.description, doc.source) == ("a <2R> arm & cables", "Fig. 9c")
     (v,) = doc.visuals["link1"]
-    # the mesh resolved against the file's folder (storm_core._visuals.MeshSearch), inside it: no problem
+    # the mesh resolved against the file's folder (storm_core.io._visuals.MeshSearch), inside it: no problem
     assert Path(v.mesh) == (tmp_path / "meshes" / "upper.stl").resolve() and v.problem == ""
     assert v.source_link == "upper"
     assert np.array_equal(v.scale, [0.5, 0.5, 2.0]) and np.array_equal(v.pose, pose)
@@ -327,7 +327,7 @@ def test_entities_are_not_expanded(tmp_path: Path) -> None:
 # ---- the registered models as files ---------------------------------------------------------------
 
 def _library_names() -> list[str]:
-    from storm_core._library import library_names
+    from storm_core.library._library import library_names
 
     return list(library_names())
 
@@ -341,10 +341,10 @@ def _asset(name: str) -> Path:
 
 @pytest.mark.parametrize("name", _library_names())
 def test_library_file_loads_to_the_builders_analysis(name: str) -> None:
-    from storm_core._library import load_mechanism
+    from storm_core.library._library import load_mechanism
 
     path = _asset(name)
-    assert path.is_file(), f"{path} missing: run `python -m storm_core._write_library`"
+    assert path.is_file(), f"{path} missing: run `python -m storm_core.library._write_library`"
     from_file = load_mechanism_xml(path)
     built = load_mechanism(name)
     assert_same_mechanism(from_file, built, exact=False)
@@ -363,4 +363,4 @@ def test_library_files_are_up_to_date(tmp_path: Path) -> None:
     for p in written:
         # numbers within text_compare.RTOL: the last digit of a float differs across CPUs and BLAS kernels
         assert_same_text(p.read_text(encoding="utf-8"), (folder / p.name).read_text(encoding="utf-8"),
-                         f"{p.name} is out of date (run `python -m storm_core._write_library`)")
+                         f"{p.name} is out of date (run `python -m storm_core.library._write_library`)")

@@ -1,0 +1,612 @@
+/* storm_core.analysis._kernel: the lean single-configuration analysis of storm_core.analysis._single in one C call.
+ *
+ * The same computation as storm_core.analysis._single.single_numpy (read that first: this file follows it
+ * step by step, with the same formulas; the tree products run parent first instead of by pointer
+ * doubling), for one configuration, and goes further: sub-loops too.
+ *   kinematics   exp(xi^ theta) = [theta, cos, sin, 1] Q per step (Modern Robotics eq. 3.88), the
+ *                products along the tree G_k = G_parent(k) E_k, the screws xi_k = Ad(G_parent(k)) xi_k
+ *                and the largest closure residual entry (Program.lean, Program._closure_error);
+ *   sub-loops    each branch's reciprocal, then the reciprocal of their span: the intersection of
+ *                the branch twist systems (storm_core.analysis._analysis._run; the Delta's parallelograms);
+ *   legs         the reciprocal of the joint screws and sub-loop twists: normalized (storm_core.screws._rank:
+ *                centre, length scale, unit rows with the halves swapped, by the general rule of
+ *                _single._platform_hat: length_scale itself, so nothing is handed back), the SVD
+ *                (one-sided Jacobi, below), the rank decision, the null space turned by canonical_null's
+ *                rule, mapped back to unit screws (_restored);
+ *   platform     the same on the stacked leg constraints, and once more with the three couples added
+ *                (the rotation count).
+ * The SVD is this file's own (one-sided Jacobi: a LAPACK call costs ~6 us on these 6-column matrices,
+ * eight of them most of the analysis); tests/test_kernel.py checks it against numpy's, and
+ * tests/test_single_analysis.py the whole against single_numpy and the reference path.
+ *
+ * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors.
+ * No numpy headers: arrays arrive through the buffer protocol (C-contiguous float64 / int64).
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <string.h>
+
+#define MAXR 96     /* most rows of a matrix given to the SVD (legs: padded leg length; platform: C + 3) */
+#define MAXK 512    /* most joint steps */
+#define MAXL 32     /* most legs */
+#define MAXP 64     /* most closures */
+#define MAXS 64     /* most sub-loops, most sub-loop branches */
+#define EPS 2.220446049250313e-16
+
+enum { OK = 0, NOT_CONVERGED = 2, TOO_LARGE = 3 };
+
+typedef struct {
+    double hat_zero, length_noise, absolute_length_noise;
+} Rules;
+
+/* ---------------------------------------------------------------------------------------------- SVD */
+
+#define MAX_SWEEPS 60
+
+/* Singular values s (n of them, descending) and right singular vectors (the rows of vh, n x n row-major:
+ * numpy's vh) of the row-major m x n matrix a (n <= 6, m <= MAXR), by one-sided Jacobi (Hestenes):
+ * plane rotations V of the columns of a until every pair is orthogonal to rounding (|a_p . a_q| <=
+ * m eps |a_p| |a_q|, the rounding of the dot product; columns below 1e-30 |A| count as zero); then
+ * A V = U S with S the column norms. When m < n the last n - m values are zero to rounding (only the
+ * first min(m, n) are a matrix's singular values, as LAPACK returns them). Jacobi
+ * computes the small singular values to high relative accuracy (Demmel & Veselic 1992). Returns OK or
+ * NOT_CONVERGED (no convergence in MAX_SWEEPS sweeps, or a non-finite entry). */
+static int svd(int m, int n, const double *a, double *s, double *vh) {
+    double col[6 * MAXR], v[36], norm2[6];
+    int perm[6];
+    double amax = 0.0; /* scaled to entries below 1 (squares neither overflow nor underflow early) */
+    for (int i = 0; i < m * n; i++) {
+        if (!isfinite(a[i])) return NOT_CONVERGED;
+        if (fabs(a[i]) > amax) amax = fabs(a[i]);
+    }
+    int exponent = 0; /* amax = f 2^exponent, f in [0.5, 1): scaling by 2^-exponent is exact */
+    frexp(amax, &exponent);
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < n; j++) col[j * m + i] = ldexp(a[i * n + j], -exponent);
+    for (int i = 0; i < n * n; i++) v[i] = (i % (n + 1) == 0) ? 1.0 : 0.0; /* v[j * n + i]: V[i][j] */
+    /* columns below 1e-30 |A| count as zero: rotations shrink the null columns on and on, into
+     * underflow, where the orthogonality test means nothing */
+    double frob2 = 0.0;
+    for (int i = 0; i < m * n; i++) frob2 += col[i] * col[i];
+    double floor2 = frob2 * 1e-60;
+    int converged = 0;
+    double orthogonal = EPS * (double)m;
+    for (int sweep = 0; sweep < MAX_SWEEPS && !converged; sweep++) {
+        converged = 1;
+        for (int p = 0; p < n - 1; p++)
+            for (int q = p + 1; q < n; q++) {
+                double *x = col + p * m, *y = col + q * m, alpha = 0.0, beta = 0.0, gamma = 0.0;
+                for (int i = 0; i < m; i++) {
+                    alpha += x[i] * x[i];
+                    beta += y[i] * y[i];
+                    gamma += x[i] * y[i];
+                }
+                if (alpha <= floor2 || beta <= floor2 || !(fabs(gamma) > orthogonal * sqrt(alpha) * sqrt(beta)))
+                    continue;
+                converged = 0;
+                double zeta = (beta - alpha) / (2.0 * gamma);
+                double t = (zeta >= 0.0 ? 1.0 : -1.0) / (fabs(zeta) + hypot(1.0, zeta));
+                double c = 1.0 / sqrt(1.0 + t * t), sn = c * t;
+                for (int i = 0; i < m; i++) {
+                    double xi = x[i], yi = y[i];
+                    x[i] = c * xi - sn * yi;
+                    y[i] = sn * xi + c * yi;
+                }
+                double *vp = v + p * n, *vq = v + q * n;
+                for (int i = 0; i < n; i++) {
+                    double xi = vp[i], yi = vq[i];
+                    vp[i] = c * xi - sn * yi;
+                    vq[i] = sn * xi + c * yi;
+                }
+            }
+    }
+    if (!converged) return NOT_CONVERGED;
+    for (int j = 0; j < n; j++) {
+        double acc = 0.0;
+        for (int i = 0; i < m; i++) acc += col[j * m + i] * col[j * m + i];
+        norm2[j] = acc;
+        perm[j] = j;
+    }
+    for (int j = 1; j < n; j++) { /* insertion sort, descending (stable) */
+        int k = perm[j], i = j - 1;
+        while (i >= 0 && norm2[perm[i]] < norm2[k]) {
+            perm[i + 1] = perm[i];
+            i--;
+        }
+        perm[i + 1] = k;
+    }
+    for (int j = 0; j < n; j++) {
+        s[j] = ldexp(sqrt(norm2[perm[j]]), exponent);
+        memcpy(vh + j * n, v + perm[j] * n, sizeof(double) * (size_t)n);
+    }
+    return OK;
+}
+
+/* Order, smallest kept and largest dropped relative singular value of sv[0..count) (descending), as
+ * _svd_small decides them (_single._decide). */
+static int decide(const double *sv, int count, double tol, int *order, double *kept, double *dropped) {
+    double smax = count ? sv[0] : 0.0;
+    if (!(smax > 0.0)) {
+        if (smax != smax) return NOT_CONVERGED;
+        *order = 0;
+        *kept = INFINITY;
+        *dropped = 0.0;
+        return OK;
+    }
+    int o = 0;
+    while (o < count && sv[o] / smax > tol) o++;
+    *order = o;
+    *kept = sv[o - 1] / smax;
+    *dropped = o < count ? sv[o] / smax : 0.0;
+    return OK;
+}
+
+/* canonical_null's turn of a null-space basis null (c x 6, row-major) in place: by U^T, U the left
+ * singular vectors of its first halves, when c >= 2 (_single._turned). */
+static int turn(int c, double *null) {
+    if (c < 2) return OK;
+    double first_t[3 * 6], sv[6], w[36], out[36];
+    for (int i = 0; i < c; i++) /* the first halves, transposed (3 x c): its right singular vectors are U */
+        for (int j = 0; j < 3; j++) first_t[j * c + i] = null[i * 6 + j];
+    int st = svd(3, c, first_t, sv, w);
+    if (st != OK) return st;
+    for (int i = 0; i < c; i++) /* row i of U^T null: U's column i is w's row i */
+        for (int j = 0; j < 6; j++) {
+            double acc = 0.0;
+            for (int r = 0; r < c; r++) acc += w[i * c + r] * null[r * 6 + j];
+            out[i * 6 + j] = acc;
+        }
+    memcpy(null, out, sizeof(double) * (size_t)(c * 6));
+    return OK;
+}
+
+/* Normalized null vectors (rows y = [f; m^]) mapped back to world unit screws (_single._restored):
+ * [f; L m^ + c x f], entries below HAT_ZERO cleared first, entries at the rounding of the map or below
+ * 4 eps of the largest cleared after, then unit direction (or unit moment). Writes rows to out. */
+static void restore(int rows, const double *null, const double *c, double length, const Rules *rules,
+                    double *out) {
+    double cx = c[0], cy = c[1], cz = c[2];
+    double csize = sqrt(cx * cx + cy * cy + cz * cz);
+    for (int i = 0; i < rows; i++) {
+        double y[6], row[6], mag[6];
+        for (int j = 0; j < 6; j++) {
+            double v = null[i * 6 + j];
+            y[j] = (v >= rules->hat_zero || v <= -rules->hat_zero) ? v : 0.0;
+        }
+        double a = y[0], b = y[1], d = y[2], e = y[3], f = y[4], g = y[5];
+        row[0] = a;
+        row[1] = b;
+        row[2] = d;
+        row[3] = e * length + (cy * d - cz * b);
+        row[4] = f * length + (cz * a - cx * d);
+        row[5] = g * length + (cx * b - cy * a);
+        double big = 0.0;
+        for (int j = 0; j < 6; j++) {
+            mag[j] = fabs(row[j]);
+            if (mag[j] > big) big = mag[j];
+        }
+        double rounding = csize * sqrt(a * a + b * b + d * d) + length * sqrt(e * e + f * f + g * g);
+        double limit = 4 * EPS * big;
+        if (8 * EPS * rounding > limit) limit = 8 * EPS * rounding;
+        for (int j = 0; j < 6; j++) row[j] = mag[j] > limit ? row[j] : 0.0;
+        double sn = row[0] * row[0] + row[1] * row[1] + row[2] * row[2];
+        double mn = row[3] * row[3] + row[4] * row[4] + row[5] * row[5];
+        double scale = 1.0 / sqrt(sn > 0.0 ? sn : mn > 0.0 ? mn : 1.0);
+        for (int j = 0; j < 6; j++) out[i * 6 + j] = row[j] * scale;
+    }
+}
+
+/* storm_core.screws._rank.length_scale of one system (_single._length). */
+static double length_of(double length2, double own2, const Rules *rules) {
+    if (length2 > own2 * rules->length_noise * rules->length_noise &&
+        length2 > rules->absolute_length_noise * rules->absolute_length_noise)
+        return sqrt(length2);
+    double own = sqrt(own2);
+    return own > 1.0 ? own : 1.0;
+}
+
+/* Normalized rows (halves swapped, unit) of the system rows (n x 6), its centre and length scale
+ * (_single._platform_hat). */
+static void platform_hat(int n, const double *rows, double *hat, double *centre, double *length,
+                         const Rules *rules) {
+    double inv[MAXR], own[MAXR], px = 0.0, py = 0.0, pz = 0.0;
+    int cnt = 0;
+    for (int i = 0; i < n; i++) {
+        const double *r = rows + 6 * i;
+        double sx = r[0], sy = r[1], sz = r[2], mx = r[3], my = r[4], mz = r[5];
+        double ss = sx * sx + sy * sy + sz * sz, s0s0 = mx * mx + my * my + mz * mz;
+        inv[i] = (ss > 1e-24 * s0s0 && ss > 0.0) ? 1.0 / ss : 0.0;
+        if (inv[i] != 0.0) {
+            cnt++;
+            px += (sy * mz - sz * my) * inv[i];
+            py += (sz * mx - sx * mz) * inv[i];
+            pz += (sx * my - sy * mx) * inv[i];
+        }
+        own[i] = s0s0 * inv[i];
+    }
+    double denom = 1.0 / (cnt > 1 ? cnt : 1);
+    double cx = px * denom, cy = py * denom, cz = pz * denom;
+    double length2 = 0.0, own2 = cx * cx + cy * cy + cz * cz;
+    for (int i = 0; i < n; i++) {
+        const double *r = rows + 6 * i;
+        double sx = r[0], sy = r[1], sz = r[2];
+        double hx = r[3] - (cy * sz - cz * sy), hy = r[4] - (cz * sx - cx * sz), hz = r[5] - (cx * sy - cy * sx);
+        length2 += (hx * hx + hy * hy + hz * hz) * inv[i];
+        if (own[i] > own2) own2 = own[i];
+        double *h = hat + 6 * i;
+        h[0] = hx;
+        h[1] = hy;
+        h[2] = hz;
+        h[3] = sx;
+        h[4] = sy;
+        h[5] = sz;
+    }
+    double len = length_of(length2 * denom, own2, rules);
+    for (int i = 0; i < n; i++) {
+        double *h = hat + 6 * i;
+        double hx = h[0] / len, hy = h[1] / len, hz = h[2] / len;
+        double norm = sqrt(hx * hx + hy * hy + hz * hz + h[3] * h[3] + h[4] * h[4] + h[5] * h[5]);
+        norm = norm > 0.0 ? norm : 1.0;
+        h[0] = hx / norm;
+        h[1] = hy / norm;
+        h[2] = hz / norm;
+        h[3] /= norm;
+        h[4] /= norm;
+        h[5] /= norm;
+    }
+    centre[0] = cx;
+    centre[1] = cy;
+    centre[2] = cz;
+    *length = len;
+}
+
+/* The reciprocal system of the n rows (n x 6, zero rows allowed; none: the 0-system) as _recip does it
+ * with method "svd": normalized (platform_hat), decomposed, the order decided, the null space turned
+ * and mapped back; out (6 x 6) gets its 6 - order unit screws, then zero rows. */
+static int reciprocal(int n, const double *rows, double tol, const Rules *rules, int *order, double *kept,
+                      double *dropped, double *out) {
+    static const double zero_row[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (n > MAXR) return TOO_LARGE;
+    if (n == 0) { /* as one zero row */
+        rows = zero_row;
+        n = 1;
+    }
+    double hat[MAXR * 6], c[3], len, sv[6], vh[36];
+    int st;
+    platform_hat(n, rows, hat, c, &len, rules);
+    if ((st = svd(n, 6, hat, sv, vh)) != OK || (st = decide(sv, n < 6 ? n : 6, tol, order, kept, dropped)) != OK)
+        return st;
+    int nc = 6 - *order;
+    if ((st = turn(nc, vh + 6 * *order)) != OK) return st;
+    restore(nc, vh + 6 * *order, c, len, rules, out);
+    memset(out + 6 * nc, 0, sizeof(double) * (size_t)(6 * (6 - nc)));
+    return OK;
+}
+
+/* -------------------------------------------------------------------------------------- kinematics */
+
+static void matmul4(const double *a, const double *b, double *out) {
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            out[i * 4 + j] = a[i * 4] * b[j] + a[i * 4 + 1] * b[4 + j] + a[i * 4 + 2] * b[8 + j] +
+                             a[i * 4 + 3] * b[12 + j];
+}
+
+/* Largest closure residual entry (Program._closure_error): for each closure (a, b), D = G_a G_b^-1,
+ * the moved centre D c - c and the rotation vector of R_D. */
+static double closure_error(int p, const long long *ends, const double *g, const double *c) {
+    double err = 0.0;
+    for (int k = 0; k < p; k++) {
+        const double *a = g + 16 * ends[2 * k], *b = g + 16 * ends[2 * k + 1];
+        double d[9];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                d[3 * i + j] = a[4 * i] * b[4 * j] + a[4 * i + 1] * b[4 * j + 1] + a[4 * i + 2] * b[4 * j + 2];
+        double ux = c[0] - b[3], uy = c[1] - b[7], uz = c[2] - b[11];
+        double m[3];
+        for (int i = 0; i < 3; i++) m[i] = d[3 * i] * ux + d[3 * i + 1] * uy + d[3 * i + 2] * uz + a[4 * i + 3] - c[i];
+        double vx = 0.5 * (d[7] - d[5]), vy = 0.5 * (d[2] - d[6]), vz = 0.5 * (d[3] - d[1]);
+        double sn = sqrt(vx * vx + vy * vy + vz * vz);
+        double angle = atan2(sn, 0.5 * (d[0] + d[4] + d[8] - 1.0));
+        double factor = sn > 1e-12 ? angle / sn : 1.0;
+        double v = fabs(vx) > fabs(vy) ? fabs(vx) : fabs(vy);
+        v = (fabs(vz) > v ? fabs(vz) : v) * factor;
+        for (int i = 0; i < 3; i++)
+            if (fabs(m[i]) > err) err = fabs(m[i]);
+        if (v > err) err = v;
+    }
+    return err;
+}
+
+/* ----------------------------------------------------------------------------------------- buffers */
+
+typedef struct {
+    Py_buffer view;
+    int held;
+} Buf;
+
+/* The buffer of obj as C-contiguous float64 (real != 0) or int64 items, at least count of them. */
+static int get(PyObject *obj, Buf *b, int writable, int real, Py_ssize_t count, const char *what) {
+    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
+    if (PyObject_GetBuffer(obj, &b->view, flags) != 0) return -1;
+    b->held = 1;
+    const char *f = b->view.format ? b->view.format : "B";
+    if (*f == '<' || *f == '=' || *f == '@') f++;
+    int kind_ok = real ? strcmp(f, "d") == 0 : (strcmp(f, "q") == 0 || strcmp(f, "l") == 0);
+    if (!kind_ok || b->view.itemsize != 8 || b->view.len < count * 8) {
+        PyErr_Format(PyExc_ValueError, "storm_core.analysis._kernel: %s: expected at least %zd %s", what, count,
+                     real ? "float64 items" : "int64 items");
+        return -1;
+    }
+    return 0;
+}
+
+static void release(Buf *bufs, int n) {
+    for (int i = 0; i < n; i++)
+        if (bufs[i].held) PyBuffer_Release(&bufs[i].view);
+}
+
+/* ------------------------------------------------------------------------------------------- entry */
+
+/* run(sizes, ints, reals, q, tol, screws, poses, constraints, twists, subs)
+ *   sizes  int64 [K, P, L, k, nq, NB, NS, NBS, NSB, NLS]
+ *   ints   int64 coord (K + 1) | parent (K; base = K) | closure ends (2P; base = K)
+ *                | leg joint rows (L k, padded with K) | branch offsets (NB + 1) | branch steps (NBS)
+ *                | sub-loop offsets (NS + 1) | sub-loop branches (NSB) | leg offsets (L + 1)
+ *                | leg sub-loops (NLS)
+ *   reals  float64 Q ((K + 1) 64) | screws at the reference (6K) | centre (3)
+ *                | rules [HAT_ZERO, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE]
+ *   q      float64 (nq)
+ *   screws, poses, constraints, twists, subs: float64 outputs ((K + 1) 6, (K + 1) 16, 6 L 6, 36,
+ *          36 max(NS, 1): each sub-loop's twist system, the intersection of its branches')
+ * Returns (status, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, n_constraints,
+ * plat_order, plat_kept, plat_dropped, rotations) with status 0 ok, 2 the SVD did not converge, 3 sizes
+ * beyond this kernel's (numpy or the reference path does it). */
+static PyObject *run(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_screws, *o_poses, *o_con, *o_tw, *o_subs;
+    double tol;
+    if (!PyArg_ParseTuple(args, "OOOOdOOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_screws, &o_poses,
+                          &o_con, &o_tw, &o_subs))
+        return NULL;
+    Buf b[10];
+    memset(b, 0, sizeof(b));
+    PyObject *result = NULL;
+    if (get(o_sizes, &b[0], 0, 0, 10, "sizes") != 0) goto done;
+    const long long *sizes = (const long long *)b[0].view.buf;
+    int K = (int)sizes[0], P = (int)sizes[1], L = (int)sizes[2], kk = (int)sizes[3], nq = (int)sizes[4];
+    int NB = (int)sizes[5], NS = (int)sizes[6], NBS = (int)sizes[7], NSB = (int)sizes[8], NLS = (int)sizes[9];
+    if (K < 0 || K > MAXK || P < 0 || P > MAXP || L < 1 || L > MAXL || kk < 1 || kk > MAXR ||
+        6 * L + 3 > MAXR || NB < 0 || NB > MAXS || NS < 0 || NS > MAXS || NBS < 0 || NBS > 8 * MAXK || NSB < 0 ||
+        NSB > MAXS || NLS < 0 || NLS > MAXS) {
+        result = Py_BuildValue("(i)", TOO_LARGE);
+        goto done;
+    }
+    Py_ssize_t n_ints = (K + 1) + K + 2 * P + L * kk + (NB + 1) + NBS + (NS + 1) + NSB + (L + 1) + NLS;
+    if (get(o_ints, &b[1], 0, 0, n_ints, "ints") != 0) goto done;
+    if (get(o_reals, &b[2], 0, 1, (K + 1) * 64 + 6 * K + 3 + 3, "reals") != 0) goto done;
+    if (get(o_q, &b[3], 0, 1, nq, "q") != 0) goto done;
+    if (get(o_screws, &b[4], 1, 1, (K + 1) * 6, "screws") != 0) goto done;
+    if (get(o_poses, &b[5], 1, 1, (K + 1) * 16, "poses") != 0) goto done;
+    if (get(o_con, &b[6], 1, 1, 36 * L, "constraints") != 0) goto done;
+    if (get(o_tw, &b[7], 1, 1, 36, "twists") != 0) goto done;
+    if (get(o_subs, &b[8], 1, 1, 36 * (NS > 1 ? NS : 1), "subs") != 0) goto done;
+
+    const long long *coord = (const long long *)b[1].view.buf;
+    const long long *parent = coord + (K + 1);
+    const long long *ends = parent + K;
+    const long long *leg_index = ends + 2 * P;
+    const long long *branch_off = leg_index + L * kk, *branch_steps = branch_off + NB + 1;
+    const long long *sub_off = branch_steps + NBS, *sub_branches = sub_off + NS + 1;
+    const long long *leg_off = sub_branches + NSB, *leg_subs = leg_off + L + 1;
+    const double *table = (const double *)b[2].view.buf;
+    const double *screws0 = table + (K + 1) * 64;
+    const double *centre0 = screws0 + 6 * K;
+    const double *rv = centre0 + 3;
+    Rules rules = {rv[0], rv[1], rv[2]};
+    const double *q = (const double *)b[3].view.buf;
+    double *screws = (double *)b[4].view.buf, *g = (double *)b[5].view.buf;
+    double *con = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf, *subs = (double *)b[8].view.buf;
+    /* the tables come from storm_core.analysis._single.plan_of; checked anyway, so that no index reads outside */
+    int bad = 0;
+    for (int i = 0; i <= K; i++) bad |= coord[i] < 0 || coord[i] >= (nq > 0 ? nq : 1);
+    for (int i = 0; i < K; i++) bad |= parent[i] < 0 || parent[i] > K || (parent[i] < K && parent[i] >= i);
+    for (int i = 0; i < 2 * P; i++) bad |= ends[i] < 0 || ends[i] > K;
+    for (int i = 0; i < L * kk; i++) bad |= leg_index[i] < 0 || leg_index[i] > K;
+    bad |= branch_off[0] != 0 || branch_off[NB] != NBS || sub_off[0] != 0 || sub_off[NS] != NSB || leg_off[0] != 0 ||
+           leg_off[L] != NLS;
+    for (int i = 0; i < NB; i++) bad |= branch_off[i + 1] < branch_off[i] || branch_off[i + 1] - branch_off[i] > MAXR;
+    for (int i = 0; i < NS; i++) bad |= sub_off[i + 1] < sub_off[i] || 6 * (sub_off[i + 1] - sub_off[i]) > MAXR;
+    for (int i = 0; i < L; i++) bad |= leg_off[i + 1] < leg_off[i] || kk + 6 * (leg_off[i + 1] - leg_off[i]) > MAXR;
+    for (int i = 0; i < NBS; i++) bad |= branch_steps[i] < 0 || branch_steps[i] >= K;
+    for (int i = 0; i < NSB; i++) bad |= sub_branches[i] < 0 || sub_branches[i] >= NB;
+    for (int i = 0; i < NLS; i++) bad |= leg_subs[i] < 0 || leg_subs[i] >= NS;
+    if (bad) {
+        PyErr_SetString(PyExc_ValueError, "storm_core.analysis._kernel: an index of the tables is out of range");
+        goto done;
+    }
+
+    /* kinematics */
+    int reference = 1;
+    for (int i = 0; i < nq; i++)
+        if (q[i] != 0.0) reference = 0;
+    double closure = 0.0;
+    if (reference) { /* the screws as given, the loops closed by construction */
+        memcpy(screws, screws0, sizeof(double) * (size_t)(6 * K));
+        for (int i = 0; i <= K; i++)
+            for (int j = 0; j < 16; j++) g[16 * i + j] = (j % 5 == 0) ? 1.0 : 0.0;
+    } else {
+        for (int i = 0; i <= K; i++) {
+            double th = nq > 0 ? q[coord[i]] : 0.0, z[4] = {th, cos(th), sin(th), 1.0};
+            const double *t = table + 64 * i;
+            double e[16];
+            for (int j = 0; j < 16; j++) e[j] = z[0] * t[j] + z[1] * t[16 + j] + z[2] * t[32 + j] + z[3] * t[48 + j];
+            if (i < K && parent[i] < K) { /* parents come first: G_parent is final */
+                matmul4(g + 16 * parent[i], e, g + 16 * i);
+            } else {
+                memcpy(g + 16 * i, e, sizeof(e));
+            }
+        }
+        for (int i = 0; i < K; i++) {
+            const double *gp = g + 16 * (parent[i] < K ? parent[i] : K), *x = screws0 + 6 * i;
+            double w[3], v[3];
+            for (int r = 0; r < 3; r++) {
+                w[r] = gp[4 * r] * x[0] + gp[4 * r + 1] * x[1] + gp[4 * r + 2] * x[2];
+                v[r] = gp[4 * r] * x[3] + gp[4 * r + 1] * x[4] + gp[4 * r + 2] * x[5];
+            }
+            double px = gp[3], py = gp[7], pz = gp[11];
+            double *out = screws + 6 * i;
+            out[0] = w[0];
+            out[1] = w[1];
+            out[2] = w[2];
+            out[3] = v[0] + (py * w[2] - pz * w[1]);
+            out[4] = v[1] + (pz * w[0] - px * w[2]);
+            out[5] = v[2] + (px * w[1] - py * w[0]);
+        }
+        closure = closure_error(P, ends, g, centre0);
+    }
+    for (int j = 0; j < 6; j++) screws[6 * K + j] = 0.0;
+
+    /* sub-loops: the intersection of the branch twist systems, the reciprocal of the span of their
+     * reciprocals (_run) */
+    int st, sub_order[MAXS], branch_rank[MAXS];
+    double kept_unused, dropped_unused, rows[MAXR * 6], brows[MAXS * 36];
+    for (int i = 0; i < NB; i++) {
+        int n = (int)(branch_off[i + 1] - branch_off[i]);
+        for (int j = 0; j < n; j++)
+            memcpy(rows + 6 * j, screws + 6 * branch_steps[branch_off[i] + j], sizeof(double) * 6);
+        if ((st = reciprocal(n, rows, tol, &rules, &branch_rank[i], &kept_unused, &dropped_unused, brows + 36 * i)) !=
+            OK) {
+            result = Py_BuildValue("(i)", st);
+            goto done;
+        }
+    }
+    for (int i = 0; i < NS; i++) {
+        int n = 0, wrench_order;
+        for (long long j = sub_off[i]; j < sub_off[i + 1]; j++, n += 6)
+            memcpy(rows + 6 * n, brows + 36 * sub_branches[j], sizeof(double) * 36);
+        st = reciprocal(n, rows, tol, &rules, &wrench_order, &kept_unused, &dropped_unused, subs + 36 * i);
+        if (st != OK) {
+            result = Py_BuildValue("(i)", st);
+            goto done;
+        }
+        sub_order[i] = 6 - wrench_order;
+    }
+
+    /* legs: the joint screws and the sub-loop twist systems -> the constraint wrenches */
+    int leg_order[MAXL], leg_idle[MAXL], n_con = 0;
+    double leg_kept[MAXL], leg_dropped[MAXL], out6[36];
+    for (int l = 0; l < L; l++) {
+        int n = 0, freedoms = 0;
+        for (int j = 0; j < kk; j++, n++) {
+            long long row = leg_index[l * kk + j];
+            freedoms += row < K;
+            memcpy(rows + 6 * n, screws + 6 * row, sizeof(double) * 6);
+        }
+        for (long long j = leg_off[l]; j < leg_off[l + 1]; j++) {
+            long long sub = leg_subs[j];
+            memcpy(rows + 6 * n, subs + 36 * sub, sizeof(double) * 36);
+            n += 6;
+            freedoms += sub_order[sub];
+            for (long long bj = sub_off[sub]; bj < sub_off[sub + 1]; bj++) {
+                long long br = sub_branches[bj];
+                freedoms += (int)(branch_off[br + 1] - branch_off[br]) - branch_rank[br];
+            }
+        }
+        if ((st = reciprocal(n, rows, tol, &rules, &leg_order[l], &leg_kept[l], &leg_dropped[l], out6)) != OK) {
+            result = Py_BuildValue("(i)", st);
+            goto done;
+        }
+        int nc = 6 - leg_order[l];
+        memcpy(con + 6 * n_con, out6, sizeof(double) * (size_t)(6 * nc));
+        n_con += nc;
+        leg_idle[l] = freedoms - leg_order[l];
+    }
+
+    /* platform: the span of the leg constraints, then with the three couples (rotations) */
+    double pc[3], plength, mat[MAXR * 6], psv[6], pvh[36];
+    int prows = n_con + 3, p_order, second;
+    double p_kept, p_dropped, kept2, dropped2;
+    platform_hat(n_con, con, mat, pc, &plength, &rules);
+    memset(mat + 6 * n_con, 0, sizeof(double) * 18);
+    int pcount = prows < 6 ? prows : 6;
+    if ((st = svd(prows, 6, mat, psv, pvh)) != OK ||
+        (st = decide(psv, pcount, tol, &p_order, &p_kept, &p_dropped)) != OK) {
+        result = Py_BuildValue("(i)", st);
+        goto done;
+    }
+    double mat2[MAXR * 6], sv2[6], vh2[36];
+    memcpy(mat2, mat, sizeof(double) * (size_t)(6 * n_con));
+    memset(mat2 + 6 * n_con, 0, sizeof(double) * 18);
+    for (int i = 0; i < 3; i++) mat2[6 * (n_con + i) + i] = 1.0; /* the couples [0; e_i], halves swapped */
+    if ((st = svd(prows, 6, mat2, sv2, vh2)) != OK ||
+        (st = decide(sv2, pcount, tol, &second, &kept2, &dropped2)) != OK) {
+        result = Py_BuildValue("(i)", st);
+        goto done;
+    }
+    int nt = 6 - p_order;
+    if ((st = turn(nt, pvh + 6 * p_order)) != OK) {
+        result = Py_BuildValue("(i)", st);
+        goto done;
+    }
+    restore(nt, pvh + 6 * p_order, pc, plength, &rules, tw);
+
+    PyObject *orders = PyTuple_New(L), *kept = PyTuple_New(L), *dropped = PyTuple_New(L), *idle = PyTuple_New(L);
+    PyObject *sub_orders = PyTuple_New(NS);
+    if (orders == NULL || kept == NULL || dropped == NULL || idle == NULL || sub_orders == NULL) {
+        Py_XDECREF(orders);
+        Py_XDECREF(kept);
+        Py_XDECREF(dropped);
+        Py_XDECREF(idle);
+        Py_XDECREF(sub_orders);
+        goto done;
+    }
+    for (int l = 0; l < L; l++) {
+        PyTuple_SET_ITEM(orders, l, PyLong_FromLong(leg_order[l]));
+        PyTuple_SET_ITEM(kept, l, PyFloat_FromDouble(leg_kept[l]));
+        PyTuple_SET_ITEM(dropped, l, PyFloat_FromDouble(leg_dropped[l]));
+        PyTuple_SET_ITEM(idle, l, PyLong_FromLong(leg_idle[l]));
+    }
+    for (int i = 0; i < NS; i++) PyTuple_SET_ITEM(sub_orders, i, PyLong_FromLong(sub_order[i]));
+    result = Py_BuildValue("(iOdNNNNNiiddi)", OK, reference ? Py_True : Py_False, closure, orders, kept, dropped, idle,
+                           sub_orders, n_con, p_order, p_kept, p_dropped, second - p_order);
+done:
+    release(b, 10);
+    return result;
+}
+
+/* svd(a, m, n, s, vh): the SVD above on the row-major m x n float64 buffer a, into s (n) and vh (n x n);
+ * returns the status (0 ok, 2 not converged). For the tests. */
+static PyObject *svd_py(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *o_a, *o_s, *o_vh;
+    int m, n;
+    if (!PyArg_ParseTuple(args, "OiiOO", &o_a, &m, &n, &o_s, &o_vh)) return NULL;
+    if (m < 1 || m > MAXR || n < 1 || n > 6) {
+        PyErr_Format(PyExc_ValueError, "storm_core.analysis._kernel.svd: shape (%d, %d) outside (1..%d, 1..6)", m, n, MAXR);
+        return NULL;
+    }
+    Buf b[3];
+    memset(b, 0, sizeof(b));
+    PyObject *result = NULL;
+    if (get(o_a, &b[0], 0, 1, (Py_ssize_t)m * n, "a") == 0 && get(o_s, &b[1], 1, 1, n, "s") == 0 &&
+        get(o_vh, &b[2], 1, 1, (Py_ssize_t)n * n, "vh") == 0)
+        result = PyLong_FromLong(svd(m, n, (const double *)b[0].view.buf, (double *)b[1].view.buf,
+                                     (double *)b[2].view.buf));
+    release(b, 3);
+    return result;
+}
+
+static PyMethodDef methods[] = {
+    {"run", run, METH_VARARGS, "The lean analysis of one configuration (see storm_core.analysis._single)."},
+    {"svd", svd_py, METH_VARARGS, "The kernel's SVD of a row-major matrix (for the tests)."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_kernel", "The lean single-configuration analysis in C (see storm_core.analysis._single).",
+    -1, methods, NULL, NULL, NULL, NULL,
+};
+
+PyMODINIT_FUNC PyInit__kernel(void) { return PyModule_Create(&module); }

@@ -1,0 +1,23 @@
+"""Type stub of the compiled kernel (storm_core/analysis/_kernel.c):
+the lean single-configuration analysis."""
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+def svd(
+    a: npt.NDArray[np.float64], m: int, n: int, s: npt.NDArray[np.float64], vh: npt.NDArray[np.float64], /
+) -> int: ...
+def run(
+    sizes: npt.NDArray[np.int64],
+    ints: npt.NDArray[np.int64],
+    reals: npt.NDArray[np.float64],
+    q: npt.NDArray[np.float64],
+    tol: float,
+    screws: npt.NDArray[np.float64],
+    poses: npt.NDArray[np.float64],
+    constraints: npt.NDArray[np.float64],
+    twists: npt.NDArray[np.float64],
+    /,
+) -> tuple[Any, ...]: ...

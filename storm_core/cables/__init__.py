@@ -1,0 +1,1 @@
+"""Cable-driven chains: cable wrenches, structure matrix, force closure, tensions."""

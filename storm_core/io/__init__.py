@@ -1,0 +1,1 @@
+"""Files: mechanism XML, URDF and SDF import, link visuals, CSV/JSON export."""

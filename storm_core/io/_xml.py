@@ -1,0 +1,667 @@
+"""The mechanism XML format, version 1: load and save (STORM Sec. II: "the robot geometry and
+configuration is defined using XML").
+
+The format mirrors the data model field by field (see ``docs/mechanism-xml.md``)::
+
+    <mechanism version="1" name="four-bar" topology="loop" loop_size="4">
+      <leg name="leg1">
+        <joint type="R" name="crank" point="0.0 0.0 0.0" axis="0.0 0.0 1.0" actuated="true"/>
+        ...
+      </leg>
+      <leg name="leg2"> ... <subloop name="Pa"><branch> <joint .../> ... </branch> ... </subloop> </leg>
+      <carried> <joint .../> ... </carried>
+      <cable name="c1" link="1" anchor="x y z" attachment="x y z"/>
+      <joint_order> <item joint="crank"/> ... </joint_order>
+    </mechanism>
+
+Floats are written with ``repr`` (shortest string that reads back to the same double), so
+``load(save(m))`` reproduces every array bit for bit. Bad input raises one ``ValueError`` line
+naming the file, the line, the element and the problem; a missing file is a ``FileNotFoundError``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import stat
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from storm_core._validate import FloatArray, shown
+from storm_core.io._visuals import LinkVisuals, MeshSearch, Visual, resolve_visuals
+from storm_core.mechanism._joint import FREEDOMS, KINDS, Joint
+from storm_core.mechanism._mechanism import TOPOLOGIES, Cable, Coupling, Leg, Mechanism, SubLoop
+
+#: The format version this module writes and reads.
+FORMAT_VERSION = "1"
+#: Versions this module reads.
+READABLE_VERSIONS: tuple[str, ...] = ("1",)
+
+PathLike = str | os.PathLike[str]
+Element = Any  # an lxml element (lxml ships no type stubs)
+
+
+# ---- writing ------------------------------------------------------------------------------
+
+def _num(x: float) -> str:
+    """A float as the shortest string that reads back to the same double (``repr``)."""
+    return repr(float(x))
+
+
+def _vec(v: FloatArray) -> str:
+    return " ".join(_num(x) for x in np.asarray(v, dtype=float).reshape(-1))
+
+
+def _rows(a: FloatArray) -> str:
+    return "; ".join(_vec(r) for r in np.asarray(a, dtype=float))
+
+
+def _joint_attributes(j: Joint) -> dict[str, str]:
+    attrs = {"type": j.kind, "name": j.name, "point": _vec(j.point)}
+    if j.kind in ("R", "P", "H", "C"):
+        attrs["axis"] = _vec(j.axes[0])
+    elif j.kind == "U":
+        attrs["axis"] = _vec(j.axes[0])
+        attrs["axis2"] = _vec(j.axes[1])
+    else:  # S, E
+        attrs["axes"] = _rows(j.axes)
+    if j.kind == "H":
+        attrs["pitch"] = _num(j.pitch)
+    if any(j.actuated):
+        flags = " ".join("true" if a else "false" for a in j.actuated)
+        attrs["actuated"] = "true" if all(j.actuated) else flags
+    if not (np.all(j.limits[:, 0] == -np.inf) and np.all(j.limits[:, 1] == np.inf)):
+        attrs["limits"] = _rows(j.limits)
+    if j.inverted:
+        attrs["inverted"] = "true"
+    return attrs
+
+
+def _escape(text: str) -> str:
+    return (text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+            .replace('"', "&quot;").replace("\n", "&#10;").replace("\r", "&#13;").replace("\t", "&#9;"))
+
+
+def _tag(name: str, attrs: Mapping[str, str], close: bool = True) -> str:
+    body = "".join(f' {k}="{_escape(v)}"' for k, v in attrs.items())
+    return f"<{name}{body}{'/' if close else ''}>"
+
+
+def mechanism_to_xml(mechanism: Mechanism, *, description: str = "", source: str = "",
+                     visuals: LinkVisuals | None = None) -> str:
+    """The mechanism as a version-1 XML document (a string; floats by ``repr``, exact round trip).
+
+    ``description`` and ``source`` are stored as documentation elements; ``visuals`` (meshes per
+    link, e.g. from :func:`load_urdf`) as ``<visual>`` elements. Neither changes the mechanism.
+    """
+    if not isinstance(mechanism, Mechanism):
+        raise ValueError(f"mechanism: expected a Mechanism, got {type(mechanism).__name__}")
+    out = ['<?xml version="1.0" encoding="utf-8"?>']
+    root: dict[str, str] = {"version": FORMAT_VERSION, "name": mechanism.name, "topology": mechanism.topology}
+    if mechanism.loop_size:
+        root["loop_size"] = str(mechanism.loop_size)
+    if mechanism.precision:
+        root["precision"] = _num(mechanism.precision)
+    out.append(_tag("mechanism", root, close=False))
+    if description:
+        out.append(f"  <description>{_escape(description)}</description>")
+    if source:
+        out.append(f"  <source>{_escape(source)}</source>")
+    for leg in mechanism.legs:
+        out.append("  " + _tag("leg", {"name": leg.name}, close=False))
+        for e in leg.elements:
+            if isinstance(e, Joint):
+                out.append("    " + _tag("joint", _joint_attributes(e)))
+            else:
+                out.append("    " + _tag("subloop", {"name": e.name}, close=False))
+                for br in e.branches:
+                    out.append("      <branch>")
+                    out.extend("        " + _tag("joint", _joint_attributes(j)) for j in br)
+                    out.append("      </branch>")
+                out.append("    </subloop>")
+        out.append("  </leg>")
+    if mechanism.carried:
+        out.append("  <carried>")
+        out.extend("    " + _tag("joint", _joint_attributes(j)) for j in mechanism.carried)
+        out.append("  </carried>")
+    for c in mechanism.cables:
+        out.append("  " + _tag("cable", {"name": c.name, "link": str(c.link), "anchor": _vec(c.anchor),
+                                         "attachment": _vec(c.attachment)}))
+    if mechanism.joint_order:
+        out.append("  <joint_order>")
+        out.extend("    " + _tag("item", {"joint": n}) for n in mechanism.joint_order)
+        out.append("  </joint_order>")
+    for cp in mechanism.couplings:
+        out.append("  " + _tag("coupling", {"name": cp.name, "value": _num(cp.value)}, close=False))
+        out.extend("    " + _tag("term", {"coordinate": n, "coefficient": _num(v)}) for n, v in cp.terms)
+        out.append("  </coupling>")
+    if visuals is not None:
+        for link, items in visuals.items():
+            for vis in items:
+                attrs = {"link": link, "mesh": vis.mesh, "scale": _vec(vis.scale),
+                         "pose": _rows(vis.pose[:3])}
+                if vis.source_link:
+                    attrs["source_link"] = vis.source_link
+                out.append("  " + _tag("visual", attrs))
+    out.append("</mechanism>")
+    return "\n".join(out) + "\n"
+
+
+def save_mechanism(mechanism: Mechanism, path: PathLike, *, description: str = "", source: str = "",
+                   visuals: LinkVisuals | None = None) -> Path:
+    """Write :func:`mechanism_to_xml` to ``path`` (UTF-8; parent folders must exist); returns the path."""
+    text = mechanism_to_xml(mechanism, description=description, source=source, visuals=visuals)
+    p = Path(path)
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+# ---- reading ------------------------------------------------------------------------------
+
+#: XML namespace of the storm extension elements in URDF and SDF files (``xmlns:storm="..."``).
+STORM_NS = "urn:storm-sim:1"
+
+
+def tag_name(tag: object) -> str:
+    """An element tag for messages: ``{urn:storm-sim:1}platform`` -> ``storm:platform``."""
+    t = str(tag)
+    if t.startswith("{"):
+        ns, _, local = t[1:].partition("}")
+        return f"storm:{local}" if ns == STORM_NS else local
+    return t
+
+
+class Where:
+    """Names an element for messages: ``file:line: <joint> #3 'leg2.P2'``."""
+
+    def __init__(self, filename: str) -> None:
+        self.filename = filename
+        self.counts: dict[str, int] = {}
+
+    def number(self, el: Element) -> int:
+        tag = str(el.tag)
+        self.counts[tag] = self.counts.get(tag, 0) + 1
+        return self.counts[tag]
+
+    def at(self, el: Element, n: int | None = None) -> str:
+        line = getattr(el, "sourceline", None)
+        loc = f"{self.filename}:{line}" if line else self.filename
+        label = f"<{tag_name(el.tag)}>" + (f" #{n}" if n is not None else "")
+        name = el.get("name") if el.tag != "item" else el.get("joint")
+        if name:
+            label += f" {shown(name)}"
+        return f"{loc}: {label}"
+
+
+def _floats(text: str, what: str) -> FloatArray:
+    try:
+        values = [float(t) for t in text.replace(",", " ").split()]
+    except ValueError:
+        raise ValueError(f"{what}: cannot read {shown(text)} as numbers") from None
+    return np.array(values, dtype=float)
+
+
+def _vector(el: Element, attr: str, where: str, *, unit: bool = False) -> FloatArray:
+    """A required ``x y z`` attribute (finite; ``unit``: non-zero, an axis)."""
+    v = _opt_vector(el, attr, where, unit=unit)
+    if v is None:
+        raise ValueError(f"{where}: missing attribute {attr!r}")
+    return v
+
+
+def _opt_vector(el: Element, attr: str, where: str, *, unit: bool = False) -> FloatArray | None:
+    """An optional ``x y z`` attribute (``None`` when absent)."""
+    text = el.get(attr)
+    if text is None:
+        return None
+    v = _floats(text, f"{where}: {attr}")
+    if v.shape != (3,):
+        raise ValueError(f"{where}: {attr}: expected 3 numbers 'x y z', got {shown(text)}")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{where}: {attr}: contains a non-finite number ({shown(text)})")
+    if unit and float(np.linalg.norm(v)) == 0.0:
+        raise ValueError(f"{where}: {attr}: zero-length axis ({shown(text)})")
+    return v
+
+
+def _matrix(el: Element, attr: str, where: str, cols: int, rows: int | None = None) -> FloatArray | None:
+    text = el.get(attr)
+    if text is None:
+        return None
+    out = [_floats(p, f"{where}: {attr}") for p in text.split(";")]
+    if any(r.shape != (cols,) for r in out) or (rows is not None and len(out) != rows):
+        shape = f"{rows} rows of {cols}" if rows is not None else f"rows of {cols}"
+        raise ValueError(f"{where}: {attr}: expected {shape} numbers separated by ';', got {shown(text)}")
+    return np.array(out, dtype=float)
+
+
+def _bool(text: str, what: str) -> bool:
+    t = text.strip().lower()
+    if t in ("true", "1"):
+        return True
+    if t in ("false", "0"):
+        return False
+    raise ValueError(f"{what}: expected 'true' or 'false', got {shown(text)}")
+
+
+_JOINT_ATTRS = {"type", "name", "point", "axis", "axis2", "axes", "normal", "u", "pitch", "actuated",
+                "limits", "inverted"}
+
+
+def _parse_joint(el: Element, where: str) -> Joint:
+    unknown = sorted(set(el.keys()) - _JOINT_ATTRS)
+    if unknown:
+        raise ValueError(f"{where}: unknown attribute {shown(unknown[0])}")
+    kind = el.get("type")
+    if kind is None:
+        raise ValueError(f"{where}: missing attribute 'type' (one of {', '.join(KINDS)})")
+    if kind not in FREEDOMS:
+        raise ValueError(f"{where}: unknown joint type {shown(kind)} (expected one of {', '.join(KINDS)})")
+    dof = len(FREEDOMS[kind])
+    name = el.get("name", "")
+    point = _vector(el, "point", where) if kind != "P" else _opt_vector(el, "point", where)
+    if point is None:
+        point = np.zeros(3)
+    if kind in ("R", "P", "H", "C"):
+        axes = np.array([_vector(el, "axis", where, unit=True)])
+    elif kind == "U":
+        axes = np.array([_vector(el, "axis", where, unit=True), _vector(el, "axis2", where, unit=True)])
+    elif kind == "S":
+        m = _matrix(el, "axes", where, 3, 3)
+        axes = np.eye(3) if m is None else m
+    else:  # E: axes (u; v; normal) or normal [+ u]
+        m = _matrix(el, "axes", where, 3, 3)
+        if m is None:
+            normal = _vector(el, "normal", where, unit=True)
+            u = _opt_vector(el, "u", where, unit=True)
+            try:
+                axes = Joint.planar(point, normal, u, name=name or "").axes
+            except ValueError as exc:
+                raise ValueError(f"{where}: {_strip_label(str(exc))}") from None
+        else:
+            axes = m
+    for i, a in enumerate(np.atleast_2d(axes)):
+        if float(np.linalg.norm(a)) == 0.0:
+            raise ValueError(f"{where}: axes: row {i + 1} is a zero-length axis")
+    pitch_text = el.get("pitch")
+    if kind == "H" and pitch_text is None:
+        raise ValueError(f"{where}: missing attribute 'pitch' (required for a helical joint)")
+    pitch = 0.0
+    if pitch_text is not None:
+        p = _floats(pitch_text, f"{where}: pitch")
+        if p.shape != (1,):
+            raise ValueError(f"{where}: pitch: expected one number, got {shown(pitch_text)}")
+        pitch = float(p[0])
+    act_text = el.get("actuated")
+    actuated: tuple[bool, ...] = (False,) * dof
+    if act_text is not None:
+        flags = [_bool(t, f"{where}: actuated") for t in act_text.split()]
+        if len(flags) == 1:
+            flags = flags * dof
+        if len(flags) != dof:
+            raise ValueError(f"{where}: actuated: expected 1 or {dof} flags, got {len(flags)} "
+                             f"({shown(act_text)})")
+        actuated = tuple(flags)
+    lim = _matrix(el, "limits", where, 2)
+    if lim is None:
+        lim = np.tile([-np.inf, np.inf], (dof, 1))
+    elif lim.shape[0] == 1 and dof > 1:
+        lim = np.tile(lim, (dof, 1))
+    inv_text = el.get("inverted")
+    inverted = _bool(inv_text, f"{where}: inverted") if inv_text is not None else False
+    try:
+        joint = Joint(kind, point, axes, pitch, name, actuated, lim, inverted)
+    except ValueError as exc:
+        raise ValueError(f"{where}: {_strip_label(str(exc))}") from None
+    return _with_exact_axes(joint, axes)
+
+
+def _strip_label(message: str) -> str:
+    """Drop the leading ``joint 'x' (R): `` of a Joint error (the location already names the joint)."""
+    if message.startswith("joint"):
+        head, sep, rest = message.partition("): ")
+        if sep and "(" in head:
+            return rest
+    return message
+
+
+def _with_exact_axes(joint: Joint, axes: FloatArray) -> Joint:
+    """Keep the file's axes bit for bit when they are already unit (Joint re-normalizes, which can
+    move the last bit of an already unit vector; the file stores the joint's own unit axes)."""
+    if joint.axes.shape == axes.shape and np.array_equal(joint.axes, axes):
+        return joint
+    norms = np.linalg.norm(axes, axis=1)
+    if np.all(np.abs(norms - 1.0) <= 4 * np.finfo(float).eps) and np.allclose(joint.axes, axes, rtol=0,
+                                                                               atol=8 * np.finfo(float).eps):
+        exact = np.array(axes, dtype=float)
+        exact.setflags(write=False)
+        object.__setattr__(joint, "axes", exact)
+    return joint
+
+
+def _children(el: Element, where: Where, allowed: Sequence[str]) -> Iterator[Element]:
+    for child in el:
+        if not isinstance(child.tag, str):  # comments, processing instructions
+            continue
+        if child.tag not in allowed:
+            n = where.number(child)
+            raise ValueError(f"{where.at(child, n)}: unexpected element inside <{el.tag}> "
+                             f"(expected {', '.join('<' + a + '>' for a in allowed)})")
+        yield child
+
+
+def _joint_el(el: Element, where: Where) -> Joint:
+    n = where.number(el)
+    return _parse_joint(el, where.at(el, n))
+
+
+def _leg_el(el: Element, where: Where) -> Leg:
+    n = where.number(el)
+    at = where.at(el, n)
+    _no_unknown(el, {"name"}, at)
+    elements: list[Joint | SubLoop] = []
+    for child in _children(el, where, ("joint", "subloop")):
+        if child.tag == "joint":
+            elements.append(_joint_el(child, where))
+        else:
+            sn = where.number(child)
+            sat = where.at(child, sn)
+            _no_unknown(child, {"name"}, sat)
+            branches: list[tuple[Joint, ...]] = []
+            for br in _children(child, where, ("branch",)):
+                bn = where.number(br)
+                js = tuple(_joint_el(j, where) for j in _children(br, where, ("joint",)))
+                if not js:
+                    raise ValueError(f"{where.at(br, bn)}: a branch needs at least one <joint>")
+                branches.append(js)
+            try:
+                elements.append(SubLoop(tuple(branches), child.get("name", "")))
+            except ValueError as exc:
+                raise ValueError(f"{sat}: {exc}") from None
+    if not elements:
+        raise ValueError(f"{at}: a leg needs at least one <joint> (it does not reach the platform)")
+    return Leg(tuple(elements), el.get("name", ""))
+
+
+def _no_unknown(el: Element, allowed: set[str], at: str) -> None:
+    unknown = sorted(set(el.keys()) - allowed)
+    if unknown:
+        raise ValueError(f"{at}: unknown attribute {shown(unknown[0])}")
+
+
+def _check_loop_size(loop_size: int, topology: str, legs: Sequence[Leg], at: str) -> None:
+    """``loop_size``: the number of joints of a "loop" (J1..Jn over its two legs); absent otherwise."""
+    n = sum(len(leg.joints) for leg in legs)
+    if topology == "loop":
+        if loop_size != n:
+            counts = " + ".join(str(len(leg.joints)) for leg in legs)
+            raise ValueError(f"{at}: loop_size: must be the loop's number of joints, {n} (legs: {counts}), "
+                             f"got {loop_size}")
+    elif loop_size != 0:
+        raise ValueError(f"{at}: loop_size: only a topology=\"loop\" mechanism has one, got {loop_size} "
+                         f"for topology {topology!r}")
+
+
+@dataclass(frozen=True)
+class MechanismDocument:
+    """A mechanism file's content: the ``mechanism``, its ``description`` and ``source`` texts, and
+    the ``visuals`` (mesh files per link; empty when the file has none)."""
+
+    mechanism: Mechanism
+    description: str = ""
+    source: str = ""
+    visuals: LinkVisuals = field(default_factory=dict)
+
+
+def _number(text: str, what: str, at: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise ValueError(f"{at}: {what}: expected a number, got {text!r}") from None
+
+
+def _coupling_el(el: Element, where: Where) -> Coupling:
+    """``<coupling name value><term coordinate coefficient/>...</coupling>``."""
+    at = where.at(el, where.number(el))
+    _no_unknown(el, {"name", "value"}, at)
+    terms = []
+    for t in _children(el, where, ("term",)):
+        tat = where.at(t, where.number(t))
+        _no_unknown(t, {"coordinate", "coefficient"}, tat)
+        name = t.get("coordinate")
+        if name is None:
+            raise ValueError(f"{tat}: missing attribute 'coordinate'")
+        terms.append((name, _number(t.get("coefficient", ""), "coefficient", tat)))
+    try:
+        return Coupling(tuple(terms), _number(el.get("value", "0"), "value", at), el.get("name", ""), at)
+    except ValueError as exc:
+        raise ValueError(f"{at}: {exc}") from None
+
+
+def _parse_root(root: Element, filename: str) -> MechanismDocument:
+    where = Where(filename)
+    if root.tag != "mechanism":
+        raise ValueError(f"{where.at(root)}: the root element must be <mechanism>, got <{root.tag}>")
+    at = where.at(root)
+    _no_unknown(root, {"version", "name", "topology", "loop_size", "precision"}, at)
+    version = root.get("version")
+    if version is None:
+        raise ValueError(f"{at}: missing attribute 'version' (this reader understands version "
+                         f"{', '.join(READABLE_VERSIONS)})")
+    if version not in READABLE_VERSIONS:
+        raise ValueError(f"{at}: unsupported format version {shown(version)} (this reader understands "
+                         "version "
+                         f"{', '.join(READABLE_VERSIONS)}; a newer storm-sim may read it)")
+    topology = root.get("topology")
+    if topology is None:
+        raise ValueError(f"{at}: missing attribute 'topology' (one of {', '.join(TOPOLOGIES)})")
+    if topology not in TOPOLOGIES:
+        raise ValueError(f"{at}: topology: must be one of {', '.join(TOPOLOGIES)}, got {shown(topology)}")
+    loop_text = root.get("loop_size", "0")
+    try:
+        loop_size = int(loop_text)
+    except ValueError:
+        raise ValueError(f"{at}: loop_size: expected an integer, got {shown(loop_text)}") from None
+    legs: list[Leg] = []
+    carried: tuple[Joint, ...] = ()
+    cables: list[Cable] = []
+    order: list[str] = []
+    description = source = ""
+    visuals: dict[str, list[Visual]] = {}
+    couplings: list[Coupling] = []
+    allowed = ("description", "source", "leg", "carried", "cable", "joint_order", "visual", "coupling")
+    for child in _children(root, where, allowed):
+        tag = child.tag
+        if tag == "description":
+            description = child.text or ""
+        elif tag == "source":
+            source = child.text or ""
+        elif tag == "leg":
+            legs.append(_leg_el(child, where))
+        elif tag == "carried":
+            carried = carried + tuple(_joint_el(j, where) for j in _children(child, where, ("joint",)))
+        elif tag == "cable":
+            n = where.number(child)
+            cat = where.at(child, n)
+            _no_unknown(child, {"name", "link", "anchor", "attachment"}, cat)
+            link_text = child.get("link")
+            if link_text is None:
+                raise ValueError(f"{cat}: missing attribute 'link'")
+            try:
+                link = int(link_text)
+            except ValueError:
+                raise ValueError(f"{cat}: link: expected a link index, got {shown(link_text)}") from None
+            try:
+                cables.append(Cable(_vector(child, "anchor", cat), _vector(child, "attachment", cat), link,
+                                    child.get("name", "")))
+            except ValueError as exc:
+                raise ValueError(f"{cat}: {exc}") from None
+        elif tag == "coupling":
+            couplings.append(_coupling_el(child, where))
+        elif tag == "joint_order":
+            for item in _children(child, where, ("item",)):
+                n = where.number(item)
+                name = item.get("joint")
+                if name is None:
+                    raise ValueError(f"{where.at(item, n)}: missing attribute 'joint'")
+                order.append(name)
+        else:  # visual
+            n = where.number(child)
+            vat = where.at(child, n)
+            _no_unknown(child, {"link", "mesh", "scale", "pose", "source_link"}, vat)
+            link_name, mesh = child.get("link"), child.get("mesh")
+            if link_name is None or mesh is None:
+                raise ValueError(f"{vat}: missing attribute {'link' if link_name is None else 'mesh'!r}")
+            scale = _opt_vector(child, "scale", vat)
+            pose3 = _matrix(child, "pose", vat, 4, 3)
+            pose = np.eye(4)
+            if pose3 is not None:
+                pose[:3] = pose3
+            try:
+                vis = Visual(mesh, np.ones(3) if scale is None else scale, pose, child.get("source_link", ""))
+            except ValueError as exc:
+                raise ValueError(f"{vat}: {str(exc).partition(': ')[2]}") from None
+            visuals.setdefault(link_name, []).append(vis)
+    if not legs:
+        raise ValueError(f"{at}: a mechanism needs at least one <leg>")
+    _check_loop_size(loop_size, topology, legs, at)
+    mech_name = root.get("name", "")
+    try:
+        mech = Mechanism(tuple(legs), topology, carried, tuple(cables), mech_name, tuple(order), loop_size,
+                         tuple(couplings), _number(root.get("precision", "0"), "precision", at))
+    except ValueError as exc:
+        msg = str(exc)
+        prefix = f"mechanism {mech_name!r}: " if mech_name else "mechanism: "
+        raise ValueError(f"{at}: {msg[len(prefix):] if msg.startswith(prefix) else msg}") from None
+    unknown_links = sorted(set(visuals) - set(mech.link_names))
+    if unknown_links:
+        raise ValueError(f"{at}: <visual> link {shown(unknown_links[0])} is not a link of the mechanism "
+                         f"(links: {', '.join(mech.link_names)})")
+    return MechanismDocument(mech, description, source, {k: tuple(v) for k, v in visuals.items()})
+
+
+#: Largest model file read, in bytes (64 MiB); a bigger file is refused with one line (the models of
+#: the field are well below a megabyte; a mesh is read by trimesh or MuJoCo, not through this cap).
+MAX_FILE_BYTES = 64 * 2**20
+def xml_payload(data: bytes) -> bytes:
+    """The bytes of an XML document as parsed here: trailing NUL bytes dropped (C writers leave one; MuJoCo
+    and yourdfpy read such files), unless the document holds NULs elsewhere (UTF-16 text ends in one)."""
+    body = data.rstrip(b"\0\r\n\t ")
+    if b"\0" in data[len(body):] and b"\0" not in body:
+        return body
+    return data
+
+
+def _line_of(data: bytes, needle: bytes) -> int | None:
+    i = data.find(needle)
+    return data.count(b"\n", 0, i) + 1 if i >= 0 else None
+
+
+def parse_xml(data: bytes, filename: str) -> Element:
+    """Parse XML bytes safely; a syntax error is one ``ValueError`` line naming the file and line.
+
+    No network, no entity is expanded, and a document type declaration (``<!DOCTYPE``, which can declare
+    entities that the loaders would otherwise drop or expand differently) is refused. Trailing NUL bytes
+    are ignored (:func:`xml_payload`)."""
+    etree = importlib.import_module("lxml.etree")  # lazy; lxml ships no type stubs
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False, load_dtd=False)
+    data = xml_payload(data)
+    try:
+        root = etree.fromstring(data, parser)
+    except etree.XMLSyntaxError as exc:
+        msg = str(exc.msg if getattr(exc, "msg", None) else exc).splitlines()[0]
+        line = exc.lineno if getattr(exc, "lineno", None) else None
+        loc = f"{filename}:{line}" if line else filename
+        raise ValueError(f"{loc}: malformed XML: {msg[:200]}") from None
+    info = root.getroottree().docinfo
+    if info.doctype or info.internalDTD is not None or info.system_url or info.public_id:
+        line = _line_of(data, b"<!DOCTYPE")
+        loc = f"{filename}:{line}" if line else filename
+        raise ValueError(f"{loc}: a <!DOCTYPE> declaration (DTD, entities) is not supported; remove it "
+                         "and write the values out")
+    return root
+
+
+def read_bytes(path: PathLike, what: str) -> tuple[bytes, str]:
+    """The file's bytes and its name for messages; ``FileNotFoundError`` names the missing path.
+
+    Only a regular file is read (a folder, device, FIFO or socket is a ``ValueError``; ``/dev/zero`` and a
+    FIFO would read for ever or block), and at most :data:`MAX_FILE_BYTES` of it."""
+    p = Path(path)
+    try:
+        st = p.stat()
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{p}: no such {what} file") from None
+    except OSError as exc:
+        raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise ValueError(f"{p}: is a folder, expected a {what} file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"{p}: is not a regular file (a device, FIFO or socket), expected a {what} file")
+    too_big = f"{p}: larger than {MAX_FILE_BYTES // 2**20} MiB, the most a {what} file may have"
+    if st.st_size > MAX_FILE_BYTES:
+        raise ValueError(too_big)
+    try:
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with os.fdopen(fd, "rb") as handle:
+            if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):
+                raise ValueError(f"{p}: is not a regular file, expected a {what} file")
+            data = handle.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(too_big)
+    return data, str(p)
+
+
+def mechanism_from_xml(text: str | bytes, *, filename: str = "<string>") -> Mechanism:
+    """The mechanism of a version-1 XML document given as text."""
+    return document_from_xml(text, filename=filename).mechanism
+
+
+def document_from_xml(text: str | bytes, *, filename: str = "<string>") -> MechanismDocument:
+    """Mechanism, description, source and visuals of a version-1 XML document given as text."""
+    # as bytes: lxml refuses a str that starts with an encoding declaration
+    data = text.encode("utf-8") if isinstance(text, str) else text
+    return _parse_root(parse_xml(data, filename), filename)
+
+
+def load_mechanism_xml(path: PathLike) -> Mechanism:
+    """Read a mechanism XML file (version 1)."""
+    return read_mechanism_document(path).mechanism
+
+
+def read_mechanism_document(path: PathLike, *, package_paths: Iterable[PathLike] = (),
+                            allow_outside: bool = False) -> MechanismDocument:
+    """Read a mechanism XML file with its description, source and visuals (their meshes resolved as
+    :class:`~storm_core.io._visuals.MeshSearch` says; one that may not be read keeps a ``problem`` and is a
+    :class:`~storm_core.io._visuals.MeshWarning`)."""
+    data, name = read_bytes(path, "mechanism XML")
+    doc = _parse_root(parse_xml(data, name), name)
+    if not doc.visuals:
+        return doc
+    search = MeshSearch.for_file(name, package_paths, allow_outside)
+    return replace(doc, visuals=resolve_visuals(doc.visuals, search, name))
+
+
+# ---- the registered models as files -------------------------------------------------------
+
+def write_library(folder: PathLike) -> list[Path]:
+    """Write every registered model (:mod:`storm_core.library._library`) to ``folder/<name>.xml``;
+    returns the paths."""
+    from storm_core.library._library import LIBRARY
+
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    return [save_mechanism(entry.build(), out / f"{entry.name}.xml", description=entry.description,
+                           source=entry.source) for entry in LIBRARY]
+
+
+__all__ = ["FORMAT_VERSION", "STORM_NS", "MechanismDocument", "Where", "document_from_xml",
+           "load_mechanism_xml",
+           "mechanism_from_xml", "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document",
+           "save_mechanism", "shown", "tag_name", "write_library", "xml_payload", "MAX_FILE_BYTES"]

@@ -1,0 +1,1 @@
+"""The library of registered mechanisms and the paper's worked examples."""

@@ -1,0 +1,1 @@
+"""Joints, legs, mechanisms and their kinematics; general graphs of bodies and joints."""

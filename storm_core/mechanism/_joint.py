@@ -1,0 +1,508 @@
+"""Joints: frozen values that expand to elementary 1-DOF screws (STORM Sec. II-A, Table I).
+
+A joint is given in world coordinates at the reference configuration. Its freedoms are
+elementary screws taken in a fixed order (product of exponentials inside the joint):
+
+- R, P, H: one screw (zero, infinite, finite pitch);
+- C = R(axis) then P(axis); U = R(axis1) then R(axis2); S = three concurrent R (default about x, y, z);
+- E (planar) = P(u) then P(v) then R(normal), with ``u, v`` an orthonormal pair in the plane.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from storm_core._validate import (
+    MAX_COORDINATE,
+    FloatArray,
+    as_float_array,
+    check_coordinates,
+    check_pitch,
+    unit_vector,
+)
+from storm_core.mechanism._kinematics import chain_screws
+
+#: Joint kinds and their elementary freedoms, in order.
+FREEDOMS: dict[str, tuple[str, ...]] = {
+    "R": ("R",),
+    "P": ("P",),
+    "H": ("H",),
+    "C": ("R", "P"),
+    "U": ("R", "R"),
+    "S": ("R", "R", "R"),
+    "E": ("P", "P", "R"),
+}
+KINDS: tuple[str, ...] = tuple(FREEDOMS)
+_N_AXES = {"R": 1, "P": 1, "H": 1, "C": 1, "U": 2, "S": 3, "E": 3}
+
+#: Two axes count as parallel when the sine of their angle is below this.
+PARALLEL_SINE = 1e-9
+
+ActuatedSpec = bool | int | str | Sequence[int] | Sequence[bool]
+LimitsSpec = Sequence[float] | Sequence[Sequence[float]] | npt.ArrayLike | None
+
+
+def _label(name: str, kind: str) -> str:
+    return f"joint {name!r} ({kind})" if name else f"joint ({kind})"
+
+
+def _unit(v: object, what: str, label: str) -> FloatArray:
+    try:
+        arr = as_float_array(v, what, last_dim=3)
+    except ValueError as exc:
+        raise ValueError(f"{label}: {exc}") from None
+    if arr.shape != (3,):
+        raise ValueError(f"{label}: {what}: expected a 3-vector, got shape {arr.shape}")
+    out, n = unit_vector(arr)
+    if n == 0.0:
+        raise ValueError(f"{label}: {what}: zero-length direction")
+    return out
+
+
+def _perpendicular(n: FloatArray) -> FloatArray:
+    """A unit vector perpendicular to the unit vector ``n`` (deterministic choice)."""
+    trial = np.eye(3)[int(np.argmin(np.abs(n)))]
+    u = trial - (trial @ n) * n
+    out: FloatArray = u / np.linalg.norm(u)
+    return out
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A joint of ``dof`` freedoms, at the reference configuration, in world coordinates.
+
+    ``point (3,)``: a point of the axis / the centre (U, S) / a point of the plane (E).
+    ``axes (k, 3)``: unit axes — R, P, H, C: ``(1, 3)``; U: ``(2, 3)`` (axis1, axis2);
+    S: ``(3, 3)`` three independent axes; E: ``(3, 3)`` rows ``u, v, normal`` (orthonormal).
+    ``pitch``: H only (metres per radian). ``actuated``: one flag per freedom.
+    ``limits (dof, 2)``: range (lower, upper) per freedom. ``inverted``: the joint is traversed
+    from its distal to its proximal link (its elementary screws reversed in order and negated).
+    """
+
+    kind: str
+    point: FloatArray
+    axes: FloatArray
+    pitch: float = 0.0
+    name: str = ""
+    actuated: tuple[bool, ...] = ()
+    limits: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
+    inverted: bool = False
+
+    def __post_init__(self) -> None:
+        kind = self.kind
+        if kind not in FREEDOMS:
+            raise ValueError(
+                f"{_label(self.name, str(kind))}: unknown joint type {kind!r} "
+                f"(expected one of {', '.join(KINDS)})"
+            )
+        label = _label(self.name, kind)
+        try:
+            point = check_coordinates(as_float_array(self.point, "point", last_dim=3), "point")
+        except ValueError as exc:
+            raise ValueError(f"{label}: {exc}") from None
+        if point.shape != (3,):
+            raise ValueError(f"{label}: point: expected a 3-vector, got shape {point.shape}")
+        raw = np.asarray(self.axes, dtype=float) if not isinstance(self.axes, np.ndarray) else self.axes
+        raw = np.atleast_2d(raw)
+        if raw.shape != (_N_AXES[kind], 3):
+            raise ValueError(f"{label}: axes: expected shape ({_N_AXES[kind]}, 3), got {raw.shape}")
+        axes = np.stack([_unit(a, f"axes[{i}]", label) for i, a in enumerate(raw)])
+        if kind == "U" and np.linalg.norm(np.cross(axes[0], axes[1])) < PARALLEL_SINE:
+            raise ValueError(
+                f"{label}: axis1 and axis2 are parallel (a universal joint needs two distinct axes)"
+            )
+        if kind == "S" and abs(np.linalg.det(axes)) < PARALLEL_SINE:
+            raise ValueError(f"{label}: the three axes of a spherical joint are not independent")
+        if kind == "E" and not np.allclose(axes @ axes.T, np.eye(3), atol=1e-9):
+            raise ValueError(f"{label}: axes of a planar joint must be orthonormal rows u, v, normal")
+        pitch = check_pitch(self.pitch, f"{label}: pitch")
+        if kind == "H" and not math.isfinite(pitch):
+            raise ValueError(f"{label}: pitch: a helical joint needs a finite pitch (use a prismatic joint)")
+        if abs(pitch) > MAX_COORDINATE:
+            raise ValueError(f"{label}: pitch: {pitch:.3g} is outside the meaningful range "
+                             f"|h| <= {MAX_COORDINATE:.0e} (model length units per radian)")
+        if kind != "H" and pitch != 0.0:
+            raise ValueError(f"{label}: pitch: only a helical joint has a pitch")
+        dof = len(FREEDOMS[kind])
+        act = tuple(bool(a) for a in self.actuated) if self.actuated else (False,) * dof
+        if len(act) != dof:
+            raise ValueError(f"{label}: actuated: expected {dof} flags, got {len(act)}")
+        lim = np.asarray(self.limits, dtype=float)
+        if lim.size == 0:
+            lim = np.tile([-np.inf, np.inf], (dof, 1))
+        if lim.shape != (dof, 2):
+            raise ValueError(f"{label}: limits: expected shape ({dof}, 2), got {lim.shape}")
+        if np.any(np.isnan(lim)) or np.any(lim[:, 0] > lim[:, 1]):
+            raise ValueError(f"{label}: limits: each range must be (lower, upper) with lower <= upper")
+        point = np.array(point)
+        lim = np.array(lim)
+        for arr in (point, axes, lim):
+            arr.setflags(write=False)
+        object.__setattr__(self, "point", point)
+        object.__setattr__(self, "axes", axes)
+        object.__setattr__(self, "pitch", pitch)
+        object.__setattr__(self, "actuated", act)
+        object.__setattr__(self, "limits", lim)
+        object.__setattr__(self, "inverted", bool(self.inverted))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Joint):
+            return NotImplemented
+        return (
+            self.kind == other.kind
+            and self.name == other.name
+            and self.pitch == other.pitch
+            and self.actuated == other.actuated
+            and self.inverted == other.inverted
+            and np.array_equal(self.point, other.point)
+            and np.array_equal(self.axes, other.axes)
+            and np.array_equal(self.limits, other.limits)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    # ---- constructors -------------------------------------------------------------------
+    @classmethod
+    def _make(
+        cls,
+        kind: str,
+        point: npt.ArrayLike,
+        axes: object,
+        pitch: float,
+        name: str,
+        actuated: ActuatedSpec,
+        limits: LimitsSpec,
+    ) -> Joint:
+        dof = len(FREEDOMS[kind])
+        label = _label(name, kind)
+        return cls(
+            kind,
+            np.asarray(point, dtype=float),
+            np.asarray(axes, dtype=float),
+            pitch,
+            name,
+            _actuated_flags(actuated, kind, label),
+            _limits_array(limits, dof, label),
+        )
+
+    @classmethod
+    def revolute(
+        cls,
+        point: npt.ArrayLike,
+        axis: npt.ArrayLike,
+        *,
+        name: str = "",
+        actuated: ActuatedSpec = False,
+        limits: LimitsSpec = None,
+    ) -> Joint:
+        """R: rotation about the line through ``point`` along ``axis`` (a zero-pitch twist)."""
+        return cls._make("R", _pt(point, name, "R"), [axis], 0.0, name, actuated, limits)
+
+    @classmethod
+    def prismatic(
+        cls,
+        axis: npt.ArrayLike,
+        point: npt.ArrayLike | None = None,
+        *,
+        name: str = "",
+        actuated: ActuatedSpec = False,
+        limits: LimitsSpec = None,
+    ) -> Joint:
+        """P: translation along ``axis`` (infinite pitch); ``point`` only locates it (default: origin)."""
+        return cls._make("P", _pt(point, name, "P"), [axis], 0.0, name, actuated, limits)
+
+    @classmethod
+    def helical(
+        cls,
+        point: npt.ArrayLike,
+        axis: npt.ArrayLike,
+        pitch: float,
+        *,
+        name: str = "",
+        actuated: ActuatedSpec = False,
+        limits: LimitsSpec = None,
+    ) -> Joint:
+        """H: screw motion of finite ``pitch`` (metres per radian) about the line through ``point``."""
+        return cls._make("H", _pt(point, name, "H"), [axis], pitch, name, actuated, limits)
+
+    @classmethod
+    def cylindrical(
+        cls,
+        point: npt.ArrayLike,
+        axis: npt.ArrayLike,
+        *,
+        name: str = "",
+        actuated: ActuatedSpec = False,
+        limits: LimitsSpec = None,
+    ) -> Joint:
+        """C = R + P on one axis (freedoms ``("R", "P")``; ``actuated="P"`` drives the slide)."""
+        return cls._make("C", _pt(point, name, "C"), [axis], 0.0, name, actuated, limits)
+
+    @classmethod
+    def universal(
+        cls,
+        point: npt.ArrayLike,
+        axis1: npt.ArrayLike,
+        axis2: npt.ArrayLike,
+        *,
+        name: str = "",
+        actuated: ActuatedSpec = False,
+        limits: LimitsSpec = None,
+    ) -> Joint:
+        """U = R(axis1) then R(axis2), both through ``point``; axis2 turns with axis1."""
+        return cls._make("U", _pt(point, name, "U"), [axis1, axis2], 0.0, name, actuated, limits)
+
+    @classmethod
+    def spherical(
+        cls,
+        point: npt.ArrayLike,
+        axes: npt.ArrayLike | None = None,
+        *,
+        name: str = "",
+        actuated: ActuatedSpec = False,
+        limits: LimitsSpec = None,
+    ) -> Joint:
+        """S = three concurrent R through ``point`` (about ``axes``, default world x, y, z)."""
+        return cls._make(
+            "S", _pt(point, name, "S"), np.eye(3) if axes is None else axes, 0.0, name, actuated, limits
+        )
+
+    @classmethod
+    def planar(
+        cls,
+        point: npt.ArrayLike,
+        normal: npt.ArrayLike,
+        u: npt.ArrayLike | None = None,
+        *,
+        name: str = "",
+        actuated: ActuatedSpec = False,
+        limits: LimitsSpec = None,
+    ) -> Joint:
+        """E = P(u), P(v) in the plane through ``point`` with ``normal``, then R(normal) about ``point``.
+
+        ``u`` is an in-plane direction (its normal component is removed; default: chosen), ``v = n × u``.
+        """
+        label = _label(name, "E")
+        n = _unit(normal, "normal", label)
+        if u is None:
+            uu = _perpendicular(n)
+        else:
+            uu = _unit(u, "u", label)
+            uu = uu - (uu @ n) * n
+            if np.linalg.norm(uu) < PARALLEL_SINE:
+                raise ValueError(f"{label}: u: is parallel to the normal")
+            uu = uu / np.linalg.norm(uu)
+        return cls._make("E", _pt(point, name, "E"), [uu, np.cross(n, uu), n], 0.0, name, actuated, limits)
+
+    @classmethod
+    def from_spec(
+        cls,
+        kind: str,
+        *,
+        point: npt.ArrayLike | None = None,
+        axis: npt.ArrayLike | None = None,
+        axis2: npt.ArrayLike | None = None,
+        axes: npt.ArrayLike | None = None,
+        normal: npt.ArrayLike | None = None,
+        pitch: float = 0.0,
+        name: str = "",
+        actuated: ActuatedSpec = False,
+        limits: LimitsSpec = None,
+    ) -> Joint:
+        """Any joint by its type letter (for loaders): ``kind`` in R P H C U S E.
+
+        R, H, C need ``point`` and ``axis``; P needs ``axis``; U needs ``point``, ``axis``, ``axis2``;
+        S needs ``point`` (``axes`` optional); E needs ``point`` and ``normal`` (``axis`` = in-plane u).
+        """
+        k = str(kind).upper() if isinstance(kind, str) else kind
+        label = _label(name, str(kind))
+        if k not in FREEDOMS:
+            raise ValueError(f"{label}: unknown joint type {kind!r} (expected one of {', '.join(KINDS)})")
+
+        def need(value: Any, what: str) -> Any:
+            if value is None:
+                raise ValueError(f"{_label(name, k)}: {what}: required for a {k} joint")
+            return value
+
+        kw: dict[str, Any] = {"name": name, "actuated": actuated, "limits": limits}
+        if k == "R":
+            return cls.revolute(need(point, "point"), need(axis, "axis"), **kw)
+        if k == "P":
+            return cls.prismatic(need(axis, "axis"), point, **kw)
+        if k == "H":
+            return cls.helical(need(point, "point"), need(axis, "axis"), pitch, **kw)
+        if k == "C":
+            return cls.cylindrical(need(point, "point"), need(axis, "axis"), **kw)
+        if k == "U":
+            return cls.universal(need(point, "point"), need(axis, "axis"), need(axis2, "axis2"), **kw)
+        if k == "S":
+            return cls.spherical(need(point, "point"), axes, **kw)
+        return cls.planar(need(point, "point"), need(normal, "normal"), axis, **kw)
+
+    # ---- accessors ----------------------------------------------------------------------
+    @property
+    def dof(self) -> int:
+        """Number of freedoms."""
+        return len(FREEDOMS[self.kind])
+
+    @property
+    def freedoms(self) -> tuple[str, ...]:
+        """Elementary kind of each freedom, in order (``C -> ("R", "P")``)."""
+        return FREEDOMS[self.kind]
+
+    @property
+    def label(self) -> str:
+        """``"joint 'name' (kind)"``, for messages."""
+        return _label(self.name, self.kind)
+
+    def reference_screws(self) -> FloatArray:
+        """``(dof, 6)`` unit twists of the freedoms at the reference configuration (joint order)."""
+        out: FloatArray = self._reference_screws.copy()
+        return out
+
+    @cached_property
+    def _reference_screws(self) -> FloatArray:
+        """:meth:`reference_screws`, computed once (a joint is immutable; callers get copies)."""
+        out = self._screws_through(self.point)
+        out.flags.writeable = False
+        return out
+
+    def _screws_through(self, p: FloatArray) -> FloatArray:
+        """The freedoms' unit twists ``(dof, 6)`` with the joint's point at ``p`` (its axes as they are)."""
+        rows = []
+        if self.kind in ("R", "H"):
+            a = self.axes[0]
+            rows.append(np.concatenate([a, np.cross(p, a) + self.pitch * a]))
+        elif self.kind == "P":
+            rows.append(np.concatenate([np.zeros(3), self.axes[0]]))
+        elif self.kind == "C":
+            a = self.axes[0]
+            rows.append(np.concatenate([a, np.cross(p, a)]))
+            rows.append(np.concatenate([np.zeros(3), a]))
+        elif self.kind in ("U", "S"):
+            rows.extend(np.concatenate([a, np.cross(p, a)]) for a in self.axes)
+        else:  # E
+            u, v, n = self.axes
+            rows.append(np.concatenate([np.zeros(3), u]))
+            rows.append(np.concatenate([np.zeros(3), v]))
+            rows.append(np.concatenate([n, np.cross(p, n)]))
+        out: FloatArray = np.array(rows)
+        return out
+
+    def elementary(self, origin: FloatArray | None = None) -> tuple[tuple[int, ...], FloatArray]:
+        """Elementary steps in traversal order: ``(freedom index per step, screws (dof, 6))``.
+
+        For an inverted joint the order is reversed and the screws negated (the inverse of
+        ``exp(ξ1 q1) … exp(ξk qk)`` is ``exp(−ξk qk) … exp(−ξ1 q1)``). With ``origin (3,)`` the screws
+        are in the frame translated to it: moments about ``origin``, from ``point − origin`` (exact
+        where the world moments would round at ``eps |point|``).
+        """
+        if origin is None or not origin.any():
+            s = self.reference_screws()
+        else:
+            s = self._screws_through(self.point - origin)
+        idx = tuple(range(self.dof))
+        if self.inverted:
+            out: FloatArray = -s[::-1]
+            return idx[::-1], out
+        return idx, s
+
+    def screws(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., dof, 6)`` unit twists of the freedoms with the joint at its coordinates ``q (..., dof)``.
+
+        Product of exponentials inside the joint: freedom ``i`` is displaced by the motions of
+        freedoms ``0 … i−1`` (the second U axis turns with the first). Proximal link at reference.
+        """
+        s = self.reference_screws()
+        if q is None:
+            return s
+        qq = as_float_array(q, f"{self.label}: q")
+        if qq.ndim == 0 or qq.shape[-1] != self.dof:
+            raise ValueError(f"{self.label}: q: expected shape (..., {self.dof}), got {qq.shape}")
+        out: FloatArray = chain_screws(s, qq)
+        return out
+
+    def inverse(self) -> Joint:
+        """The same joint traversed from its distal to its proximal link."""
+        return replace(self, inverted=not self.inverted)
+
+    def renamed(self, name: str) -> Joint:
+        """A copy with another name."""
+        return replace(self, name=name)
+
+    def __str__(self) -> str:
+        p = ", ".join(f"{x:.4g}" for x in self.point)
+        ax = "; ".join("(" + ", ".join(f"{x:.4g}" for x in a) + ")" for a in self.axes)
+        extra = f", pitch {self.pitch:.4g}" if self.kind == "H" else ""
+        act = [f for f, a in zip(self.freedoms, self.actuated, strict=True) if a]
+        acts = f", actuated {'+'.join(act)}" if act else ""
+        return f"{self.kind} {self.name!r} at ({p}) axes {ax}{extra}{acts}"
+
+
+def _pt(point: npt.ArrayLike | None, name: str, kind: str) -> FloatArray:
+    if point is None:
+        return np.zeros(3)
+    label = _label(name, kind)
+    try:
+        arr = as_float_array(point, "point", last_dim=3)
+    except ValueError as exc:
+        raise ValueError(f"{label}: {exc}") from None
+    if arr.shape != (3,):
+        raise ValueError(f"{label}: point: expected a 3-vector, got shape {arr.shape}")
+    return arr
+
+
+def _actuated_flags(spec: ActuatedSpec, kind: str, label: str) -> tuple[bool, ...]:
+    freedoms = FREEDOMS[kind]
+    dof = len(freedoms)
+    if isinstance(spec, (bool, np.bool_)):
+        return (bool(spec),) * dof
+    if isinstance(spec, str):
+        hits = [i for i, f in enumerate(freedoms) if f == spec.upper()]
+        if len(hits) != 1:
+            raise ValueError(
+                f"{label}: actuated: {spec!r} does not name exactly one freedom of {'+'.join(freedoms)}"
+            )
+        return tuple(i == hits[0] for i in range(dof))
+    if isinstance(spec, (int, np.integer)):
+        items: list[Any] = [int(spec)]
+    else:
+        try:
+            items = list(spec)
+        except TypeError:
+            raise ValueError(
+                f"{label}: actuated: expected a bool, a freedom index or letter, got {spec!r}"
+            ) from None
+        if items and all(isinstance(x, (bool, np.bool_)) for x in items):
+            if len(items) != dof:
+                raise ValueError(f"{label}: actuated: expected {dof} flags, got {len(items)}")
+            return tuple(bool(x) for x in items)
+    flags = [False] * dof
+    for i in items:
+        if not isinstance(i, (int, np.integer)) or not 0 <= int(i) < dof:
+            raise ValueError(f"{label}: actuated: freedom index {i!r} out of range 0..{dof - 1}")
+        flags[int(i)] = True
+    return tuple(flags)
+
+
+def _limits_array(spec: LimitsSpec, dof: int, label: str) -> FloatArray:
+    if spec is None:
+        return np.tile([-np.inf, np.inf], (dof, 1))
+    try:
+        arr = np.asarray(spec, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{label}: limits: cannot be read as numbers ({spec!r})") from None
+    if arr.shape == (2,):
+        arr = np.tile(arr, (dof, 1))
+    if arr.shape != (dof, 2):
+        raise ValueError(
+            f"{label}: limits: expected (lower, upper) or {dof} such pairs, got shape {arr.shape}"
+        )
+    return arr

@@ -1,0 +1,936 @@
+"""Product of exponentials and loop closure, batched over configurations.
+
+A mechanism is compiled into a *program*: its elementary 1-DOF screws (at the reference
+configuration) in topological order, each with the coordinate that drives it and its parent
+step (the step before it on the way from the base). The displacement of step ``k`` is
+
+    G_k(q) = G_parent(k)(q) · exp(ξ_k q_coord(k)),          ξ_k(q) = Ad(G_parent(k)(q)) ξ_k,
+
+the product of exponentials (Brockett; Lynch & Park, Modern Robotics, eqs. 4.14 and 5.11).
+Closed loops add *closures*: pairs of steps that end on the same body, whose displacements
+must agree. Every function takes ``q`` of shape ``(..., nq)`` and loops only over the steps
+(grouped by depth), never over configurations.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from storm_core._validate import FloatArray, IntArray
+from storm_core.screws._screw import skew
+
+
+def _matvec(m: FloatArray, v: FloatArray) -> FloatArray:
+    """``m @ v`` for stacks of 3x3 matrices and 3-vectors (broadcasting), by columns."""
+    out: FloatArray = m[..., 0] * v[..., 0, None] + m[..., 1] * v[..., 1, None] + m[..., 2] * v[..., 2, None]
+    return out
+
+
+def _matmul(a: FloatArray, b: FloatArray) -> FloatArray:
+    """``a @ b`` for stacks of 3x3 matrices (broadcasting), as three broadcast products."""
+    out: FloatArray = (
+        a[..., :, 0, None] * b[..., None, 0, :]
+        + a[..., :, 1, None] * b[..., None, 1, :]
+        + a[..., :, 2, None] * b[..., None, 2, :]
+    )
+    return out
+
+
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    out: FloatArray = a[..., _C1] * b[..., _C2] - a[..., _C2] * b[..., _C1]
+    return out
+
+
+_C1 = np.array([1, 2, 0])
+_C2 = np.array([2, 0, 1])
+#: ``a × b = vec(a bᵀ) @ CROSS9`` (``vec`` row-major): the Levi-Civita symbol ``ε_ijk`` at ``[3 j + k, i]``.
+CROSS9 = np.zeros((9, 3))
+for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    CROSS9[3 * _j + _k, _i], CROSS9[3 * _k + _j, _i] = 1.0, -1.0
+
+
+class Poses(NamedTuple):
+    """Rigid displacements as rotations ``rot (..., 3, 3)`` and translations ``pos (..., 3)``."""
+
+    rot: FloatArray
+    pos: FloatArray
+
+    def matrices(self) -> FloatArray:
+        """The displacements as 4x4 homogeneous matrices ``(..., 4, 4)``."""
+        out = np.zeros((*self.pos.shape[:-1], 4, 4))
+        out[..., :3, :3] = self.rot
+        out[..., :3, 3] = self.pos
+        out[..., 3, 3] = 1.0
+        return out
+
+
+def exp_poses(screws: FloatArray, theta: FloatArray) -> Poses:
+    """``exp(ξ_k θ_k)`` for unit twists ``screws (K, 6)`` and angles ``theta (..., K)``.
+
+    Each twist has ``|ω| = 1`` (revolute, helical) or ``ω = 0, |v| = 1`` (prismatic); Modern
+    Robotics eq. 3.88: ``R = I + sin θ [ω] + (1 − cos θ) [ω]²``,
+    ``p = (I θ + (1 − cos θ) [ω] + (θ − sin θ) [ω]²) v`` (also right for ``ω = 0``).
+    """
+    w, v = screws[:, :3], screws[:, 3:]
+    k = skew(w)
+    k2 = k @ k
+    kv = np.einsum("kij,kj->ki", k, v)
+    k2v = np.einsum("kij,kj->ki", k2, v)
+    s = np.sin(theta)[..., None]
+    c1 = 1.0 - np.cos(theta)[..., None]
+    rot = s[..., None] * k
+    rot += c1[..., None] * k2
+    rot += np.eye(3)
+    pos = theta[..., None] * v
+    pos += c1 * kv
+    pos += (theta[..., None] - s) * k2v
+    return Poses(rot, pos)
+
+
+def exp_twists(screws: FloatArray, theta: FloatArray) -> FloatArray:
+    """``exp(ξ_k θ_k)`` as 4x4 matrices ``(..., K, 4, 4)`` (see :func:`exp_poses`)."""
+    return exp_poses(screws, theta).matrices()
+
+
+def displace_screws(g: FloatArray | Poses, screws: FloatArray) -> FloatArray:
+    """``Ad(g) ξ``: screws ``(..., 6)`` displaced by ``g`` (4x4 ``(..., 4, 4)`` or :class:`Poses`):
+    ``[R ω; p × R ω + R v]``."""
+    rot, p = (g.rot, g.pos) if isinstance(g, Poses) else (g[..., :3, :3], g[..., :3, 3])
+    w = _matvec(rot, screws[..., :3])
+    v = _matvec(rot, screws[..., 3:]) + _cross(p, w)
+    out: FloatArray = np.concatenate([w, v], axis=-1)
+    return out
+
+
+def chain_screws(screws: FloatArray, q: FloatArray) -> FloatArray:
+    """Screws ``(..., K, 6)`` of a serial chain at ``q (..., K)`` (one coordinate per screw), by POE."""
+    e = exp_twists(screws, q)
+    out = np.empty((*q.shape, 6))
+    g = np.broadcast_to(np.eye(4), (*q.shape[:-1], 4, 4))
+    for i in range(screws.shape[0]):
+        out[..., i, :] = displace_screws(g, np.broadcast_to(screws[i], (*q.shape[:-1], 6)))
+        g = g @ e[..., i, :, :]
+    return out
+
+
+def rotation_log(rot: FloatArray) -> FloatArray:
+    """Rotation vectors ``(..., 3)`` of rotations ``(..., 3, 3)`` (axis times angle)."""
+    vee = 0.5 * np.stack(
+        [rot[..., 2, 1] - rot[..., 1, 2], rot[..., 0, 2] - rot[..., 2, 0], rot[..., 1, 0] - rot[..., 0, 1]],
+        -1,
+    )
+    s = np.linalg.norm(vee, axis=-1)
+    c = 0.5 * (np.trace(rot, axis1=-2, axis2=-1) - 1.0)
+    angle = np.arctan2(s, c)
+    factor = np.where(s > 1e-12, angle / np.where(s > 1e-12, s, 1.0), 1.0)
+    out: FloatArray = vee * factor[..., None]
+    return out
+
+
+def reference_point(points: FloatArray) -> FloatArray:
+    """The point a mechanism is computed about (the origin of its :class:`Program`), from its joint points
+    ``points (J, 3)`` in world coordinates.
+
+    The centroid ``c`` of the points, rounded to a multiple of ``g``, the smallest power of two at least
+    four times the mechanism's extent ``e`` (the largest distance of a point from ``c``): within ``g/2``
+    (per axis) of the centroid, so every computation runs on coordinates of the mechanism's own size
+    wherever the mechanism is (a rigid motion does not change any answer: a mechanism 3 km away is not
+    a mechanism whose moments are 3 km long); exact in binary; and the world origin itself for a
+    mechanism within about ``2 e`` of it, whose computation is then the one in world coordinates, bit
+    for bit. A mechanism of one point (all joints at one point: a spherical chain) is computed about
+    that point.
+    """
+    if not points.size:
+        return np.zeros(3)
+    if np.all(points == points[0]):  # one point: computed about it (its moments are then exact zeros)
+        one: FloatArray = points[0] + 0.0
+        return one
+    c = points.mean(axis=0)
+    extent = float(np.sqrt(np.max(np.einsum("ij,ij->i", points - c, points - c))))
+    g = 2.0 ** math.ceil(math.log2(4.0 * extent))
+    out: FloatArray = np.round(c / g) * g + 0.0  # + 0.0: no negative zeros
+    return out
+
+
+@dataclass(frozen=True)
+class Program:
+    """A mechanism compiled for batched kinematics, in the frame of ``origin`` (see below).
+
+    ``screws (K, 6)``: reference unit twists of the elementary steps, in topological order;
+    ``coord (K,)``: the coordinate driving each step; ``parent (K,)``: the previous step on the
+    way from the base (``-1`` = the base); ``levels``: step indices grouped by depth;
+    ``closures (P, 2)``: step pairs ending on one body (``-1`` = the base);
+    ``closure_terms (E, 3)``: rows ``(closure p, step k, side)`` for every step ``k`` on the first
+    (side 0) or second (side 1) path of closure ``p`` from their common ancestor (steps shared by both
+    paths cancel): the path's twist Jacobian is ``Σ ξ_k(q)`` into column ``coord[k]``, a list that grows
+    with the mechanism (a dense ``(2, P, K, nq)`` map would grow with the square of its legs);
+    ``centre (3,)``: the point whose displacement the closure residual measures;
+    ``points (J, 3)`` and ``point_parent (J,)``: a point of each joint and the step whose
+    displacement carries it (``-1``: the base).
+
+    Every array and every result of the methods is in the frame translated to ``origin (3,)``, the
+    :func:`reference_point` of the mechanism (world ``x`` is ``x − origin`` here; moments are about
+    ``origin``); :meth:`world_screws`, :meth:`world_points` and :meth:`world_poses` map results back to
+    world coordinates. Displacements relative to the reference configuration, joint angles and the
+    closure residual are the same in both frames.
+    """
+
+    screws: FloatArray
+    coord: IntArray
+    parent: IntArray
+    levels: tuple[IntArray, ...]
+    closures: IntArray
+    closure_terms: IntArray
+    centre: FloatArray
+    nq: int
+    points: FloatArray
+    point_parent: IntArray
+    origin: FloatArray
+
+    @classmethod
+    def build(
+        cls,
+        screws: FloatArray,
+        coord: list[int],
+        parent: list[int],
+        closures: list[tuple[int, int]],
+        nq: int,
+        points: FloatArray,
+        point_parent: list[int],
+        origin: FloatArray | None = None,
+    ) -> Program:
+        """From the steps in topological order (parents before children), in the frame of ``origin``
+        (default: the world's)."""
+        k = len(coord)
+        par = np.array(parent, np.int64).reshape(k)
+        depth = np.zeros(k, np.int64)
+        for i in range(k):
+            depth[i] = 0 if par[i] < 0 else depth[par[i]] + 1
+        order = np.argsort(depth, kind="stable")
+        bounds = np.searchsorted(depth[order], np.arange(int(depth.max()) + 2 if k else 1))
+        levels = tuple(order[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True))
+        pairs = np.array(closures, np.int64).reshape(-1, 2)
+        plist = par.tolist()
+
+        def path(step: int) -> list[int]:
+            out = []
+            while step >= 0:
+                out.append(step)
+                step = plist[step]
+            return out
+
+        terms: list[tuple[int, int, int]] = []
+        for p, (a, b) in enumerate(pairs.tolist()):
+            pa, pb = path(a), path(b)
+            shared = set(pa) & set(pb)  # steps on both paths cancel exactly
+            terms.extend((p, step, 0) for step in pa if step not in shared)
+            terms.extend((p, step, 1) for step in pb if step not in shared)
+        pts = np.asarray(points, float).reshape(-1, 3)
+        centre = pts.mean(axis=0) if pts.size else np.zeros(3)
+        return cls(
+            np.array(screws, float).reshape(k, 6),
+            np.array(coord, np.int64).reshape(k),
+            par,
+            levels,
+            pairs,
+            np.array(terms, np.int64).reshape(-1, 3),
+            centre,
+            nq,
+            pts,
+            np.array(point_parent, np.int64).reshape(-1),
+            np.zeros(3) if origin is None else np.array(origin, float).reshape(3),
+        )
+
+    @cached_property
+    def size(self) -> tuple[float, float]:
+        """``(extent, distance)``: the largest distance of a joint point from their centroid, and of a joint
+        point from the world origin (world units)."""
+        if not self.points.size:
+            return 0.0, 0.0
+        d = self.points - self.points.mean(axis=0)
+        far = self.points + self.origin
+        return (float(np.sqrt(np.max(np.einsum("ij,ij->i", d, d)))),
+                float(np.sqrt(np.max(np.einsum("ij,ij->i", far, far)))))
+
+    def world_screws(self, x: FloatArray) -> FloatArray:
+        """Screws ``x (..., 6)`` of this frame in world coordinates: ``[s; s0 + origin × s]``.
+
+        Moment entries at the rounding of that shift (``8 eps (|origin| |s| + |s0|)``) are set to zero,
+        as :func:`storm_core.screws._rank.restored_rows` does, so exact zeros stay zeros; the direction
+        part and
+        the moment of a couple are unchanged (unit screws stay unit). Identity when ``origin`` is zero.
+        """
+        o = self.origin
+        if not o.any() or x.size == 0:
+            return x
+        s = x[..., :3]
+        moment = x[..., 3:] + _cross(np.broadcast_to(o, s.shape), s)
+        eps = np.finfo(float).eps
+        size = np.sqrt(np.einsum("...i,...i->...", s, s)) * float(np.sqrt(o @ o))
+        size += np.sqrt(np.einsum("...i,...i->...", x[..., 3:], x[..., 3:]))
+        moment[np.abs(moment) <= 8 * eps * size[..., None]] = 0.0
+        out: FloatArray = np.concatenate([s, moment], axis=-1)
+        return out
+
+    def world_points(self, p: FloatArray) -> FloatArray:
+        """Points ``p (..., 3)`` of this frame in world coordinates (identity when ``origin`` is zero)."""
+        if not self.origin.any():
+            return p
+        out: FloatArray = p + self.origin
+        return out
+
+    def world_poses(self, g: Poses) -> Poses:
+        """Displacements ``g`` of this frame as world displacements: ``T g T⁻¹`` with ``T`` the translation
+        to ``origin`` (the rotation is the same; the translation ``p + origin − R origin``)."""
+        if not self.origin.any():
+            return g
+        return Poses(g.rot, g.pos + self.origin - _matvec(g.rot, self.origin))
+
+    @cached_property
+    def memo(self) -> dict[str, object]:
+        """Tables derived from the program by other modules (say
+        :func:`storm_core.analysis._single.plan_of`)."""
+        return {}
+
+    @property
+    def n_steps(self) -> int:
+        """Number of elementary steps K."""
+        return int(self.coord.shape[0])
+
+    def poses(self, q: FloatArray) -> Poses:
+        """``G_k(q)`` of every step, ``(..., K + 1)`` poses; the last entry is the base (identity). One
+        configuration (``q (nq,)`` or ``(1, nq)``) goes through :meth:`lean`'s few numpy calls."""
+        lead = q.shape[:-1]
+        k = self.n_steps
+        if q.size == self.nq > 0 and q.ndim <= 2 and self._unit_twists:
+            g = self._lean_poses(q.reshape(self.nq))
+            return Poses(g[:, :3, :3].reshape(*lead, k + 1, 3, 3), g[:, :3, 3].reshape(*lead, k + 1, 3))
+        e = exp_poses(self.screws, q[..., self.coord])
+        rot = np.empty((*lead, k + 1, 3, 3))
+        pos = np.empty((*lead, k + 1, 3))
+        rot[..., k, :, :] = np.eye(3)
+        pos[..., k, :] = 0.0
+        par = self._par
+        for lvl in self.levels:
+            pr, pp = rot[..., par[lvl], :, :], pos[..., par[lvl], :]
+            rot[..., lvl, :, :] = _matmul(pr, e.rot[..., lvl, :, :])
+            pos[..., lvl, :] = _matvec(pr, e.pos[..., lvl, :]) + pp
+        return Poses(rot, pos)
+
+    @property
+    def _depth_order(self) -> tuple[IntArray, IntArray, list[tuple[int, int]]]:
+        """Steps in depth order, their parents' indices in that order (base: K), level bounds."""
+        k = self.n_steps
+        order = np.concatenate(self.levels) if self.levels else np.zeros(0, np.int64)
+        where = np.empty(k + 1, np.int64)
+        where[order] = np.arange(k)
+        where[k] = k
+        new_parent = where[self._par[order]]
+        sizes = np.cumsum([0] + [lvl.size for lvl in self.levels])
+        return order, new_parent, [(int(a), int(b)) for a, b in zip(sizes[:-1], sizes[1:], strict=True)]
+
+    @property
+    def _par(self) -> IntArray:
+        out: IntArray = np.where(self.parent < 0, self.n_steps, self.parent)
+        return out
+
+    def poses_by_columns(self, q: FloatArray) -> Poses:
+        """:meth:`poses` for ``q (N, nq)`` stored by columns: ``rot (3, 3, K + 1, N)``, ``pos (3, K + 1, N)``.
+
+        Every operation is on contiguous blocks of N numbers (several times faster for large N).
+        """
+        k, n = self.n_steps, q.shape[0]
+        th = np.ascontiguousarray(q[:, self.coord].T)  # (K, N)
+        sn, c1 = np.sin(th), 1.0 - np.cos(th)
+        w, v = self.screws[:, :3], self.screws[:, 3:]
+        kk = np.moveaxis(skew(w), 0, -1)  # (3, 3, K)
+        k2 = np.einsum("ijk,jlk->ilk", kk, kk)
+        erot = kk[..., None] * sn + k2[..., None] * c1
+        erot[0, 0] += 1.0
+        erot[1, 1] += 1.0
+        erot[2, 2] += 1.0
+        kv = np.einsum("ijk,kj->ik", kk, v)  # (3, K)
+        k2v = np.einsum("ijk,kj->ik", k2, v)
+        epos = v.T[..., None] * th + kv[..., None] * c1 + k2v[..., None] * (th - sn)
+        # work in depth order, where every level is a contiguous block, and the base last
+        order, new_parent, bounds = self._depth_order
+        erot, epos = erot[:, :, order], epos[:, order]
+        rot = np.empty((3, 3, k + 1, n))
+        pos = np.empty((3, k + 1, n))
+        rot[:, :, k] = np.eye(3)[:, :, None]
+        pos[:, k] = 0.0
+        for lo, hi in bounds:
+            sl = slice(lo, hi)
+            rp, pp = rot[:, :, new_parent[lo:hi]], pos[:, new_parent[lo:hi]]
+            er, ep = erot[:, :, sl], epos[:, sl]
+            for i in range(3):
+                for j in range(3):
+                    out = rot[i, j, sl]
+                    np.multiply(rp[i, 0], er[0, j], out=out)
+                    out += rp[i, 1] * er[1, j]
+                    out += rp[i, 2] * er[2, j]
+                out = pos[i, sl]
+                np.multiply(rp[i, 0], ep[0], out=out)
+                out += rp[i, 1] * ep[1]
+                out += rp[i, 2] * ep[2]
+                out += pp[i]
+        back = np.append(np.argsort(order), k)  # original step -> depth-order index; the base stays last
+        rot, pos = rot[:, :, back], pos[:, back]
+        return Poses(rot, pos)
+
+    def screws_by_columns(self, g: Poses) -> FloatArray:
+        """``(N, K, 6)``: :meth:`screws_at` from the column poses of :meth:`poses_by_columns`."""
+        par = self._par
+        rp, pp = g.rot[:, :, par], g.pos[:, par]  # (3, 3, K, N), (3, K, N)
+        w = (rp * self.screws[:, :3].T[None, :, :, None]).sum(axis=1)
+        v = (rp * self.screws[:, 3:].T[None, :, :, None]).sum(axis=1)
+        v[0] += pp[1] * w[2] - pp[2] * w[1]
+        v[1] += pp[2] * w[0] - pp[0] * w[2]
+        v[2] += pp[0] * w[1] - pp[1] * w[0]
+        out: FloatArray = np.concatenate([w, v]).transpose(2, 1, 0)
+        return out
+
+    def residual_by_columns(self, g: Poses) -> FloatArray:
+        """``(N, P, 6)``: :meth:`residual` from the column poses of :meth:`poses_by_columns`."""
+        k = self.n_steps
+        ends = np.unique(np.where(self.closures < 0, k, self.closures))
+        rows = Poses(np.zeros((g.pos.shape[-1], k + 1, 3, 3)), np.zeros((g.pos.shape[-1], k + 1, 3)))
+        rows.rot[:, ends] = g.rot[:, :, ends].transpose(3, 2, 0, 1)
+        rows.pos[:, ends] = g.pos[:, ends].transpose(2, 1, 0)
+        return self.residual(rows)
+
+    @cached_property
+    def column_plan(self) -> ColumnPlan:
+        """The depth-ordered plan of :meth:`column_screws` (built once per program)."""
+        return ColumnPlan.of(self)
+
+    def column_screws(self, q: FloatArray) -> ColumnScrews:
+        """Screws ``ξ_k(q)`` of every step for ``q (N, nq)``, stored by columns in depth order, with the
+        largest closure residual entry per configuration (as :func:`closure_error` of :meth:`residual`).
+
+        One pass over the depth levels; each product is a contiguous vector operation over the level's
+        steps and the N configurations, and terms that vanish for the whole level (axis-aligned joint
+        axes, prismatic joints) are left out. No transposes: the screws come out as ``(6, K, N)``.
+        """
+        plan = self.column_plan
+        k, n = self.n_steps, q.shape[0]
+        th = np.ascontiguousarray(q[:, plan.coord].T)  # (K, N) in depth order
+        sn = np.sin(th)
+        c1 = np.cos(th)
+        np.subtract(1.0, c1, out=c1)
+        rot = np.empty((3, 3, k + 1, n))
+        pos = np.empty((3, k + 1, n))
+        rot[:, :, k] = np.eye(3)[:, :, None]
+        pos[:, k] = 0.0
+        scr = np.empty((6, k, n))
+        tmp = np.empty(plan.widest * n)
+        for lvl in plan.levels:
+            lo, hi = lvl.lo, lvl.hi
+            s_, c_ = sn[lo:hi], c1[lo:hi]
+            t_ = th[lo:hi]
+            # exp(ξ θ): R = I + sin θ K + (1 − cos θ) K², p = θ v + (1 − cos θ) K v + (θ − sin θ) K² v
+            er: dict[tuple[int, int], FloatArray] = {}
+            for (a, b), (ck, c2, one) in lvl.er_coef.items():
+                e = np.multiply(s_, ck) if ck is not None else np.zeros_like(s_)
+                if c2 is not None:
+                    e += c_ * c2
+                if one:
+                    e += 1.0
+                er[a, b] = e
+            ep: dict[int, FloatArray] = {}
+            for a, (cv, ckv, ck2v) in lvl.ep_coef.items():
+                e = np.multiply(t_, cv) if cv is not None else np.zeros_like(t_)
+                if ckv is not None:
+                    e += c_ * ckv
+                if ck2v is not None:
+                    e += (t_ - s_) * ck2v
+                ep[a] = e
+            out_r, out_p = rot[:, :, lo:hi], pos[:, lo:hi]
+            if lvl.parent is None:  # parents: the base
+                for i in range(3):
+                    for j in range(3):
+                        out_r[i, j] = er[i, j] if (i, j) in er else 0.0
+                    out_p[i] = ep[i] if i in ep else 0.0
+                scr[:, lo:hi] = lvl.screws.T[:, :, None]
+                continue
+            rp, pp = rot[:, :, lvl.parent], pos[:, lvl.parent]
+            m = (hi - lo) * n
+            t = tmp[:m].reshape(hi - lo, n)
+            for i in range(3):
+                for j in range(3):
+                    o = out_r[i, j]
+                    terms = lvl.er_cols[j]
+                    np.multiply(rp[i, terms[0]], er[terms[0], j], out=o)
+                    for a in terms[1:]:
+                        np.multiply(rp[i, a], er[a, j], out=t)
+                        o += t
+                o = out_p[i]
+                np.copyto(o, pp[i])
+                for a in lvl.ep_rows:
+                    np.multiply(rp[i, a], ep[a], out=t)
+                    o += t
+            # ξ_k(q) = Ad(G_parent) ξ_k: w = R ω, v = R v0 + p × w
+            w, v = scr[:3, lo:hi], scr[3:, lo:hi]
+            for i in range(3):
+                _combine(rp[i], lvl.w_coef, w[i], t)
+                _combine(rp[i], lvl.v_coef, v[i], t)
+            for i, (a, b) in enumerate(((1, 2), (2, 0), (0, 1))):
+                np.multiply(pp[a], w[b], out=t)
+                v[i] += t
+                np.multiply(pp[b], w[a], out=t)
+                v[i] -= t
+        return ColumnScrews(scr, plan.row, rot, pos, self._column_closure(plan, rot, pos))
+
+    @cached_property
+    def _lean_plan(self) -> tuple[FloatArray, IntArray, tuple[IntArray, ...], FloatArray, IntArray, IntArray]:
+        """Tables of :meth:`lean`: ``Q (K + 1, 4, 16)`` with ``exp(ξ̂ θ) = [θ, cos θ, sin θ, 1] Q`` (row K:
+        the base, identity), the coordinate of each row, the ancestor tables of the doubling scan,
+        ``[ω v] (K, 4, 2)`` (zero last row), and the parents of the steps and of the points (base: K)."""
+        k = self.n_steps
+        hat = np.zeros((k, 4, 4))
+        hat[:, :3, :3] = skew(self.screws[:, :3])
+        hat[:, :3, 3] = self.screws[:, 3:]
+        h2 = hat @ hat
+        h3 = h2 @ hat
+        # I + θ ξ̂ + (1 − cos θ) ξ̂² + (θ − sin θ) ξ̂³ = θ (ξ̂ + ξ̂³) − cos θ ξ̂² − sin θ ξ̂³ + (I + ξ̂²)
+        q = np.zeros((k + 1, 4, 16))
+        q[:k, 0] = (hat + h3).reshape(k, 16)
+        q[:k, 1] = -h2.reshape(k, 16)
+        q[:k, 2] = -h3.reshape(k, 16)
+        q[:k, 3] = (np.eye(4) + h2).reshape(k, 16)
+        q[k, 3] = np.eye(4).reshape(16)
+        coord = np.append(self.coord, 0) if k else np.zeros(1, np.int64)
+        anc = np.append(self._par, k)  # the base (row K) is its own parent
+        tables = []
+        reach = 1
+        while reach < max(len(self.levels), 1):
+            tables.append(anc.copy())
+            anc = anc[anc]
+            reach *= 2
+        wv = np.zeros((k, 4, 2))
+        wv[:, :3, 0] = self.screws[:, :3]
+        wv[:, :3, 1] = self.screws[:, 3:]
+        pp = np.where(self.point_parent < 0, k, self.point_parent)
+        return q, coord, tuple(tables), wv, self._par, pp
+
+    def lean(self, q: FloatArray) -> tuple[FloatArray, FloatArray, float]:
+        """One configuration ``q (nq,)`` with few numpy calls: the screws ``(K + 1, 6)`` (last row zero, a
+        padding row for gathers), the poses ``(K + 1, 4, 4)`` (last: the base) and the largest closure
+        residual entry (as :meth:`screws_at`, :meth:`poses`, :func:`closure_error`, to rounding).
+
+        ``exp(ξ̂ θ) = I + θ ξ̂ + (1 − cos θ) ξ̂² + (θ − sin θ) ξ̂³`` for ``|ω| = 1`` or ``ω = 0`` (the minimal
+        polynomial of ξ̂, Modern Robotics eq. 3.88) for all steps in one product, then the products along
+        the tree by pointer doubling (``log₂`` depth batched products), ``ξ_k = Ad(G_parent(k)) ξ_k``.
+        """
+        _, _, _, wv, par, _ = self._lean_plan
+        k = self.n_steps
+        g = self._lean_poses(q)
+        gp = g[par]
+        rw = gp[:, :3, :] @ wv  # (K, 3, 2): R ω, R v
+        w = rw[:, :, 0]
+        screws = np.empty((k + 1, 6))
+        screws[:k, :3] = w
+        screws[k] = 0.0
+        np.add(rw[:, :, 1], (gp[:, :3, 3, None] * w[:, None, :]).reshape(k, 9) @ CROSS9, out=screws[:k, 3:])
+        return screws, g, self._closure_error(g)
+
+    def _lean_poses(self, q: FloatArray) -> FloatArray:
+        """The poses ``(K + 1, 4, 4)`` of :meth:`lean` at one configuration ``q (nq,)``."""
+        table, coord, tables, _, _, _ = self._lean_plan
+        k = self.n_steps
+        th = q[coord]
+        z = np.empty((4, k + 1))
+        z[0] = th
+        np.cos(th, out=z[1])
+        np.sin(th, out=z[2])
+        z[3] = 1.0
+        g: FloatArray = (z.T[:, None, :] @ table).reshape(k + 1, 4, 4)
+        for anc in tables:  # G_k = G_{a(k)} G_k over ancestors 1, 2, 4, ... steps up
+            g = g[anc] @ g
+        return g
+
+    @cached_property
+    def _unit_twists(self) -> bool:
+        """Every step screw has ``|ω| = 1`` or ``ω = 0`` (the condition of :meth:`lean`'s exponential)."""
+        w = np.linalg.norm(self.screws[:, :3], axis=1)
+        return bool(np.all((np.abs(w - 1.0) < 1e-12) | (w == 0.0)))
+
+    def _closure_error(self, g: FloatArray) -> float:
+        """Largest closure residual entry of the poses ``g (K + 1, 4, 4)`` (as :meth:`residual`; scalar
+        arithmetic: a handful of closures)."""
+        if not self.closures.shape[0]:
+            return 0.0
+        err = 0.0
+        cx, cy, cz = self.centre.tolist()
+        for (a0, a1, a2, _), (b0, b1, b2, _) in g[self._closure_ends].tolist():
+            a00, a01, a02, a03 = a0
+            a10, a11, a12, a13 = a1
+            a20, a21, a22, a23 = a2
+            b00, b01, b02, b03 = b0
+            b10, b11, b12, b13 = b1
+            b20, b21, b22, b23 = b2
+            # D = G_a G_b⁻¹: R_D = R_a R_bᵀ, D c − c = R_D (c − p_b) + p_a − c
+            d00 = a00 * b00 + a01 * b01 + a02 * b02
+            d01 = a00 * b10 + a01 * b11 + a02 * b12
+            d02 = a00 * b20 + a01 * b21 + a02 * b22
+            d10 = a10 * b00 + a11 * b01 + a12 * b02
+            d11 = a10 * b10 + a11 * b11 + a12 * b12
+            d12 = a10 * b20 + a11 * b21 + a12 * b22
+            d20 = a20 * b00 + a21 * b01 + a22 * b02
+            d21 = a20 * b10 + a21 * b11 + a22 * b12
+            d22 = a20 * b20 + a21 * b21 + a22 * b22
+            ux, uy, uz = cx - b03, cy - b13, cz - b23
+            mx = d00 * ux + d01 * uy + d02 * uz + a03 - cx
+            my = d10 * ux + d11 * uy + d12 * uz + a13 - cy
+            mz = d20 * ux + d21 * uy + d22 * uz + a23 - cz
+            # the rotation vector of R_D, as rotation_log
+            vx, vy, vz = 0.5 * (d21 - d12), 0.5 * (d02 - d20), 0.5 * (d10 - d01)
+            sn = math.sqrt(vx * vx + vy * vy + vz * vz)
+            angle = math.atan2(sn, 0.5 * (d00 + d11 + d22 - 1.0))
+            factor = angle / sn if sn > 1e-12 else 1.0
+            err = max(err, abs(mx), abs(my), abs(mz), max(abs(vx), abs(vy), abs(vz)) * factor)
+        return err
+
+    @cached_property
+    def _closure_ends(self) -> IntArray:
+        """``(P, 2)`` step pairs of the closures, the base as row K."""
+        out: IntArray = np.where(self.closures < 0, self.n_steps, self.closures)
+        return out
+
+    def lean_points(self, g: FloatArray) -> FloatArray:
+        """``(J, 3)``: the joints' points moved by the poses ``g (K + 1, 4, 4)`` of :meth:`lean`."""
+        gq = g[self._lean_plan[5]]
+        out: FloatArray = (gq[:, :3, :3] @ self.points[:, :, None])[:, :, 0] + gq[:, :3, 3]
+        return out
+
+    def single(self, q: FloatArray) -> tuple[FloatArray, FloatArray, float]:
+        """One configuration ``q (nq,)``: the screws ``(K, 6)``, the joint points ``(J, 3)`` and the largest
+        closure residual entry (as :meth:`screws_at`, :meth:`joint_points`, :func:`closure_error`); see
+        :meth:`lean`."""
+        screws, g, err = self.lean(q)
+        return screws[: self.n_steps], self.lean_points(g), err
+
+    def _column_closure(self, plan: ColumnPlan, rot: FloatArray, pos: FloatArray) -> FloatArray:
+        """Largest residual entry per configuration ``(N,)`` from the column poses (see :meth:`residual`)."""
+        n = pos.shape[-1]
+        err = np.zeros(n)
+        c = self.centre
+        for a, b in plan.closures:
+            ra, rb = rot[:, :, a], rot[:, :, b]
+            d = [[ra[i, 0] * rb[j, 0] + ra[i, 1] * rb[j, 1] + ra[i, 2] * rb[j, 2] for j in range(3)]
+                 for i in range(3)]
+            for i in range(3):  # D c + (p_a − R_D p_b) − c
+                moved = pos[i, a] - d[i][0] * pos[0, b] - d[i][1] * pos[1, b] - d[i][2] * pos[2, b]
+                moved += d[i][0] * c[0] + d[i][1] * c[1] + d[i][2] * c[2] - c[i]
+                np.maximum(err, np.abs(moved), out=err)
+            vee = [0.5 * (d[2][1] - d[1][2]), 0.5 * (d[0][2] - d[2][0]), 0.5 * (d[1][0] - d[0][1])]
+            sv = np.sqrt(vee[0] * vee[0] + vee[1] * vee[1] + vee[2] * vee[2])
+            cv = 0.5 * (d[0][0] + d[1][1] + d[2][2] - 1.0)
+            angle = np.arctan2(sv, cv)
+            factor = np.where(sv > 1e-12, angle / np.where(sv > 1e-12, sv, 1.0), 1.0)
+            big = np.maximum(np.maximum(np.abs(vee[0]), np.abs(vee[1])), np.abs(vee[2]))
+            np.maximum(err, big * factor, out=err)
+        return err
+
+    def displacements(self, q: FloatArray) -> FloatArray:
+        """``(..., K + 1, 4, 4)``: ``G_k(q)`` of every step; the last entry is the base (identity)."""
+        return self.poses(q).matrices()
+
+    def screws_at(self, g: Poses) -> FloatArray:
+        """``(..., K, 6)``: ``ξ_k(q) = Ad(G_parent(k)) ξ_k`` from the poses ``g`` of :meth:`poses`."""
+        par = self._par
+        return displace_screws(Poses(g.rot[..., par, :, :], g.pos[..., par, :]), self.screws)
+
+    def joint_points(self, g: Poses) -> FloatArray:
+        """``(..., J, 3)``: the joints' points moved by the poses ``g`` of :meth:`poses`."""
+        par = np.where(self.point_parent < 0, self.n_steps, self.point_parent)
+        out: FloatArray = _matvec(g.rot[..., par, :, :], self.points) + g.pos[..., par, :]
+        return out
+
+    def _relative(self, g: Poses) -> Poses:
+        k = self.n_steps
+        a = np.where(self.closures[:, 0] < 0, k, self.closures[:, 0])
+        b = np.where(self.closures[:, 1] < 0, k, self.closures[:, 1])
+        ra, pa = g.rot[..., a, :, :], g.pos[..., a, :]
+        rbt = np.swapaxes(g.rot[..., b, :, :], -1, -2)
+        rot = _matmul(ra, rbt)
+        return Poses(rot, pa - _matvec(rot, g.pos[..., b, :]))
+
+    def residual(self, g: Poses) -> FloatArray:
+        """``(..., P, 6)``: for each closure ``D = G_a G_b⁻¹``, ``[log R_D; D c − c]`` (zero when closed)."""
+        return self._residual_of(self._relative(g))
+
+    def _residual_of(self, d: Poses) -> FloatArray:
+        c = self.centre
+        moved = _matvec(d.rot, c) + d.pos - c
+        out: FloatArray = np.concatenate([rotation_log(d.rot), moved], axis=-1)
+        return out
+
+    def linearize(self, g: Poses) -> tuple[FloatArray, FloatArray]:
+        """Residual ``(..., P, 6)`` and its Jacobian ``(..., P, 6, nq)`` at the poses ``g`` (dense: see
+        :meth:`linearize_terms` for its nonzero columns only)."""
+        r, vals = self.linearize_terms(g)
+        p, k, _ = self.closure_terms.T
+        lead = r.shape[:-2]
+        m = math.prod(lead)
+        flat = np.zeros((m, self.closures.shape[0] * self.nq, 6))
+        where = (p * self.nq + self.coord[k])[None, :]
+        np.add.at(flat, (np.arange(m)[:, None], where), vals.reshape(m, -1, 6))
+        jac: FloatArray = np.swapaxes(flat.reshape(*lead, -1, self.nq, 6), -1, -2)
+        return r, jac
+
+    def linearize_terms(self, g: Poses) -> tuple[FloatArray, FloatArray]:
+        """Residual ``(..., P, 6)`` and the Jacobian's terms ``(..., E, 6)``: term ``e`` of
+        :attr:`closure_terms` (closure ``p``, step ``k``) is column ``coord[k]`` of closure ``p``'s
+        rows (the Jacobian holds nothing else; a coordinate on no path of a closure is no column of it).
+
+        With ``V_a = J_a q̇`` and ``V_b = J_b q̇`` the spatial twists of the two paths, the spatial
+        twist of ``D = G_a G_b⁻¹`` is ``V_D = V_a − Ad(D) V_b``; then ``d(D c) = v_D + ω_D × D c`` and
+        ``d log R_D = J_l⁻¹(φ) ω_D`` (left Jacobian of SO(3); Modern Robotics / Barfoot, eq. 7.77a).
+        """
+        screws_q = self.screws_at(g)
+        d = self._relative(g)
+        r = self._residual_of(d)
+        p, k, side = self.closure_terms.T
+        xi = screws_q[..., k, :]  # (..., E, 6)
+        second = side == 1
+        if second.any():
+            pb = p[second]
+            xi[..., second, :] = -displace_screws(Poses(d.rot[..., pb, :, :], d.pos[..., pb, :]),
+                                                  xi[..., second, :])
+        w, v = xi[..., :3], xi[..., 3:]
+        dc = (r[..., 3:] + self.centre)[..., p, :]  # D c
+        dmoved = v + _cross(w, dc)
+        phi = r[..., :3]
+        theta = np.linalg.norm(phi, axis=-1)
+        small = theta < 1e-6
+        th = np.where(small, 1.0, theta)
+        coef = np.where(
+            small,
+            1.0 / 12.0,
+            (1.0 / th**2) - (1.0 + np.cos(th)) / (2.0 * th * np.sin(np.where(small, 1.0, th)) + 1e-300),
+        )
+        kphi = skew(phi)
+        jinv = np.eye(3) - 0.5 * kphi + coef[..., None, None] * (kphi @ kphi)
+        dphi = _matvec(jinv[..., p, :, :], w)
+        vals: FloatArray = np.concatenate([dphi, dmoved], axis=-1)
+        return r, vals
+
+
+def _combine(
+    rp: FloatArray, coef: tuple[tuple[int, FloatArray], ...], out: FloatArray, tmp: FloatArray
+) -> None:
+    """``out = Σ_a rp[a] · c_a`` over the non-vanishing terms ``(a, c_a (L, 1))`` (zero when none)."""
+    if not coef:
+        out[...] = 0.0
+        return
+    a, c = coef[0]
+    np.multiply(rp[a], c, out=out)
+    for a, c in coef[1:]:
+        np.multiply(rp[a], c, out=tmp)
+        out += tmp
+
+
+def _nonzero(c: FloatArray) -> FloatArray | None:
+    """The column ``c (L,)`` as ``(L, 1)``, or None when it vanishes for every step of the level."""
+    return c[:, None].copy() if np.any(c != 0.0) else None
+
+
+@dataclass(frozen=True)
+class _ColumnLevel:
+    """One depth level of :meth:`Program.column_screws`: rows ``lo:hi`` (depth order), the parents'
+    rows (``None``: the base; a slice when contiguous), and the non-vanishing coefficients."""
+
+    lo: int
+    hi: int
+    parent: slice | IntArray | None
+    er_coef: dict[tuple[int, int], tuple[FloatArray | None, FloatArray | None, bool]]
+    ep_coef: dict[int, tuple[FloatArray | None, FloatArray | None, FloatArray | None]]
+    er_cols: tuple[tuple[int, ...], ...]  # per column j of exp(ξθ), the rows a with a non-vanishing entry
+    ep_rows: tuple[int, ...]
+    w_coef: tuple[tuple[int, FloatArray], ...]
+    v_coef: tuple[tuple[int, FloatArray], ...]
+    screws: FloatArray  # (L, 6) reference screws (for parents at the base)
+
+
+@dataclass(frozen=True)
+class ColumnPlan:
+    """Steps in depth order for :meth:`Program.column_screws`: ``coord (K,)`` driving coordinate of each
+    row, ``row (K,)`` the row of each step (program order → depth order), ``levels`` and ``closures``
+    (rows of the closure pairs; the base is row ``K``)."""
+
+    coord: IntArray
+    row: IntArray
+    levels: tuple[_ColumnLevel, ...]
+    closures: tuple[tuple[int, int], ...]
+    widest: int
+
+    @classmethod
+    def of(cls, prog: Program) -> ColumnPlan:
+        k = prog.n_steps
+        order, new_parent, bounds = prog._depth_order
+        screws = prog.screws[order]
+        w, v = screws[:, :3], screws[:, 3:]
+        kk = np.moveaxis(skew(w), 0, -1)  # (3, 3, K)
+        k2 = np.einsum("ijk,jlk->ilk", kk, kk)
+        kv = np.einsum("ijk,kj->ik", kk, v)  # (3, K)
+        k2v = np.einsum("ijk,kj->ik", k2, v)
+        levels = []
+        for lo, hi in bounds:
+            par = new_parent[lo:hi]
+            parent: slice | IntArray | None
+            if np.all(par == k):
+                parent = None
+            elif np.all(np.diff(par) == 1):
+                parent = slice(int(par[0]), int(par[-1]) + 1)
+            else:
+                parent = par.copy()
+            er_coef: dict[tuple[int, int], tuple[FloatArray | None, FloatArray | None, bool]] = {}
+            for a in range(3):
+                for b in range(3):
+                    ck, c2 = _nonzero(kk[a, b, lo:hi]), _nonzero(k2[a, b, lo:hi])
+                    if ck is not None or c2 is not None or a == b:
+                        er_coef[a, b] = (ck, c2, a == b)
+            ep_coef = {}
+            for a in range(3):
+                cv, ckv, ck2v = _nonzero(v[lo:hi, a]), _nonzero(kv[a, lo:hi]), _nonzero(k2v[a, lo:hi])
+                if cv is not None or ckv is not None or ck2v is not None:
+                    ep_coef[a] = (cv, ckv, ck2v)
+            er_cols = tuple(tuple(a for a in range(3) if (a, b) in er_coef) for b in range(3))
+            w_coef = tuple((a, c) for a in range(3) if (c := _nonzero(w[lo:hi, a])) is not None)
+            v_coef = tuple((a, c) for a in range(3) if (c := _nonzero(v[lo:hi, a])) is not None)
+            levels.append(
+                _ColumnLevel(
+                    lo, hi, parent, er_coef, ep_coef, er_cols, tuple(ep_coef), w_coef, v_coef,
+                    screws[lo:hi].copy(),
+                )
+            )
+        row = np.empty(k, np.int64)
+        row[order] = np.arange(k)
+        ends = [tuple(int(k if e < 0 else row[e]) for e in pair) for pair in prog.closures]
+        widest = max([hi - lo for lo, hi in bounds] + [1])
+        return cls(
+            prog.coord[order].copy(), row, tuple(levels), tuple((a, b) for a, b in ends), widest
+        )
+
+
+@dataclass(frozen=True)
+class ColumnScrews:
+    """Output of :meth:`Program.column_screws`: ``screws (6, K, N)`` in depth order (``row[step]`` is a
+    step's row), the poses ``rot (3, 3, K + 1, N)``, ``pos (3, K + 1, N)`` (row ``K``: the base) and
+    ``closure (N,)``, the largest closure residual entry."""
+
+    screws: FloatArray
+    row: IntArray
+    rot: FloatArray
+    pos: FloatArray
+    closure: FloatArray
+
+
+def closure_error(residual: FloatArray) -> FloatArray:
+    """Largest closure error per configuration, ``(...)`` from a residual ``(..., P, 6)``."""
+    if residual.shape[-2] == 0:
+        return np.zeros(residual.shape[:-2])
+    out: FloatArray = np.max(np.abs(residual), axis=(-2, -1))
+    return out
+
+
+#: Up to this many free coordinates a closure step solves the normal equations dense (batched over the
+#: configurations); above, as one sparse system (block-diagonal over the configurations, scipy.sparse):
+#: the Jacobian of a parallel mechanism has a leg's columns in its closure's rows only (and the first
+#: leg's in all), so the work grows with the number of legs, not with its cube.
+DENSE_CLOSURE = 96
+
+
+def _lm_step(
+    program: Program, qa: FloatArray, free: IntArray, lam: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The residual ``(M, 6 P)`` at ``qa (M, nq)`` and the damped Gauss-Newton steps ``(M, n_free)``:
+    ``(JᵀJ + λ (1 + |J|²/n) I) Δ = −Jᵀ r`` per configuration (see :func:`solve_closure`)."""
+    m, p = qa.shape[0], program.closures.shape[0]
+    g = program.poses(qa)
+    nf = free.size
+    if nf <= DENSE_CLOSURE:
+        ra, jac = program.linearize(g)
+        ra = ra.reshape(m, 6 * p)
+        jac = jac.reshape(m, 6 * p, program.nq)[:, :, free]
+        jt = np.swapaxes(jac, 1, 2)
+        jtj = jt @ jac
+        damp = lam * (1.0 + np.trace(jtj, axis1=1, axis2=2) / nf)
+        rhs = -np.einsum("nij,nj->ni", jt, ra)
+        step: FloatArray = np.linalg.solve(jtj + damp[:, None, None] * np.eye(nf), rhs[..., None])[..., 0]
+        return ra, step
+    from scipy.sparse import csc_matrix, diags
+    from scipy.sparse.linalg import splu
+
+    r, vals = program.linearize_terms(g)
+    ra = r.reshape(m, 6 * p)
+    column = np.full(program.nq, -1, np.int64)
+    column[free] = np.arange(nf)
+    pt, kt, _ = program.closure_terms.T
+    cols = column[program.coord[kt]]
+    keep = cols >= 0  # terms of fixed coordinates are no columns
+    data = vals[:, keep, :]  # (M, E, 6)
+    at = np.arange(m)[:, None, None]
+    rows = at * (6 * p) + 6 * pt[keep][None, :, None] + np.arange(6)[None, None, :]
+    cc = np.broadcast_to(at * nf + cols[keep][None, :, None], rows.shape)
+    jac = csc_matrix((data.ravel(), (rows.ravel(), cc.ravel())), shape=(m * 6 * p, m * nf))
+    damp = lam * (1.0 + np.einsum("mei,mei->m", data, data) / nf)
+    lhs = (jac.T @ jac + diags(np.repeat(damp, nf))).tocsc()
+    # symmetric positive definite (λ > 0): a symmetric ordering and no pivoting keep the fill of the
+    # arrow (the first leg's columns meet every closure) small; partial pivoting would spread it
+    lu = splu(lhs, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    step = np.asarray(lu.solve(-(jac.T @ ra.reshape(-1))), float)
+    return ra, step.reshape(m, nf)
+
+
+def solve_closure(
+    program: Program,
+    q0: FloatArray,
+    free: IntArray,
+    tol: float,
+    max_iter: int,
+) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_], int]:
+    """Damped Gauss-Newton (Levenberg-Marquardt) on the closure residual over the ``free``
+    coordinates, batched over ``q0 (N, nq)``.
+
+    Each step solves ``(JᵀJ + λ I) Δq = −Jᵀ r`` with the exact twist Jacobian of
+    :meth:`Program.linearize`; a step that lowers ``|r|`` is taken and ``λ`` shrinks, otherwise
+    ``λ`` grows (per configuration). With ``λ → 0`` this is the minimum-norm Gauss-Newton step,
+    so redundant or idle coordinates are handled. Converged configurations are not moved.
+    Returns ``(q, error (N,), converged (N,), iterations)``; ``error`` is the largest residual entry.
+    """
+    q = np.array(q0, dtype=float)
+    n = q.shape[0]
+    p = program.closures.shape[0]
+    r = program.residual(program.poses(q)).reshape(n, 6 * p)
+    err = np.max(np.abs(r), axis=1, initial=0.0)
+    if p == 0 or free.size == 0:
+        return q, err, err <= tol, 0
+    cost = np.einsum("ni,ni->n", r, r)
+    lam = np.full(n, 1e-6)
+    it = 0
+    for it in range(1, max_iter + 1):
+        active = np.flatnonzero((err > tol) & (lam < 1e8))  # λ that large: no progress possible
+        if active.size == 0:
+            return q, err, err <= tol, it - 1
+        qa = q[active]
+        _, step = _lm_step(program, qa, free, lam[active])
+        trial = qa.copy()
+        trial[:, free] += step
+        rt = program.residual(program.poses(trial)).reshape(active.size, 6 * p)
+        ct = np.einsum("ni,ni->n", rt, rt)
+        better = ct < cost[active]
+        take = active[better]
+        q[take] = trial[better]
+        cost[take] = ct[better]
+        err[take] = np.max(np.abs(rt[better]), axis=1)
+        lam[take] = np.maximum(lam[take] / 10.0, 1e-12)
+        lam[active[~better]] *= 10.0
+    return q, err, err <= tol, it

@@ -1,0 +1,1000 @@
+"""Mechanisms: legs of joints from a base to a platform (STORM Sec. II-A, II-E, III).
+
+Topologies: a serial chain (one leg; its last link is the end effector), a parallel mechanism
+(legs from the base to one platform), a single closed loop analysed as two legs to a chosen
+link (Sec. III-A), legs holding closed sub-loops (the Delta's parallelograms), a hybrid (a
+parallel mechanism carrying a serial chain on its platform, Sec. III-C, Fig. 7), and cables
+on a serial chain (Sec. III-D, data only). Everything is given in world coordinates at the
+reference configuration ``q = 0``; a configuration holds one coordinate per joint freedom, in
+the order of :attr:`Mechanism.coordinates`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import Literal, cast
+
+import numpy as np
+import numpy.typing as npt
+
+from storm_core._validate import FloatArray, IntArray, as_float_array, check_coordinates
+from storm_core.mechanism._joint import Joint
+from storm_core.mechanism._kinematics import Poses, Program, closure_error, reference_point, solve_closure
+
+Topology = Literal["serial", "parallel", "loop", "hybrid"]
+TOPOLOGIES: tuple[str, ...] = ("serial", "parallel", "loop", "hybrid")
+
+
+@dataclass(frozen=True)
+class SubLoop:
+    """A closed sub-chain inside a leg: ``branches`` (>= 2 serial chains of joints) join the link
+    before it to the link after it. Its twist system is the intersection of the branches' twist
+    systems (e.g. a parallelogram of four R joints: two R-R branches, a 1-system of translations).
+    """
+
+    branches: tuple[tuple[Joint, ...], ...]
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        label = f"sub-loop {self.name!r}" if self.name else "sub-loop"
+        try:
+            branches = tuple(tuple(b) for b in self.branches)
+        except TypeError:
+            raise ValueError(f"{label}: branches: expected a sequence of joint sequences") from None
+        if len(branches) < 2:
+            raise ValueError(f"{label}: needs at least two branches, got {len(branches)}")
+        for i, b in enumerate(branches):
+            if not b:
+                raise ValueError(f"{label}: branches[{i}]: a branch needs at least one joint")
+            for j, x in enumerate(b):
+                if not isinstance(x, Joint):
+                    raise ValueError(f"{label}: branches[{i}][{j}]: expected a Joint, got {type(x).__name__}")
+        object.__setattr__(self, "branches", branches)
+
+    @classmethod
+    def of(cls, *branches: Sequence[Joint], name: str = "") -> SubLoop:
+        """``SubLoop.of([j1, j2], [j3, j4], name="Pa")``."""
+        return cls(tuple(tuple(b) for b in branches), name)
+
+    @property
+    def joints(self) -> tuple[Joint, ...]:
+        """All joints, branch by branch."""
+        return tuple(j for b in self.branches for j in b)
+
+
+Element = Joint | SubLoop
+
+
+@dataclass(frozen=True)
+class Leg:
+    """A serial chain of elements (joints or sub-loops) from the base to the platform."""
+
+    elements: tuple[Element, ...]
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "elements", tuple(self.elements))
+
+    @property
+    def joints(self) -> tuple[Joint, ...]:
+        """All joints of the leg (sub-loop joints branch by branch), in order."""
+        out: list[Joint] = []
+        for e in self.elements:
+            out.extend([e] if isinstance(e, Joint) else e.joints)
+        return tuple(out)
+
+
+@dataclass(frozen=True)
+class Cable:
+    """A cable from ``anchor (3,)`` (on the base, world) to ``attachment (3,)`` on link ``link``.
+
+    ``attachment`` is given in world coordinates at the reference configuration; for
+    :meth:`Mechanism.serial`, link ``i`` is the body moved by the i-th joint (link 0: the base).
+    """
+
+    anchor: FloatArray
+    attachment: FloatArray
+    link: int
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        label = f"cable {self.name!r}" if self.name else "cable"
+        for what in ("anchor", "attachment"):
+            try:
+                arr = np.array(check_coordinates(as_float_array(getattr(self, what), what, last_dim=3), what))
+            except ValueError as exc:
+                raise ValueError(f"{label}: {exc}") from None
+            if arr.shape != (3,):
+                raise ValueError(f"{label}: {what}: expected a 3-vector, got shape {arr.shape}")
+            arr.setflags(write=False)
+            object.__setattr__(self, what, arr)
+        if isinstance(self.link, bool) or not isinstance(self.link, (int, np.integer)):
+            raise ValueError(f"{label}: link: expected a link index, got {self.link!r}")
+        object.__setattr__(self, "link", int(self.link))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Cable):
+            return NotImplemented
+        return (
+            self.link == other.link
+            and self.name == other.name
+            and np.array_equal(self.anchor, other.anchor)
+            and np.array_equal(self.attachment, other.attachment)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True)
+class Coordinate:
+    """One joint freedom: its ``name`` (joint name, plus ``[i]`` for multi-DOF joints), elementary
+    ``kind`` ("R", "P" or "H"), whether it is actuated, and its range ``(lower, upper)``."""
+
+    name: str
+    joint: str
+    freedom: int
+    kind: str
+    actuated: bool
+    lower: float
+    upper: float
+
+
+@dataclass(frozen=True)
+class Coupling:
+    """A linear relation between joint coordinates: ``Σ c_i q_i = value`` over ``terms ((name, c_i), ...)``
+    (coordinate names, as in :attr:`Mechanism.coordinates`). At the velocity level it is the row
+    ``Σ c_i q̇_i = 0``, which removes one freedom: a URDF mimic joint ``q_j = m q_k + offset`` is
+    ``Coupling.mimic(j, k, m, offset)``, a fixed tendon held at a length the row of its coefficients.
+    ``where`` names the file element it comes from (for error messages).
+    """
+
+    terms: tuple[tuple[str, float], ...]
+    value: float = 0.0
+    name: str = ""
+    where: str = field(default="", compare=False)
+
+    def __post_init__(self) -> None:
+        label = self.where or (f"coupling {self.name!r}" if self.name else "coupling")
+        try:
+            terms = tuple((str(n), float(c)) for n, c in self.terms)
+        except (TypeError, ValueError):
+            raise ValueError(f"{label}: terms: expected (coordinate name, coefficient) pairs") from None
+        if not terms or not any(c != 0.0 for _, c in terms):
+            raise ValueError(f"{label}: a coupling needs at least one nonzero coefficient")
+        if not all(np.isfinite(c) for _, c in terms) or not np.isfinite(float(self.value)):
+            raise ValueError(f"{label}: coefficients and value must be finite")
+        names = [n for n, _ in terms]
+        if len(set(names)) != len(names):
+            raise ValueError(f"{label}: a coordinate appears twice in {names}")
+        object.__setattr__(self, "terms", terms)
+        object.__setattr__(self, "value", float(self.value))
+
+    @classmethod
+    def mimic(cls, follower: str, leader: str, multiplier: float = 1.0, offset: float = 0.0, *,
+              name: str = "", where: str = "") -> Coupling:
+        """``q_follower = multiplier · q_leader + offset`` (URDF ``<mimic>``)."""
+        return cls(((follower, 1.0), (leader, -float(multiplier))), float(offset), name or follower, where)
+
+
+@dataclass(frozen=True)
+class LoopGap:
+    """How far the loop closed by joint ``joint`` is from assembled: ``distance`` (m) and ``angle``
+    (rad) between the two sides of the joint."""
+
+    joint: str
+    where: str
+    distance: float
+    angle: float
+
+    def __str__(self) -> str:
+        return (f"{self.where or self.joint}: loop gap {self.distance:.3g} m, "
+                f"{math.degrees(self.angle):.3g} deg")
+
+
+@dataclass(frozen=True)
+class Closure:
+    """Result of :meth:`Mechanism.close`: ``q (..., nq)``, largest residual ``error (...)`` (radians /
+    metres), ``converged (...)`` and the number of Gauss-Newton ``iterations``."""
+
+    q: FloatArray
+    error: FloatArray
+    converged: npt.NDArray[np.bool_]
+    iterations: int
+
+
+@dataclass(frozen=True)
+class LegPlan:
+    """Step indices of one leg for the analysis: ``joints`` (steps of the joints directly in the
+    leg), ``subloops`` (per sub-loop, per branch, the branch's steps); actuated flags alike."""
+
+    joints: tuple[int, ...]
+    joints_actuated: tuple[bool, ...]
+    subloops: tuple[tuple[tuple[int, ...], ...], ...]
+    subloops_actuated: tuple[tuple[tuple[bool, ...], ...], ...]
+    end: int
+    joint_ids: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
+class GatherPlan:
+    """Index arrays that stack the analysis' screw systems in one gather each (see ``_analysis._run``).
+
+    With ``K`` steps, ``ext0 = [screws (K) | zero row]``: ``branches (2 nb, kb)`` picks the free then
+    the locked (unactuated) screws of every sub-loop branch; ``subs (2 S, 6 mb)`` picks, from the
+    branch reciprocals ``(2 nb · 6 rows | zero row)``, those of each sub-loop (free, locked, ...);
+    with ``ext1 = [screws | zero row | sub-loop twists (2 S · 6 rows)]``, ``legs (2 L, kl)`` picks the
+    free then the locked generators of every leg. ``branch_len (nb,)``, ``branch_leg (nb, L)``,
+    ``sub_leg (S, L)``, ``leg_joints (L,)`` count freedoms for the idle motions.
+    """
+
+    branches: IntArray
+    subs: IntArray
+    legs: IntArray
+    branch_len: IntArray
+    branch_leg: IntArray
+    sub_leg: IntArray
+    leg_joints: IntArray
+    mix: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
+
+
+@dataclass(frozen=True)
+class LegMix:
+    """The couplings of one leg: ``steps`` (the coupled steps, replaced in the leg's twist system by
+    the rows ``free @ screws``; with the actuators locked ``locked @ screws``: bases of the coupled
+    rates allowed, ``(a, K)`` and ``(b, K)``) and ``rank`` (freedoms removed)."""
+
+    steps: tuple[int, ...]
+    free: FloatArray
+    locked: FloatArray
+    rank: int
+
+
+def _null_rows(a: FloatArray) -> FloatArray:
+    """An orthonormal basis ``(k, n)`` (rows) of the null space of ``a (m, n)`` (exact coefficients:
+    relative tolerance 1e-12)."""
+    if a.shape[0] == 0:
+        return np.eye(a.shape[1])
+    _, sv, vt = np.linalg.svd(a)
+    rank = int(np.sum(sv > 1e-12 * max(float(sv[0]), 1e-300)))
+    out: FloatArray = vt[rank:]
+    return out
+
+
+def _leg_mixes(mech: Mechanism, plans: tuple[LegPlan, ...], program: Program) -> tuple[LegMix, ...]:
+    """Per leg, the :class:`LegMix` of the couplings on its joints (none: empty)."""
+    k = program.n_steps
+    step_of = {int(c): s for s, c in enumerate(program.coord)}
+    index = {c.name: i for i, c in enumerate(mech.coordinates)}
+    out = []
+    for plan in plans:
+        mine = set(plan.joints)
+        rows = [c for c in mech.couplings if step_of[index[c.terms[0][0]]] in mine]
+        steps = sorted({step_of[index[n]] for c in rows for n, _ in c.terms})
+        if not rows:
+            out.append(LegMix((), np.zeros((0, k)), np.zeros((0, k)), 0))
+            continue
+        col = {s: i for i, s in enumerate(steps)}
+        a = np.zeros((len(rows), len(steps)))
+        for r, c in enumerate(rows):
+            for n, v in c.terms:
+                a[r, col[step_of[index[n]]]] = v
+        act = dict(zip(plan.joints, plan.joints_actuated, strict=True))
+        lock = np.eye(len(steps))[[i for i, s in enumerate(steps) if act[s]]]
+        free, locked = _null_rows(a), _null_rows(np.concatenate([a, lock]))
+        wide = [np.zeros((x.shape[0], k)) for x in (free, locked)]
+        for w, x in zip(wide, (free, locked), strict=True):
+            w[:, steps] = x
+        out.append(LegMix(tuple(steps), wide[0], wide[1], len(steps) - free.shape[0]))
+    return tuple(out)
+
+
+def _gather_plan(plans: tuple[LegPlan, ...], n_steps: int, mixes: tuple[LegMix, ...] = ()) -> GatherPlan:
+    zero = n_steps
+    free_b: list[list[int]] = []
+    locked_b: list[list[int]] = []
+    b_leg: list[int] = []
+    s_leg: list[int] = []
+    s_branches: list[list[int]] = []
+    for li, plan in enumerate(plans):
+        for branches, acts in zip(plan.subloops, plan.subloops_actuated, strict=True):
+            s_leg.append(li)
+            s_branches.append([])
+            for steps, act in zip(branches, acts, strict=True):
+                s_branches[-1].append(len(free_b))
+                free_b.append(list(steps))
+                locked_b.append([st for st, a in zip(steps, act, strict=True) if not a])
+                b_leg.append(li)
+    nb, ns, nl = len(free_b), len(s_leg), len(plans)
+
+    def pad(rows: list[list[int]], fill: int) -> IntArray:
+        width = max([len(r) for r in rows] + [1])
+        return np.array([r + [fill] * (width - len(r)) for r in rows], np.int64).reshape(len(rows), width)
+
+    branch_index = pad(free_b + locked_b, zero)
+    bzero = 2 * nb * 6
+    subs = pad(
+        [[6 * b + j for b in br for j in range(6)] for br in s_branches]
+        + [[6 * (nb + b) + j for b in br for j in range(6)] for br in s_branches],
+        bzero,
+    )
+    # interleave: free and locked stack of sub-loop s at rows 2 s and 2 s + 1
+    if ns:
+        subs = subs[np.array([i for s in range(ns) for i in (s, ns + s)], np.int64)]
+    first_sub = n_steps + 1
+    first_mix = first_sub + 12 * ns
+    free_l: list[list[int]] = []
+    locked_l: list[list[int]] = []
+    mix_rows: list[FloatArray] = []
+    s_i = 0
+    for li, plan in enumerate(plans):
+        mx = mixes[li] if mixes else None
+        coupled = set(mx.steps) if mx else set()
+        fr = [st for st in plan.joints if st not in coupled]
+        lo = [st for st, a in zip(plan.joints, plan.joints_actuated, strict=True)
+              if not (a or st in coupled)]
+        if mx is not None and mx.steps:  # the coupled steps: the allowed combinations of their screws
+            e = first_mix + sum(x.shape[0] for x in mix_rows)
+            fr.extend(range(e, e + mx.free.shape[0]))
+            lo.extend(range(e + mx.free.shape[0], e + mx.free.shape[0] + mx.locked.shape[0]))
+            mix_rows.extend([mx.free, mx.locked])
+        for _ in plan.subloops:
+            fr.extend(first_sub + 12 * s_i + j for j in range(6))
+            lo.extend(first_sub + 12 * s_i + 6 + j for j in range(6))
+            s_i += 1
+        free_l.append(fr)
+        locked_l.append(lo)
+    legs = pad(free_l + locked_l, zero)
+    branch_leg = np.zeros((nb, nl), np.int64)
+    branch_leg[np.arange(nb), np.array(b_leg, np.int64)] = 1
+    sub_leg = np.zeros((ns, nl), np.int64)
+    sub_leg[np.arange(ns), np.array(s_leg, np.int64)] = 1
+    return GatherPlan(
+        branch_index,
+        subs,
+        legs,
+        np.array([len(b) for b in free_b], np.int64),
+        branch_leg,
+        sub_leg,
+        np.array([len(p.joints) - (mixes[i].rank if mixes else 0) for i, p in enumerate(plans)], np.int64),
+        np.concatenate(mix_rows) if mix_rows else np.zeros((0, n_steps)),
+    )
+
+
+def _as_leg(value: object, i: int) -> Leg:
+    if isinstance(value, Leg):
+        leg = value
+    elif isinstance(value, (Joint, SubLoop)):
+        raise ValueError(f"legs[{i}]: expected a sequence of joints, got a single {type(value).__name__}")
+    else:
+        try:
+            leg = Leg(tuple(cast(Iterable[Element], value)))
+        except TypeError:
+            raise ValueError(
+                f"legs[{i}]: expected a sequence of joints, got {type(value).__name__}"
+            ) from None
+    if not leg.elements:
+        raise ValueError(f"legs[{i}]: a leg needs at least one joint")
+    for j, e in enumerate(leg.elements):
+        if not isinstance(e, (Joint, SubLoop)):
+            raise ValueError(f"legs[{i}][{j}]: expected a Joint or a SubLoop, got {type(e).__name__}")
+    return leg
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """A mechanism: ``legs`` from the base to the platform, an optional serial chain ``carried`` by
+    the platform (hybrid), ``cables`` (data), a ``topology`` tag and a ``name``.
+
+    ``joint_order`` fixes the coordinate order by joint name (default: leg by leg, element by
+    element, sub-loop branch by branch, then the carried chain). Joints without a name are named
+    ``"<leg>.<kind><i>"``; names must be unique. Build with :meth:`serial`, :meth:`parallel`,
+    :meth:`hybrid` or :meth:`loop`. ``couplings``: joint-rate :class:`Coupling` rows (each on the
+    joints of one leg; :meth:`with_couplings`); ``precision``: the relative precision of the data (an
+    imported file's rounded numbers, :func:`storm_core.screws._rank.written_precision`), the floor of every
+    rank tolerance of its analysis.
+    """
+
+    legs: tuple[Leg, ...]
+    topology: str = "parallel"
+    carried: tuple[Joint, ...] = ()
+    cables: tuple[Cable, ...] = ()
+    name: str = ""
+    joint_order: tuple[str, ...] = ()
+    loop_size: int = 0
+    couplings: tuple[Coupling, ...] = ()
+    precision: float = 0.0
+
+    def __post_init__(self) -> None:
+        label = f"mechanism {self.name!r}" if self.name else "mechanism"
+        if self.topology not in TOPOLOGIES:
+            raise ValueError(
+                f"{label}: topology: must be one of {', '.join(TOPOLOGIES)}, got {self.topology!r}"
+            )
+        legs = tuple(_as_leg(x, i) for i, x in enumerate(self.legs))
+        if not legs:
+            raise ValueError(f"{label}: legs: a mechanism needs at least one leg")
+        if self.topology == "serial" and len(legs) != 1:
+            raise ValueError(f"{label}: a serial chain has exactly one leg, got {len(legs)}")
+        named: list[Leg] = []
+        serial = self.topology == "serial"
+        for i, leg in enumerate(legs):
+            lname = leg.name or ("chain" if serial else f"leg{i + 1}")
+            prefix = "" if serial else f"{lname}."
+            count = 0
+            elements: list[Element] = []
+            for e_i, e in enumerate(leg.elements):
+                if isinstance(e, Joint):
+                    count += 1
+                    elements.append(e if e.name else e.renamed(f"{prefix}{e.kind}{count}"))
+                else:
+                    sname = e.name or f"loop{e_i + 1}"
+                    branches = tuple(
+                        tuple(
+                            j if j.name else j.renamed(f"{prefix}{sname}.b{b + 1}.{j.kind}{m + 1}")
+                            for m, j in enumerate(br)
+                        )
+                        for b, br in enumerate(e.branches)
+                    )
+                    elements.append(SubLoop(branches, sname))
+            named.append(Leg(tuple(elements), lname))
+        carried = tuple(
+            j if j.name else j.renamed(f"carried.{j.kind}{m + 1}") for m, j in enumerate(self.carried)
+        )
+        for m, j in enumerate(carried):
+            if not isinstance(j, Joint):
+                raise ValueError(f"{label}: carried[{m}]: expected a Joint, got {type(j).__name__}")
+        object.__setattr__(self, "legs", tuple(named))
+        object.__setattr__(self, "carried", carried)
+        if carried and self.topology == "parallel":
+            object.__setattr__(self, "topology", "hybrid")
+        seen: set[str] = set()
+        for j in self._leg_order_joints():
+            if j.name in seen:
+                raise ValueError(f"{label}: joint name {j.name!r} is used twice (names must be unique)")
+            seen.add(j.name)
+        order = tuple(self.joint_order)
+        if order:
+            if sorted(order) != sorted(seen):
+                missing = sorted(seen - set(order))
+                extra = sorted(set(order) - seen)
+                raise ValueError(
+                    f"{label}: joint_order: must list every joint once (missing {missing}, unknown {extra})"
+                )
+        object.__setattr__(self, "joint_order", order)
+        cables = tuple(self.cables)
+        n_links = self.n_links
+        for c_i, c in enumerate(cables):
+            if not isinstance(c, Cable):
+                raise ValueError(f"{label}: cables[{c_i}]: expected a Cable, got {type(c).__name__}")
+            if not 1 <= c.link < n_links:
+                raise ValueError(f"{label}: cables[{c_i}]: link {c.link} out of range 1..{n_links - 1}")
+        object.__setattr__(self, "cables", cables)
+        self._check_couplings(label)
+        p = float(self.precision)
+        if not 0.0 <= p < 1.0:
+            raise ValueError(f"{label}: precision: must be in [0, 1), got {self.precision!r}")
+        object.__setattr__(self, "precision", p)
+
+    def _check_couplings(self, label: str) -> None:
+        """Couplings name coordinates of joints that lie directly on one leg (the leg analysis replaces
+        their screws by the combinations the coupling allows; a graph analysis takes any coupling)."""
+        couplings = tuple(self.couplings)
+        home: dict[str, int] = {}
+        for li, leg in enumerate(self.legs):
+            for e in leg.elements:
+                for j in [e] if isinstance(e, Joint) else e.joints:
+                    for f in range(j.dof):
+                        home[j.name if j.dof == 1 else f"{j.name}[{f}]"] = li if isinstance(e, Joint) else -1
+        for j in self.carried:
+            for f in range(j.dof):
+                home[j.name if j.dof == 1 else f"{j.name}[{f}]"] = -2
+        for i, c in enumerate(couplings):
+            if not isinstance(c, Coupling):
+                raise ValueError(f"{label}: couplings[{i}]: expected a Coupling, got {type(c).__name__}")
+            at = c.where or f"{label}: coupling {c.name or i}"
+            for n, _ in c.terms:
+                if n not in home:
+                    raise ValueError(f"{at}: no coordinate named {n!r} (coordinates: {', '.join(home)})")
+            legs = {home[n] for n, _ in c.terms}
+            if legs & {-1, -2} or len(legs) > 1:
+                raise ValueError(f"{at}: the coupling joins joints of different legs, a sub-loop or a "
+                                 "carried chain; analyse the mechanism as a graph (storm_core.analyze_graph)")
+        object.__setattr__(self, "couplings", couplings)
+
+    def with_couplings(self, couplings: Sequence[Coupling]) -> Mechanism:
+        """The same mechanism with the joint-rate ``couplings`` (each removes one freedom)."""
+        return replace(self, couplings=tuple(couplings))
+
+    # ---- constructors -------------------------------------------------------------------
+    @classmethod
+    def serial(cls, joints: Sequence[Joint], *, cables: Sequence[Cable] = (), name: str = "") -> Mechanism:
+        """An open chain from the base: joint ``i`` (1-based) moves link ``i``; the last link is the tool."""
+        if isinstance(joints, Joint):
+            raise ValueError("joints: expected a sequence of joints, got a single Joint")
+        if not list(joints):
+            raise ValueError("joints: a serial chain needs at least one joint")
+        return cls((Leg(tuple(joints), "chain"),), "serial", (), tuple(cables), name)
+
+    @classmethod
+    def parallel(
+        cls,
+        legs: Sequence[Sequence[Element] | Leg],
+        *,
+        carried: Sequence[Joint] = (),
+        name: str = "",
+        leg_names: Sequence[str] | None = None,
+    ) -> Mechanism:
+        """Legs from the base to one platform; each a sequence of joints and sub-loops (or a :class:`Leg`).
+        With ``carried`` (a serial chain on the platform) the topology is "hybrid"."""
+        built = [_as_leg(x, i) for i, x in enumerate(legs)]
+        if leg_names is not None:
+            if len(leg_names) != len(built):
+                raise ValueError(f"leg_names: expected {len(built)} names, got {len(leg_names)}")
+            built = [replace(leg, name=n) for leg, n in zip(built, leg_names, strict=True)]
+        return cls(tuple(built), "hybrid" if carried else "parallel", tuple(carried), (), name)
+
+    @classmethod
+    def hybrid(
+        cls,
+        legs: Sequence[Sequence[Element] | Leg],
+        carried: Sequence[Joint],
+        *,
+        name: str = "",
+        leg_names: Sequence[str] | None = None,
+    ) -> Mechanism:
+        """A parallel mechanism carrying the serial chain ``carried`` on its platform (Sec. III-C)."""
+        if not list(carried):
+            raise ValueError("carried: a hybrid mechanism needs a serial chain on its platform")
+        return cls.parallel(legs, carried=carried, name=name, leg_names=leg_names)
+
+    @classmethod
+    def loop(cls, joints: Sequence[Joint], platform_link: int, *, name: str = "") -> Mechanism:
+        """A single closed loop J1..Jn, analysed as two legs to link ``platform_link`` (Sec. III-A).
+
+        J1 joins the base (link 0) to link 1, Ji joins link i−1 to link i, Jn joins link n−1 to
+        the base. Leg 1 is J1..Jk, leg 2 is Jn..Jk+1 traversed backwards (inverted joints); the
+        coordinates stay in loop order, each the motion of link i relative to link i−1.
+        """
+        js = list(joints)
+        n = len(js)
+        if n < 2:
+            raise ValueError(f"joints: a loop needs at least two joints, got {n}")
+        for i, j in enumerate(js):
+            if not isinstance(j, Joint):
+                raise ValueError(f"joints[{i}]: expected a Joint, got {type(j).__name__}")
+        k = int(platform_link)
+        if not 1 <= k <= n - 1:
+            raise ValueError(
+                f"platform_link: must be in 1..{n - 1} for a loop of {n} joints, got {platform_link!r}"
+            )
+        js = [j if j.name else j.renamed(f"{j.kind}{i + 1}") for i, j in enumerate(js)]
+        leg1 = Leg(tuple(js[:k]), "leg1")
+        leg2 = Leg(tuple(j.inverse() for j in reversed(js[k:])), "leg2")
+        return cls((leg1, leg2), "loop", (), (), name, tuple(j.name for j in js), n)
+
+    # ---- structure ----------------------------------------------------------------------
+    def _leg_order_joints(self) -> list[Joint]:
+        out = [j for leg in self.legs for j in leg.joints]
+        out.extend(self.carried)
+        return out
+
+    @cached_property
+    def joints(self) -> tuple[Joint, ...]:
+        """All joints in coordinate order."""
+        by_name = {j.name: j for j in self._leg_order_joints()}
+        if self.joint_order:
+            return tuple(by_name[n] for n in self.joint_order)
+        return tuple(by_name.values())
+
+    @cached_property
+    def coordinates(self) -> tuple[Coordinate, ...]:
+        """One :class:`Coordinate` per joint freedom: the layout of a configuration ``q``."""
+        out = []
+        for j in self.joints:
+            for f, kind in enumerate(j.freedoms):
+                cname = j.name if j.dof == 1 else f"{j.name}[{f}]"
+                lo, hi = j.limits[f]
+                out.append(
+                    Coordinate(
+                        cname, j.name, f, "H" if j.kind == "H" else kind, j.actuated[f], float(lo), float(hi)
+                    )
+                )
+        return tuple(out)
+
+    @property
+    def nq(self) -> int:
+        """Number of coordinates (joint freedoms)."""
+        return len(self.coordinates)
+
+    @cached_property
+    def _offsets(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        i = 0
+        for j in self.joints:
+            out[j.name] = i
+            i += j.dof
+        return out
+
+    def index(self, joint: str, freedom: int = 0) -> int:
+        """Index in ``q`` of freedom ``freedom`` of the joint named ``joint``."""
+        if joint not in self._offsets:
+            raise ValueError(f"joint: no joint named {joint!r} in {self.name or 'the mechanism'}")
+        dof = next(j.dof for j in self.joints if j.name == joint)
+        if not 0 <= freedom < dof:
+            raise ValueError(f"freedom: joint {joint!r} has freedoms 0..{dof - 1}, got {freedom}")
+        return self._offsets[joint] + freedom
+
+    @property
+    def actuated_indices(self) -> IntArray:
+        """Indices in ``q`` of the actuated coordinates."""
+        return np.array([i for i, c in enumerate(self.coordinates) if c.actuated], np.int64)
+
+    def configuration(self, values: Mapping[str, float] | None = None) -> FloatArray:
+        """``(nq,)`` configuration: zeros, with ``values`` set by coordinate name."""
+        q = np.zeros(self.nq)
+        names = {c.name: i for i, c in enumerate(self.coordinates)}
+        for k, v in (values or {}).items():
+            if k not in names:
+                raise ValueError(f"values: no coordinate named {k!r} (coordinates: {', '.join(names)})")
+            q[names[k]] = float(v)
+        return q
+
+    @property
+    def n_joints(self) -> int:
+        """Number of joints (a multi-DOF joint counts once)."""
+        return len(self.joints)
+
+    @cached_property
+    def _links(self) -> tuple[tuple[str, ...], tuple[int, ...]]:
+        """Link names and, per link, the program step whose displacement moves it (−1: base)."""
+        plan = self._compiled
+        return plan[2], plan[3]
+
+    @property
+    def link_names(self) -> tuple[str, ...]:
+        """Names of the links: the base first, then leg by leg, the platform, the carried chain."""
+        return self._links[0]
+
+    @property
+    def n_links(self) -> int:
+        """Number of rigid bodies, base and platform included."""
+        return len(self._links[0])
+
+    # ---- compilation --------------------------------------------------------------------
+    @cached_property
+    def _compiled(
+        self,
+    ) -> tuple[Program, tuple[LegPlan, ...], tuple[str, ...], tuple[int, ...], tuple[int, ...]]:
+        offsets = self._offsets
+        screws: list[FloatArray] = []
+        coord: list[int] = []
+        parent: list[int] = []
+        points: list[FloatArray] = []
+        point_parent: list[int] = []
+        # the frame of the computation: world translated to a point near the mechanism (reference_point)
+        origin = reference_point(np.array([j.point for j in self._leg_order_joints()]))
+
+        def add(joint: Joint, par: int) -> tuple[int, list[int]]:
+            points.append(joint.point - origin)
+            point_parent.append(par)
+            idx, rows = joint.elementary(origin)
+            steps = []
+            for f, row in zip(idx, rows, strict=True):
+                screws.append(row)
+                coord.append(offsets[joint.name] + f)
+                parent.append(par)
+                par = len(coord) - 1
+                steps.append(par)
+            return par, steps
+
+        closures: list[tuple[int, int]] = []
+        plans: list[LegPlan] = []
+        link_names: list[str] = ["base"]
+        link_steps: list[int] = [-1]
+        ends: list[int] = []
+        loop = self.topology == "loop"
+        for li, leg in enumerate(self.legs):
+            par = -1
+            first_joint = len(points)
+            js: list[int] = []
+            ja: list[bool] = []
+            subs: list[tuple[tuple[int, ...], ...]] = []
+            suba: list[tuple[tuple[bool, ...], ...]] = []
+            n_el = len(leg.elements)
+            for ei, e in enumerate(leg.elements):
+                if isinstance(e, Joint):
+                    par, steps = add(e, par)
+                    js.extend(steps)
+                    idx, _ = e.elementary()
+                    ja.extend(e.actuated[f] for f in idx)
+                else:
+                    start = par
+                    bends: list[int] = []
+                    bsteps: list[tuple[int, ...]] = []
+                    bact: list[tuple[bool, ...]] = []
+                    for bi, br in enumerate(e.branches):
+                        p = start
+                        st: list[int] = []
+                        ac: list[bool] = []
+                        for m, j in enumerate(br):
+                            p, steps = add(j, p)
+                            st.extend(steps)
+                            ac.extend(j.actuated[f] for f in j.elementary()[0])
+                            if m < len(br) - 1:
+                                link_names.append(f"{leg.name}.{e.name}.b{bi + 1}.link{m + 1}")
+                                link_steps.append(p)
+                        bends.append(p)
+                        bsteps.append(tuple(st))
+                        bact.append(tuple(ac))
+                    closures.extend((b, bends[0]) for b in bends[1:])
+                    subs.append(tuple(bsteps))
+                    suba.append(tuple(bact))
+                    par = bends[0]
+                if ei < n_el - 1:
+                    if loop:
+                        # leg1 passes links 1..k-1; leg2 (inverted) passes links n-1 down to k+1
+                        link_no = ei + 1 if li == 0 else self.loop_size - 1 - ei
+                        link_names.append(f"link{link_no}")
+                    else:
+                        link_names.append(
+                            f"{leg.name}.link{ei + 1}" if self.topology != "serial" else f"link{ei + 1}"
+                        )
+                    link_steps.append(par)
+            ends.append(par)
+            plans.append(
+                LegPlan(
+                    tuple(js),
+                    tuple(ja),
+                    tuple(subs),
+                    tuple(suba),
+                    par,
+                    tuple(range(first_joint, len(points))),
+                )
+            )
+        if self.topology == "serial":
+            link_names.append(f"link{len(self.legs[0].elements)}")
+        elif loop:
+            link_names.append(f"link{len(self.legs[0].elements)}")
+        else:
+            link_names.append("platform")
+        link_steps.append(ends[0])
+        if self.topology != "serial":
+            closures.extend((e, ends[0]) for e in ends[1:])
+        par = ends[0]
+        for m, j in enumerate(self.carried):
+            par, _ = add(j, par)
+            link_names.append(f"carried.link{m + 1}")
+            link_steps.append(par)
+        carried_end = par
+        if loop:  # reorder link names 0..n-1
+            order = sorted(range(len(link_names)), key=lambda i: int(link_names[i][4:]) if i else -1)
+            link_names = [link_names[i] for i in order]
+            link_steps = [link_steps[i] for i in order]
+        program = Program.build(
+            np.array(screws), coord, parent, closures, self.nq, np.array(points), point_parent, origin
+        )
+        return program, tuple(plans), tuple(link_names), tuple(link_steps), (carried_end,)
+
+    @property
+    def program(self) -> Program:
+        """The compiled kinematic program (see :mod:`storm_core.mechanism._kinematics`)."""
+        return self._compiled[0]
+
+    @property
+    def leg_plans(self) -> tuple[LegPlan, ...]:
+        """Per-leg step indices used by the analysis."""
+        return self._compiled[1]
+
+    @cached_property
+    def gather_plan(self) -> GatherPlan:
+        """Index arrays for the batched analysis (see :class:`GatherPlan`)."""
+        return _gather_plan(self.leg_plans, self.program.n_steps, self.leg_mixes)
+
+    @cached_property
+    def leg_mixes(self) -> tuple[LegMix, ...]:
+        """Per leg, its couplings as replacement rows of the twist system (empty without couplings)."""
+        return _leg_mixes(self, self.leg_plans, self.program) if self.couplings else ()
+
+    @cached_property
+    def coupling_rank(self) -> int:
+        """Freedoms the couplings remove (the rank of their rows)."""
+        return sum(m.rank for m in self.leg_mixes)
+
+    @property
+    def end_step(self) -> int:
+        """Step whose displacement moves the end effector (platform, or end of the carried chain)."""
+        return self._compiled[4][0]
+
+    # ---- kinematics ---------------------------------------------------------------------
+    def _q(self, q: npt.ArrayLike | None, name: str = "q") -> FloatArray:
+        if q is None:
+            return np.zeros(self.nq)
+        arr = as_float_array(q, name)
+        if arr.ndim == 0 or arr.shape[-1] != self.nq:
+            raise ValueError(
+                f"{name}: expected shape (..., {self.nq}) (one entry per coordinate), got {arr.shape}"
+            )
+        return arr
+
+    def step_displacements(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., K + 1, 4, 4)``: displacement after each elementary step (last entry: base)."""
+        return self.program.world_poses(self.program.poses(self._q(q))).matrices()
+
+    def link_displacements(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., n_links, 4, 4)``: displacement of each link from its reference pose (``link_names`` order).
+
+        Links after a sub-loop or on the platform are placed by the first branch / first leg;
+        they agree with the others when ``q`` closes the loops.
+        """
+        g = self.program.world_poses(self.program.poses(self._q(q)))
+        steps = np.array(self._links[1], np.int64)
+        idx = np.where(steps < 0, self.program.n_steps, steps)
+        return Poses(g.rot[..., idx, :, :], g.pos[..., idx, :]).matrices()
+
+    def end_displacement(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., 4, 4)``: displacement of the platform (parallel, loop), end link (serial) or end of the
+        carried chain (hybrid), by the product of exponentials along the first leg."""
+        g = self.program.world_poses(self.program.poses(self._q(q)))
+        return Poses(g.rot[..., self.end_step, :, :], g.pos[..., self.end_step, :]).matrices()
+
+    def joint_screws(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., K, 6)``: every elementary screw at ``q`` (program order), ``ξ_i(q) = Ad(G_{i−1}) ξ_i``."""
+        prog = self.program
+        return prog.world_screws(prog.screws_at(prog.poses(self._q(q))))
+
+    def joint_points(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., J, 3)``: a point of each joint (its ``point``: on the axis, the centre) at ``q``, moved
+        with the link before it; at the reference configuration the joints' own points (program order)."""
+        prog = self.program
+        return prog.world_points(prog.joint_points(prog.poses(self._q(q))))
+
+    def leg_screws(self, q: npt.ArrayLike | None = None) -> list[FloatArray]:
+        """Per leg ``(..., k_L, 6)``: the screws at ``q`` of its joints (sub-loops: first branch)."""
+        s = self.joint_screws(q)
+        parent = self.program.parent
+        out = []
+        for plan in self.leg_plans:
+            path = []
+            k = plan.end
+            while k >= 0:
+                path.append(k)
+                k = int(parent[k])
+            out.append(s[..., path[::-1], :])
+        return out
+
+    def closure_residual(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., 6 · P)``: per closure ``[log R; D c − c]`` of ``D = G_a G_b⁻¹`` (zero when closed)."""
+        r = self.program.residual(self.program.poses(self._q(q)))
+        out: FloatArray = r.reshape(*r.shape[:-2], -1)
+        return out
+
+    def closure_error(self, q: npt.ArrayLike | None = None) -> FloatArray | float:
+        """Largest entry of :meth:`closure_residual` (radians / metres); ``(...)`` for a batch."""
+        e = closure_error(self.program.residual(self.program.poses(self._q(q))))
+        return float(e) if e.ndim == 0 else e
+
+    @cached_property
+    def _closure_labels(self) -> tuple[tuple[str, FloatArray], ...]:
+        """Per closure of :attr:`program` (its order), a label and the world point of the joint closing it."""
+        out: list[tuple[str, FloatArray]] = []
+        for leg in self.legs:
+            for e in leg.elements:
+                if isinstance(e, SubLoop):
+                    out.extend((f"{leg.name}.{e.name} branch {b + 2}", br[-1].point)
+                               for b, br in enumerate(e.branches[1:]))
+        if self.topology != "serial":
+            for leg in self.legs[1:]:
+                last = leg.elements[-1]
+                point = last.point if isinstance(last, Joint) else last.branches[0][-1].point
+                label = f"{leg.name} (to the platform)" if self.topology != "loop" else "the loop"
+                out.append((label, point))
+        return tuple(out)
+
+    def loop_gaps(self, q: npt.ArrayLike | None = None) -> tuple[LoopGap, ...]:
+        """Per closure, the gap at the configuration ``q (nq,)`` between the two sides of the loop: the
+        distance between the closing joint's point as carried by each side, and the angle between them."""
+        qq = self._q(q)
+        if qq.ndim != 1:
+            raise ValueError(f"q: expected one configuration ({self.nq},), got {qq.shape}")
+        prog = self.program
+        local = prog.poses(qq)
+        g = prog.world_poses(local)  # the labels' points are world points
+        k = prog.n_steps
+        angles = np.linalg.norm(prog.residual(local)[:, :3], axis=1)
+        out = []
+        for (a, b), (label, p), angle in zip(prog.closures, self._closure_labels, angles, strict=True):
+            ia, ib = (k if a < 0 else int(a)), (k if b < 0 else int(b))
+            gap = (g.rot[ia] @ p + g.pos[ia]) - (g.rot[ib] @ p + g.pos[ib])
+            out.append(LoopGap(label, label, float(np.linalg.norm(gap)), float(angle)))
+        return tuple(out)
+
+    def is_closed(self, q: npt.ArrayLike | None = None, tol: float = 1e-9) -> bool | npt.NDArray[np.bool_]:
+        """Whether every loop closes at ``q`` (largest residual <= ``tol``)."""
+        e = np.asarray(self.closure_error(q))
+        return bool(e <= tol) if e.ndim == 0 else e <= tol
+
+    def close(
+        self,
+        q0: npt.ArrayLike | None = None,
+        *,
+        fixed: Sequence[int] | npt.ArrayLike | None = None,
+        tol: float = 1e-12,
+        max_iter: int = 50,
+    ) -> Closure:
+        """Solve the loop closure from ``q0 (..., nq)`` holding ``fixed`` coordinates (default: the actuated
+        ones) at their values: Gauss-Newton on the leg end poses with the twist Jacobians, batched."""
+        q = self._q(q0, "q0")
+        lead = q.shape[:-1]
+        flat = q.reshape(-1, self.nq)
+        if fixed is None:
+            fix = self.actuated_indices
+        else:
+            fix = np.asarray(fixed, np.int64).reshape(-1)
+            if fix.size and (fix.min() < 0 or fix.max() >= self.nq):
+                raise ValueError(f"fixed: coordinate indices must be in 0..{self.nq - 1}")
+        free = np.setdiff1d(np.arange(self.nq), fix)
+        qs, err, ok, it = solve_closure(self.program, flat, free, tol, max_iter)
+        return Closure(qs.reshape(*lead, self.nq), err.reshape(lead), ok.reshape(lead), it)
+
+    def follow(
+        self,
+        actuated_path: npt.ArrayLike,
+        q0: npt.ArrayLike | None = None,
+        *,
+        tol: float = 1e-12,
+        max_iter: int = 50,
+    ) -> FloatArray:
+        """Closed configurations ``(N, nq)`` along a path of actuated values ``(N, n_act)``.
+
+        Continuation: each configuration is solved from the previous one (sequential over the
+        path by nature). Raises if a step does not converge (a singularity or a bad path).
+        """
+        act = self.actuated_indices
+        path = as_float_array(actuated_path, "actuated_path")
+        if path.ndim != 2 or path.shape[1] != act.size:
+            raise ValueError(f"actuated_path: expected shape (N, {act.size}), got {path.shape}")
+        q = self._q(q0, "q0").copy()
+        out = np.empty((path.shape[0], self.nq))
+        for i in range(path.shape[0]):
+            q[act] = path[i]
+            res = self.close(q, tol=tol, max_iter=max_iter)
+            if not bool(res.converged):
+                raise ValueError(
+                    f"actuated_path: loop closure failed at step {i} (error {float(res.error):.3e})"
+                )
+            q = res.q
+            out[i] = q
+        return out
+
+    def attachment_points(self, q: npt.ArrayLike | None = None) -> FloatArray:
+        """``(..., n_cables, 3)``: the cables' attachment points at ``q`` (moved with their links)."""
+        g = self.link_displacements(q)
+        if not self.cables:
+            return np.zeros((*g.shape[:-3], 0, 3))
+        links = np.array([c.link for c in self.cables], np.int64)
+        pts = np.array([c.attachment for c in self.cables])
+        gl = g[..., links, :, :]
+        out: FloatArray = np.einsum("...cij,cj->...ci", gl[..., :3, :3], pts) + gl[..., :3, 3]
+        return out
+
+    def __str__(self) -> str:
+        lines = [
+            f"{self.topology} mechanism {self.name!r}: {len(self.legs)} leg(s), {self.n_joints} joints, "
+            f"{self.n_links} links, {self.nq} coordinates"
+        ]
+        for leg in self.legs:
+            lines.append(
+                f"  {leg.name}: "
+                + " - ".join(
+                    e.name
+                    if isinstance(e, Joint)
+                    else f"[{e.name}: " + " | ".join("-".join(j.name for j in b) for b in e.branches) + "]"
+                    for e in leg.elements
+                )
+            )
+        if self.carried:
+            lines.append("  carried: " + " - ".join(j.name for j in self.carried))
+        return "\n".join(lines)

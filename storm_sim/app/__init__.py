@@ -1,0 +1,1 @@
+"""The application: the ``storm`` command line and the demo job."""

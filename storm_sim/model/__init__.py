@@ -1,0 +1,1 @@
+"""MuJoCo models built from mechanisms, and mechanisms read from MuJoCo models and files."""

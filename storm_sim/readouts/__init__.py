@@ -1,0 +1,1 @@
+"""Screw readouts of a simulated MuJoCo state, in the project's convention."""

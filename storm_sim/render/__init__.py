@@ -1,0 +1,1 @@
+"""Off-screen rendering, screw overlays (STORM Table I), stills and videos."""

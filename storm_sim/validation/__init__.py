@@ -1,0 +1,1 @@
+"""Validation by simulation: predicted mobility, motion patterns and cable force closure checked in MuJoCo."""
