@@ -38,6 +38,7 @@ from storm_core.io._export import write_json as write_json
 from storm_core.io._files import open_mechanism as open_mechanism
 from storm_core.io._files import read_mechanism as read_mechanism
 from storm_core.io._load import load as load
+from storm_core.io._load import load_graph as load_graph
 from storm_core.io._model import FileJoint as FileJoint
 from storm_core.io._model import ImportedModel as ImportedModel
 from storm_core.io._sdf import load_sdf as load_sdf
@@ -69,7 +70,6 @@ from storm_core.mechanism._graph import GraphEdge as GraphEdge
 from storm_core.mechanism._graph import JointGraph as JointGraph
 from storm_core.mechanism._graph import LoopGap as LoopGap
 from storm_core.mechanism._graph import analyze_graph as analyze_graph
-from storm_core.mechanism._graph import load_graph as load_graph
 from storm_core.mechanism._joint import Joint as Joint
 from storm_core.mechanism._mechanism import Cable as Cable
 from storm_core.mechanism._mechanism import Closure as Closure

@@ -20,7 +20,7 @@ import sympy
 from cli_helpers import assert_one_line_error, storm, storm_batch
 
 import storm_core as sc
-from storm_core.io import _xml as sc_xml
+from storm_core.io import _reader as sc_reader
 
 Z = [0.0, 0.0, 1.0]
 NAN = math.nan
@@ -271,7 +271,7 @@ def _fifo(folder: Path) -> list[str]:
 def _sparse(folder: Path) -> list[str]:
     path = folder / "huge.xml"
     with open(path, "wb") as handle:
-        handle.truncate(sc_xml.MAX_FILE_BYTES + 1)  # sparse: no disk space, st_size over the cap
+        handle.truncate(sc_reader.MAX_FILE_BYTES + 1)  # sparse: no disk space, st_size over the cap
     return ["analyze", str(path)]
 
 

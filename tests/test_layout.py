@@ -21,7 +21,6 @@ MAX_FUNCTION_LINES = 80
 OVER_FILE: set[str] = {
     'storm_core/analysis/_analysis.py',
     'storm_core/cables/_cables.py',
-    'storm_core/io/_xml.py',
     'storm_core/mechanism/_kinematics.py',
     'storm_core/mechanism/_mechanism.py',
     'storm_sim/model/_from_mujoco.py',
@@ -35,9 +34,6 @@ OVER_FILE: set[str] = {
 OVER_FUNCTION: set[str] = {
     'storm_core/analysis/_analysis.py:_run',
     'storm_core/analysis/_analysis.py:analyze_batch',
-    'storm_core/io/_sdf.py:sdf_graph',
-    'storm_core/io/_urdf.py:urdf_graph',
-    'storm_core/io/_xml.py:_parse_root',
     'storm_core/library/_library.py:_default_library',
     'storm_core/mechanism/_mechanism.py:Mechanism._compiled',
     'storm_sim/model/_mjcf.py:_build_xml',
@@ -47,28 +43,15 @@ OVER_FUNCTION: set[str] = {
 #: Import cycles still present (each as the sorted tuple of its modules).
 CYCLES: set[tuple[str, ...]] = {
     ('storm_core.analysis._analysis', 'storm_core.analysis._singular'),
-    ('storm_core.io._linkgraph', 'storm_core.io._sdf', 'storm_core.io._urdf', 'storm_core.mechanism._graph'),
     ('storm_sim.validation._cable_sim', 'storm_sim.validation._validation'),
 }
 #: storm_sim modules that still import private names of storm_core ("module: storm_core.private.module").
 PRIVATE_USE: set[str] = {
-    'storm_sim.app.cli: storm_core.analysis._singular',
-    'storm_sim.app.cli: storm_core.io._files',
-    'storm_sim.app.cli: storm_core.io._model',
-    'storm_sim.model._file_dynamics: storm_core.io._dynamics',
-    'storm_sim.model._from_mujoco: storm_core.io._xml',
-    'storm_sim.model._from_mujoco: storm_core.mechanism._graph',
-    'storm_sim.model._load: storm_core._validate',
-    'storm_sim.model._load: storm_core.io._files',
-    'storm_sim.model._load: storm_core.io._model',
     'storm_sim.model._mjcf: storm_core.io._dynamics',
     'storm_sim.model._mjcf: storm_core.io._visuals',
     'storm_sim.model._mjcf_file: storm_core._validate',
     'storm_sim.model._mjcf_file: storm_core.io._visuals',
     'storm_sim.model._mjcf_file: storm_core.io._xml',
-    'storm_sim.render._foreign: storm_core.io._sdf',
-    'storm_sim.render._foreign: storm_core.io._urdf',
-    'storm_sim.render._foreign: storm_core.io._visuals',
     'storm_sim.validation._validation: storm_core.analysis._analysis',
     'storm_sim.validation._validation: storm_core.io._files',
     'storm_sim.validation._validation: storm_core.screws._rank',

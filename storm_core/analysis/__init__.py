@@ -1,1 +1,5 @@
-"""Mobility and constraint analysis (STORM Sec. II-E, III): one configuration or a batch."""
+"""The analysis of a mechanism at a configuration."""
+
+from storm_core.analysis._singular import PoseCheck, pose_check
+
+__all__ = ["PoseCheck", "pose_check"]

@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 
 from storm_core._validate import FloatArray, shown
+from storm_core.io._reader import Where, parse_xml, read_bytes
 from storm_core.io._urdf import _numbers, _origin
-from storm_core.io._xml import Where, parse_xml, read_bytes
 
 Element = Any
 
@@ -85,13 +85,27 @@ def _inertial(el: Element, at: str) -> tuple[float, FloatArray, FloatArray] | No
     tensor = np.zeros((3, 3))
     i_el = inertial.find("inertia")
     if i_el is not None:
-        v = {k: float(_numbers(i_el, k, 1, f"{at}: <inertia>", "0")[0])
-             for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
-        tensor = np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]],
-                           [v["ixz"], v["iyz"], v["izz"]]])
-        if float(np.linalg.eigvalsh(tensor)[0]) < -1e-9 * max(1.0, float(np.abs(tensor).max())):
-            raise ValueError(f"{at}: <inertia>: the tensor is not positive semi-definite")
+        iat = f"{at}: <inertia>"
+        tensor = _tensor({k: float(_numbers(i_el, k, 1, iat, "0")[0]) for k in _INERTIA}, iat)
     return mass, pose, tensor
+
+
+#: The six entries of an inertia tensor as URDF and SDF name them.
+_INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+#: Most negative eigenvalue of an inertia tensor accepted as rounding, relative to its largest entry
+#: (at least 1 kg m²).
+PSD_TOL = 1e-9
+
+
+def _tensor(v: Mapping[str, float], at: str) -> FloatArray:
+    """The symmetric tensor of the six entries ``v``; one that is not positive semi-definite (beyond
+    :data:`PSD_TOL`) is a ``ValueError`` at ``at``."""
+    tensor = np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]],
+                       [v["ixz"], v["iyz"], v["izz"]]])
+    if float(np.linalg.eigvalsh(tensor)[0]) < -PSD_TOL * max(1.0, float(np.abs(tensor).max())):
+        raise ValueError(f"{at}: the tensor is not positive semi-definite")
+    out: FloatArray = tensor
+    return out
 
 
 def urdf_dynamics(path: str | os.PathLike[str], links: Mapping[str, str] | None = None) -> Dynamics:
@@ -99,12 +113,15 @@ def urdf_dynamics(path: str | os.PathLike[str], links: Mapping[str, str] | None 
 
     ``links``: file link -> mechanism link (:attr:`storm_core.ImportedModel.links`); when given, the
     inertias are merged per mechanism link (:meth:`Dynamics.per_link`). Links without an ``<inertial>``
-    (or with mass 0) are left out; joints without ``<dynamics damping>`` too."""
+    (or with mass 0) are left out; joints without ``<dynamics damping>`` too. Each link's world pose is
+    the importer's (:func:`storm_core.io._urdf.urdf_graph`)."""
+    from storm_core.io._urdf import urdf_graph
+
     data, fname = read_bytes(path, "URDF")
     root = parse_xml(data, fname)
     where = Where(fname)
     local: dict[str, tuple[float, FloatArray, FloatArray]] = {}
-    joints: list[tuple[Element, str]] = []
+    damping: dict[str, float] = {}
     for el in root:
         if not isinstance(el.tag, str):
             continue
@@ -114,35 +131,18 @@ def urdf_dynamics(path: str | os.PathLike[str], links: Mapping[str, str] | None 
             if found is not None:
                 local[str(el.get("name"))] = found
         elif el.tag == "joint" and el.get("name"):
-            joints.append((el, at))
-    pose: dict[str, FloatArray] = {}
-    parent: dict[str, tuple[str, FloatArray]] = {}
-    damping: dict[str, float] = {}
-    for el, at in joints:
-        p, c = el.find("parent"), el.find("child")
-        if p is not None and c is not None and p.get("link") and c.get("link"):
-            parent[str(c.get("link"))] = (str(p.get("link")), _origin(el, at))
-        dyn = el.find("dynamics")
-        if dyn is not None and dyn.get("damping") is not None:
-            d = float(_numbers(dyn, "damping", 1, f"{at}: <dynamics>")[0])
-            if d < 0.0:
-                raise ValueError(f"{at}: <dynamics>: damping must be >= 0, got {d:g}")
-            damping[str(el.get("name"))] = d
-
-    def world(name: str, depth: int = 0) -> FloatArray:
-        if name not in pose:
-            if name not in parent or depth > len(parent):
-                pose[name] = np.eye(4)
-            else:
-                up, origin = parent[name]
-                pose[name] = world(up, depth + 1) @ origin
-        return pose[name]
-
+            dyn = el.find("dynamics")
+            if dyn is not None and dyn.get("damping") is not None:
+                d = float(_numbers(dyn, "damping", 1, f"{at}: <dynamics>")[0])
+                if d < 0.0:
+                    raise ValueError(f"{at}: <dynamics>: damping must be >= 0, got {d:g}")
+                damping[str(el.get("name"))] = d
+    poses = {name: link.pose for name, link in urdf_graph(path, check_meshes=False).links.items()}
     inertias: dict[str, LinkInertia] = {}
     for name, (mass, frame, tensor) in local.items():
         if mass <= 0.0 or not math.isfinite(mass):
             continue
-        g = world(name) @ frame
+        g = poses[name] @ frame
         rot = g[:3, :3]
         inertias[name] = LinkInertia(mass, g[:3, 3].copy(), rot @ tensor @ rot.T)
     out = Dynamics(inertias, damping)
@@ -181,12 +181,8 @@ def _sdf_inertia(link: Element, at: str) -> tuple[float, FloatArray, FloatArray]
     tensor = np.diag([1.0, 1.0, 1.0])  # SDFormat's defaults: ixx = iyy = izz = 1, products 0
     if i_el is not None:
         iat = f"{at}: <inertia>"
-        v = {k: _sdf_number(i_el, k, iat, 1.0 if k in ("ixx", "iyy", "izz") else 0.0)
-             for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
-        tensor = np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]],
-                           [v["ixz"], v["iyz"], v["izz"]]])
-        if float(np.linalg.eigvalsh(tensor)[0]) < -1e-9 * max(1.0, float(np.abs(tensor).max())):
-            raise ValueError(f"{iat}: the tensor is not positive semi-definite")
+        tensor = _tensor({k: _sdf_number(i_el, k, iat, 1.0 if k in ("ixx", "iyy", "izz") else 0.0)
+                          for k in _INERTIA}, iat)
     return mass, pose, tensor
 
 

@@ -6,7 +6,8 @@ import os
 from collections.abc import Iterable
 from pathlib import Path
 
-from storm_core.io._xml import parse_xml, read_bytes, read_mechanism_document, tag_name
+from storm_core.io._reader import parse_xml, read_bytes, tag_name
+from storm_core.io._xml import read_mechanism_document
 from storm_core.mechanism._mechanism import Mechanism
 
 PathLike = str | os.PathLike[str]

@@ -154,8 +154,16 @@ class _Tree:
         return self.body(name)
 
 
-#: Appended to the errors of graphs that are not a chain, a loop or legs to one platform.
-_GRAPH_HINT = "; analyse it as a graph: storm_core.analyze_graph(storm_core.load_graph(path))"
+class NotAMechanismError(ValueError):
+    """The file's graph is none of the mechanism shapes (a chain, one loop through the base, legs to one
+    platform): it is analysed as a graph of bodies and joints instead,
+    ``storm_core.analyze_graph(storm_core.load_graph(path))`` (``storm analyze`` does so by itself)."""
+
+
+def _graph_only(message: str) -> NotAMechanismError:
+    """The error for a graph of no mechanism shape, with the hint to analyse it as a graph."""
+    return NotAMechanismError(message + "; analyse it as a graph: "
+                              "storm_core.analyze_graph(storm_core.load_graph(path))")
 
 
 def build_mechanism(graph: LinkGraph, tip: str | None = None, base: str | None = None) -> ImportedModel:
@@ -173,8 +181,8 @@ def build_mechanism(graph: LinkGraph, tip: str | None = None, base: str | None =
     if not g.closures:
         return _serial(g, t, tip, base, members)
     if base is not None:
-        raise ValueError(f"{g.filename}: base {base!r}: a model with loop closures is analysed from its root "
-                         f"link {root!r}; base= picks the start of a chain of a tree" + _GRAPH_HINT)
+        raise _graph_only(f"{g.filename}: base {base!r}: a model with loop closures is analysed from its "
+                          f"root link {root!r}; base= picks the start of a chain of a tree")
     declared = t.link_body(g.platform, "platform") if g.platform is not None else None
     if declared is not None and declared == root:
         raise ValueError(f"{g.platform_where}: the platform cannot be the base link {root!r}")
@@ -188,15 +196,15 @@ def build_mechanism(graph: LinkGraph, tip: str | None = None, base: str | None =
             return _loop(g, t, c, pa, pb, declared, members)
         if shared and not off:
             j = next(j for j in pa if id(j) in shared)
-            raise ValueError(f"{c.where}: the loop does not pass through the base {root!r} (joint {j.name!r} "
-                             "is on both sides); a loop inside a chain is not supported" + _GRAPH_HINT)
+            raise _graph_only(f"{c.where}: the loop does not pass through the base {root!r} (joint "
+                              f"{j.name!r} is on both sides); a loop inside a chain is not supported")
     platform = declared
     if platform is None:
         common = set.intersection(*({t.body(c.parent), t.body(c.child)} for c in g.closures))
         common.discard(root)
         if len(common) != 1:
-            raise ValueError(f"{g.filename}: declare the platform link (<storm:platform link=\"...\"/>): the "
-                             "loop closures do not share exactly one link" + _GRAPH_HINT)
+            raise _graph_only(f"{g.filename}: declare the platform link (<storm:platform link=\"...\"/>): "
+                              "the loop closures do not share exactly one link")
         platform = common.pop()
     return _parallel(g, t, platform, members)
 
@@ -285,15 +293,14 @@ def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) ->
         elif a == platform:
             legs_graph.append([(j, False) for j in t.path(b)] + [(c, True)])
         else:
-            raise ValueError(f"{c.where}: the loop closure joins {c.parent!r} and {c.child!r}, neither of "
-                             f"them the platform {platform!r} (each closure must end a leg on the platform)"
-                             + _GRAPH_HINT)
+            raise _graph_only(f"{c.where}: the loop closure joins {c.parent!r} and {c.child!r}, neither of "
+                              f"them the platform {platform!r} (each closure must end a leg on the platform)")
     owner: dict[int, int] = {}
     for li, leg in enumerate(legs_graph):
         for j, _ in leg:
             if id(j) in owner:
-                raise ValueError(f"{j.where}: joint {j.name!r} is on legs {owner[id(j)] + 1} and {li + 1}; "
-                                 "legs that share joints are not supported" + _GRAPH_HINT)
+                raise _graph_only(f"{j.where}: joint {j.name!r} is on legs {owner[id(j)] + 1} and "
+                                  f"{li + 1}; legs that share joints are not supported")
             owner[id(j)] = li
     carried: list[GraphJoint] = []
     b = platform
@@ -308,8 +315,8 @@ def _parallel(g: LinkGraph, t: _Tree, platform: str, members: dict[str, str]) ->
     used = set(owner) | {id(j) for j in carried}
     for j in t.movable:
         if id(j) not in used:
-            raise ValueError(f"{j.where}: joint {j.name!r} (to link {j.child!r}) is not on a leg to the "
-                             f"platform {platform!r} nor carried by it" + _GRAPH_HINT)
+            raise _graph_only(f"{j.where}: joint {j.name!r} (to link {j.child!r}) is not on a leg to the "
+                              f"platform {platform!r} nor carried by it")
     legs = [[j.joint().inverse() if rev else j.joint() for j, rev in leg] for leg in legs_graph]
     mech = Mechanism.parallel(legs, carried=[j.joint() for j in carried], name=g.name)
     link_of_body = {g.root: "base", platform: "platform"}
@@ -383,5 +390,5 @@ def joint_graph(g: LinkGraph) -> JointGraph:
     return JointGraph(tuple(t.bodies), tuple(edges), tuple(g.couplings), g.name, g.precision)
 
 
-__all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "build_mechanism", "joint_graph",
-           "pose_matrix", "rpy_matrix"]
+__all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "NotAMechanismError", "build_mechanism",
+           "joint_graph", "pose_matrix", "rpy_matrix"]

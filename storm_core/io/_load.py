@@ -12,6 +12,7 @@ from dataclasses import replace
 
 from storm_core.io._files import file_kind
 from storm_core.io._model import ImportedModel, file_joints
+from storm_core.mechanism._graph import JointGraph
 
 PathLike = str | os.PathLike[str]
 
@@ -61,4 +62,22 @@ def load(path: PathLike, *, tip: str | None = None, base: str | None = None, mod
     return replace(build_mechanism(graph, tip=tip, base=base), format=kind)
 
 
-__all__ = ["load"]
+def load_graph(path: PathLike, *, model: str | None = None, check_meshes: bool = False) -> JointGraph:
+    """The whole of a URDF or SDF file (told apart by the root element) as a :class:`~storm_core.JointGraph`
+    (bodies: links merged over fixed joints; every moving joint and loop closure; the couplings), for
+    :func:`storm_core.analyze_graph`."""
+    from storm_core.io._linkgraph import joint_graph
+
+    p = os.fspath(path)
+    if file_kind(p) == "sdf":
+        from storm_core.io._sdf import sdf_graph
+
+        return joint_graph(sdf_graph(p, model=model, check_meshes=check_meshes))
+    if model is not None:
+        raise ValueError(f"{p}: model= chooses a model of an SDF file; this is not one")
+    from storm_core.io._urdf import urdf_graph
+
+    return joint_graph(urdf_graph(p, check_meshes=check_meshes))
+
+
+__all__ = ["load", "load_graph"]

@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -42,8 +43,8 @@ from storm_core.io._linkgraph import (
     pose_matrix,
     rpy_matrix,
 )
+from storm_core.io._reader import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 from storm_core.io._visuals import MeshSearch, Visual, mesh_scale, mesh_visual
-from storm_core.io._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 from storm_core.mechanism._mechanism import Coupling
 from storm_core.screws._rank import written_precision
 
@@ -147,42 +148,68 @@ class _Frames:
         return out
 
 
-def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_meshes: bool = True,
-              package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False,
-              require_meshes: bool = False) -> LinkGraph:
-    """The link graph of one model of an SDF file (world poses at the reference, joints, loops, meshes).
-
-    Meshes (``model://``, ``package://``, paths) as in :func:`storm_core.io._urdf.urdf_graph`."""
-    data, fname = read_bytes(path, "SDF")
-    root = parse_xml(data, fname)
-    where = Where(fname)
+def _choose_model(root: Element, where: Where, fname: str, model: str | None) -> Element:
+    """The ``<model>`` element (of ``<sdf>`` or ``<sdf><world>``) named ``model``, or the only one."""
     if root.tag != "sdf":
         raise ValueError(f"{where.at(root)}: the root element must be <sdf>, got <{tag_name(root.tag)}>")
-    version = _version(root.get("version"))
     models = list(root.findall("model")) + [m for w in root.findall("world") for m in w.findall("model")]
     if not models:
         raise ValueError(f"{where.at(root)}: no <model> (in <sdf> or <sdf><world>)")
+    names = ", ".join(repr(m.get("name")) for m in models)
     if model is None:
         if len(models) > 1:
-            names = ", ".join(repr(m.get("name")) for m in models)
             raise ValueError(f"{fname}: {len(models)} models ({names}); pass model= to choose one")
-        m_el = models[0]
-    else:
-        chosen = [m for m in models if m.get("name") == model]
-        if not chosen:
-            names = ", ".join(repr(m.get("name")) for m in models)
-            raise ValueError(f"{fname}: no model named {model!r} (models: {names})")
-        m_el = chosen[0]
-    m_at = where.at(m_el)
-    model_pose, model_rel = parse_pose(m_el.find("pose"), m_at)
-    if model_rel not in (None, "world"):
-        raise ValueError(f"{m_at}: <pose>: a model pose relative to {model_rel!r} is not supported")
-    frames = _Frames(model_pose, m_at)
+        return models[0]
+    chosen = [m for m in models if m.get("name") == model]
+    if not chosen:
+        raise ValueError(f"{fname}: no model named {model!r} (models: {names})")
+    return chosen[0]
 
-    links: dict[str, tuple[Element, str]] = {}
-    joints: list[tuple[Element, str]] = []
+
+@dataclass
+class _Model:
+    """The elements of one ``<model>``: links (element, location), joints, the declared platform and the
+    actuated joints; their poses go into ``frames``."""
+
+    frames: _Frames
+    links: dict[str, tuple[Element, str]] = field(default_factory=dict)
+    joints: list[tuple[Element, str]] = field(default_factory=list)
     platform: tuple[str, str] | None = None
-    actuated: dict[str, str] = {}
+    actuated: dict[str, str] = field(default_factory=dict)
+
+    def add(self, el: Element, at: str) -> None:
+        tag = el.tag
+        if tag in ("link", "joint", "frame"):
+            name = el.get("name")
+            if not name:
+                raise ValueError(f"{at}: missing attribute 'name'")
+            pose, rel = parse_pose(el.find("pose"), at)
+            if tag == "link":
+                if name in self.links:
+                    raise ValueError(f"{at}: link name {name!r} is used twice")
+                self.links[name] = (el, at)
+                self.frames.add(name, pose, rel or "__model__", at)
+            elif tag == "frame":
+                self.frames.add(name, pose, rel or el.get("attached_to") or "__model__", at)
+            else:
+                self.joints.append((el, at))
+        elif tag == f"{{{STORM_NS}}}platform":
+            if self.platform is not None:
+                raise ValueError(f"{at}: a second <storm:platform> (declare one platform link)")
+            if not el.get("link"):
+                raise ValueError(f"{at}: missing attribute 'link'")
+            self.platform = (str(el.get("link")), at)
+        elif tag == f"{{{STORM_NS}}}actuated":
+            if not el.get("joint"):
+                raise ValueError(f"{at}: missing attribute 'joint'")
+            self.actuated[str(el.get("joint"))] = at
+        else:
+            raise ValueError(f"{at}: unknown storm extension element (expected <storm:platform> or "
+                             "<storm:actuated>)")
+
+
+def _read_model(m_el: Element, where: Where, frames: _Frames, m_at: str) -> _Model:
+    found = _Model(frames)
     for el in m_el:
         if not isinstance(el.tag, str):
             continue
@@ -192,41 +219,19 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_m
                 n = where.number(el)
                 raise ValueError(f"{where.at(el, n)}: nested models and <include> are not supported")
             continue
-        n = where.number(el)
-        at = where.at(el, n)
-        if tag in ("link", "joint", "frame"):
-            name = el.get("name")
-            if not name:
-                raise ValueError(f"{at}: missing attribute 'name'")
-            pose, rel = parse_pose(el.find("pose"), at)
-            if tag == "link":
-                if name in links:
-                    raise ValueError(f"{at}: link name {name!r} is used twice")
-                links[name] = (el, at)
-                frames.add(name, pose, rel or "__model__", at)
-            elif tag == "frame":
-                frames.add(name, pose, rel or el.get("attached_to") or "__model__", at)
-            else:
-                joints.append((el, at))
-        elif tag == f"{{{STORM_NS}}}platform":
-            if platform is not None:
-                raise ValueError(f"{at}: a second <storm:platform> (declare one platform link)")
-            if not el.get("link"):
-                raise ValueError(f"{at}: missing attribute 'link'")
-            platform = (str(el.get("link")), at)
-        elif tag == f"{{{STORM_NS}}}actuated":
-            if not el.get("joint"):
-                raise ValueError(f"{at}: missing attribute 'joint'")
-            actuated[str(el.get("joint"))] = at
-        else:
-            raise ValueError(f"{at}: unknown storm extension element (expected <storm:platform> or "
-                             "<storm:actuated>)")
-    if not links:
+        found.add(el, where.at(el, where.number(el)))
+    if not found.links:
         raise ValueError(f"{m_at}: the model has no <link>")
+    return found
 
-    # joints: names, types, ends; their frames default to the child link
-    info: list[tuple[Element, str, str, str, str, str]] = []  # el, at, name, kind, parent, child
-    for el, at in joints:
+
+_Info = tuple[Element, str, str, str, str, str]  # el, at, name, kind, parent, child
+
+
+def _joint_info(found: _Model) -> list[_Info]:
+    """Each joint's names, type and ends (checked); its frame defaults to the child link."""
+    info: list[_Info] = []
+    for el, at in found.joints:
         name = str(el.get("name"))
         jtype = el.get("type")
         if jtype is None:
@@ -235,17 +240,23 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_m
             raise ValueError(f"{at}: unknown joint type {jtype!r} (supported: {', '.join(SDF_TYPES)})")
         parent, child = _text(el, "parent", at), _text(el, "child", at)
         for end, what in ((parent, "parent"), (child, "child")):
-            if end != "world" and end not in links:
+            if end != "world" and end not in found.links:
                 raise ValueError(f"{at}: <{what}> names link {end!r}, which is not defined")
         if child == "world":
             raise ValueError(f"{at}: <child> cannot be 'world'")
         pose, rel = parse_pose(el.find("pose"), at)
-        frames.add(name, pose, rel or child, at)
+        found.frames.add(name, pose, rel or child, at)
         info.append((el, at, name, SDF_TYPES[jtype], parent, child))
-    for j_name, at in actuated.items():
+    for j_name, at in found.actuated.items():
         if j_name not in {i[2] for i in info}:
             raise ValueError(f"{at}: names joint {j_name!r}, which is not defined")
+    return info
 
+
+def _sweep(info: list[_Info], links: dict[str, tuple[Element, str]], m_at: str) -> tuple[str, list[int],
+                                                                                         list[int]]:
+    """The base, the tree joints (document order, sweeping outwards from the base) and the loop closures
+    (joints whose child is already reached)."""
     if any(i[4] == "world" for i in info):
         base = "world"
     else:
@@ -271,12 +282,18 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_m
         n0 = unreached[0]
         raise ValueError(f"{links[n0][1]}: link {n0!r} is not connected to the base {base!r} by joints "
                          "from parent to child")
-    closure_idx = [k for k in range(len(info)) if k not in tree_idx]
+    return base, tree_idx, [k for k in range(len(info)) if k not in tree_idx]
 
-    model_rot = model_pose[:3, :3]
-    legacy_axes = version < (1, 5)
 
-    def axis_of(el: Element, tag: str, at: str, jframe: FloatArray) -> FloatArray:
+class _Joints:
+    """The joints of a model in world coordinates (axes by the SDFormat version's rules, limits)."""
+
+    def __init__(self, frames: _Frames, model_pose: FloatArray, version: tuple[int, int],
+                 actuated: dict[str, str]) -> None:
+        self.frames, self.model_rot, self.legacy_axes = frames, model_pose[:3, :3], version < (1, 5)
+        self.actuated = actuated
+
+    def axis(self, el: Element, tag: str, at: str, jframe: FloatArray) -> FloatArray:
         ax = el.find(tag)
         if ax is None or ax.find("xyz") is None:
             raise ValueError(f"{at}: missing <{tag}><xyz>")
@@ -285,18 +302,19 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_m
         if float(np.linalg.norm(v)) == 0.0:
             raise ValueError(f"{at}: <{tag}><xyz>: zero-length axis ({(xyz_el.text or '').strip()!r})")
         upm = ax.find("use_parent_model_frame")
-        in_model = legacy_axes or (upm is not None and (upm.text or "").strip().lower() in ("true", "1"))
+        in_model = self.legacy_axes or (upm is not None and (upm.text or "").strip().lower() in ("true", "1"))
         expressed = xyz_el.get("expressed_in")
         if expressed:
-            rot = frames.world(expressed, at)[:3, :3]
+            rot = self.frames.world(expressed, at)[:3, :3]
         elif in_model:
-            rot = model_rot
+            rot = self.model_rot
         else:
             rot = jframe[:3, :3]
         out: FloatArray = rot @ v
         return out
 
-    def limits_of(el: Element, kind: str, at: str) -> list[tuple[float, float]] | None:
+    @staticmethod
+    def limits(el: Element, kind: str, at: str) -> list[tuple[float, float]] | None:
         if kind not in ("R", "P") or el.get("type") == "continuous":
             return None
         lim = el.find("axis/limit")
@@ -317,53 +335,80 @@ def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_m
             raise ValueError(f"{at}: <limit>: lower {bounds[0]} > upper {bounds[1]}")
         return [(bounds[0], bounds[1])]
 
-    def graph_joint(k: int) -> GraphJoint:
-        el, at, name, kind, parent, child = info[k]
-        jframe = frames.world(name, at)
+    def joint(self, info: _Info) -> GraphJoint:
+        el, at, name, kind, parent, child = info
+        jframe = self.frames.world(name, at)
         if kind == "fixed":
             axes = np.eye(3)[:1]
         elif kind == "S":
             axes = np.eye(3)
         else:
-            rows = [axis_of(el, "axis", at, jframe)]
+            rows = [self.axis(el, "axis", at, jframe)]
             if kind == "U":
-                rows.append(axis_of(el, "axis2", at, jframe))
+                rows.append(self.axis(el, "axis2", at, jframe))
             axes = np.array(rows)
         return GraphJoint(name, kind, parent, child, jframe[:3, 3].copy(), axes, at,
-                          limits=limits_of(el, kind, at), actuated=name in actuated)
+                          limits=self.limits(el, kind, at), actuated=name in self.actuated)
 
+
+def _link_visuals(el: Element, at: str, name: str, frames: _Frames, search: MeshSearch, check: bool,
+                  require: bool) -> list[Visual]:
+    """The mesh visuals of a ``<link>``, placed in the world."""
+    lpose = frames.world(name, at)
+    visuals: list[Visual] = []
+    for v_i, vis in enumerate(el.findall("visual")):
+        mesh = vis.find("geometry/mesh")
+        if mesh is None:
+            continue
+        vat = f"{at}: <visual> #{v_i + 1}" + (f" {vis.get('name')!r}" if vis.get("name") else "")
+        uri = _text(mesh, "uri", vat)
+        scale_el = mesh.find("scale")
+        scale = mesh_scale(scale_el.text if scale_el is not None else None, f"{vat}: <mesh>")
+        vpose, rel = parse_pose(vis.find("pose"), vat)
+        vworld = (frames.world(rel, vat) if rel else lpose) @ vpose
+        visuals.append(mesh_visual(uri, scale, vworld, name, vat, search, check=check, require=require))
+    return visuals
+
+
+def sdf_graph(path: str | os.PathLike[str], *, model: str | None = None, check_meshes: bool = True,
+              package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False,
+              require_meshes: bool = False) -> LinkGraph:
+    """The link graph of one model of an SDF file (world poses at the reference, joints, loops, meshes).
+
+    Meshes (``model://``, ``package://``, paths) as in :func:`storm_core.io._urdf.urdf_graph`."""
+    data, fname = read_bytes(path, "SDF")
+    root = parse_xml(data, fname)
+    where = Where(fname)
+    m_el = _choose_model(root, where, fname, model)
+    m_at = where.at(m_el)
+    model_pose, model_rel = parse_pose(m_el.find("pose"), m_at)
+    if model_rel not in (None, "world"):
+        raise ValueError(f"{m_at}: <pose>: a model pose relative to {model_rel!r} is not supported")
+    frames = _Frames(model_pose, m_at)
+    found = _read_model(m_el, where, frames, m_at)
+    info = _joint_info(found)
+    base, tree_idx, closure_idx = _sweep(info, found.links, m_at)
+    reader = _Joints(frames, model_pose, _version(root.get("version")), found.actuated)
     couplings = _mimics(info)
-    tree = [graph_joint(k) for k in tree_idx]
-    closures = [graph_joint(k) for k in closure_idx]
+    tree = [reader.joint(info[k]) for k in tree_idx]
+    closures = [reader.joint(info[k]) for k in closure_idx]
     search = MeshSearch.for_file(fname, package_paths, allow_outside)
     graph_links: dict[str, GraphLink] = {}
     if base == "world":
         graph_links["world"] = GraphLink("world", np.eye(4), m_at)
-    for name, (el, at) in links.items():
-        lpose = frames.world(name, at)
-        visuals: list[Visual] = []
-        for v_i, vis in enumerate(el.findall("visual")):
-            mesh = vis.find("geometry/mesh")
-            if mesh is None:
-                continue
-            vat = f"{at}: <visual> #{v_i + 1}" + (f" {vis.get('name')!r}" if vis.get("name") else "")
-            uri = _text(mesh, "uri", vat)
-            scale_el = mesh.find("scale")
-            scale = mesh_scale(scale_el.text if scale_el is not None else None, f"{vat}: <mesh>")
-            vpose, rel = parse_pose(vis.find("pose"), vat)
-            vworld = (frames.world(rel, vat) if rel else lpose) @ vpose
-            visuals.append(mesh_visual(uri, scale, vworld, name, vat, search, check=check_meshes,
-                                       require=require_meshes))
-        graph_links[name] = GraphLink(name, lpose, at, visuals)
+    for name, (el, at) in found.links.items():
+        visuals = _link_visuals(el, at, name, frames, search, check_meshes, require_meshes)
+        graph_links[name] = GraphLink(name, frames.world(name, at), at, visuals)
     placing = [m_el.find("pose")] + [el.find("pose") for el in m_el if el.tag in ("link", "joint", "frame")]
-    placing += [x for el, _ in joints for x in (el.find("axis/xyz"), el.find("axis2/xyz"))]
+    placing += [x for el, _ in found.joints for x in (el.find("axis/xyz"), el.find("axis2/xyz"))]
     texts = [t for x in placing if x is not None for t in (x.text or "").split()]
+    platform = found.platform
     return LinkGraph(fname, str(m_el.get("name", "")), base, graph_links, tree, closures,
                      platform[0] if platform else None, platform[1] if platform else "",
                      couplings=couplings, precision=written_precision(texts))
 
 
-def _mimics(info: list[tuple[Element, str, str, str, str, str]]) -> list[Coupling]:
+def _mimics(info: list[_Info]) -> list[Coupling]:
     """``<axis><mimic joint="k"><multiplier>m</multiplier><offset>o</offset></mimic>`` (SDFormat 1.11):
     ``q = m · q_k + o``."""
     kinds = {name: kind for _, _, name, kind, _, _ in info}

@@ -32,6 +32,7 @@ import importlib
 import io
 import os
 from collections.abc import Iterable
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -46,8 +47,8 @@ from storm_core.io._linkgraph import (
     pose_matrix,
     rpy_matrix,
 )
+from storm_core.io._reader import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 from storm_core.io._visuals import MeshSearch, check_mesh, mesh_scale, mesh_visual
-from storm_core.io._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
 from storm_core.mechanism._mechanism import Coupling
 from storm_core.screws._rank import written_precision
 
@@ -175,6 +176,163 @@ def _link_meshes(link: Element, at: str) -> list[tuple[str, str, FloatArray, Flo
     return out
 
 
+@dataclass
+class _Elements:
+    """The top-level elements of a ``<robot>``: links (with their locations and mesh visuals), joints,
+    storm loop closures, the declared platform and the actuated joints (name -> location)."""
+
+    links: dict[str, Element] = field(default_factory=dict)
+    link_at: dict[str, str] = field(default_factory=dict)
+    meshes: dict[str, list[tuple[str, str, FloatArray, FloatArray]]] = field(default_factory=dict)
+    joints: list[tuple[Element, str]] = field(default_factory=list)
+    closures: list[tuple[Element, str]] = field(default_factory=list)
+    platform: tuple[str, str] | None = None
+    actuated: dict[str, str] = field(default_factory=dict)
+
+    def add(self, el: Element, at: str) -> None:
+        if el.tag == "link":
+            name = el.get("name")
+            if not name:
+                raise ValueError(f"{at}: missing attribute 'name'")
+            if name in self.links:
+                raise ValueError(f"{at}: link name {name!r} is used twice")
+            self.links[name] = el
+            self.link_at[name] = at
+            self.meshes[name] = _link_meshes(el, at)
+        elif el.tag == "joint":
+            self.joints.append((el, at))
+        elif el.tag == "transmission":
+            for tj in el.findall("joint"):
+                if tj.get("name"):
+                    self.actuated[str(tj.get("name"))] = at
+        elif el.tag == _q("loop_closure"):
+            self.closures.append((el, at))
+        elif el.tag == _q("platform"):
+            if self.platform is not None:
+                raise ValueError(f"{at}: a second <storm:platform> (declare one platform link)")
+            if not el.get("link"):
+                raise ValueError(f"{at}: missing attribute 'link'")
+            self.platform = (str(el.get("link")), at)
+        elif el.tag == _q("actuated"):
+            if not el.get("joint"):
+                raise ValueError(f"{at}: missing attribute 'joint'")
+            self.actuated[str(el.get("joint"))] = at
+        elif str(el.tag).startswith(f"{{{STORM_NS}}}"):
+            raise ValueError(f"{at}: unknown storm extension element (expected <storm:loop_closure>, "
+                             "<storm:platform> or <storm:actuated>)")
+
+
+def _elements(root: Element, where: Where) -> _Elements:
+    if root.tag != "robot":
+        raise ValueError(f"{where.at(root)}: the root element must be <robot>, got <{tag_name(root.tag)}>")
+    found = _Elements()
+    for el in root:
+        if isinstance(el.tag, str):
+            found.add(el, where.at(el, where.number(el)))
+    if not found.links:
+        raise ValueError(f"{where.at(root)}: the robot has no <link>")
+    return found
+
+
+def _check_tree(found: _Elements, fname: str) -> tuple[dict[str, tuple[str, Element, str]], set[str], str]:
+    """The tree of joints, checked here so that errors name the element: each child link's ``(parent,
+    joint element, location)``, the joint names and the root link."""
+    parent_of: dict[str, tuple[str, Element, str]] = {}
+    names: set[str] = set()
+    for el, at in found.joints:
+        jtype = _named_joint_type(el, at, names)
+        if jtype == "floating":
+            raise ValueError(f"{at}: a floating joint is not supported (a free body is not part of a "
+                             "mechanism)")
+        if jtype not in URDF_TYPES:
+            raise ValueError(f"{at}: unknown joint type {jtype!r} (expected one of {', '.join(URDF_TYPES)})")
+        parent = _link_ref(el, "parent", at, found.links)
+        child = _link_ref(el, "child", at, found.links)
+        _origin(el, at)  # the numbers are checked here, so that errors name the element
+        if jtype not in ("fixed", "spherical"):
+            _axis(el, "axis", at)
+        _limits(el, URDF_TYPES[jtype], at)
+        if child in parent_of:
+            first = parent_of[child][1].get("name")
+            raise ValueError(f"{at}: link {child!r} already has the parent joint {first!r} "
+                             "(declare a second connection as a <storm:loop_closure>)")
+        parent_of[child] = (parent, el, at)
+    roots = [n for n in found.links if n not in parent_of]
+    if len(roots) != 1:
+        listed = ", ".join(repr(r) for r in roots) if roots else "none (the joints form a cycle)"
+        raise ValueError(f"{fname}: a URDF needs exactly one root link (a link that is no joint's child); "
+                         f"found {listed}")
+    closure_names = {c.get("name") for c, _ in found.closures}
+    for j_name, j_at in found.actuated.items():
+        if j_name not in names and j_name not in closure_names:
+            raise ValueError(f"{j_at}: names joint {j_name!r}, which is not defined")
+    return parent_of, names, roots[0]
+
+
+def _tree_joints(root: Element, found: _Elements, parent_of: dict[str, tuple[str, Element, str]], base: str,
+                 fname: str) -> tuple[dict[str, FloatArray], list[GraphJoint]]:
+    """Every link's world pose at the reference and the tree joints in world coordinates, breadth first
+    from the base. The joints' origins and axes come from yourdfpy, on the kinematic skeleton of the file
+    (checked above): what the analysis does not use (visual and collision geometry, materials, inertials,
+    calibration) cannot stop it there."""
+    yourdfpy = importlib.import_module("yourdfpy")
+    try:
+        model = yourdfpy.URDF.load(io.BytesIO(_skeleton(root, found.links, found.joints)),
+                                   build_scene_graph=False, load_meshes=False,
+                                   build_collision_scene_graph=False, load_collision_meshes=False)
+    except Exception as exc:  # yourdfpy raises whatever its parsing hits
+        raise ValueError(f"{fname}: yourdfpy cannot read the URDF ({type(exc).__name__}: {shown(str(exc))})"
+                         ) from None
+    yjoints = {j.name: j for j in model.robot.joints}
+    kids: dict[str, list[str]] = {}
+    for child, (parent, _, _) in parent_of.items():
+        kids.setdefault(parent, []).append(child)
+    order: list[str] = []
+    pending = [base]
+    while pending:
+        b = pending.pop(0)
+        order.extend(kids.get(b, []))
+        pending.extend(kids.get(b, []))
+    pose: dict[str, FloatArray] = {base: np.eye(4)}
+    tree: list[GraphJoint] = []
+    for child in order:
+        parent, el, at = parent_of[child]
+        kind = URDF_TYPES[str(el.get("type"))]
+        yj = yjoints[el.get("name")]
+        origin = np.eye(4) if yj.origin is None else np.asarray(yj.origin, dtype=float)
+        pose[child] = pose[parent] @ origin
+        axis = pose[child][:3, :3] @ np.asarray(yj.axis if yj.axis is not None else [1.0, 0.0, 0.0],
+                                                dtype=float)
+        axes = np.eye(3) if kind == "S" else axis[None, :]  # a ball: about the world axes
+        limits = _limits(el, kind, at) if el.get("type") != "continuous" else None
+        tree.append(GraphJoint(str(el.get("name")), kind, parent, child, pose[child][:3, 3].copy(), axes, at,
+                               limits=limits, actuated=str(el.get("name")) in found.actuated))
+    return pose, tree
+
+
+def _closure_joint(el: Element, at: str, names: set[str], found: _Elements,
+                   pose: dict[str, FloatArray]) -> GraphJoint:
+    """A ``<storm:loop_closure>`` in world coordinates (its frame placed in its parent link's)."""
+    ctype = _named_joint_type(el, at, names)
+    name = str(el.get("name"))
+    if ctype == "fixed":
+        raise ValueError(f"{at}: a fixed loop closure is not supported (merge the links instead)")
+    if ctype not in CLOSURE_TYPES:
+        raise ValueError(f"{at}: unknown joint type {ctype!r} (expected one of {', '.join(CLOSURE_TYPES)})")
+    kind = CLOSURE_TYPES[ctype]
+    parent = _link_ref(el, "parent", at, found.links)
+    child = _link_ref(el, "child", at, found.links)
+    frame = pose[parent] @ _origin(el, at)
+    rot = frame[:3, :3]
+    # a ball: about the world axes (a URDF ball has no axes)
+    axes = list(np.eye(3)) if kind == "S" else [rot @ _axis(el, "axis", at, required=True)]
+    if kind == "U":
+        axes.append(rot @ _axis(el, "axis2", at, required=True))
+    pitch = float(_numbers(el, "pitch", 1, at)[0]) if kind == "H" else 0.0
+    return GraphJoint(name, kind, parent, child, frame[:3, 3].copy(), np.array(axes), at, pitch=pitch,
+                      limits=_limits(el, kind, at), actuated=name in found.actuated)
+
+
 def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True,
                package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False,
                require_meshes: bool = False) -> LinkGraph:
@@ -185,167 +343,23 @@ def urdf_graph(path: str | os.PathLike[str], *, check_meshes: bool = True,
     :class:`~storm_core.io._visuals.MeshWarning` (an error when ``require_meshes``)."""
     data, fname = read_bytes(path, "URDF")
     root = parse_xml(data, fname)
-    where = Where(fname)
-    if root.tag != "robot":
-        raise ValueError(f"{where.at(root)}: the root element must be <robot>, got <{tag_name(root.tag)}>")
-    links: dict[str, Element] = {}
-    link_at: dict[str, str] = {}
-    link_meshes: dict[str, list[tuple[str, str, FloatArray, FloatArray]]] = {}
-    joints: list[tuple[Element, str]] = []
-    closures: list[tuple[Element, str]] = []
-    platform: tuple[str, str] | None = None
-    actuated: dict[str, str] = {}
-    for el in root:
-        if not isinstance(el.tag, str):
-            continue
-        n = where.number(el)
-        at = where.at(el, n)
-        if el.tag == "link":
-            name = el.get("name")
-            if not name:
-                raise ValueError(f"{at}: missing attribute 'name'")
-            if name in links:
-                raise ValueError(f"{at}: link name {name!r} is used twice")
-            links[name] = el
-            link_at[name] = at
-            link_meshes[name] = _link_meshes(el, at)
-        elif el.tag == "joint":
-            joints.append((el, at))
-        elif el.tag == "transmission":
-            for tj in el.findall("joint"):
-                if tj.get("name"):
-                    actuated[str(tj.get("name"))] = at
-        elif el.tag == _q("loop_closure"):
-            closures.append((el, at))
-        elif el.tag == _q("platform"):
-            if platform is not None:
-                raise ValueError(f"{at}: a second <storm:platform> (declare one platform link)")
-            if not el.get("link"):
-                raise ValueError(f"{at}: missing attribute 'link'")
-            platform = (str(el.get("link")), at)
-        elif el.tag == _q("actuated"):
-            if not el.get("joint"):
-                raise ValueError(f"{at}: missing attribute 'joint'")
-            actuated[str(el.get("joint"))] = at
-        elif str(el.tag).startswith(f"{{{STORM_NS}}}"):
-            raise ValueError(f"{at}: unknown storm extension element (expected <storm:loop_closure>, "
-                             "<storm:platform> or <storm:actuated>)")
-    if not links:
-        raise ValueError(f"{where.at(root)}: the robot has no <link>")
-
-    # the tree, checked here so that errors name the element
-    parent_of: dict[str, tuple[str, Element, str]] = {}
-    names: set[str] = set()
-    for el, at in joints:
-        jtype = _named_joint_type(el, at, names)
-        if jtype == "floating":
-            raise ValueError(f"{at}: a floating joint is not supported (a free body is not part of a "
-                             "mechanism)")
-        if jtype not in URDF_TYPES:
-            raise ValueError(f"{at}: unknown joint type {jtype!r} (expected one of {', '.join(URDF_TYPES)})")
-        parent = _link_ref(el, "parent", at, links)
-        child = _link_ref(el, "child", at, links)
-        _origin(el, at)  # the numbers are checked here, so that errors name the element
-        if jtype not in ("fixed", "spherical"):
-            _axis(el, "axis", at)
-        _limits(el, URDF_TYPES[jtype], at)
-        if child in parent_of:
-            first = parent_of[child][1].get("name")
-            raise ValueError(f"{at}: link {child!r} already has the parent joint {first!r} "
-                             "(declare a second connection as a <storm:loop_closure>)")
-        parent_of[child] = (parent, el, at)
-    roots = [n for n in links if n not in parent_of]
-    if len(roots) != 1:
-        listed = ", ".join(repr(r) for r in roots) if roots else "none (the joints form a cycle)"
-        raise ValueError(f"{fname}: a URDF needs exactly one root link (a link that is no joint's child); "
-                         f"found {listed}")
-    base = roots[0]
-    for j_name in actuated:
-        if j_name not in names and j_name not in {c.get("name") for c, _ in closures}:
-            raise ValueError(f"{actuated[j_name]}: names joint {j_name!r}, which is not defined")
-
-    couplings = _mimics(joints, {str(el.get("name")): URDF_TYPES[str(el.get("type"))] for el, _ in joints})
-
-    # the joints' origins and axes via yourdfpy, from the kinematic skeleton of the file (checked above):
-    # what the analysis does not use (visual and collision geometry, materials, inertials, calibration)
-    # cannot stop it there
-    yourdfpy = importlib.import_module("yourdfpy")
-    try:
-        model = yourdfpy.URDF.load(io.BytesIO(_skeleton(root, links, joints)), build_scene_graph=False,
-                                   load_meshes=False, build_collision_scene_graph=False,
-                                   load_collision_meshes=False)
-    except Exception as exc:  # yourdfpy raises whatever its parsing hits
-        raise ValueError(f"{fname}: yourdfpy cannot read the URDF ({type(exc).__name__}: {shown(str(exc))})"
-                         ) from None
-    yjoints = {j.name: j for j in model.robot.joints}
-
-    pose: dict[str, FloatArray] = {base: np.eye(4)}
-    tree: list[GraphJoint] = []
-    pending = [base]
-    kids: dict[str, list[str]] = {}
-    for child, (parent, _, _) in parent_of.items():
-        kids.setdefault(parent, []).append(child)
-    order: list[str] = []
-    while pending:
-        b = pending.pop(0)
-        for c in kids.get(b, []):
-            order.append(c)
-            pending.append(c)
-    by_el = {id(el): at for el, at in joints}
-    for child in order:
-        parent, el, at = parent_of[child]
-        kind = URDF_TYPES[str(el.get("type"))]
-        yj = yjoints[el.get("name")]
-        origin = np.eye(4) if yj.origin is None else np.asarray(yj.origin, dtype=float)
-        pose[child] = pose[parent] @ origin
-        rot = pose[child][:3, :3]
-        axis = rot @ np.asarray(yj.axis if yj.axis is not None else [1.0, 0.0, 0.0], dtype=float)
-        axes = np.eye(3) if kind == "S" else axis[None, :]  # a ball: about the world axes
-        limits = None
-        if el.get("type") != "continuous":
-            limits = _limits(el, kind, at)
-        tree.append(GraphJoint(str(el.get("name")), kind, parent, child, pose[child][:3, 3].copy(),
-                               axes, by_el[id(el)], limits=limits,
-                               actuated=str(el.get("name")) in actuated))
-
-    graph_closures: list[GraphJoint] = []
-    for el, at in closures:
-        ctype = _named_joint_type(el, at, names)
-        name = str(el.get("name"))
-        if ctype == "fixed":
-            raise ValueError(f"{at}: a fixed loop closure is not supported (merge the links instead)")
-        if ctype not in CLOSURE_TYPES:
-            known = ", ".join(CLOSURE_TYPES)
-            raise ValueError(f"{at}: unknown joint type {ctype!r} (expected one of {known})")
-        kind = CLOSURE_TYPES[ctype]
-        parent = _link_ref(el, "parent", at, links)
-        child = _link_ref(el, "child", at, links)
-        frame = pose[parent] @ _origin(el, at)
-        rot = frame[:3, :3]
-        if kind == "S":  # about the world axes (a URDF ball has no axes)
-            axes = list(np.eye(3))
-        else:
-            axes = [rot @ _axis(el, "axis", at, required=True)]
-        if kind == "U":
-            axes.append(rot @ _axis(el, "axis2", at, required=True))
-        pitch = 0.0
-        if kind == "H":
-            p = _numbers(el, "pitch", 1, at)
-            pitch = float(p[0])
-        graph_closures.append(GraphJoint(name, kind, parent, child, frame[:3, 3].copy(), np.array(axes), at,
-                                         pitch=pitch, limits=_limits(el, kind, at),
-                                         actuated=name in actuated))
-
-    graph_links: dict[str, GraphLink] = {}
+    found = _elements(root, Where(fname))
+    parent_of, names, base = _check_tree(found, fname)
+    couplings = _mimics(found.joints, {str(el.get("name")): URDF_TYPES[str(el.get("type"))]
+                                       for el, _ in found.joints})
+    pose, tree = _tree_joints(root, found, parent_of, base, fname)
+    closures = [_closure_joint(el, at, names, found, pose) for el, at in found.closures]
     search = MeshSearch.for_file(fname, package_paths, allow_outside)
-    for name in links:
+    graph_links: dict[str, GraphLink] = {}
+    for name in found.links:
         visuals = [mesh_visual(filename, scale, pose[name] @ origin, name, vat, search, check=check_meshes,
                                require=require_meshes)
-                   for vat, filename, scale, origin in link_meshes[name]]
-        graph_links[name] = GraphLink(name, pose[name], link_at[name], visuals)
-    return LinkGraph(fname, str(root.get("name", "")), base, graph_links, tree, graph_closures,
+                   for vat, filename, scale, origin in found.meshes[name]]
+        graph_links[name] = GraphLink(name, pose[name], found.link_at[name], visuals)
+    platform = found.platform
+    return LinkGraph(fname, str(root.get("name", "")), base, graph_links, tree, closures,
                      platform[0] if platform else None, platform[1] if platform else "", couplings,
-                     written_precision(_placing_numbers([el for el, _ in joints + closures])))
+                     written_precision(_placing_numbers([el for el, _ in found.joints + found.closures])))
 
 
 def _placing_numbers(joints: list[Element]) -> list[str]:

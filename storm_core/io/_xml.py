@@ -21,9 +21,7 @@ naming the file, the line, the element and the problem; a missing file is a ``Fi
 
 from __future__ import annotations
 
-import importlib
 import os
-import stat
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -32,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from storm_core._validate import FloatArray, shown
+from storm_core.io._reader import MAX_FILE_BYTES, Where, parse_xml, read_bytes
 from storm_core.io._visuals import LinkVisuals, MeshSearch, Visual, resolve_visuals
 from storm_core.mechanism._joint import FREEDOMS, KINDS, Joint
 from storm_core.mechanism._mechanism import TOPOLOGIES, Cable, Coupling, Leg, Mechanism, SubLoop
@@ -161,41 +160,6 @@ def save_mechanism(mechanism: Mechanism, path: PathLike, *, description: str = "
 
 
 # ---- reading ------------------------------------------------------------------------------
-
-#: XML namespace of the storm extension elements in URDF and SDF files (``xmlns:storm="..."``).
-STORM_NS = "urn:storm-sim:1"
-
-
-def tag_name(tag: object) -> str:
-    """An element tag for messages: ``{urn:storm-sim:1}platform`` -> ``storm:platform``."""
-    t = str(tag)
-    if t.startswith("{"):
-        ns, _, local = t[1:].partition("}")
-        return f"storm:{local}" if ns == STORM_NS else local
-    return t
-
-
-class Where:
-    """Names an element for messages: ``file:line: <joint> #3 'leg2.P2'``."""
-
-    def __init__(self, filename: str) -> None:
-        self.filename = filename
-        self.counts: dict[str, int] = {}
-
-    def number(self, el: Element) -> int:
-        tag = str(el.tag)
-        self.counts[tag] = self.counts.get(tag, 0) + 1
-        return self.counts[tag]
-
-    def at(self, el: Element, n: int | None = None) -> str:
-        line = getattr(el, "sourceline", None)
-        loc = f"{self.filename}:{line}" if line else self.filename
-        label = f"<{tag_name(el.tag)}>" + (f" #{n}" if n is not None else "")
-        name = el.get("name") if el.tag != "item" else el.get("joint")
-        if name:
-            label += f" {shown(name)}"
-        return f"{loc}: {label}"
-
 
 def _floats(text: str, what: str) -> FloatArray:
     try:
@@ -442,20 +406,19 @@ def _coupling_el(el: Element, where: Where) -> Coupling:
         raise ValueError(f"{at}: {exc}") from None
 
 
-def _parse_root(root: Element, filename: str) -> MechanismDocument:
-    where = Where(filename)
+def _root_attributes(root: Element, where: Where) -> tuple[str, str, int]:
+    """``(location, topology, loop_size)`` of the ``<mechanism>`` element, its version checked."""
     if root.tag != "mechanism":
         raise ValueError(f"{where.at(root)}: the root element must be <mechanism>, got <{root.tag}>")
     at = where.at(root)
     _no_unknown(root, {"version", "name", "topology", "loop_size", "precision"}, at)
     version = root.get("version")
+    readable = ", ".join(READABLE_VERSIONS)
     if version is None:
-        raise ValueError(f"{at}: missing attribute 'version' (this reader understands version "
-                         f"{', '.join(READABLE_VERSIONS)})")
+        raise ValueError(f"{at}: missing attribute 'version' (this reader understands version {readable})")
     if version not in READABLE_VERSIONS:
         raise ValueError(f"{at}: unsupported format version {shown(version)} (this reader understands "
-                         "version "
-                         f"{', '.join(READABLE_VERSIONS)}; a newer storm-sim may read it)")
+                         f"version {readable}; a newer storm-sim may read it)")
     topology = root.get("topology")
     if topology is None:
         raise ValueError(f"{at}: missing attribute 'topology' (one of {', '.join(TOPOLOGIES)})")
@@ -466,156 +429,118 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
         loop_size = int(loop_text)
     except ValueError:
         raise ValueError(f"{at}: loop_size: expected an integer, got {shown(loop_text)}") from None
-    legs: list[Leg] = []
-    carried: tuple[Joint, ...] = ()
-    cables: list[Cable] = []
-    order: list[str] = []
-    description = source = ""
-    visuals: dict[str, list[Visual]] = {}
-    couplings: list[Coupling] = []
-    allowed = ("description", "source", "leg", "carried", "cable", "joint_order", "visual", "coupling")
-    for child in _children(root, where, allowed):
+    return at, topology, loop_size
+
+
+def _cable_el(el: Element, where: Where) -> Cable:
+    """``<cable name link anchor attachment/>``."""
+    cat = where.at(el, where.number(el))
+    _no_unknown(el, {"name", "link", "anchor", "attachment"}, cat)
+    link_text = el.get("link")
+    if link_text is None:
+        raise ValueError(f"{cat}: missing attribute 'link'")
+    try:
+        link = int(link_text)
+    except ValueError:
+        raise ValueError(f"{cat}: link: expected a link index, got {shown(link_text)}") from None
+    try:
+        return Cable(_vector(el, "anchor", cat), _vector(el, "attachment", cat), link, el.get("name", ""))
+    except ValueError as exc:
+        raise ValueError(f"{cat}: {exc}") from None
+
+
+def _visual_el(el: Element, where: Where) -> tuple[str, Visual]:
+    """``(link, visual)`` of ``<visual link mesh scale pose source_link/>``."""
+    vat = where.at(el, where.number(el))
+    _no_unknown(el, {"link", "mesh", "scale", "pose", "source_link"}, vat)
+    link_name, mesh = el.get("link"), el.get("mesh")
+    if link_name is None or mesh is None:
+        raise ValueError(f"{vat}: missing attribute {'link' if link_name is None else 'mesh'!r}")
+    scale = _opt_vector(el, "scale", vat)
+    pose3 = _matrix(el, "pose", vat, 4, 3)
+    pose = np.eye(4)
+    if pose3 is not None:
+        pose[:3] = pose3
+    try:
+        vis = Visual(mesh, np.ones(3) if scale is None else scale, pose, el.get("source_link", ""))
+    except ValueError as exc:
+        raise ValueError(f"{vat}: {str(exc).partition(': ')[2]}") from None
+    return link_name, vis
+
+
+def _order_el(el: Element, where: Where) -> list[str]:
+    """The joint names of ``<joint_order><item joint=.../>...</joint_order>``."""
+    order = []
+    for item in _children(el, where, ("item",)):
+        n = where.number(item)
+        name = item.get("joint")
+        if name is None:
+            raise ValueError(f"{where.at(item, n)}: missing attribute 'joint'")
+        order.append(name)
+    return order
+
+
+@dataclass
+class _Parts:
+    """What the children of ``<mechanism>`` hold, collected in document order."""
+
+    legs: list[Leg] = field(default_factory=list)
+    carried: list[Joint] = field(default_factory=list)
+    cables: list[Cable] = field(default_factory=list)
+    order: list[str] = field(default_factory=list)
+    couplings: list[Coupling] = field(default_factory=list)
+    visuals: dict[str, list[Visual]] = field(default_factory=dict)
+    description: str = ""
+    source: str = ""
+
+    def add(self, child: Element, where: Where) -> None:
         tag = child.tag
         if tag == "description":
-            description = child.text or ""
+            self.description = child.text or ""
         elif tag == "source":
-            source = child.text or ""
+            self.source = child.text or ""
         elif tag == "leg":
-            legs.append(_leg_el(child, where))
+            self.legs.append(_leg_el(child, where))
         elif tag == "carried":
-            carried = carried + tuple(_joint_el(j, where) for j in _children(child, where, ("joint",)))
+            self.carried.extend(_joint_el(j, where) for j in _children(child, where, ("joint",)))
         elif tag == "cable":
-            n = where.number(child)
-            cat = where.at(child, n)
-            _no_unknown(child, {"name", "link", "anchor", "attachment"}, cat)
-            link_text = child.get("link")
-            if link_text is None:
-                raise ValueError(f"{cat}: missing attribute 'link'")
-            try:
-                link = int(link_text)
-            except ValueError:
-                raise ValueError(f"{cat}: link: expected a link index, got {shown(link_text)}") from None
-            try:
-                cables.append(Cable(_vector(child, "anchor", cat), _vector(child, "attachment", cat), link,
-                                    child.get("name", "")))
-            except ValueError as exc:
-                raise ValueError(f"{cat}: {exc}") from None
+            self.cables.append(_cable_el(child, where))
         elif tag == "coupling":
-            couplings.append(_coupling_el(child, where))
+            self.couplings.append(_coupling_el(child, where))
         elif tag == "joint_order":
-            for item in _children(child, where, ("item",)):
-                n = where.number(item)
-                name = item.get("joint")
-                if name is None:
-                    raise ValueError(f"{where.at(item, n)}: missing attribute 'joint'")
-                order.append(name)
+            self.order.extend(_order_el(child, where))
         else:  # visual
-            n = where.number(child)
-            vat = where.at(child, n)
-            _no_unknown(child, {"link", "mesh", "scale", "pose", "source_link"}, vat)
-            link_name, mesh = child.get("link"), child.get("mesh")
-            if link_name is None or mesh is None:
-                raise ValueError(f"{vat}: missing attribute {'link' if link_name is None else 'mesh'!r}")
-            scale = _opt_vector(child, "scale", vat)
-            pose3 = _matrix(child, "pose", vat, 4, 3)
-            pose = np.eye(4)
-            if pose3 is not None:
-                pose[:3] = pose3
-            try:
-                vis = Visual(mesh, np.ones(3) if scale is None else scale, pose, child.get("source_link", ""))
-            except ValueError as exc:
-                raise ValueError(f"{vat}: {str(exc).partition(': ')[2]}") from None
-            visuals.setdefault(link_name, []).append(vis)
-    if not legs:
+            link, vis = _visual_el(child, where)
+            self.visuals.setdefault(link, []).append(vis)
+
+
+_ROOT_CHILDREN = ("description", "source", "leg", "carried", "cable", "joint_order", "visual", "coupling")
+
+
+def _parse_root(root: Element, filename: str) -> MechanismDocument:
+    where = Where(filename)
+    at, topology, loop_size = _root_attributes(root, where)
+    parts = _Parts()
+    for child in _children(root, where, _ROOT_CHILDREN):
+        parts.add(child, where)
+    if not parts.legs:
         raise ValueError(f"{at}: a mechanism needs at least one <leg>")
-    _check_loop_size(loop_size, topology, legs, at)
+    _check_loop_size(loop_size, topology, parts.legs, at)
     mech_name = root.get("name", "")
     try:
-        mech = Mechanism(tuple(legs), topology, carried, tuple(cables), mech_name, tuple(order), loop_size,
-                         tuple(couplings), _number(root.get("precision", "0"), "precision", at))
+        mech = Mechanism(tuple(parts.legs), topology, tuple(parts.carried), tuple(parts.cables), mech_name,
+                         tuple(parts.order), loop_size, tuple(parts.couplings),
+                         _number(root.get("precision", "0"), "precision", at))
     except ValueError as exc:
         msg = str(exc)
         prefix = f"mechanism {mech_name!r}: " if mech_name else "mechanism: "
         raise ValueError(f"{at}: {msg[len(prefix):] if msg.startswith(prefix) else msg}") from None
-    unknown_links = sorted(set(visuals) - set(mech.link_names))
+    unknown_links = sorted(set(parts.visuals) - set(mech.link_names))
     if unknown_links:
         raise ValueError(f"{at}: <visual> link {shown(unknown_links[0])} is not a link of the mechanism "
                          f"(links: {', '.join(mech.link_names)})")
-    return MechanismDocument(mech, description, source, {k: tuple(v) for k, v in visuals.items()})
-
-
-#: Largest model file read, in bytes (64 MiB); a bigger file is refused with one line (the models of
-#: the field are well below a megabyte; a mesh is read by trimesh or MuJoCo, not through this cap).
-MAX_FILE_BYTES = 64 * 2**20
-def xml_payload(data: bytes) -> bytes:
-    """The bytes of an XML document as parsed here: trailing NUL bytes dropped (C writers leave one; MuJoCo
-    and yourdfpy read such files), unless the document holds NULs elsewhere (UTF-16 text ends in one)."""
-    body = data.rstrip(b"\0\r\n\t ")
-    if b"\0" in data[len(body):] and b"\0" not in body:
-        return body
-    return data
-
-
-def _line_of(data: bytes, needle: bytes) -> int | None:
-    i = data.find(needle)
-    return data.count(b"\n", 0, i) + 1 if i >= 0 else None
-
-
-def parse_xml(data: bytes, filename: str) -> Element:
-    """Parse XML bytes safely; a syntax error is one ``ValueError`` line naming the file and line.
-
-    No network, no entity is expanded, and a document type declaration (``<!DOCTYPE``, which can declare
-    entities that the loaders would otherwise drop or expand differently) is refused. Trailing NUL bytes
-    are ignored (:func:`xml_payload`)."""
-    etree = importlib.import_module("lxml.etree")  # lazy; lxml ships no type stubs
-    parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False, load_dtd=False)
-    data = xml_payload(data)
-    try:
-        root = etree.fromstring(data, parser)
-    except etree.XMLSyntaxError as exc:
-        msg = str(exc.msg if getattr(exc, "msg", None) else exc).splitlines()[0]
-        line = exc.lineno if getattr(exc, "lineno", None) else None
-        loc = f"{filename}:{line}" if line else filename
-        raise ValueError(f"{loc}: malformed XML: {msg[:200]}") from None
-    info = root.getroottree().docinfo
-    if info.doctype or info.internalDTD is not None or info.system_url or info.public_id:
-        line = _line_of(data, b"<!DOCTYPE")
-        loc = f"{filename}:{line}" if line else filename
-        raise ValueError(f"{loc}: a <!DOCTYPE> declaration (DTD, entities) is not supported; remove it "
-                         "and write the values out")
-    return root
-
-
-def read_bytes(path: PathLike, what: str) -> tuple[bytes, str]:
-    """The file's bytes and its name for messages; ``FileNotFoundError`` names the missing path.
-
-    Only a regular file is read (a folder, device, FIFO or socket is a ``ValueError``; ``/dev/zero`` and a
-    FIFO would read for ever or block), and at most :data:`MAX_FILE_BYTES` of it."""
-    p = Path(path)
-    try:
-        st = p.stat()
-    except FileNotFoundError:
-        raise FileNotFoundError(f"{p}: no such {what} file") from None
-    except OSError as exc:
-        raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
-    if stat.S_ISDIR(st.st_mode):
-        raise ValueError(f"{p}: is a folder, expected a {what} file")
-    if not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"{p}: is not a regular file (a device, FIFO or socket), expected a {what} file")
-    too_big = f"{p}: larger than {MAX_FILE_BYTES // 2**20} MiB, the most a {what} file may have"
-    if st.st_size > MAX_FILE_BYTES:
-        raise ValueError(too_big)
-    try:
-        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-        with os.fdopen(fd, "rb") as handle:
-            if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):
-                raise ValueError(f"{p}: is not a regular file, expected a {what} file")
-            data = handle.read(MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
-    if len(data) > MAX_FILE_BYTES:
-        raise ValueError(too_big)
-    return data, str(p)
+    return MechanismDocument(mech, parts.description, parts.source,
+                             {k: tuple(v) for k, v in parts.visuals.items()})
 
 
 def mechanism_from_xml(text: str | bytes, *, filename: str = "<string>") -> Mechanism:
@@ -661,7 +586,6 @@ def write_library(folder: PathLike) -> list[Path]:
                            source=entry.source) for entry in LIBRARY]
 
 
-__all__ = ["FORMAT_VERSION", "STORM_NS", "MechanismDocument", "Where", "document_from_xml",
-           "load_mechanism_xml",
+__all__ = ["FORMAT_VERSION", "MAX_FILE_BYTES", "MechanismDocument", "document_from_xml", "load_mechanism_xml",
            "mechanism_from_xml", "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document",
-           "save_mechanism", "shown", "tag_name", "write_library", "xml_payload", "MAX_FILE_BYTES"]
+           "save_mechanism", "write_library"]

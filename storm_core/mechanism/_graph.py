@@ -37,7 +37,6 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core._validate import FloatArray, as_float_array, check_tolerance
-from storm_core.analysis._analysis import motion_type
 from storm_core.mechanism._joint import Joint
 from storm_core.mechanism._kinematics import Program, solve_closure
 from storm_core.mechanism._mechanism import Coupling, LoopGap
@@ -374,6 +373,8 @@ def analyze_graph(
     A loop not assembled at ``q`` (gap above ``GAP_TOL``) raises a ``ValueError`` naming the joint and its
     gap, unless ``close``: then the loops are closed first (all coordinates free, nearest solution).
     """
+    from storm_core.analysis._analysis import motion_type  # the analysis package builds on this one
+
     t = max(check_tolerance(tol), graph.precision)
     if graph.nq == 0:
         raise ValueError(f"graph {graph.name!r}: the model has no moving joint")
@@ -433,22 +434,6 @@ def analyze_graph(
     )
 
 
-def load_graph(path: str, *, model: str | None = None, check_meshes: bool = False) -> JointGraph:
-    """The whole of a URDF or SDF file (told apart by the root element) as a :class:`JointGraph`."""
-    from storm_core.io._linkgraph import joint_graph
-    from storm_core.io._sdf import sdf_graph
-    from storm_core.io._urdf import urdf_graph
-    from storm_core.io._xml import parse_xml, read_bytes
-
-    data, fname = read_bytes(path, "robot")
-    root = parse_xml(data, fname)
-    if root.tag == "sdf":
-        return joint_graph(sdf_graph(path, model=model, check_meshes=check_meshes))
-    if model is not None:
-        raise ValueError(f"{fname}: model= chooses a model of an SDF file; this is not one")
-    return joint_graph(urdf_graph(path, check_meshes=check_meshes))
-
-
 def _finite(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
@@ -459,4 +444,4 @@ def _unit(rows: FloatArray) -> FloatArray:
     return out
 
 
-__all__ = ["GAP_TOL", "GraphAnalysis", "GraphEdge", "JointGraph", "LoopGap", "analyze_graph", "load_graph"]
+__all__ = ["GAP_TOL", "GraphAnalysis", "GraphEdge", "JointGraph", "LoopGap", "analyze_graph"]

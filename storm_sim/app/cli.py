@@ -61,7 +61,7 @@ def _report(args: argparse.Namespace) -> int:
 
 @subcommand("list", help="list the registered mechanism models, one line each")
 def _list(args: argparse.Namespace) -> int:
-    from storm_core.io._files import registered_models  # Lazy: keep `storm --help` fast.
+    from storm_core.io import registered_models  # Lazy: keep `storm --help` fast.
 
     models = registered_models()
     if not models:
@@ -97,13 +97,13 @@ def _pose_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _open_model(args: argparse.Namespace) -> Any:
     """The :class:`storm_core.ImportedModel` of ``args.model`` (a registered name or a file of any format)."""
-    from storm_core.io._files import file_kind, registered_names
+    from storm_core.io import file_kind, registered_names
 
     name = str(args.model)
     tip, base = getattr(args, "tip", None), getattr(args, "base", None)
     if name in registered_names():
         from storm_core import load_mechanism
-        from storm_core.io._model import library_model
+        from storm_core.io import library_model
 
         if tip is not None or base is not None:
             raise ValueError(f"{'--tip' if tip is not None else '--base'}: {name!r} is a registered model, "
@@ -202,18 +202,16 @@ def _analyze(args: argparse.Namespace) -> int:
     import json
 
     from storm_core import analysis_dict, analyze, write_csv
-    from storm_core.analysis._singular import pose_check
-    from storm_core.io._files import registered_space
+    from storm_core.analysis import pose_check
+    from storm_core.io import NotAMechanismError, registered_space
 
     if args.csv:
         _output(args.csv, None, "--csv")
     point = _point(args.point)
     try:
         model = _open_model(args)
-    except ValueError as exc:
-        if "analyse it as a graph" not in str(exc):
-            raise
-        return _analyze_graph(args)  # not a chain, a loop or legs to one platform: the whole graph
+    except NotAMechanismError:  # not a chain, a loop or legs to one platform: the whole graph
+        return _analyze_graph(args)
     q = _pose(args, model)
     if args.close and model.mechanism.program.closures.shape[0]:
         closed = model.mechanism.close(q)
@@ -243,7 +241,7 @@ def _analyze_graph(args: argparse.Namespace) -> int:
     import json
 
     from storm_core import analyze_graph, load_graph
-    from storm_core.io._model import parse_assignments
+    from storm_core.io import parse_assignments
 
     for flag, value in (("--keyframe", args.keyframe), ("--random-pose", args.random_pose),
                         ("--point", args.point), ("--csv", args.csv)):
@@ -366,7 +364,7 @@ def _render(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast.
     from pathlib import Path
 
-    from storm_core.io._files import registered_names, registered_space
+    from storm_core.io import registered_names, registered_space
     from storm_sim.render._scenes import parse_camera
 
     camera = parse_camera(args.camera)
@@ -419,7 +417,7 @@ def _video(args: argparse.Namespace) -> int:
         raise ValueError(f"seconds x fps: at most {VIDEO_FRAMES} frames, got {args.seconds:g} s x "
                          f"{args.fps:g} fps = {math.ceil(args.seconds * args.fps)}")
     out = _output(args.output, ".mp4")
-    from storm_core.io._files import registered_space
+    from storm_core.io import registered_space
     from storm_sim.render._scenes import parse_camera
 
     camera = parse_camera(args.camera)
@@ -564,7 +562,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 #: Longest message the CLI prints on one line (a safety net; messages echo values through
-#: :func:`storm_core.io._xml.shown`, which already cuts them).
+#: :func:`storm_core._validate.shown`, which already cuts them).
 MESSAGE_CHARS = 2000
 
 

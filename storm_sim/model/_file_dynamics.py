@@ -2,7 +2,7 @@
 
 :func:`storm_sim.build_sim` writes the MuJoCo model from the :class:`~storm_core.Mechanism` alone, with
 capsule links of a fixed density; a robot file knows better. :func:`file_dynamics` reads the file's mass
-properties (URDF and SDF through :mod:`storm_core.io._dynamics`; MJCF through MuJoCo's own compile,
+properties (URDF and SDF through :func:`storm_core.io.urdf_dynamics`; MJCF through MuJoCo's own compile,
 :func:`mjcf_dynamics`) and merges them per mechanism link; :func:`simulate_file` builds the simulation
 with them (what ``storm validate FILE`` validates).
 """
@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from storm_core import Mechanism
-from storm_core.io._dynamics import Dynamics, LinkInertia, sdf_dynamics, urdf_dynamics
+from storm_core.io import Dynamics, LinkInertia, sdf_dynamics, urdf_dynamics
 from storm_sim.model._mjcf import SimMechanism, build_sim
 from storm_sim.model._mjcf_file import compile_mjcf
 

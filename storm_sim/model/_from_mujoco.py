@@ -46,7 +46,8 @@ import mujoco
 import numpy as np
 
 from storm_core import Cable, Coupling, GraphEdge, Joint, JointGraph, LoopGap, Mechanism, SubLoop
-from storm_core.mechanism._graph import GAP_TOL
+from storm_core.io import parse_xml
+from storm_core.mechanism import GAP_TOL
 from storm_sim.readouts._readouts import joint_screws
 
 #: Two axes count as the same line direction when the sine of their angle is below this.
@@ -736,8 +737,6 @@ def element_line(path: str, message: str) -> str:
     """``message`` (naming ``equality 'NAME'``) led by ``path:line`` of that element of the MJCF file, when
     the file itself (not an include) holds it; else ``message`` unchanged."""
     import re
-
-    from storm_core.io._xml import parse_xml
 
     found = re.search(r"equality '([^']+)'", message)
     if not found:

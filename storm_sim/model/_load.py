@@ -16,16 +16,16 @@ from collections.abc import Iterable
 
 import mujoco
 import numpy as np
+import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from storm_core import ImportedModel, Mechanism
 from storm_core import load as load_core
-from storm_core._validate import FloatArray
-from storm_core.io._files import file_kind
-from storm_core.io._model import FileJoint
+from storm_core.io import FileJoint, file_kind
 from storm_sim.model._from_mujoco import import_mujoco, model_name
 
 PathLike = str | os.PathLike[str]
+FloatArray = npt.NDArray[np.float64]
 
 _KINDS = {int(mujoco.mjtJoint.mjJNT_FREE): ("free", 6), int(mujoco.mjtJoint.mjJNT_BALL): ("ball", 3),
           int(mujoco.mjtJoint.mjJNT_SLIDE): ("slide", 1), int(mujoco.mjtJoint.mjJNT_HINGE): ("hinge", 1)}

@@ -27,6 +27,7 @@ import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
 from storm_core import Analysis, Mechanism, analyze  # noqa: E402
+from storm_core.io import file_kind  # noqa: E402
 from storm_sim.render._framing import box_of, fit_camera, geom_points, primitive_points  # noqa: E402
 from storm_sim.render._legend import TABLE_I, draw_legend, legend_entries, legend_fraction  # noqa: E402
 from storm_sim.render._overlay import OverlayStyle, build_primitives  # noqa: E402
@@ -58,24 +59,12 @@ class CompileError(ValueError):
     """MuJoCo cannot compile the file (the message names it and gives the compiler's first line)."""
 
 
-def root_tag(path: str | Path) -> str:
-    """The root element's tag of an XML file (``mujoco``, ``robot``, ``sdf``, ``mechanism``...)."""
-    import xml.etree.ElementTree as ET
-
-    try:
-        for _, el in ET.iterparse(str(path), events=("start",)):
-            return str(el.tag).rsplit("}", 1)[-1]
-    except (ET.ParseError, OSError, UnicodeDecodeError):
-        return ""  # not XML: the mechanism readers say what is wrong with it
-    return ""
-
-
 def compile_urdf(path: str | Path, *, package_paths: Iterable[str | os.PathLike[str]] = (),
                  allow_outside: bool = False) -> Any:
     """The MuJoCo model of a URDF file with its visual geoms (see the module docstring); mesh files are
     found as ``storm_core`` finds them (:class:`storm_core.io._visuals.MeshSearch`: ``package_paths``, and
     nothing outside the model's package or folder unless ``allow_outside``)."""
-    from storm_core.io._visuals import MeshSearch
+    from storm_core.io import MeshSearch
 
     p = Path(path)
     search = MeshSearch.for_file(p, package_paths, allow_outside)
@@ -97,23 +86,24 @@ def load_robot_model(path: str | Path, *, package_paths: Iterable[str | os.PathL
                      allow_outside: bool = False) -> tuple[Any, str]:
     """``(model, kind)``: the MuJoCo model of an MJCF (``kind`` "mjcf") or URDF ("urdf") file; a
     ``ValueError`` naming the file for anything else or when MuJoCo cannot compile it."""
-    from storm_core.io._visuals import MeshError
+    from storm_core.io import MeshError
 
     p = Path(path)
-    tag = root_tag(p)
-    if tag == "mujoco":  # its own one-line errors: a refused file, or MuJoCo's first message
+    kind = file_kind(p)
+    if kind == "mjcf":  # its own one-line errors: a refused file, or MuJoCo's first message
         from storm_sim.model._mjcf_file import compile_mjcf
 
         return compile_mjcf(p, package_paths=package_paths, allow_outside=allow_outside), "mjcf"
     try:
-        if tag == "robot":
+        if kind == "urdf":
             return compile_urdf(p, package_paths=package_paths, allow_outside=allow_outside), "urdf"
     except MeshError as exc:
         raise ValueError(f"{p}: mesh {exc}") from None
     except ValueError as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise CompileError(f"{p}: MuJoCo cannot compile the model: {first}") from None
-    raise ValueError(f"{p}: root element <{tag}> is not an MJCF (<mujoco>) or URDF (<robot>) file")
+    what = {"sdf": "an SDF file (<sdf>)", "xml": "a mechanism XML file (<mechanism>)"}[kind]
+    raise ValueError(f"{p}: {what}, not an MJCF (<mujoco>) or URDF (<robot>) file")
 
 
 def _deepest_body(model: Any) -> str | None:
@@ -133,7 +123,7 @@ def robot_mechanism(path: Path, kind: str, model: Any, data: Any) -> tuple[Mecha
     """The mechanism to draw on the robot, or ``None`` and why not."""
     try:
         if kind == "urdf":
-            from storm_core.io._urdf import load_urdf
+            from storm_core.io import load_urdf
 
             return load_urdf(path, check_meshes=False, allow_outside=True).mechanism, ""  # meshes not read
         from storm_sim.model._from_mujoco import mechanism_from_mujoco
@@ -220,25 +210,25 @@ def render_file(path: str | Path, out: str | Path, *, size: tuple[int, int] = (9
     from storm_sim.render._scenes import render_mechanism
 
     p = Path(path)
-    tag = root_tag(p)
+    kind = file_kind(p)
     paths = tuple(package_paths)
-    if tag == "mujoco":
+    if kind == "mjcf":
         return render_robot_file(p, out, size=size, camera=camera, package_paths=paths,
                                  allow_outside=allow_outside).note
     note = ""
     visuals = None
-    if tag == "robot":
+    if kind == "urdf":
         try:
             return render_robot_file(p, out, size=size, camera=camera, package_paths=paths,
                                      allow_outside=allow_outside).note
         except (NoGeometryError, CompileError) as exc:  # drawn as the mechanism's own model instead
             note = f"drawn as its joints and links ({str(exc).split(': ', 1)[-1]})"
-        from storm_core.io._urdf import load_urdf
+        from storm_core.io import load_urdf
 
         imported = load_urdf(p, package_paths=paths, allow_outside=allow_outside)
         mech, visuals = imported.mechanism, imported.visuals
-    elif tag == "sdf":
-        from storm_core.io._sdf import load_sdf
+    elif kind == "sdf":
+        from storm_core.io import load_sdf
 
         imported = load_sdf(p, package_paths=paths, allow_outside=allow_outside)
         mech, visuals = imported.mechanism, imported.visuals
@@ -249,4 +239,4 @@ def render_file(path: str | Path, out: str | Path, *, size: tuple[int, int] = (9
 
 
 __all__ = ["MASSLESS_LINK", "CompileError", "NoGeometryError", "RobotRender", "compile_urdf",
-           "load_robot_model", "render_file", "render_robot_file", "root_tag"]
+           "load_robot_model", "render_file", "render_robot_file"]

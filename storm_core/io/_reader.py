@@ -1,0 +1,131 @@
+"""Reading XML robot files safely: the file (a regular file, at most :data:`MAX_FILE_BYTES`), the parse
+(no network, no entities, no ``<!DOCTYPE>``, trailing NUL bytes ignored) and the ``file:line: <element>``
+labels of the one-line messages every reader (mechanism XML, URDF, SDF, MJCF) gives."""
+
+from __future__ import annotations
+
+import importlib
+import os
+import stat
+from pathlib import Path
+from typing import Any
+
+from storm_core._validate import shown
+
+PathLike = str | os.PathLike[str]
+Element = Any  # an lxml element (lxml ships no type stubs)
+
+
+#: XML namespace of the storm extension elements in URDF and SDF files (``xmlns:storm="..."``).
+STORM_NS = "urn:storm-sim:1"
+
+
+def tag_name(tag: object) -> str:
+    """An element tag for messages: ``{urn:storm-sim:1}platform`` -> ``storm:platform``."""
+    t = str(tag)
+    if t.startswith("{"):
+        ns, _, local = t[1:].partition("}")
+        return f"storm:{local}" if ns == STORM_NS else local
+    return t
+
+
+class Where:
+    """Names an element for messages: ``file:line: <joint> #3 'leg2.P2'``."""
+
+    def __init__(self, filename: str) -> None:
+        self.filename = filename
+        self.counts: dict[str, int] = {}
+
+    def number(self, el: Element) -> int:
+        tag = str(el.tag)
+        self.counts[tag] = self.counts.get(tag, 0) + 1
+        return self.counts[tag]
+
+    def at(self, el: Element, n: int | None = None) -> str:
+        line = getattr(el, "sourceline", None)
+        loc = f"{self.filename}:{line}" if line else self.filename
+        label = f"<{tag_name(el.tag)}>" + (f" #{n}" if n is not None else "")
+        name = el.get("name") if el.tag != "item" else el.get("joint")
+        if name:
+            label += f" {shown(name)}"
+        return f"{loc}: {label}"
+
+
+#: Largest model file read, in bytes (64 MiB); a bigger file is refused with one line (the models of
+#: the field are well below a megabyte; a mesh is read by trimesh or MuJoCo, not through this cap).
+MAX_FILE_BYTES = 64 * 2**20
+
+
+def xml_payload(data: bytes) -> bytes:
+    """The bytes of an XML document as parsed here: trailing NUL bytes dropped (C writers leave one; MuJoCo
+    and yourdfpy read such files), unless the document holds NULs elsewhere (UTF-16 text ends in one)."""
+    body = data.rstrip(b"\0\r\n\t ")
+    if b"\0" in data[len(body):] and b"\0" not in body:
+        return body
+    return data
+
+
+def _line_of(data: bytes, needle: bytes) -> int | None:
+    i = data.find(needle)
+    return data.count(b"\n", 0, i) + 1 if i >= 0 else None
+
+
+def parse_xml(data: bytes, filename: str) -> Element:
+    """Parse XML bytes safely; a syntax error is one ``ValueError`` line naming the file and line.
+
+    No network, no entity is expanded, and a document type declaration (``<!DOCTYPE``, which can declare
+    entities that the loaders would otherwise drop or expand differently) is refused. Trailing NUL bytes
+    are ignored (:func:`xml_payload`)."""
+    etree = importlib.import_module("lxml.etree")  # lazy; lxml ships no type stubs
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False, load_dtd=False)
+    data = xml_payload(data)
+    try:
+        root = etree.fromstring(data, parser)
+    except etree.XMLSyntaxError as exc:
+        msg = str(exc.msg if getattr(exc, "msg", None) else exc).splitlines()[0]
+        line = exc.lineno if getattr(exc, "lineno", None) else None
+        loc = f"{filename}:{line}" if line else filename
+        raise ValueError(f"{loc}: malformed XML: {msg[:200]}") from None
+    info = root.getroottree().docinfo
+    if info.doctype or info.internalDTD is not None or info.system_url or info.public_id:
+        line = _line_of(data, b"<!DOCTYPE")
+        loc = f"{filename}:{line}" if line else filename
+        raise ValueError(f"{loc}: a <!DOCTYPE> declaration (DTD, entities) is not supported; remove it "
+                         "and write the values out")
+    return root
+
+
+def read_bytes(path: PathLike, what: str) -> tuple[bytes, str]:
+    """The file's bytes and its name for messages; ``FileNotFoundError`` names the missing path.
+
+    Only a regular file is read (a folder, device, FIFO or socket is a ``ValueError``; ``/dev/zero`` and a
+    FIFO would read for ever or block), and at most :data:`MAX_FILE_BYTES` of it."""
+    p = Path(path)
+    try:
+        st = p.stat()
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{p}: no such {what} file") from None
+    except OSError as exc:
+        raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise ValueError(f"{p}: is a folder, expected a {what} file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"{p}: is not a regular file (a device, FIFO or socket), expected a {what} file")
+    too_big = f"{p}: larger than {MAX_FILE_BYTES // 2**20} MiB, the most a {what} file may have"
+    if st.st_size > MAX_FILE_BYTES:
+        raise ValueError(too_big)
+    try:
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with os.fdopen(fd, "rb") as handle:
+            if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):
+                raise ValueError(f"{p}: is not a regular file, expected a {what} file")
+            data = handle.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(too_big)
+    return data, str(p)
+
+
+__all__ = ["MAX_FILE_BYTES", "STORM_NS", "Where", "parse_xml", "read_bytes", "shown", "tag_name",
+           "xml_payload"]
