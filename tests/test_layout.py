@@ -23,7 +23,6 @@ OVER_FILE: set[str] = {
     'storm_core/cables/_cables.py',
     'storm_core/mechanism/_kinematics.py',
     'storm_core/mechanism/_mechanism.py',
-    'storm_sim/model/_from_mujoco.py',
     'storm_sim/model/_mjcf.py',
     'storm_sim/render/_overlay.py',
     'storm_sim/render/_scenes.py',
