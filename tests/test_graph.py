@@ -146,6 +146,25 @@ def test_biped_with_four_bar_knees(tmp_path: Path, make: object) -> None:
     assert np.allclose(point[[0, 2]], [-0.05 / 3, -0.4 - 0.1 / 0.3], atol=1e-9)
 
 
+
+@pytest.mark.parametrize("make", [biped_urdf, biped_sdf])
+def test_a_graph_of_no_mechanism_shape_is_its_own_error_type(tmp_path: Path, make: object,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    """The biped's loops are inside its legs: no chain, loop or legs to one platform. ``storm_core.load``
+    says so with :class:`storm_core.io.NotAMechanismError` (a ``ValueError``), which is what sends
+    ``storm analyze`` to the graph analysis (the whole body: 12 joints, 2 loops, mobility 6)."""
+    from storm_core import load
+    from storm_core.io import NotAMechanismError
+    from storm_sim.app.cli import main
+
+    path = make(tmp_path)  # type: ignore[operator]
+    with pytest.raises(NotAMechanismError, match="analyse it as a graph"):
+        load(path)
+    assert issubclass(NotAMechanismError, ValueError)
+    assert main(["analyze", str(path), "--tip", "footL"]) == 0
+    assert "mobility 6" in capsys.readouterr().out
+
+
 # ---- a gripper whose fingers mimic: the whole body ------------------------------------------------
 
 GRIPPER = """<robot name="gripper">

@@ -203,3 +203,23 @@ def test_first_order_mobile_model_has_no_generic_dof(capsys: pytest.CaptureFixtu
     """No nearby pose of the first-order deployable four-bar closes its loops: said, not guessed."""
     assert main(["analyze", "deployable-four-bar-first-order"]) == 0
     assert "generic DOF not known (no nearby pose closes the loops)" in capsys.readouterr().out
+
+
+def test_an_mjcf_file_is_compiled_once_for_its_load_and_its_dynamics(tmp_path: Path) -> None:
+    """``storm validate FILE.xml`` loads the file, then reads its masses: one compile serves both, and a
+    file changed in between is compiled again."""
+    from storm_sim.model._file_dynamics import mjcf_dynamics
+    from storm_sim.model._load import compiled_mjcf
+
+    path = tmp_path / "arm.xml"
+    body = '<body name="b1"><joint name="j1" type="hinge"/><geom size="0.1" mass="2"/></body>'
+    path.write_text(f"<mujoco><worldbody>{body}</worldbody></mujoco>")
+    first = compiled_mjcf(path)
+    assert storm_sim.load(path).mechanism.nq == 1
+    assert compiled_mjcf(path) is first
+    assert mjcf_dynamics(path).inertias["b1"].mass == pytest.approx(2.0)
+    assert compiled_mjcf(path) is first
+    second = '<body name="b2" pos="1 0 0"><joint name="j2" type="slide"/><geom size="0.1" mass="3"/></body>'
+    path.write_text(f"<mujoco><worldbody>{body}{second}</worldbody></mujoco>")
+    assert compiled_mjcf(path) is not first
+    assert mjcf_dynamics(path).inertias["b2"].mass == pytest.approx(3.0)

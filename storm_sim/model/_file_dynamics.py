@@ -17,8 +17,8 @@ import numpy as np
 
 from storm_core import Mechanism
 from storm_core.io import Dynamics, LinkInertia, sdf_dynamics, urdf_dynamics
+from storm_sim.model._load import compiled_mjcf
 from storm_sim.model._mjcf import SimMechanism, build_sim
-from storm_sim.model._mjcf_file import compile_mjcf
 
 PathLike = str | os.PathLike[str]
 
@@ -28,8 +28,8 @@ def mjcf_dynamics(path: PathLike, *, package_paths: Iterable[PathLike] = (),
     """Each body's mass, centre of mass and inertia tensor (world coordinates at ``qpos0``) as MuJoCo
     compiles them (geoms' densities, ``<inertial>``), by body name, and each joint's damping and armature
     by joint name (``package_paths``, ``allow_outside``: where its files may be read,
-    :func:`storm_sim.model._mjcf_file.compile_mjcf`)."""
-    model = compile_mjcf(path, package_paths=package_paths, allow_outside=allow_outside)
+    :func:`storm_sim.model._mjcf_file.compile_mjcf`; a file just loaded is not compiled again)."""
+    model = compiled_mjcf(path, package_paths=package_paths, allow_outside=allow_outside)
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     inertias: dict[str, LinkInertia] = {}

@@ -48,10 +48,29 @@ def load(path: PathLike, *, tip: str | None = None, base: str | None = None, mod
                          package_paths=package_paths, allow_outside=allow_outside)
     if model is not None:
         raise ValueError(f"{p}: model: only an SDF file holds several models")
+    mj = compiled_mjcf(p, package_paths=package_paths, allow_outside=allow_outside)
+    return model_from_mujoco(mj, source=p, tip=tip, base=base, platform=platform)
+
+
+_LAST: dict[tuple[object, ...], mujoco.MjModel] = {}
+
+
+def compiled_mjcf(path: PathLike, *, package_paths: Iterable[PathLike] = (),
+                  allow_outside: bool = False) -> mujoco.MjModel:
+    """:func:`storm_sim.model._mjcf_file.compile_mjcf`, remembering the last file compiled (by its path,
+    size and modification time and the search options), so that a load followed by the file's dynamics
+    (``storm validate FILE``) compiles it once. Callers read the model; they do not change it."""
     from storm_sim.model._mjcf_file import compile_mjcf
 
-    mj = compile_mjcf(p, package_paths=package_paths, allow_outside=allow_outside)
-    return model_from_mujoco(mj, source=p, tip=tip, base=base, platform=platform)
+    p = os.fspath(path)
+    st = os.stat(p)
+    key = (os.path.realpath(p), st.st_size, st.st_mtime_ns, tuple(os.fspath(x) for x in package_paths),
+           allow_outside)
+    if key not in _LAST:
+        mj = compile_mjcf(p, package_paths=package_paths, allow_outside=allow_outside)
+        _LAST.clear()
+        _LAST[key] = mj
+    return _LAST[key]
 
 
 def model_from_mujoco(mj: mujoco.MjModel, *, source: str = "", tip: str | None = None,
@@ -167,4 +186,4 @@ def _rotation(quat_wxyz: FloatArray) -> FloatArray:
     return out
 
 
-__all__ = ["load", "model_from_mujoco", "model_name"]
+__all__ = ["compiled_mjcf", "load", "model_from_mujoco", "model_name"]
