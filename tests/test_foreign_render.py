@@ -142,3 +142,29 @@ def test_urdf_arm_video_moves_its_meshes(arm: Path, tmp_path: Path) -> None:
     assert cli.main(["video", str(bare), "-o", str(without), *args]) == 0
     first_mesh, first_bare = mediapy.read_video(with_mesh)[0], mediapy.read_video(without)[0]
     assert drawn(first_mesh).sum() > 1.3 * drawn(first_bare).sum()
+
+
+def test_mjcf_video_draws_the_files_own_geoms(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`storm video FILE.xml` simulates dm_control's reacher as written: its first frame is the still that
+    `storm render` draws of the file (the same state, camera and overlays; H.264 blurs a few levels), the
+    orange arm geoms fill the frame as in the still, and the arm moves under its two motors."""
+    import dm_control
+
+    path = Path(os.path.dirname(dm_control.__file__)) / "suite" / "reacher.xml"
+    png, mp4 = tmp_path / "reacher.png", tmp_path / "reacher.mp4"
+    assert cli.main(["render", str(path), "-o", str(png), "--size", f"{W}x{H}"]) == 0
+    assert cli.main(["video", str(path), "-o", str(mp4), "--seconds", "1.0", "--fps", "10",
+                     "--size", f"{W}x{H}"]) == 0
+    out = capsys.readouterr().out
+    assert "wrote" in out and "10 frames" in out
+    still = mediapy.read_image(png).astype(float)
+    frames = mediapy.read_video(mp4)
+    first = frames[0].astype(float)
+    assert first.shape == still.shape
+    assert float(np.abs(first - still).mean()) < 4.0  # the same picture (pixel values 0..255)
+
+    def orange(img: np.ndarray) -> np.ndarray:
+        return (img[..., 0] - img[..., 2] > 60) & (img[..., 1] > 60)
+
+    assert orange(first).mean() > 0.05 and abs(orange(first).mean() - orange(still).mean()) < 0.01
+    assert float(np.abs(frames[-1].astype(float) - first).mean()) > 1.0  # the arm moved

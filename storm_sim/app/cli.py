@@ -125,6 +125,15 @@ def _open_model(args: argparse.Namespace) -> Any:
     return load_core(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
 
 
+def _is_mjcf_file(name: str) -> bool:
+    """Whether ``name`` is an MJCF file (not a registered model's name)."""
+    from pathlib import Path
+
+    from storm_core.io import file_kind, registered_names
+
+    return name not in registered_names() and Path(name).is_file() and file_kind(name) == "mjcf"
+
+
 def _pose(args: argparse.Namespace, model: Any) -> Any:
     """The configuration of ``--keyframe`` / ``--random-pose``, then ``--q`` (closed when it has loops)."""
     import numpy as np
@@ -421,15 +430,23 @@ def _video(args: argparse.Namespace) -> int:
     from storm_sim.render._scenes import parse_camera
 
     camera = parse_camera(args.camera)
-    model = _open_model(args)
-    from storm_sim.model._mjcf import build_sim
-    from storm_sim.render._scenes import simulate_video
+    if _is_mjcf_file(args.model):
+        # an MJCF robot is simulated as written, with its own geoms and meshes (as `storm render` draws it)
+        from storm_sim.render._foreign import video_robot_file
 
-    # a URDF or SDF robot moves with its own meshes (they replace the capsules; a mesh that cannot be
-    # used stops here with its message, as in `storm render`)
-    sim = build_sim(model.mechanism, visuals=getattr(model, "visuals", None) or None)
-    video = simulate_video(sim, out, seconds=args.seconds, fps=args.fps, size=size, camera=camera,
-                           seed=args.seed, space=registered_space(args.model) or "spatial")
+        video = video_robot_file(args.model, out, seconds=args.seconds, fps=args.fps, size=size,
+                                 camera=camera, seed=args.seed, tip=args.tip, base=args.base,
+                                 package_paths=args.package_paths, allow_outside=args.allow_outside_paths)
+    else:
+        model = _open_model(args)
+        from storm_sim.model._mjcf import build_sim
+        from storm_sim.render._scenes import simulate_video
+
+        # a URDF or SDF robot moves with its own meshes (they replace the capsules; a mesh that cannot be
+        # used stops here with its message, as in `storm render`)
+        sim = build_sim(model.mechanism, visuals=getattr(model, "visuals", None) or None)
+        video = simulate_video(sim, out, seconds=args.seconds, fps=args.fps, size=size, camera=camera,
+                               seed=args.seed, space=registered_space(args.model) or "spatial")
     stale = f", {video.stale} frames drew the previous overlays" if video.stale else ""
     print(f"wrote {out} ({video.frames} frames, {video.size[0]}x{video.size[1]}, {video.fps:g} fps) in "
           f"{video.seconds:.1f} s; overlays recomputed from the simulated state at every frame "

@@ -16,6 +16,7 @@ from storm_sim.render._gl import select_backend
 
 select_backend()  # MUJOCO_GL must be set before the first `import mujoco`.
 
+import math  # noqa: E402
 import os  # noqa: E402
 from collections.abc import Iterable  # noqa: E402
 from dataclasses import dataclass  # noqa: E402
@@ -32,7 +33,7 @@ from storm_sim.render._framing import box_of, fit_camera, geom_points, primitive
 from storm_sim.render._legend import TABLE_I, draw_legend, legend_entries, legend_fraction  # noqa: E402
 from storm_sim.render._overlay import OverlayStyle, build_primitives  # noqa: E402
 from storm_sim.render._render import OverlayRenderer, check_size, frame_camera, resolve_camera, write_png  # noqa: E402
-from storm_sim.render._scenes import VIEW_PAD, analysis_overlays  # noqa: E402
+from storm_sim.render._scenes import VIEW_PAD, SceneVideo, analysis_overlays  # noqa: E402
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -128,15 +129,26 @@ def robot_mechanism(path: Path, kind: str, model: Any, data: Any) -> tuple[Mecha
             return load_urdf(path, check_meshes=False, allow_outside=True).mechanism, ""  # meshes not read
         from storm_sim.model._from_mujoco import mechanism_from_mujoco
 
-        try:
-            return mechanism_from_mujoco(model, data), ""
-        except ValueError:
-            end = _deepest_body(model)
-            if end is None:
-                raise
-            return mechanism_from_mujoco(model, data, end_body=end), f"the chain to body {end!r} is analysed"
+        end = _default_tip(model, data)
+        note = f"the chain to body {end!r} is analysed" if end is not None else ""
+        return mechanism_from_mujoco(model, data, end_body=end), note
     except ValueError as exc:
         return None, f"no screw overlays: {str(exc).splitlines()[0]}"
+
+
+def _default_tip(model: Any, data: Any) -> str | None:
+    """``None`` when the model's mechanism reads without a tip (a chain, a parallel mechanism), else the
+    deepest body (:func:`_deepest_body`: a tree's longest chain ends there)."""
+    from storm_sim.model._from_mujoco import mechanism_from_mujoco
+
+    try:
+        mechanism_from_mujoco(model, data)
+    except ValueError:
+        end = _deepest_body(model)
+        if end is None:
+            raise
+        return end
+    return None
 
 
 def render_robot_file(path: str | Path, out: str | Path | None = None, *, size: tuple[int, int] = (960, 720),
@@ -151,6 +163,33 @@ def render_robot_file(path: str | Path, out: str | Path | None = None, *, size: 
     p = Path(path)
     width, height = check_size(size)
     model, kind = load_robot_model(p, package_paths=package_paths, allow_outside=allow_outside)
+    data, body, size_m = _at_start(p, model)
+    mech, note = robot_mechanism(p, kind, model, data)
+    analysis = None
+    overlays: list[Any] = []
+    if mech is not None:
+        try:
+            analysis = analyze(mech)
+        except ValueError as exc:
+            note = f"no screw overlays: {str(exc).splitlines()[0]}"
+        else:
+            overlays = analysis_overlays(analysis, size_m, view=box_of(body, VIEW_PAD * size_m))
+    st = style or OverlayStyle()
+    entries = legend_entries(TABLE_I) if (legend and overlays) else []
+    bottom = legend_fraction(height, entries, width) if entries else 0.0
+    cam = _camera(model, camera, body, overlays, size_m, width / height, bottom, st)
+    with OverlayRenderer(model, (width, height)) as renderer:
+        image = renderer.render(data, overlays or None, camera=cam, style=st, scale=size_m)
+    if entries:
+        image = draw_legend(image, entries, panel=0.8)  # readable over a model's own dark sky or floor
+    if out is not None:
+        write_png(out, image)
+    return RobotRender(image, analysis, note, int(model.ngeom))
+
+
+def _at_start(p: Path, model: Any) -> tuple[Any, FloatArray, float]:
+    """The state drawn first (the first keyframe, else ``qpos0``; a brighter headlight for a model without
+    lights), the corners of its visible geoms (not the arena's) and the robot's size (m)."""
     if model.nlight == 0:  # a URDF has no lights: a brighter headlight, as a viewer would give
         model.vis.headlight.ambient[:] = 0.35
         model.vis.headlight.diffuse[:] = 0.65
@@ -161,40 +200,123 @@ def render_robot_file(path: str | Path, out: str | Path | None = None, *, size: 
     body = geom_points(model, data, world=False)  # the robot, not its arena
     if body.shape[0] == 0:
         raise NoGeometryError(f"{p}: the model has no visible geom to draw")
-    mech, note = robot_mechanism(p, kind, model, data)
-    analysis = None
-    overlays: list[Any] = []
     lo, hi = body.min(axis=0), body.max(axis=0)
-    size_m = max(float(np.linalg.norm(hi - lo)), 1e-6)
-    if mech is not None:
-        try:
-            analysis = analyze(mech)
-        except ValueError as exc:
-            note = f"no screw overlays: {str(exc).splitlines()[0]}"
-        else:
-            overlays = analysis_overlays(analysis, size_m, view=box_of(body, VIEW_PAD * size_m))
-    st = style or OverlayStyle()
-    pts = [body]
-    if overlays:
-        pts.append(primitive_points(build_primitives(overlays, st, size_m, 0.5 * (lo + hi))))
-    entries = legend_entries(TABLE_I) if (legend and overlays) else []
-    bottom = legend_fraction(height, entries, width) if entries else 0.0
+    return data, body, max(float(np.linalg.norm(hi - lo)), 1e-6)
+
+
+def _camera(model: Any, camera: Any, body: FloatArray, overlays: list[Any], size_m: float, aspect: float,
+            bottom: float, style: OverlayStyle | None = None) -> Any:
+    """The camera of :func:`render_robot_file`: ``None`` or ``(az, el)`` fitted to the robot and its
+    overlays (above the legend's ``bottom`` fraction), ``(az, el, dist)``, or a camera of the model."""
     if camera is None or (isinstance(camera, tuple) and len(camera) == 2):
         az, el = camera if camera is not None else (135.0, -22.0)
-        cam = fit_camera(model, np.concatenate(pts), azimuth=az, elevation=el, aspect=width / height,
-                         bottom=bottom)
-    elif isinstance(camera, tuple):
-        cam = frame_camera(model, azimuth=float(camera[0]), elevation=float(camera[1]),
-                           distance=float(camera[2]))
-    else:
-        cam = resolve_camera(model, camera)
-    with OverlayRenderer(model, (width, height)) as renderer:
-        image = renderer.render(data, overlays or None, camera=cam, style=st, scale=size_m)
-    if entries:
-        image = draw_legend(image, entries, panel=0.8)  # readable over a model's own dark sky or floor
-    if out is not None:
-        write_png(out, image)
-    return RobotRender(image, analysis, note, int(model.ngeom))
+        pts = [body]
+        if overlays:
+            lo, hi = body.min(axis=0), body.max(axis=0)
+            pts.append(primitive_points(build_primitives(overlays, style or OverlayStyle(), size_m,
+                                                         0.5 * (lo + hi))))
+        return fit_camera(model, np.concatenate(pts), azimuth=az, elevation=el, aspect=aspect, bottom=bottom)
+    if isinstance(camera, tuple):
+        return frame_camera(model, azimuth=float(camera[0]), elevation=float(camera[1]),
+                            distance=float(camera[2]))
+    return resolve_camera(model, camera)
+
+
+@dataclass
+class _FrameOverlays:
+    """The overlays of an MJCF model's state, recomputed at every frame (:func:`video_robot_file`): the
+    mechanism read from a copy of the state (its loops closed there), analysed; a state that cannot be
+    read keeps the previous overlays (``stale`` counts them)."""
+
+    model: Any
+    size_m: float
+    view: Any
+    tip: str | None
+    base: str | None
+    last: list[Any]
+    stale: int = 0
+    seconds: float = 0.0
+    dof: list[int] | None = None
+
+    def __call__(self, model: Any, data: Any) -> list[Any]:
+        import time
+
+        from storm_sim.model._from_mujoco import mechanism_from_mujoco
+
+        t0 = time.perf_counter()
+        state = mujoco.MjData(model)
+        state.qpos[:] = data.qpos
+        try:
+            mech = mechanism_from_mujoco(model, state, end_body=self.tip, base_body=self.base, close=True)
+            analysis = analyze(mech)
+        except ValueError:
+            self.stale += 1
+            if self.dof is not None:
+                self.dof.append(-1)
+        else:
+            self.last = analysis_overlays(analysis, self.size_m, view=self.view)
+            if self.dof is not None:
+                self.dof.append(analysis.dof)
+        self.seconds += time.perf_counter() - t0
+        return self.last
+
+
+def video_robot_file(path: str | Path, out: str | Path, *, seconds: float = 3.0, fps: float = 20.0,
+                     size: tuple[int, int] = (480, 360), camera: Any = None, seed: int = 0, hold: float = 0.5,
+                     tip: str | None = None, base: str | None = None,
+                     package_paths: Iterable[str | os.PathLike[str]] = (), allow_outside: bool = False,
+                     progress: bool | None = None) -> SceneVideo:
+    """An MP4 of an MJCF file simulated as written (its own bodies, geoms, meshes, actuators), from its
+    first keyframe (else ``qpos0``) under random actuation in the actuators' ranges (set points drawn every
+    ``hold`` s, ramped), with the screw systems of the chain to ``tip`` (from ``base``; default as
+    :func:`robot_mechanism`) recomputed from the simulated state at every frame; the camera fitted to the
+    robot at the start as :func:`render_robot_file` fits it (the same first frame)."""
+    import time
+
+    from storm_sim.model._mjcf import random_controls
+    from storm_sim.render._video import check_video_target, render_video
+
+    t_start = time.perf_counter()
+    target, fps_value, width, height = check_video_target(out, fps, size)
+    secs = float(seconds)
+    if not (math.isfinite(secs) and secs > 0.0):
+        raise ValueError(f"seconds: must be a positive number, got {seconds!r}")
+    p = Path(path)
+    model, kind = load_robot_model(p, package_paths=package_paths, allow_outside=allow_outside)
+    if kind != "mjcf":
+        raise ValueError(f"{p}: a URDF file; storm video draws it as its mechanism's model "
+                         "(storm_sim.build_sim with its meshes)")
+    data, body, size_m = _at_start(p, model)
+    if tip is None and base is None:
+        tip = _default_tip(model, data)
+    frames = _FrameOverlays(model, size_m, box_of(body, VIEW_PAD * size_m), tip, base, [], dof=[])
+    first = frames(model, data)
+    entries = legend_entries(TABLE_I) if first else []
+    cam = _camera(model, camera, body, first, size_m, width / height,
+                  legend_fraction(height, entries, width) if entries else 0.0)
+    n_frames = max(1, int(round(secs * fps_value)))
+    dt = float(model.opt.timestep)
+    steps = int(math.ceil(n_frames / fps_value / dt)) + 1
+    ctrl = random_controls(model, steps, data.ctrl, seed=seed, hold=hold) if model.nu else None
+    frames.stale, frames.seconds, frames.dof = 0, 0.0, []
+    counter = [0]
+
+    def advance(m: Any, d: Any, t: float) -> None:
+        while d.time < t - 0.5 * dt and counter[0] < steps:
+            if ctrl is not None:
+                d.ctrl[:] = ctrl[counter[0]]
+            mujoco.mj_step(m, d)
+            counter[0] += 1
+        mujoco.mj_forward(m, d)
+
+    def finish(image: npt.NDArray[np.uint8]) -> npt.NDArray[np.uint8]:
+        return draw_legend(image, entries, panel=0.8) if entries else image
+
+    render_video(model, data, target, frames, seconds=n_frames / fps_value, fps=fps_value,
+                 size=(width, height), camera=cam, step=advance, scale=size_m, progress=progress,
+                 finish=finish)
+    return SceneVideo(target, n_frames, fps_value, (width, height), frames.stale, frames.seconds,
+                      time.perf_counter() - t_start, tuple(frames.dof or ()))
 
 
 def render_file(path: str | Path, out: str | Path, *, size: tuple[int, int] = (960, 720), camera: Any = None,
@@ -239,4 +361,4 @@ def render_file(path: str | Path, out: str | Path, *, size: tuple[int, int] = (9
 
 
 __all__ = ["MASSLESS_LINK", "CompileError", "NoGeometryError", "RobotRender", "compile_urdf",
-           "load_robot_model", "render_file", "render_robot_file"]
+           "load_robot_model", "render_file", "render_robot_file", "video_robot_file"]

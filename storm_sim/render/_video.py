@@ -42,6 +42,8 @@ from storm_sim.render._render import (  # noqa: E402
 
 StepFn = Callable[[Any, Any, float], None]
 """``(model, data, t) -> None``: bring ``data`` to the state shown at time ``t`` (seconds)."""
+FrameFn = Callable[[npt.NDArray[np.uint8]], npt.NDArray[np.uint8]]
+"""``image (height, width, 3) -> image``: applied to each frame before it is written."""
 
 #: Show a progress bar by default from this many frames on.
 PROGRESS_FROM_FRAMES = 90
@@ -103,6 +105,7 @@ def render_video(
     quality: RenderQuality | None = None,
     on_overflow: OnOverflow = "raise",
     progress: bool | None = None,
+    finish: FrameFn | None = None,
 ) -> VideoInfo:
     """Render frames of ``data`` with ``overlays`` and write them to the MP4 file ``path``.
 
@@ -114,7 +117,8 @@ def render_video(
     - neither: passive physics (:func:`physics_step`) for ``seconds``.
 
     ``size = (width, height)``, both even (H.264). A tqdm progress bar shows for long videos
-    (``progress=None``: from :data:`PROGRESS_FROM_FRAMES` frames). ``data`` is modified.
+    (``progress=None``: from :data:`PROGRESS_FROM_FRAMES` frames). ``finish``: applied to each rendered
+    image before it is written (a legend drawn on it, say). ``data`` is modified.
     """
     out, fps_value, width, height = check_video_target(path, fps, size)
     if step is not None and trajectory is not None:
@@ -155,5 +159,6 @@ def render_video(
                     mujoco.mj_forward(model, data)
                 else:
                     advance(model, data, t0 + i / fps_value)
-                writer.add_image(renderer.render(data, camera=cam, scene_callback=callback))
+                image = renderer.render(data, camera=cam, scene_callback=callback)
+                writer.add_image(finish(image) if finish is not None else image)
     return VideoInfo(out, n_frames, fps_value, (renderer.width, renderer.height))
