@@ -1,1 +1,26 @@
 """Mobility and constraint analysis (STORM Sec. II-E, III): one configuration or a batch."""
+
+from storm_core.analysis._analysis import (
+    CLOSURE_TOL,
+    ActuationAnalysis,
+    Analysis,
+    BatchAnalysis,
+    LegAnalysis,
+    analyze,
+    analyze_batch,
+    cgk_count,
+    motion_type,
+    rotation_count,
+)
+from storm_core.analysis._singular import PoseCheck, nearby_analyses, pose_check
+
+__all__ = [
+    # one configuration
+    "CLOSURE_TOL", "ActuationAnalysis", "Analysis", "LegAnalysis", "analyze",
+    # many configurations
+    "BatchAnalysis", "analyze_batch",
+    # counts and names
+    "cgk_count", "motion_type", "rotation_count",
+    # singular poses
+    "PoseCheck", "nearby_analyses", "pose_check",
+]

@@ -27,8 +27,9 @@ import numpy.typing as npt
 from storm_core._validate import BoolArray, FloatArray, IntArray, as_float_array, check_coordinates
 from storm_core.analysis._fast import fast_batch
 from storm_core.analysis._single import Single, SinglePlan, plan_of, single
-from storm_core.mechanism._kinematics import _cross, closure_error
+from storm_core.mechanism._kinematics import closure_error
 from storm_core.mechanism._mechanism import Mechanism
+from storm_core.screws._convention import cross as _cross
 from storm_core.screws._describe import ScrewDescription, describe_quotient, describe_system
 from storm_core.screws._exact import exact_reciprocal
 from storm_core.screws._kernels import cofactor_columns

@@ -41,8 +41,8 @@ from types import ModuleType
 import numpy as np
 
 from storm_core._validate import FloatArray, IntArray
-from storm_core.mechanism._kinematics import CROSS9
 from storm_core.mechanism._mechanism import Mechanism
+from storm_core.screws._convention import CROSS9
 from storm_core.screws._rank import ABSOLUTE_LENGTH_NOISE, HAT_ZERO, LENGTH_NOISE
 
 

@@ -37,7 +37,6 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core._validate import FloatArray, as_float_array, check_tolerance
-from storm_core.analysis._analysis import motion_type
 from storm_core.mechanism._joint import Joint
 from storm_core.mechanism._kinematics import Program, solve_closure
 from storm_core.mechanism._mechanism import Coupling, LoopGap
@@ -374,6 +373,8 @@ def analyze_graph(
     A loop not assembled at ``q`` (gap above ``GAP_TOL``) raises a ``ValueError`` naming the joint and its
     gap, unless ``close``: then the loops are closed first (all coordinates free, nearest solution).
     """
+    from storm_core.analysis._analysis import motion_type  # the analysis package builds on this one
+
     t = max(check_tolerance(tol), graph.precision)
     if graph.nq == 0:
         raise ValueError(f"graph {graph.name!r}: the model has no moving joint")

@@ -23,6 +23,8 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core._validate import FloatArray, IntArray
+from storm_core.screws._convention import CROSS9
+from storm_core.screws._convention import cross as _cross
 from storm_core.screws._screw import skew
 
 
@@ -40,19 +42,6 @@ def _matmul(a: FloatArray, b: FloatArray) -> FloatArray:
         + a[..., :, 2, None] * b[..., None, 2, :]
     )
     return out
-
-
-def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    out: FloatArray = a[..., _C1] * b[..., _C2] - a[..., _C2] * b[..., _C1]
-    return out
-
-
-_C1 = np.array([1, 2, 0])
-_C2 = np.array([2, 0, 1])
-#: ``a × b = vec(a bᵀ) @ CROSS9`` (``vec`` row-major): the Levi-Civita symbol ``ε_ijk`` at ``[3 j + k, i]``.
-CROSS9 = np.zeros((9, 3))
-for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-    CROSS9[3 * _j + _k, _i], CROSS9[3 * _k + _j, _i] = 1.0, -1.0
 
 
 class Poses(NamedTuple):

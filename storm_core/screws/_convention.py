@@ -42,3 +42,20 @@ def reciprocal_product_array(a: npt.ArrayLike, b: npt.ArrayLike) -> npt.NDArray[
         "...i,...i->...", aa[..., 3:], bb[..., :3]
     )
     return out
+
+
+_C1 = np.array([1, 2, 0])
+_C2 = np.array([2, 0, 1])
+
+
+def cross(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """``a × b`` over the last axis (3-vectors), broadcasting: the one cross product of the package."""
+    out: npt.NDArray[np.float64] = a[..., _C1] * b[..., _C2] - a[..., _C2] * b[..., _C1]
+    return out
+
+
+#: ``a × b = vec(a bᵀ) @ CROSS9`` (``vec`` row-major): the Levi-Civita symbol ``ε_ijk`` at ``[3 j + k, i]``.
+CROSS9: npt.NDArray[np.float64] = np.zeros((9, 3))
+for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    CROSS9[3 * _j + _k, _i], CROSS9[3 * _k + _j, _i] = 1.0, -1.0
+CROSS9.setflags(write=False)

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from storm_core._validate import FloatArray, IntArray
-from storm_core.mechanism._kinematics import _cross as _cross_rows
+from storm_core.screws._convention import cross as _cross_rows
 
 #: Default relative tolerance of rank decisions on normalized coordinates (see module doc).
 DEFAULT_RTOL = 1e-9
