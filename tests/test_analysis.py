@@ -36,7 +36,7 @@ from storm_core import (
     batch_reciprocal,
     cgk_count,
 )
-from storm_core.analysis._analysis import _svd_small
+from storm_core.analysis._recip import _svd_small
 
 pytestmark = pytest.mark.numerics
 

@@ -1,6 +1,6 @@
 """The fast batch path (storm_core.analysis._fast, default of analyze_batch) against the reference path.
 
-The reference is storm_core.analysis._analysis._run with method "cofactor" (every system computed, world rows
+The reference is storm_core.analysis._run._run with method "cofactor" (every system computed, world rows
 restored and re-normalized, one kernel call per system) and, for the orders, method "svd". The fast path
 must take the same decisions (orders, rotations, idle freedoms, locked and end-effector orders) on random
 closed configurations, at exact singularities (3-UPU with equal radii: DOF 5) and next to them (a radius
@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from storm_core import Mechanism, analyze_batch, load_mechanism
-from storm_core.analysis._analysis import _run
 from storm_core.analysis._fast import fast_batch
+from storm_core.analysis._run import _run
 from storm_core.screws._kernels import (
     CofactorState,
     _null_from_minors,
@@ -121,12 +121,12 @@ def test_batch_falls_back_for_sub_loops() -> None:
 
 
 def test_batch_blocks_give_the_same_results(monkeypatch: pytest.MonkeyPatch) -> None:
-    import storm_core.analysis._analysis as analysis
+    import storm_core.analysis._batch as batch
 
     m = models.exechon()
     qs = _configurations(m, 30, 0.05, 4)
     whole = analyze_batch(m, qs)
-    monkeypatch.setattr(analysis, "BATCH_CHUNK", 7)
+    monkeypatch.setattr(batch, "BATCH_CHUNK", 7)
     parts = analyze_batch(m, qs)
     np.testing.assert_array_equal(whole.dof, parts.dof)
     np.testing.assert_array_equal(whole.idle_dof, parts.idle_dof)

@@ -19,7 +19,6 @@ MAX_FUNCTION_LINES = 80
 
 #: Files still over MAX_FILE_LINES (path relative to the repository).
 OVER_FILE: set[str] = {
-    'storm_core/analysis/_analysis.py',
     'storm_core/cables/_cables.py',
     'storm_core/io/_xml.py',
     'storm_core/mechanism/_kinematics.py',
@@ -33,8 +32,6 @@ OVER_FILE: set[str] = {
 }
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
 OVER_FUNCTION: set[str] = {
-    'storm_core/analysis/_analysis.py:_run',
-    'storm_core/analysis/_analysis.py:analyze_batch',
     'storm_core/io/_sdf.py:sdf_graph',
     'storm_core/io/_urdf.py:urdf_graph',
     'storm_core/io/_xml.py:_parse_root',
@@ -46,7 +43,6 @@ OVER_FUNCTION: set[str] = {
 }
 #: Import cycles still present (each as the sorted tuple of its modules).
 CYCLES: set[tuple[str, ...]] = {
-    ('storm_core.analysis._analysis', 'storm_core.analysis._singular'),
     ('storm_core.io._linkgraph', 'storm_core.io._sdf', 'storm_core.io._urdf', 'storm_core.mechanism._graph'),
     ('storm_sim.validation._cable_sim', 'storm_sim.validation._validation'),
 }

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import storm_core as sc
-from storm_core.analysis._analysis import _named_failures, rotation_count
+from storm_core.analysis._common import _named_failures, rotation_count
 from storm_core.screws._rank import ANALYSIS_RTOL_RANGE
 
 Z = [0.0, 0.0, 1.0]

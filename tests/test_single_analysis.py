@@ -32,7 +32,8 @@ from storm_core import (
     load_mechanism,
 )
 from storm_core.analysis import _single
-from storm_core.analysis._analysis import _analysis_of_run, _SingleParts
+from storm_core.analysis._analysis import _analysis_of_run
+from storm_core.analysis._results import _SingleParts
 from storm_core.analysis._single import Single, kernel_available, plan_of, single_compiled, single_numpy
 
 pytestmark = pytest.mark.numerics

@@ -1,6 +1,6 @@
 """The batched analysis with the cofactor kernel, by columns end to end (the default of ``analyze_batch``).
 
-The same systems and decisions as :func:`storm_core.analysis._analysis._run` with ``method="cofactor"`` and
+The same systems and decisions as :func:`storm_core.analysis._run._run` with ``method="cofactor"`` and
 ``rows=False``, computed with less work:
 
 * the screws come from :meth:`Program.column_screws` as ``(K, 6, N)``: every system is a gather of

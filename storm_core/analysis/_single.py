@@ -1,7 +1,7 @@
 """The analysis of one configuration with few numpy calls: the path of :func:`storm_core.analyze`.
 
 The same systems, normalization, kernel and decisions as the reference path
-(:func:`storm_core.analysis._analysis._run` with method "svd" on one configuration, whose small stacks go
+(:func:`storm_core.analysis._run._run` with method "svd" on one configuration, whose small stacks go
 through
 ``_svd_small``), computed for one configuration only, where the fixed cost of a numpy call (a few µs)
 is what counts:

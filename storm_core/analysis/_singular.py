@@ -14,21 +14,22 @@ one direction only.
 
 from __future__ import annotations
 
-from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from storm_core._validate import FloatArray
-from storm_core.analysis._analysis import Analysis, analyze
+from storm_core.analysis._analysis import (
+    NEARBY_SAMPLES,
+    NEARBY_SEED,
+    NEARBY_STEP,
+    Analysis,
+    most_common,
+    nearby_analyses,
+)
 from storm_core.io._model import ImportedModel
 from storm_core.screws._describe import ScrewDescription, describe_system
-
-#: Nearby poses analysed, and the size of the random step (radians, metres) to each.
-NEARBY_SAMPLES = 6
-NEARBY_STEP = 1e-2
-NEARBY_SEED = 0
 
 
 @dataclass(frozen=True)
@@ -134,20 +135,6 @@ def _lost(here: FloatArray, there: FloatArray, count: int, tol: float) -> FloatA
     return out
 
 
-def nearby_analyses(analysis: Analysis, samples: int = NEARBY_SAMPLES, step: float = NEARBY_STEP,
-                    seed: int = NEARBY_SEED) -> tuple[Analysis, ...]:
-    """Analyses at ``samples`` nearby poses ``q + step · N(0, 1)`` (seeded), closed again when the
-    mechanism has loops (those that do not close are left out)."""
-    mech, q = analysis.mechanism, analysis.q
-    rng = np.random.default_rng(seed)
-    qs: FloatArray = q[None] + step * rng.standard_normal((samples, q.size))
-    if mech.topology != "serial":
-        closed = mech.close(qs, fixed=[], tol=1e-12, max_iter=60)
-        qs = closed.q[np.asarray(closed.converged, bool)]
-    return tuple(analyze(mech, qq, method="svd", tol=analysis.tol, space=analysis.space)  # type: ignore[arg-type]
-                 for qq in qs)
-
-
 def pose_check(analysis: Analysis, model: ImportedModel | None = None, *, point: FloatArray | None = None,
                samples: int = NEARBY_SAMPLES, step: float = NEARBY_STEP,
                seed: int = NEARBY_SEED) -> PoseCheck:
@@ -197,15 +184,6 @@ def pose_check(analysis: Analysis, model: ImportedModel | None = None, *, point:
         lost_point = tuple(_lost(rows_here, _point_rows(a.ee_rows, world(a)), pgen - prank, tol))
     return PoseCheck(analysis.end_effector_dof, generic, nearby, lost, local, pw, prank, pgen, whole,
                      lost_point, gained)
-
-
-def most_common(values: tuple[int, ...], default: int) -> int:
-    """The value most often in ``values`` (ties: the larger); ``default`` when there is none."""
-    if not values:
-        return default
-    counts = Counter(values)
-    best = max(counts.values())
-    return max(v for v, c in counts.items() if c == best)
 
 
 def _size(analysis: Analysis) -> float:

@@ -1,0 +1,133 @@
+"""The batched analysis (:func:`analyze_batch`): N configurations of one mechanism, arrays with leading
+axis N."""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, fields
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from storm_core._validate import BoolArray, FloatArray, IntArray
+from storm_core.analysis._common import Space, _check, _named_failures, _q_batch, motion_type, rotation_count
+from storm_core.analysis._fast import FastRaw, fast_batch
+from storm_core.analysis._run import _run
+from storm_core.mechanism._mechanism import Mechanism
+from storm_core.screws._rank import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
+
+#: Configurations per block of :func:`analyze_batch` (arrays of a block stay in cache).
+BATCH_CHUNK = 4096
+_FIELDS = fields(FastRaw)  # what a batch reads of a run (the same names on _Raw)
+
+
+@dataclass(frozen=True)
+class BatchAnalysis:
+    """:func:`analyze` over N configurations of one mechanism (arrays with leading axis N).
+
+    ``dof``, ``rotations``, ``translations``, ``leg_orders (N, L)`` (leg twist orders),
+    ``redundant_constraints``, ``mobility``, ``idle_dof``, ``locked_dof``, ``actuation_singular``,
+    ``smallest_kept`` / ``largest_dropped`` (margin of the platform constraint order decision),
+    ``near_singular`` (any leg or platform decision within a factor 1000 of ``tol``),
+    ``closure_error``, ``end_effector_dof``.
+    """
+
+    dof: IntArray
+    rotations: IntArray
+    translations: IntArray
+    leg_orders: IntArray
+    redundant_constraints: IntArray
+    mobility: IntArray
+    idle_dof: IntArray
+    locked_dof: IntArray
+    actuation_singular: BoolArray
+    smallest_kept: FloatArray
+    largest_dropped: FloatArray
+    near_singular: BoolArray
+    closure_error: FloatArray
+    end_effector_dof: IntArray
+    tol: float
+
+    def __len__(self) -> int:
+        return int(self.dof.shape[0])
+
+    @property
+    def motion_types(self) -> list[str]:
+        """Motion type of each configuration ("1T2R", ...)."""
+        return [motion_type(int(t), int(r)) for t, r in zip(self.translations, self.rotations, strict=True)]
+
+    @property
+    def motion_type_counts(self) -> dict[str, int]:
+        """How many configurations have each motion type."""
+        return dict(Counter(self.motion_types))
+
+    @property
+    def constraint_singular(self) -> BoolArray:
+        """Configurations whose DOF differs from the most common DOF of the batch."""
+        if self.dof.size == 0:
+            return np.zeros(0, bool)
+        values, counts = np.unique(self.dof, return_counts=True)
+        out: BoolArray = self.dof != values[int(np.argmax(counts))]
+        return out
+
+
+def analyze_batch(
+    mechanism: Mechanism,
+    qs: npt.ArrayLike,
+    *,
+    method: Literal["svd", "cofactor"] = "cofactor",
+    tol: float = DEFAULT_RTOL,
+    space: Space = "spatial",
+    actuation: bool = True,
+) -> BatchAnalysis:
+    """:func:`analyze` for N configurations ``qs (N, nq)`` at once (stacked ``(N, k, 6)`` screw matrices,
+    no Python loop over N; the work runs in blocks of ``BATCH_CHUNK`` configurations that stay in cache).
+
+    ``method`` defaults to "cofactor" (Algorithm 1), whose batched kernel is several times faster than
+    batched SVDs; the results do not depend on it. ``actuation=False`` skips the locked systems
+    (``locked_dof`` and ``actuation_singular`` are then zero / False). Configurations that do not close
+    are analysed as given and reported in ``closure_error``."""
+    t = _check(mechanism, method, tol, space, ("svd", "cofactor"))
+    qq = _q_batch(mechanism, qs, "qs")
+    n = qq.shape[0]
+    work = qq if n else np.zeros((1, mechanism.nq))  # no configuration: the arrays of one, cut to none
+    blocks = []
+    for a in range(0, work.shape[0], BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
+        block = work[a : a + BATCH_CHUNK]
+        with _named_failures(mechanism):
+            fast = fast_batch(mechanism, block, t, actuation) if method == "cofactor" else None
+            # sub-loops, or method "svd": the reference path (the same fields)
+            r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=False,
+                             world=False)
+        blocks.append(r if isinstance(r, FastRaw) else FastRaw(*(getattr(r, f.name) for f in _FIELDS)))
+    raw = FastRaw(*(np.concatenate([getattr(b, f.name) for b in blocks])[:n] for f in _FIELDS))
+    return _batch_analysis(mechanism, raw, t)
+
+
+def _batch_analysis(mechanism: Mechanism, raw: FastRaw, t: float) -> BatchAnalysis:
+    """The :class:`BatchAnalysis` of the arrays of a batch run."""
+    dof = 6 - raw.plat_con_order
+    mobility = dof + raw.leg_idle.sum(axis=1) + sum(j.dof for j in mechanism.carried)
+    f = NEAR_SINGULAR_FACTOR
+    near = (raw.plat_kept < f * t) | (raw.plat_dropped * f > t)
+    near |= np.any((raw.leg_kept < f * t) | (raw.leg_dropped * f > t), axis=1)
+    n_act = int(mechanism.actuated_indices.size)
+    rotations = rotation_count(dof, raw.rotations)
+    return BatchAnalysis(
+        dof,
+        rotations,
+        dof - rotations,
+        raw.leg_order,
+        (6 - raw.leg_order).sum(axis=1) - raw.plat_con_order,
+        mobility,
+        mobility - raw.ee_order,
+        raw.locked_order,
+        (raw.locked_order > 0) & (n_act >= raw.ee_order),
+        raw.plat_kept,
+        raw.plat_dropped,
+        near,
+        raw.closure,
+        raw.ee_order,
+        t,
+    )

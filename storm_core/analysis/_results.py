@@ -1,0 +1,269 @@
+"""The per-leg and actuation results of one analysed configuration, built on first access from the arrays
+of one run (:class:`_Parts`): the leg systems, their descriptions, the locked systems."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from storm_core._validate import FloatArray
+from storm_core.analysis._common import _decision, _named_failures
+from storm_core.analysis._run import _Raw, _run
+from storm_core.analysis._single import Single, SinglePlan
+from storm_core.mechanism._mechanism import Mechanism
+from storm_core.screws._describe import ScrewDescription, describe_quotient, describe_system
+from storm_core.screws._rank import RankDecision
+from storm_core.screws._system import Role, ScrewSystem
+
+
+def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: float) -> ScrewSystem:
+    """The system spanned by described screws (their readable basis, as given)."""
+    return ScrewSystem(np.array([d.coords for d in descriptions]).reshape(-1, 6), role, tol)
+
+
+
+# ---- results -----------------------------------------------------------------------------------
+class _Locked:
+    """The systems with the actuated joints locked, for one configuration, computed on first use."""
+
+    def __init__(self, mech: Mechanism, q: FloatArray, method: str, tol: float) -> None:
+        self.mech, self.q, self.method, self.tol = mech, q, method, tol
+
+    @cached_property
+    def raw(self) -> _Raw:
+        with _named_failures(self.mech):  # world coordinates: only reported, nothing is built on them
+            return _run(self.mech, self.q, self.method, self.tol, points=False, locked=True)
+
+    def leg_rows(self, i: int) -> FloatArray:
+        """Leg ``i``'s wrenches reciprocal to its unactuated screws (world coordinates)."""
+        out: FloatArray = self.raw.leg_act[0, i, : 6 - int(self.raw.leg_locked_order[0, i])]
+        return out
+
+    def actuation(self) -> ActuationAnalysis:
+        raw, mech, t = self.raw, self.mech, self.tol
+        n_act = int(mech.actuated_indices.size)
+        locked = int(raw.locked_order[0])
+        wrench_rows = np.concatenate([self.leg_rows(i) for i in range(len(mech.legs))])
+        rank = locked if mech.carried else 6 - locked
+        decision = _decision(rank, t, raw.locked_kept[0], raw.locked_dropped[0], self.method)
+        return ActuationAnalysis(
+            n_act,
+            locked,
+            locked == 0,
+            locked > 0 and n_act >= int(raw.ee_order[0]),
+            decision,
+            raw.locked_twists[0, :locked],
+            wrench_rows,
+            t,
+        )
+
+
+@dataclass(frozen=True, repr=False)
+class LegAnalysis:
+    """One leg at one configuration: its twist system, constraint wrench system and actuation wrenches.
+
+    ``freedoms``: joint-space coordinates of the leg; ``idle``: leg motions not seen by the platform.
+    Systems are built on first access; descriptions use the readable basis of
+    :mod:`storm_core.screws._describe`.
+    """
+
+    index: int
+    name: str
+    freedoms: int
+    idle: int
+    twist_rows: FloatArray  # (k, 6) generators
+    constraint_rows: FloatArray  # (6 - order, 6)
+    decision: RankDecision
+    tol: float
+    points: FloatArray  # (n_joints_of_leg, 3) at q
+    locked: _Locked
+
+    def __repr__(self) -> str:
+        return (
+            f"LegAnalysis({self.name!r}: {self.twist_rows.shape[0]} generators, "
+            f"{self.constraint_rows.shape[0]}-system of constraints)"
+        )
+
+    @property
+    def actuation_rows(self) -> FloatArray:
+        """``(6 − locked order, 6)``: wrenches reciprocal to the unactuated screws (computed on demand)."""
+        return self.locked.leg_rows(self.index)
+
+    @property
+    def ref(self) -> FloatArray:
+        """Reference point of the descriptions: the centroid of the leg's joint points at q (``(3,)``)."""
+        out: FloatArray = self.points.mean(axis=0)
+        return out
+
+    @cached_property
+    def twists(self) -> ScrewSystem:
+        """The leg twist system (span of its joint screws; sub-loops by intersection)."""
+        return ScrewSystem(self.twist_rows[np.any(self.twist_rows != 0, axis=1)], "twist", self.tol)
+
+    @cached_property
+    def constraints(self) -> ScrewSystem:
+        """The leg constraint wrench system (reciprocal of :attr:`twists`), in the readable basis."""
+        return _system_of(self.constraint_descriptions, "wrench", self.tol)
+
+    @cached_property
+    def constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
+        """Each constraint wrench in words and numbers ("force through … along …", "couple about …")."""
+        return describe_system(self.constraint_rows, "wrench", self.ref)
+
+    @cached_property
+    def twist_descriptions(self) -> tuple[ScrewDescription, ...]:
+        """A readable basis of the leg twist system, described."""
+        return describe_system(self.twist_rows, "twist", self.ref)
+
+    @cached_property
+    def actuation_descriptions(self) -> tuple[ScrewDescription, ...]:
+        """Actuation wrenches (Fig. 8): reciprocal to the leg's unactuated screws, not to the actuated ones
+        (a readable basis of that system modulo the constraint system)."""
+        return describe_quotient(self.actuation_rows, self.constraint_rows, "wrench", self.ref)
+
+    @cached_property
+    def actuation_wrenches(self) -> ScrewSystem:
+        """The actuation wrenches as a system (empty when the leg has no actuated joint)."""
+        return _system_of(self.actuation_descriptions, "wrench", self.tol)
+
+
+@dataclass(frozen=True)
+class ActuationAnalysis:
+    """The mechanism with its actuated joints locked.
+
+    ``locked_dof``: order of the platform (end-effector) twist system left; ``rigid``: it is 0;
+    ``singular``: an actuation singularity — at least as many actuated freedoms as the DOF, yet not
+    rigid; ``n_actuated``: actuated coordinates; ``decision``: the rank decision with its margin.
+    """
+
+    n_actuated: int
+    locked_dof: int
+    rigid: bool
+    singular: bool
+    decision: RankDecision
+    locked_rows: FloatArray
+    wrench_rows: FloatArray
+    tol: float
+
+    @cached_property
+    def locked_twists(self) -> ScrewSystem:
+        """Platform (end-effector) twists left with the actuators locked."""
+        return ScrewSystem(self.locked_rows, "twist", self.tol)
+
+    @cached_property
+    def wrenches(self) -> ScrewSystem:
+        """All legs' actuation wrenches together."""
+        return ScrewSystem(self.wrench_rows, "wrench", self.tol)
+
+
+
+class _Parts:
+    """Per-leg arrays and joint points of one analysed configuration, made into objects on request.
+
+    ``screws (K, 6)`` and ``plat_twists (6, 6)`` (first dof rows valid) feed the end-effector systems; they
+    and the arrays of :meth:`leg_arrays` and :meth:`points` are in the frame of the mechanism's program
+    (:meth:`legs` and :meth:`world_points` map them to world coordinates).
+    """
+
+    screws: FloatArray
+    plat_twists: FloatArray
+
+    def points(self) -> FloatArray:
+        """``(J, 3)``: the joint points (program frame)."""
+        raise NotImplementedError
+
+    def world_points(self, mech: Mechanism) -> FloatArray:
+        """``(J, 3)``: the joint points in world coordinates."""
+        return mech.program.world_points(self.points())
+
+    def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
+        """Leg ``i``: twist generators ``(k, 6)``, constraint wrenches ``(6 − order, 6)``, order, the margins
+        of its decision and its idle freedoms."""
+        raise NotImplementedError
+
+    def legs(
+        self, mech: Mechanism, method: str, tol: float, locked: _Locked, points: FloatArray
+    ) -> tuple[LegAnalysis, ...]:
+        """The :class:`LegAnalysis` of every leg."""
+        out = []
+        w = mech.program.world_screws
+        for i, (leg, plan) in enumerate(zip(mech.legs, mech.leg_plans, strict=True)):
+            rows, con, order, kept, dropped, idle = self.leg_arrays(i)
+            rows, con = w(rows), w(con)
+            freedoms = len(plan.joints) + sum(len(b) for sub in plan.subloops for b in sub)
+            out.append(
+                LegAnalysis(
+                    i,
+                    leg.name,
+                    freedoms,
+                    idle,
+                    rows,
+                    con,
+                    _decision(order, tol, kept, dropped, method),
+                    tol,
+                    points[list(plan.joint_ids)],
+                    locked,
+                )
+            )
+        return tuple(out)
+
+
+class _RunParts(_Parts):
+    """The parts of a reference run (:func:`_run` on one configuration)."""
+
+    def __init__(self, raw: _Raw) -> None:
+        self.raw = raw
+        self.screws = raw.screws[0]
+        self.plat_twists = raw.plat_twists[0]
+
+    def points(self) -> FloatArray:
+        out: FloatArray = self.raw.points[0]
+        return out
+
+    def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
+        raw = self.raw
+        rows = raw.leg_rows[0, i]
+        order = int(raw.leg_order[0, i])
+        return (
+            rows[np.any(rows != 0, axis=1)],
+            raw.leg_con[0, i, : 6 - order],
+            order,
+            float(raw.leg_kept[0, i]),
+            float(raw.leg_dropped[0, i]),
+            int(raw.leg_idle[0, i]),
+        )
+
+
+class _SingleParts(_Parts):
+    """The parts of the lean path (:func:`storm_core.analysis._single.single`)."""
+
+    def __init__(self, mech: Mechanism, plan: SinglePlan, one: Single) -> None:
+        self.mech, self.plan, self.one = mech, plan, one
+        self.screws = one.screws[:-1]
+        self.plat_twists = np.zeros((6, 6))
+        self.plat_twists[: one.plat_twists.shape[0]] = one.plat_twists
+
+    def points(self) -> FloatArray:
+        prog = self.mech.program
+        if self.one.poses is None:  # the reference configuration
+            out: FloatArray = prog.points
+            return out
+        return prog.lean_points(self.one.poses)
+
+    def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
+        one, plan = self.one, self.plan
+        rows = one.screws[plan.leg_index[i]]
+        if one.subs is not None and plan.leg_subs[i]:  # the joints, then each sub-loop's twist system
+            rows = np.concatenate([rows, *(one.subs[s, : one.sub_order[s]] for s in plan.leg_subs[i])])
+        return (
+            rows[np.any(rows != 0, axis=1)],
+            one.leg_con[i],
+            one.leg_order[i],
+            one.leg_kept[i],
+            one.leg_dropped[i],
+            one.leg_idle[i],
+        )
+
+
