@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from storm_core._validate import FloatArray, IntArray
-from storm_core.mechanism._kinematics import _cross
+from storm_core.screws._convention import cross as _cross
 from storm_core.screws._exact import exact_reciprocal
 from storm_core.screws._kernels import cofactor_columns
 from storm_core.screws._rank import (
