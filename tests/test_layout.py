@@ -25,7 +25,6 @@ OVER_FILE: set[str] = {
     'storm_core/mechanism/_kinematics.py',
     'storm_core/mechanism/_mechanism.py',
     'storm_sim/model/_from_mujoco.py',
-    'storm_sim/model/_mjcf.py',
     'storm_sim/render/_overlay.py',
     'storm_sim/render/_scenes.py',
     'storm_sim/validation/_motion.py',
@@ -40,8 +39,6 @@ OVER_FUNCTION: set[str] = {
     'storm_core/io/_xml.py:_parse_root',
     'storm_core/library/_library.py:_default_library',
     'storm_core/mechanism/_mechanism.py:Mechanism._compiled',
-    'storm_sim/model/_mjcf.py:_build_xml',
-    'storm_sim/model/_mjcf.py:build_sim',
     'storm_sim/render/_overlay.py:_build',
 }
 #: Import cycles still present (each as the sorted tuple of its modules).
@@ -61,8 +58,6 @@ PRIVATE_USE: set[str] = {
     'storm_sim.model._load: storm_core._validate',
     'storm_sim.model._load: storm_core.io._files',
     'storm_sim.model._load: storm_core.io._model',
-    'storm_sim.model._mjcf: storm_core.io._dynamics',
-    'storm_sim.model._mjcf: storm_core.io._visuals',
     'storm_sim.model._mjcf_file: storm_core._validate',
     'storm_sim.model._mjcf_file: storm_core.io._visuals',
     'storm_sim.model._mjcf_file: storm_core.io._xml',

@@ -1,48 +1,49 @@
 <mujoco model="3-upu">
-  <compiler angle="radian" autolimits="true" />
-  <option timestep="0.001" integrator="implicitfast" solver="Newton" iterations="100" ls_iterations="50" tolerance="1e-10" />
-  <statistic center="0.075 0 0.2" extent="0.795299" meansize="0.0119295" />
+  <compiler angle="radian" />
+  <option timestep="0.001" tolerance="1e-10" integrator="implicitfast" />
+  <size nkey="1" />
+  <statistic meansize="0.0119295" extent="0.795299" center="0.075 0 0.2" />
   <default>
-    <geom contype="0" conaffinity="0" density="1000" />
-    <equality solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2" />
-    <site size="0.00715769" rgba="0.9 0.2 0.2 1" />
+    <geom contype="0" conaffinity="0" />
+    <site size="0.00715769 0.005 0.005" rgba="0.9 0.2 0.2 1" />
+    <equality solref="0.002" solimp="0.999 0.9999" />
     <default class="link">
-      <geom type="capsule" size="0.0119295" rgba="0.35 0.55 0.8 1" />
+      <geom size="0.0119295 0 0" type="capsule" rgba="0.35 0.55 0.8 1" />
     </default>
     <default class="joint">
-      <geom type="sphere" size="0.0167013" rgba="0.9 0.6 0.2 1" />
+      <geom size="0.0167013 0 0" rgba="0.9 0.6 0.2 1" />
     </default>
     <default class="slide">
-      <geom type="capsule" size="0.0190872" rgba="0.5 0.5 0.55 1" />
+      <geom size="0.0190872 0 0" type="capsule" rgba="0.5 0.5 0.55 1" />
     </default>
     <default class="closing">
-      <geom type="sphere" size="0.00954358" rgba="0.9 0.6 0.2 0.5" />
+      <geom size="0.00954358 0 0" rgba="0.9 0.6 0.2 0.5" />
     </default>
     <default class="base">
-      <geom type="sphere" size="0.023859" rgba="0.3 0.3 0.3 1" />
+      <geom size="0.023859 0 0" rgba="0.3 0.3 0.3 1" />
     </default>
     <default class="cable">
       <tendon width="0.00357884" rgba="0.95 0.85 0.1 1" />
     </default>
   </default>
   <worldbody>
-    <light name="key" pos="0.075 -0.397649 1.7906" dir="0 0.242536 -0.970143" directional="true" />
-    <camera name="overview" pos="0.447782 -0.828404 0.738462" xyaxes="0.911922 0.410365 0 -0.209246 0.464991 0.860233" />
     <geom name="base0" class="base" pos="0.3 0 0" />
     <geom name="base1" class="base" pos="-0.14999999999999994 0.2598076211353316 0" />
     <geom name="base2" class="base" pos="-0.15000000000000013 -0.2598076211353315 0" />
+    <camera name="overview" pos="0.447782 -0.828404 0.738462" xyaxes="0.911922 0.410365 0 -0.209246 0.464991 0.860233" />
+    <light name="key" pos="0.075 -0.397649 1.7906" dir="0 0.242536 -0.970143" type="directional" />
     <body name="leg1.link1" pos="0.3 0 0">
-      <joint name="leg1.U1[0]" type="hinge" axis="0 1 0" damping="0.1559" />
-      <joint name="leg1.U1[1]" type="hinge" axis="0.9363291775690445 0 0.3511234415883917" damping="0.1512" />
+      <joint name="leg1.U1[0]" damping="0.1559" axis="0 1 0" />
+      <joint name="leg1.U1[1]" damping="0.1512" axis="0.9363291775690445 0 0.3511234415883917" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 -0.07500000000000001 0 0.20000000000000004" />
-      <body name="leg1.link2" pos="0 0 0">
-        <joint name="leg1.P" type="slide" axis="-0.3511234415883917 0 0.9363291775690445" damping="0.9673" />
+      <body name="leg1.link2">
+        <joint name="leg1.P" type="slide" damping="0.9673" axis="-0.3511234415883917 0 0.9363291775690445" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 -0.15 0 0.4" />
         <body name="platform" pos="-0.15 0 0.4">
-          <joint name="leg1.U2[0]" type="hinge" axis="0.9363291775690445 0 0.3511234415883917" damping="0.003954" />
-          <joint name="leg1.U2[1]" type="hinge" axis="0 1 0" damping="0.008612" />
+          <joint name="leg1.U2[0]" damping="0.003954" axis="0.9363291775690445 0 0.3511234415883917" />
+          <joint name="leg1.U2[1]" damping="0.008612" axis="0 1 0" />
           <geom class="joint" />
           <geom class="link" fromto="0 0 0 -0.22499999999999998 0.1299038105676658 0" />
           <geom class="link" fromto="0 0 0 -0.22500000000000006 -0.12990381056766576 0" />
@@ -50,35 +51,35 @@
       </body>
     </body>
     <body name="leg2.link1" pos="-0.14999999999999994 0.2598076211353316 0">
-      <joint name="leg2.U1[0]" type="hinge" axis="-0.8660254037844388 -0.49999999999999983 0" damping="0.05587" />
-      <joint name="leg2.U1[1]" type="hinge" axis="-0.4681645887845221 0.8108848540793834 0.3511234415883917" damping="0.05587" />
+      <joint name="leg2.U1[0]" damping="0.05587" axis="-0.8660254037844388 -0.49999999999999983 0" />
+      <joint name="leg2.U1[1]" damping="0.05587" axis="-0.4681645887845221 0.8108848540793834 0.3511234415883917" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 0.037499999999999985 -0.06495190528383292 0.20000000000000004" />
-      <body name="leg2.link2" pos="0 0 0">
-        <joint name="leg2.P" type="slide" axis="0.17556172079419577 -0.3040818202797687 0.9363291775690445" damping="0.5538" />
+      <body name="leg2.link2">
+        <joint name="leg2.P" type="slide" damping="0.5538" axis="0.17556172079419577 -0.3040818202797687 0.9363291775690445" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 0.07499999999999997 -0.1299038105676658 0.4" />
         <body name="leg2.U2:end" pos="0.07499999999999997 -0.1299038105676658 0.4">
-          <joint name="leg2.U2[0]" type="hinge" axis="-0.4681645887845221 0.8108848540793834 0.3511234415883917" damping="0.0007496" />
-          <joint name="leg2.U2[1]" type="hinge" axis="-0.8660254037844388 -0.49999999999999983 0" damping="0.0007496" />
           <inertial pos="0 0 0" mass="0.05926" diaginertia="0.0003748 0.0003748 0.0003748" />
+          <joint name="leg2.U2[0]" damping="0.0007496" axis="-0.4681645887845221 0.8108848540793834 0.3511234415883917" />
+          <joint name="leg2.U2[1]" damping="0.0007496" axis="-0.8660254037844388 -0.49999999999999983 0" />
           <geom class="closing" />
         </body>
       </body>
     </body>
     <body name="leg3.link1" pos="-0.15000000000000013 -0.2598076211353315 0">
-      <joint name="leg3.U1[0]" type="hinge" axis="0.8660254037844384 -0.5000000000000004 0" damping="0.05587" />
-      <joint name="leg3.U1[1]" type="hinge" axis="-0.46816458878452266 -0.8108848540793829 0.3511234415883917" damping="0.05587" />
+      <joint name="leg3.U1[0]" damping="0.05587" axis="0.8660254037844384 -0.5000000000000004 0" />
+      <joint name="leg3.U1[1]" damping="0.05587" axis="-0.46816458878452266 -0.8108848540793829 0.3511234415883917" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 0.03750000000000004 0.06495190528383289 0.20000000000000004" />
-      <body name="leg3.link2" pos="0 0 0">
-        <joint name="leg3.P" type="slide" axis="0.17556172079419602 0.3040818202797686 0.9363291775690445" damping="0.5538" />
+      <body name="leg3.link2">
+        <joint name="leg3.P" type="slide" damping="0.5538" axis="0.17556172079419602 0.3040818202797686 0.9363291775690445" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 0.07500000000000007 0.12990381056766576 0.4" />
         <body name="leg3.U2:end" pos="0.07500000000000007 0.12990381056766576 0.4">
-          <joint name="leg3.U2[0]" type="hinge" axis="-0.46816458878452266 -0.8108848540793829 0.3511234415883917" damping="0.0007496" />
-          <joint name="leg3.U2[1]" type="hinge" axis="0.8660254037844384 -0.5000000000000004 0" damping="0.0007496" />
           <inertial pos="0 0 0" mass="0.05926" diaginertia="0.0003748 0.0003748 0.0003748" />
+          <joint name="leg3.U2[0]" damping="0.0007496" axis="-0.46816458878452266 -0.8108848540793829 0.3511234415883917" />
+          <joint name="leg3.U2[1]" damping="0.0007496" axis="0.8660254037844384 -0.5000000000000004 0" />
           <geom class="closing" />
         </body>
       </body>
@@ -89,11 +90,11 @@
     <weld name="leg3.U2:weld" body1="leg3.U2:end" body2="platform" anchor="-0.22500000000000006 -0.12990381056766576 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <position name="leg1.P" joint="leg1.P" kp="894.8" kv="96.25" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" />
-    <position name="leg2.P" joint="leg2.P" kp="894.8" kv="96.25" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" />
-    <position name="leg3.P" joint="leg3.P" kp="894.8" kv="96.25" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" />
+    <general name="leg1.P" joint="leg1.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" input="pos" biastype="affine" gainprm="894.8" biasprm="0 -894.8 -96.25" />
+    <general name="leg2.P" joint="leg2.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" input="pos" biastype="affine" gainprm="894.8" biasprm="0 -894.8 -96.25" />
+    <general name="leg3.P" joint="leg3.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" input="pos" biastype="affine" gainprm="894.8" biasprm="0 -894.8 -96.25" />
   </actuator>
   <keyframe>
-    <key name="assembled" qpos="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0" ctrl="0 0 0" />
+    <key name="assembled" />
   </keyframe>
 </mujoco>

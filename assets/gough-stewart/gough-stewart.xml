@@ -1,46 +1,47 @@
 <mujoco model="gough-stewart">
-  <compiler angle="radian" autolimits="true" />
-  <option timestep="0.001" integrator="implicitfast" solver="Newton" iterations="100" ls_iterations="50" tolerance="1e-10" />
-  <statistic center="0.0647048 0 0.25" extent="1.37214" meansize="0.0205821" />
+  <compiler angle="radian" />
+  <option timestep="0.001" tolerance="1e-10" integrator="implicitfast" />
+  <size nkey="1" />
+  <statistic meansize="0.0205821" extent="1.37214" center="0.0647048 0 0.25" />
   <default>
-    <geom contype="0" conaffinity="0" density="1000" />
-    <equality solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2" />
-    <site size="0.0123493" rgba="0.9 0.2 0.2 1" />
+    <geom contype="0" conaffinity="0" />
+    <site size="0.0123493 0.005 0.005" rgba="0.9 0.2 0.2 1" />
+    <equality solref="0.002" solimp="0.999 0.9999" />
     <default class="link">
-      <geom type="capsule" size="0.0205821" rgba="0.35 0.55 0.8 1" />
+      <geom size="0.0205821 0 0" type="capsule" rgba="0.35 0.55 0.8 1" />
     </default>
     <default class="joint">
-      <geom type="sphere" size="0.028815" rgba="0.9 0.6 0.2 1" />
+      <geom size="0.028815 0 0" rgba="0.9 0.6 0.2 1" />
     </default>
     <default class="slide">
-      <geom type="capsule" size="0.0329314" rgba="0.5 0.5 0.55 1" />
+      <geom size="0.0329314 0 0" type="capsule" rgba="0.5 0.5 0.55 1" />
     </default>
     <default class="closing">
-      <geom type="sphere" size="0.0164657" rgba="0.9 0.6 0.2 0.5" />
+      <geom size="0.0164657 0 0" rgba="0.9 0.6 0.2 0.5" />
     </default>
     <default class="base">
-      <geom type="sphere" size="0.0411642" rgba="0.3 0.3 0.3 1" />
+      <geom size="0.0411642 0 0" rgba="0.3 0.3 0.3 1" />
     </default>
     <default class="cable">
       <tendon width="0.00617464" rgba="0.95 0.85 0.1 1" />
     </default>
   </default>
   <worldbody>
-    <light name="key" pos="0.0647048 -0.686071 2.99428" dir="0 0.242536 -0.970143" directional="true" />
-    <camera name="overview" pos="0.707871 -1.42926 1.17902" xyaxes="0.911922 0.410365 0 -0.209246 0.464991 0.860233" />
     <geom name="base0" class="base" pos="0.48296291314453416 -0.12940952255126037 0" />
     <geom name="base1" class="base" pos="0.48296291314453416 0.12940952255126037 0" />
     <geom name="base2" class="base" pos="-0.12940952255126043 0.48296291314453416 0" />
     <geom name="base3" class="base" pos="-0.35355339059327373 0.3535533905932738 0" />
     <geom name="base4" class="base" pos="-0.35355339059327384 -0.35355339059327373 0" />
     <geom name="base5" class="base" pos="-0.12940952255126031 -0.48296291314453416 0" />
+    <camera name="overview" pos="0.707871 -1.42926 1.17902" xyaxes="0.911922 0.410365 0 -0.209246 0.464991 0.860233" />
+    <light name="key" pos="0.0647048 -0.686071 2.99428" dir="0 0.242536 -0.970143" type="directional" />
     <body name="leg1.link1" pos="0.48296291314453416 -0.12940952255126037 0">
-      <joint name="leg1.U[0]" type="hinge" axis="0.292117223797062 -0.9563825215681732 0" damping="2.896" />
-      <joint name="leg1.U[1]" type="hinge" axis="0.8321816062018371 0.25418132914020664 0.4928139874393265" damping="3.089" />
+      <joint name="leg1.U[0]" damping="2.896" axis="0.292117223797062 -0.9563825215681732 0" />
+      <joint name="leg1.U[1]" damping="3.089" axis="0.8321816062018371 0.25418132914020664 0.4928139874393265" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 -0.13541543939428496 -0.041361255902351936 0.25000000000000006" />
-      <body name="leg1.link2" pos="0 0 0">
-        <joint name="leg1.P" type="slide" axis="-0.471318683971289 -0.14395945385913622 0.8701346871514498" damping="8.22" />
+      <body name="leg1.link2">
+        <joint name="leg1.P" type="slide" damping="8.22" axis="-0.471318683971289 -0.14395945385913622 0.8701346871514498" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 -0.27083087878856993 -0.08272251180470386 0.5" />
         <body name="platform" pos="-0.27083087878856993 -0.08272251180470386 0.5">
@@ -55,56 +56,56 @@
       </body>
     </body>
     <body name="leg2.link1" pos="0.48296291314453416 0.12940952255126037 0">
-      <joint name="leg2.U[0]" type="hinge" axis="-0.292117223797062 -0.9563825215681732 0" damping="0.249" />
-      <joint name="leg2.U[1]" type="hinge" axis="0.8321816062018371 -0.25418132914020664 0.4928139874393265" damping="0.249" />
+      <joint name="leg2.U[0]" damping="0.249" axis="-0.292117223797062 -0.9563825215681732 0" />
+      <joint name="leg2.U[1]" damping="0.249" axis="0.8321816062018371 -0.25418132914020664 0.4928139874393265" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 -0.13541543939428496 0.041361255902351936 0.25000000000000006" />
-      <body name="leg2.link2" pos="0 0 0">
-        <joint name="leg2.P" type="slide" axis="-0.471318683971289 0.14395945385913622 0.8701346871514498" damping="1.803" />
+      <body name="leg2.link2">
+        <joint name="leg2.P" type="slide" damping="1.803" axis="-0.471318683971289 0.14395945385913622 0.8701346871514498" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 -0.27083087878856993 0.08272251180470386 0.5" />
       </body>
     </body>
     <body name="leg3.link1" pos="-0.12940952255126043 0.48296291314453416 0">
-      <joint name="leg3.U[0]" type="hinge" axis="0.6821929475149257 0.7311721974753266 0" damping="0.249" />
-      <joint name="leg3.U[1]" type="hinge" axis="-0.6362182913040314 0.5935997469628254 0.4928139874393264" damping="0.249" />
+      <joint name="leg3.U[0]" damping="0.249" axis="0.6821929475149257 0.7311721974753266 0" />
+      <joint name="leg3.U[1]" damping="0.249" axis="-0.6362182913040314 0.5935997469628254 0.4928139874393264" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 0.10352761804100834 -0.09659258262890684 0.25000000000000006" />
-      <body name="leg3.link2" pos="0 0 0">
-        <joint name="leg3.P" type="slide" axis="0.36033188614259026 -0.3361942266678176 0.8701346871514498" damping="1.803" />
+      <body name="leg3.link2">
+        <joint name="leg3.P" type="slide" damping="1.803" axis="0.36033188614259026 -0.3361942266678176 0.8701346871514498" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 0.20705523608201665 -0.19318516525781365 0.5" />
       </body>
     </body>
     <body name="leg4.link1" pos="-0.35355339059327373 0.3535533905932738 0">
-      <joint name="leg4.U[0]" type="hinge" axis="0.9743101713119878 0.22521032409284672 0" damping="0.249" />
-      <joint name="leg4.U[1]" type="hinge" axis="-0.1959633148978058 0.847781076103032 0.4928139874393264" damping="0.249" />
+      <joint name="leg4.U[0]" damping="0.249" axis="0.9743101713119878 0.22521032409284672 0" />
+      <joint name="leg4.U[1]" damping="0.249" axis="-0.1959633148978058 0.847781076103032 0.4928139874393264" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 0.03188782135327664 -0.13795383853125875 0.25" />
-      <body name="leg4.link2" pos="0 0 0">
-        <joint name="leg4.P" type="slide" axis="0.11098679782869877 -0.48015368052695384 0.8701346871514498" damping="1.803" />
+      <body name="leg4.link2">
+        <joint name="leg4.P" type="slide" damping="1.803" axis="0.11098679782869877 -0.48015368052695384 0.8701346871514498" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 0.06377564270655328 -0.2759076770625175 0.5" />
       </body>
     </body>
     <body name="leg5.link1" pos="-0.35355339059327384 -0.35355339059327373 0">
-      <joint name="leg5.U[0]" type="hinge" axis="-0.9743101713119877 0.22521032409284691 0" damping="0.249" />
-      <joint name="leg5.U[1]" type="hinge" axis="-0.19596331489780597 -0.8477810761030319 0.4928139874393264" damping="0.249" />
+      <joint name="leg5.U[0]" damping="0.249" axis="-0.9743101713119877 0.22521032409284691 0" />
+      <joint name="leg5.U[1]" damping="0.249" axis="-0.19596331489780597 -0.8477810761030319 0.4928139874393264" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 0.03188782135327667 0.13795383853125875 0.25" />
-      <body name="leg5.link2" pos="0 0 0">
-        <joint name="leg5.P" type="slide" axis="0.11098679782869887 0.48015368052695384 0.8701346871514498" damping="1.803" />
+      <body name="leg5.link2">
+        <joint name="leg5.P" type="slide" damping="1.803" axis="0.11098679782869887 0.48015368052695384 0.8701346871514498" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 0.06377564270655334 0.2759076770625175 0.5" />
       </body>
     </body>
     <body name="leg6.link1" pos="-0.12940952255126031 -0.48296291314453416 0">
-      <joint name="leg6.U[0]" type="hinge" axis="-0.6821929475149261 0.7311721974753262 0" damping="0.249" />
-      <joint name="leg6.U[1]" type="hinge" axis="-0.6362182913040311 -0.5935997469628257 0.4928139874393262" damping="0.249" />
+      <joint name="leg6.U[0]" damping="0.249" axis="-0.6821929475149261 0.7311721974753262 0" />
+      <joint name="leg6.U[1]" damping="0.249" axis="-0.6362182913040311 -0.5935997469628257 0.4928139874393262" />
       <geom class="joint" />
       <geom class="slide" fromto="0 0 0 0.1035276180410082 0.09659258262890681 0.24999999999999997" />
-      <body name="leg6.link2" pos="0 0 0">
-        <joint name="leg6.P" type="slide" axis="0.36033188614258993 0.3361942266678177 0.8701346871514499" damping="1.803" />
+      <body name="leg6.link2">
+        <joint name="leg6.P" type="slide" damping="1.803" axis="0.36033188614258993 0.3361942266678177 0.8701346871514499" />
         <geom class="joint" />
         <geom class="link" fromto="0 0 0 0.2070552360820164 0.19318516525781365 0.5" />
       </body>
@@ -118,14 +119,14 @@
     <connect name="leg6.S:connect" body1="leg6.link2" body2="platform" anchor="0.2070552360820164 0.19318516525781365 0.5" />
   </equality>
   <actuator>
-    <position name="leg1.P" joint="leg1.P" kp="2835" kv="254.3" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-777.9 777.9" />
-    <position name="leg2.P" joint="leg2.P" kp="1989" kv="196.1" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-545.8 545.8" />
-    <position name="leg3.P" joint="leg3.P" kp="2274" kv="204.4" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-624 624" />
-    <position name="leg4.P" joint="leg4.P" kp="1909" kv="180.9" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-523.9 523.9" />
-    <position name="leg5.P" joint="leg5.P" kp="1710" kv="175.2" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-469.3 469.3" />
-    <position name="leg6.P" joint="leg6.P" kp="2921" kv="257.3" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-801.5 801.5" />
+    <general name="leg1.P" joint="leg1.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-777.9 777.9" input="pos" biastype="affine" gainprm="2835" biasprm="0 -2835 -254.3" />
+    <general name="leg2.P" joint="leg2.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-545.8 545.8" input="pos" biastype="affine" gainprm="1989" biasprm="0 -1989 -196.1" />
+    <general name="leg3.P" joint="leg3.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-624 624" input="pos" biastype="affine" gainprm="2274" biasprm="0 -2274 -204.4" />
+    <general name="leg4.P" joint="leg4.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-523.9 523.9" input="pos" biastype="affine" gainprm="1909" biasprm="0 -1909 -180.9" />
+    <general name="leg5.P" joint="leg5.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-469.3 469.3" input="pos" biastype="affine" gainprm="1710" biasprm="0 -1710 -175.2" />
+    <general name="leg6.P" joint="leg6.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-801.5 801.5" input="pos" biastype="affine" gainprm="2921" biasprm="0 -2921 -257.3" />
   </actuator>
   <keyframe>
-    <key name="assembled" qpos="0 0 0 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0" ctrl="0 0 0 0 0 0" />
+    <key name="assembled" />
   </keyframe>
 </mujoco>
