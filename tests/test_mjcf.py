@@ -415,6 +415,21 @@ def test_menagerie_folder_is_complete_up_to_date_and_compiles(name: str) -> None
     assert model.ncam >= 1 and model.nlight >= 2
 
 
+@pytest.mark.parametrize("name", ["3-RPS", "2R-cables", "loop-HCUEPS", "delta", "exechon"])
+def test_the_model_file_compiles_to_the_built_model(name: str) -> None:
+    """The one compile of the spec and the model file (its XML) agree: geometry, closures, gains, damping,
+    ranges and keyframe, to the last digits (the file writes them in full)."""
+    sim = sim_of(name)
+    built, read = sim.model, mujoco.MjModel.from_xml_string(sim.xml)
+    for field in ("body_pos", "body_mass", "body_inertia", "jnt_pos", "jnt_axis", "jnt_range", "dof_damping",
+                  "eq_data", "actuator_gainprm", "actuator_biasprm", "actuator_ctrlrange",
+                  "actuator_forcerange", "actuator_gear", "tendon_width", "key_qpos", "key_ctrl"):
+        np.testing.assert_allclose(getattr(read, field), getattr(built, field), rtol=1e-12, atol=1e-15,
+                                   err_msg=field)
+    assert (read.nbody, read.njnt, read.neq, read.nu, read.nsensor) == (
+        built.nbody, built.njnt, built.neq, built.nu, built.nsensor)
+
+
 def test_every_registered_model_has_a_folder() -> None:
     folders = {p.name for p in ASSETS.iterdir() if p.is_dir() and (p / "scene.xml").exists()}
     assert set(library_names()) <= folders

@@ -70,6 +70,8 @@ def readme(sim: SimMechanism, folder: str, description: str = "") -> str:
         " (do not edit by hand: regenerate with `PYTHONPATH=. python -m storm_sim.model._mjcf`).", "",
         "## Mechanism", "", "```", str(mech), "```", "",
         "## Derivation", "",
+        "- Built as one MuJoCo `MjSpec`, compiled once; this file is its `to_xml()`, with the geometry"
+        " (positions, axes, closure anchors, the keyframe) written at full precision.",
         "- Every joint becomes MuJoCo joints in one body, in the joint's elementary order: R a hinge,"
         " P a slide, S a ball (three hinges when actuated), U two hinges, C a hinge and a slide, E two"
         " slides and a hinge, H a hinge and a slide coupled by a joint equality (`slide = pitch * hinge`).",
