@@ -59,8 +59,6 @@ PRIVATE_USE: set[str] = {
     'storm_sim.model._load: storm_core.io._files',
     'storm_sim.model._load: storm_core.io._model',
     'storm_sim.model._mjcf_file: storm_core._validate',
-    'storm_sim.model._mjcf_file: storm_core.io._visuals',
-    'storm_sim.model._mjcf_file: storm_core.io._xml',
     'storm_sim.render._foreign: storm_core.io._sdf',
     'storm_sim.render._foreign: storm_core.io._urdf',
     'storm_sim.render._foreign: storm_core.io._visuals',

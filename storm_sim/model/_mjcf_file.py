@@ -4,7 +4,7 @@ MuJoCo opens every file an MJCF model names (``<include file>``, ``<mesh file>``
 ``<skin file>``, ``<texture file>`` and its six cube faces, ``<model file>``) wherever it points. Before
 MuJoCo sees a file, :func:`compile_mjcf` reads the model and its includes the way the other loaders read
 files (a regular file, at most ``MAX_FILE_BYTES``, no ``<!DOCTYPE>``) and checks that each named file lies
-where :class:`storm_core.io._visuals.MeshSearch` allows a mesh to be (the model's folder or its package, the
+where :class:`storm_core.io.MeshSearch` allows a mesh to be (the model's folder or its package, the
 package paths given), unless ``allow_outside`` (``--allow-outside-paths``).
 
 Paths follow MuJoCo's rule (``<compiler>``): an absolute file name is used as it is; else an absolute
@@ -23,8 +23,7 @@ from typing import Any
 import mujoco
 
 from storm_core._validate import shown
-from storm_core.io._visuals import MeshError, MeshSearch
-from storm_core.io._xml import parse_xml, read_bytes
+from storm_core.io import MeshError, MeshSearch, parse_xml, read_bytes
 
 PathLike = str | os.PathLike[str]
 
