@@ -19,11 +19,9 @@ MAX_FUNCTION_LINES = 80
 
 #: Files still over MAX_FILE_LINES (path relative to the repository).
 OVER_FILE: set[str] = {
-    'storm_core/analysis/_analysis.py',
     'storm_core/cables/_cables.py',
     'storm_core/mechanism/_kinematics.py',
     'storm_core/mechanism/_mechanism.py',
-    'storm_sim/model/_mjcf.py',
     'storm_sim/render/_overlay.py',
     'storm_sim/render/_scenes.py',
     'storm_sim/validation/_motion.py',
@@ -31,26 +29,17 @@ OVER_FILE: set[str] = {
 }
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
 OVER_FUNCTION: set[str] = {
-    'storm_core/analysis/_analysis.py:_run',
-    'storm_core/analysis/_analysis.py:analyze_batch',
     'storm_core/library/_library.py:_default_library',
     'storm_core/mechanism/_mechanism.py:Mechanism._compiled',
-    'storm_sim/model/_mjcf.py:_build_xml',
-    'storm_sim/model/_mjcf.py:build_sim',
     'storm_sim/render/_overlay.py:_build',
 }
 #: Import cycles still present (each as the sorted tuple of its modules).
 CYCLES: set[tuple[str, ...]] = {
-    ('storm_core.analysis._analysis', 'storm_core.analysis._singular'),
     ('storm_sim.validation._cable_sim', 'storm_sim.validation._validation'),
 }
 #: storm_sim modules that still import private names of storm_core ("module: storm_core.private.module").
 PRIVATE_USE: set[str] = {
-    'storm_sim.model._mjcf: storm_core.io._dynamics',
-    'storm_sim.model._mjcf: storm_core.io._visuals',
     'storm_sim.model._mjcf_file: storm_core._validate',
-    'storm_sim.model._mjcf_file: storm_core.io._visuals',
-    'storm_sim.model._mjcf_file: storm_core.io._xml',
     'storm_sim.validation._validation: storm_core.analysis._analysis',
     'storm_sim.validation._validation: storm_core.io._files',
     'storm_sim.validation._validation: storm_core.screws._rank',
