@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from storm_core import Joint, Mechanism, analyze, library_names, load_mechanism
-from storm_core.mechanism._kinematics import exp_twists
+from storm_core.mechanism._poses import exp_twists
 
 pytestmark = pytest.mark.numerics
 

@@ -17,7 +17,7 @@ import pytest
 
 import storm_core as sc
 from storm_core.analysis._single import kernel_available
-from storm_core.mechanism import _kinematics
+from storm_core.mechanism import _closure
 
 Z = np.array([0.0, 0.0, 1.0])
 
@@ -87,7 +87,7 @@ def test_200_ups_legs_analyse_to_the_hand_derived_answer() -> None:
 
 def test_200_ups_legs_close_by_the_sparse_steps() -> None:
     m = n_ups(200)
-    assert m.nq - m.actuated_indices.size > _kinematics.DENSE_CLOSURE  # the sparse route
+    assert m.nq - m.actuated_indices.size > _closure.DENSE_CLOSURE  # the sparse route
     rng = np.random.default_rng(4)
     q0 = 1e-3 * rng.standard_normal((2, m.nq))
     q0[:, m.actuated_indices] = 0.0
@@ -102,7 +102,7 @@ def test_sparse_and_dense_closure_steps_agree(monkeypatch: pytest.MonkeyPatch) -
     rng = np.random.default_rng(5)
     q0 = 1e-2 * rng.standard_normal((3, m.nq))
     sparse = m.close(q0, fixed=[], tol=1e-13, max_iter=40)
-    monkeypatch.setattr(_kinematics, "DENSE_CLOSURE", 10_000)
+    monkeypatch.setattr(_closure, "DENSE_CLOSURE", 10_000)
     dense = m.close(q0, fixed=[], tol=1e-13, max_iter=40)
     assert sparse.converged.all() and dense.converged.all()
     assert sparse.iterations == dense.iterations

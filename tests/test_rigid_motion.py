@@ -17,7 +17,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import storm_core as sc
-from storm_core.mechanism._kinematics import reference_point
+from storm_core.mechanism._poses import reference_point
 from storm_core.screws._rank import MIN_EXTENT, unit_screws
 
 ROTATION = Rotation.random(random_state=20261218).as_matrix()

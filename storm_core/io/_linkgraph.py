@@ -33,7 +33,8 @@ from storm_core.io._model import ImportedModel, file_joints
 from storm_core.io._visuals import Visual
 from storm_core.mechanism._graph import GraphEdge, JointGraph
 from storm_core.mechanism._joint import FREEDOMS, Joint
-from storm_core.mechanism._mechanism import Coupling, Mechanism
+from storm_core.mechanism._mechanism import Mechanism
+from storm_core.mechanism._parts import Coupling
 
 
 def rpy_matrix(rpy: npt.ArrayLike) -> FloatArray:

@@ -48,7 +48,7 @@ from storm_core.io._linkgraph import (
 )
 from storm_core.io._visuals import MeshSearch, check_mesh, mesh_scale, mesh_visual
 from storm_core.io._xml import STORM_NS, Where, parse_xml, read_bytes, shown, tag_name
-from storm_core.mechanism._mechanism import Coupling
+from storm_core.mechanism._parts import Coupling
 from storm_core.screws._rank import written_precision
 
 Element = Any

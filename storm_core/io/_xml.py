@@ -34,7 +34,8 @@ import numpy as np
 from storm_core._validate import FloatArray, shown
 from storm_core.io._visuals import LinkVisuals, MeshSearch, Visual, resolve_visuals
 from storm_core.mechanism._joint import FREEDOMS, KINDS, Joint
-from storm_core.mechanism._mechanism import TOPOLOGIES, Cable, Coupling, Leg, Mechanism, SubLoop
+from storm_core.mechanism._mechanism import TOPOLOGIES, Mechanism
+from storm_core.mechanism._parts import Cable, Coupling, Leg, SubLoop
 
 #: The format version this module writes and reads.
 FORMAT_VERSION = "1"

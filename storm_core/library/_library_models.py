@@ -16,7 +16,8 @@ import numpy as np
 
 from storm_core._validate import FloatArray
 from storm_core.mechanism._joint import Joint
-from storm_core.mechanism._mechanism import Cable, Element, Mechanism, SubLoop
+from storm_core.mechanism._mechanism import Mechanism
+from storm_core.mechanism._parts import Cable, Element, SubLoop
 
 X = np.array([1.0, 0.0, 0.0])
 Y = np.array([0.0, 1.0, 0.0])

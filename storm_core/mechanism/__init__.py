@@ -9,25 +9,10 @@ from storm_core.mechanism._graph import (
     load_graph,
 )
 from storm_core.mechanism._joint import FREEDOMS, KINDS, Joint
-from storm_core.mechanism._kinematics import (
-    Poses,
-    closure_error,
-    exp_poses,
-    exp_twists,
-    reference_point,
-    rotation_log,
-)
-from storm_core.mechanism._mechanism import (
-    TOPOLOGIES,
-    Cable,
-    Closure,
-    Coordinate,
-    Coupling,
-    Leg,
-    LoopGap,
-    Mechanism,
-    SubLoop,
-)
+from storm_core.mechanism._kinematics import closure_error
+from storm_core.mechanism._mechanism import TOPOLOGIES, Mechanism
+from storm_core.mechanism._parts import Cable, Closure, Coordinate, Coupling, Leg, LoopGap, SubLoop
+from storm_core.mechanism._poses import Poses, exp_poses, exp_twists, reference_point, rotation_log
 
 __all__ = [
     # joints

@@ -23,7 +23,7 @@ to multi-loop kinematic chains", Mech. Mach. Theory 16, 1981):
 Rank decisions are taken on the normalized coordinates of :mod:`storm_core.screws._rank` (one centre and
 length scale for the whole graph); each reports its margin. A loop that is not assembled at ``q`` is
 refused with its gap (distance and angle), or closed first with ``close=True`` (Gauss-Newton on the
-loop residual, :func:`storm_core.mechanism._kinematics.solve_closure`).
+loop residual, :func:`storm_core.mechanism._closure.solve_closure`).
 """
 
 from __future__ import annotations
@@ -37,9 +37,10 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core._validate import FloatArray, as_float_array, check_tolerance
+from storm_core.mechanism._closure import solve_closure
 from storm_core.mechanism._joint import Joint
-from storm_core.mechanism._kinematics import Program, solve_closure
-from storm_core.mechanism._mechanism import Coupling, LoopGap
+from storm_core.mechanism._kinematics import Program
+from storm_core.mechanism._parts import Coupling, LoopGap
 from storm_core.screws._describe import ScrewDescription, describe_system
 from storm_core.screws._rank import (
     DEFAULT_RTOL,

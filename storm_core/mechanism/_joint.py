@@ -27,7 +27,7 @@ from storm_core._validate import (
     check_pitch,
     unit_vector,
 )
-from storm_core.mechanism._kinematics import chain_screws
+from storm_core.mechanism._poses import chain_screws
 
 #: Joint kinds and their elementary freedoms, in order.
 FREEDOMS: dict[str, tuple[str, ...]] = {

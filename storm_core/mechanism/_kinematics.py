@@ -1,4 +1,4 @@
-"""Product of exponentials and loop closure, batched over configurations.
+"""The compiled kinematic program of a mechanism: product of exponentials, batched over configurations.
 
 A mechanism is compiled into a *program*: its elementary 1-DOF screws (at the reference
 configuration) in topological order, each with the coordinate that drives it and its parent
@@ -8,8 +8,8 @@ step (the step before it on the way from the base). The displacement of step ``k
 
 the product of exponentials (Brockett; Lynch & Park, Modern Robotics, eqs. 4.14 and 5.11).
 Closed loops add *closures*: pairs of steps that end on the same body, whose displacements
-must agree. Every function takes ``q`` of shape ``(..., nq)`` and loops only over the steps
-(grouped by depth), never over configurations.
+must agree (their residual; :mod:`storm_core.mechanism._closure` solves it). Every function takes ``q``
+of shape ``(..., nq)`` and loops only over the steps (grouped by depth), never over configurations.
 """
 
 from __future__ import annotations
@@ -17,134 +17,22 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import NamedTuple
 
 import numpy as np
-import numpy.typing as npt
 
 from storm_core._validate import FloatArray, IntArray
+from storm_core.mechanism._columns import ColumnPlan, ColumnScrews, column_screws
+from storm_core.mechanism._poses import (
+    Poses,
+    displace_screws,
+    exp_poses,
+    matmul3,
+    matvec3,
+    rotation_log,
+)
 from storm_core.screws._convention import CROSS9
 from storm_core.screws._convention import cross as _cross
 from storm_core.screws._screw import skew
-
-
-def _matvec(m: FloatArray, v: FloatArray) -> FloatArray:
-    """``m @ v`` for stacks of 3x3 matrices and 3-vectors (broadcasting), by columns."""
-    out: FloatArray = m[..., 0] * v[..., 0, None] + m[..., 1] * v[..., 1, None] + m[..., 2] * v[..., 2, None]
-    return out
-
-
-def _matmul(a: FloatArray, b: FloatArray) -> FloatArray:
-    """``a @ b`` for stacks of 3x3 matrices (broadcasting), as three broadcast products."""
-    out: FloatArray = (
-        a[..., :, 0, None] * b[..., None, 0, :]
-        + a[..., :, 1, None] * b[..., None, 1, :]
-        + a[..., :, 2, None] * b[..., None, 2, :]
-    )
-    return out
-
-
-class Poses(NamedTuple):
-    """Rigid displacements as rotations ``rot (..., 3, 3)`` and translations ``pos (..., 3)``."""
-
-    rot: FloatArray
-    pos: FloatArray
-
-    def matrices(self) -> FloatArray:
-        """The displacements as 4x4 homogeneous matrices ``(..., 4, 4)``."""
-        out = np.zeros((*self.pos.shape[:-1], 4, 4))
-        out[..., :3, :3] = self.rot
-        out[..., :3, 3] = self.pos
-        out[..., 3, 3] = 1.0
-        return out
-
-
-def exp_poses(screws: FloatArray, theta: FloatArray) -> Poses:
-    """``exp(ξ_k θ_k)`` for unit twists ``screws (K, 6)`` and angles ``theta (..., K)``.
-
-    Each twist has ``|ω| = 1`` (revolute, helical) or ``ω = 0, |v| = 1`` (prismatic); Modern
-    Robotics eq. 3.88: ``R = I + sin θ [ω] + (1 − cos θ) [ω]²``,
-    ``p = (I θ + (1 − cos θ) [ω] + (θ − sin θ) [ω]²) v`` (also right for ``ω = 0``).
-    """
-    w, v = screws[:, :3], screws[:, 3:]
-    k = skew(w)
-    k2 = k @ k
-    kv = np.einsum("kij,kj->ki", k, v)
-    k2v = np.einsum("kij,kj->ki", k2, v)
-    s = np.sin(theta)[..., None]
-    c1 = 1.0 - np.cos(theta)[..., None]
-    rot = s[..., None] * k
-    rot += c1[..., None] * k2
-    rot += np.eye(3)
-    pos = theta[..., None] * v
-    pos += c1 * kv
-    pos += (theta[..., None] - s) * k2v
-    return Poses(rot, pos)
-
-
-def exp_twists(screws: FloatArray, theta: FloatArray) -> FloatArray:
-    """``exp(ξ_k θ_k)`` as 4x4 matrices ``(..., K, 4, 4)`` (see :func:`exp_poses`)."""
-    return exp_poses(screws, theta).matrices()
-
-
-def displace_screws(g: FloatArray | Poses, screws: FloatArray) -> FloatArray:
-    """``Ad(g) ξ``: screws ``(..., 6)`` displaced by ``g`` (4x4 ``(..., 4, 4)`` or :class:`Poses`):
-    ``[R ω; p × R ω + R v]``."""
-    rot, p = (g.rot, g.pos) if isinstance(g, Poses) else (g[..., :3, :3], g[..., :3, 3])
-    w = _matvec(rot, screws[..., :3])
-    v = _matvec(rot, screws[..., 3:]) + _cross(p, w)
-    out: FloatArray = np.concatenate([w, v], axis=-1)
-    return out
-
-
-def chain_screws(screws: FloatArray, q: FloatArray) -> FloatArray:
-    """Screws ``(..., K, 6)`` of a serial chain at ``q (..., K)`` (one coordinate per screw), by POE."""
-    e = exp_twists(screws, q)
-    out = np.empty((*q.shape, 6))
-    g = np.broadcast_to(np.eye(4), (*q.shape[:-1], 4, 4))
-    for i in range(screws.shape[0]):
-        out[..., i, :] = displace_screws(g, np.broadcast_to(screws[i], (*q.shape[:-1], 6)))
-        g = g @ e[..., i, :, :]
-    return out
-
-
-def rotation_log(rot: FloatArray) -> FloatArray:
-    """Rotation vectors ``(..., 3)`` of rotations ``(..., 3, 3)`` (axis times angle)."""
-    vee = 0.5 * np.stack(
-        [rot[..., 2, 1] - rot[..., 1, 2], rot[..., 0, 2] - rot[..., 2, 0], rot[..., 1, 0] - rot[..., 0, 1]],
-        -1,
-    )
-    s = np.linalg.norm(vee, axis=-1)
-    c = 0.5 * (np.trace(rot, axis1=-2, axis2=-1) - 1.0)
-    angle = np.arctan2(s, c)
-    factor = np.where(s > 1e-12, angle / np.where(s > 1e-12, s, 1.0), 1.0)
-    out: FloatArray = vee * factor[..., None]
-    return out
-
-
-def reference_point(points: FloatArray) -> FloatArray:
-    """The point a mechanism is computed about (the origin of its :class:`Program`), from its joint points
-    ``points (J, 3)`` in world coordinates.
-
-    The centroid ``c`` of the points, rounded to a multiple of ``g``, the smallest power of two at least
-    four times the mechanism's extent ``e`` (the largest distance of a point from ``c``): within ``g/2``
-    (per axis) of the centroid, so every computation runs on coordinates of the mechanism's own size
-    wherever the mechanism is (a rigid motion does not change any answer: a mechanism 3 km away is not
-    a mechanism whose moments are 3 km long); exact in binary; and the world origin itself for a
-    mechanism within about ``2 e`` of it, whose computation is then the one in world coordinates, bit
-    for bit. A mechanism of one point (all joints at one point: a spherical chain) is computed about
-    that point.
-    """
-    if not points.size:
-        return np.zeros(3)
-    if np.all(points == points[0]):  # one point: computed about it (its moments are then exact zeros)
-        one: FloatArray = points[0] + 0.0
-        return one
-    c = points.mean(axis=0)
-    extent = float(np.sqrt(np.max(np.einsum("ij,ij->i", points - c, points - c))))
-    g = 2.0 ** math.ceil(math.log2(4.0 * extent))
-    out: FloatArray = np.round(c / g) * g + 0.0  # + 0.0: no negative zeros
-    return out
 
 
 @dataclass(frozen=True)
@@ -279,7 +167,7 @@ class Program:
         to ``origin`` (the rotation is the same; the translation ``p + origin − R origin``)."""
         if not self.origin.any():
             return g
-        return Poses(g.rot, g.pos + self.origin - _matvec(g.rot, self.origin))
+        return Poses(g.rot, g.pos + self.origin - matvec3(g.rot, self.origin))
 
     @cached_property
     def memo(self) -> dict[str, object]:
@@ -308,8 +196,8 @@ class Program:
         par = self._par
         for lvl in self.levels:
             pr, pp = rot[..., par[lvl], :, :], pos[..., par[lvl], :]
-            rot[..., lvl, :, :] = _matmul(pr, e.rot[..., lvl, :, :])
-            pos[..., lvl, :] = _matvec(pr, e.pos[..., lvl, :]) + pp
+            rot[..., lvl, :, :] = matmul3(pr, e.rot[..., lvl, :, :])
+            pos[..., lvl, :] = matvec3(pr, e.pos[..., lvl, :]) + pp
         return Poses(rot, pos)
 
     @property
@@ -397,84 +285,14 @@ class Program:
     @cached_property
     def column_plan(self) -> ColumnPlan:
         """The depth-ordered plan of :meth:`column_screws` (built once per program)."""
-        return ColumnPlan.of(self)
+        order, new_parent, bounds = self._depth_order
+        return ColumnPlan.of(self.screws, self.coord, self.closures, order, new_parent, bounds)
 
     def column_screws(self, q: FloatArray) -> ColumnScrews:
         """Screws ``ξ_k(q)`` of every step for ``q (N, nq)``, stored by columns in depth order, with the
-        largest closure residual entry per configuration (as :func:`closure_error` of :meth:`residual`).
-
-        One pass over the depth levels; each product is a contiguous vector operation over the level's
-        steps and the N configurations, and terms that vanish for the whole level (axis-aligned joint
-        axes, prismatic joints) are left out. No transposes: the screws come out as ``(6, K, N)``.
-        """
-        plan = self.column_plan
-        k, n = self.n_steps, q.shape[0]
-        th = np.ascontiguousarray(q[:, plan.coord].T)  # (K, N) in depth order
-        sn = np.sin(th)
-        c1 = np.cos(th)
-        np.subtract(1.0, c1, out=c1)
-        rot = np.empty((3, 3, k + 1, n))
-        pos = np.empty((3, k + 1, n))
-        rot[:, :, k] = np.eye(3)[:, :, None]
-        pos[:, k] = 0.0
-        scr = np.empty((6, k, n))
-        tmp = np.empty(plan.widest * n)
-        for lvl in plan.levels:
-            lo, hi = lvl.lo, lvl.hi
-            s_, c_ = sn[lo:hi], c1[lo:hi]
-            t_ = th[lo:hi]
-            # exp(ξ θ): R = I + sin θ K + (1 − cos θ) K², p = θ v + (1 − cos θ) K v + (θ − sin θ) K² v
-            er: dict[tuple[int, int], FloatArray] = {}
-            for (a, b), (ck, c2, one) in lvl.er_coef.items():
-                e = np.multiply(s_, ck) if ck is not None else np.zeros_like(s_)
-                if c2 is not None:
-                    e += c_ * c2
-                if one:
-                    e += 1.0
-                er[a, b] = e
-            ep: dict[int, FloatArray] = {}
-            for a, (cv, ckv, ck2v) in lvl.ep_coef.items():
-                e = np.multiply(t_, cv) if cv is not None else np.zeros_like(t_)
-                if ckv is not None:
-                    e += c_ * ckv
-                if ck2v is not None:
-                    e += (t_ - s_) * ck2v
-                ep[a] = e
-            out_r, out_p = rot[:, :, lo:hi], pos[:, lo:hi]
-            if lvl.parent is None:  # parents: the base
-                for i in range(3):
-                    for j in range(3):
-                        out_r[i, j] = er[i, j] if (i, j) in er else 0.0
-                    out_p[i] = ep[i] if i in ep else 0.0
-                scr[:, lo:hi] = lvl.screws.T[:, :, None]
-                continue
-            rp, pp = rot[:, :, lvl.parent], pos[:, lvl.parent]
-            m = (hi - lo) * n
-            t = tmp[:m].reshape(hi - lo, n)
-            for i in range(3):
-                for j in range(3):
-                    o = out_r[i, j]
-                    terms = lvl.er_cols[j]
-                    np.multiply(rp[i, terms[0]], er[terms[0], j], out=o)
-                    for a in terms[1:]:
-                        np.multiply(rp[i, a], er[a, j], out=t)
-                        o += t
-                o = out_p[i]
-                np.copyto(o, pp[i])
-                for a in lvl.ep_rows:
-                    np.multiply(rp[i, a], ep[a], out=t)
-                    o += t
-            # ξ_k(q) = Ad(G_parent) ξ_k: w = R ω, v = R v0 + p × w
-            w, v = scr[:3, lo:hi], scr[3:, lo:hi]
-            for i in range(3):
-                _combine(rp[i], lvl.w_coef, w[i], t)
-                _combine(rp[i], lvl.v_coef, v[i], t)
-            for i, (a, b) in enumerate(((1, 2), (2, 0), (0, 1))):
-                np.multiply(pp[a], w[b], out=t)
-                v[i] += t
-                np.multiply(pp[b], w[a], out=t)
-                v[i] -= t
-        return ColumnScrews(scr, plan.row, rot, pos, self._column_closure(plan, rot, pos))
+        largest closure residual entry per configuration (see :func:`~storm_core.mechanism._columns.
+        column_screws`)."""
+        return column_screws(self.column_plan, q, self.centre)
 
     @cached_property
     def _lean_plan(self) -> tuple[FloatArray, IntArray, tuple[IntArray, ...], FloatArray, IntArray, IntArray]:
@@ -605,28 +423,6 @@ class Program:
         screws, g, err = self.lean(q)
         return screws[: self.n_steps], self.lean_points(g), err
 
-    def _column_closure(self, plan: ColumnPlan, rot: FloatArray, pos: FloatArray) -> FloatArray:
-        """Largest residual entry per configuration ``(N,)`` from the column poses (see :meth:`residual`)."""
-        n = pos.shape[-1]
-        err = np.zeros(n)
-        c = self.centre
-        for a, b in plan.closures:
-            ra, rb = rot[:, :, a], rot[:, :, b]
-            d = [[ra[i, 0] * rb[j, 0] + ra[i, 1] * rb[j, 1] + ra[i, 2] * rb[j, 2] for j in range(3)]
-                 for i in range(3)]
-            for i in range(3):  # D c + (p_a − R_D p_b) − c
-                moved = pos[i, a] - d[i][0] * pos[0, b] - d[i][1] * pos[1, b] - d[i][2] * pos[2, b]
-                moved += d[i][0] * c[0] + d[i][1] * c[1] + d[i][2] * c[2] - c[i]
-                np.maximum(err, np.abs(moved), out=err)
-            vee = [0.5 * (d[2][1] - d[1][2]), 0.5 * (d[0][2] - d[2][0]), 0.5 * (d[1][0] - d[0][1])]
-            sv = np.sqrt(vee[0] * vee[0] + vee[1] * vee[1] + vee[2] * vee[2])
-            cv = 0.5 * (d[0][0] + d[1][1] + d[2][2] - 1.0)
-            angle = np.arctan2(sv, cv)
-            factor = np.where(sv > 1e-12, angle / np.where(sv > 1e-12, sv, 1.0), 1.0)
-            big = np.maximum(np.maximum(np.abs(vee[0]), np.abs(vee[1])), np.abs(vee[2]))
-            np.maximum(err, big * factor, out=err)
-        return err
-
     def displacements(self, q: FloatArray) -> FloatArray:
         """``(..., K + 1, 4, 4)``: ``G_k(q)`` of every step; the last entry is the base (identity)."""
         return self.poses(q).matrices()
@@ -639,7 +435,7 @@ class Program:
     def joint_points(self, g: Poses) -> FloatArray:
         """``(..., J, 3)``: the joints' points moved by the poses ``g`` of :meth:`poses`."""
         par = np.where(self.point_parent < 0, self.n_steps, self.point_parent)
-        out: FloatArray = _matvec(g.rot[..., par, :, :], self.points) + g.pos[..., par, :]
+        out: FloatArray = matvec3(g.rot[..., par, :, :], self.points) + g.pos[..., par, :]
         return out
 
     def _relative(self, g: Poses) -> Poses:
@@ -648,8 +444,8 @@ class Program:
         b = np.where(self.closures[:, 1] < 0, k, self.closures[:, 1])
         ra, pa = g.rot[..., a, :, :], g.pos[..., a, :]
         rbt = np.swapaxes(g.rot[..., b, :, :], -1, -2)
-        rot = _matmul(ra, rbt)
-        return Poses(rot, pa - _matvec(rot, g.pos[..., b, :]))
+        rot = matmul3(ra, rbt)
+        return Poses(rot, pa - matvec3(rot, g.pos[..., b, :]))
 
     def residual(self, g: Poses) -> FloatArray:
         """``(..., P, 6)``: for each closure ``D = G_a G_b⁻¹``, ``[log R_D; D c − c]`` (zero when closed)."""
@@ -657,7 +453,7 @@ class Program:
 
     def _residual_of(self, d: Poses) -> FloatArray:
         c = self.centre
-        moved = _matvec(d.rot, c) + d.pos - c
+        moved = matvec3(d.rot, c) + d.pos - c
         out: FloatArray = np.concatenate([rotation_log(d.rot), moved], axis=-1)
         return out
 
@@ -707,119 +503,9 @@ class Program:
         )
         kphi = skew(phi)
         jinv = np.eye(3) - 0.5 * kphi + coef[..., None, None] * (kphi @ kphi)
-        dphi = _matvec(jinv[..., p, :, :], w)
+        dphi = matvec3(jinv[..., p, :, :], w)
         vals: FloatArray = np.concatenate([dphi, dmoved], axis=-1)
         return r, vals
-
-
-def _combine(
-    rp: FloatArray, coef: tuple[tuple[int, FloatArray], ...], out: FloatArray, tmp: FloatArray
-) -> None:
-    """``out = Σ_a rp[a] · c_a`` over the non-vanishing terms ``(a, c_a (L, 1))`` (zero when none)."""
-    if not coef:
-        out[...] = 0.0
-        return
-    a, c = coef[0]
-    np.multiply(rp[a], c, out=out)
-    for a, c in coef[1:]:
-        np.multiply(rp[a], c, out=tmp)
-        out += tmp
-
-
-def _nonzero(c: FloatArray) -> FloatArray | None:
-    """The column ``c (L,)`` as ``(L, 1)``, or None when it vanishes for every step of the level."""
-    return c[:, None].copy() if np.any(c != 0.0) else None
-
-
-@dataclass(frozen=True)
-class _ColumnLevel:
-    """One depth level of :meth:`Program.column_screws`: rows ``lo:hi`` (depth order), the parents'
-    rows (``None``: the base; a slice when contiguous), and the non-vanishing coefficients."""
-
-    lo: int
-    hi: int
-    parent: slice | IntArray | None
-    er_coef: dict[tuple[int, int], tuple[FloatArray | None, FloatArray | None, bool]]
-    ep_coef: dict[int, tuple[FloatArray | None, FloatArray | None, FloatArray | None]]
-    er_cols: tuple[tuple[int, ...], ...]  # per column j of exp(ξθ), the rows a with a non-vanishing entry
-    ep_rows: tuple[int, ...]
-    w_coef: tuple[tuple[int, FloatArray], ...]
-    v_coef: tuple[tuple[int, FloatArray], ...]
-    screws: FloatArray  # (L, 6) reference screws (for parents at the base)
-
-
-@dataclass(frozen=True)
-class ColumnPlan:
-    """Steps in depth order for :meth:`Program.column_screws`: ``coord (K,)`` driving coordinate of each
-    row, ``row (K,)`` the row of each step (program order → depth order), ``levels`` and ``closures``
-    (rows of the closure pairs; the base is row ``K``)."""
-
-    coord: IntArray
-    row: IntArray
-    levels: tuple[_ColumnLevel, ...]
-    closures: tuple[tuple[int, int], ...]
-    widest: int
-
-    @classmethod
-    def of(cls, prog: Program) -> ColumnPlan:
-        k = prog.n_steps
-        order, new_parent, bounds = prog._depth_order
-        screws = prog.screws[order]
-        w, v = screws[:, :3], screws[:, 3:]
-        kk = np.moveaxis(skew(w), 0, -1)  # (3, 3, K)
-        k2 = np.einsum("ijk,jlk->ilk", kk, kk)
-        kv = np.einsum("ijk,kj->ik", kk, v)  # (3, K)
-        k2v = np.einsum("ijk,kj->ik", k2, v)
-        levels = []
-        for lo, hi in bounds:
-            par = new_parent[lo:hi]
-            parent: slice | IntArray | None
-            if np.all(par == k):
-                parent = None
-            elif np.all(np.diff(par) == 1):
-                parent = slice(int(par[0]), int(par[-1]) + 1)
-            else:
-                parent = par.copy()
-            er_coef: dict[tuple[int, int], tuple[FloatArray | None, FloatArray | None, bool]] = {}
-            for a in range(3):
-                for b in range(3):
-                    ck, c2 = _nonzero(kk[a, b, lo:hi]), _nonzero(k2[a, b, lo:hi])
-                    if ck is not None or c2 is not None or a == b:
-                        er_coef[a, b] = (ck, c2, a == b)
-            ep_coef = {}
-            for a in range(3):
-                cv, ckv, ck2v = _nonzero(v[lo:hi, a]), _nonzero(kv[a, lo:hi]), _nonzero(k2v[a, lo:hi])
-                if cv is not None or ckv is not None or ck2v is not None:
-                    ep_coef[a] = (cv, ckv, ck2v)
-            er_cols = tuple(tuple(a for a in range(3) if (a, b) in er_coef) for b in range(3))
-            w_coef = tuple((a, c) for a in range(3) if (c := _nonzero(w[lo:hi, a])) is not None)
-            v_coef = tuple((a, c) for a in range(3) if (c := _nonzero(v[lo:hi, a])) is not None)
-            levels.append(
-                _ColumnLevel(
-                    lo, hi, parent, er_coef, ep_coef, er_cols, tuple(ep_coef), w_coef, v_coef,
-                    screws[lo:hi].copy(),
-                )
-            )
-        row = np.empty(k, np.int64)
-        row[order] = np.arange(k)
-        ends = [tuple(int(k if e < 0 else row[e]) for e in pair) for pair in prog.closures]
-        widest = max([hi - lo for lo, hi in bounds] + [1])
-        return cls(
-            prog.coord[order].copy(), row, tuple(levels), tuple((a, b) for a, b in ends), widest
-        )
-
-
-@dataclass(frozen=True)
-class ColumnScrews:
-    """Output of :meth:`Program.column_screws`: ``screws (6, K, N)`` in depth order (``row[step]`` is a
-    step's row), the poses ``rot (3, 3, K + 1, N)``, ``pos (3, K + 1, N)`` (row ``K``: the base) and
-    ``closure (N,)``, the largest closure residual entry."""
-
-    screws: FloatArray
-    row: IntArray
-    rot: FloatArray
-    pos: FloatArray
-    closure: FloatArray
 
 
 def closure_error(residual: FloatArray) -> FloatArray:
@@ -828,98 +514,3 @@ def closure_error(residual: FloatArray) -> FloatArray:
         return np.zeros(residual.shape[:-2])
     out: FloatArray = np.max(np.abs(residual), axis=(-2, -1))
     return out
-
-
-#: Up to this many free coordinates a closure step solves the normal equations dense (batched over the
-#: configurations); above, as one sparse system (block-diagonal over the configurations, scipy.sparse):
-#: the Jacobian of a parallel mechanism has a leg's columns in its closure's rows only (and the first
-#: leg's in all), so the work grows with the number of legs, not with its cube.
-DENSE_CLOSURE = 96
-
-
-def _lm_step(
-    program: Program, qa: FloatArray, free: IntArray, lam: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """The residual ``(M, 6 P)`` at ``qa (M, nq)`` and the damped Gauss-Newton steps ``(M, n_free)``:
-    ``(JᵀJ + λ (1 + |J|²/n) I) Δ = −Jᵀ r`` per configuration (see :func:`solve_closure`)."""
-    m, p = qa.shape[0], program.closures.shape[0]
-    g = program.poses(qa)
-    nf = free.size
-    if nf <= DENSE_CLOSURE:
-        ra, jac = program.linearize(g)
-        ra = ra.reshape(m, 6 * p)
-        jac = jac.reshape(m, 6 * p, program.nq)[:, :, free]
-        jt = np.swapaxes(jac, 1, 2)
-        jtj = jt @ jac
-        damp = lam * (1.0 + np.trace(jtj, axis1=1, axis2=2) / nf)
-        rhs = -np.einsum("nij,nj->ni", jt, ra)
-        step: FloatArray = np.linalg.solve(jtj + damp[:, None, None] * np.eye(nf), rhs[..., None])[..., 0]
-        return ra, step
-    from scipy.sparse import csc_matrix, diags
-    from scipy.sparse.linalg import splu
-
-    r, vals = program.linearize_terms(g)
-    ra = r.reshape(m, 6 * p)
-    column = np.full(program.nq, -1, np.int64)
-    column[free] = np.arange(nf)
-    pt, kt, _ = program.closure_terms.T
-    cols = column[program.coord[kt]]
-    keep = cols >= 0  # terms of fixed coordinates are no columns
-    data = vals[:, keep, :]  # (M, E, 6)
-    at = np.arange(m)[:, None, None]
-    rows = at * (6 * p) + 6 * pt[keep][None, :, None] + np.arange(6)[None, None, :]
-    cc = np.broadcast_to(at * nf + cols[keep][None, :, None], rows.shape)
-    jac = csc_matrix((data.ravel(), (rows.ravel(), cc.ravel())), shape=(m * 6 * p, m * nf))
-    damp = lam * (1.0 + np.einsum("mei,mei->m", data, data) / nf)
-    lhs = (jac.T @ jac + diags(np.repeat(damp, nf))).tocsc()
-    # symmetric positive definite (λ > 0): a symmetric ordering and no pivoting keep the fill of the
-    # arrow (the first leg's columns meet every closure) small; partial pivoting would spread it
-    lu = splu(lhs, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-    step = np.asarray(lu.solve(-(jac.T @ ra.reshape(-1))), float)
-    return ra, step.reshape(m, nf)
-
-
-def solve_closure(
-    program: Program,
-    q0: FloatArray,
-    free: IntArray,
-    tol: float,
-    max_iter: int,
-) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_], int]:
-    """Damped Gauss-Newton (Levenberg-Marquardt) on the closure residual over the ``free``
-    coordinates, batched over ``q0 (N, nq)``.
-
-    Each step solves ``(JᵀJ + λ I) Δq = −Jᵀ r`` with the exact twist Jacobian of
-    :meth:`Program.linearize`; a step that lowers ``|r|`` is taken and ``λ`` shrinks, otherwise
-    ``λ`` grows (per configuration). With ``λ → 0`` this is the minimum-norm Gauss-Newton step,
-    so redundant or idle coordinates are handled. Converged configurations are not moved.
-    Returns ``(q, error (N,), converged (N,), iterations)``; ``error`` is the largest residual entry.
-    """
-    q = np.array(q0, dtype=float)
-    n = q.shape[0]
-    p = program.closures.shape[0]
-    r = program.residual(program.poses(q)).reshape(n, 6 * p)
-    err = np.max(np.abs(r), axis=1, initial=0.0)
-    if p == 0 or free.size == 0:
-        return q, err, err <= tol, 0
-    cost = np.einsum("ni,ni->n", r, r)
-    lam = np.full(n, 1e-6)
-    it = 0
-    for it in range(1, max_iter + 1):
-        active = np.flatnonzero((err > tol) & (lam < 1e8))  # λ that large: no progress possible
-        if active.size == 0:
-            return q, err, err <= tol, it - 1
-        qa = q[active]
-        _, step = _lm_step(program, qa, free, lam[active])
-        trial = qa.copy()
-        trial[:, free] += step
-        rt = program.residual(program.poses(trial)).reshape(active.size, 6 * p)
-        ct = np.einsum("ni,ni->n", rt, rt)
-        better = ct < cost[active]
-        take = active[better]
-        q[take] = trial[better]
-        cost[take] = ct[better]
-        err[take] = np.max(np.abs(rt[better]), axis=1)
-        lam[take] = np.maximum(lam[take] / 10.0, 1e-12)
-        lam[active[~better]] *= 10.0
-    return q, err, err <= tol, it

@@ -11,356 +11,31 @@ the order of :attr:`Mechanism.coordinates`.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import Literal, cast
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
 
-from storm_core._validate import FloatArray, IntArray, as_float_array, check_coordinates
+from storm_core._validate import FloatArray, IntArray, as_float_array
+from storm_core.mechanism._closure import solve_closure
+from storm_core.mechanism._compile import (
+    Compiled,
+    GatherPlan,
+    LegMix,
+    LegPlan,
+    build_gather_plan,
+    build_leg_mixes,
+    compile_legs,
+)
 from storm_core.mechanism._joint import Joint
-from storm_core.mechanism._kinematics import Poses, Program, closure_error, reference_point, solve_closure
+from storm_core.mechanism._kinematics import Program, closure_error
+from storm_core.mechanism._parts import Cable, Closure, Coordinate, Coupling, Element, Leg, LoopGap, SubLoop
+from storm_core.mechanism._poses import Poses
 
-Topology = Literal["serial", "parallel", "loop", "hybrid"]
 TOPOLOGIES: tuple[str, ...] = ("serial", "parallel", "loop", "hybrid")
-
-
-@dataclass(frozen=True)
-class SubLoop:
-    """A closed sub-chain inside a leg: ``branches`` (>= 2 serial chains of joints) join the link
-    before it to the link after it. Its twist system is the intersection of the branches' twist
-    systems (e.g. a parallelogram of four R joints: two R-R branches, a 1-system of translations).
-    """
-
-    branches: tuple[tuple[Joint, ...], ...]
-    name: str = ""
-
-    def __post_init__(self) -> None:
-        label = f"sub-loop {self.name!r}" if self.name else "sub-loop"
-        try:
-            branches = tuple(tuple(b) for b in self.branches)
-        except TypeError:
-            raise ValueError(f"{label}: branches: expected a sequence of joint sequences") from None
-        if len(branches) < 2:
-            raise ValueError(f"{label}: needs at least two branches, got {len(branches)}")
-        for i, b in enumerate(branches):
-            if not b:
-                raise ValueError(f"{label}: branches[{i}]: a branch needs at least one joint")
-            for j, x in enumerate(b):
-                if not isinstance(x, Joint):
-                    raise ValueError(f"{label}: branches[{i}][{j}]: expected a Joint, got {type(x).__name__}")
-        object.__setattr__(self, "branches", branches)
-
-    @classmethod
-    def of(cls, *branches: Sequence[Joint], name: str = "") -> SubLoop:
-        """``SubLoop.of([j1, j2], [j3, j4], name="Pa")``."""
-        return cls(tuple(tuple(b) for b in branches), name)
-
-    @property
-    def joints(self) -> tuple[Joint, ...]:
-        """All joints, branch by branch."""
-        return tuple(j for b in self.branches for j in b)
-
-
-Element = Joint | SubLoop
-
-
-@dataclass(frozen=True)
-class Leg:
-    """A serial chain of elements (joints or sub-loops) from the base to the platform."""
-
-    elements: tuple[Element, ...]
-    name: str = ""
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "elements", tuple(self.elements))
-
-    @property
-    def joints(self) -> tuple[Joint, ...]:
-        """All joints of the leg (sub-loop joints branch by branch), in order."""
-        out: list[Joint] = []
-        for e in self.elements:
-            out.extend([e] if isinstance(e, Joint) else e.joints)
-        return tuple(out)
-
-
-@dataclass(frozen=True)
-class Cable:
-    """A cable from ``anchor (3,)`` (on the base, world) to ``attachment (3,)`` on link ``link``.
-
-    ``attachment`` is given in world coordinates at the reference configuration; for
-    :meth:`Mechanism.serial`, link ``i`` is the body moved by the i-th joint (link 0: the base).
-    """
-
-    anchor: FloatArray
-    attachment: FloatArray
-    link: int
-    name: str = ""
-
-    def __post_init__(self) -> None:
-        label = f"cable {self.name!r}" if self.name else "cable"
-        for what in ("anchor", "attachment"):
-            try:
-                arr = np.array(check_coordinates(as_float_array(getattr(self, what), what, last_dim=3), what))
-            except ValueError as exc:
-                raise ValueError(f"{label}: {exc}") from None
-            if arr.shape != (3,):
-                raise ValueError(f"{label}: {what}: expected a 3-vector, got shape {arr.shape}")
-            arr.setflags(write=False)
-            object.__setattr__(self, what, arr)
-        if isinstance(self.link, bool) or not isinstance(self.link, (int, np.integer)):
-            raise ValueError(f"{label}: link: expected a link index, got {self.link!r}")
-        object.__setattr__(self, "link", int(self.link))
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Cable):
-            return NotImplemented
-        return (
-            self.link == other.link
-            and self.name == other.name
-            and np.array_equal(self.anchor, other.anchor)
-            and np.array_equal(self.attachment, other.attachment)
-        )
-
-    __hash__ = None  # type: ignore[assignment]
-
-
-@dataclass(frozen=True)
-class Coordinate:
-    """One joint freedom: its ``name`` (joint name, plus ``[i]`` for multi-DOF joints), elementary
-    ``kind`` ("R", "P" or "H"), whether it is actuated, and its range ``(lower, upper)``."""
-
-    name: str
-    joint: str
-    freedom: int
-    kind: str
-    actuated: bool
-    lower: float
-    upper: float
-
-
-@dataclass(frozen=True)
-class Coupling:
-    """A linear relation between joint coordinates: ``Σ c_i q_i = value`` over ``terms ((name, c_i), ...)``
-    (coordinate names, as in :attr:`Mechanism.coordinates`). At the velocity level it is the row
-    ``Σ c_i q̇_i = 0``, which removes one freedom: a URDF mimic joint ``q_j = m q_k + offset`` is
-    ``Coupling.mimic(j, k, m, offset)``, a fixed tendon held at a length the row of its coefficients.
-    ``where`` names the file element it comes from (for error messages).
-    """
-
-    terms: tuple[tuple[str, float], ...]
-    value: float = 0.0
-    name: str = ""
-    where: str = field(default="", compare=False)
-
-    def __post_init__(self) -> None:
-        label = self.where or (f"coupling {self.name!r}" if self.name else "coupling")
-        try:
-            terms = tuple((str(n), float(c)) for n, c in self.terms)
-        except (TypeError, ValueError):
-            raise ValueError(f"{label}: terms: expected (coordinate name, coefficient) pairs") from None
-        if not terms or not any(c != 0.0 for _, c in terms):
-            raise ValueError(f"{label}: a coupling needs at least one nonzero coefficient")
-        if not all(np.isfinite(c) for _, c in terms) or not np.isfinite(float(self.value)):
-            raise ValueError(f"{label}: coefficients and value must be finite")
-        names = [n for n, _ in terms]
-        if len(set(names)) != len(names):
-            raise ValueError(f"{label}: a coordinate appears twice in {names}")
-        object.__setattr__(self, "terms", terms)
-        object.__setattr__(self, "value", float(self.value))
-
-    @classmethod
-    def mimic(cls, follower: str, leader: str, multiplier: float = 1.0, offset: float = 0.0, *,
-              name: str = "", where: str = "") -> Coupling:
-        """``q_follower = multiplier · q_leader + offset`` (URDF ``<mimic>``)."""
-        return cls(((follower, 1.0), (leader, -float(multiplier))), float(offset), name or follower, where)
-
-
-@dataclass(frozen=True)
-class LoopGap:
-    """How far the loop closed by joint ``joint`` is from assembled: ``distance`` (m) and ``angle``
-    (rad) between the two sides of the joint."""
-
-    joint: str
-    where: str
-    distance: float
-    angle: float
-
-    def __str__(self) -> str:
-        return (f"{self.where or self.joint}: loop gap {self.distance:.3g} m, "
-                f"{math.degrees(self.angle):.3g} deg")
-
-
-@dataclass(frozen=True)
-class Closure:
-    """Result of :meth:`Mechanism.close`: ``q (..., nq)``, largest residual ``error (...)`` (radians /
-    metres), ``converged (...)`` and the number of Gauss-Newton ``iterations``."""
-
-    q: FloatArray
-    error: FloatArray
-    converged: npt.NDArray[np.bool_]
-    iterations: int
-
-
-@dataclass(frozen=True)
-class LegPlan:
-    """Step indices of one leg for the analysis: ``joints`` (steps of the joints directly in the
-    leg), ``subloops`` (per sub-loop, per branch, the branch's steps); actuated flags alike."""
-
-    joints: tuple[int, ...]
-    joints_actuated: tuple[bool, ...]
-    subloops: tuple[tuple[tuple[int, ...], ...], ...]
-    subloops_actuated: tuple[tuple[tuple[bool, ...], ...], ...]
-    end: int
-    joint_ids: tuple[int, ...] = ()
-
-
-@dataclass(frozen=True)
-class GatherPlan:
-    """Index arrays that stack the analysis' screw systems in one gather each (see ``_analysis._run``).
-
-    With ``K`` steps, ``ext0 = [screws (K) | zero row]``: ``branches (2 nb, kb)`` picks the free then
-    the locked (unactuated) screws of every sub-loop branch; ``subs (2 S, 6 mb)`` picks, from the
-    branch reciprocals ``(2 nb · 6 rows | zero row)``, those of each sub-loop (free, locked, ...);
-    with ``ext1 = [screws | zero row | sub-loop twists (2 S · 6 rows)]``, ``legs (2 L, kl)`` picks the
-    free then the locked generators of every leg. ``branch_len (nb,)``, ``branch_leg (nb, L)``,
-    ``sub_leg (S, L)``, ``leg_joints (L,)`` count freedoms for the idle motions.
-    """
-
-    branches: IntArray
-    subs: IntArray
-    legs: IntArray
-    branch_len: IntArray
-    branch_leg: IntArray
-    sub_leg: IntArray
-    leg_joints: IntArray
-    mix: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
-
-
-@dataclass(frozen=True)
-class LegMix:
-    """The couplings of one leg: ``steps`` (the coupled steps, replaced in the leg's twist system by
-    the rows ``free @ screws``; with the actuators locked ``locked @ screws``: bases of the coupled
-    rates allowed, ``(a, K)`` and ``(b, K)``) and ``rank`` (freedoms removed)."""
-
-    steps: tuple[int, ...]
-    free: FloatArray
-    locked: FloatArray
-    rank: int
-
-
-def _null_rows(a: FloatArray) -> FloatArray:
-    """An orthonormal basis ``(k, n)`` (rows) of the null space of ``a (m, n)`` (exact coefficients:
-    relative tolerance 1e-12)."""
-    if a.shape[0] == 0:
-        return np.eye(a.shape[1])
-    _, sv, vt = np.linalg.svd(a)
-    rank = int(np.sum(sv > 1e-12 * max(float(sv[0]), 1e-300)))
-    out: FloatArray = vt[rank:]
-    return out
-
-
-def _leg_mixes(mech: Mechanism, plans: tuple[LegPlan, ...], program: Program) -> tuple[LegMix, ...]:
-    """Per leg, the :class:`LegMix` of the couplings on its joints (none: empty)."""
-    k = program.n_steps
-    step_of = {int(c): s for s, c in enumerate(program.coord)}
-    index = {c.name: i for i, c in enumerate(mech.coordinates)}
-    out = []
-    for plan in plans:
-        mine = set(plan.joints)
-        rows = [c for c in mech.couplings if step_of[index[c.terms[0][0]]] in mine]
-        steps = sorted({step_of[index[n]] for c in rows for n, _ in c.terms})
-        if not rows:
-            out.append(LegMix((), np.zeros((0, k)), np.zeros((0, k)), 0))
-            continue
-        col = {s: i for i, s in enumerate(steps)}
-        a = np.zeros((len(rows), len(steps)))
-        for r, c in enumerate(rows):
-            for n, v in c.terms:
-                a[r, col[step_of[index[n]]]] = v
-        act = dict(zip(plan.joints, plan.joints_actuated, strict=True))
-        lock = np.eye(len(steps))[[i for i, s in enumerate(steps) if act[s]]]
-        free, locked = _null_rows(a), _null_rows(np.concatenate([a, lock]))
-        wide = [np.zeros((x.shape[0], k)) for x in (free, locked)]
-        for w, x in zip(wide, (free, locked), strict=True):
-            w[:, steps] = x
-        out.append(LegMix(tuple(steps), wide[0], wide[1], len(steps) - free.shape[0]))
-    return tuple(out)
-
-
-def _gather_plan(plans: tuple[LegPlan, ...], n_steps: int, mixes: tuple[LegMix, ...] = ()) -> GatherPlan:
-    zero = n_steps
-    free_b: list[list[int]] = []
-    locked_b: list[list[int]] = []
-    b_leg: list[int] = []
-    s_leg: list[int] = []
-    s_branches: list[list[int]] = []
-    for li, plan in enumerate(plans):
-        for branches, acts in zip(plan.subloops, plan.subloops_actuated, strict=True):
-            s_leg.append(li)
-            s_branches.append([])
-            for steps, act in zip(branches, acts, strict=True):
-                s_branches[-1].append(len(free_b))
-                free_b.append(list(steps))
-                locked_b.append([st for st, a in zip(steps, act, strict=True) if not a])
-                b_leg.append(li)
-    nb, ns, nl = len(free_b), len(s_leg), len(plans)
-
-    def pad(rows: list[list[int]], fill: int) -> IntArray:
-        width = max([len(r) for r in rows] + [1])
-        return np.array([r + [fill] * (width - len(r)) for r in rows], np.int64).reshape(len(rows), width)
-
-    branch_index = pad(free_b + locked_b, zero)
-    bzero = 2 * nb * 6
-    subs = pad(
-        [[6 * b + j for b in br for j in range(6)] for br in s_branches]
-        + [[6 * (nb + b) + j for b in br for j in range(6)] for br in s_branches],
-        bzero,
-    )
-    # interleave: free and locked stack of sub-loop s at rows 2 s and 2 s + 1
-    if ns:
-        subs = subs[np.array([i for s in range(ns) for i in (s, ns + s)], np.int64)]
-    first_sub = n_steps + 1
-    first_mix = first_sub + 12 * ns
-    free_l: list[list[int]] = []
-    locked_l: list[list[int]] = []
-    mix_rows: list[FloatArray] = []
-    s_i = 0
-    for li, plan in enumerate(plans):
-        mx = mixes[li] if mixes else None
-        coupled = set(mx.steps) if mx else set()
-        fr = [st for st in plan.joints if st not in coupled]
-        lo = [st for st, a in zip(plan.joints, plan.joints_actuated, strict=True)
-              if not (a or st in coupled)]
-        if mx is not None and mx.steps:  # the coupled steps: the allowed combinations of their screws
-            e = first_mix + sum(x.shape[0] for x in mix_rows)
-            fr.extend(range(e, e + mx.free.shape[0]))
-            lo.extend(range(e + mx.free.shape[0], e + mx.free.shape[0] + mx.locked.shape[0]))
-            mix_rows.extend([mx.free, mx.locked])
-        for _ in plan.subloops:
-            fr.extend(first_sub + 12 * s_i + j for j in range(6))
-            lo.extend(first_sub + 12 * s_i + 6 + j for j in range(6))
-            s_i += 1
-        free_l.append(fr)
-        locked_l.append(lo)
-    legs = pad(free_l + locked_l, zero)
-    branch_leg = np.zeros((nb, nl), np.int64)
-    branch_leg[np.arange(nb), np.array(b_leg, np.int64)] = 1
-    sub_leg = np.zeros((ns, nl), np.int64)
-    sub_leg[np.arange(ns), np.array(s_leg, np.int64)] = 1
-    return GatherPlan(
-        branch_index,
-        subs,
-        legs,
-        np.array([len(b) for b in free_b], np.int64),
-        branch_leg,
-        sub_leg,
-        np.array([len(p.joints) - (mixes[i].rank if mixes else 0) for i, p in enumerate(plans)], np.int64),
-        np.concatenate(mix_rows) if mix_rows else np.zeros((0, n_steps)),
-    )
 
 
 def _as_leg(value: object, i: int) -> Leg:
@@ -651,7 +326,7 @@ class Mechanism:
     def _links(self) -> tuple[tuple[str, ...], tuple[int, ...]]:
         """Link names and, per link, the program step whose displacement moves it (−1: base)."""
         plan = self._compiled
-        return plan[2], plan[3]
+        return plan.link_names, plan.link_steps
 
     @property
     def link_names(self) -> tuple[str, ...]:
@@ -665,138 +340,30 @@ class Mechanism:
 
     # ---- compilation --------------------------------------------------------------------
     @cached_property
-    def _compiled(
-        self,
-    ) -> tuple[Program, tuple[LegPlan, ...], tuple[str, ...], tuple[int, ...], tuple[int, ...]]:
-        offsets = self._offsets
-        screws: list[FloatArray] = []
-        coord: list[int] = []
-        parent: list[int] = []
-        points: list[FloatArray] = []
-        point_parent: list[int] = []
-        # the frame of the computation: world translated to a point near the mechanism (reference_point)
-        origin = reference_point(np.array([j.point for j in self._leg_order_joints()]))
-
-        def add(joint: Joint, par: int) -> tuple[int, list[int]]:
-            points.append(joint.point - origin)
-            point_parent.append(par)
-            idx, rows = joint.elementary(origin)
-            steps = []
-            for f, row in zip(idx, rows, strict=True):
-                screws.append(row)
-                coord.append(offsets[joint.name] + f)
-                parent.append(par)
-                par = len(coord) - 1
-                steps.append(par)
-            return par, steps
-
-        closures: list[tuple[int, int]] = []
-        plans: list[LegPlan] = []
-        link_names: list[str] = ["base"]
-        link_steps: list[int] = [-1]
-        ends: list[int] = []
-        loop = self.topology == "loop"
-        for li, leg in enumerate(self.legs):
-            par = -1
-            first_joint = len(points)
-            js: list[int] = []
-            ja: list[bool] = []
-            subs: list[tuple[tuple[int, ...], ...]] = []
-            suba: list[tuple[tuple[bool, ...], ...]] = []
-            n_el = len(leg.elements)
-            for ei, e in enumerate(leg.elements):
-                if isinstance(e, Joint):
-                    par, steps = add(e, par)
-                    js.extend(steps)
-                    idx, _ = e.elementary()
-                    ja.extend(e.actuated[f] for f in idx)
-                else:
-                    start = par
-                    bends: list[int] = []
-                    bsteps: list[tuple[int, ...]] = []
-                    bact: list[tuple[bool, ...]] = []
-                    for bi, br in enumerate(e.branches):
-                        p = start
-                        st: list[int] = []
-                        ac: list[bool] = []
-                        for m, j in enumerate(br):
-                            p, steps = add(j, p)
-                            st.extend(steps)
-                            ac.extend(j.actuated[f] for f in j.elementary()[0])
-                            if m < len(br) - 1:
-                                link_names.append(f"{leg.name}.{e.name}.b{bi + 1}.link{m + 1}")
-                                link_steps.append(p)
-                        bends.append(p)
-                        bsteps.append(tuple(st))
-                        bact.append(tuple(ac))
-                    closures.extend((b, bends[0]) for b in bends[1:])
-                    subs.append(tuple(bsteps))
-                    suba.append(tuple(bact))
-                    par = bends[0]
-                if ei < n_el - 1:
-                    if loop:
-                        # leg1 passes links 1..k-1; leg2 (inverted) passes links n-1 down to k+1
-                        link_no = ei + 1 if li == 0 else self.loop_size - 1 - ei
-                        link_names.append(f"link{link_no}")
-                    else:
-                        link_names.append(
-                            f"{leg.name}.link{ei + 1}" if self.topology != "serial" else f"link{ei + 1}"
-                        )
-                    link_steps.append(par)
-            ends.append(par)
-            plans.append(
-                LegPlan(
-                    tuple(js),
-                    tuple(ja),
-                    tuple(subs),
-                    tuple(suba),
-                    par,
-                    tuple(range(first_joint, len(points))),
-                )
-            )
-        if self.topology == "serial":
-            link_names.append(f"link{len(self.legs[0].elements)}")
-        elif loop:
-            link_names.append(f"link{len(self.legs[0].elements)}")
-        else:
-            link_names.append("platform")
-        link_steps.append(ends[0])
-        if self.topology != "serial":
-            closures.extend((e, ends[0]) for e in ends[1:])
-        par = ends[0]
-        for m, j in enumerate(self.carried):
-            par, _ = add(j, par)
-            link_names.append(f"carried.link{m + 1}")
-            link_steps.append(par)
-        carried_end = par
-        if loop:  # reorder link names 0..n-1
-            order = sorted(range(len(link_names)), key=lambda i: int(link_names[i][4:]) if i else -1)
-            link_names = [link_names[i] for i in order]
-            link_steps = [link_steps[i] for i in order]
-        program = Program.build(
-            np.array(screws), coord, parent, closures, self.nq, np.array(points), point_parent, origin
-        )
-        return program, tuple(plans), tuple(link_names), tuple(link_steps), (carried_end,)
+    def _compiled(self) -> Compiled:
+        return compile_legs(self.legs, self.carried, self.topology, self.loop_size, self._offsets, self.nq)
 
     @property
     def program(self) -> Program:
         """The compiled kinematic program (see :mod:`storm_core.mechanism._kinematics`)."""
-        return self._compiled[0]
+        return self._compiled.program
 
     @property
     def leg_plans(self) -> tuple[LegPlan, ...]:
         """Per-leg step indices used by the analysis."""
-        return self._compiled[1]
+        return self._compiled.leg_plans
 
     @cached_property
     def gather_plan(self) -> GatherPlan:
         """Index arrays for the batched analysis (see :class:`GatherPlan`)."""
-        return _gather_plan(self.leg_plans, self.program.n_steps, self.leg_mixes)
+        return build_gather_plan(self.leg_plans, self.program.n_steps, self.leg_mixes)
 
     @cached_property
     def leg_mixes(self) -> tuple[LegMix, ...]:
         """Per leg, its couplings as replacement rows of the twist system (empty without couplings)."""
-        return _leg_mixes(self, self.leg_plans, self.program) if self.couplings else ()
+        if not self.couplings:
+            return ()
+        return build_leg_mixes(self.coordinates, self.couplings, self.leg_plans, self.program)
 
     @cached_property
     def coupling_rank(self) -> int:
@@ -806,7 +373,7 @@ class Mechanism:
     @property
     def end_step(self) -> int:
         """Step whose displacement moves the end effector (platform, or end of the carried chain)."""
-        return self._compiled[4][0]
+        return self._compiled.end_step
 
     # ---- kinematics ---------------------------------------------------------------------
     def _q(self, q: npt.ArrayLike | None, name: str = "q") -> FloatArray:
