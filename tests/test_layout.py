@@ -36,7 +36,6 @@ OVER_FUNCTION: set[str] = {
     'storm_core/io/_sdf.py:sdf_graph',
     'storm_core/io/_urdf.py:urdf_graph',
     'storm_core/io/_xml.py:_parse_root',
-    'storm_core/library/_library.py:_default_library',
     'storm_sim/model/_mjcf.py:_build_xml',
     'storm_sim/model/_mjcf.py:build_sim',
     'storm_sim/render/_overlay.py:_build',

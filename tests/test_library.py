@@ -72,7 +72,7 @@ LITERATURE: dict[str, Lit] = {
     # the planar count 3(4−1−4)+4 = 1 is right.
     "four-bar": Lit(1, "1R", kutzbach(4, 4, 4), 1, (4, 4), 5, 3, "planar", kutzbach(4, 4, 4, 3)),
     # STORM Sec. III-B, the deploying design (docstring of
-    # storm_core.library._library_models.deployable_four_bar).
+    # storm_core.library._models_paper.deployable_four_bar).
     # Unit 1 (crank 1 pivots on axes along y; coupler point B_1; the coupler translates along t_1 =
     # sin φ x − cos φ z) then R about z at B_1 then C along y at B_1: freedoms {t_1, rot z @B_1, rot y @B_1,
     # y}. Reciprocal: the couple about x (no rotation about x; couples do no work on translations) and the

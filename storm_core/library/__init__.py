@@ -10,7 +10,10 @@ from storm_core.library._library import (
     library_names,
     load_mechanism,
 )
-from storm_core.library._library_models import DEPLOY_DEPLOYED, DEPLOY_FOLDED
+from storm_core.library._models_paper import DEPLOY_DEPLOYED, DEPLOY_FOLDED
+
+# the models register themselves in LIBRARY beside their builders, in this order
+from storm_core.library import _models_paper, _models_textbook  # noqa: F401  isort: skip
 
 __all__ = [
     # the registry
