@@ -134,3 +134,26 @@ def test_a_delta_of_n_legs_is_3t_with_2n_minus_3_redundant_constraints(n: int) -
     assert sc.analyze_batch(m, np.zeros((2, m.nq))).dof.tolist() == [3, 3]
     if n == 3:
         assert kernel_available() and sc.analyze(m).dof == sc.analyze(sc.LIBRARY.build("delta")).dof
+
+
+@pytest.mark.mujoco
+@pytest.mark.parametrize(("make", "n", "band"), [(n_ups, 3, "length"), (n_ups, 12, "length"),
+                                                 (n_delta, 3, "angle"), (n_delta, 6, "angle")])
+def test_servo_ranges_of_n_legs(make: object, n: int, band: str) -> None:
+    """n UPS legs move the 6-DOF platform: with 3 legs, one leg's P moves with the other two held (3 DOF
+    left), over the full band ±SERVO_BAND_LENGTH·size; with 12 (redundantly actuated) 11 held legs fix the
+    platform, so no P can move and each servo gets the narrowest band, 1/64 of it. The Delta alike (3T):
+    3 hips move over ±SERVO_BAND_ANGLE, 6 hips are redundant (1/64)."""
+    from storm_sim import build_sim
+    from storm_sim.model._mjcf import SERVO_BAND_ANGLE, SERVO_BAND_LENGTH
+
+    sim = build_sim(make(n))  # type: ignore[operator]
+    model = sim.model
+    half = SERVO_BAND_LENGTH * float(model.stat.extent) if band == "length" else SERVO_BAND_ANGLE
+    if n > 3:
+        half /= 64
+    assert model.nu == n
+    width = np.diff(model.actuator_ctrlrange, axis=1).ravel()
+    np.testing.assert_allclose(width, 2 * half, rtol=1e-5)  # the extent is written with 6 digits
+    np.testing.assert_allclose(model.actuator_ctrlrange.mean(axis=1), sim.q0[sim.mechanism.actuated_indices],
+                               atol=1e-12)

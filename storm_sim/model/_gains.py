@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from storm_core import Mechanism
 from storm_sim.model._numbers import _f
 from storm_sim.model._plan import _Plan
 from storm_sim.model._settings import (
@@ -28,6 +29,11 @@ from storm_sim.model._settings import (
 from storm_sim.model._sim import _jid
 
 _ANGLE_ELEMENTS = ("R", "H")
+#: Relative singular value below which a direction counts as free (the constraint rank decisions).
+RANK_TOL = 1e-9
+#: An actuated coordinate is rigid (others held) when this fraction of its closure-Jacobian column lies
+#: outside the span of the passive columns.
+RIGID_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -67,13 +73,24 @@ def _equality_jacobian(model: mujoco.MjModel, data: mujoco.MjData) -> FloatArray
     return out
 
 
+def _null_space(a: FloatArray, tol: float) -> FloatArray:
+    """Columns spanning the null space of ``a (m, n)`` (singular values up to ``tol`` count as zero)."""
+    if not a.shape[0]:
+        return np.eye(a.shape[1])
+    _, sv, vt = np.linalg.svd(a)
+    rank = int(np.sum(sv > tol))
+    out: FloatArray = vt[rank:].T
+    return out
+
+
 def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequence[str]) -> _Gains:
     """Joint damping from each joint's own inertia; for each actuated joint the inertia and the gravity
     load it sees through the closed loops with the other actuators locked.
 
-    Closed-loop motions are the null space ``N`` of the equality Jacobian and the locked actuators;
-    with ``g`` the row of ``N`` of the actuated dof, the least kinetic-energy motion of unit speed has
-    inertia ``1 / (g K⁻¹ gᵀ)`` (``K = Nᵀ M N``) and feels the generalized gravity force along it.
+    Closed-loop motions are the null space ``L`` of the equality Jacobian (one decomposition); those the
+    other actuators allow are ``N = L H``, ``H`` the null space of their rows of ``L``. With ``g`` the row
+    of ``N`` of the actuated dof, the least kinetic-energy motion of unit speed has inertia
+    ``1 / (g K⁻¹ gᵀ)`` (``K = Nᵀ M N``) and feels the generalized gravity force along it.
     """
     full = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, full)
@@ -87,35 +104,28 @@ def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequenc
         own[jname] = float(diag[dof:dof + ndof].mean())
         damping[jname] = own[jname] / DAMPING_TIME
     jeq = _equality_jacobian(model, data)
+    tol = RANK_TOL * max(float(np.linalg.norm(jeq, 2)) if jeq.size else 0.0, 1.0)
+    loops = _null_space(jeq, tol)  # (nv, r)
+    mass = loops.T @ full @ loops
+    bias = loops.T @ np.asarray(data.qfrc_bias)
     dofs = {n: int(model.jnt_dofadr[_jid(model, n)]) for n in actuated}
     kp: dict[str, float] = {}
     inertia: dict[str, float] = {}
     load: dict[str, float] = {}
     omega = 2 * math.pi * SERVO_HZ
     for n, v in dofs.items():
-        lock = np.zeros((len(dofs) - 1, model.nv))
-        for r, w in enumerate(w for o, w in dofs.items() if o != n):
-            lock[r, w] = 1.0
-        a = np.vstack([jeq, lock])
-        if a.shape[0]:
-            _, sv, vt = np.linalg.svd(a)
-            rank = int(np.sum(sv > 1e-9 * max(float(sv[0]), 1e-300))) if sv.size else 0
-            basis = vt[rank:].T
-        else:
-            basis = np.eye(model.nv)
-        g = basis[v]
+        held = _null_space(loops[[w for o, w in dofs.items() if o != n]], tol)  # (r, k)
+        g = loops[v] @ held
         i_eff, tau = own[n], 0.0
-        if basis.shape[1] and float(np.linalg.norm(g)) > 1e-12:
-            k = basis.T @ full @ basis
-            c = np.linalg.solve(k, g)
+        if held.shape[1] and float(np.linalg.norm(g)) > 1e-12:
+            c = np.linalg.solve(held.T @ mass @ held, g)
             i_eff = 1.0 / float(g @ c)
-            motion = basis @ (c * i_eff)  # unit speed of dof v
-            tau = abs(float(motion @ data.qfrc_bias))
+            tau = abs(float((held @ (c * i_eff)) @ bias))  # along the motion of unit speed of dof v
         inertia[n] = i_eff
         kp[n] = i_eff * omega**2
         load[n] = tau
-    mass = float(model.body_mass.sum())
-    return _Gains(damping, kp, inertia, load, {}, 2.0 * mass * 9.81)
+    total = float(model.body_mass.sum())
+    return _Gains(damping, kp, inertia, load, {}, 2.0 * total * 9.81)
 
 
 def _servo_gains(gains: _Gains, name: str, timestep: float) -> tuple[float, float, float]:
@@ -139,14 +149,38 @@ def servo_attributes(gains: _Gains, name: str, timestep: float) -> dict[str, str
             "forcerange": f"{_f(-fmax, 4)} {_f(fmax, 4)}"}
 
 
+def _rigid_coordinates(mech: Mechanism, q0: FloatArray) -> set[int]:
+    """Actuated coordinates that cannot move even to first order with the other actuated ones held: their
+    column of the closure Jacobian at ``q0`` is not in the span of the passive columns (by more than
+    :data:`RIGID_TOL` of its norm). Infinitesimal rigidity implies rigidity, so no band around ``q0``
+    closes for them (a redundantly actuated mechanism: every actuator)."""
+    prog = mech.program
+    act = np.asarray(mech.actuated_indices, np.int64)
+    if prog.closures.shape[0] == 0 or act.size == 0:
+        return set()
+    _, jac = prog.linearize(prog.poses(q0[None, :]))
+    j = jac.reshape(-1, mech.nq)
+    ja = j[:, act]
+    passive = np.setdiff1d(np.arange(mech.nq), act)
+    off = ja
+    if passive.size:
+        u, sv, _ = np.linalg.svd(j[:, passive], full_matrices=False)
+        span = u[:, : int(np.sum(sv > RANK_TOL * sv[0]))] if sv.size and sv[0] > 0 else u[:, :0]
+        off = ja - span @ (span.T @ ja)
+    rigid = np.linalg.norm(off, axis=0) > RIGID_TOL * np.maximum(np.linalg.norm(ja, axis=0), 1e-300)
+    return {int(c) for c, r in zip(act, rigid, strict=True) if r}
+
+
 def _servo_ranges(plan: _Plan, q0: FloatArray, size: float) -> dict[str, tuple[float, float]]:
     """Control range per actuated MuJoCo joint: the joint's limits when finite, else the widest band
     ``value ± band / 2**k`` (``k`` = 0 … 6; band ``SERVO_BAND_ANGLE`` rad or ``SERVO_BAND_LENGTH · size``)
     whose two ends close the loops with the other actuated coordinates held (``mechanism.close``, one
     batched solve), so that random set points stay reachable; a mechanism that only moves
-    infinitesimally gets the narrowest band."""
+    infinitesimally gets the narrowest band, and so does an actuator that cannot move with the others
+    held (:func:`_rigid_coordinates`: no solve, so a redundantly actuated mechanism of many legs costs
+    one decomposition, not a solve per actuator)."""
     mech = plan.mech
-    rows: list[tuple[str, int, float, float, float]] = []  # name, coordinate, value, lo, hi (limits)
+    rows: list[tuple[str, int, float, float, float]] = []  # name, coordinate, band, lo, hi (limits)
     for m in plan.maps:
         j = m.joint
         if m.kind in ("ball", "connect") or not any(j.actuated):
@@ -155,25 +189,23 @@ def _servo_ranges(plan: _Plan, q0: FloatArray, size: float) -> dict[str, tuple[f
         for f, n in zip(idx, m.steps, strict=True):
             if j.actuated[f]:
                 lo, hi = (float(x) for x in j.limits[f])
-                c = mech.index(j.name, f)
                 band = SERVO_BAND_ANGLE if j.freedoms[f] in _ANGLE_ELEMENTS else SERVO_BAND_LENGTH * size
-                rows.append((n, c, band, lo, hi))
-    out: dict[str, tuple[float, float]] = {}
-    free = [r for r in rows if not (math.isfinite(r[3]) and math.isfinite(r[4]))]
-    for n, _, _, lo, hi in rows:
-        if math.isfinite(lo) and math.isfinite(hi):
-            out[n] = (lo, hi)
-    if not free:
-        return out
+                rows.append((n, mech.index(j.name, f), band, lo, hi))
+    out = {n: (lo, hi) for n, _, _, lo, hi in rows if math.isfinite(lo) and math.isfinite(hi)}
+    free = [r for r in rows if r[0] not in out]
     scales = 0.5 ** np.arange(7)
-    trial = np.tile(q0, (len(free), scales.size, 2, 1))
-    for i, (_, c, band, _, _) in enumerate(free):
-        trial[i, :, 0, c] -= band * scales
-        trial[i, :, 1, c] += band * scales
-    converged: npt.NDArray[np.bool_] = np.asarray(mech.close(trial, tol=1e-10, max_iter=50).converged)
-    ok: npt.NDArray[np.bool_] = np.all(converged, axis=2)
-    for i, (n, c, band, _, _) in enumerate(free):
-        good = np.flatnonzero(ok[i])
+    rigid = _rigid_coordinates(mech, q0) if free else set()
+    tried = [r for r in free if r[1] not in rigid]
+    ok: npt.NDArray[np.bool_] = np.zeros((len(tried), scales.size), bool)
+    if tried:
+        trial = np.tile(q0, (len(tried), scales.size, 2, 1))
+        for i, (_, c, band, _, _) in enumerate(tried):
+            trial[i, :, 0, c] -= band * scales
+            trial[i, :, 1, c] += band * scales
+        ok = np.all(np.asarray(mech.close(trial, tol=1e-10, max_iter=50).converged), axis=2)
+    closes = {r[0]: np.flatnonzero(ok[i]) for i, r in enumerate(tried)}
+    for n, c, band, _, _ in free:
+        good = closes.get(n, np.zeros(0, np.int64))
         half = band * float(scales[good[0]] if good.size else scales[-1])
         out[n] = (float(q0[c]) - half, float(q0[c]) + half)
     return out

@@ -1,0 +1,76 @@
+"""Issue 10: ``build_sim`` time for mechanisms of 3, 6, 12 and 24 legs (it must grow with the legs, not their
+square: the servo ranges once closed the loops for every actuator, ~legs² work).
+
+The mechanisms are the builders of ``tests/test_large_mechanisms.py``: n UPS legs (P actuated) and Clavel's
+Delta with n legs (hips actuated). For each size it prints the best of ``--runs`` calls of
+``storm_sim.build_sim`` (after one warm-up call), the time per leg and its ratio to the 3-leg time per
+leg, and, as the baseline of the same run, MuJoCo compiling the model file ``build_sim`` wrote
+(``MjModel.from_xml_string(sim.xml)``: the least a model of that size costs). The last line per family is
+the ratio ``(time / legs at 24 legs) / (time / legs at 3 legs)``: about 1 is linear, 8 quadratic.
+
+Usage: ``python bench/bench_build_sim.py [--runs 3] [--quick]`` (``--quick``: 3 and 6 legs, one run).
+Exit status 0 whatever the figures (a benchmark, not a test).
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import os
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+import mujoco  # noqa: E402
+from test_large_mechanisms import n_delta, n_ups  # noqa: E402
+
+from storm_core import Mechanism  # noqa: E402
+from storm_sim import build_sim  # noqa: E402
+
+FAMILIES: dict[str, Callable[[int], Mechanism]] = {"UPS": n_ups, "Delta": n_delta}
+
+
+def _best(call: Callable[[], object], runs: int) -> float:
+    call()  # warm-up
+    best = float("inf")
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        call()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--quick", action="store_true", help="3 and 6 legs, one run")
+    args = parser.parse_args(argv)
+    legs = (3, 6) if args.quick else (3, 6, 12, 24)
+    runs = 1 if args.quick else max(1, args.runs)
+    print(f"build_sim, best of {runs} run(s); baseline: MuJoCo compiling the model file")
+    print(f"{'family':8s} {'legs':>4s} {'build_sim':>10s} {'per leg':>9s} {'vs 3 legs':>9s} {'compile':>9s} "
+          f"{'ratio':>7s}")
+    for family, make in FAMILIES.items():
+        per_leg: dict[int, float] = {}
+        for n in legs:
+            mech = make(n)
+            build = _best(functools.partial(build_sim, mech), runs)
+            xml = build_sim(mech).xml
+            compile_s = _best(functools.partial(mujoco.MjModel.from_xml_string, xml), runs)
+            per_leg[n] = build / n
+            print(f"{family:8s} {n:4d} {1e3 * build:8.1f}ms {1e3 * build / n:7.2f}ms "
+                  f"{per_leg[n] / per_leg[legs[0]]:8.2f}x {1e3 * compile_s:7.1f}ms {build / compile_s:6.1f}x")
+        last = legs[-1]
+        print(f"{family}: per-leg time at {last} legs / at {legs[0]} legs: "
+              f"{per_leg[last] / per_leg[legs[0]]:.2f}x (linear ~1, quadratic {last // legs[0]})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
