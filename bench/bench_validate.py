@@ -2,7 +2,7 @@
 
 Usage: ``python bench/bench_validate.py [--quick] [--seconds S] [--seeds K] [--repeat R]`` from the
 repository root (``PYTHONPATH=.``). For each registered model: the mobility validation
-(:func:`storm_sim.validation._validation.observe`, ``predict``, ``compare``: the runs with their readouts,
+(:func:`storm_sim.validation._observation.observe`, ``predict``, ``compare``: the runs with their readouts,
 the probes,
 the closure projection and the batched analysis) against *bare* ``mj_step`` — a Python loop stepping
 ``sim.model`` through the very same control sequence (actuator commands and ``xfrc_applied``), from the
@@ -27,8 +27,10 @@ from mujoco import rollout
 
 from storm_core import library_names, load_mechanism
 from storm_sim.model._mjcf import SimMechanism, build_sim
+from storm_sim.validation._compare import compare
 from storm_sim.validation._motion import _CTRL_XFRC, _FULL, Excitation
-from storm_sim.validation._validation import Observation, compare, observe, predict
+from storm_sim.validation._observation import Observation, observe
+from storm_sim.validation._validation import predict
 
 TARGET = 1.5
 

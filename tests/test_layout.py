@@ -28,8 +28,6 @@ OVER_FILE: set[str] = {
     'storm_sim/model/_mjcf.py',
     'storm_sim/render/_overlay.py',
     'storm_sim/render/_scenes.py',
-    'storm_sim/validation/_motion.py',
-    'storm_sim/validation/_validation.py',
 }
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
 OVER_FUNCTION: set[str] = {
@@ -48,7 +46,6 @@ OVER_FUNCTION: set[str] = {
 CYCLES: set[tuple[str, ...]] = {
     ('storm_core.analysis._analysis', 'storm_core.analysis._singular'),
     ('storm_core.io._linkgraph', 'storm_core.io._sdf', 'storm_core.io._urdf', 'storm_core.mechanism._graph'),
-    ('storm_sim.validation._cable_sim', 'storm_sim.validation._validation'),
 }
 #: storm_sim modules that still import private names of storm_core ("module: storm_core.private.module").
 PRIVATE_USE: set[str] = {
@@ -69,9 +66,8 @@ PRIVATE_USE: set[str] = {
     'storm_sim.render._foreign: storm_core.io._sdf',
     'storm_sim.render._foreign: storm_core.io._urdf',
     'storm_sim.render._foreign: storm_core.io._visuals',
-    'storm_sim.validation._validation: storm_core.analysis._analysis',
+    'storm_sim.validation._prediction: storm_core.analysis._analysis',
     'storm_sim.validation._validation: storm_core.io._files',
-    'storm_sim.validation._validation: storm_core.screws._rank',
 }
 
 

@@ -18,11 +18,13 @@ import mujoco
 import numpy as np
 import pytest
 from cli_helpers import assert_one_line_error, storm
+from negative_controls import assert_added_constraint_caught, assert_dropped_constraint_caught
 
 from storm_core import Mechanism, load_sdf, load_urdf
 from storm_core.io._dynamics import LinkInertia, urdf_dynamics
 from storm_sim import Excitation, Observation, build_sim, compare, observe, predict
-from storm_sim.validation._motion import _body, mechanism_scale, probe_forces, relaxed_model
+from storm_sim.validation._motion import _body, mechanism_scale
+from storm_sim.validation._probe import probe_forces, relaxed_model
 
 SHORT = Excitation(seconds=1.0, seeds=(0, 1))
 H = math.pi / 2
@@ -276,7 +278,8 @@ def test_probe_forces_accelerate_every_platform_direction_equally(arm_files: dic
     and all), on the arm whose links weigh 1 to 8.4 kg."""
     from mujoco import rollout
 
-    from storm_sim.validation._motion import _FULL, _QFRC, _twists_from_sensors
+    from storm_sim.validation._motion import _FULL, _twists_from_sensors
+    from storm_sim.validation._probe import _QFRC
 
     imported = load_urdf(arm_files["ur5"])
     sim = build_sim(imported.mechanism, dynamics=urdf_dynamics(arm_files["ur5"], imported.links))
@@ -357,25 +360,13 @@ def test_the_right_prediction_agrees_with_the_files_dynamics(name: str,
 
 @pytest.mark.parametrize("name", list(ARMS))
 def test_added_constraint_is_caught_on_an_arm(name: str, observations: dict[str, Observation]) -> None:
-    obs = observations[name]
-    right = predict(obs)
-    wrong = right.adding()
-    assert np.all(wrong.dof == right.dof - 1)
-    checks = {c.name: c for c in compare(wrong, obs)}
-    assert not checks["work"].passed and checks["work"].value > 0.1
-    assert not checks["freedoms"].passed and checks["freedoms"].value > 0.1
-    assert not checks["span"].passed and checks["span"].figures["rho_d1"] > 0.1
+    assert_added_constraint_caught(observations[name])
 
 
 @pytest.mark.parametrize("name", ["ur5-wrist3-fixed", "panda-j5-j7-fixed", "reacher"])
 def test_dropped_constraint_is_caught_on_an_arm(name: str, observations: dict[str, Observation]) -> None:
     """One freedom too many: the weakest predicted direction is not seen in the probes."""
-    obs = observations[name]
-    right = predict(obs)
-    wrong = right.dropping(0)
-    assert np.all(wrong.dof == right.dof + 1)
-    span = {c.name: c for c in compare(wrong, obs)}["span"]
-    assert not span.passed and span.figures["rho_d"] < 0.1
+    assert_dropped_constraint_caught(observations[name])
 
 
 # ---- MJCF arms shipped with gymnasium ------------------------------------------------------------------

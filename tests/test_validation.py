@@ -13,6 +13,7 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from negative_controls import assert_added_constraint_caught, assert_dropped_constraint_caught
 
 from storm_core import DEPLOY_DEPLOYED, DEPLOY_FOLDED, analyze, cable_wrench, library_names, load_mechanism
 from storm_sim import (
@@ -71,13 +72,7 @@ def test_summary_table_has_a_row_per_model() -> None:
 @pytest.mark.parametrize("name", ["four-bar", "3-rps", "delta"])
 def test_dropped_constraint_is_caught_by_the_span(name: str, observations: dict[str, Observation]) -> None:
     obs = observations[name]
-    right = predict(obs)
-    wrong = right.dropping(0)
-    assert np.all(wrong.dof == right.dof + 1)
-    checks = {c.name: c for c in compare(wrong, obs)}
-    # one freedom too many: the weakest predicted direction is not seen in the probes
-    assert not checks["span"].passed
-    assert checks["span"].figures["rho_d"] < 0.1
+    right = assert_dropped_constraint_caught(obs)
     # ... while the right prediction passes on the very same simulation
     assert all(c.passed for c in compare(right, obs))
 
@@ -85,14 +80,7 @@ def test_dropped_constraint_is_caught_by_the_span(name: str, observations: dict[
 @pytest.mark.parametrize("name", ["four-bar", "3-rps", "delta"])
 def test_added_constraint_is_caught_by_work_freedoms_and_span(name: str,
                                                               observations: dict[str, Observation]) -> None:
-    obs = observations[name]
-    right = predict(obs)
-    wrong = right.adding()  # [v; ω] of the first freedom: does work on it
-    assert np.all(wrong.dof == right.dof - 1)
-    checks = {c.name: c for c in compare(wrong, obs)}
-    assert not checks["work"].passed and checks["work"].value > 0.1
-    assert not checks["freedoms"].passed and checks["freedoms"].value > 0.1
-    assert not checks["span"].passed and checks["span"].figures["rho_d1"] > 0.1
+    assert_added_constraint_caught(observations[name])
 
 
 def test_an_arbitrary_added_wrench_does_work() -> None:

@@ -20,7 +20,6 @@ phase 1 of :func:`storm_core.tensions_for_torque`) and the joints' motion is com
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -37,10 +36,8 @@ from storm_core import (
     torques_for_wrench,
 )
 from storm_sim.model._mjcf import SimMechanism, build_sim
+from storm_sim.validation._check import Check
 from storm_sim.validation._motion import _CTRL_XFRC, _FULL
-
-if TYPE_CHECKING:
-    from storm_sim.validation._validation import Check
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -343,8 +340,6 @@ def cable_checks(sim: SimMechanism, *, seed: int = 0, wrenches: int = 4, seconds
     (:func:`random_wrenches`, RMS force a tenth of the motors' range, halved until storm_core finds
     tensions within the bounds) held by storm_core's tensions (:func:`hold_wrench`); ``give-way`` — each
     cable removed in turn (:func:`give_way`)."""
-    from storm_sim.validation._validation import Check
-
     mech = sim.mechanism
     cols = [i for i, a in enumerate(sim.actuators) if a in sim.tendons]
     top = float(sim.model.actuator_ctrlrange[cols, 1].min())

@@ -7,8 +7,9 @@ platform with a random wrench through ``data.xfrc_applied`` (white noise at knot
 constraints). The controls are open loop, stepped by ``mujoco.rollout`` on the model instrumented with
 frame sensors on the platform (:func:`instrumented_model`; sensors change nothing in the dynamics), in
 stretches of ``rewhiten`` seconds for all seeds at once; no Python runs per step. Windows of the runs are
-then read (:func:`sample_windows`): the platform twist from the sensors, and at the window's centre the
-mechanism coordinates (:class:`CoordinateReader`) and the loop-closure gaps (``mj_kinematics``).
+then read (:func:`storm_sim.validation._windows.sample_windows`): the platform twist from the sensors, and
+at the window's centre the mechanism coordinates (:class:`storm_sim.validation._windows.CoordinateReader`)
+and the loop-closure gaps (``mj_kinematics``).
 
 The random wrench is *whitened* by the platform's constrained mobility at the state reached at the start
 of each stretch: with ``M`` the joint-space inertia, ``N`` the null space of the loop-closing equality
@@ -19,9 +20,9 @@ every direction the *simulated* model lets it move (light wrists and heavy arms 
 limited near singularities, :data:`RUN_WHITEN`). A share ``load`` of plain isotropic wrench loads the
 constraints too. An open chain without cables gets position servos on its unactuated joints
 (:func:`excitation_servos`), which hold it up against gravity and move it between random set points.
-:func:`probe` branches the runs to measure the simulated freedoms at a state, with computed joint forces
-(:func:`probe_forces`). Nothing here uses the storm_core analysis: the excitation depends on the MuJoCo
-model only.
+:func:`storm_sim.validation._probe.probe` branches the runs to measure the simulated freedoms at a state,
+with computed joint forces (:func:`storm_sim.validation._probe.probe_forces`). Nothing here uses the
+storm_core analysis: the excitation depends on the MuJoCo model only.
 """
 
 from __future__ import annotations
@@ -51,7 +52,6 @@ IntArray = npt.NDArray[np.int64]
 
 _CTRL_XFRC = int(mujoco.mjtState.mjSTATE_CTRL) | int(mujoco.mjtState.mjSTATE_XFRC_APPLIED)
 _FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
-_QFRC = int(mujoco.mjtState.mjSTATE_QFRC_APPLIED)
 
 #: A motion counts as free (first order) when it violates the loop-closing equalities by less than this
 #: fraction of the stiffest constraint direction (singular values of the equality Jacobian). The
@@ -63,10 +63,6 @@ FREE_CUTOFF = 1e-3
 #: below ``1e-9`` of it is not pushed at all. The runs only need to move (a mild limit keeps light
 #: links from spinning up); the short probes must reach every free direction.
 RUN_WHITEN = 1e-2
-#: The probes' kinematic whitening: a platform direction whose Jacobian singular value is below this
-#: fraction of the largest is pushed as if it were that large (a singular pose would need unbounded joint
-#: accelerations; a direction below ``1e-9`` of it is not pushed at all).
-PROBE_CUTOFF = 1e-3
 #: Half-width of the set points of the servos the excitation adds on an open chain's unactuated joints
 #: (:func:`excitation_servos`): radians, and lengths as a fraction of the model size.
 FREE_SERVO_BAND = 1.0
@@ -131,8 +127,9 @@ class Excitation:
     most mobile direction, relative to ``acceleration``; ``cable_fraction``: the random cable tensions'
     share of the cable motors' range; ``window``: length of a sampled window of consecutive steps;
     ``every``: spacing of the windows; ``rewhiten``: how often the wrench is whitened again at the
-    state reached; ``probe_every``: spacing of the probed windows (:func:`probe`), ``probe_steps``:
-    length of a probe in steps; ``gravity``: keep the model's gravity.
+    state reached; ``probe_every``: spacing of the probed windows
+    (:func:`storm_sim.validation._probe.probe`), ``probe_steps``: length of a probe in steps; ``gravity``:
+    keep the model's gravity.
     """
 
     seconds: float = 2.0
@@ -451,296 +448,6 @@ def _wrenches(g: FloatArray, noise: FloatArray, a_ref: float, load: float, model
     return out
 
 
-@dataclass(frozen=True)
-class Samples:
-    """Windows of recorded runs and the readouts at their centre steps.
-
-    ``K`` windows of ``W`` steps: ``run (K,)`` the run of each, ``start (K,)`` its first step,
-    ``times (K,)`` the time of its centre step; ``twists (K, W, 6)`` the platform twist ``[ω; v_O]`` at
-    every step of the window, ``ee_twists (K, W, 6)`` the end body's (hybrid; else the platform's);
-    at the centre step ``q (K, nq)`` the mechanism coordinates read from the state
-    (:meth:`SimMechanism.coordinates`), ``gap (K,)`` the largest loop-closure distance (m) and
-    ``gap_angle (K,)`` the largest weld angle (rad).
-    """
-
-    run: IntArray
-    start: IntArray
-    times: FloatArray
-    twists: FloatArray
-    ee_twists: FloatArray
-    q: FloatArray
-    gap: FloatArray
-    gap_angle: FloatArray
-
-    @property
-    def centre_twists(self) -> FloatArray:
-        """``(K, 6)``: the platform twist at each window's centre step."""
-        out: FloatArray = self.twists[:, self.twists.shape[1] // 2]
-        return out
-
-    @property
-    def centre_ee_twists(self) -> FloatArray:
-        """``(K, 6)``: the end body's twist at each window's centre step."""
-        out: FloatArray = self.ee_twists[:, self.ee_twists.shape[1] // 2]
-        return out
-
-
-def sample_windows(sim: SimMechanism, runs: Runs, excitation: Excitation) -> Samples:
-    """Windows of ``excitation.window`` seconds every ``excitation.every`` seconds (the first after one
-    spacing) of every run; the centre states are replayed (``mj_kinematics``) for the mechanism
-    coordinates and the loop-closure gaps."""
-    model = sim.model
-    dt = runs.timestep
-    w = max(3, int(round(excitation.window / dt)))
-    every = max(w, int(round(excitation.every / dt)))
-    w = min(w, runs.steps)
-    starts = np.arange(every, runs.steps - w + 1, every, dtype=np.int64)
-    if starts.size == 0:
-        starts = np.array([runs.steps - w], np.int64)
-    n_runs = runs.qpos.shape[0]
-    run_of = np.repeat(np.arange(n_runs, dtype=np.int64), starts.size)
-    start_of = np.tile(starts, n_runs)
-    idx = start_of[:, None] + np.arange(w)[None, :]
-    twists = runs.twists[run_of[:, None], idx]
-    ee = runs.ee_twists[run_of[:, None], idx]
-    mid = w // 2
-    centre = start_of + mid
-    k = centre.size
-    qpos = runs.qpos[run_of, centre]
-    xpos = np.zeros((k, model.nbody, 3))
-    xmat = np.zeros((k, model.nbody, 9))
-    xquat = np.zeros((k, model.nbody, 4))
-    data = mujoco.MjData(model)
-    good = np.all(np.isfinite(qpos), axis=1)
-    for i in np.flatnonzero(good):
-        data.qpos[:] = qpos[i]
-        mujoco.mj_kinematics(model, data)
-        xpos[i], xmat[i], xquat[i] = data.xpos, data.xmat, data.xquat
-    qs = CoordinateReader(sim)(np.where(good[:, None], qpos, 0.0), xmat)
-    qs[~good] = np.nan
-    probe = sim._gaps
-    if len(probe.names):
-        dist, ang = probe.measure(xpos, xmat, xquat)
-        gap, gap_angle = dist.max(axis=1), ang.max(axis=1)
-    else:
-        gap, gap_angle = np.zeros(k), np.zeros(k)
-    return Samples(run_of, start_of, (centre * dt).astype(float), twists, ee, qs, gap, gap_angle)
-
-
-# ---- mechanism coordinates of many recorded states at once ---------------------------------------
-
-@dataclass(frozen=True)
-class _Spherical:
-    offset: int  # first coordinate of the joint
-    idx: tuple[int, ...]  # freedom index of each elementary step (traversal order)
-    basis: FloatArray  # (3, 3) step axes as columns, last flipped to a right-handed frame
-    flip: float
-    ball: int  # qpos address of the ball's quaternion, −1 for a connect
-    parent: int  # body ids (0 = world) for a connect
-    child: int
-    joint: object  # the storm_core Joint (fallback decomposition)
-
-
-class CoordinateReader:
-    """Mechanism coordinates of recorded MuJoCo states, many at once (what :meth:`SimMechanism.coordinates`
-    gives one state at a time): hinges and slides read ``qpos`` directly; spherical joints (balls, and
-    the S joints closed by a connect) decompose their relative rotation in closed form (the principal
-    Tait-Bryan solution of :func:`storm_sim.model._mjcf.spherical_angles`, angles in ``(−π, π]``)."""
-
-    def __init__(self, sim: SimMechanism) -> None:
-        from storm_sim.model._mjcf import _spherical_steps
-
-        self.sim = sim
-        model = sim.model
-        kinds = np.array(sim.kinds)
-        direct = np.flatnonzero((kinds == "hinge") | (kinds == "slide"))
-        self.direct = direct
-        self.direct_adr = np.asarray(sim.qpos_address)[direct]
-        self.spherical: list[_Spherical] = []
-        self.general: list[_Spherical] = []
-        for m in sim.maps:
-            if m.kind not in ("ball", "connect"):
-                continue
-            j = m.joint
-            idx, axes = _spherical_steps(j)
-            basis = np.array(axes).T
-            ortho = np.allclose(basis.T @ basis, np.eye(3), atol=1e-9)
-            flip = 1.0 if np.linalg.det(basis) > 0 else -1.0
-            b = basis.copy()
-            b[:, 2] *= flip
-            ball = -1
-            if m.kind == "ball":
-                jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, m.steps[0])
-                ball = int(model.jnt_qposadr[jid])
-            parent = _body(model, m.parent) if m.parent else 0
-            child = _body(model, m.child) if m.child else 0
-            entry = _Spherical(sim.mechanism.index(j.name, 0), tuple(idx), b, flip, ball, parent, child, j)
-            (self.spherical if ortho else self.general).append(entry)
-        self.needs_frames = any(s.ball < 0 for s in self.spherical + self.general)
-
-    def __call__(self, qpos: FloatArray, xmat: FloatArray | None = None) -> FloatArray:
-        """Coordinates ``(K, nq)`` of states ``qpos (K, nq_mj)``; ``xmat (K, nbody, 9)`` (from
-        ``mj_kinematics``) is needed when an S joint is closed by a connect (:attr:`needs_frames`)."""
-        from storm_sim.model._mjcf import spherical_angles
-
-        k = qpos.shape[0]
-        out = np.zeros((k, self.sim.mechanism.nq))
-        out[:, self.direct] = qpos[:, self.direct_adr]
-        for s in self.spherical + self.general:
-            rot = self._rotation(s, qpos, xmat)
-            if s in self.general:
-                for i in range(k):
-                    out[i, s.offset:s.offset + 3] = spherical_angles(s.joint, rot[i])  # type: ignore[arg-type]
-                continue
-            m = np.einsum("ji,kjl,lm->kim", s.basis, rot, s.basis)
-            t1 = np.arctan2(-m[:, 1, 2], m[:, 2, 2])
-            t2 = np.arctan2(m[:, 0, 2], np.hypot(m[:, 1, 2], m[:, 2, 2]))
-            t3 = s.flip * np.arctan2(-m[:, 0, 1], m[:, 0, 0])
-            steps = np.stack([t1, t2, t3], axis=1)
-            out[:, [s.offset + f for f in s.idx]] = steps
-        return out
-
-    @staticmethod
-    def _rotation(s: _Spherical, qpos: FloatArray, xmat: FloatArray | None) -> FloatArray:
-        if s.ball >= 0:
-            q = qpos[:, s.ball:s.ball + 4]
-            q = q / np.linalg.norm(q, axis=1, keepdims=True)
-            w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-            out: FloatArray = np.stack([
-                np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-                np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-                np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)
-            return out
-        if xmat is None:
-            raise ValueError("xmat: needed for a spherical joint closed by a connect equality")
-        rp = xmat[:, s.parent].reshape(-1, 3, 3)
-        rc = xmat[:, s.child].reshape(-1, 3, 3)
-        rel: FloatArray = np.einsum("kji,kjl->kil", rp, rc)
-        return rel
-
-
-# ---- probes: the simulated freedoms at a state ----------------------------------------------------
-
-def relaxed_model(sim: SimMechanism) -> mujoco.MjModel:
-    """The instrumented model (:func:`instrumented_model`) with every actuator relaxed (zero gain and
-    bias: servos and cable motors apply no force), for probing the passive mechanism."""
-    return _cached(sim, "relaxed", lambda: _relax(_instrument(sim)))
-
-
-def _relax(model: mujoco.MjModel) -> mujoco.MjModel:
-    model.actuator_gainprm[:] = 0.0
-    model.actuator_biasprm[:] = 0.0
-    return model
-
-
-@dataclass(frozen=True)
-class Probes:
-    """Responses of the simulated mechanism to probe pushes at ``P`` recorded states.
-
-    ``window (P,)``: the window (of :class:`Samples`) whose centre state was probed; ``responses (P, 6,
-    6)``: scaled twist differences ``[L ω; v_c]`` after ``steps`` steps between the branch pushed along
-    scaled platform direction ``b`` (:func:`probe_forces`) and the unpushed branch (actuators relaxed);
-    ``free (P,)``: the number of platform directions the simulated model can move in at the state (loops
-    free to first order, :data:`FREE_CUTOFF`); ``expected``: the response of a
-    free direction, ``acceleration · L · steps · dt``.
-    """
-
-    window: IntArray
-    responses: FloatArray
-    free: IntArray
-    steps: int
-    expected: float
-
-
-def probe(sim: SimMechanism, runs: Runs, samples: Samples, excitation: Excitation) -> Probes:
-    """Branch the runs at the centre states of every ``probe_every / every``-th window: from each, seven
-    branches of ``probe_steps`` steps with the actuators relaxed, one unpushed and six pushed by the
-    computed joint forces of :func:`probe_forces` (platform accelerations ``acceleration · L`` along each
-    scaled direction, whatever the masses and the damping) plus the isotropic wrench share ``load``;
-    every branch also gets ``qfrc_bias − qfrc_passive`` of the state (gravity, Coriolis and damping
-    compensated: the unpushed branch coasts); all branches in one ``mujoco.rollout``."""
-    model = relaxed_model(sim)
-    _set_gravity(model, sim, excitation.gravity)
-    dt = runs.timestep
-    n = int(excitation.probe_steps)
-    stride = max(1, int(round(excitation.probe_every / excitation.every)))
-    w = samples.twists.shape[1]
-    centre = samples.start + w // 2
-    chosen = np.arange(0, centre.size, stride, dtype=np.int64)
-    chosen = chosen[centre[chosen] + n < runs.steps]
-    scale = mechanism_scale(sim)
-    bid = _body(model, sim.platform)
-    a_ref = excitation.acceleration * scale.length
-    data = mujoco.MjData(model)
-    nstate = mujoco.mj_stateSize(model, _FULL)
-    init = np.zeros((chosen.size, 7, nstate))
-    ctl = np.zeros((chosen.size, 7, n + 1, model.nv))
-    free = np.zeros(chosen.size, np.int64)
-    rng = np.random.default_rng(7)
-    for p, k in enumerate(chosen):
-        r, step = int(samples.run[k]), int(centre[k])
-        data.qpos[:] = runs.qpos[r, step]
-        data.qvel[:] = runs.qvel[r, step]
-        if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
-            continue
-        mujoco.mj_forward(model, data)
-        mujoco.mj_getState(model, data, init[p, 0], _FULL)
-        init[p, 1:] = init[p, 0]
-        forces, free[p] = probe_forces(model, data, scale, bid, a_ref, excitation.load, n,
-                                       rng.standard_normal((6, 6)))
-        ctl[p] = data.qfrc_bias - data.qfrc_passive
-        ctl[p, 1:] += forces
-    if chosen.size:
-        branches = ctl.reshape(chosen.size * 7, n + 1, -1)
-        _, sd = rollout.rollout(model, data, init.reshape(-1, nstate), branches, control_spec=_QFRC)
-        tw, _ = _twists_from_sensors(sd[:, -1, model.nsensordata - 18:])
-        t = scale.twists(tw).reshape(chosen.size, 7, 6)
-        responses = t[:, 1:] - t[:, :1]
-    else:
-        responses = np.zeros((0, 6, 6))
-    return Probes(chosen, responses, free, n, a_ref * n * dt)
-
-
-def probe_forces(model: mujoco.MjModel, data: mujoco.MjData, scale: Scale, body: int, a_ref: float,
-                 load: float, steps: int, noise: FloatArray) -> tuple[FloatArray, int]:
-    """Joint forces ``(6, steps + 1, nv)`` that accelerate the platform by ``a_ref`` along each scaled
-    direction (the rows of the identity) from the state ``data``, and the number of free directions.
-
-    The joint acceleration of platform acceleration ``ξ`` is ``a = N A⁺ ξ`` (``A = S J N``, :func:`
-    scaled_jacobian` on the free motions ``N``, :func:`_free_basis`; the gain limited to
-    ``1 / (PROBE_CUTOFF σ_max)``); the computed force of step ``k`` is ``(M + D (k + 1) h) a``, which
-    under MuJoCo's implicit damping (``(M + h D) v' = M v + h f``) gives the constant acceleration ``a``:
-    the response after ``steps`` steps is ``a_ref · steps · h`` in every direction the simulated model
-    can move in, light wrist or heavy damped shoulder alike. Plus an isotropic platform wrench, ``noise
-    (6, 6)`` scaled to give the most mobile direction the RMS acceleration ``load · a_ref``."""
-    sj = scaled_jacobian(model, data, scale, body)
-    basis = _free_basis(model, data)
-    full = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, data, full)
-    forces = np.zeros((6, steps + 1, model.nv))
-    a_mat = sj @ basis
-    if a_mat.shape[1] == 0:
-        return forces, 0
-    u, sv, vt = np.linalg.svd(a_mat, full_matrices=False)
-    top = float(sv[0]) if sv.size else 0.0
-    keep = sv > 1e-9 * max(top, 1e-300)
-    if not keep.any():
-        return forces, 0
-    gain = 1.0 / np.maximum(sv[keep], PROBE_CUTOFF * top)
-    acc = a_ref * basis @ ((vt[keep].T * gain) @ u[:, keep].T)  # (nv, 6): joint acceleration per direction
-    damping = np.diag(_damping(model))
-    h = float(model.opt.timestep)
-    k = np.arange(1, steps + 2, dtype=float)
-    # direction b, step k: M a_b + D a_b (k + 1) h
-    forces[:] = (full @ acc).T[:, None, :] + h * k[None, :, None] * (damping @ acc).T[:, None, :]
-    g_top = float(np.linalg.eigvalsh(_mobility(model, data, sj, basis, full))[-1])
-    if g_top > 0:
-        forces += (load * a_ref / g_top * noise @ sj)[:, None, :]
-    return forces, int(np.sum(keep))
-
-
-def _damping(model: mujoco.MjModel) -> FloatArray:
-    """Per dof, the damping MuJoCo integrates implicitly: the joints' and the actuators' ``kv`` (relaxed
-    actuators have none)."""
-    out: FloatArray = np.array(model.dof_damping, dtype=float)
-    return out
+__all__ = ["Excitation", "FREE_CUTOFF", "FREE_SERVO_BAND", "RUN_WHITEN", "Runs", "Scale", "excitation_servos",
+           "instrumented_model", "mechanism_scale", "mobility_matrix", "platform_jacobian", "scaled_jacobian",
+           "simulate"]

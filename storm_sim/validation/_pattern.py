@@ -9,7 +9,7 @@ configuration, holding the actuated coordinates), then one batched analysis
 Simulation: the position servos of the actuated joints follow the path (their control range widened to
 the path's; the model is otherwise :func:`storm_sim.build_sim`'s), stepped by ``mujoco.rollout`` from the
 assembled keyframe with gravity; at each path point the simulated state is read
-(:class:`storm_sim.validation._motion.CoordinateReader`), projected onto the nearest closed configuration
+(:class:`storm_sim.validation._windows.CoordinateReader`), projected onto the nearest closed configuration
 and analysed
 in one batch. The mechanism *follows* the path when its actuated coordinates stay within
 ``follow_tol`` of the commands (a fraction of the path's range) while the loop gaps stay small.
@@ -27,7 +27,8 @@ from mujoco import rollout
 
 from storm_core import Mechanism, analyze_batch
 from storm_sim.model._mjcf import SimMechanism, build_sim
-from storm_sim.validation._motion import _CTRL_XFRC, _FULL, CoordinateReader, mechanism_scale
+from storm_sim.validation._motion import _CTRL_XFRC, _FULL, mechanism_scale
+from storm_sim.validation._windows import CoordinateReader
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
