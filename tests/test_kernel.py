@@ -9,13 +9,16 @@ rows, repeated singular values (orthogonal matrices), rows at the scale of round
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from storm_core.analysis._single import kernel_available, kernel_svd
+from storm_core._tolerances import kernel_rules
+from storm_core.analysis._single import kernel_available, kernel_rotation_log, kernel_svd
 
 pytestmark = [pytest.mark.skipif(not kernel_available(), reason="storm_core.analysis._kernel not built"),
               pytest.mark.numerics]
@@ -104,15 +107,40 @@ def test_tables_out_of_range_are_refused_not_read() -> None:
     out = (np.empty((k1, 6)), np.empty((k1, 4, 4)), np.empty((6 * n_legs, 6)), np.empty((6, 6)),
            np.empty((1, 6, 6)))
     q = np.zeros(m.nq)
-    assert _kernel().run(sizes, ints, reals, q, 1e-9, *out)[0] == 0
+    rules = np.array(kernel_rules(1e-9))
+    assert _kernel().run(sizes, ints, reals, q, 1e-9, rules, *out)[0] == 0
     broken = ints.copy()
     # the last leg row (after it: the branch offsets, the sub-loop offsets, the leg offsets)
     broken[-(n_legs + 1) - 2 - 1] = 10_000
     with pytest.raises(ValueError, match="out of range"):
-        _kernel().run(sizes, broken, reals, q, 1e-9, *out)
+        _kernel().run(sizes, broken, reals, q, 1e-9, rules, *out)
     with pytest.raises(ValueError, match="ints: expected at least .* int64 items"):
-        _kernel().run(sizes, ints[:5], reals, q, 1e-9, *out)
+        _kernel().run(sizes, ints[:5], reals, q, 1e-9, rules, *out)
     with pytest.raises(ValueError, match="reals: expected at least .* float64 items"):
-        _kernel().run(sizes, ints, reals.astype(np.float32), q, 1e-9, *out)
+        _kernel().run(sizes, ints, reals.astype(np.float32), q, 1e-9, rules, *out)
     with pytest.raises(ValueError, match="ints: expected at least .* int64 items"):
-        _kernel().run(sizes, ints.astype(float), reals, q, 1e-9, *out)
+        _kernel().run(sizes, ints.astype(float), reals, q, 1e-9, rules, *out)
+
+
+@pytest.mark.parametrize(
+    ("rot", "expected"),
+    [
+        (np.diag([1.0, -1.0, -1.0]), [math.pi, 0.0, 0.0]),  # a half turn about x
+        (np.diag([-1.0, 1.0, -1.0]), [0.0, math.pi, 0.0]),  # about y
+        (np.diag([-1.0, -1.0, 1.0]), [0.0, 0.0, math.pi]),  # about z
+        # a half turn about (1, 1, 0)/√2: R = 2 n nᵀ − I
+        (np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]),
+         [math.pi / math.sqrt(2), math.pi / math.sqrt(2), 0.0]),
+        (np.eye(3), [0.0, 0.0, 0.0]),
+        # a quarter turn about z: cos 0, sin 1
+        (np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]), [0.0, 0.0, math.pi / 2]),
+        # 3π/4 about -x: cos = -1/√2, sin = 1/√2
+        (np.array([[1.0, 0.0, 0.0], [0.0, -math.sqrt(0.5), math.sqrt(0.5)],
+                   [0.0, -math.sqrt(0.5), -math.sqrt(0.5)]]),
+         [-3 * math.pi / 4, 0.0, 0.0]),
+    ],
+)
+def test_rotation_log_of_hand_rotations(rot: np.ndarray, expected: list[float]) -> None:
+    # the rotation vector (axis times angle) the closure residual reads; a half turn is π about its axis,
+    # not zero (its antisymmetric part vanishes: the axis comes from the symmetric part)
+    np.testing.assert_allclose(kernel_rotation_log(rot), expected, atol=1e-12)

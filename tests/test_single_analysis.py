@@ -134,7 +134,7 @@ def _assert_same(
 def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
     """The implementation of the lean path the test runs on: the compiled kernel or numpy."""
     if request.param == "numpy":
-        monkeypatch.setattr(_single, "_KERNEL", None)
+        monkeypatch.setattr(_single, "_HAVE_KERNEL", False)
     elif not kernel_available():  # test_the_compiled_kernel_is_installed fails
         pytest.skip("storm_core.analysis._kernel is not installed")
     return str(request.param)
@@ -145,7 +145,7 @@ def test_the_compiled_kernel_is_installed() -> None:
     # installs them on Debian); without it analyze is correct but about four times slower (bench/)
     assert kernel_available(), (
         "storm_core.analysis._kernel missing: install gcc and python3-dev, then reinstall")
-    assert _single._KERNEL is not None and _single._KERNEL.__file__.endswith(".so")
+    assert _single._compiled.__file__ is not None and _single._compiled.__file__.endswith(".so")
 
 
 def _reference(m: Mechanism, q: np.ndarray) -> Analysis:
@@ -412,13 +412,13 @@ def test_random_mechanisms_agree_with_the_reference(m: Mechanism, backend: str) 
     if backend == "compiled" and not kernel_available():
         return
     q = np.zeros(m.nq)  # the reference configuration: closed by construction
-    kernel = _single._KERNEL
+    kernel = _single._HAVE_KERNEL
     if backend == "numpy":
-        _single._KERNEL = None
+        _single._HAVE_KERNEL = False
     try:
         one = analyze(m, q)
     finally:
-        _single._KERNEL = kernel
+        _single._HAVE_KERNEL = kernel
     ref = _reference(m, q)
     unique = not _non_unique_leg_bases(ref)
     _assert_same(one, ref, plat_margins=unique, texts=True)

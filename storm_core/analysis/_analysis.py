@@ -15,6 +15,7 @@ from functools import cached_property
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CLOSE_SOLVE_TOL, DEFAULT_RTOL
 from storm_core._validate import FloatArray
 from storm_core.analysis._batch import BatchAnalysis, analyze_batch
 from storm_core.analysis._common import (
@@ -44,7 +45,7 @@ from storm_core.analysis._run import _end_effector, _run
 from storm_core.analysis._single import plan_of, single
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import ScrewDescription, describe_system
-from storm_core.screws._rank import DEFAULT_RTOL, RankDecision
+from storm_core.screws._rank import RankDecision
 from storm_core.screws._system import ScrewSystem
 
 #: Nearby poses analysed, and the size of the random step (radians, metres) to each.
@@ -170,7 +171,7 @@ class Analysis:
 
     @property
     def near_singular(self) -> bool:
-        """True when the platform or a leg order decision is within a factor 1000 of ``tol``."""
+        """True when the platform or a leg order decision is within ``NEAR_SINGULAR_FACTOR`` of ``tol``."""
         return self.platform_decision.near_singular or any(leg.decision.near_singular for leg in self.legs)
 
     @cached_property
@@ -316,7 +317,7 @@ def nearby_analyses(analysis: Analysis, samples: int = NEARBY_SAMPLES, step: flo
     rng = np.random.default_rng(seed)
     qs: FloatArray = q[None] + step * rng.standard_normal((samples, q.size))
     if mech.topology != "serial":
-        closed = mech.close(qs, fixed=[], tol=1e-12, max_iter=60)
+        closed = mech.close(qs, fixed=[], tol=CLOSE_SOLVE_TOL, max_iter=60)
         qs = closed.q[np.asarray(closed.converged, bool)]
     return tuple(analyze(mech, qq, method="svd", tol=analysis.tol, space=analysis.space)  # type: ignore[arg-type]
                  for qq in qs)

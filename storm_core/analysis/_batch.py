@@ -10,12 +10,12 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
 from storm_core._validate import BoolArray, FloatArray, IntArray
 from storm_core.analysis._common import Space, _check, _named_failures, _q_batch, motion_type, rotation_count
 from storm_core.analysis._fast import FastRaw, fast_batch
 from storm_core.analysis._run import _run
 from storm_core.mechanism._mechanism import Mechanism
-from storm_core.screws._rank import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
 
 #: Configurations per block of :func:`analyze_batch` (arrays of a block stay in cache).
 BATCH_CHUNK = 4096
@@ -29,7 +29,7 @@ class BatchAnalysis:
     ``dof``, ``rotations``, ``translations``, ``leg_orders (N, L)`` (leg twist orders),
     ``redundant_constraints``, ``mobility``, ``idle_dof``, ``locked_dof``, ``actuation_singular``,
     ``smallest_kept`` / ``largest_dropped`` (margin of the platform constraint order decision),
-    ``near_singular`` (any leg or platform decision within a factor 1000 of ``tol``),
+    ``near_singular`` (any leg or platform decision within ``NEAR_SINGULAR_FACTOR`` of ``tol``),
     ``closure_error``, ``end_effector_dof``.
     """
 

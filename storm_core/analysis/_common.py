@@ -11,6 +11,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CLOSURE_TOL as CLOSURE_TOL
 from storm_core._validate import FloatArray, IntArray, as_float_array, check_coordinates
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._rank import RankDecision, check_analysis_tolerance, check_geometry_scale
@@ -19,8 +20,6 @@ Method = Literal["svd", "cofactor", "exact"]
 Space = Literal["spatial", "planar", "spherical"]
 _LAMBDA = {"spatial": 6, "planar": 3, "spherical": 3}
 
-#: Largest closure error (radians / metres) accepted by :func:`analyze` before it refuses ``q``.
-CLOSURE_TOL = 1e-7
 
 
 def rotation_count(dof: npt.ArrayLike, rotations: npt.ArrayLike) -> IntArray:

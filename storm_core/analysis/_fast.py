@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from storm_core._tolerances import hat_zero
 from storm_core._validate import FloatArray, IntArray
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._kernels import (
@@ -33,7 +34,7 @@ from storm_core.screws._kernels import (
     cofactor_advance_units,
     cofactor_finish,
 )
-from storm_core.screws._rank import HAT_ZERO, normalized_columns
+from storm_core.screws._rank import normalized_columns
 
 
 @dataclass(frozen=True)
@@ -102,6 +103,7 @@ class _Solved:
     centre: FloatArray
     length: FloatArray
     state: CofactorState
+    zero: float  # hat_zero(tol): normalized entries below it are noise
 
     def count(self) -> int:
         """Rows the system gives to a stack: as many as its largest reciprocal in the batch."""
@@ -123,7 +125,8 @@ class _Solved:
         for group in self.groups:
             g = min(6 - group.grade, c)
             if group.index is None:
-                _world_rows(group.null[:g, :, whole], self.centre[:, whole], self.length[whole], out[:, :g])
+                _world_rows(group.null[:g, :, whole], self.centre[:, whole], self.length[whole], out[:, :g],
+                            self.zero)
                 out[:, g:] = 0.0
                 continue
             pos = group.index
@@ -133,13 +136,17 @@ class _Solved:
                 continue
             idx = pos[sel]
             tmp = np.zeros((6, c, idx.size))
-            _world_rows(group.null[:g][:, :, sel], self.centre[:, idx], self.length[idx], tmp[:, :g])
+            _world_rows(group.null[:g][:, :, sel], self.centre[:, idx], self.length[idx], tmp[:, :g],
+                        self.zero)
             out[:, :, idx - lo] = tmp
 
 
-def _world_rows(null: FloatArray, centre: FloatArray, length: FloatArray, out: FloatArray) -> None:
-    """``out (6, c, M) = [ŝ; L m̂ + c × ŝ]`` of the normalized screws ``null (c, 6, M)``."""
-    hat = np.where(np.abs(null) < HAT_ZERO, 0.0, null)
+def _world_rows(
+    null: FloatArray, centre: FloatArray, length: FloatArray, out: FloatArray, zero: float
+) -> None:
+    """``out (6, c, M) = [ŝ; L m̂ + c × ŝ]`` of the normalized screws ``null (c, 6, M)`` (entries below
+    ``zero`` cleared first)."""
+    hat = np.where(np.abs(null) < zero, 0.0, null)
     for j in range(3):
         out[j] = hat[:, j]
     for j, (a, b) in enumerate(((1, 2), (2, 0), (0, 1))):
@@ -159,12 +166,12 @@ def _solve(cols: FloatArray, tol: float, nulls: bool, track: bool = True, blocks
         zero = np.zeros((3, m))
         return _Solved(
             np.zeros(m, np.int64), np.full(m, np.inf), np.zeros(m), [NullGroup(0, None, eye)], zero,
-            np.ones(m), state,
+            np.ones(m), state, hat_zero(tol),
         )
     centre, length, hat = normalized_columns(cols.transpose(1, 0, 2), swap=True)
     state = cofactor_advance(CofactorState.start(m), hat, tol, track)
     groups, order, kept, dropped, _ = cofactor_finish(state, nulls, blocks)
-    return _Solved(order, kept, dropped, groups, centre, length, state)
+    return _Solved(order, kept, dropped, groups, centre, length, state, hat_zero(tol))
 
 
 def _solve_legs(
@@ -200,10 +207,11 @@ def _solve_legs(
             if share:
                 branch = cofactor_advance(state.copy(), hat[first:][~np.array(act[first:])], tol, False)
                 groups, order, _, _, _ = cofactor_finish(branch, True, g)
-                rl = _Solved(order, np.full(g * n, np.inf), np.zeros(g * n), groups, centre, length, branch)
+                rl = _Solved(order, np.full(g * n, np.inf), np.zeros(g * n), groups, centre, length, branch,
+                            hat_zero(tol))
             state = cofactor_advance(state, hat[first:], tol)
             groups, order, kept, dropped, _ = cofactor_finish(state, True, g)
-            r = _Solved(order, kept, dropped, groups, centre, length, state)
+            r = _Solved(order, kept, dropped, groups, centre, length, state, hat_zero(tol))
         for b, i in enumerate(sel):
             part = slice(b * n, (b + 1) * n)
             free[i] = _Part(r, part)

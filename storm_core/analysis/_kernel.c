@@ -36,9 +36,14 @@
 
 enum { OK = 0, NOT_CONVERGED = 2, TOO_LARGE = 3 };
 
+/* Every tolerance of the kernel, passed by the caller (storm_core._tolerances.kernel_rules; none is
+ * written here): normalized entries below hat_zero are noise; length_noise and absolute_length_noise
+ * the length-scale rule (_rank.length_scale); |s|^2 > finite_pitch_ratio |s0|^2 a finite pitch; SVD
+ * columns below svd_zero_column |A| zero; |sin| of a rotation below rotation_sine read as is. */
 typedef struct {
-    double hat_zero, length_noise, absolute_length_noise;
+    double hat_zero, length_noise, absolute_length_noise, finite_pitch_ratio, svd_zero_column, rotation_sine;
 } Rules;
+#define N_RULES 6
 
 /* ---------------------------------------------------------------------------------------------- SVD */
 
@@ -47,12 +52,12 @@ typedef struct {
 /* Singular values s (n of them, descending) and right singular vectors (the rows of vh, n x n row-major:
  * numpy's vh) of the row-major m x n matrix a (n <= 6, m <= MAXR), by one-sided Jacobi (Hestenes):
  * plane rotations V of the columns of a until every pair is orthogonal to rounding (|a_p . a_q| <=
- * m eps |a_p| |a_q|, the rounding of the dot product; columns below 1e-30 |A| count as zero); then
+ * m eps |a_p| |a_q|, the rounding of the dot product; columns below zero_column |A| count as zero); then
  * A V = U S with S the column norms. When m < n the last n - m values are zero to rounding (only the
  * first min(m, n) are a matrix's singular values, as LAPACK returns them). Jacobi
  * computes the small singular values to high relative accuracy (Demmel & Veselic 1992). Returns OK or
  * NOT_CONVERGED (no convergence in MAX_SWEEPS sweeps, or a non-finite entry). */
-static int svd(int m, int n, const double *a, double *s, double *vh) {
+static int svd(int m, int n, const double *a, double zero_column, double *s, double *vh) {
     double col[6 * MAXR], v[36], norm2[6];
     int perm[6];
     double amax = 0.0; /* scaled to entries below 1 (squares neither overflow nor underflow early) */
@@ -65,11 +70,11 @@ static int svd(int m, int n, const double *a, double *s, double *vh) {
     for (int i = 0; i < m; i++)
         for (int j = 0; j < n; j++) col[j * m + i] = ldexp(a[i * n + j], -exponent);
     for (int i = 0; i < n * n; i++) v[i] = (i % (n + 1) == 0) ? 1.0 : 0.0; /* v[j * n + i]: V[i][j] */
-    /* columns below 1e-30 |A| count as zero: rotations shrink the null columns on and on, into
+    /* columns below zero_column |A| count as zero: rotations shrink the null columns on and on, into
      * underflow, where the orthogonality test means nothing */
     double frob2 = 0.0;
     for (int i = 0; i < m * n; i++) frob2 += col[i] * col[i];
-    double floor2 = frob2 * 1e-60;
+    double floor2 = frob2 * zero_column * zero_column;
     int converged = 0;
     double orthogonal = EPS * (double)m;
     for (int sweep = 0; sweep < MAX_SWEEPS && !converged; sweep++) {
@@ -144,12 +149,12 @@ static int decide(const double *sv, int count, double tol, int *order, double *k
 
 /* canonical_null's turn of a null-space basis null (c x 6, row-major) in place: by U^T, U the left
  * singular vectors of its first halves, when c >= 2 (_single._turned). */
-static int turn(int c, double *null) {
+static int turn(int c, double *null, const Rules *rules) {
     if (c < 2) return OK;
     double first_t[3 * 6], sv[6], w[36], out[36];
     for (int i = 0; i < c; i++) /* the first halves, transposed (3 x c): its right singular vectors are U */
         for (int j = 0; j < 3; j++) first_t[j * c + i] = null[i * 6 + j];
-    int st = svd(3, c, first_t, sv, w);
+    int st = svd(3, c, first_t, rules->svd_zero_column, sv, w);
     if (st != OK) return st;
     for (int i = 0; i < c; i++) /* row i of U^T null: U's column i is w's row i */
         for (int j = 0; j < 6; j++) {
@@ -216,7 +221,7 @@ static void platform_hat(int n, const double *rows, double *hat, double *centre,
         const double *r = rows + 6 * i;
         double sx = r[0], sy = r[1], sz = r[2], mx = r[3], my = r[4], mz = r[5];
         double ss = sx * sx + sy * sy + sz * sz, s0s0 = mx * mx + my * my + mz * mz;
-        inv[i] = (ss > 1e-24 * s0s0 && ss > 0.0) ? 1.0 / ss : 0.0;
+        inv[i] = (ss > rules->finite_pitch_ratio * s0s0 && ss > 0.0) ? 1.0 / ss : 0.0;
         if (inv[i] != 0.0) {
             cnt++;
             px += (sy * mz - sz * my) * inv[i];
@@ -275,10 +280,10 @@ static int reciprocal(int n, const double *rows, double tol, const Rules *rules,
     double hat[MAXR * 6], c[3], len, sv[6], vh[36];
     int st;
     platform_hat(n, rows, hat, c, &len, rules);
-    if ((st = svd(n, 6, hat, sv, vh)) != OK || (st = decide(sv, n < 6 ? n : 6, tol, order, kept, dropped)) != OK)
+    if ((st = svd(n, 6, hat, rules->svd_zero_column, sv, vh)) != OK || (st = decide(sv, n < 6 ? n : 6, tol, order, kept, dropped)) != OK)
         return st;
     int nc = 6 - *order;
-    if ((st = turn(nc, vh + 6 * *order)) != OK) return st;
+    if ((st = turn(nc, vh + 6 * *order, rules)) != OK) return st;
     restore(nc, vh + 6 * *order, c, len, rules, out);
     memset(out + 6 * nc, 0, sizeof(double) * (size_t)(6 * (6 - nc)));
     return OK;
@@ -293,9 +298,38 @@ static void matmul4(const double *a, const double *b, double *out) {
                              a[i * 4 + 3] * b[12 + j];
 }
 
+/* The rotation vector (axis times angle, angle in [0, pi]) of the rotation d (3 x 3, row-major) into out.
+ * From the antisymmetric part v = sin(angle) n, scaled by angle / sin(angle) (below rotation_sine: as
+ * is, angle -> 0); past a quarter turn the axis comes from the symmetric part instead,
+ * (d + d^T) / 2 - cos I = (1 - cos) n n^T (its largest column), the sign from v: sin(angle) -> 0 at a
+ * half turn, where v says nothing (diag(1, -1, -1) is pi about x). */
+static void rotation_vector(const double *d, double rotation_sine, double *out) {
+    double vx = 0.5 * (d[7] - d[5]), vy = 0.5 * (d[2] - d[6]), vz = 0.5 * (d[3] - d[1]);
+    double sn = sqrt(vx * vx + vy * vy + vz * vz);
+    double cs = 0.5 * (d[0] + d[4] + d[8] - 1.0);
+    double angle = atan2(sn, cs);
+    if (cs >= 0.0) {
+        double factor = sn > rotation_sine ? angle / sn : 1.0;
+        out[0] = vx * factor;
+        out[1] = vy * factor;
+        out[2] = vz * factor;
+        return;
+    }
+    double b[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) b[3 * i + j] = 0.5 * (d[3 * i + j] + d[3 * j + i]) - (i == j ? cs : 0.0);
+    int k = 0;
+    for (int i = 1; i < 3; i++)
+        if (b[4 * i] > b[4 * k]) k = i;
+    double norm = sqrt(b[0 + k] * b[0 + k] + b[3 + k] * b[3 + k] + b[6 + k] * b[6 + k]);
+    double n[3] = {b[k] / norm, b[3 + k] / norm, b[6 + k] / norm};
+    double sign = (n[0] * vx + n[1] * vy + n[2] * vz) < 0.0 ? -1.0 : 1.0;
+    for (int i = 0; i < 3; i++) out[i] = sign * angle * n[i];
+}
+
 /* Largest closure residual entry (Program._closure_error): for each closure (a, b), D = G_a G_b^-1,
  * the moved centre D c - c and the rotation vector of R_D. */
-static double closure_error(int p, const long long *ends, const double *g, const double *c) {
+static double closure_error(int p, const long long *ends, const double *g, const double *c, const Rules *rules) {
     double err = 0.0;
     for (int k = 0; k < p; k++) {
         const double *a = g + 16 * ends[2 * k], *b = g + 16 * ends[2 * k + 1];
@@ -306,12 +340,10 @@ static double closure_error(int p, const long long *ends, const double *g, const
         double ux = c[0] - b[3], uy = c[1] - b[7], uz = c[2] - b[11];
         double m[3];
         for (int i = 0; i < 3; i++) m[i] = d[3 * i] * ux + d[3 * i + 1] * uy + d[3 * i + 2] * uz + a[4 * i + 3] - c[i];
-        double vx = 0.5 * (d[7] - d[5]), vy = 0.5 * (d[2] - d[6]), vz = 0.5 * (d[3] - d[1]);
-        double sn = sqrt(vx * vx + vy * vy + vz * vz);
-        double angle = atan2(sn, 0.5 * (d[0] + d[4] + d[8] - 1.0));
-        double factor = sn > 1e-12 ? angle / sn : 1.0;
-        double v = fabs(vx) > fabs(vy) ? fabs(vx) : fabs(vy);
-        v = (fabs(vz) > v ? fabs(vz) : v) * factor;
+        double r[3];
+        rotation_vector(d, rules->rotation_sine, r);
+        double v = fabs(r[0]) > fabs(r[1]) ? fabs(r[0]) : fabs(r[1]);
+        v = fabs(r[2]) > v ? fabs(r[2]) : v;
         for (int i = 0; i < 3; i++)
             if (fabs(m[i]) > err) err = fabs(m[i]);
         if (v > err) err = v;
@@ -349,15 +381,16 @@ static void release(Buf *bufs, int n) {
 
 /* ------------------------------------------------------------------------------------------- entry */
 
-/* run(sizes, ints, reals, q, tol, screws, poses, constraints, twists, subs)
+/* run(sizes, ints, reals, q, tol, rules, screws, poses, constraints, twists, subs)
  *   sizes  int64 [K, P, L, k, nq, NB, NS, NBS, NSB, NLS]
  *   ints   int64 coord (K + 1) | parent (K; base = K) | closure ends (2P; base = K)
  *                | leg joint rows (L k, padded with K) | branch offsets (NB + 1) | branch steps (NBS)
  *                | sub-loop offsets (NS + 1) | sub-loop branches (NSB) | leg offsets (L + 1)
  *                | leg sub-loops (NLS)
  *   reals  float64 Q ((K + 1) 64) | screws at the reference (6K) | centre (3)
- *                | rules [HAT_ZERO, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE]
  *   q      float64 (nq)
+ *   tol    the relative tolerance of every rank decision
+ *   rules  float64 (N_RULES): the other tolerances, the fields of Rules in order
  *   screws, poses, constraints, twists, subs: float64 outputs ((K + 1) 6, (K + 1) 16, 6 L 6, 36,
  *          36 max(NS, 1): each sub-loop's twist system, the intersection of its branches')
  * Returns (status, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, n_constraints,
@@ -365,10 +398,10 @@ static void release(Buf *bufs, int n) {
  * beyond this kernel's (numpy or the reference path does it). */
 static PyObject *run(PyObject *self, PyObject *args) {
     (void)self;
-    PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_screws, *o_poses, *o_con, *o_tw, *o_subs;
+    PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_rules, *o_screws, *o_poses, *o_con, *o_tw, *o_subs;
     double tol;
-    if (!PyArg_ParseTuple(args, "OOOOdOOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_screws, &o_poses,
-                          &o_con, &o_tw, &o_subs))
+    if (!PyArg_ParseTuple(args, "OOOOdOOOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_rules, &o_screws,
+                          &o_poses, &o_con, &o_tw, &o_subs))
         return NULL;
     Buf b[10];
     memset(b, 0, sizeof(b));
@@ -385,7 +418,8 @@ static PyObject *run(PyObject *self, PyObject *args) {
     }
     Py_ssize_t n_ints = (K + 1) + K + 2 * P + L * kk + (NB + 1) + NBS + (NS + 1) + NSB + (L + 1) + NLS;
     if (get(o_ints, &b[1], 0, 0, n_ints, "ints") != 0) goto done;
-    if (get(o_reals, &b[2], 0, 1, (K + 1) * 64 + 6 * K + 3 + 3, "reals") != 0) goto done;
+    if (get(o_reals, &b[2], 0, 1, (K + 1) * 64 + 6 * K + 3, "reals") != 0) goto done;
+    if (get(o_rules, &b[9], 0, 1, N_RULES, "rules") != 0) goto done;
     if (get(o_q, &b[3], 0, 1, nq, "q") != 0) goto done;
     if (get(o_screws, &b[4], 1, 1, (K + 1) * 6, "screws") != 0) goto done;
     if (get(o_poses, &b[5], 1, 1, (K + 1) * 16, "poses") != 0) goto done;
@@ -403,8 +437,8 @@ static PyObject *run(PyObject *self, PyObject *args) {
     const double *table = (const double *)b[2].view.buf;
     const double *screws0 = table + (K + 1) * 64;
     const double *centre0 = screws0 + 6 * K;
-    const double *rv = centre0 + 3;
-    Rules rules = {rv[0], rv[1], rv[2]};
+    const double *rv = (const double *)b[9].view.buf;
+    Rules rules = {rv[0], rv[1], rv[2], rv[3], rv[4], rv[5]};
     const double *q = (const double *)b[3].view.buf;
     double *screws = (double *)b[4].view.buf, *g = (double *)b[5].view.buf;
     double *con = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf, *subs = (double *)b[8].view.buf;
@@ -464,7 +498,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
             out[4] = v[1] + (pz * w[0] - px * w[2]);
             out[5] = v[2] + (px * w[1] - py * w[0]);
         }
-        closure = closure_error(P, ends, g, centre0);
+        closure = closure_error(P, ends, g, centre0, &rules);
     }
     for (int j = 0; j < 6; j++) screws[6 * K + j] = 0.0;
 
@@ -531,7 +565,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     platform_hat(n_con, con, mat, pc, &plength, &rules);
     memset(mat + 6 * n_con, 0, sizeof(double) * 18);
     int pcount = prows < 6 ? prows : 6;
-    if ((st = svd(prows, 6, mat, psv, pvh)) != OK ||
+    if ((st = svd(prows, 6, mat, rules.svd_zero_column, psv, pvh)) != OK ||
         (st = decide(psv, pcount, tol, &p_order, &p_kept, &p_dropped)) != OK) {
         result = Py_BuildValue("(i)", st);
         goto done;
@@ -540,13 +574,13 @@ static PyObject *run(PyObject *self, PyObject *args) {
     memcpy(mat2, mat, sizeof(double) * (size_t)(6 * n_con));
     memset(mat2 + 6 * n_con, 0, sizeof(double) * 18);
     for (int i = 0; i < 3; i++) mat2[6 * (n_con + i) + i] = 1.0; /* the couples [0; e_i], halves swapped */
-    if ((st = svd(prows, 6, mat2, sv2, vh2)) != OK ||
+    if ((st = svd(prows, 6, mat2, rules.svd_zero_column, sv2, vh2)) != OK ||
         (st = decide(sv2, pcount, tol, &second, &kept2, &dropped2)) != OK) {
         result = Py_BuildValue("(i)", st);
         goto done;
     }
     int nt = 6 - p_order;
-    if ((st = turn(nt, pvh + 6 * p_order)) != OK) {
+    if ((st = turn(nt, pvh + 6 * p_order, &rules)) != OK) {
         result = Py_BuildValue("(i)", st);
         goto done;
     }
@@ -576,13 +610,14 @@ done:
     return result;
 }
 
-/* svd(a, m, n, s, vh): the SVD above on the row-major m x n float64 buffer a, into s (n) and vh (n x n);
- * returns the status (0 ok, 2 not converged). For the tests. */
+/* svd(a, m, n, zero_column, s, vh): the SVD above on the row-major m x n float64 buffer a, into s (n) and
+ * vh (n x n); returns the status (0 ok, 2 not converged). For the tests. */
 static PyObject *svd_py(PyObject *self, PyObject *args) {
     (void)self;
     PyObject *o_a, *o_s, *o_vh;
     int m, n;
-    if (!PyArg_ParseTuple(args, "OiiOO", &o_a, &m, &n, &o_s, &o_vh)) return NULL;
+    double zero_column;
+    if (!PyArg_ParseTuple(args, "OiidOO", &o_a, &m, &n, &zero_column, &o_s, &o_vh)) return NULL;
     if (m < 1 || m > MAXR || n < 1 || n > 6) {
         PyErr_Format(PyExc_ValueError, "storm_core.analysis._kernel.svd: shape (%d, %d) outside (1..%d, 1..6)", m, n, MAXR);
         return NULL;
@@ -592,15 +627,35 @@ static PyObject *svd_py(PyObject *self, PyObject *args) {
     PyObject *result = NULL;
     if (get(o_a, &b[0], 0, 1, (Py_ssize_t)m * n, "a") == 0 && get(o_s, &b[1], 1, 1, n, "s") == 0 &&
         get(o_vh, &b[2], 1, 1, (Py_ssize_t)n * n, "vh") == 0)
-        result = PyLong_FromLong(svd(m, n, (const double *)b[0].view.buf, (double *)b[1].view.buf,
+        result = PyLong_FromLong(svd(m, n, (const double *)b[0].view.buf, zero_column, (double *)b[1].view.buf,
                                      (double *)b[2].view.buf));
     release(b, 3);
+    return result;
+}
+
+/* rotation_log(rot, rotation_sine, out): the rotation vector of the row-major 3 x 3 float64 buffer rot
+ * into out (3), as the closure residual reads it (rotation_vector above). For the tests. */
+static PyObject *rotation_log_py(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *o_rot, *o_out;
+    double rotation_sine;
+    if (!PyArg_ParseTuple(args, "OdO", &o_rot, &rotation_sine, &o_out)) return NULL;
+    Buf b[2];
+    memset(b, 0, sizeof(b));
+    PyObject *result = NULL;
+    if (get(o_rot, &b[0], 0, 1, 9, "rot") == 0 && get(o_out, &b[1], 1, 1, 3, "out") == 0) {
+        rotation_vector((const double *)b[0].view.buf, rotation_sine, (double *)b[1].view.buf);
+        result = Py_None;
+        Py_INCREF(result);
+    }
+    release(b, 2);
     return result;
 }
 
 static PyMethodDef methods[] = {
     {"run", run, METH_VARARGS, "The lean analysis of one configuration (see storm_core.analysis._single)."},
     {"svd", svd_py, METH_VARARGS, "The kernel's SVD of a row-major matrix (for the tests)."},
+    {"rotation_log", rotation_log_py, METH_VARARGS, "The kernel's rotation vector of a rotation (for the tests)."},
     {NULL, NULL, 0, NULL},
 };
 

@@ -7,17 +7,28 @@ import numpy as np
 import numpy.typing as npt
 
 def svd(
-    a: npt.NDArray[np.float64], m: int, n: int, s: npt.NDArray[np.float64], vh: npt.NDArray[np.float64], /
+    a: npt.NDArray[np.float64],
+    m: int,
+    n: int,
+    zero_column: float,
+    s: npt.NDArray[np.float64],
+    vh: npt.NDArray[np.float64],
+    /,
 ) -> int: ...
+def rotation_log(
+    rot: npt.NDArray[np.float64], rotation_sine: float, out: npt.NDArray[np.float64], /
+) -> None: ...
 def run(
     sizes: npt.NDArray[np.int64],
     ints: npt.NDArray[np.int64],
     reals: npt.NDArray[np.float64],
     q: npt.NDArray[np.float64],
     tol: float,
+    rules: npt.NDArray[np.float64],
     screws: npt.NDArray[np.float64],
     poses: npt.NDArray[np.float64],
     constraints: npt.NDArray[np.float64],
     twists: npt.NDArray[np.float64],
+    subs: npt.NDArray[np.float64],
     /,
 ) -> tuple[Any, ...]: ...

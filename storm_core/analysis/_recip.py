@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from storm_core._tolerances import FINITE_PITCH_RATIO
 from storm_core._validate import FloatArray, IntArray
 from storm_core.mechanism._kinematics import _cross
 from storm_core.screws._exact import exact_reciprocal
@@ -130,10 +131,10 @@ def _cofactor_by_columns(
     for group in groups if restore else []:
         c = 6 - group.grade
         if group.index is None:
-            restored_columns(group.null, centre, length, out=out[:c])
+            restored_columns(group.null, centre, length, out=out[:c], tol=tol)
         else:
             idx = group.index
-            out[:c, :, idx] = restored_columns(group.null, centre[:, idx], length[idx])
+            out[:c, :, idx] = restored_columns(group.null, centre[:, idx], length[idx], tol=tol)
     return out, order, kept, dropped
 
 
@@ -163,7 +164,7 @@ def _svd_small(rows: FloatArray, tol: float) -> _Recip:
     s, s0 = rows[..., :3], rows[..., 3:]
     ss = np.einsum("mki,mki->mk", s, s)
     s0s0 = np.einsum("mki,mki->mk", s0, s0)
-    finite = (ss > 1e-24 * s0s0) & (ss > 0.0)
+    finite = (ss > FINITE_PITCH_RATIO * s0s0) & (ss > 0.0)
     inv = np.divide(1.0, ss, out=np.zeros_like(ss), where=finite)
     denom = 1.0 / np.maximum(finite.sum(axis=1), 1)
     # centre: mean of the points s × s0 / |s|² of the finite-pitch axes (eq. 2)
@@ -190,7 +191,7 @@ def _svd_small(rows: FloatArray, tol: float) -> _Recip:
     else:
         idx = _COLS + order[:, None]
         null = np.take_along_axis(vh, np.minimum(idx, 5)[:, :, None], axis=1) * (idx < 6)[:, :, None]
-    real = restored_rows(canonical_null(null, 6 - order), centre, length)
+    real = restored_rows(canonical_null(null, 6 - order), centre, length, tol=tol)
     return _Recip(real, order.astype(np.int64), kept, dropped)
 
 

@@ -40,10 +40,18 @@ from types import ModuleType
 
 import numpy as np
 
+from storm_core._tolerances import (
+    ABSOLUTE_LENGTH_NOISE,
+    FINITE_PITCH_RATIO,
+    LENGTH_NOISE,
+    ROTATION_SINE,
+    SVD_ZERO_COLUMN,
+    hat_zero,
+    kernel_rules,
+)
 from storm_core._validate import FloatArray, IntArray
 from storm_core.mechanism._kinematics import CROSS9
 from storm_core.mechanism._mechanism import Mechanism
-from storm_core.screws._rank import ABSOLUTE_LENGTH_NOISE, HAT_ZERO, LENGTH_NOISE
 
 
 def _private_svd() -> np.ufunc | None:
@@ -68,22 +76,24 @@ def _private_svd() -> np.ufunc | None:
 
 _SVD_F: np.ufunc | None = _private_svd()
 
-_KERNEL: ModuleType | None
 try:  # the compiled kernel, built at install time when a C compiler is there (setup.py: optional)
-    from storm_core.analysis import _kernel as _KERNEL
+    from storm_core.analysis import _kernel as _compiled  # typed by _kernel.pyi: mypy checks every call
+
+    _HAVE_KERNEL = True
 except ImportError:  # pragma: no cover - an install without a C compiler: numpy does it
-    _KERNEL = None
+    _HAVE_KERNEL = False
 
 
 def kernel_available() -> bool:
     """Whether the compiled kernel :mod:`storm_core.analysis._kernel` is installed (then :func:`single`
     uses it)."""
-    return _KERNEL is not None
+    return _HAVE_KERNEL
 
 
 def _kernel() -> ModuleType:
-    assert _KERNEL is not None
-    return _KERNEL
+    """The compiled kernel module (only when :func:`kernel_available`)."""
+    assert _HAVE_KERNEL
+    return _compiled
 
 
 def kernel_svd(a: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -93,9 +103,17 @@ def kernel_svd(a: FloatArray) -> tuple[FloatArray, FloatArray]:
     a = np.ascontiguousarray(a, dtype=float)
     m, n = a.shape
     s, vh = np.empty(n), np.empty((n, n))
-    if _kernel().svd(a, m, n, s, vh):
+    if _compiled.svd(a, m, n, SVD_ZERO_COLUMN, s, vh):
         raise np.linalg.LinAlgError("SVD did not converge")
     return s, vh
+
+
+def kernel_rotation_log(rot: FloatArray) -> FloatArray:
+    """The compiled kernel's rotation vector ``(3,)`` (axis times angle, angle in ``[0, π]``) of one rotation
+    ``rot (3, 3)``: what its closure residual reads (a half turn included)."""
+    out = np.empty(3)
+    _compiled.rotation_log(np.ascontiguousarray(rot, dtype=float), ROTATION_SINE, out)
+    return out
 
 
 _EPS = float(np.finfo(float).eps)
@@ -185,8 +203,8 @@ def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, .
     """The tables of ``_kernel.run`` (see ``run`` in ``_kernel.c``): sizes; integers: the coordinate of
     each exponential (base row last), the parents, the closure ends (base: K), the legs' joint rows, the
     sub-loop branches' steps, the sub-loops' branches and the legs' sub-loops (offsets, then values);
-    reals: ``Q``, the reference screws, the closure centre and the cleaning rules (``HAT_ZERO``,
-    ``LENGTH_NOISE``, ``ABSOLUTE_LENGTH_NOISE``: stated once, in storm_core.screws._rank)."""
+    reals: ``Q``, the reference screws, the closure centre. The tolerances go with each call
+    (:func:`storm_core._tolerances.kernel_rules`)."""
     prog = mech.program
     table, coord, _, _, par, _ = prog._lean_plan
     ends = prog._closure_ends
@@ -205,8 +223,7 @@ def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, .
     sizes = np.array([prog.n_steps, ends.shape[0], index.shape[0], index.shape[1], mech.nq, len(branches),
                       len(sub_branches), parts[0][1].size, parts[1][1].size, parts[2][1].size], np.int64)
     ints = np.concatenate([coord, par, ends.ravel(), index.ravel(), *(a for pair in parts for a in pair)])
-    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre,
-                            [HAT_ZERO, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE]])
+    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre])
     return sizes, np.ascontiguousarray(ints, dtype=np.int64), np.ascontiguousarray(reals, dtype=float)
 
 
@@ -279,7 +296,7 @@ def _svd_u(a: FloatArray) -> FloatArray:
     return found
 
 
-def _restored(null: list[list[float]], c: list[float], length: float) -> list[list[float]]:
+def _restored(null: list[list[float]], c: list[float], length: float, zero: float) -> list[list[float]]:
     """Normalized null vectors mapped back to world unit screws: ``_restored_small`` on one system
     (``[ŝ; L m̂ + c × ŝ]``, entries at the rounding of that map or below ``4 eps`` of the largest set to
     zero — after which ``unit_screws``' own cleaning changes nothing — then unit direction or moment)."""
@@ -287,7 +304,7 @@ def _restored(null: list[list[float]], c: list[float], length: float) -> list[li
     csize = math.sqrt(cx * cx + cy * cy + cz * cz)
     out = []
     for y in null:
-        a, b, d, e, f, g = [v if v >= HAT_ZERO or v <= -HAT_ZERO else 0.0 for v in y]
+        a, b, d, e, f, g = [v if v >= zero or v <= -zero else 0.0 for v in y]
         row = [a, b, d, e * length + (cy * d - cz * b), f * length + (cz * a - cx * d),
                g * length + (cx * b - cy * a)]
         mag = [abs(v) for v in row]
@@ -317,7 +334,7 @@ def _platform_hat(rows: list[list[float]]) -> tuple[list[list[float]], tuple[flo
     for sx, sy, sz, mx, my, mz in rows:
         ss = sx * sx + sy * sy + sz * sz
         s0s0 = mx * mx + my * my + mz * mz
-        inv = 1.0 / ss if ss > 1e-24 * s0s0 and ss > 0.0 else 0.0
+        inv = 1.0 / ss if ss > FINITE_PITCH_RATIO * s0s0 and ss > 0.0 else 0.0
         if inv:
             cnt += 1
             px += (sy * mz - sz * my) * inv
@@ -349,14 +366,14 @@ def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Sing
     (:mod:`storm_core.analysis._kernel`) when it is installed, else by numpy (None with sub-loops: the
     reference
     path does those)."""
-    if _KERNEL is None:
+    if not _HAVE_KERNEL:
         return None if plan.subloops else single_numpy(mech, plan, q, tol)
     return single_compiled(mech, plan, q, tol)
 
 
 def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
     """:func:`single_numpy` in one call of the compiled kernel (the same steps, in C)."""
-    kernel = _kernel()
+    kernel = _compiled
     k1 = mech.program.n_steps + 1
     n_legs = plan.leg_index.shape[0]
     screws = np.empty((k1, 6))
@@ -366,7 +383,8 @@ def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
     sizes, ints, reals = plan.kernel_tables
     subs = np.empty((max(int(sizes[6]), 1), 6, 6))
     qc = np.ascontiguousarray(q, dtype=float)
-    out = kernel.run(sizes, ints, reals, qc, tol, screws, poses, con, twists, subs)
+    rules = np.array(kernel_rules(tol))
+    out = kernel.run(sizes, ints, reals, qc, tol, rules, screws, poses, con, twists, subs)
     status = out[0]
     if status:
         if status == 2:
@@ -450,7 +468,7 @@ def single_numpy(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -
         leg_order.append(order)
         leg_kept.append(kept)
         leg_dropped.append(dropped)
-        rows = _restored(_turned(vh[i, order:]).tolist(), centres[i], lengths[i])
+        rows = _restored(_turned(vh[i, order:]).tolist(), centres[i], lengths[i], hat_zero(tol))
         cons.append(rows)
         con_rows.extend(rows)
 
@@ -460,7 +478,7 @@ def single_numpy(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -
     first, second = psv.tolist()
     p_order, p_kept, p_dropped = _decide(first, tol)
     rotations = _decide(second, tol)[0] - p_order
-    plat = _restored(_turned(pvh[0, p_order:]).tolist(), list(pc), plength)
+    plat = _restored(_turned(pvh[0, p_order:]).tolist(), list(pc), plength, hat_zero(tol))
     return Single(
         screws,
         poses,

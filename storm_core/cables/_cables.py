@@ -32,9 +32,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
 from storm_core._validate import BoolArray, FloatArray, IntArray, as_float_array, as_vector3, check_tolerance
 from storm_core.screws._convention import reciprocal_product_array
-from storm_core.screws._rank import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR, RankDecision
+from storm_core.screws._rank import RankDecision
 from storm_core.screws._screw import Screw, Wrench
 
 # scipy.sparse and scipy.optimize are imported where the LPs are built: they take about half a second

@@ -23,10 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from storm_core._tolerances import COMMON_POINT_TOL, DIRECTION_TOL, PRINT_ZERO, ZERO_PITCH_TOL
 from storm_core._validate import FloatArray
-
-#: Relative tolerance of the direction-space decisions on unit screws.
-DIRECTION_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -59,7 +57,7 @@ def _fmt(v: FloatArray) -> str:
 
 
 def _clean(v: FloatArray, scale: float = 1.0) -> FloatArray:
-    out: FloatArray = np.where(np.abs(v) < 1e-12 * max(scale, 1.0), 0.0, v)
+    out: FloatArray = np.where(np.abs(v) < PRINT_ZERO * max(scale, 1.0), 0.0, v)
     return out
 
 
@@ -93,7 +91,7 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
     unit = _clean(c / ns, scale)
     u = _clean(u)
     p = _clean(p, scale)
-    if abs(h) <= 1e-9 * scale:
+    if abs(h) <= ZERO_PITCH_TOL * scale:
         if role == "wrench":
             text = f"force through {_fmt(p)} along {_fmt(u)}"
         elif role == "twist":
@@ -219,7 +217,7 @@ def describe_quotient(
         return p, res
 
     p, res = solve(list(range(ext_dirs.shape[0])))
-    if res <= 1e-8 * scale:
+    if res <= COMMON_POINT_TOL * scale:
         for f in ext_dirs:
             out.append(describe_screw(np.concatenate([f, np.cross(p, f)]), role, point=p))
         return tuple(out)

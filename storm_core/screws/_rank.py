@@ -24,19 +24,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from storm_core._tolerances import (
+    ABSOLUTE_LENGTH_NOISE,
+    ANALYSIS_RTOL_RANGE,
+    FINITE_PITCH_RATIO,
+    LENGTH_NOISE,
+    MIN_EXTENT,
+    NEAR_SINGULAR_FACTOR,
+    RESOLUTION_OF_TOL,
+    hat_zero,
+)
+from storm_core._tolerances import DEFAULT_RTOL as DEFAULT_RTOL
 from storm_core._validate import FloatArray, IntArray
 from storm_core.mechanism._kinematics import _cross as _cross_rows
-
-#: Default relative tolerance of rank decisions on normalized coordinates (see module doc).
-DEFAULT_RTOL = 1e-9
-
-#: A length scale below this fraction of the coordinates' own lengths (``|s0|/|s|``, ``|c|``) is
-#: rounding noise; see :func:`length_scale`.
-LENGTH_NOISE = 1e-12
-
-#: Lengths below this, in the coordinates' own unit (a micrometre when they are in metres), are
-#: rounding noise too: axes that all meet within it of the origin count as concurrent there.
-ABSOLUTE_LENGTH_NOISE = 1e-6
 
 
 def length_scale(length2: FloatArray, own2: FloatArray) -> FloatArray:
@@ -76,10 +76,6 @@ def written_precision(texts: Iterable[str]) -> float:
         if ROUNDED_DIGITS <= d <= 12:  # more digits: a float printed by a program, exact
             worst = max(worst, 0.5 * 10.0 ** (1 - d))
     return worst
-
-
-#: A decision is flagged near-singular when a kept or dropped value is within this factor of ``tol``.
-NEAR_SINGULAR_FACTOR = 1e3
 
 
 @dataclass(frozen=True)
@@ -147,7 +143,7 @@ def normalized_columns(x: FloatArray, swap: bool = False) -> tuple[FloatArray, F
     s0 = [x[:, 3], x[:, 4], x[:, 5]]
     ss = _dot(s, s)
     s0s0 = _dot(s0, s0)
-    finite = ss > 1e-24 * s0s0  # direction part not negligible against the moment part (so ss > 0)
+    finite = ss > FINITE_PITCH_RATIO * s0s0  # direction part not negligible against the moment (so ss > 0)
     everywhere = bool(finite.all())
     if everywhere:
         inv = 1.0 / ss
@@ -219,7 +215,7 @@ def canonical_null(null: FloatArray, counts: IntArray) -> FloatArray:
     return null
 
 
-def canonical_rows(rows: FloatArray, centre: FloatArray, length: FloatArray) -> FloatArray:
+def canonical_rows(rows: FloatArray, centre: FloatArray, length: FloatArray, *, tol: float) -> FloatArray:
     """An independent basis ``rows (k, 6)`` of a reciprocal system re-expressed as the canonical basis
     of its span that the SVD methods give: in the normalized coordinates of the system it is reciprocal
     to (``centre (1, 3)``, ``length (1,)`` from :func:`normalization` of that system), orthonormal, turned
@@ -232,21 +228,22 @@ def canonical_rows(rows: FloatArray, centre: FloatArray, length: FloatArray) -> 
     null = np.zeros((1, 6, 6))
     null[0, :k] = q.T
     canonical_null(null, np.array([k], np.int64))
-    out: FloatArray = restored_rows(null[:, :k], centre, length)[0]
+    out: FloatArray = restored_rows(null[:, :k], centre, length, tol=tol)[0]
     return out
 
 
 def restored_columns(
-    null: FloatArray, centre: FloatArray, length: FloatArray, out: FloatArray | None = None
+    null: FloatArray, centre: FloatArray, length: FloatArray, out: FloatArray | None = None, *, tol: float
 ) -> FloatArray:
-    """``unit_screws(from_normalized(clean_normalized(null)))`` for screws stored by columns.
+    """``unit_screws(from_normalized(null))`` for screws stored by columns, entries of ``null`` below
+    :func:`storm_core._tolerances.hat_zero` of ``tol`` cleared first (rounding noise at that tolerance).
 
     ``null (c, 6, n)`` holds ``c`` normalized screws of each of ``n`` systems, ``centre (3, n)``
     and ``length (n,)`` come from :func:`normalized_columns`; zero screws stay zero. The result
     is written into ``out`` (any ``(c, 6, n)`` view, say of an ``(n, c, 6)`` array) when given.
     """
     res = np.abs(null)
-    hat = np.where(res < HAT_ZERO, 0.0, null)
+    hat = np.where(res < hat_zero(tol), 0.0, null)
     s = [hat[:, 0], hat[:, 1], hat[:, 2]]
     eps = np.finfo(float).eps
     # rounding of the map back: 8 eps (|c||ŝ| + L|m̂|), as in restored_rows
@@ -276,8 +273,9 @@ def restored_columns(
     return out
 
 
-def restored_rows(null: FloatArray, centre: FloatArray, length: FloatArray) -> FloatArray:
-    """Normalized screws ``null (..., c, 6)`` mapped back to world coordinates as unit screws.
+def restored_rows(null: FloatArray, centre: FloatArray, length: FloatArray, *, tol: float) -> FloatArray:
+    """Normalized screws ``null (..., c, 6)`` mapped back to world coordinates as unit screws (entries below
+    :func:`storm_core._tolerances.hat_zero` of ``tol`` cleared first).
 
     ``[ŝ; L m̂ + c × ŝ]`` (inverse of :func:`to_normalized`) with ``centre (..., 3)`` and
     ``length (...,)``; entries at the rounding level of that map (``8 eps (|c||ŝ| + L|m̂|)``, or
@@ -285,7 +283,7 @@ def restored_rows(null: FloatArray, centre: FloatArray, length: FloatArray) -> F
     this runs on every small stack of the analysis).
     """
     eps = np.finfo(float).eps
-    hat = np.where(np.abs(null) < HAT_ZERO, 0.0, null)
+    hat = np.where(np.abs(null) < hat_zero(tol), 0.0, null)
     s, m_hat = hat[..., :3], hat[..., 3:]
     moment = m_hat * length[..., None, None] + _cross_rows(centre[..., None, :], s)
     real = np.concatenate([s, moment], axis=-1)
@@ -353,22 +351,6 @@ def unit_screws(rows: FloatArray) -> FloatArray:
     return out
 
 
-#: Entries of a unit normalized basis screw below this are noise and are set to zero: a tenth of the
-#: default rank tolerance. A computed reciprocal screw inherits the input's inaccuracy (loops closed to
-#: ~1e-12, axes parallel to rounding): the couple of a 3-UPU leg came out with a direction part ~1e-11,
-#: a "wrench" of pitch 1e11 m that spoiled the next length scale (and the motion type). Components that
-#: small are below what every rank decision treats as zero, so clearing them is consistent.
-HAT_ZERO = 1e-10
-
-
-#: The tolerance of a mechanism analysis (:func:`storm_core.analyze`) lies in this range. Above the top,
-#: a well-conditioned system counts as singular (1e-2 is, for one, a 1 mm offset on a 10 cm leg), and the
-#: decisions of one analysis stop agreeing with one another (``tol=1`` made every system rank 0: motion
-#: type "6T"). Below the bottom, ten times ``HAT_ZERO``, the clearing of noise entries of the reciprocal
-#: screws (each analysis step feeds the next) would itself decide orders.
-ANALYSIS_RTOL_RANGE = (10 * HAT_ZERO, 1e-2)
-
-
 def check_analysis_tolerance(tol: object) -> float:
     """``tol`` as a float within :data:`ANALYSIS_RTOL_RANGE`; else a one-line ``ValueError``."""
     lo, hi = ANALYSIS_RTOL_RANGE
@@ -382,19 +364,6 @@ def check_analysis_tolerance(tol: object) -> float:
             f"got {tol!r}"
         )
     return value
-
-
-#: A mechanism smaller than this (largest distance of a joint point from their centroid, in its length
-#: unit) is refused by the analysis: its offsets would approach ``ABSOLUTE_LENGTH_NOISE``, below which
-#: lengths count as rounding noise (give its lengths in a smaller unit). A hundred times that noise.
-MIN_EXTENT = 1e-4
-
-#: The analysis refuses a mechanism whose coordinates resolve its geometry (``eps (|x| + e) / e`` for a
-#: mechanism of extent ``e`` at distance ``|x|`` from the world origin) to worse than this fraction of
-#: ``tol``: its rank decisions would be deciding rounding noise. (The computation itself runs about a
-#: point near the mechanism; only the rounding of the coordinates as given remains.) With the default
-#: ``tol`` a mechanism 0.4 m across is analysed up to ~200 km from the origin.
-RESOLUTION_OF_TOL = 0.1
 
 
 def check_geometry_scale(extent: float, distance: float, tol: float, label: str) -> None:
@@ -416,12 +385,6 @@ def check_geometry_scale(extent: float, distance: float, tol: float, label: str)
             f"geometry only to {resolution:.1e} of its size, above {RESOLUTION_OF_TOL:g} tol = "
             f"{RESOLUTION_OF_TOL * tol:.1e}: move it nearer the origin (or raise tol)"
         )
-
-
-def clean_normalized(hat: FloatArray) -> FloatArray:
-    """Zero the entries of unit-norm normalized screws below ``HAT_ZERO`` (rounding noise)."""
-    out: FloatArray = np.where(np.abs(hat) < HAT_ZERO, 0.0, hat)
-    return out
 
 
 def margin_values(kept: FloatArray, dropped: FloatArray) -> tuple[float, float]:

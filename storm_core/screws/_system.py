@@ -10,6 +10,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
 from storm_core._validate import (
     BoolArray,
     FloatArray,
@@ -22,7 +23,6 @@ from storm_core.screws._convention import SWAP
 from storm_core.screws._exact import exact_reciprocal
 from storm_core.screws._kernels import CHUNK, cofactor_columns, cofactor_kernel, svd_kernel
 from storm_core.screws._rank import (
-    DEFAULT_RTOL,
     RankDecision,
     canonical_null,
     canonical_rows,
@@ -158,7 +158,7 @@ class ScrewSystem:
 
     @property
     def near_singular(self) -> bool:
-        """True when the order decision is within a factor 1000 of the tolerance."""
+        """True when the order decision is within ``NEAR_SINGULAR_FACTOR`` of the tolerance."""
         return self._svd[1].near_singular
 
     @cached_property
@@ -239,13 +239,14 @@ class ScrewSystem:
                     f"({self.rank_decision}); pass rational or symbolic coordinates to exact_reciprocal"
                 )
             _, _, centre, length = self._svd
-            return self._with(canonical_rows(exact.as_float(orthogonal=True), centre, length), role)
+            rows = canonical_rows(exact.as_float(orthogonal=True), centre, length, tol=self.tol)
+            return self._with(rows, role)
         if method == "svd":
             null_hat, _, centre, length = self._svd
             null = np.zeros((1, 6, 6))
             null[0, : null_hat.shape[0]] = null_hat
             canonical_null(null, np.array([null_hat.shape[0]], np.int64))
-            rows = restored_rows(null[:, : null_hat.shape[0]], centre, length)[0]
+            rows = restored_rows(null[:, : null_hat.shape[0]], centre, length, tol=self.tol)[0]
         else:
             batch = batch_reciprocal(self.coords[None], method="cofactor", tol=self.tol)
             rows = batch.coords[0, : batch.counts[0]]
@@ -296,8 +297,10 @@ class BatchReciprocal:
 
     @property
     def near_singular(self) -> BoolArray:
-        """``(N,)``: decisions within a factor 1000 of the tolerance."""
-        out: BoolArray = (self.smallest_kept < 1e3 * self.tol) | (self.largest_dropped * 1e3 > self.tol)
+        """``(N,)``: decisions within ``NEAR_SINGULAR_FACTOR`` of the tolerance."""
+        out: BoolArray = (self.smallest_kept < NEAR_SINGULAR_FACTOR * self.tol) | (
+            self.largest_dropped * NEAR_SINGULAR_FACTOR > self.tol
+        )
         return out
 
     def __len__(self) -> int:
@@ -357,14 +360,14 @@ def batch_reciprocal(
             canonical_null(null, 6 - order[a:stop])
             c = 6 - int(order[a:stop].min())
             view = coords[a:stop, :c].transpose(1, 2, 0)
-            restored_columns(null[:, :c].transpose(1, 2, 0), centre, length, out=view)
+            restored_columns(null[:, :c].transpose(1, 2, 0), centre, length, out=view, tol=t)
             continue
         groups, order[a:stop], kept[a:stop], dropped[a:stop], _ = cofactor_columns(hat, t)
         for group in groups:
             c = 6 - group.grade
             if group.index is None:
-                restored_columns(group.null, centre, length, out=coords[a:stop, :c].transpose(1, 2, 0))
+                restored_columns(group.null, centre, length, out=coords[a:stop, :c].transpose(1, 2, 0), tol=t)
             else:
-                rows = restored_columns(group.null, centre[:, group.index], length[group.index])
+                rows = restored_columns(group.null, centre[:, group.index], length[group.index], tol=t)
                 coords[a + group.index, :c] = rows.transpose(2, 0, 1)
     return BatchReciprocal(coords, order, kept, dropped, t, method)
