@@ -50,8 +50,8 @@ from storm_core._tolerances import (
     kernel_rules,
 )
 from storm_core._validate import FloatArray, IntArray
-from storm_core.mechanism._kinematics import CROSS9
 from storm_core.mechanism._mechanism import Mechanism
+from storm_core.screws._convention import CROSS9
 
 
 def _private_svd() -> np.ufunc | None:

@@ -36,7 +36,7 @@ from storm_core._tolerances import (
 )
 from storm_core._tolerances import DEFAULT_RTOL as DEFAULT_RTOL
 from storm_core._validate import FloatArray, IntArray
-from storm_core.mechanism._kinematics import _cross as _cross_rows
+from storm_core.screws._convention import cross as _cross_rows
 
 
 def length_scale(length2: FloatArray, own2: FloatArray) -> FloatArray:
