@@ -65,9 +65,7 @@ PRIVATE_USE: set[str] = {
     'storm_sim.render._foreign: storm_core.io._sdf',
     'storm_sim.render._foreign: storm_core.io._urdf',
     'storm_sim.render._foreign: storm_core.io._visuals',
-    'storm_sim.validation._validation: storm_core.analysis._analysis',
     'storm_sim.validation._validation: storm_core.io._files',
-    'storm_sim.validation._validation: storm_core.screws._rank',
 }
 
 

@@ -5,6 +5,7 @@ from storm_core.analysis._analysis import (
     ActuationAnalysis,
     Analysis,
     BatchAnalysis,
+    BatchBases,
     LegAnalysis,
     analyze,
     analyze_batch,
@@ -18,7 +19,7 @@ __all__ = [
     # one configuration
     "CLOSURE_TOL", "ActuationAnalysis", "Analysis", "LegAnalysis", "analyze",
     # many configurations
-    "BatchAnalysis", "analyze_batch",
+    "BatchAnalysis", "BatchBases", "analyze_batch",
     # counts and names
     "cgk_count", "motion_type", "rotation_count",
     # singular poses

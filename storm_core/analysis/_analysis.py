@@ -17,7 +17,7 @@ import numpy.typing as npt
 
 from storm_core._tolerances import CLOSE_SOLVE_TOL, DEFAULT_RTOL
 from storm_core._validate import FloatArray
-from storm_core.analysis._batch import BatchAnalysis, analyze_batch
+from storm_core.analysis._batch import BatchAnalysis, BatchBases, analyze_batch
 from storm_core.analysis._common import (
     CLOSURE_TOL,
     Method,
@@ -334,7 +334,6 @@ def most_common(values: tuple[int, ...], default: int) -> int:
 
 __all__ = [
     "CLOSURE_TOL", "NEARBY_SAMPLES", "NEARBY_SEED", "NEARBY_STEP", "ActuationAnalysis", "Analysis",
-    "BatchAnalysis", "LegAnalysis", "Method", "Space", "analyze", "analyze_batch", "cgk_count", "most_common",
-    "motion_type", "nearby_analyses", "rotation_count",
-    "_run",  # storm_sim.validation reads the batched platform bases (until a public accessor)
+    "BatchAnalysis", "BatchBases", "LegAnalysis", "Method", "Space", "analyze", "analyze_batch", "cgk_count",
+    "most_common", "motion_type", "nearby_analyses", "rotation_count",
 ]

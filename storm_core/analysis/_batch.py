@@ -23,6 +23,20 @@ _FIELDS = fields(FastRaw)  # what a batch reads of a run (the same names on _Raw
 
 
 @dataclass(frozen=True)
+class BatchBases:
+    """The screw systems of a batch (world coordinates, unit screws; :func:`analyze_batch` with
+    ``bases=True``): ``platform_twists (N, 6, 6)`` (the first ``dof`` rows valid, the rest zero),
+    ``leg_constraints (N, L, 6, 6)`` (leg ``l``'s first ``6 − leg_orders[:, l]`` rows valid),
+    ``end_effector_twists (N, k, 6)`` (generators: a hybrid's platform twists and carried screws, else the
+    platform twists), ``leg_smallest_kept (N, L)`` (the margins of the leg decisions)."""
+
+    platform_twists: FloatArray
+    leg_constraints: FloatArray
+    end_effector_twists: FloatArray
+    leg_smallest_kept: FloatArray
+
+
+@dataclass(frozen=True)
 class BatchAnalysis:
     """:func:`analyze` over N configurations of one mechanism (arrays with leading axis N).
 
@@ -30,7 +44,8 @@ class BatchAnalysis:
     ``redundant_constraints``, ``mobility``, ``idle_dof``, ``locked_dof``, ``actuation_singular``,
     ``smallest_kept`` / ``largest_dropped`` (margin of the platform constraint order decision),
     ``near_singular`` (any leg or platform decision within ``NEAR_SINGULAR_FACTOR`` of ``tol``),
-    ``closure_error``, ``end_effector_dof``.
+    ``closure_error``, ``end_effector_dof``; ``bases``: the screw systems (:class:`BatchBases`) when asked
+    for, else None.
     """
 
     dof: IntArray
@@ -48,6 +63,7 @@ class BatchAnalysis:
     closure_error: FloatArray
     end_effector_dof: IntArray
     tol: float
+    bases: BatchBases | None = None
 
     def __len__(self) -> int:
         return int(self.dof.shape[0])
@@ -80,6 +96,7 @@ def analyze_batch(
     tol: float = DEFAULT_RTOL,
     space: Space = "spatial",
     actuation: bool = True,
+    bases: bool = False,
 ) -> BatchAnalysis:
     """:func:`analyze` for N configurations ``qs (N, nq)`` at once (stacked ``(N, k, 6)`` screw matrices,
     no Python loop over N; the work runs in blocks of ``BATCH_CHUNK`` configurations that stay in cache).
@@ -87,25 +104,36 @@ def analyze_batch(
     ``method`` defaults to "cofactor" (Algorithm 1), whose batched kernel is several times faster than
     batched SVDs; the results do not depend on it. ``actuation=False`` skips the locked systems
     (``locked_dof`` and ``actuation_singular`` are then zero / False). Configurations that do not close
-    are analysed as given and reported in ``closure_error``."""
+    are analysed as given and reported in ``closure_error``. ``bases=True`` adds the screw systems
+    (:attr:`BatchAnalysis.bases`; the reference path, every system computed)."""
     t = _check(mechanism, method, tol, space, ("svd", "cofactor"))
     qq = _q_batch(mechanism, qs, "qs")
     n = qq.shape[0]
     work = qq if n else np.zeros((1, mechanism.nq))  # no configuration: the arrays of one, cut to none
-    blocks = []
+    blocks: list[FastRaw] = []
+    systems: list[BatchBases] = []
     for a in range(0, work.shape[0], BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
         block = work[a : a + BATCH_CHUNK]
         with _named_failures(mechanism):
-            fast = fast_batch(mechanism, block, t, actuation) if method == "cofactor" else None
-            # sub-loops, or method "svd": the reference path (the same fields)
-            r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=False,
-                             world=False)
-        blocks.append(r if isinstance(r, FastRaw) else FastRaw(*(getattr(r, f.name) for f in _FIELDS)))
+            fast = fast_batch(mechanism, block, t, actuation) if method == "cofactor" and not bases else None
+            # sub-loops, method "svd" or the bases asked for: the reference path (the same fields)
+            r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=bases,
+                             world=bases)
+        if isinstance(r, FastRaw):
+            blocks.append(r)
+            continue
+        blocks.append(FastRaw(*(getattr(r, f.name) for f in _FIELDS)))
+        if bases:
+            systems.append(BatchBases(r.plat_twists, r.leg_con, r.ee_rows, r.leg_kept))
     raw = FastRaw(*(np.concatenate([getattr(b, f.name) for b in blocks])[:n] for f in _FIELDS))
-    return _batch_analysis(mechanism, raw, t)
+    found = None
+    if bases:
+        found = BatchBases(*(np.concatenate([getattr(b, f.name) for b in systems])[:n]
+                             for f in fields(BatchBases)))
+    return _batch_analysis(mechanism, raw, t, found)
 
 
-def _batch_analysis(mechanism: Mechanism, raw: FastRaw, t: float) -> BatchAnalysis:
+def _batch_analysis(mechanism: Mechanism, raw: FastRaw, t: float, bases: BatchBases | None) -> BatchAnalysis:
     """The :class:`BatchAnalysis` of the arrays of a batch run."""
     dof = 6 - raw.plat_con_order
     mobility = dof + raw.leg_idle.sum(axis=1) + sum(j.dof for j in mechanism.carried)
@@ -130,4 +158,5 @@ def _batch_analysis(mechanism: Mechanism, raw: FastRaw, t: float) -> BatchAnalys
         raw.closure,
         raw.ee_order,
         t,
+        bases,
     )

@@ -36,6 +36,7 @@ from functools import cached_property
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CLOSE_SOLVE_TOL, CLOSURE_TOL
 from storm_core._validate import FloatArray, as_float_array, check_tolerance
 from storm_core.mechanism._joint import Joint
 from storm_core.mechanism._kinematics import Program, solve_closure
@@ -51,7 +52,7 @@ from storm_core.screws._rank import (
 )
 
 #: Largest loop gap (metres / radians) counted as assembled.
-GAP_TOL = 1e-7
+GAP_TOL = CLOSURE_TOL
 
 
 @dataclass(frozen=True)
@@ -391,7 +392,8 @@ def analyze_graph(
         held = {f"{e.joint.name}[{f}]" if e.joint.dof > 1 else e.joint.name
                 for e in graph.edges for f in range(e.joint.dof) if e.joint.actuated[f]}
         free = np.array([i for i, n in enumerate(graph.coordinates) if n not in held], np.int64)
-        res = solve_closure(graph.program, qq[None], free if free.size else np.arange(graph.nq), 1e-12, 100)
+        free = free if free.size else np.arange(graph.nq)
+        res = solve_closure(graph.program, qq[None], free, CLOSE_SOLVE_TOL, 100)
         qq = res[0][0]
         if not bool(res[2][0]):
             raise ValueError(f"{open_[0]}: the loops cannot be closed from the given pose (error "

@@ -22,6 +22,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import ROTATION_SINE
 from storm_core._validate import FloatArray, IntArray
 from storm_core.screws._convention import CROSS9
 from storm_core.screws._convention import cross as _cross
@@ -117,7 +118,7 @@ def rotation_log(rot: FloatArray) -> FloatArray:
     s = np.linalg.norm(vee, axis=-1)
     c = 0.5 * (np.trace(rot, axis1=-2, axis2=-1) - 1.0)
     angle = np.arctan2(s, c)
-    factor = np.where(s > 1e-12, angle / np.where(s > 1e-12, s, 1.0), 1.0)
+    factor = np.where(s > ROTATION_SINE, angle / np.where(s > ROTATION_SINE, s, 1.0), 1.0)
     out: FloatArray = vee * factor[..., None]
     return out
 
@@ -582,7 +583,7 @@ class Program:
             vx, vy, vz = 0.5 * (d21 - d12), 0.5 * (d02 - d20), 0.5 * (d10 - d01)
             sn = math.sqrt(vx * vx + vy * vy + vz * vz)
             angle = math.atan2(sn, 0.5 * (d00 + d11 + d22 - 1.0))
-            factor = angle / sn if sn > 1e-12 else 1.0
+            factor = angle / sn if sn > ROTATION_SINE else 1.0
             err = max(err, abs(mx), abs(my), abs(mz), max(abs(vx), abs(vy), abs(vz)) * factor)
         return err
 
@@ -622,7 +623,7 @@ class Program:
             sv = np.sqrt(vee[0] * vee[0] + vee[1] * vee[1] + vee[2] * vee[2])
             cv = 0.5 * (d[0][0] + d[1][1] + d[2][2] - 1.0)
             angle = np.arctan2(sv, cv)
-            factor = np.where(sv > 1e-12, angle / np.where(sv > 1e-12, sv, 1.0), 1.0)
+            factor = np.where(sv > ROTATION_SINE, angle / np.where(sv > ROTATION_SINE, sv, 1.0), 1.0)
             big = np.maximum(np.maximum(np.abs(vee[0]), np.abs(vee[1])), np.abs(vee[2]))
             np.maximum(err, big * factor, out=err)
         return err

@@ -20,6 +20,7 @@ from typing import Literal, cast
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CLOSE_SOLVE_TOL, CLOSED_TOL
 from storm_core._validate import FloatArray, IntArray, as_float_array, check_coordinates
 from storm_core.mechanism._joint import Joint
 from storm_core.mechanism._kinematics import Poses, Program, closure_error, reference_point, solve_closure
@@ -911,7 +912,9 @@ class Mechanism:
             out.append(LoopGap(label, label, float(np.linalg.norm(gap)), float(angle)))
         return tuple(out)
 
-    def is_closed(self, q: npt.ArrayLike | None = None, tol: float = 1e-9) -> bool | npt.NDArray[np.bool_]:
+    def is_closed(
+        self, q: npt.ArrayLike | None = None, tol: float = CLOSED_TOL
+    ) -> bool | npt.NDArray[np.bool_]:
         """Whether every loop closes at ``q`` (largest residual <= ``tol``)."""
         e = np.asarray(self.closure_error(q))
         return bool(e <= tol) if e.ndim == 0 else e <= tol
@@ -921,7 +924,7 @@ class Mechanism:
         q0: npt.ArrayLike | None = None,
         *,
         fixed: Sequence[int] | npt.ArrayLike | None = None,
-        tol: float = 1e-12,
+        tol: float = CLOSE_SOLVE_TOL,
         max_iter: int = 50,
     ) -> Closure:
         """Solve the loop closure from ``q0 (..., nq)`` holding ``fixed`` coordinates (default: the actuated
@@ -944,7 +947,7 @@ class Mechanism:
         actuated_path: npt.ArrayLike,
         q0: npt.ArrayLike | None = None,
         *,
-        tol: float = 1e-12,
+        tol: float = CLOSE_SOLVE_TOL,
         max_iter: int = 50,
     ) -> FloatArray:
         """Closed configurations ``(N, nq)`` along a path of actuated values ``(N, n_act)``.

@@ -7,7 +7,7 @@ through
 ``every`` seconds: the platform twist and the mechanism coordinates at the window's centre. The
 coordinates are projected onto the nearest closed configuration (:meth:`storm_core.Mechanism.close`
 with nothing held; the simulated loops close only to the solver's tolerance) and the mechanism is
-analysed there, all windows in one batch (the batched analysis of :mod:`storm_core.analysis._analysis`). The
+analysed there, all windows in one batch (:func:`storm_core.analyze_batch` with its bases). The
 :class:`Prediction` holds, per window, the platform freedom system (the reciprocal of the span of the
 leg constraints, STORM Algorithm 1) and the leg constraint wrenches.
 
@@ -70,9 +70,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from storm_core import Mechanism, analyze, batch_reciprocal, motion_type
-from storm_core.analysis._analysis import _run
-from storm_core.screws._rank import DEFAULT_RTOL
+from storm_core import DEFAULT_RTOL, Mechanism, analyze, analyze_batch, batch_reciprocal, motion_type
 from storm_sim.model._mjcf import SimMechanism, build_sim
 from storm_sim.validation._motion import (
     Excitation,
@@ -164,26 +162,27 @@ class Prediction:
     def of(cls, mechanism: Mechanism, q: npt.ArrayLike, *, tol: float = DEFAULT_RTOL) -> Prediction:
         """The screw analysis of ``mechanism`` at closed configurations ``q (K, nq)``, batched."""
         qq = np.asarray(q, dtype=float).reshape(-1, mechanism.nq)
-        raw = _run(mechanism, qq, "svd", tol, points=False, locked=False)
-        dof = (6 - raw.plat_con_order).astype(np.int64)
+        res = analyze_batch(mechanism, qq, method="svd", tol=tol, actuation=False, bases=True)
+        assert res.bases is not None
+        dof = res.dof
         rows = np.arange(6)[None, :]
-        twists = raw.plat_twists * (rows < dof[:, None])[..., None]
-        n_legs = raw.leg_con.shape[1]
-        counts = 6 - raw.leg_order  # (K, L)
+        twists = res.bases.platform_twists * (rows < dof[:, None])[..., None]
+        n_legs = res.leg_orders.shape[1]
+        counts = 6 - res.leg_orders  # (K, L)
         valid = (rows[:, None, :] < counts[..., None]).reshape(qq.shape[0], 6 * n_legs)
-        cons = raw.leg_con.reshape(qq.shape[0], 6 * n_legs, 6)
+        cons = res.bases.leg_constraints.reshape(qq.shape[0], 6 * n_legs, 6)
         order = np.argsort(~valid, axis=1, kind="stable")  # valid rows first
         wrenches = np.take_along_axis(cons, order[..., None], axis=1) * np.take_along_axis(
             valid, order, axis=1)[..., None]
         n_w = valid.sum(axis=1).astype(np.int64)
         if mechanism.carried:
-            ee = _span_basis(raw.ee_rows, raw.ee_order.astype(np.int64))
-            ee_dof = raw.ee_order.astype(np.int64)
+            ee = _span_basis(res.bases.end_effector_twists, res.end_effector_dof)
+            ee_dof = res.end_effector_dof
         else:
             ee, ee_dof = twists, dof
-        kept = np.concatenate([raw.leg_kept, raw.plat_kept[:, None]], axis=1)
+        kept = np.concatenate([res.bases.leg_smallest_kept, res.smallest_kept[:, None]], axis=1)
         margin = np.min(np.where(np.isfinite(kept), kept, 1.0), axis=1)
-        rotations = raw.rotations.astype(np.int64)
+        rotations = res.rotations
         return cls(qq, twists, dof, rotations, wrenches, n_w, ee, ee_dof, margin, tol=tol)
 
     @property
