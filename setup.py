@@ -2,8 +2,8 @@
 (the lean single-configuration analysis).
 
 Everything else is in pyproject.toml. The extension is optional: without a C compiler the install goes on
-and :mod:`storm_core.analysis._single` computes the same with numpy (slower). ``scripts/run.sh`` installs the
-compiler on Debian, and a test checks that the kernel is installed.
+and the reference path (:func:`storm_core.analysis._run._run`) computes the same in Python (slower).
+``scripts/run.sh`` installs the compiler on Debian, and a test checks that the kernel is installed.
 """
 
 from setuptools import Extension, setup

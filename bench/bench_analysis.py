@@ -15,9 +15,8 @@ closes random actuated values, tiles them to N configurations and measures, in t
   building the two platform systems (from their computed rows; their readable bases, the
   descriptions, are built only when read); the time of the call alone is printed after the table, for
   information), by the compiled kernel ``storm_core/analysis/_kernel.c`` — and, as its baseline in the same
-  run,
-  by the numpy implementation of the same steps (``storm_core.analysis._single.single_numpy``, what an install
-  without a C compiler runs).
+  run, by the reference path (``storm_core.analysis._run._run``, the one Python implementation: what an
+  install without a C compiler runs).
 
 The script measures the source tree, so the kernel must be built in place first
 (``python setup.py build_ext --inplace``); it says so when it is not.
@@ -116,12 +115,12 @@ def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> di
     calls = 200 if n >= 10_000 else 50
     t_single = per_call(single, calls)
     t_call = per_call(lambda: analyze(m, qs[0]), calls)
-    kernel = _single._KERNEL
-    _single._KERNEL = None  # the numpy implementation of the same steps (the baseline)
+    kernel = _single._HAVE_KERNEL
+    _single._HAVE_KERNEL = False  # the reference path (the baseline: no compiled kernel)
     try:
         t_numpy = per_call(single, calls)
     finally:
-        _single._KERNEL = kernel
+        _single._HAVE_KERNEL = kernel
     res = analyze_batch(m, qs[:DISTINCT])
     return {
         "n": n,
@@ -153,10 +152,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"issue-3 analysis benchmark: N = {n}, one core (OMP/OPENBLAS/MKL_NUM_THREADS=1), numpy "
           f"{np.__version__}, wall time, best of {repeats}")
     if _single.kernel_available():
-        print(f"compiled kernel: {_single._KERNEL.__file__}")  # type: ignore[union-attr]
+        print(f"compiled kernel: {_single._compiled.__file__}")
     else:
         print("compiled kernel: NOT BUILT in this tree (python setup.py build_ext --inplace); analyze(q) "
-              "below is the numpy path")
+              "below is the reference path")
     header = (f"{'model':8s} {'analyze_batch':>14s} {'configs/s':>10s} {'bare SVD':>10s} {'ratio':>6s} "
               f"{'cofactor':>10s} {'ratio':>6s} {'analyze(q)':>11s}  rate  ratio single")
     print(header)
@@ -176,7 +175,7 @@ def main(argv: list[str] | None = None) -> int:
           f"analyze(q) <= {TARGET_SINGLE * 1e6:.0f} µs")
     print("analyze(q) call alone (core numbers; nothing read): "
           + ", ".join(f"{name} {r['call'] * 1e6:.0f} µs" for name, r in rows))
-    print("analyze(q) by the numpy path (no kernel), same run: "
+    print("analyze(q) by the reference path (no kernel), same run: "
           + ", ".join(f"{name} {r['numpy'] * 1e6:.0f} µs ({r['numpy'] / r['single']:.1f}x the kernel's)"
                       for name, r in rows))
     for name, r in rows:

@@ -1,6 +1,6 @@
-"""The lean single-configuration path of ``analyze`` (storm_core.analysis._single) against the reference path.
+"""The compiled single-configuration path of ``analyze`` (storm_core.analysis._single) against the reference.
 
-The reference is the batched ``_run`` of storm_core.analysis._analysis on the one configuration, with method
+The reference is the batched ``_run`` of storm_core.analysis._run on the one configuration, with method
 "svd" (``_analysis_of_run``: the same normalization and kernel, so the same decisions and, to rounding,
 the same margins) and with method "cofactor" (Algorithm 1: the same orders and systems, margins of its
 own kind). Every library model is checked at its reference configuration and at random closed
@@ -34,7 +34,8 @@ from storm_core import (
 from storm_core.analysis import _single
 from storm_core.analysis._analysis import _analysis_of_run
 from storm_core.analysis._results import _SingleParts
-from storm_core.analysis._single import Single, kernel_available, plan_of, single_compiled, single_numpy
+from storm_core.analysis._run import _run
+from storm_core.analysis._single import Single, kernel_available, plan_of, single_compiled
 
 pytestmark = pytest.mark.numerics
 
@@ -130,10 +131,11 @@ def _assert_same(
             _close_margin(x, y, "report margin")
 
 
-@pytest.fixture(params=["compiled", "numpy"])
+@pytest.fixture(params=["compiled", "reference"])
 def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
-    """The implementation of the lean path the test runs on: the compiled kernel or numpy."""
-    if request.param == "numpy":
+    """The implementation ``analyze`` runs on: the compiled kernel, or the reference path (an install
+    without a C compiler)."""
+    if request.param == "reference":
         monkeypatch.setattr(_single, "_HAVE_KERNEL", False)
     elif not kernel_available():  # test_the_compiled_kernel_is_installed fails
         pytest.skip("storm_core.analysis._kernel is not installed")
@@ -169,8 +171,8 @@ def _non_unique_leg_bases(ref: Analysis) -> bool:
 def test_lean_path_equals_the_reference_on_every_model(name: str, backend: str) -> None:
     m = load_mechanism(name)
     assert plan_of(m) is not None  # every library model has a lean plan
-    # the kernel covers every model, numpy those without sub-loops (the others take the reference path)
-    lean = backend == "compiled" or not any(p.subloops for p in m.leg_plans)
+    # the kernel covers every model; without it the reference path runs
+    lean = backend == "compiled"
     for q in _configurations(m, 5, 11):
         one = analyze(m, q)
         assert isinstance(one.parts, _SingleParts) == lean
@@ -178,7 +180,7 @@ def test_lean_path_equals_the_reference_on_every_model(name: str, backend: str) 
         unique = not _non_unique_leg_bases(ref)
         # a readable description of a system is read off its basis: where the canonical basis is not
         # unique, the kernel's SVD and LAPACK may describe the same system differently
-        _assert_same(one, ref, plat_margins=unique, texts=unique or backend == "numpy")
+        _assert_same(one, ref, plat_margins=unique, texts=unique or backend == "reference")
         # Algorithm 1: the same orders and subspaces (its descriptions may differ from the svd path's
         # where the two reference paths already differ, as on the first-order deployable four-bar)
         by_cofactor = analyze(m, q, method="cofactor")
@@ -198,11 +200,13 @@ def test_lean_path_equals_the_reference_on_models_3_km_away(name: str, backend: 
         one = analyze(m, q)
         ref = _reference(m, q)
         unique = not _non_unique_leg_bases(ref)
-        _assert_same(one, ref, plat_margins=unique, texts=unique or backend == "numpy")
+        _assert_same(one, ref, plat_margins=unique, texts=unique or backend == "reference")
         _assert_same(one, analyze(m, q, method="cofactor"), margins=False, texts=False)
 
 
-def test_lean_path_is_taken_for_the_benchmark_models(backend: str) -> None:
+def test_lean_path_is_taken_for_the_benchmark_models() -> None:
+    if not kernel_available():  # test_the_compiled_kernel_is_installed fails
+        pytest.skip("storm_core.analysis._kernel is not installed")
     for name in ("exechon", "3-rps"):
         m = load_mechanism(name)
         q = _configurations(m, 1, 2)[-1]
@@ -233,7 +237,7 @@ def test_near_singular_3upu_keeps_the_small_margin(backend: str) -> None:
     m = LIBRARY.get("3-upu").build(base_radius=0.30, platform_radius=0.30 + 1e-7)
     q = np.zeros(m.nq)
     one, ref = analyze(m, q), _reference(m, q)
-    assert isinstance(one.parts, _SingleParts)
+    assert isinstance(one.parts, _SingleParts) == (backend == "compiled")
     assert one.dof == ref.dof == 3
     assert one.near_singular and ref.near_singular
     _assert_same(one, ref)
@@ -259,13 +263,23 @@ def _same_span(a: np.ndarray, b: np.ndarray) -> bool:
     return bool(r(a, 1e-9) == r(b, 1e-9) == r(np.concatenate([a, b]), 1e-9))
 
 
+def _reference_arrays(m: Mechanism, q: np.ndarray) -> Single:
+    """The reference path's arrays at ``q`` (program frame, as the kernel's), as a :class:`Single`."""
+    raw = _run(m, q[None], "svd", TOL, locked=False, ee=False, world=False)
+    orders = tuple(int(o) for o in raw.leg_order[0])
+    cons = tuple(raw.leg_con[0, i, : 6 - o] for i, o in enumerate(orders))
+    p = int(raw.plat_con_order[0])
+    return Single(np.append(raw.screws[0], np.zeros((1, 6)), axis=0), None, float(raw.closure[0]), orders,
+                  tuple(float(x) for x in raw.leg_kept[0]), tuple(float(x) for x in raw.leg_dropped[0]), cons,
+                  p, float(raw.plat_kept[0]), float(raw.plat_dropped[0]), raw.plat_twists[0, : 6 - p],
+                  np.concatenate(cons), int(raw.rotations[0]), tuple(int(x) for x in raw.leg_idle[0]))
+
+
 def _assert_same_arrays(c: Single, n: Single) -> None:
-    """The kernel's arrays ``c`` against numpy's ``n`` at one configuration."""
+    """The kernel's arrays ``c`` against the reference's ``n`` at one configuration."""
     assert (c.leg_order, c.plat_order, c.rotations) == (n.leg_order, n.plat_order, n.rotations)
+    assert c.leg_idle == n.leg_idle
     np.testing.assert_allclose(c.screws, n.screws, rtol=0, atol=1e-12)
-    assert (c.poses is None) == (n.poses is None)
-    if c.poses is not None and n.poses is not None:
-        np.testing.assert_allclose(c.poses, n.poses, rtol=0, atol=1e-12)
     assert abs(c.closure - n.closure) <= 1e-13
     for x, y in zip(c.leg_kept + c.leg_dropped, n.leg_kept + n.leg_dropped, strict=True):
         _close_margin(x, y, "leg margin")
@@ -286,7 +300,7 @@ def _assert_same_arrays(c: Single, n: Single) -> None:
     assert _same_span(c.plat_con, n.plat_con)
 
 
-# the models both implementations do (numpy: no sub-loops)
+# the models without sub-loops
 LEAN_MODELS = [n for n in library_names() if not any(p.subloops for p in load_mechanism(n).leg_plans)]
 
 
@@ -296,13 +310,13 @@ _NEEDS_KERNEL = pytest.mark.skipif(not kernel_available(),
 
 @_NEEDS_KERNEL
 @pytest.mark.parametrize("name", LEAN_MODELS)
-def test_kernel_and_numpy_compute_the_same_arrays(name: str) -> None:
+def test_kernel_computes_the_reference_arrays(name: str) -> None:
     m = load_mechanism(name)
     plan = plan_of(m)
     assert plan is not None
     for q in _configurations(m, 6, 3):
-        c, n = single_compiled(m, plan, q, TOL), single_numpy(m, plan, q, TOL)
-        assert c is not None and n is not None
+        c, n = single_compiled(m, plan, q, TOL), _reference_arrays(m, q)
+        assert c is not None
         _assert_same_arrays(c, n)
 
 
@@ -310,7 +324,7 @@ def test_kernel_and_numpy_compute_the_same_arrays(name: str) -> None:
 @settings(max_examples=40, deadline=None)
 @given(st.sampled_from(["exechon", "3-rps", "3-upu", "gough-stewart"]),
        st.lists(st.floats(-0.3, 0.3), min_size=8, max_size=8))
-def test_kernel_and_numpy_agree_at_random_closed_configurations(name: str, values: list[float]) -> None:
+def test_kernel_and_reference_agree_at_random_closed_configurations(name: str, values: list[float]) -> None:
     m = load_mechanism(name)
     plan = plan_of(m)
     assert plan is not None
@@ -320,29 +334,28 @@ def test_kernel_and_numpy_agree_at_random_closed_configurations(name: str, value
     if not closed.converged[0]:
         return
     q = closed.q[0]
-    c, n = single_compiled(m, plan, q, TOL), single_numpy(m, plan, q, TOL)
-    assert c is not None and n is not None
+    c, n = single_compiled(m, plan, q, TOL), _reference_arrays(m, q)
+    assert c is not None
     _assert_same_arrays(c, n)
     # and an open configuration: both report the same closure error (the analysis refuses it)
     q_open = q.copy()
     q_open[m.actuated_indices[0]] += 0.05
-    c, n = single_compiled(m, plan, q_open, TOL), single_numpy(m, plan, q_open, TOL)
-    assert c is not None and n is not None
+    c, n = single_compiled(m, plan, q_open, TOL), _reference_arrays(m, q_open)
+    assert c is not None
     assert c.closure > 1e-4 and abs(c.closure - n.closure) <= 1e-12
 
 
 def test_a_leg_at_the_length_noise_edge() -> None:
     # a spherical leg at the origin: every axis through the origin, so the leg's moment length is 0 and the
-    # noise rule of length_scale decides; numpy's lean path hands that to the reference path, the kernel
-    # applies the rule itself. Hand values: the S leg leaves the three forces through the origin, the PPP
-    # leg the three couples: DOF 0, 3 + 3 constraints, none redundant
+    # noise rule of length_scale decides (the kernel applies the rule itself). Hand values: the S leg
+    # leaves the three forces through the origin, the PPP leg the three couples: DOF 0, 3 + 3
+    # constraints, none redundant
     m = Mechanism.parallel(legs=[[Joint.spherical((0.0, 0.0, 0.0))],
                                  [Joint.prismatic((1.0, 0.0, 0.0)), Joint.prismatic((0.0, 1.0, 0.0)),
                                   Joint.prismatic((0.0, 0.0, 1.0))]])
     plan = plan_of(m)
     assert plan is not None
     q = np.zeros(m.nq)  # rigid: the only closed configuration
-    assert single_numpy(m, plan, q, TOL) is None
     a = analyze(m, q)
     assert isinstance(a.parts, _SingleParts) == kernel_available()
     assert (a.dof, a.motion_type, a.redundant_constraints) == (0, "0", 0)
@@ -370,7 +383,7 @@ def test_sub_loops_by_the_kernel(name: str) -> None:
             assert abs(np.linalg.norm(rows[0, 3:]) - 1.0) <= 1e-12
 
 
-# ---- random mechanisms: the lean path (kernel or numpy) against the reference path -----------------
+# ---- random mechanisms: the kernel against the reference path -------------------------------------
 
 _AXES = [np.array(a, float) for a in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (0, 1, 1), (1, -1, 2))]
 
@@ -407,13 +420,13 @@ def _mechanisms(draw: st.DrawFn) -> Mechanism:
 
 
 @settings(max_examples=200, deadline=None)
-@given(_mechanisms(), st.sampled_from(["compiled", "numpy"]))
+@given(_mechanisms(), st.sampled_from(["compiled", "reference"]))
 def test_random_mechanisms_agree_with_the_reference(m: Mechanism, backend: str) -> None:
     if backend == "compiled" and not kernel_available():
         return
     q = np.zeros(m.nq)  # the reference configuration: closed by construction
     kernel = _single._HAVE_KERNEL
-    if backend == "numpy":
+    if backend == "reference":
         _single._HAVE_KERNEL = False
     try:
         one = analyze(m, q)
