@@ -35,6 +35,7 @@ from storm_core import (
     analyze_batch,
     batch_reciprocal,
     cgk_count,
+    load_mechanism,
 )
 from storm_core.analysis._recip import _svd_small
 
@@ -505,3 +506,20 @@ def test_batch_without_actuation_keeps_the_mobility() -> None:
     np.testing.assert_array_equal(full.rotations, lean.rotations)
     np.testing.assert_array_equal(full.locked_dof, np.zeros(6))  # all three legs actuated: rigid
     assert not lean.actuation_singular.any()
+
+
+def test_exact_method_on_the_delta_gives_the_translations() -> None:
+    # Clavel's Delta (issue 12): the corners of its parallelograms are a parallelogram only to rounding (a
+    # loop closes only to rounding), so the exact rank of a sub-loop's span ran one too high; there the
+    # numeric decision rules. Hand values: the platform translates (3T), each leg's constraints are two
+    # couples, given as unit screws
+    a = analyze(load_mechanism("delta"), method="exact")
+    assert (a.dof, a.motion_type) == (3, "3T")
+    np.testing.assert_allclose(a.plat_rows[:, :3], 0.0, atol=1e-12)  # translations [0; v]
+    np.testing.assert_allclose(np.linalg.norm(a.plat_rows[:, 3:], axis=1), 1.0, atol=1e-12)
+    for leg in a.legs:
+        rows = leg.constraint_rows
+        assert rows.shape == (2, 6)
+        np.testing.assert_allclose(rows[:, :3], 0.0, atol=1e-12)  # couples [0; m]
+        np.testing.assert_allclose(np.linalg.norm(rows[:, 3:], axis=1), 1.0, atol=1e-12)
+        assert all(d.kind == "couple" for d in leg.constraint_descriptions)

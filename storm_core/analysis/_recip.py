@@ -5,21 +5,23 @@ cofactor (Algorithm 1) or exact arithmetic, on the scale-normalized coordinates 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from storm_core._tolerances import FINITE_PITCH_RATIO
 from storm_core._validate import FloatArray, IntArray
 from storm_core.screws._convention import cross as _cross
-from storm_core.screws._exact import exact_reciprocal
+from storm_core.screws._exact import as_sympy_rows, exact_reciprocal
 from storm_core.screws._kernels import cofactor_columns
 from storm_core.screws._rank import (
     canonical_null,
+    canonical_rows,
     length_scale,
+    normalization,
     normalized_columns,
     restored_columns,
     restored_rows,
-    unit_screws,
 )
 from storm_core.screws._system import batch_reciprocal
 
@@ -39,41 +41,83 @@ class _Recip:
 _COUPLES: FloatArray = np.concatenate([np.zeros((3, 3)), np.eye(3)], axis=1)
 
 
-def _recip(rows: FloatArray, method: str, tol: float) -> _Recip:
+def _recip(rows: FloatArray, method: str, tol: float, loop: bool = False) -> _Recip:
     """Reciprocal systems of ``rows (M, k, 6)`` (zero rows allowed) by ``method``.
 
     "svd" and "cofactor" go through :func:`storm_core.batch_reciprocal` (one call for all M
-    systems); "exact" through :func:`storm_core.exact_reciprocal`, one system at a time.
+    systems); "exact" through :func:`storm_core.exact_reciprocal`, one system at a time (``loop``: the
+    systems are sub-loop intersections, see :func:`_exact_recip`).
     """
     m = rows.shape[0]
     if method == "exact":
-        numeric = _recip(rows, "svd", tol).order if rows.shape[1] else np.zeros(m, np.int64)
-        out = np.zeros((m, 6, 6))
-        order = np.zeros(m, np.int64)
-        for i in range(m):
-            r = rows[i]
-            big = np.max(np.abs(r), axis=-1, keepdims=True) if r.size else np.zeros((0, 1))
-            r = np.where(np.abs(r) <= 64 * np.finfo(float).eps * np.maximum(big, 1.0), 0.0, r)
-            r = r[np.any(r != 0.0, axis=1)]
-            if r.shape[0] == 0:  # the 0-system: its reciprocal is everything
-                out[i] = np.eye(6)
-                continue
-            ex = exact_reciprocal(r)
-            if ex.order != numeric[i]:
-                raise ValueError(
-                    f"method: the exact rank {ex.order} of a screw system differs from its numeric rank "
-                    f"{int(numeric[i])}: the coordinates are not exact (use method='svd' or 'cofactor')"
-                )
-            order[i] = ex.order
-            basis = ex.as_float(orthogonal=True)  # orthogonalized exactly before rounding
-            out[i, : basis.shape[0]] = unit_screws(basis) if basis.size else basis
-        return _Recip(out, order, np.full(m, np.inf), np.zeros(m))
+        return _exact_recip(rows, tol, loop)
     if rows.shape[1] == 0:
         rows = np.zeros((m, 1, 6))
     if method == "svd" and rows.shape[0] * rows.shape[1] <= SMALL_ROWS:
         return _svd_small(rows, tol)
     res = batch_reciprocal(rows, method=method, tol=tol)  # type: ignore[arg-type]
     return _Recip(res.coords, res.orders, res.smallest_kept, res.largest_dropped)
+
+
+def _exact_recip(rows: FloatArray, tol: float, loop: bool = False) -> _Recip:
+    """:func:`_recip` with method "exact": sympy on the rationals the coordinates stand for, one system at a
+    time; refused when the exact rank differs from the numeric one (the coordinates do not stand for the
+    exact numbers). Except for a sub-loop's intersection (``loop``: the span of its branches' reciprocal
+    systems): a loop closes only to rounding (the corners of the Delta's parallelograms, computed in
+    floating point, are a parallelogram only to rounding; at other configurations the closure is solved
+    numerically), so there the numerically independent rows decide. The exact basis is given as the
+    canonical basis of the numeric paths (:func:`storm_core.screws._rank.canonical_rows`: unit screws,
+    entries at noise level of ``tol`` cleared), so the methods give the same rows."""
+    m = rows.shape[0]
+    numeric = _recip(rows, "svd", tol).order if rows.shape[1] else np.zeros(m, np.int64)
+    out = np.zeros((m, 6, 6))
+    order = np.zeros(m, np.int64)
+    for i in range(m):
+        r = rows[i]
+        big = np.max(np.abs(r), axis=-1, keepdims=True) if r.size else np.zeros((0, 1))
+        r = np.where(np.abs(r) <= 64 * np.finfo(float).eps * np.maximum(big, 1.0), 0.0, r)
+        r = r[np.any(r != 0.0, axis=1)]
+        if r.shape[0] == 0:  # the 0-system: its reciprocal is everything
+            out[i] = np.eye(6)
+            continue
+        system = as_sympy_rows(r)
+        ex = exact_reciprocal(system)
+        if loop and ex.order > numeric[i]:  # a loop closed to rounding: the numeric decision
+            ex = exact_reciprocal(_independent(system, r, int(numeric[i])))
+        if ex.order != numeric[i]:
+            raise ValueError(
+                f"method: the exact rank {ex.order} of a screw system differs from its numeric rank "
+                f"{int(numeric[i])}: the coordinates are not exact (use method='svd' or 'cofactor')"
+            )
+        order[i] = ex.order
+        basis = _float_basis(ex.basis)
+        if basis.shape[0]:
+            centre, length = normalization(r[None])
+            out[i, : basis.shape[0]] = canonical_rows(basis, centre, length, tol=tol)
+    return _Recip(out, order, np.full(m, np.inf), np.zeros(m))
+
+
+def _independent(system: Any, rows: FloatArray, rank: int) -> Any:
+    """``rank`` rows of the sympy rows ``system`` (``rows`` as floats) that are independent in floating
+    point: the first pivots of a column-pivoted QR of the unit rows, transposed."""
+    from scipy.linalg import qr
+
+    unit = rows / np.linalg.norm(rows, axis=1, keepdims=True)
+    _, _, piv = qr(unit.T, mode="economic", pivoting=True)
+    return system.extract(sorted(int(j) for j in piv[:rank]), list(range(6)))
+
+
+def _float_basis(basis: Any) -> FloatArray:
+    """An exact basis (sympy rows) as floats: orthogonalized exactly (Gram-Schmidt, no square roots), each
+    row divided by its largest entry exactly (the rationals of rounded data are huge: the floats neither
+    overflow nor vanish)."""
+    import sympy
+
+    if basis.rows > 1:
+        basis = sympy.Matrix.vstack(*sympy.GramSchmidt([basis.row(j) for j in range(basis.rows)]))
+    rows = [basis.row(j) / max(abs(e) for e in basis.row(j)) for j in range(basis.rows)]
+    out: FloatArray = np.array([list(row) for row in rows], dtype=float).reshape(-1, 6)
+    return out
 
 
 def _recip_gather(

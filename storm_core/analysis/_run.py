@@ -148,7 +148,7 @@ def _subloops(
         branch_rank = rb.order.reshape(n, m * nb)[:, :nb]
         brows = np.zeros((n, 2 * nb * 6 + 1, 6))
         brows[:, : m * nb * 6] = rb.rows.reshape(n, m * nb * 6, 6)
-        rs = _recip(brows[:, gp.subs[:: 2 // m]].reshape(n * m * ns, -1, 6), method, tol)
+        rs = _recip(brows[:, gp.subs[:: 2 // m]].reshape(n * m * ns, -1, 6), method, tol, loop=True)
         sub_order = (6 - rs.order).reshape(n, m * ns)[:, ::m]  # order of the intersection
         subs = np.zeros((n, ns, 2, 6, 6))
         subs[:, :, :m] = rs.rows.reshape(n, ns, m, 6, 6)

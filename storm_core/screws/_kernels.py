@@ -108,12 +108,6 @@ def _wedge_terms(m: int) -> tuple[tuple[tuple[int, int, bool], ...], ...]:
     return tuple(out)
 
 
-def wedge(w: FloatArray, v: FloatArray, m: int) -> FloatArray:
-    """Exterior product of grade-``m`` coordinates ``w (N, C(6,m))`` with vectors ``v (N, 6)``."""
-    out: FloatArray = _wedge_columns(np.ascontiguousarray(w.T), np.ascontiguousarray(v.T), m).T
-    return out
-
-
 def _wedge_columns(w: FloatArray, v: FloatArray, m: int) -> FloatArray:
     """``w ∧ v`` by columns: ``w (C(6,m), n)``, ``v (6, n)`` → ``(C(6,m+1), n)``.
 

@@ -235,8 +235,8 @@ def canonical_rows(rows: FloatArray, centre: FloatArray, length: FloatArray, *, 
 def restored_columns(
     null: FloatArray, centre: FloatArray, length: FloatArray, out: FloatArray | None = None, *, tol: float
 ) -> FloatArray:
-    """``unit_screws(from_normalized(null))`` for screws stored by columns, entries of ``null`` below
-    :func:`storm_core._tolerances.hat_zero` of ``tol`` cleared first (rounding noise at that tolerance).
+    """The inverse of :func:`to_normalized`, as unit screws, for screws stored by columns; entries of
+    ``null`` below :func:`storm_core._tolerances.hat_zero` of ``tol`` cleared first (noise at that tol).
 
     ``null (c, 6, n)`` holds ``c`` normalized screws of each of ``n`` systems, ``centre (3, n)``
     and ``length (n,)`` come from :func:`normalized_columns`; zero screws stay zero. The result
