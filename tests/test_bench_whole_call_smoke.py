@@ -1,0 +1,30 @@
+"""Smoke run of bench/bench_whole_call.py --quick: it exits 0 and prints a row per library parallel and
+hybrid mechanism (no timing assertions)."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+from storm_core import library_names, load_mechanism
+
+ROOT = Path(__file__).resolve().parent.parent
+SCRIPT = ROOT / "bench" / "bench_whole_call.py"
+
+
+def test_quick_benchmark_exits_0_and_prints_a_row_per_mechanism() -> None:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    result = subprocess.run([sys.executable, str(SCRIPT), "--quick"], capture_output=True, text=True,
+                            timeout=300, check=False, env=env)
+    assert result.returncode == 0, result.stderr
+    out = result.stdout
+    assert re.search(r"mechanism\s+topology\s+bare analyze\s+whole call\s+ratio\s+target", out), out
+    names = [n for n in library_names() if load_mechanism(n).topology in ("parallel", "hybrid")]
+    assert names
+    for name in names:
+        row = rf"^{re.escape(name)}\s+(parallel|hybrid)\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+x\s+(PASS|FAIL)$"
+        assert re.search(row, out, re.MULTILINE), f"no row for {name}:\n{out}"
+    assert re.search(r"^target: .* median ratio [\d.]+x$", out, re.MULTILINE), out
