@@ -20,7 +20,8 @@ from storm_core.screws._system import Role, ScrewSystem
 
 def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: float) -> ScrewSystem:
     """The system spanned by described screws (their readable basis, as given)."""
-    return ScrewSystem(np.array([d.coords for d in descriptions]).reshape(-1, 6), role, tol)
+    rows = np.array([d.coords for d in descriptions], dtype=float).reshape(-1, 6)
+    return ScrewSystem.from_rows(rows, role, tol)
 
 
 
@@ -100,7 +101,7 @@ class LegAnalysis:
     @cached_property
     def twists(self) -> ScrewSystem:
         """The leg twist system (span of its joint screws; sub-loops by intersection)."""
-        return ScrewSystem(self.twist_rows[np.any(self.twist_rows != 0, axis=1)], "twist", self.tol)
+        return ScrewSystem.from_rows(self.twist_rows[np.any(self.twist_rows != 0, axis=1)], "twist", self.tol)
 
     @cached_property
     def constraints(self) -> ScrewSystem:
@@ -150,12 +151,12 @@ class ActuationAnalysis:
     @cached_property
     def locked_twists(self) -> ScrewSystem:
         """Platform (end-effector) twists left with the actuators locked."""
-        return ScrewSystem(self.locked_rows, "twist", self.tol)
+        return ScrewSystem.from_rows(self.locked_rows, "twist", self.tol)
 
     @cached_property
     def wrenches(self) -> ScrewSystem:
         """All legs' actuation wrenches together."""
-        return ScrewSystem(self.wrench_rows, "wrench", self.tol)
+        return ScrewSystem.from_rows(self.wrench_rows, "wrench", self.tol)
 
 
 

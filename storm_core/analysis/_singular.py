@@ -29,6 +29,7 @@ from storm_core.analysis._analysis import (
     nearby_analyses,
 )
 from storm_core.io._model import ImportedModel
+from storm_core.screws._convention import cross
 from storm_core.screws._describe import ScrewDescription, describe_system
 
 
@@ -118,7 +119,7 @@ def _rank(rows: FloatArray, tol: float) -> int:
 
 def _point_rows(twists: FloatArray, p: FloatArray) -> FloatArray:
     """Velocities ``(k, 3)`` of the world point ``p`` under each twist ``[ω; v]``."""
-    out: FloatArray = twists[:, 3:] + np.cross(twists[:, :3], p)
+    out: FloatArray = twists[:, 3:] + cross(twists[:, :3], p)
     return out
 
 

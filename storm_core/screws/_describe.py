@@ -25,6 +25,7 @@ import numpy as np
 
 from storm_core._tolerances import COMMON_POINT_TOL, DIRECTION_TOL, PRINT_ZERO, ZERO_PITCH_TOL
 from storm_core._validate import FloatArray
+from storm_core.screws._convention import cross
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,7 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
         )
     u = s / ns
     h = float(u @ s0) / ns
-    p = np.cross(s, s0) / ns**2 if point is None else np.asarray(point, float)
+    p = cross(s, s0) / ns**2 if point is None else np.asarray(point, float)
     scale = 1.0 + float(np.linalg.norm(p))
     unit = _clean(c / ns, scale)
     u = _clean(u)
@@ -219,17 +220,17 @@ def describe_quotient(
     p, res = solve(list(range(ext_dirs.shape[0])))
     if res <= COMMON_POINT_TOL * scale:
         for f in ext_dirs:
-            out.append(describe_screw(np.concatenate([f, np.cross(p, f)]), role, point=p))
+            out.append(describe_screw(np.concatenate([f, cross(p, f)]), role, point=p))
         return tuple(out)
     for j, f in enumerate(ext_dirs):
         pj, _ = solve([j])
         m = moments[j]
         # the screw [f; m + couple] with the best point: pitch and axis from its own coordinates
-        resid = perp @ (m - np.cross(pj, f))
-        m_best = np.cross(pj, f) + resid
+        resid = perp @ (m - cross(pj, f))
+        m_best = cross(pj, f) + resid
         row = np.concatenate([f, m_best])
         h = float(f @ m_best)
-        axis_pt = np.cross(f, m_best - h * f)
+        axis_pt = cross(f, m_best - h * f)
         # the point of the axis nearest ref
         axis_pt = axis_pt + ((ref - axis_pt) @ f) * f
         out.append(describe_screw(row, role, point=axis_pt))

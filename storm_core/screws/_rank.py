@@ -315,7 +315,7 @@ def normalization(rows: FloatArray) -> tuple[FloatArray, FloatArray]:
 def to_normalized(rows: FloatArray, centre: FloatArray, length: FloatArray) -> FloatArray:
     """``x̂`` of each row, *before* the unit-norm scaling (a linear map per system)."""
     s, s0 = rows[..., :3], rows[..., 3:]
-    m = (s0 - np.cross(centre[..., None, :], s)) / length[..., None, None]
+    m = (s0 - _cross_rows(centre[..., None, :], s)) / length[..., None, None]
     out: FloatArray = np.concatenate([s, m], axis=-1)
     return out
 
@@ -324,7 +324,7 @@ def from_normalized(hat: FloatArray, centre: FloatArray, length: FloatArray) -> 
     """Inverse of :func:`to_normalized`: ``[ŝ; L ŝ0 + c × ŝ]``."""
     s, m = hat[..., :3], hat[..., 3:]
     out: FloatArray = np.concatenate(
-        [s, m * length[..., None, None] + np.cross(centre[..., None, :], s)], axis=-1
+        [s, m * length[..., None, None] + _cross_rows(centre[..., None, :], s)], axis=-1
     )
     return out
 
