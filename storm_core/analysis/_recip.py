@@ -9,15 +9,12 @@ from typing import Any
 
 import numpy as np
 
-from storm_core._tolerances import FINITE_PITCH_RATIO
 from storm_core._validate import FloatArray, IntArray
-from storm_core.screws._convention import cross as _cross
 from storm_core.screws._exact import as_sympy_rows, exact_reciprocal
 from storm_core.screws._kernels import cofactor_columns
 from storm_core.screws._rank import (
     canonical_null,
     canonical_rows,
-    length_scale,
     normalization,
     normalized_columns,
     restored_columns,
@@ -201,26 +198,13 @@ _COLS = np.arange(6)[None, :]
 def _svd_small(rows: FloatArray, tol: float) -> _Recip:
     """:func:`storm_core.batch_reciprocal` with ``method="svd"``, the same decisions, for small stacks.
 
-    Normalization of :func:`storm_core.screws._rank.normalized_columns` (centre of the axes' points,
-    RMS moment length ``L`` unless at rounding level, unit rows), swapped halves, SVD, kept
-    when ``σ > tol σ_max``; the null vectors mapped back as in ``restored_columns``.
+    The normalization of :func:`storm_core.screws._rank.normalized_columns` (centre of the axes' points,
+    RMS moment length ``L`` unless at rounding level, unit rows, swapped halves), SVD, kept when
+    ``σ > tol σ_max``; the null vectors turned by ``canonical_null`` and mapped back by ``restored_rows``.
     """
-    s, s0 = rows[..., :3], rows[..., 3:]
-    ss = np.einsum("mki,mki->mk", s, s)
-    s0s0 = np.einsum("mki,mki->mk", s0, s0)
-    finite = (ss > FINITE_PITCH_RATIO * s0s0) & (ss > 0.0)
-    inv = np.divide(1.0, ss, out=np.zeros_like(ss), where=finite)
-    denom = 1.0 / np.maximum(finite.sum(axis=1), 1)
-    # centre: mean of the points s × s0 / |s|² of the finite-pitch axes (eq. 2)
-    centre = np.einsum("mli,ml->mi", _cross(s, s0), inv) * denom[:, None]
-    shifted = s0 - _cross(centre[:, None, :], s)
-    mm = np.einsum("mki,mki->mk", shifted, shifted)
-    length2 = np.einsum("mk,mk->m", mm, inv) * denom
-    own2 = np.maximum((s0s0 * inv).max(axis=1), np.einsum("mi,mi->m", centre, centre))
-    length = length_scale(length2, own2)
-    hat = np.concatenate([shifted / length[:, None, None], s], axis=2)  # swapped: x̂ Δ
-    norm = np.sqrt(np.einsum("mki,mki->mk", hat, hat))
-    hat /= np.where(norm > 0.0, norm, 1.0)[..., None]
+    # the one normalization rule (storm_core.screws._rank.normalized_columns), on the rows as columns
+    centre_c, length, hat_c = normalized_columns(np.ascontiguousarray(rows.transpose(1, 2, 0)), swap=True)
+    centre, hat = centre_c.T, hat_c.transpose(2, 0, 1)  # hat: swapped halves, x̂ Δ
     _, sv, vh = np.linalg.svd(hat, full_matrices=True)
     smax = sv[:, :1]
     rel = np.divide(sv, smax, out=np.zeros_like(sv), where=smax > 0.0)
