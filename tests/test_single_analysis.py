@@ -13,6 +13,7 @@ descriptions and the report text (the margins printed there compared as numbers)
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 
 import mechanism_models as models
 import numpy as np
@@ -34,8 +35,8 @@ from storm_core import (
 from storm_core.analysis import _single
 from storm_core.analysis._analysis import _analysis_of_run
 from storm_core.analysis._results import _SingleParts
-from storm_core.analysis._run import _run
-from storm_core.analysis._single import Single, kernel_available, plan_of, single_compiled
+from storm_core.analysis._run import _Raw, _run
+from storm_core.analysis._single import kernel_available, plan_of, single_compiled
 
 pytestmark = pytest.mark.numerics
 
@@ -263,19 +264,50 @@ def _same_span(a: np.ndarray, b: np.ndarray) -> bool:
     return bool(r(a, 1e-9) == r(b, 1e-9) == r(np.concatenate([a, b]), 1e-9))
 
 
-def _reference_arrays(m: Mechanism, q: np.ndarray) -> Single:
-    """The reference path's arrays at ``q`` (program frame, as the kernel's), as a :class:`Single`."""
-    raw = _run(m, q[None], "svd", TOL, locked=False, ee=False, world=False)
+@dataclass(frozen=True)
+class _Arrays:
+    """The numbers of a raw result of one configuration (program frame), per leg."""
+
+    screws: np.ndarray
+    closure: float
+    leg_order: tuple[int, ...]
+    leg_kept: tuple[float, ...]
+    leg_dropped: tuple[float, ...]
+    leg_con: tuple[np.ndarray, ...]
+    leg_idle: tuple[int, ...]
+    plat_order: int
+    plat_kept: float
+    plat_dropped: float
+    plat_twists: np.ndarray
+    plat_con: np.ndarray
+    rotations: int
+
+
+def _arrays(raw: _Raw) -> _Arrays:
     orders = tuple(int(o) for o in raw.leg_order[0])
     cons = tuple(raw.leg_con[0, i, : 6 - o] for i, o in enumerate(orders))
     p = int(raw.plat_con_order[0])
-    return Single(np.append(raw.screws[0], np.zeros((1, 6)), axis=0), None, float(raw.closure[0]), orders,
-                  tuple(float(x) for x in raw.leg_kept[0]), tuple(float(x) for x in raw.leg_dropped[0]), cons,
-                  p, float(raw.plat_kept[0]), float(raw.plat_dropped[0]), raw.plat_twists[0, : 6 - p],
-                  np.concatenate(cons), int(raw.rotations[0]), tuple(int(x) for x in raw.leg_idle[0]))
+    return _Arrays(raw.screws[0], float(raw.closure[0]), orders, tuple(float(x) for x in raw.leg_kept[0]),
+                   tuple(float(x) for x in raw.leg_dropped[0]), cons, tuple(int(x) for x in raw.leg_idle[0]),
+                   p, float(raw.plat_kept[0]), float(raw.plat_dropped[0]), raw.plat_twists[0, : 6 - p],
+                   np.concatenate(cons), int(raw.rotations[0]))
 
 
-def _assert_same_arrays(c: Single, n: Single) -> None:
+def _reference_arrays(m: Mechanism, q: np.ndarray) -> _Arrays:
+    """The reference path's arrays at ``q`` (program frame, as the kernel's)."""
+    return _arrays(_run(m, q[None], "svd", TOL, locked=False, ee=False, world=False))
+
+
+def _kernel_arrays(m: Mechanism, q: np.ndarray) -> _Arrays:
+    """The compiled kernel's arrays at ``q``."""
+    plan = plan_of(m)
+    assert plan is not None
+    out = single_compiled(m, plan, q, TOL)
+    assert out is not None
+    return _arrays(out[0])
+
+
+def _assert_same_arrays(c: _Arrays, n: _Arrays) -> None:
     """The kernel's arrays ``c`` against the reference's ``n`` at one configuration."""
     assert (c.leg_order, c.plat_order, c.rotations) == (n.leg_order, n.plat_order, n.rotations)
     assert c.leg_idle == n.leg_idle
@@ -315,9 +347,7 @@ def test_kernel_computes_the_reference_arrays(name: str) -> None:
     plan = plan_of(m)
     assert plan is not None
     for q in _configurations(m, 6, 3):
-        c, n = single_compiled(m, plan, q, TOL), _reference_arrays(m, q)
-        assert c is not None
-        _assert_same_arrays(c, n)
+        _assert_same_arrays(_kernel_arrays(m, q), _reference_arrays(m, q))
 
 
 @_NEEDS_KERNEL
@@ -334,14 +364,11 @@ def test_kernel_and_reference_agree_at_random_closed_configurations(name: str, v
     if not closed.converged[0]:
         return
     q = closed.q[0]
-    c, n = single_compiled(m, plan, q, TOL), _reference_arrays(m, q)
-    assert c is not None
-    _assert_same_arrays(c, n)
+    _assert_same_arrays(_kernel_arrays(m, q), _reference_arrays(m, q))
     # and an open configuration: both report the same closure error (the analysis refuses it)
     q_open = q.copy()
     q_open[m.actuated_indices[0]] += 0.05
-    c, n = single_compiled(m, plan, q_open, TOL), _reference_arrays(m, q_open)
-    assert c is not None
+    c, n = _kernel_arrays(m, q_open), _reference_arrays(m, q_open)
     assert c.closure > 1e-4 and abs(c.closure - n.closure) <= 1e-12
 
 
@@ -373,10 +400,12 @@ def test_sub_loops_by_the_kernel(name: str) -> None:
     plan = plan_of(m)
     assert plan is not None and plan.subloops
     for q in _configurations(m, 3, 5):
-        one = single_compiled(m, plan, q, TOL)
-        assert one is not None and one.subs is not None
-        for s, order in enumerate(one.sub_order):
-            rows = one.subs[s, :order]
+        out = single_compiled(m, plan, q, TOL)
+        assert out is not None
+        raw = out[0]
+        assert raw.sub_order.shape == (1, sum(len(p.subloops) for p in m.leg_plans))
+        for s, order in enumerate(raw.sub_order[0]):
+            rows = raw.sub_rows[0, s, :order]
             # parallelograms (all the library's sub-loops): one translation, [0; v] with |v| = 1
             assert order == 1
             np.testing.assert_allclose(rows[0, :3], 0.0, atol=1e-12)

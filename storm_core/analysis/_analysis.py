@@ -41,7 +41,7 @@ from storm_core.analysis._results import (
     _SingleParts,
     _system_of,
 )
-from storm_core.analysis._run import _end_effector, _run
+from storm_core.analysis._run import _end_effector, _Raw, _run
 from storm_core.analysis._single import plan_of, single
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import ScrewDescription, describe_system
@@ -257,23 +257,14 @@ def analyze(
 
 
 def _analyze_one(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str) -> Analysis:
-    """:func:`analyze` of the checked arguments."""
+    """:func:`analyze` of the checked arguments: by the compiled kernel (method "svd", when it is
+    installed), else by the reference path (:func:`_run`); both give the one raw result."""
     plan = plan_of(mechanism) if method == "svd" else None
     one = single(mechanism, plan, qq[0], t) if plan is not None else None
-    if plan is None or one is None:  # methods "cofactor" and "exact"; without the kernel: sub-loops, a
-        # length at noise level
-        return _analysis_of_run(mechanism, qq, method, t, space)
-    if not one.closure <= CLOSURE_TOL:  # NaN too
-        _refuse(mechanism, qq[0], one.closure)
-    dof = 6 - one.plat_order
-    rotations = one.rotations
-    idle = sum(one.leg_idle)
-    mobility = dof + idle + plan.carried_dof
-    cgk = _cgk_cached(mechanism, space)
-    return _assembled(mechanism, qq, method, t, space, dof, rotations,
-                      sum(6 - o for o in one.leg_order) - one.plat_order, mobility, cgk,
-                      RankDecision(one.plat_order, t, one.plat_kept, one.plat_dropped, 1.0, method),
-                      one.closure, one.plat_twists, one.plat_con, _SingleParts(mechanism, plan, one))
+    if one is None:
+        raw = _run(mechanism, qq, method, t, locked=False, ee=False, world=False)
+        return _analysis_of_raw(mechanism, qq, method, t, space, raw, _RunParts(raw))
+    return _analysis_of_raw(mechanism, qq, method, t, space, one[0], _SingleParts(mechanism, *one))
 
 
 def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str, dof: int,
@@ -293,6 +284,12 @@ def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, spac
 def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str) -> Analysis:
     """:func:`analyze` by the reference path (:func:`_run` on the one configuration)."""
     raw = _run(mechanism, qq, method, t, locked=False, ee=False, world=False)
+    return _analysis_of_raw(mechanism, qq, method, t, space, raw, _RunParts(raw))
+
+
+def _analysis_of_raw(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str, raw: _Raw,
+                     parts: _Parts) -> Analysis:
+    """The :class:`Analysis` of the raw result of one configuration (either path)."""
     err = float(raw.closure[0])
     if not err <= CLOSURE_TOL:  # NaN too
         _refuse(mechanism, qq[0], err)
@@ -304,7 +301,7 @@ def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float
                       int((6 - raw.leg_order[0]).sum()) - int(raw.plat_con_order[0]), mobility,
                       _cgk_cached(mechanism, space),
                       _decision(int(raw.plat_con_order[0]), t, raw.plat_kept[0], raw.plat_dropped[0], method),
-                      err, raw.plat_twists[0, :dof], con[np.any(con != 0, axis=1)], _RunParts(raw))
+                      err, raw.plat_twists[0, :dof], con[np.any(con != 0, axis=1)], parts)
 
 
 

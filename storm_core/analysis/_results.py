@@ -11,7 +11,6 @@ import numpy as np
 from storm_core._validate import FloatArray
 from storm_core.analysis._common import _decision, _named_failures
 from storm_core.analysis._run import _Raw, _run
-from storm_core.analysis._single import Single, SinglePlan
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import ScrewDescription, describe_quotient, describe_system
 from storm_core.screws._rank import RankDecision
@@ -237,34 +236,17 @@ class _RunParts(_Parts):
         )
 
 
-class _SingleParts(_Parts):
-    """The parts of the lean path (:func:`storm_core.analysis._single.single`)."""
+class _SingleParts(_RunParts):
+    """The parts of a run of the compiled kernel (:func:`storm_core.analysis._single.single`): the joint
+    points computed from its poses on first use."""
 
-    def __init__(self, mech: Mechanism, plan: SinglePlan, one: Single) -> None:
-        self.mech, self.plan, self.one = mech, plan, one
-        self.screws = one.screws[:-1]
-        self.plat_twists = np.zeros((6, 6))
-        self.plat_twists[: one.plat_twists.shape[0]] = one.plat_twists
+    def __init__(self, mech: Mechanism, raw: _Raw, poses: FloatArray | None) -> None:
+        super().__init__(raw)
+        self.mech, self.poses = mech, poses
 
     def points(self) -> FloatArray:
         prog = self.mech.program
-        if self.one.poses is None:  # the reference configuration
+        if self.poses is None:  # the reference configuration
             out: FloatArray = prog.points
             return out
-        return prog.lean_points(self.one.poses)
-
-    def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
-        one, plan = self.one, self.plan
-        rows = one.screws[plan.leg_index[i]]
-        if one.subs is not None and plan.leg_subs[i]:  # the joints, then each sub-loop's twist system
-            rows = np.concatenate([rows, *(one.subs[s, : one.sub_order[s]] for s in plan.leg_subs[i])])
-        return (
-            rows[np.any(rows != 0, axis=1)],
-            one.leg_con[i],
-            one.leg_order[i],
-            one.leg_kept[i],
-            one.leg_dropped[i],
-            one.leg_idle[i],
-        )
-
-
+        return prog.lean_points(self.poses)

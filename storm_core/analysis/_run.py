@@ -24,7 +24,10 @@ from storm_core.mechanism._mechanism import Mechanism
 
 @dataclass(frozen=True)
 class _Raw:
-    """Arrays of one analysis run over N configurations (all leading axes N)."""
+    """Arrays of one analysis run over N configurations (all leading axes N): the one raw result of every
+    path (the reference :func:`_run`, the compiled kernel for one configuration; the batch path reads its
+    orders and margins). Systems not computed (the locked ones, a hybrid's end effector, when not asked
+    for) are zero rows with orders 0 (locked legs: 6)."""
 
     screws: FloatArray  # (N, K, 6)
     points: FloatArray  # (N, J, 3) joint points
@@ -49,6 +52,8 @@ class _Raw:
     ee_rows: FloatArray  # (N, k, 6) end-effector twist generators
     ee_order: IntArray  # (N,)
     ee_rotations: IntArray  # (N,)
+    sub_order: IntArray  # (N, S) order of each sub-loop's twist system
+    sub_rows: FloatArray  # (N, S, 6, 6) the sub-loops' twist systems (first sub_order rows)
 
 
 def _run(
@@ -75,7 +80,7 @@ def _run(
     gp = mech.gather_plan
     n_legs = gp.leg_joints.shape[0]
     m = 2 if locked else 1  # free systems, then (if locked) the same with the actuators locked
-    ext, sub_order, branch_rank = _subloops(mech, screws, m, method, tol)
+    ext, sub_order, branch_rank, sub_rows = _subloops(mech, screws, m, method, tol)
     legs = _legs(mech, ext, screws.shape[1], m, method, tol)
     plat = _platform(mech, legs, m, method, tol, rows)
     end = _end_systems(mech, screws, plat, m, method, tol, rows, ee)
@@ -109,6 +114,8 @@ def _run(
         w(end.rows),
         end.order,
         end.rotations,
+        sub_order,
+        w(sub_rows),
     )
 
 
@@ -133,16 +140,18 @@ def _screws_at(mech: Mechanism, q: FloatArray, points: bool) -> tuple[FloatArray
 
 def _subloops(
     mech: Mechanism, screws: FloatArray, m: int, method: str, tol: float
-) -> tuple[FloatArray, IntArray, IntArray]:
+) -> tuple[FloatArray, IntArray, IntArray, FloatArray]:
     """The rows the leg systems gather from: the screws, a zero row, each sub-loop's twist system (the
     intersection of its branch twist systems, ``∩_b T_b = reciprocal of span_b(reciprocal T_b)``) and the
-    couplings' allowed combinations; with the order of each sub-loop ``(N, S)`` and branch ``(N, B)``."""
+    couplings' allowed combinations; with the order of each sub-loop ``(N, S)`` and branch ``(N, B)`` and
+    the sub-loops' twist systems ``(N, S, 6, 6)``."""
     gp = mech.gather_plan
     n = screws.shape[0]
     ext = np.concatenate([screws, np.zeros((n, 1, 6))], axis=1)
     ns, nb = gp.sub_leg.shape[0], gp.branch_len.shape[0]
     sub_order = np.zeros((n, ns), np.int64)
     branch_rank = np.zeros((n, nb), np.int64)
+    subs = np.zeros((n, ns, 2, 6, 6))
     if ns:
         rb = _recip(ext[:, gp.branches[: m * nb]].reshape(n * m * nb, -1, 6), method, tol)
         branch_rank = rb.order.reshape(n, m * nb)[:, :nb]
@@ -150,12 +159,11 @@ def _subloops(
         brows[:, : m * nb * 6] = rb.rows.reshape(n, m * nb * 6, 6)
         rs = _recip(brows[:, gp.subs[:: 2 // m]].reshape(n * m * ns, -1, 6), method, tol, loop=True)
         sub_order = (6 - rs.order).reshape(n, m * ns)[:, ::m]  # order of the intersection
-        subs = np.zeros((n, ns, 2, 6, 6))
         subs[:, :, :m] = rs.rows.reshape(n, ns, m, 6, 6)
         ext = np.concatenate([ext, subs.reshape(n, ns * 12, 6)], axis=1)
     if gp.mix.shape[0]:  # couplings: the allowed combinations of the coupled screws
         ext = np.concatenate([ext, np.einsum("ek,nkd->ned", gp.mix, screws)], axis=1)
-    return ext, sub_order, branch_rank
+    return ext, sub_order, branch_rank, subs[:, :, 0]
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ numpy call (a few µs) is what counts:
   :func:`storm_core.screws._rank.canonical_null`'s rule (couples stay couples) and mapped back;
 * the platform systems — the span of the leg constraint wrenches and that span with the three couples
   (for the rotation count) — the same way;
-* no per-system Python objects: :class:`Single` holds arrays and numbers, the analysis builds legs,
+* no per-system Python objects: the raw result holds arrays and numbers, the analysis builds legs,
   points and descriptions on first access.
 
 An install without a C compiler (no kernel) and methods other than "svd" take the reference path, the one
@@ -34,6 +34,7 @@ from storm_core._tolerances import (
     kernel_rules,
 )
 from storm_core._validate import FloatArray, IntArray
+from storm_core.analysis._run import _Raw
 from storm_core.mechanism._mechanism import Mechanism
 
 try:  # the compiled kernel, built at install time when a C compiler is there (setup.py: optional)
@@ -84,7 +85,7 @@ class SinglePlan:
     row, as the reference's gather; with the sub-loops' twist systems, the leg's twist system);
     ``leg_joints``: per leg; ``kernel_tables``: the tables of :mod:`storm_core.analysis._kernel` (sizes,
     integers, reals: see ``run`` in ``_kernel.c``); ``subloops``: the mechanism has sub-loops;
-    ``leg_subs``: each leg's sub-loops (indices into ``Single.subs``).
+    ``leg_subs``: each leg's sub-loops (indices into the raw result's ``sub_rows``).
     """
 
     leg_index: IntArray
@@ -155,89 +156,62 @@ def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, .
     return sizes, np.ascontiguousarray(ints, dtype=np.int64), np.ascontiguousarray(reals, dtype=float)
 
 
-@dataclass(frozen=True)
-class Single:
-    """One configuration analysed (see :func:`single`).
-
-    ``screws (K + 1, 6)`` (last row zero), ``poses (K + 1, 4, 4)`` (last: the base; None at the reference
-    configuration: identities), ``closure``; per
-    leg: ``leg_order``, ``leg_kept``, ``leg_dropped``, ``leg_con`` (its ``6 − order`` constraint wrenches,
-    unit screws, ``(6 − order, 6)``); the platform: ``plat_order`` (order of the constraint span) with its
-    margins, ``plat_twists (dof, 6)``, ``plat_con (C, 6)`` (the leg constraint wrenches stacked),
-    ``rotations``; ``leg_idle`` (idle freedoms per leg); with sub-loops, ``subs (S, 6, 6)`` their twist
-    systems (the first ``sub_order[s]`` rows of ``subs[s]``).
-    """
-
-    screws: FloatArray
-    poses: FloatArray | None
-    closure: float
-    leg_order: tuple[int, ...]
-    leg_kept: tuple[float, ...]
-    leg_dropped: tuple[float, ...]
-    leg_con: tuple[FloatArray, ...]
-    plat_order: int
-    plat_kept: float
-    plat_dropped: float
-    plat_twists: FloatArray
-    plat_con: FloatArray
-    rotations: int
-    leg_idle: tuple[int, ...]
-    subs: FloatArray | None = None
-    sub_order: tuple[int, ...] = ()
-
-
-def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
-    """The analysis arrays of ``mech`` at ``q (nq,)`` (no locked systems, no end effector: those are
-    computed on first access by the reference path) by the compiled kernel
-    (:mod:`storm_core.analysis._kernel`); None when it is not installed or the mechanism exceeds its
-    buffers (then the reference path, :func:`storm_core.analysis._run._run`, does it)."""
+def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
+           ) -> tuple[_Raw, FloatArray | None] | None:
+    """The analysis arrays of ``mech`` at ``q (nq,)`` by the compiled kernel
+    (:mod:`storm_core.analysis._kernel`), as the reference path's one raw type
+    (:class:`storm_core.analysis._run._Raw`, one configuration, program frame; no locked systems, no hybrid
+    end effector: those are computed on first access by the reference path; the joint points come from
+    the poses), and the poses ``(K + 1, 4, 4)`` of the joint frames (None at the reference configuration:
+    identities). None when the kernel is not installed or the mechanism exceeds its buffers (then the
+    reference path, :func:`storm_core.analysis._run._run`, does it)."""
     if not _HAVE_KERNEL:
         return None
     return single_compiled(mech, plan, q, tol)
 
 
-def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float) -> Single | None:
+def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
+                    ) -> tuple[_Raw, FloatArray | None] | None:
     """:func:`single` in one call of the compiled kernel."""
-    kernel = _compiled
     k1 = mech.program.n_steps + 1
     n_legs = plan.leg_index.shape[0]
     screws = np.empty((k1, 6))
     poses = np.empty((k1, 4, 4))
     con = np.empty((6 * n_legs, 6))
-    twists = np.empty((6, 6))
+    twists = np.zeros((6, 6))
     sizes, ints, reals = plan.kernel_tables
-    subs = np.empty((max(int(sizes[6]), 1), 6, 6))
+    n_subs = int(sizes[6])
+    subs = np.zeros((max(n_subs, 1), 6, 6))
     qc = np.ascontiguousarray(q, dtype=float)
     rules = np.array(kernel_rules(tol))
-    out = kernel.run(sizes, ints, reals, qc, tol, rules, screws, poses, con, twists, subs)
+    out = _compiled.run(sizes, ints, reals, qc, tol, rules, screws, poses, con, twists, subs)
     status = out[0]
     if status:
         if status == 2:
             raise np.linalg.LinAlgError("SVD did not converge")
-        # more legs, rows or steps than the kernel's fixed buffers
-        return None
-    (_, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, n_con, p_order, p_kept,
+        return None  # more legs, rows or steps than the kernel's fixed buffers
+    (_, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, _, p_order, p_kept,
      p_dropped, rot) = out
-    cons = []
+    twists[6 - p_order :] = 0.0
+    leg_con = np.zeros((1, n_legs, 6, 6))
     start = 0
-    for order in leg_order:
-        cons.append(con[start : start + 6 - order])
+    for i, order in enumerate(leg_order):
+        leg_con[0, i, : 6 - order] = con[start : start + 6 - order]
         start += 6 - order
-    return Single(
-        screws,
-        None if reference else poses,
-        closure,
-        leg_order,
-        leg_kept,
-        leg_dropped,
-        tuple(cons),
-        p_order,
-        p_kept,
-        p_dropped,
-        twists[: 6 - p_order],
-        con[:n_con],
-        rot,
-        leg_idle,
-        subs if plan.subloops else None,
-        sub_order,
+    rows = [screws[plan.leg_index[i]] for i in range(n_legs)]
+    if plan.subloops:  # the joints, then each sub-loop's twist system
+        rows = [np.concatenate([r, *(subs[j, : sub_order[j]] for j in plan.leg_subs[i])])
+                for i, r in enumerate(rows)]
+    leg_rows = np.zeros((1, n_legs, max(r.shape[0] for r in rows), 6))
+    for i, r in enumerate(rows):
+        leg_rows[0, i, : r.shape[0]] = r
+    zero = np.zeros(1, np.int64)
+    raw = _Raw(
+        screws[None, :-1], np.zeros((1, 0, 3)), np.array([closure]), leg_rows, np.array([leg_order]),
+        leg_con, np.array([leg_kept]), np.array([leg_dropped]), np.full((1, n_legs), 6, np.int64),
+        np.zeros((1, n_legs, 6, 6)), np.array([leg_idle]), np.array([p_order]), twists[None],
+        np.array([p_kept]), np.array([p_dropped]), np.array([rot]), zero, np.zeros((1, 6, 6)),
+        np.full(1, np.inf), np.zeros(1), twists[None], np.array([6 - p_order]), np.array([rot]),
+        np.array([sub_order], np.int64).reshape(1, -1), subs[None, :n_subs],
     )
+    return raw, None if reference else poses
