@@ -143,14 +143,14 @@ class Analysis:
         """The platform freedom system (reciprocal of the platform constraints), spanned by :attr:`plat_rows`
         (unit screws; translations as translations). The readable basis is
         :attr:`platform_twist_descriptions`."""
-        return ScrewSystem.from_rows(self.plat_rows, "twist", self.tol)
+        return ScrewSystem.from_rows(self.plat_rows, "twist", self.tol, self.dof)
 
     @cached_property
     def platform_constraints(self) -> ScrewSystem:
         """Span of the leg constraint systems: the leg constraint wrenches stacked (:attr:`plat_con_rows`,
         dependent when constraints are redundant). The readable basis is
         :attr:`platform_constraint_descriptions`."""
-        return ScrewSystem.from_rows(self.plat_con_rows, "wrench", self.tol)
+        return ScrewSystem.from_rows(self.plat_con_rows, "wrench", self.tol, 6 - self.dof)
 
     @cached_property
     def platform_twist_descriptions(self) -> tuple[ScrewDescription, ...]:

@@ -17,10 +17,11 @@ from storm_core.screws._rank import RankDecision
 from storm_core.screws._system import Role, ScrewSystem
 
 
-def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: float) -> ScrewSystem:
-    """The system spanned by described screws (their readable basis, as given)."""
+def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: float,
+               order: int | None = None) -> ScrewSystem:
+    """The system spanned by described screws (their readable basis, as given); ``order``: as decided."""
     rows = np.array([d.coords for d in descriptions], dtype=float).reshape(-1, 6)
-    return ScrewSystem.from_rows(rows, role, tol)
+    return ScrewSystem.from_rows(rows, role, tol, order)
 
 
 
@@ -100,12 +101,13 @@ class LegAnalysis:
     @cached_property
     def twists(self) -> ScrewSystem:
         """The leg twist system (span of its joint screws; sub-loops by intersection)."""
-        return ScrewSystem.from_rows(self.twist_rows[np.any(self.twist_rows != 0, axis=1)], "twist", self.tol)
+        rows = self.twist_rows[np.any(self.twist_rows != 0, axis=1)]
+        return ScrewSystem.from_rows(rows, "twist", self.tol, self.decision.rank)
 
     @cached_property
     def constraints(self) -> ScrewSystem:
         """The leg constraint wrench system (reciprocal of :attr:`twists`), in the readable basis."""
-        return _system_of(self.constraint_descriptions, "wrench", self.tol)
+        return _system_of(self.constraint_descriptions, "wrench", self.tol, 6 - self.decision.rank)
 
     @cached_property
     def constraint_descriptions(self) -> tuple[ScrewDescription, ...]:

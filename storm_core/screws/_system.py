@@ -116,15 +116,18 @@ class ScrewSystem:
         return cls(rows, role if role is not None else implied, tol)
 
     @classmethod
-    def from_rows(cls, rows: FloatArray, role: Role, tol: float) -> ScrewSystem:
+    def from_rows(cls, rows: FloatArray, role: Role, tol: float, order: int | None = None) -> ScrewSystem:
         """From rows ``(k, 6)`` already checked (finite float64, a known role, a checked ``tol``), without
-        the checks and the copy of the constructor: for results built inside the package."""
+        the checks and the copy of the constructor: for results built inside the package. ``order``: the
+        order already decided (an analysis' decision at ``tol``), so that :attr:`order` needs no SVD."""
         out = cls.__new__(cls)
         rows = rows.view()
         rows.setflags(write=False)
         object.__setattr__(out, "coords", rows)
         object.__setattr__(out, "role", role)
         object.__setattr__(out, "tol", tol)
+        if order is not None:
+            object.__setattr__(out, "_order", int(order))
         return out
 
     @classmethod
@@ -154,7 +157,8 @@ class ScrewSystem:
     @property
     def order(self) -> int:
         """Dimension of the subspace (an n-system has order n)."""
-        return self._svd[1].rank
+        known: int | None = self.__dict__.get("_order")
+        return known if known is not None else self._svd[1].rank
 
     @property
     def near_singular(self) -> bool:
