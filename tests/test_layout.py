@@ -26,8 +26,6 @@ OVER_FILE: set[str] = {
     'storm_sim/model/_from_mujoco.py',
     'storm_sim/render/_overlay.py',
     'storm_sim/render/_scenes.py',
-    'storm_sim/validation/_motion.py',
-    'storm_sim/validation/_validation.py',
 }
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
 OVER_FUNCTION: set[str] = {
@@ -41,7 +39,6 @@ OVER_FUNCTION: set[str] = {
 #: Import cycles still present (each as the sorted tuple of its modules).
 CYCLES: set[tuple[str, ...]] = {
     ('storm_core.io._linkgraph', 'storm_core.io._sdf', 'storm_core.io._urdf', 'storm_core.mechanism._graph'),
-    ('storm_sim.validation._cable_sim', 'storm_sim.validation._validation'),
 }
 #: storm_sim modules that still import private names of storm_core ("module: storm_core.private.module").
 PRIVATE_USE: set[str] = {
