@@ -144,3 +144,20 @@ def test_rotation_log_of_hand_rotations(rot: np.ndarray, expected: list[float]) 
     # the rotation vector (axis times angle) the closure residual reads; a half turn is π about its axis,
     # not zero (its antisymmetric part vanishes: the axis comes from the symmetric part)
     np.testing.assert_allclose(kernel_rotation_log(rot), expected, atol=1e-12)
+
+
+@pytest.mark.parametrize("angle", [0.5, math.pi - 1e-9, math.pi])
+def test_kernel_closure_residual_of_a_turned_loop(angle: float) -> None:
+    # two revolute legs about the same z axis through the origin: turning one by θ and not the other
+    # leaves the loop open by the rotation θ about z (moved centre 0 on the axis): the closure residual is
+    # θ, a half turn included (it read 0 there)
+    from storm_core import Joint, Mechanism
+    from storm_core.analysis._single import plan_of, single_compiled
+
+    z = (0.0, 0.0, 1.0)
+    m = Mechanism.parallel(legs=[[Joint.revolute((0.0, 0.0, 0.0), z)], [Joint.revolute((0.0, 0.0, 0.0), z)]])
+    plan = plan_of(m)
+    assert plan is not None
+    out = single_compiled(m, plan, np.array([angle, 0.0]), 1e-9)
+    assert out is not None
+    assert abs(float(out[0].closure[0]) - angle) <= 1e-12

@@ -90,7 +90,6 @@ class SinglePlan:
 
     leg_index: IntArray
     leg_joints: tuple[int, ...]
-    carried_dof: int
     kernel_tables: tuple[IntArray, IntArray, FloatArray]
     subloops: bool
     leg_subs: tuple[tuple[int, ...], ...]
@@ -118,7 +117,6 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
         plan = SinglePlan(
             index,
             tuple(len(p.joints) for p in plans),
-            sum(j.dof for j in mech.carried),
             _kernel_tables(mech, index, leg_subs),
             count > 0,
             tuple(leg_subs),
