@@ -141,7 +141,9 @@ def _complement(big: FloatArray, small: FloatArray) -> FloatArray:
     """Orthonormal basis of the part of span(big) orthogonal to span(small) (both orthonormal rows)."""
     if big.shape[0] == 0:
         return np.zeros((0, 3))
-    proj = big - (big @ small.T) @ small if small.shape[0] else big
+    if small.shape[0] == 0:  # nothing to remove: big is such a basis already
+        return big
+    proj = big - (big @ small.T) @ small
     want = big.shape[0] - small.shape[0]
     if want <= 0:
         return np.zeros((0, 3))
