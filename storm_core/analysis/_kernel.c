@@ -1,23 +1,23 @@
-/* storm_core.analysis._kernel: the lean single-configuration analysis of storm_core.analysis._single in one C call.
+/* storm_core.analysis._kernel: the single-configuration analysis of storm_core.analysis._single in one C call.
  *
- * The same computation as storm_core.analysis._single.single_numpy (read that first: this file follows it
- * step by step, with the same formulas; the tree products run parent first instead of by pointer
- * doubling), for one configuration, and goes further: sub-loops too.
+ * The same computation as the reference path storm_core.analysis._run._run with method "svd" on one
+ * configuration (read that first: this file follows it step by step, with the same formulas; the tree
+ * products run parent first), sub-loops included. Every tolerance comes from the caller (Rules below).
  *   kinematics   exp(xi^ theta) = [theta, cos, sin, 1] Q per step (Modern Robotics eq. 3.88), the
  *                products along the tree G_k = G_parent(k) E_k, the screws xi_k = Ad(G_parent(k)) xi_k
  *                and the largest closure residual entry (Program.lean, Program._closure_error);
  *   sub-loops    each branch's reciprocal, then the reciprocal of their span: the intersection of
- *                the branch twist systems (storm_core.analysis._analysis._run; the Delta's parallelograms);
+ *                the branch twist systems (storm_core.analysis._run._subloops; the Delta's parallelograms);
  *   legs         the reciprocal of the joint screws and sub-loop twists: normalized (storm_core.screws._rank:
- *                centre, length scale, unit rows with the halves swapped, by the general rule of
- *                _single._platform_hat: length_scale itself, so nothing is handed back), the SVD
+ *                centre, length scale, unit rows with the halves swapped, by the rule of
+ *                _rank.normalized_columns and _rank.length_scale), the SVD
  *                (one-sided Jacobi, below), the rank decision, the null space turned by canonical_null's
- *                rule, mapped back to unit screws (_restored);
+ *                rule, mapped back to unit screws (_rank.restored_rows);
  *   platform     the same on the stacked leg constraints, and once more with the three couples added
  *                (the rotation count).
  * The SVD is this file's own (one-sided Jacobi: a LAPACK call costs ~6 us on these 6-column matrices,
  * eight of them most of the analysis); tests/test_kernel.py checks it against numpy's, and
- * tests/test_single_analysis.py the whole against single_numpy and the reference path.
+ * tests/test_single_analysis.py the whole against the reference path.
  *
  * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors.
  * No numpy headers: arrays arrive through the buffer protocol (C-contiguous float64 / int64).
@@ -129,7 +129,7 @@ static int svd(int m, int n, const double *a, double zero_column, double *s, dou
 }
 
 /* Order, smallest kept and largest dropped relative singular value of sv[0..count) (descending), as
- * _svd_small decides them (_single._decide). */
+ * _recip._svd_small decides them. */
 static int decide(const double *sv, int count, double tol, int *order, double *kept, double *dropped) {
     double smax = count ? sv[0] : 0.0;
     if (!(smax > 0.0)) {
@@ -148,7 +148,7 @@ static int decide(const double *sv, int count, double tol, int *order, double *k
 }
 
 /* canonical_null's turn of a null-space basis null (c x 6, row-major) in place: by U^T, U the left
- * singular vectors of its first halves, when c >= 2 (_single._turned). */
+ * singular vectors of its first halves, when c >= 2 (_rank.canonical_null). */
 static int turn(int c, double *null, const Rules *rules) {
     if (c < 2) return OK;
     double first_t[3 * 6], sv[6], w[36], out[36];
@@ -166,7 +166,7 @@ static int turn(int c, double *null, const Rules *rules) {
     return OK;
 }
 
-/* Normalized null vectors (rows y = [f; m^]) mapped back to world unit screws (_single._restored):
+/* Normalized null vectors (rows y = [f; m^]) mapped back to world unit screws (_rank.restored_rows):
  * [f; L m^ + c x f], entries below HAT_ZERO cleared first, entries at the rounding of the map or below
  * 4 eps of the largest cleared after, then unit direction (or unit moment). Writes rows to out. */
 static void restore(int rows, const double *null, const double *c, double length, const Rules *rules,
@@ -202,7 +202,7 @@ static void restore(int rows, const double *null, const double *c, double length
     }
 }
 
-/* storm_core.screws._rank.length_scale of one system (_single._length). */
+/* storm_core.screws._rank.length_scale of one system. */
 static double length_of(double length2, double own2, const Rules *rules) {
     if (length2 > own2 * rules->length_noise * rules->length_noise &&
         length2 > rules->absolute_length_noise * rules->absolute_length_noise)
@@ -212,7 +212,7 @@ static double length_of(double length2, double own2, const Rules *rules) {
 }
 
 /* Normalized rows (halves swapped, unit) of the system rows (n x 6), its centre and length scale
- * (_single._platform_hat). */
+ * (_rank.normalized_columns). */
 static void platform_hat(int n, const double *rows, double *hat, double *centre, double *length,
                          const Rules *rules) {
     double inv[MAXR], own[MAXR], px = 0.0, py = 0.0, pz = 0.0;

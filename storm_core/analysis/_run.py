@@ -127,7 +127,7 @@ def _screws_at(mech: Mechanism, q: FloatArray, points: bool) -> tuple[FloatArray
     if q.any() and not points:  # batches: poses stored by columns
         gc = prog.poses_by_columns(q)
         return prog.screws_by_columns(gc), np.zeros((n, 0, 3)), closure_error(prog.residual_by_columns(gc))
-    if q.any() and n == 1:  # one configuration: the lean path of Program.single
+    if q.any() and n == 1:  # one configuration: Program.single (scalar kinematics)
         one, joint_pts, err = prog.single(q[0])
         return one[None], joint_pts[None], np.array([err])
     if q.any():
