@@ -1,4 +1,4 @@
-/* storm_core.analysis._kernel: the single-configuration analysis of storm_core.analysis._single in one C call.
+/* storm_core.analysis._kernel: the single-configuration analysis (storm_core.analysis._single) in one C call.
  *
  * The same computation as the reference path storm_core.analysis._run._run with method "svd" on one
  * configuration (read that first: this file follows it step by step, with the same formulas; the tree
