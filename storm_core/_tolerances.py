@@ -4,7 +4,7 @@ Rank decisions are relative: a singular value (or, for the cofactor method, a re
 span kept so far) counts when it exceeds ``tol`` times the largest, on the scale-normalized coordinates of
 :mod:`storm_core.screws._rank` (centre of the axes' points, characteristic length ``L``, unit rows).
 Closure tolerances are absolute, in radians and the mechanism's length unit (metres). The compiled kernel
-(``storm_core/analysis/_kernel.c``) receives every tolerance it uses as an argument (:data:`KERNEL_RULES`).
+(``storm_core/analysis/_kernel.c``) receives every tolerance it uses as an argument (:func:`kernel_rules`).
 """
 
 from __future__ import annotations
@@ -105,10 +105,12 @@ CLOSE_SOLVE_TOL = 1e-12
 ROTATION_SINE = 1e-12
 
 
-#: The kernel's cleaning rules, in the order ``_kernel.run`` reads them after the other reals
-#: (``reals`` ends with these): see ``Rules`` in ``_kernel.c``. ``hat_zero`` is passed per call.
+# ---- the compiled kernel ------------------------------------------------------------------------
+
+
 def kernel_rules(tol: float) -> tuple[float, ...]:
-    """The tolerances the compiled kernel uses at rank tolerance ``tol``: :func:`hat_zero`, LENGTH_NOISE,
-    ABSOLUTE_LENGTH_NOISE, FINITE_PITCH_RATIO, SVD_ZERO_COLUMN, ROTATION_SINE (``Rules`` in ``_kernel.c``)."""
+    """The tolerances the compiled kernel uses at rank tolerance ``tol``, in the order of ``Rules`` in
+    ``_kernel.c`` (its ``rules`` argument): :func:`hat_zero`, LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE,
+    FINITE_PITCH_RATIO, SVD_ZERO_COLUMN, ROTATION_SINE."""
     return (hat_zero(tol), LENGTH_NOISE, ABSOLUTE_LENGTH_NOISE, FINITE_PITCH_RATIO, SVD_ZERO_COLUMN,
             ROTATION_SINE)
