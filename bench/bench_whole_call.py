@@ -11,7 +11,9 @@ whose topology is parallel or hybrid it measures, in the same run, on one core:
 ``q`` is a closed configuration near the reference (small random actuated values, closed by
 ``Mechanism.close``; the reference configuration when that does not converge). Prints, per mechanism,
 both times (best of a few repeats of the mean over a batch of calls) and their ratio, then PASS/FAIL
-against the target (whole <= 3x bare). Exit status 0 whatever the figures (a benchmark, not a test).
+against the target (whole <= 3x bare); for information, the two parts of the whole call alone: the build
+and the analysis with every result read, on a mechanism built beforehand. Exit status 0 whatever the
+figures (a benchmark, not a test).
 """
 
 from __future__ import annotations
@@ -70,7 +72,8 @@ def per_call(fn: Callable[[], object], calls: int, repeats: int) -> float:
     return float(best)
 
 
-def bench(name: str, calls: int, repeats: int, rng: np.random.Generator) -> tuple[str, float, float]:
+def bench(name: str, calls: int, repeats: int, rng: np.random.Generator
+          ) -> tuple[str, float, float, float, float]:
     m = load_mechanism(name)
     q = configuration(m, rng)
     analyze(m, q)  # warm: the mechanism's cached plans, as a user's second call
@@ -81,7 +84,9 @@ def bench(name: str, calls: int, repeats: int, rng: np.random.Generator) -> tupl
     whole()
     t_bare = per_call(lambda: analyze(m, q), calls, repeats)
     t_whole = per_call(whole, calls, repeats)
-    return m.topology, t_bare, t_whole
+    t_build = per_call(lambda: load_mechanism(name), calls, repeats)
+    t_read = per_call(lambda: read_everything(analyze(m, q)), calls, repeats)
+    return m.topology, t_bare, t_whole, t_build, t_read
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -94,18 +99,17 @@ def main(argv: list[str] | None = None) -> int:
     print(f"issue-12 whole-call benchmark: {calls} calls x best of {repeats}, one core, wall time")
     width = max(len(n) for n in names)
     header = (f"{'mechanism':{width}s} {'topology':9s} {'bare analyze':>13s} {'whole call':>11s} "
-              f"{'ratio':>7s}"
-              "  target")
+              f"{'ratio':>7s}  target {'build':>9s} {'analyze+read':>12s}")
     print(header)
     print("-" * len(header))
     ratios = []
     for name in names:
-        topology, t_bare, t_whole = bench(name, calls, repeats, rng)
+        topology, t_bare, t_whole, t_build, t_read = bench(name, calls, repeats, rng)
         ratio = t_whole / t_bare
         ratios.append(ratio)
         verdict = "PASS" if ratio <= TARGET_RATIO else "FAIL"
         print(f"{name:{width}s} {topology:9s} {t_bare * 1e3:10.3f} ms {t_whole * 1e3:8.3f} ms {ratio:6.1f}x"
-              f"  {verdict}")
+              f"  {verdict}   {t_build * 1e3:6.3f} ms {t_read * 1e3:9.3f} ms")
     print(f"target: whole call (build + analyze + read everything) <= {TARGET_RATIO:g}x the bare analyze; "
           f"median ratio {float(np.median(ratios)):.1f}x")
     return 0

@@ -21,10 +21,12 @@ def test_quick_benchmark_exits_0_and_prints_a_row_per_mechanism() -> None:
                             timeout=300, check=False, env=env)
     assert result.returncode == 0, result.stderr
     out = result.stdout
-    assert re.search(r"mechanism\s+topology\s+bare analyze\s+whole call\s+ratio\s+target", out), out
+    header = r"mechanism\s+topology\s+bare analyze\s+whole call\s+ratio\s+target\s+build\s+analyze\+read"
+    assert re.search(header, out), out
     names = [n for n in library_names() if load_mechanism(n).topology in ("parallel", "hybrid")]
     assert names
     for name in names:
-        row = rf"^{re.escape(name)}\s+(parallel|hybrid)\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+x\s+(PASS|FAIL)$"
+        row = (rf"^{re.escape(name)}\s+(parallel|hybrid)\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+x\s+(PASS|FAIL)"
+               r"\s+[\d.]+ ms\s+[\d.]+ ms$")
         assert re.search(row, out, re.MULTILINE), f"no row for {name}:\n{out}"
     assert re.search(r"^target: .* median ratio [\d.]+x$", out, re.MULTILINE), out
