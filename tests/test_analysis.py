@@ -523,3 +523,28 @@ def test_exact_method_on_the_delta_gives_the_translations() -> None:
         np.testing.assert_allclose(rows[:, :3], 0.0, atol=1e-12)  # couples [0; m]
         np.testing.assert_allclose(np.linalg.norm(rows[:, 3:], axis=1), 1.0, atol=1e-12)
         assert all(d.kind == "couple" for d in leg.constraint_descriptions)
+
+
+def test_batch_bases_of_the_3rps_at_its_reference() -> None:
+    # analyze_batch(bases=True): the systems themselves, world coordinates. Hand values (Hunt 1983): each
+    # 3-RPS leg leaves one constraint, a force through its spherical joint's centre parallel to its
+    # revolute axis; the platform has three freedoms (1T2R), each reciprocal to all three forces
+    m = load_mechanism("3-rps")
+    res = analyze_batch(m, np.zeros((2, m.nq)), method="svd", bases=True)
+    assert res.bases is not None
+    assert (res.bases.platform_twists.shape, res.bases.leg_constraints.shape) == ((2, 6, 6), (2, 3, 6, 6))
+    np.testing.assert_array_equal(res.leg_orders, 5)
+    np.testing.assert_array_equal(res.dof, 3)
+    forces = []
+    for i, leg in enumerate(m.legs):
+        axis, centre = leg.joints[0].axes[0], leg.joints[2].point
+        f = res.bases.leg_constraints[0, i, 0]
+        np.testing.assert_allclose(res.bases.leg_constraints[0, i, 1:], 0.0)  # one row, the rest zero
+        assert abs(abs(f[:3] @ axis) - 1.0) <= 1e-12  # unit force along the revolute axis
+        np.testing.assert_allclose(f[3:], np.cross(centre, f[:3]), atol=1e-12)  # through the centre
+        forces.append(f)
+    twists, w = res.bases.platform_twists[0, :3], np.array(forces)
+    # every freedom reciprocal to every constraint (eq. 3)
+    np.testing.assert_allclose(w[:, :3] @ twists[:, 3:].T + w[:, 3:] @ twists[:, :3].T, 0.0, atol=1e-12)
+    np.testing.assert_array_equal(res.bases.platform_twists[:, 3:], 0.0)
+    np.testing.assert_allclose(res.bases.leg_smallest_kept[0], res.bases.leg_smallest_kept[1])
