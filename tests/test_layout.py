@@ -26,7 +26,6 @@ OVER_FILE: set[str] = {
     'storm_core/mechanism/_mechanism.py',
     'storm_sim/model/_from_mujoco.py',
     'storm_sim/model/_mjcf.py',
-    'storm_sim/render/_overlay.py',
     'storm_sim/render/_scenes.py',
     'storm_sim/validation/_motion.py',
     'storm_sim/validation/_validation.py',
@@ -42,7 +41,6 @@ OVER_FUNCTION: set[str] = {
     'storm_core/mechanism/_mechanism.py:Mechanism._compiled',
     'storm_sim/model/_mjcf.py:_build_xml',
     'storm_sim/model/_mjcf.py:build_sim',
-    'storm_sim/render/_overlay.py:_build',
 }
 #: Import cycles still present (each as the sorted tuple of its modules).
 CYCLES: set[tuple[str, ...]] = {

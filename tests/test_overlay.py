@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 
 from storm_core import Screw, ScrewSystem
 from storm_sim import OverlayStyle, PencilOverlay, PlaneOverlay, ScrewOverlay
-from storm_sim.render._overlay import GeomType, Primitives, build_primitives, frames, triangles
+from storm_sim.render._overlay import GeomType, Primitives, build_primitives
+from storm_sim.render._primitives import frames, triangles
 
 STYLE = OverlayStyle()
 RED = STYLE.wrench_rgba
@@ -351,7 +352,7 @@ def test_batched_classification_agrees_with_storm_core(rows, zero_s, zero_h) -> 
     # The glyph code classifies screws in one pass; it must match storm_core.Screw exactly, including
     # couples/translations ([0; s], forced here by zero_s) and zero pitch (forced by zero_h).
     from storm_core import ScrewKind
-    from storm_sim.render._overlay import _classify
+    from storm_sim.render._glyphs import _classify
 
     coords = np.array(rows, dtype=float)
     if zero_s:

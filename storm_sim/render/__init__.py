@@ -21,16 +21,16 @@ if TYPE_CHECKING:
     from storm_sim.render._legend import TABLE_I as TABLE_I
     from storm_sim.render._legend import draw_legend as draw_legend
     from storm_sim.render._legend import legend_entries as legend_entries
-    from storm_sim.render._overlay import GeomType as GeomType
-    from storm_sim.render._overlay import OverlayStyle as OverlayStyle
-    from storm_sim.render._overlay import PencilOverlay as PencilOverlay
-    from storm_sim.render._overlay import PlaneOverlay as PlaneOverlay
-    from storm_sim.render._overlay import Primitives as Primitives
-    from storm_sim.render._overlay import ScrewOverlay as ScrewOverlay
     from storm_sim.render._overlay import build_primitives as build_primitives
+    from storm_sim.render._overlay_pencils import PencilOverlay as PencilOverlay
+    from storm_sim.render._overlay_planes import PlaneOverlay as PlaneOverlay
+    from storm_sim.render._overlay_screws import ScrewOverlay as ScrewOverlay
+    from storm_sim.render._overlay_style import OverlayStyle as OverlayStyle
     from storm_sim.render._plots import Plot as Plot
     from storm_sim.render._plots import Series as Series
     from storm_sim.render._plots import write_plot as write_plot
+    from storm_sim.render._primitives import GeomType as GeomType
+    from storm_sim.render._primitives import Primitives as Primitives
     from storm_sim.render._render import OverlayRenderer as OverlayRenderer
     from storm_sim.render._render import RenderQuality as RenderQuality
     from storm_sim.render._render import SceneOverflowError as SceneOverflowError
@@ -61,12 +61,12 @@ _EXPORTS: dict[str, str] = {
     "RenderBackendError": "storm_sim.render._gl",
     "active_backend": "storm_sim.render._gl",
     "select_backend": "storm_sim.render._gl",
-    "GeomType": "storm_sim.render._overlay",
-    "OverlayStyle": "storm_sim.render._overlay",
-    "PencilOverlay": "storm_sim.render._overlay",
-    "PlaneOverlay": "storm_sim.render._overlay",
-    "Primitives": "storm_sim.render._overlay",
-    "ScrewOverlay": "storm_sim.render._overlay",
+    "GeomType": "storm_sim.render._primitives",
+    "OverlayStyle": "storm_sim.render._overlay_style",
+    "PencilOverlay": "storm_sim.render._overlay_pencils",
+    "PlaneOverlay": "storm_sim.render._overlay_planes",
+    "Primitives": "storm_sim.render._primitives",
+    "ScrewOverlay": "storm_sim.render._overlay_screws",
     "build_primitives": "storm_sim.render._overlay",
     "OverlayRenderer": "storm_sim.render._render",
     "RenderQuality": "storm_sim.render._render",

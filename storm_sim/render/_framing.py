@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from storm_sim.render._overlay import GeomType, Primitives
+from storm_sim.render._primitives import GeomType, Primitives
 
 FloatArray = npt.NDArray[np.float64]
 

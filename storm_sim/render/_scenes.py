@@ -55,8 +55,8 @@ from storm_sim.render._overlay import (  # noqa: E402
     Primitives,
     ScrewOverlay,
     build_primitives,
-    lines,
 )
+from storm_sim.render._primitives import lines  # noqa: E402
 from storm_sim.render._render import (  # noqa: E402
     CameraSpec,
     OverlayRenderer,
