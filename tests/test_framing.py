@@ -12,11 +12,11 @@ import pytest
 from storm_core import Screw, load_mechanism
 from storm_sim import OverlayRenderer, ScrewOverlay, build_sim
 from storm_sim.render._framing import camera_axes, clip_axis, fit_camera, geom_points
+from storm_sim.render._scene_overlays import _screw_overlays
 from storm_sim.render._scenes import (
     GROUND_RGBA,
     MechanismScene,
     SceneOptions,
-    _screw_overlays,
     render_mechanism,
 )
 

@@ -26,7 +26,6 @@ OVER_FILE: set[str] = {
     'storm_core/mechanism/_mechanism.py',
     'storm_sim/model/_from_mujoco.py',
     'storm_sim/model/_mjcf.py',
-    'storm_sim/render/_scenes.py',
     'storm_sim/validation/_motion.py',
     'storm_sim/validation/_validation.py',
 }

@@ -40,18 +40,18 @@ if TYPE_CHECKING:
     from storm_sim.render._render import screw_overlay_callback as screw_overlay_callback
     from storm_sim.render._render import write_png as write_png
     from storm_sim.render._render import write_primitives as write_primitives
-    from storm_sim.render._scenes import RECLOSE_TOL as RECLOSE_TOL
-    from storm_sim.render._scenes import GhostStates as GhostStates
-    from storm_sim.render._scenes import MechanismScene as MechanismScene
-    from storm_sim.render._scenes import SceneOptions as SceneOptions
+    from storm_sim.render._scene_callback import RECLOSE_TOL as RECLOSE_TOL
+    from storm_sim.render._scene_callback import GhostStates as GhostStates
+    from storm_sim.render._scene_callback import MechanismScene as MechanismScene
+    from storm_sim.render._scene_camera import parse_camera as parse_camera
+    from storm_sim.render._scene_camera import scene_camera as scene_camera
+    from storm_sim.render._scene_overlays import SceneOptions as SceneOptions
+    from storm_sim.render._scene_overlays import analysis_overlays as analysis_overlays
+    from storm_sim.render._scene_overlays import joint_planes as joint_planes
     from storm_sim.render._scenes import SceneVideo as SceneVideo
-    from storm_sim.render._scenes import analysis_overlays as analysis_overlays
     from storm_sim.render._scenes import instantaneous_motion as instantaneous_motion
-    from storm_sim.render._scenes import joint_planes as joint_planes
-    from storm_sim.render._scenes import parse_camera as parse_camera
     from storm_sim.render._scenes import render_mechanism as render_mechanism
     from storm_sim.render._scenes import replay_video as replay_video
-    from storm_sim.render._scenes import scene_camera as scene_camera
     from storm_sim.render._scenes import simulate_video as simulate_video
     from storm_sim.render._video import VideoInfo as VideoInfo
     from storm_sim.render._video import render_video as render_video
@@ -81,18 +81,18 @@ _EXPORTS: dict[str, str] = {
     "TABLE_I": "storm_sim.render._legend",
     "draw_legend": "storm_sim.render._legend",
     "legend_entries": "storm_sim.render._legend",
-    "RECLOSE_TOL": "storm_sim.render._scenes",
-    "GhostStates": "storm_sim.render._scenes",
-    "MechanismScene": "storm_sim.render._scenes",
-    "SceneOptions": "storm_sim.render._scenes",
+    "RECLOSE_TOL": "storm_sim.render._scene_callback",
+    "GhostStates": "storm_sim.render._scene_callback",
+    "MechanismScene": "storm_sim.render._scene_callback",
+    "SceneOptions": "storm_sim.render._scene_overlays",
     "SceneVideo": "storm_sim.render._scenes",
-    "analysis_overlays": "storm_sim.render._scenes",
+    "analysis_overlays": "storm_sim.render._scene_overlays",
     "instantaneous_motion": "storm_sim.render._scenes",
-    "joint_planes": "storm_sim.render._scenes",
-    "parse_camera": "storm_sim.render._scenes",
+    "joint_planes": "storm_sim.render._scene_overlays",
+    "parse_camera": "storm_sim.render._scene_camera",
     "render_mechanism": "storm_sim.render._scenes",
     "replay_video": "storm_sim.render._scenes",
-    "scene_camera": "storm_sim.render._scenes",
+    "scene_camera": "storm_sim.render._scene_camera",
     "simulate_video": "storm_sim.render._scenes",
     "VideoInfo": "storm_sim.render._video",
     "render_video": "storm_sim.render._video",

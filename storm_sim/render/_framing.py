@@ -16,14 +16,18 @@ where it crosses the view, or not at all, instead of floating far away and pulli
 
 from __future__ import annotations
 
-import math
-from typing import Any
+from storm_sim.render._gl import select_backend
 
-import mujoco
-import numpy as np
-import numpy.typing as npt
+select_backend()  # MUJOCO_GL must be set before the first `import mujoco`.
 
-from storm_sim.render._primitives import GeomType, Primitives
+import math  # noqa: E402
+from typing import Any  # noqa: E402
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+import numpy.typing as npt  # noqa: E402
+
+from storm_sim.render._primitives import GeomType, Primitives  # noqa: E402
 
 FloatArray = npt.NDArray[np.float64]
 

@@ -18,15 +18,19 @@ routes leave identical bytes.
 
 from __future__ import annotations
 
-import ctypes
-import functools
-import weakref
-from dataclasses import dataclass
-from typing import Any
+from storm_sim.render._gl import select_backend
 
-import mujoco
-import numpy as np
-import numpy.typing as npt
+select_backend()  # MUJOCO_GL must be set before the first `import mujoco`.
+
+import ctypes  # noqa: E402
+import functools  # noqa: E402
+import weakref  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+from typing import Any  # noqa: E402
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+import numpy.typing as npt  # noqa: E402
 
 _ARRAYS = {"size": 3, "pos": 3, "mat": 9, "rgba": 4}
 # Scalar fields the writer sets per shape or from the style, with the byte width the bindings use.

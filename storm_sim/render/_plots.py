@@ -11,18 +11,22 @@ run when the validation module is not available. :func:`write_plot` draws a :cla
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-from pathlib import Path
-from typing import Any
+from storm_sim.render._gl import select_backend
 
-import mujoco
-import numpy as np
-import numpy.typing as npt
+select_backend()  # MUJOCO_GL must be set before the first `import mujoco`.
 
-from storm_core import analyze
-from storm_sim.model._mjcf import SimMechanism, random_controls
-from storm_sim.readouts._readouts import body_twist
+import math  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+import numpy.typing as npt  # noqa: E402
+
+from storm_core import analyze  # noqa: E402
+from storm_sim.model._mjcf import SimMechanism, random_controls  # noqa: E402
+from storm_sim.readouts._readouts import body_twist  # noqa: E402
 
 FloatArray = npt.NDArray[np.float64]
 
