@@ -9,13 +9,13 @@ from storm_sim._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from storm_sim.app._demo import DemoResult as DemoResult
-    from storm_sim.app._demo import DemoSettings as DemoSettings
     from storm_sim.app._demo import run_demo as run_demo
+    from storm_sim.app._demo_page import DemoSettings as DemoSettings
 
 #: Public name -> the private module it lives in.
 _EXPORTS: dict[str, str] = {
     "DemoResult": "storm_sim.app._demo",
-    "DemoSettings": "storm_sim.app._demo",
+    "DemoSettings": "storm_sim.app._demo_page",
     "run_demo": "storm_sim.app._demo",
 }
 

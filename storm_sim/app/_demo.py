@@ -27,20 +27,15 @@ from storm_sim.render._gl import select_backend
 
 select_backend()  # MUJOCO_GL must be set before the first `import mujoco`.
 
-import html  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
-import os  # noqa: E402
-import platform  # noqa: E402
 import re  # noqa: E402
-import sys  # noqa: E402
 import time  # noqa: E402
 from collections.abc import Callable, Sequence  # noqa: E402
-from dataclasses import dataclass, field  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any, TextIO  # noqa: E402
 
-import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
@@ -48,13 +43,11 @@ from storm_core import (  # noqa: E402
     DEPLOY_DEPLOYED,
     DEPLOY_FOLDED,
     LIBRARY,
-    Analysis,
     Mechanism,
     analyze,
-    cgk_count,
     library_names,
 )
-from storm_sim import __version__  # noqa: E402
+from storm_sim.app._demo_page import DemoSettings, ModelResult, _page, _space  # noqa: E402
 from storm_sim.model._mjcf import SimMechanism, build_sim  # noqa: E402
 from storm_sim.render._plots import (  # noqa: E402
     Plot,
@@ -79,21 +72,6 @@ FloatArray = npt.NDArray[np.float64]
 HEADLINE: tuple[str, ...] = ("four-bar", "deployable-four-bar", "exechon", "cable-2r", "cable-3r")
 
 
-@dataclass(frozen=True)
-class DemoSettings:
-    """Sizes and durations of the demo: stills of ``still_size (width, height)``, videos of ``size`` for
-    ``seconds`` at ``fps``; validation runs of ``validate_seconds`` for each of ``seeds``; ``gallery``:
-    stills of the other library models too."""
-
-    size: tuple[int, int] = (640, 480)
-    still_size: tuple[int, int] = (960, 720)
-    seconds: float = 3.0
-    fps: float = 20.0
-    validate_seconds: float = 2.0
-    seeds: tuple[int, ...] = (0, 1)
-    gallery: bool = True
-
-
 #: ``--quick``: small images, one-second videos at 10 fps, short validation runs.
 QUICK = DemoSettings(size=(240, 180), still_size=(320, 240), seconds=1.0, fps=10.0, validate_seconds=0.5,
                      seeds=(0,), gallery=True)
@@ -106,29 +84,6 @@ VIEWS: dict[str, tuple[tuple[float, float] | None, SceneOptions]] = {
 
 
 # ---- results ----------------------------------------------------------------------------------
-@dataclass
-class ModelResult:
-    """Everything the page shows about one headline mechanism."""
-
-    name: str
-    analysis: Analysis
-    image: str = ""
-    extra_image: str = ""
-    extra_caption: str = ""
-    video: str = ""
-    video_caption: str = ""
-    report: str = ""
-    validation_rows: list[tuple[str, bool, str, str, str]] = field(default_factory=list)
-    validation_text: str = ""
-    validation_json: str = ""
-    validation_source: str = ""
-    plots: list[tuple[str, str, str]] = field(default_factory=list)  # (file, title, caption)
-    flat: list[tuple[str, str]] = field(default_factory=list)  # identically zero figures: (title, why)
-    validation_report: str = ""
-    notes: list[str] = field(default_factory=list)
-    timings: dict[str, float] = field(default_factory=dict)
-
-
 @dataclass
 class DemoResult:
     """What :func:`run_demo` wrote: the folder, the page, every file written, the per-model results,
@@ -165,10 +120,6 @@ class _Log:
     def __call__(self, text: str) -> None:
         if self.stream is not None:
             print(f"[demo] {text}", file=self.stream, flush=True)
-
-
-def _space(name: str) -> str:
-    return LIBRARY[name].expected.space if name in LIBRARY else "spatial"
 
 
 def _deployment(mech: Mechanism, n_frames: int) -> tuple[FloatArray, str]:
@@ -222,36 +173,55 @@ def _model_result(name: str, out: Path, settings: DemoSettings, log: _Log,
 def _model_video(res: ModelResult, sim: SimMechanism, out: Path, settings: DemoSettings, space: str,
                  camera: tuple[float, float] | None, options: SceneOptions) -> SceneVideo:
     """The video of one headline mechanism (and, for the deployable four-bar, the motion-pattern still)."""
-    name, mech = res.name, sim.mechanism
-    path = out / "videos" / f"{name}.mp4"
+    path = out / "videos" / f"{res.name}.mp4"
     n_frames = max(2, int(round(settings.seconds * settings.fps)))
-    if name == "four-bar":
-        qs = mech.follow(np.linspace(0.0, 2.0 * math.pi, n_frames)[:, None])
-        res.video_caption = ("The crank driven through a full turn (Mechanism.follow); at every frame the "
-                             "mechanism coordinates are read back from the MuJoCo state and analysed: the "
-                             "platform twist (black) is the rotation about the instantaneous centre, the "
-                             "intersection of the two leg constraint forces along the crank and the rocker; "
-                             "the grey trail is the path of that axis (the fixed centrode).")
-        return replay_video(sim, path, qs, fps=settings.fps, size=settings.size, space=space, camera=camera,
-                            options=SceneOptions(trail=n_frames))
-    if name == "deployable-four-bar":
-        qs, note = _deployment(mech, n_frames)
-        video = replay_video(sim, path, qs, fps=settings.fps, size=settings.size, space=space, camera=camera,
-                             options=options)
-        res.video_caption = "Deployment (Fig. 6)."
-        res.notes.append(note)
-        crank = qs[:, mech.actuated_indices[0]]
-        ends = [qs[int(np.argmin(crank))], qs[len(qs) // 2], qs[int(np.argmax(crank))]]
-        ghosts = GhostStates(sim.model, [sim.qpos(q) for q in ends],
-                             [(0.1, 0.1, 0.1, 0.55), (0.95, 0.8, 0.1, 0.55), (0.86, 0.1, 0.1, 0.55)])
-        render_mechanism(sim, out / "images" / f"{name}-motion.png", size=settings.still_size, space=space,
-                         camera=camera, options=SceneOptions(link_alpha=0.0, planes=options.planes),
-                         extra=ghosts, frame=np.array(ends))
-        res.extra_image = f"images/{name}-motion.png"
-        res.extra_caption = ("Motion pattern after Fig. 6: fully folded (black), partially folded (yellow) "
-                             "and fully deployed (red) states of the motion shown in the video, with the "
-                             "screws at the assembled state.")
-        return video
+    if res.name == "four-bar":
+        return _crank_video(res, sim, path, n_frames, settings, space, camera)
+    if res.name == "deployable-four-bar":
+        return _deployment_video(res, sim, out, n_frames, settings, space, camera, options)
+    return _simulated_video(res, sim, path, settings, space, camera, options)
+
+
+def _crank_video(res: ModelResult, sim: SimMechanism, path: Path, n_frames: int, settings: DemoSettings,
+                 space: str, camera: tuple[float, float] | None) -> SceneVideo:
+    """The four-bar's crank driven through a full turn, with the trail of its instantaneous axis."""
+    qs = sim.mechanism.follow(np.linspace(0.0, 2.0 * math.pi, n_frames)[:, None])
+    res.video_caption = ("The crank driven through a full turn (Mechanism.follow); at every frame the "
+                         "mechanism coordinates are read back from the MuJoCo state and analysed: the "
+                         "platform twist (black) is the rotation about the instantaneous centre, the "
+                         "intersection of the two leg constraint forces along the crank and the rocker; "
+                         "the grey trail is the path of that axis (the fixed centrode).")
+    return replay_video(sim, path, qs, fps=settings.fps, size=settings.size, space=space, camera=camera,
+                        options=SceneOptions(trail=n_frames))
+
+
+def _deployment_video(res: ModelResult, sim: SimMechanism, out: Path, n_frames: int, settings: DemoSettings,
+                      space: str, camera: tuple[float, float] | None, options: SceneOptions) -> SceneVideo:
+    """The deployable four-bar's deployment (Fig. 6), and the still of its motion pattern."""
+    name, mech = res.name, sim.mechanism
+    qs, note = _deployment(mech, n_frames)
+    video = replay_video(sim, out / "videos" / f"{name}.mp4", qs, fps=settings.fps, size=settings.size,
+                         space=space, camera=camera, options=options)
+    res.video_caption = "Deployment (Fig. 6)."
+    res.notes.append(note)
+    crank = qs[:, mech.actuated_indices[0]]
+    ends = [qs[int(np.argmin(crank))], qs[len(qs) // 2], qs[int(np.argmax(crank))]]
+    ghosts = GhostStates(sim.model, [sim.qpos(q) for q in ends],
+                         [(0.1, 0.1, 0.1, 0.55), (0.95, 0.8, 0.1, 0.55), (0.86, 0.1, 0.1, 0.55)])
+    render_mechanism(sim, out / "images" / f"{name}-motion.png", size=settings.still_size, space=space,
+                     camera=camera, options=SceneOptions(link_alpha=0.0, planes=options.planes),
+                     extra=ghosts, frame=np.array(ends))
+    res.extra_image = f"images/{name}-motion.png"
+    res.extra_caption = ("Motion pattern after Fig. 6: fully folded (black), partially folded (yellow) "
+                         "and fully deployed (red) states of the motion shown in the video, with the "
+                         "screws at the assembled state.")
+    return video
+
+
+def _simulated_video(res: ModelResult, sim: SimMechanism, path: Path, settings: DemoSettings, space: str,
+                     camera: tuple[float, float] | None, options: SceneOptions) -> SceneVideo:
+    """A simulation under random actuation, the overlays analysed from the simulated state."""
+    mech = sim.mechanism
     res.video_caption = (
         "MuJoCo simulation under random actuation (servo set points"
         + (", cable tensions" if mech.cables else "") + " drawn in the actuator ranges); at every frame "
@@ -268,26 +238,8 @@ def _model_validation(res: ModelResult, sim: SimMechanism, out: Path, settings: 
     """The validation of one headline mechanism: its checks, report, JSON and plots (identically zero
     figures listed in words instead)."""
     name = res.name
-    plots: list[Plot] = []
-    if validator is not None:
-        try:
-            v = validator(sim, settings.validate_seconds, settings.seeds, name)
-            res.validation_rows = [(c.name, bool(c.passed), _text(c.predicted), _text(c.observed),
-                                    _text(c.detail)) for c in v.checks]
-            report = v.report()
-            res.validation_text = report.splitlines()[0] if report else ""
-            (out / "reports" / f"{name}-validation.txt").write_text(report + "\n", encoding="utf-8")
-            res.validation_report = f"reports/{name}-validation.txt"
-            (out / "reports" / f"{name}-validation.json").write_text(
-                json.dumps(v.to_dict(), indent=1, default=_json_default) + "\n", encoding="utf-8")
-            res.validation_json = f"reports/{name}-validation.json"
-            res.validation_source = "storm_sim.validation._validation"
-            plots = validation_plots(v, name)
-        except Exception as err:  # noqa: BLE001 — report it, and compute the figures here instead
-            res.notes.append(f"The validation module failed on this model ({type(err).__name__}: {err}); "
-                             "the figures below are computed by the demo itself.")
-            validator = None
-    if validator is None:
+    plots = None if validator is None else _module_validation(res, sim, out, settings, validator)
+    if plots is None:
         plots, figures = rollout_plots(sim, settings.validate_seconds, settings.seeds[0], name)
         res.validation_source = "demo rollout"
         res.validation_text = ("simulation against prediction, computed by the demo: largest twist residual "
@@ -298,6 +250,31 @@ def _model_validation(res: ModelResult, sim: SimMechanism, out: Path, settings: 
             continue
         write_plot(p, out / "plots" / f"{p.name}.svg")
         res.plots.append((f"plots/{p.name}.svg", p.title, p.caption))
+
+
+def _module_validation(res: ModelResult, sim: SimMechanism, out: Path, settings: DemoSettings,
+                       validator: Callable[..., Any]) -> list[Plot] | None:
+    """Run the validation module on one headline mechanism, write its report and JSON and return its
+    plots; ``None`` (and a note) if it fails, for the demo's own figures instead."""
+    name = res.name
+    try:
+        v = validator(sim, settings.validate_seconds, settings.seeds, name)
+        res.validation_rows = [(c.name, bool(c.passed), _text(c.predicted), _text(c.observed),
+                                _text(c.detail)) for c in v.checks]
+        report = v.report()
+        res.validation_text = report.splitlines()[0] if report else ""
+        (out / "reports" / f"{name}-validation.txt").write_text(report + "\n", encoding="utf-8")
+        res.validation_report = f"reports/{name}-validation.txt"
+        (out / "reports" / f"{name}-validation.json").write_text(
+            json.dumps(v.to_dict(), indent=1, default=_json_default) + "\n", encoding="utf-8")
+        res.validation_json = f"reports/{name}-validation.json"
+        res.validation_source = "storm_sim.validation._validation"
+        plots: list[Plot] = validation_plots(v, name)
+        return plots
+    except Exception as err:  # noqa: BLE001 — report it, and compute the figures here instead
+        res.notes.append(f"The validation module failed on this model ({type(err).__name__}: {err}); "
+                         "the figures below are computed by the demo itself.")
+        return None
 
 
 #: Why a validation figure can be identically zero (by the plot name's last word).
@@ -354,12 +331,7 @@ def run_demo(out: str | Path = "demo-output", *, quick: bool = False, settings: 
     gallery: dict[str, str] = {}
     if cfg.gallery:
         t = time.perf_counter()
-        for name in library_names():
-            file = f"images/{name}.png"
-            if name not in names:
-                render_mechanism(build_sim(LIBRARY.build(name)), folder / file, size=cfg.still_size,
-                                 space=_space(name))
-            gallery[name] = file
+        gallery = _gallery(folder, cfg, names)
         timings["gallery stills"] = time.perf_counter() - t
         say(f"gallery: {len(gallery)} stills")
     timings["total"] = time.perf_counter() - t_start
@@ -369,171 +341,16 @@ def run_demo(out: str | Path = "demo-output", *, quick: bool = False, settings: 
     return DemoResult(folder, index, files, models, gallery, timings, validator is not None)
 
 
-# ---- the page ---------------------------------------------------------------------------------
-_CSS = """
-body { font-family: sans-serif; margin: 2em auto; max-width: 1100px; color: #222; line-height: 1.4; }
-table { border-collapse: collapse; margin: 0.5em 0 1em; }
-th, td { border: 1px solid #ccc; padding: 3px 8px; text-align: left; vertical-align: top; font-size: 0.92em; }
-th { background: #f3f3f3; }
-.ok { color: #1e7e34; font-weight: bold; } .bad { color: #b00020; font-weight: bold; }
-figure { display: inline-block; margin: 0 1em 1em 0; vertical-align: top; max-width: 480px; }
-figure.still { max-width: 720px; } figure.still img, figure.still video { width: 720px; max-width: 100%; }
-figure.plot { max-width: 560px; } figure.plot img { width: 540px; max-width: 100%; }
-table.checks td { max-width: 22em; overflow-wrap: anywhere; }
-figcaption { font-size: 0.85em; color: #444; }
-.note { background: #fff6d5; border-left: 4px solid #e0b000; padding: 0.4em 0.8em; margin: 0.5em 0; }
-.gallery figure { max-width: 250px; } .gallery img { width: 240px; }
-pre { background: #f7f7f7; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
-code { background: #f3f3f3; }
-"""
-
-
-def _mark(ok: bool) -> str:
-    return '<span class="ok">yes</span>' if ok else '<span class="bad">no</span>'
-
-
-def _expected_ok(name: str, a: Analysis) -> bool:
-    if name not in LIBRARY:
-        return True
-    x = LIBRARY[name].expected
-    cgk_ok = cgk_count(a.mechanism, "spatial") == x.cgk and (
-        x.cgk_in_space is None or cgk_count(a.mechanism, x.space) == x.cgk_in_space)
-    return (a.dof == x.dof and a.motion_type == x.motion_type and cgk_ok and a.mobility == x.mobility
-            and tuple(len(leg.constraint_descriptions) for leg in a.legs) == tuple(x.leg_constraints)
-            and a.redundant_constraints == x.redundant_constraints)
-
-
-def _analysis_table(name: str, a: Analysis, time_text: str = "") -> str:
-    e = html.escape
-    x = LIBRARY[name].expected if name in LIBRARY else None
-    def verdict(count: int) -> str:
-        return "agrees" if count == a.mobility else f"disagrees with the mobility {a.mobility}"
-
-    spatial = cgk_count(a.mechanism, "spatial")
-    cgk_text = f"spatial {spatial} ({verdict(spatial)})"
-    if a.space != "spatial":
-        cgk_text += f"; {a.space} (λ = 3) {a.cgk} ({verdict(a.cgk)})"
-    rows = [("topology", e(a.mechanism.topology)),
-            ("DOF (platform)", f"{a.dof}" + (f" (literature {x.dof})" if x else "")),
-            ("motion type", e(a.motion_type) + (f" (literature {e(x.motion_type)})" if x else "")),
-            ("CGK count", cgk_text),
-            ("mobility (joint space)", f"{a.mobility} (idle {a.idle_dof})"),
-            ("leg constraint orders",
-             ", ".join(f"{leg.name}: {len(leg.constraint_descriptions)}" for leg in a.legs)),
-            ("platform constraints", f"{len(a.platform_constraint_descriptions)} "
-                                     f"(redundant {a.redundant_constraints})")]
-    if a.mechanism.carried:
-        rows.append(("end effector", f"DOF {a.end_effector_dof} ({e(a.end_effector_motion_type)})"))
-    rows.append(("matches the library's literature values", _mark(_expected_ok(name, a))))
-    if time_text:
-        rows.append(("time on this machine", e(time_text)))
-    body = "".join(f"<tr><th>{k}</th><td>{v}</td></tr>" for k, v in rows)
-    screws = ["<table><tr><th>system</th><th>screw</th></tr>"]
-    for leg in a.legs:
-        for d in leg.constraint_descriptions:
-            screws.append(f"<tr><td>leg {e(leg.name)} constraint</td><td>{e(d.text)}</td></tr>")
-        for d in leg.actuation_descriptions:
-            screws.append(f"<tr><td>leg {e(leg.name)} actuation</td><td>{e(d.text)}</td></tr>")
-    for d in a.platform_constraint_descriptions:
-        screws.append(f"<tr><td>platform constraint</td><td>{e(d.text)}</td></tr>")
-    for d in a.platform_twist_descriptions:
-        screws.append(f"<tr><td>platform freedom</td><td>{e(d.text)}</td></tr>")
-    screws.append("</table>")
-    return f"<table>{body}</table>\n<details><summary>every wrench and twist described</summary>" + \
-        "".join(screws) + "</details>"
-
-
-def _section(r: ModelResult) -> str:
-    e = html.escape
-    entry = LIBRARY[r.name]
-    time_text = ", ".join(f"{k} {v:.1f} s" for k, v in r.timings.items())
-    parts = [f'<section id="{e(r.name)}"><h2>{e(r.name)}</h2>',
-             f"<p>{e(entry.description)} <i>Source: {e(entry.source)}.</i> "
-             f'Full report: <a href="{e(r.report)}">{e(r.report)}</a>.</p>',
-             _analysis_table(r.name, r.analysis, time_text)]
-    for note in r.notes:
-        parts.append(f'<p class="note">{e(note)}</p>')
-    parts.append(f'<figure class="still"><img src="{e(r.image)}" alt="{e(r.name)} with its screw systems">'
-                 "<figcaption>Leg constraint wrenches (red), platform twists (black; a translucent helix: "
-                 "finite pitch), planes of the joints and the ground link, at the assembled configuration; "
-                 "the legend is drawn on the picture.</figcaption></figure>")
-    if r.extra_image:
-        parts.append(f'<figure class="still"><img src="{e(r.extra_image)}" alt="{e(r.name)} motion pattern">'
-                     f"<figcaption>{e(r.extra_caption)}</figcaption></figure>")
-    parts.append(f'<figure class="still"><video src="{e(r.video)}" controls loop muted autoplay playsinline>'
-                 f"</video><figcaption>{e(r.video_caption)}</figcaption></figure>")
-    parts.append(f"<h3>Validation against the simulation ({e(r.validation_source)})</h3>")
-    if r.validation_text:
-        parts.append(f"<p><b>{e(r.validation_text)}</b></p>")
-    if r.validation_rows:
-        parts.append('<table class="checks"><tr><th>check</th><th>agrees</th><th>predicted</th>'
-                     "<th>observed</th><th>figure</th></tr>")
-        for name, ok, pred, obs, detail in r.validation_rows:
-            parts.append(f"<tr><td>{e(name)}</td><td>{_mark(ok)}</td><td>{e(pred)}</td><td>{e(obs)}</td>"
-                         f"<td>{e(detail)}</td></tr>")
-        parts.append("</table>")
-    else:
-        parts.append('<p class="note">The validation module (storm_sim.validation._validation) was not '
-                     'used: the '
-                     "figures below are computed by the demo from one simulated run.</p>")
-    links = [(r.validation_report, "the full validation report"), (r.validation_json, "its figures as JSON")]
-    shown = [f'<a href="{e(f)}">{e(label)}</a>' for f, label in links if f]
-    if shown:
-        parts.append("<p>See " + " and ".join(shown) + ".</p>")
-    for title, why in r.flat:
-        parts.append(f"<p>{e(title[:1].upper() + title[1:])}: identically zero over the whole run"
-                     + (f" ({e(why)})" if why else "") + "; not plotted.</p>")
-    for file, title, caption in r.plots:
-        parts.append(f'<figure class="plot"><img src="{e(file)}" alt="{e(title)}">'
-                     f"<figcaption>{e(caption)}</figcaption></figure>")
-    parts.append("</section>")
-    return "\n".join(parts)
-
-
-def _page(models: list[ModelResult], gallery: dict[str, str], cfg: DemoSettings, timings: dict[str, float],
-          validation: bool, quick: bool) -> str:
-    e = html.escape
-    head = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>STORM-Sim demo</title>"
-            f"<style>{_CSS}</style></head><body>\n<h1>STORM-Sim demo</h1>\n"
-            f"<p>Screw-theory analysis of the STORM paper's case studies, checked against MuJoCo and drawn "
-            f"as screw overlays (Table I: zero pitch — axis with a curved arrow; infinite pitch — arrow with "
-            f"a pyramid head; finite pitch — axis with a translucent helix; red constraints, black "
-            f"freedoms). storm-sim {e(__version__)}, Python {e(platform.python_version())}, mujoco "
-            f"{e(mujoco.__version__)}; {'quick' if quick else 'full'} settings: stills "
-            f"{cfg.still_size[0]}x{cfg.still_size[1]}, videos "
-            f"{cfg.size[0]}x{cfg.size[1]}, "
-            f"{cfg.seconds:g} s at {cfg.fps:g} fps, validation {len(cfg.seeds)} x {cfg.validate_seconds:g} s."
-            " Validation: "
-            f"{'storm_sim.validation._validation' if validation else 'not available, computed here'}"
-            ".</p>\n")
-    summary = ["<table><tr><th>mechanism</th><th>DOF</th><th>motion type</th><th>CGK</th>"
-               "<th>literature values</th><th>validation agrees</th><th>time (s)</th></tr>"]
-    for r in models:
-        a = r.analysis
-        agree = all(ok for _, ok, *_ in r.validation_rows) if r.validation_rows else None
-        summary.append(f'<tr><td><a href="#{e(r.name)}">{e(r.name)}</a></td><td>{a.dof}</td>'
-                       f"<td>{e(a.motion_type)}</td><td>{cgk_count(a.mechanism, 'spatial')}</td>"
-                       f"<td>{_mark(_expected_ok(r.name, a))}</td>"
-                       f"<td>{_mark(agree) if agree is not None else 'n/a'}</td>"
-                       f"<td>{sum(r.timings.values()):.1f}</td></tr>")
-    summary.append("</table>")
-    body = [head, "\n".join(summary)] + [_section(r) for r in models]
-    if gallery:
-        body.append("<h2>Every library model</h2><div class=\"gallery\">")
-        for name, file in gallery.items():
-            found = [r.analysis for r in models if r.name == name]
-            a = found[0] if found else analyze(LIBRARY.build(name), space=_space(name))  # type: ignore[arg-type]
-            body.append(f'<figure><a href="{e(file)}"><img src="{e(file)}" alt="{e(name)}"></a>'
-                        f'<figcaption><b>{e(name)}</b>: '
-                        f"DOF {a.dof} ({e(a.motion_type)}), CGK {cgk_count(a.mechanism, 'spatial')}, "
-                        "literature values "
-                        f"{_mark(_expected_ok(name, a))}</figcaption></figure>")
-        body.append("</div>")
-    whole = ", ".join(f"{k} {v:.1f} s" for k, v in timings.items())
-    body.append(f"<h2>Timings</h2><p>The whole page: {whole} (on {e(sys.platform)}, {os.cpu_count() or 1} "
-                "CPUs); each mechanism's own times are in its section.</p>")
-    body.append("</body></html>\n")
-    return "\n".join(body)
+def _gallery(folder: Path, cfg: DemoSettings, names: Sequence[str]) -> dict[str, str]:
+    """A still of every library model (the headline ones have theirs already): name -> file."""
+    gallery: dict[str, str] = {}
+    for name in library_names():
+        file = f"images/{name}.png"
+        if name not in names:
+            render_mechanism(build_sim(LIBRARY.build(name)), folder / file, size=cfg.still_size,
+                             space=_space(name))
+        gallery[name] = file
+    return gallery
 
 
 __all__ = ["DemoResult", "DemoSettings", "HEADLINE", "ModelResult", "Plot", "QUICK", "Series", "VIEWS",
