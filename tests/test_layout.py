@@ -19,19 +19,14 @@ MAX_FUNCTION_LINES = 80
 
 #: Files still over MAX_FILE_LINES (path relative to the repository).
 OVER_FILE: set[str] = {
-    'storm_core/analysis/_analysis.py',
     'storm_core/cables/_cables.py',
     'storm_core/io/_xml.py',
     'storm_core/mechanism/_kinematics.py',
     'storm_core/mechanism/_mechanism.py',
     'storm_sim/model/_from_mujoco.py',
-    'storm_sim/validation/_motion.py',
-    'storm_sim/validation/_validation.py',
 }
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
 OVER_FUNCTION: set[str] = {
-    'storm_core/analysis/_analysis.py:_run',
-    'storm_core/analysis/_analysis.py:analyze_batch',
     'storm_core/io/_sdf.py:sdf_graph',
     'storm_core/io/_urdf.py:urdf_graph',
     'storm_core/io/_xml.py:_parse_root',
@@ -40,9 +35,7 @@ OVER_FUNCTION: set[str] = {
 }
 #: Import cycles still present (each as the sorted tuple of its modules).
 CYCLES: set[tuple[str, ...]] = {
-    ('storm_core.analysis._analysis', 'storm_core.analysis._singular'),
     ('storm_core.io._linkgraph', 'storm_core.io._sdf', 'storm_core.io._urdf', 'storm_core.mechanism._graph'),
-    ('storm_sim.validation._cable_sim', 'storm_sim.validation._validation'),
 }
 #: storm_sim modules that still import private names of storm_core ("module: storm_core.private.module").
 PRIVATE_USE: set[str] = {
@@ -59,9 +52,8 @@ PRIVATE_USE: set[str] = {
     'storm_sim.render._foreign: storm_core.io._sdf',
     'storm_sim.render._foreign: storm_core.io._urdf',
     'storm_sim.render._foreign: storm_core.io._visuals',
-    'storm_sim.validation._validation: storm_core.analysis._analysis',
+    'storm_sim.validation._prediction: storm_core.analysis._analysis',
     'storm_sim.validation._validation: storm_core.io._files',
-    'storm_sim.validation._validation: storm_core.screws._rank',
 }
 
 
