@@ -10,17 +10,15 @@ import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 from storm_core import LinkVisuals
 from storm_sim.model._build import build_sim
-from storm_sim.model._numbers import _f, _v
-from storm_sim.model._settings import EQUALITY_SOLIMP, KEYFRAME
+from storm_sim.model._numbers import _f, _v, rounded, rounded_all
+from storm_sim.model._settings import EQUALITY_SOLIMP, KEYFRAME, FloatArray
 from storm_sim.model._sim import SimMechanism
-
-
-def _sub(parent: ET.Element, tag: str, **attrs: str) -> ET.Element:
-    return ET.SubElement(parent, tag, {k.rstrip("_"): v for k, v in attrs.items()})
+from storm_sim.model._xml_text import spec_xml
 
 
 def _slug(name: str) -> str:
@@ -29,32 +27,47 @@ def _slug(name: str) -> str:
     return s or "mechanism"
 
 
+def _scene_spec(name: str, top: FloatArray, floor: float) -> mujoco.MjSpec:
+    """Headlight, haze and view; a gradient skybox, a checker ground plane at height ``floor`` and a light
+    above the model at ``top`` (menagerie scenes)."""
+    spec = mujoco.MjSpec()
+    spec.modelname = name
+    spec.compiler.degree = False
+    vis = spec.visual
+    vis.headlight.diffuse, vis.headlight.ambient, vis.headlight.specular = [0.6] * 3, [0.3] * 3, [0.0] * 3
+    vis.rgba.haze = [0.15, 0.25, 0.35, 1.0]
+    vis.global_.azimuth, vis.global_.elevation = -120.0, -25.0
+    spec.add_texture(type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+                     rgb1=[0.3, 0.5, 0.7], rgb2=[0.0, 0.0, 0.0], width=512, height=3072)
+    spec.add_texture(name="groundplane", type=mujoco.mjtTexture.mjTEXTURE_2D,
+                     builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, mark=mujoco.mjtMark.mjMARK_EDGE,
+                     rgb1=[0.2, 0.3, 0.4], rgb2=[0.1, 0.2, 0.3], markrgb=[0.8, 0.8, 0.8], width=300,
+                     height=300)
+    ground = spec.add_material(name="groundplane", texuniform=True, texrepeat=[5.0, 5.0], reflectance=0.2)
+    textures = list(ground.textures)
+    textures[int(mujoco.mjtTextureRole.mjTEXROLE_RGB)] = "groundplane"
+    ground.textures = textures
+    world = spec.worldbody
+    world.add_light(pos=rounded_all(top, 6), dir=[0.0, 0.0, -1.0],
+                    type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
+    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, pos=[0.0, 0.0, rounded(floor, 6)],
+                   size=[0.0, 0.0, 0.05], material="groundplane", contype=0, conaffinity=0)
+    return spec
+
+
 def scene_xml(sim: SimMechanism, model_file: str) -> str:
-    """A ``scene.xml`` that includes ``model_file`` and adds floor, light and skybox (menagerie layout)."""
+    """A ``scene.xml`` that includes ``model_file`` and adds floor, light and skybox (menagerie layout): a
+    spec's XML (:func:`storm_sim.model._xml_text.spec_xml`) with the ``<include>`` first (a spec has none)."""
     model = sim.model
     centre = np.array(model.stat.center)
     size = float(model.stat.extent)
     data = sim.make_data()
     zmin = float(np.min(data.xpos[1:, 2])) if model.nbody > 1 else 0.0
     zmin = min(zmin, float(centre[2]) - 0.5 * size)
-    root = ET.Element("mujoco", {"model": f"{sim.mechanism.name or 'mechanism'} scene"})
-    _sub(root, "include", file=model_file)
-    vis = _sub(root, "visual")
-    _sub(vis, "headlight", diffuse="0.6 0.6 0.6", ambient="0.3 0.3 0.3", specular="0 0 0")
-    _sub(vis, "rgba", haze="0.15 0.25 0.35 1")
-    _sub(vis, "global", azimuth="-120", elevation="-25")
-    asset = _sub(root, "asset")
-    _sub(asset, "texture", type="skybox", builtin="gradient", rgb1="0.3 0.5 0.7", rgb2="0 0 0", width="512",
-         height="3072")
-    _sub(asset, "texture", type="2d", name="groundplane", builtin="checker", mark="edge", rgb1="0.2 0.3 0.4",
-         rgb2="0.1 0.2 0.3", markrgb="0.8 0.8 0.8", width="300", height="300")
-    _sub(asset, "material", name="groundplane", texture="groundplane", texuniform="true", texrepeat="5 5",
-         reflectance="0.2")
-    world = _sub(root, "worldbody")
     top = centre + np.array([0.0, 0.0, 2.0 * size])
-    _sub(world, "light", pos=_v(top, 6), dir="0 0 -1", directional="true")
-    _sub(world, "geom", name="floor", pos=f"0 0 {_f(zmin - 0.1 * size, 6)}", size="0 0 0.05", type="plane",
-         material="groundplane", contype="0", conaffinity="0")
+    spec = _scene_spec(f"{sim.mechanism.name or 'mechanism'} scene", top, zmin - 0.1 * size)
+    root = ET.fromstring(spec_xml(spec))
+    root.insert(0, ET.Element("include", {"file": model_file}))
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="unicode") + "\n"
 
