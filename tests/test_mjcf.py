@@ -430,6 +430,25 @@ def test_the_model_file_compiles_to_the_built_model(name: str) -> None:
         built.nbody, built.njnt, built.neq, built.nu, built.nsensor)
 
 
+def test_a_copy_of_the_spec_extends_the_model() -> None:
+    """sim.spec() is a new spec of the same model: a position sensor of the platform body's frame added to
+    it and compiled reads, at the assembled keyframe of the 3-RPS, the first leg's S centre (the body's
+    origin): 0.5 (1, 0, 0) + (0, 0, 1); the gains and the keyframe stay, the original keeps its sensors."""
+    sim = sim_of("3-RPS")
+    spec = sim.spec()
+    spec.add_sensor(name="platform:pos", type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
+                    objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=sim.platform)
+    model = spec.compile()
+    assert model.nsensor == sim.model.nsensor + 1 and model.nu == sim.model.nu
+    for field in ("actuator_gainprm", "actuator_biasprm", "actuator_ctrlrange", "dof_damping", "key_qpos"):
+        np.testing.assert_array_equal(getattr(model, field), getattr(sim.model, field), err_msg=field)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    mujoco.mj_forward(model, data)
+    np.testing.assert_allclose(data.sensordata[-3:], [0.5, 0.0, 1.0], atol=1e-12)
+    assert sim.spec().compile().nsensor == sim.model.nsensor
+
+
 def test_every_registered_model_has_a_folder() -> None:
     folders = {p.name for p in ASSETS.iterdir() if p.is_dir() and (p / "scene.xml").exists()}
     assert set(library_names()) <= folders

@@ -134,6 +134,6 @@ def build_sim(mechanism: Mechanism, q: npt.ArrayLike | None = None, *, actuator:
         gains.damping.update(_per_mj_joint(plan, dynamics.damping))
         gains.resisted.update(_per_mj_joint(plan, dynamics.damping))
     tune(spec, model, plan, servos, gains, actuator, q0, qpos)
-    out = dataclasses.replace(sim, xml=spec_xml(spec))
+    out = dataclasses.replace(sim, xml=spec_xml(spec), built_spec=spec)
     object.__setattr__(out, "model", model)
     return out

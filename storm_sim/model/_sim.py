@@ -58,11 +58,20 @@ class SimMechanism:
     closures: tuple[str, ...]
     maps: tuple[_JointMap, ...] = field(repr=False)
     leg_maps: tuple[tuple[int, ...], ...] = field(repr=False)
+    built_spec: mujoco.MjSpec | None = field(default=None, repr=False)
 
     @cached_property
     def model(self) -> mujoco.MjModel:
         """The compiled model (compiled once, on first use)."""
         return mujoco.MjModel.from_xml_string(self.xml)
+
+    def spec(self) -> mujoco.MjSpec:
+        """A new ``mujoco.MjSpec`` of the model, to extend (add actuators, sensors, then ``compile()``)
+        without touching this one: a copy of the spec :func:`build_sim` compiled, else the model file
+        parsed."""
+        if self.built_spec is not None:
+            return self.built_spec.copy()
+        return mujoco.MjSpec.from_string(self.xml)
 
     def make_data(self, q: npt.ArrayLike | None = None) -> mujoco.MjData:
         """A fresh ``MjData`` at the assembled configuration (or at ``q``), after ``mj_forward``."""
