@@ -21,8 +21,6 @@ MAX_FUNCTION_LINES = 80
 OVER_FILE: set[str] = {
     'storm_core/cables/_cables.py',
     'storm_core/io/_xml.py',
-    'storm_core/mechanism/_kinematics.py',
-    'storm_core/mechanism/_mechanism.py',
     'storm_sim/model/_from_mujoco.py',
     'storm_sim/render/_overlay.py',
     'storm_sim/render/_scenes.py',
@@ -32,8 +30,6 @@ OVER_FUNCTION: set[str] = {
     'storm_core/io/_sdf.py:sdf_graph',
     'storm_core/io/_urdf.py:urdf_graph',
     'storm_core/io/_xml.py:_parse_root',
-    'storm_core/library/_library.py:_default_library',
-    'storm_core/mechanism/_mechanism.py:Mechanism._compiled',
     'storm_sim/render/_overlay.py:_build',
 }
 #: Import cycles still present (each as the sorted tuple of its modules).
