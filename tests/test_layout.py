@@ -22,15 +22,12 @@ OVER_FILE: set[str] = {
     'storm_core/cables/_cables.py',
     'storm_core/io/_xml.py',
     'storm_sim/model/_from_mujoco.py',
-    'storm_sim/render/_overlay.py',
-    'storm_sim/render/_scenes.py',
 }
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
 OVER_FUNCTION: set[str] = {
     'storm_core/io/_sdf.py:sdf_graph',
     'storm_core/io/_urdf.py:urdf_graph',
     'storm_core/io/_xml.py:_parse_root',
-    'storm_sim/render/_overlay.py:_build',
 }
 #: Import cycles still present (each as the sorted tuple of its modules).
 CYCLES: set[tuple[str, ...]] = {
