@@ -20,20 +20,14 @@ MAX_FUNCTION_LINES = 80
 #: Files still over MAX_FILE_LINES (path relative to the repository).
 OVER_FILE: set[str] = {
     'storm_core/cables/_cables.py',
-    'storm_sim/render/_overlay.py',
-    'storm_sim/render/_scenes.py',
 }
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
-OVER_FUNCTION: set[str] = {
-    'storm_sim/render/_overlay.py:_build',
-}
+OVER_FUNCTION: set[str] = set()
 #: Import cycles still present (each as the sorted tuple of its modules).
-CYCLES: set[tuple[str, ...]] = {
-}
+CYCLES: set[tuple[str, ...]] = set()
 #: storm_sim modules that still import private names of storm_core ("module: storm_core.private.module").
 PRIVATE_USE: set[str] = {
     'storm_sim.model._mjcf_file: storm_core._validate',
-    'storm_sim.validation._prediction: storm_core.analysis._analysis',
     'storm_sim.validation._validation: storm_core.io._files',
 }
 

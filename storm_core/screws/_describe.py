@@ -23,10 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from storm_core._tolerances import COMMON_POINT_TOL, DIRECTION_TOL, PRINT_ZERO, ZERO_PITCH_TOL
 from storm_core._validate import FloatArray
-
-#: Relative tolerance of the direction-space decisions on unit screws.
-DIRECTION_TOL = 1e-9
+from storm_core.screws._convention import cross
 
 
 @dataclass(frozen=True)
@@ -59,7 +58,7 @@ def _fmt(v: FloatArray) -> str:
 
 
 def _clean(v: FloatArray, scale: float = 1.0) -> FloatArray:
-    out: FloatArray = np.where(np.abs(v) < 1e-12 * max(scale, 1.0), 0.0, v)
+    out: FloatArray = np.where(np.abs(v) < PRINT_ZERO * max(scale, 1.0), 0.0, v)
     return out
 
 
@@ -88,12 +87,12 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
         )
     u = s / ns
     h = float(u @ s0) / ns
-    p = np.cross(s, s0) / ns**2 if point is None else np.asarray(point, float)
+    p = cross(s, s0) / ns**2 if point is None else np.asarray(point, float)
     scale = 1.0 + float(np.linalg.norm(p))
     unit = _clean(c / ns, scale)
     u = _clean(u)
     p = _clean(p, scale)
-    if abs(h) <= 1e-9 * scale:
+    if abs(h) <= ZERO_PITCH_TOL * scale:
         if role == "wrench":
             text = f"force through {_fmt(p)} along {_fmt(u)}"
         elif role == "twist":
@@ -142,7 +141,9 @@ def _complement(big: FloatArray, small: FloatArray) -> FloatArray:
     """Orthonormal basis of the part of span(big) orthogonal to span(small) (both orthonormal rows)."""
     if big.shape[0] == 0:
         return np.zeros((0, 3))
-    proj = big - (big @ small.T) @ small if small.shape[0] else big
+    if small.shape[0] == 0:  # nothing to remove: big is such a basis already
+        return big
+    proj = big - (big @ small.T) @ small
     want = big.shape[0] - small.shape[0]
     if want <= 0:
         return np.zeros((0, 3))
@@ -219,19 +220,19 @@ def describe_quotient(
         return p, res
 
     p, res = solve(list(range(ext_dirs.shape[0])))
-    if res <= 1e-8 * scale:
+    if res <= COMMON_POINT_TOL * scale:
         for f in ext_dirs:
-            out.append(describe_screw(np.concatenate([f, np.cross(p, f)]), role, point=p))
+            out.append(describe_screw(np.concatenate([f, cross(p, f)]), role, point=p))
         return tuple(out)
     for j, f in enumerate(ext_dirs):
         pj, _ = solve([j])
         m = moments[j]
         # the screw [f; m + couple] with the best point: pitch and axis from its own coordinates
-        resid = perp @ (m - np.cross(pj, f))
-        m_best = np.cross(pj, f) + resid
+        resid = perp @ (m - cross(pj, f))
+        m_best = cross(pj, f) + resid
         row = np.concatenate([f, m_best])
         h = float(f @ m_best)
-        axis_pt = np.cross(f, m_best - h * f)
+        axis_pt = cross(f, m_best - h * f)
         # the point of the axis nearest ref
         axis_pt = axis_pt + ((ref - axis_pt) @ f) * f
         out.append(describe_screw(row, role, point=axis_pt))

@@ -12,8 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from storm_core import DEFAULT_RTOL, Mechanism, batch_reciprocal, motion_type
-from storm_core.analysis._analysis import _run
+from storm_core import DEFAULT_RTOL, Mechanism, analyze_batch, batch_reciprocal, motion_type
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -60,26 +59,27 @@ class Prediction:
     def of(cls, mechanism: Mechanism, q: npt.ArrayLike, *, tol: float = DEFAULT_RTOL) -> Prediction:
         """The screw analysis of ``mechanism`` at closed configurations ``q (K, nq)``, batched."""
         qq = np.asarray(q, dtype=float).reshape(-1, mechanism.nq)
-        raw = _run(mechanism, qq, "svd", tol, points=False, locked=False)
-        dof = (6 - raw.plat_con_order).astype(np.int64)
+        res = analyze_batch(mechanism, qq, method="svd", tol=tol, actuation=False, bases=True)
+        assert res.bases is not None
+        dof = res.dof
         rows = np.arange(6)[None, :]
-        twists = raw.plat_twists * (rows < dof[:, None])[..., None]
-        n_legs = raw.leg_con.shape[1]
-        counts = 6 - raw.leg_order  # (K, L)
+        twists = res.bases.platform_twists * (rows < dof[:, None])[..., None]
+        n_legs = res.leg_orders.shape[1]
+        counts = 6 - res.leg_orders  # (K, L)
         valid = (rows[:, None, :] < counts[..., None]).reshape(qq.shape[0], 6 * n_legs)
-        cons = raw.leg_con.reshape(qq.shape[0], 6 * n_legs, 6)
+        cons = res.bases.leg_constraints.reshape(qq.shape[0], 6 * n_legs, 6)
         order = np.argsort(~valid, axis=1, kind="stable")  # valid rows first
         wrenches = np.take_along_axis(cons, order[..., None], axis=1) * np.take_along_axis(
             valid, order, axis=1)[..., None]
         n_w = valid.sum(axis=1).astype(np.int64)
         if mechanism.carried:
-            ee = _span_basis(raw.ee_rows, raw.ee_order.astype(np.int64))
-            ee_dof = raw.ee_order.astype(np.int64)
+            ee = _span_basis(res.bases.end_effector_twists, res.end_effector_dof)
+            ee_dof = res.end_effector_dof
         else:
             ee, ee_dof = twists, dof
-        kept = np.concatenate([raw.leg_kept, raw.plat_kept[:, None]], axis=1)
+        kept = np.concatenate([res.bases.leg_smallest_kept, res.smallest_kept[:, None]], axis=1)
         margin = np.min(np.where(np.isfinite(kept), kept, 1.0), axis=1)
-        rotations = raw.rotations.astype(np.int64)
+        rotations = res.rotations
         return cls(qq, twists, dof, rotations, wrenches, n_w, ee, ee_dof, margin, tol=tol)
 
     @property
