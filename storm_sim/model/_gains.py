@@ -34,6 +34,9 @@ RANK_TOL = 1e-9
 #: An actuated coordinate is rigid (others held) when this fraction of its closure-Jacobian column lies
 #: outside the span of the passive columns.
 RIGID_TOL = 1e-6
+#: An actuated dof counts as held by the others when its unit vector lies this far outside the column
+#: space of the actuated rows of the loop motions (squared norm of its projection below 1 − LOCK_TOL).
+LOCK_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -83,14 +86,41 @@ def _null_space(a: FloatArray, tol: float) -> FloatArray:
     return out
 
 
+def _unit_motions(rows: FloatArray, mass: FloatArray, tol: float) -> list[FloatArray | None]:
+    """Per actuated dof ``n`` (row ``n`` of ``rows (n_act, r)``: its speed in each loop motion), the loop
+    motion of least kinetic energy (``mass (r, r)``) at unit speed of ``n`` with the others held, or
+    ``None`` when holding the others holds ``n`` too (its row depends on theirs: redundant actuation).
+
+    One decomposition for all: ``rows = U S Vᵀ``; row ``n`` is independent when ``e_n`` lies in the
+    column space (``|U[n, :rank]| = 1``), and then ``d = pinv(rows) e_n`` moves ``n`` alone; the null space
+    ``Z`` of ``rows`` moves none, so the least-energy motion is ``d − Z (Zᵀ M Z)⁻¹ Zᵀ M d``.
+    """
+    n_act, r = rows.shape
+    if n_act == 0 or r == 0:
+        return [None] * n_act
+    u, sv, vt = np.linalg.svd(rows)
+    rank = int(np.sum(sv > tol))
+    z = vt[rank:].T
+    to_null = np.linalg.solve(z.T @ mass @ z, z.T @ mass) if z.shape[1] else np.zeros((0, r))
+    out: list[FloatArray | None] = []
+    for k in range(n_act):
+        un = u[k, :rank]
+        if float(un @ un) < 1.0 - LOCK_TOL:
+            out.append(None)
+            continue
+        d = vt[:rank].T @ (un / sv[:rank])
+        out.append(d - z @ (to_null @ d))
+    return out
+
+
 def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequence[str]) -> _Gains:
     """Joint damping from each joint's own inertia; for each actuated joint the inertia and the gravity
     load it sees through the closed loops with the other actuators locked.
 
-    Closed-loop motions are the null space ``L`` of the equality Jacobian (one decomposition); those the
-    other actuators allow are ``N = L H``, ``H`` the null space of their rows of ``L``. With ``g`` the row
-    of ``N`` of the actuated dof, the least kinetic-energy motion of unit speed has inertia
-    ``1 / (g K⁻¹ gᵀ)`` (``K = Nᵀ M N``) and feels the generalized gravity force along it.
+    Closed-loop motions are the null space ``L`` of the equality Jacobian (one decomposition); of those
+    with the other actuators held, the least kinetic-energy motion at unit speed of the actuated dof
+    (:func:`_unit_motions`, one decomposition for all actuators) has the inertia the servo drives, and
+    feels the generalized gravity force along it. A dof the others hold gets its own inertia, no load.
     """
     full = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, full)
@@ -108,19 +138,16 @@ def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequenc
     loops = _null_space(jeq, tol)  # (nv, r)
     mass = loops.T @ full @ loops
     bias = loops.T @ np.asarray(data.qfrc_bias)
-    dofs = {n: int(model.jnt_dofadr[_jid(model, n)]) for n in actuated}
+    dofs = [int(model.jnt_dofadr[_jid(model, n)]) for n in actuated]
     kp: dict[str, float] = {}
     inertia: dict[str, float] = {}
     load: dict[str, float] = {}
     omega = 2 * math.pi * SERVO_HZ
-    for n, v in dofs.items():
-        held = _null_space(loops[[w for o, w in dofs.items() if o != n]], tol)  # (r, k)
-        g = loops[v] @ held
+    for n, motion in zip(actuated, _unit_motions(loops[dofs], mass, tol), strict=True):
         i_eff, tau = own[n], 0.0
-        if held.shape[1] and float(np.linalg.norm(g)) > 1e-12:
-            c = np.linalg.solve(held.T @ mass @ held, g)
-            i_eff = 1.0 / float(g @ c)
-            tau = abs(float((held @ (c * i_eff)) @ bias))  # along the motion of unit speed of dof v
+        if motion is not None:
+            i_eff = float(motion @ mass @ motion)
+            tau = abs(float(motion @ bias))
         inertia[n] = i_eff
         kp[n] = i_eff * omega**2
         load[n] = tau

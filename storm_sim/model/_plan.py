@@ -207,9 +207,15 @@ def _scale(plan: _Plan) -> tuple[FloatArray, float]:
 
 
 def _unique(points: Sequence[FloatArray]) -> list[FloatArray]:
+    """The points in order, each left out when it is ``np.allclose`` (``atol`` 1e-12) to one kept before
+    (compared with all kept ones at once)."""
     out: list[FloatArray] = []
+    kept = np.zeros((len(points), 3))
     for p in points:
-        if not any(np.allclose(p, q, atol=1e-12) for q in out):
-            out.append(np.asarray(p))
+        a = np.asarray(p, dtype=float)
+        seen = kept[:len(out)]
+        if np.any(np.all(np.abs(a - seen) <= 1e-12 + 1e-5 * np.abs(seen), axis=1)):
+            continue
+        kept[len(out)] = a
+        out.append(a)
     return out
-
