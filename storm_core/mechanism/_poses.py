@@ -9,6 +9,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from storm_core._tolerances import ROTATION_SINE
 from storm_core._validate import FloatArray
 from storm_core.screws._convention import cross
 from storm_core.screws._screw import skew
@@ -103,7 +104,7 @@ def rotation_log(rot: FloatArray) -> FloatArray:
     s = np.linalg.norm(vee, axis=-1)
     c = 0.5 * (np.trace(rot, axis1=-2, axis2=-1) - 1.0)
     angle = np.arctan2(s, c)
-    factor = np.where(s > 1e-12, angle / np.where(s > 1e-12, s, 1.0), 1.0)
+    factor = np.where(s > ROTATION_SINE, angle / np.where(s > ROTATION_SINE, s, 1.0), 1.0)
     out: FloatArray = vee * factor[..., None]
     return out
 
