@@ -23,7 +23,13 @@ from storm_core.io._files import (
 )
 from storm_core.io._linkgraph import NotAMechanismError
 from storm_core.io._load import load, load_graph
-from storm_core.io._model import FileJoint, ImportedModel, library_model, parse_assignments
+from storm_core.io._model import (
+    FileJoint,
+    ImportedModel,
+    PolynomialCoupling,
+    library_model,
+    parse_assignments,
+)
 from storm_core.io._reader import parse_xml, read_bytes
 from storm_core.io._sdf import load_sdf, sdf_graph
 from storm_core.io._urdf import load_urdf, urdf_graph
@@ -48,8 +54,8 @@ __all__ = [
     "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document", "save_mechanism",
     "write_library",
     # URDF and SDF
-    "FileJoint", "ImportedModel", "library_model", "load_sdf", "load_urdf", "parse_assignments", "sdf_graph",
-    "urdf_graph",
+    "FileJoint", "ImportedModel", "PolynomialCoupling", "library_model", "load_sdf", "load_urdf",
+    "parse_assignments", "sdf_graph", "urdf_graph",
     # link visuals and dynamics
     "LinkVisuals", "MeshError", "MeshSearch", "MeshWarning", "Visual", "require_usable",
     "Dynamics", "LinkInertia", "sdf_dynamics", "urdf_dynamics",

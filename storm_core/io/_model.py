@@ -22,7 +22,7 @@ import numpy as np
 
 from storm_core._validate import FloatArray
 from storm_core.io._visuals import LinkVisuals
-from storm_core.mechanism._mechanism import Mechanism
+from storm_core.mechanism._mechanism import Coupling, Mechanism
 
 #: Half-width of the range a random pose draws an unlimited coordinate from: radians for rotations
 #: (a full turn), metres for translations.
@@ -53,6 +53,39 @@ def _empty_frames() -> dict[str, FloatArray]:
 
 
 @dataclass(frozen=True)
+class PolynomialCoupling:
+    """A coupling whose slope depends on the pose (MJCF joint and tendon equalities with ``polycoef``):
+    ``Σ f_j q_j = p(x)``, ``x = x0 + Σ l_j q_j``, ``p(x) = a0 + a1 x + a2 x² + a3 x³ + a4 x⁴``; at the
+    velocity level the row ``Σ f_j q̇_j − p'(x) Σ l_j q̇_j = 0``, whose slope ``p'(x)`` is taken at the pose
+    analysed (:meth:`at`). ``name``: the mechanism's :class:`~storm_core.Coupling` it replaces; ``follower``
+    and ``leader``: ``(coordinate, coefficient)`` terms; ``coef``: ``(a0, ..., a4)``."""
+
+    name: str
+    follower: tuple[tuple[str, float], ...]
+    leader: tuple[tuple[str, float], ...]
+    coef: tuple[float, ...]
+    x0: float = 0.0
+    where: str = ""
+
+    def slope(self, x: float) -> float:
+        """``p'(x)``."""
+        return sum(k * a * x ** (k - 1) for k, a in enumerate(self.coef) if k > 0)
+
+    def at(self, q: FloatArray, index: Mapping[str, int]) -> Coupling:
+        """The linear coupling at the pose ``q`` (``index``: coordinate name -> position in ``q``; terms of
+        coordinates off the mechanism, held joints, are left out)."""
+        x = self.x0 + sum(c * float(q[index[n]]) for n, c in self.leader if n in index)
+        k = self.slope(x)
+        rows: dict[str, float] = {}
+        for n, c in self.follower:
+            rows[n] = rows.get(n, 0.0) + c
+        for n, c in self.leader:
+            rows[n] = rows.get(n, 0.0) - k * c
+        terms = tuple((n, c) for n, c in rows.items() if n in index)
+        return Coupling(terms, 0.0, self.name, self.where)
+
+
+@dataclass(frozen=True)
 class ImportedModel:
     """An imported file (see the module doc).
 
@@ -64,7 +97,8 @@ class ImportedModel:
     chain's end, else ``None``: the end link's reference frame is the world); ``keyframes``: named
     configurations ``(nq,)`` (MJCF keyframes); ``locked``: freedoms the file itself removes outside the
     analysed mechanism (a joint held at a value, a coupling with a joint off the mechanism), taken off the
-    whole-body mobility.
+    whole-body mobility; ``polynomials``: couplings of the mechanism whose slope depends on the pose
+    (:class:`PolynomialCoupling`; :meth:`mechanism_at` takes them at the pose).
     """
 
     mechanism: Mechanism
@@ -77,6 +111,7 @@ class ImportedModel:
     tip: str | None = None
     keyframes: Mapping[str, FloatArray] = field(default_factory=_empty_frames)
     locked: int = 0
+    polynomials: tuple[PolynomialCoupling, ...] = ()
 
     # ---- poses ------------------------------------------------------------------------------
     @property
@@ -118,6 +153,19 @@ class ImportedModel:
                 known = sorted(self.joints) or list(coords)
                 raise ValueError(f"{self.where}: q: no joint named {name!r} (joints: {', '.join(known)})")
         return q
+
+    def mechanism_at(self, q: FloatArray) -> Mechanism:
+        """The mechanism to analyse at ``q``: :attr:`mechanism` with each pose-dependent coupling
+        (:attr:`polynomials`) replaced by its row at ``q`` (the slope of its polynomial there); the mechanism
+        itself when it has none."""
+        if not self.polynomials:
+            return self.mechanism
+        mech = self.mechanism
+        qq = np.asarray(q, dtype=float).reshape(mech.nq)
+        index = {c.name: i for i, c in enumerate(mech.coordinates)}
+        by_name = {p.name: p for p in self.polynomials}
+        return mech.with_couplings([by_name[c.name].at(qq, index) if c.name in by_name else c
+                                    for c in mech.couplings])
 
     def _coordinate_names(self, joint: FileJoint) -> list[str]:
         coords = self.mechanism.coordinates
@@ -227,6 +275,5 @@ def file_joints(mechanism: Mechanism, kinds: Mapping[str, tuple[str, int]],
     return out
 
 
-__all__ = ["FileJoint", "ImportedModel", "UNLIMITED_ROTATION", "UNLIMITED_TRANSLATION", "file_joints",
-           "library_model",
-           "parse_assignments"]
+__all__ = ["FileJoint", "ImportedModel", "PolynomialCoupling", "UNLIMITED_ROTATION", "UNLIMITED_TRANSLATION",
+           "file_joints", "library_model", "parse_assignments"]

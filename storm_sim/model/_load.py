@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable
+from dataclasses import replace
 
 import mujoco
 import numpy as np
@@ -21,7 +22,8 @@ from scipy.spatial.transform import Rotation
 
 from storm_core import ImportedModel, Mechanism
 from storm_core import load as load_core
-from storm_core.io import FileJoint, file_kind
+from storm_core.io import FileJoint, PolynomialCoupling, file_kind, parse_xml, read_bytes
+from storm_core.screws import written_precision
 from storm_sim.model._from_mujoco import import_mujoco, model_name
 
 PathLike = str | os.PathLike[str]
@@ -49,7 +51,8 @@ def load(path: PathLike, *, tip: str | None = None, base: str | None = None, mod
     if model is not None:
         raise ValueError(f"{p}: model: only an SDF file holds several models")
     mj = compiled_mjcf(p, package_paths=package_paths, allow_outside=allow_outside)
-    return model_from_mujoco(mj, source=p, tip=tip, base=base, platform=platform)
+    return model_from_mujoco(mj, source=p, tip=tip, base=base, platform=platform,
+                             precision=mjcf_precision(p))
 
 
 _LAST: dict[tuple[object, ...], mujoco.MjModel] = {}
@@ -74,15 +77,19 @@ def compiled_mjcf(path: PathLike, *, package_paths: Iterable[PathLike] = (),
 
 
 def model_from_mujoco(mj: mujoco.MjModel, *, source: str = "", tip: str | None = None,
-                      base: str | None = None,
-                      platform: str | None = None) -> ImportedModel:
-    """The :class:`storm_core.ImportedModel` of a compiled MuJoCo model, imported at ``qpos0``."""
+                      base: str | None = None, platform: str | None = None,
+                      precision: float = 0.0) -> ImportedModel:
+    """The :class:`storm_core.ImportedModel` of a compiled MuJoCo model, imported at ``qpos0``;
+    ``precision``: the relative precision of the numbers it was written with (:func:`mjcf_precision`), the
+    floor of the rank tolerance (:attr:`storm_core.Mechanism.precision`)."""
     data = mujoco.MjData(mj)
     try:
         imported = import_mujoco(mj, data, platform=platform, end_body=tip, base_body=base)
     except ValueError as exc:
         raise ValueError(f"{source}: {exc}" if source else str(exc)) from None
     mech = imported.mechanism
+    if precision:
+        mech = replace(mech, precision=precision)
     bodies = {_body_name(mj, b): link for b, link in imported.links.items()}
     frames = {}
     for b in range(mj.nbody):
@@ -98,7 +105,8 @@ def model_from_mujoco(mj: mujoco.MjModel, *, source: str = "", tip: str | None =
         keyframes[kname] = converter.q(np.asarray(mj.key_qpos[k], dtype=float), mech.nq)
     locked = _removed_freedoms(mj, joints)
     return ImportedModel(mech, {}, bodies, source=source, format="mjcf", joints=joints, frames=frames,
-                         tip=_body_name(mj, imported.tip), keyframes=keyframes, locked=locked)
+                         tip=_body_name(mj, imported.tip), keyframes=keyframes, locked=locked,
+                         polynomials=polynomial_couplings(mj, mech))
 
 
 def _body_name(mj: mujoco.MjModel, b: int) -> str:
@@ -186,4 +194,64 @@ def _rotation(quat_wxyz: FloatArray) -> FloatArray:
     return out
 
 
-__all__ = ["compiled_mjcf", "load", "model_from_mujoco", "model_name"]
+#: The attributes that place bodies and joints in MJCF (``<body>``, ``<joint>``, ``<frame>``, defaults too).
+PLACING = ("pos", "quat", "axis", "euler", "axisangle", "xyaxes", "zaxis")
+
+
+def mjcf_precision(path: PathLike) -> float:
+    """The relative precision of the numbers that place an MJCF file's bodies and joints (the attributes
+    :data:`PLACING` of every ``<body>``, ``<joint>`` and ``<frame>``, of the file and the files it
+    includes), by the rule of :func:`storm_core.screws.written_precision` (as for URDF and SDF)."""
+    texts: list[str] = []
+    pending, seen = [os.fspath(path)], set()
+    while pending:
+        p = pending.pop()
+        if os.path.realpath(p) in seen or not os.path.isfile(p):
+            continue
+        seen.add(os.path.realpath(p))
+        data, name = read_bytes(p, "MJCF")
+        for el in parse_xml(data, name).iter():
+            if el.tag in ("body", "joint", "frame"):
+                texts.extend(t for a in PLACING for t in str(el.get(a, "")).split())
+            elif el.tag == "include" and el.get("file"):
+                pending.append(os.path.join(os.path.dirname(p), str(el.get("file"))))
+    return written_precision(texts)
+
+
+def polynomial_couplings(mj: mujoco.MjModel, mech: Mechanism) -> tuple[PolynomialCoupling, ...]:
+    """The active joint and fixed-tendon equalities of ``mj`` with a nonlinear ``polycoef`` that are
+    couplings of ``mech`` (imported at ``qpos0``: ``x = q`` of the leader), as pose-dependent couplings."""
+    mine = {c.name for c in mech.couplings}
+    out = []
+    for e in range(mj.neq):
+        coef = tuple(float(c) for c in mj.eq_data[e, 0:5])
+        etype = int(mj.eq_type[e])
+        name = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_EQUALITY, e) or f"equality{e}"
+        o1, o2 = int(mj.eq_obj1id[e]), int(mj.eq_obj2id[e])
+        if not bool(mj.eq_active0[e]) or o2 < 0 or not any(coef[2:]) or name not in mine:
+            continue
+        follower: tuple[tuple[str, float], ...]
+        leader: tuple[tuple[str, float], ...]
+        if etype == int(mujoco.mjtEq.mjEQ_JOINT):
+            follower, leader = ((_joint_name(mj, o1), 1.0),), ((_joint_name(mj, o2), 1.0),)
+        elif etype == int(mujoco.mjtEq.mjEQ_TENDON):
+            follower, leader = _tendon_terms(mj, o1), _tendon_terms(mj, o2)
+        else:
+            continue
+        out.append(PolynomialCoupling(name, follower, leader, coef, where=f"equality {name!r} (polycoef)"))
+    return tuple(out)
+
+
+def _joint_name(mj: mujoco.MjModel, j: int) -> str:
+    return mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint{j}"
+
+
+def _tendon_terms(mj: mujoco.MjModel, t: int) -> tuple[tuple[str, float], ...]:
+    """``(joint, coefficient)`` of a fixed tendon (its length is ``Σ c_j q_j``)."""
+    adr, num = int(mj.tendon_adr[t]), int(mj.tendon_num[t])
+    return tuple((_joint_name(mj, int(mj.wrap_objid[k])), float(mj.wrap_prm[k]))
+                 for k in range(adr, adr + num) if int(mj.wrap_type[k]) == int(mujoco.mjtWrap.mjWRAP_JOINT))
+
+
+__all__ = ["PLACING", "compiled_mjcf", "load", "mjcf_precision", "model_from_mujoco", "model_name",
+           "polynomial_couplings"]
