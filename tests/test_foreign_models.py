@@ -307,3 +307,46 @@ def test_every_command_takes_an_mjcf_file_with_its_tip(tmp_path: Path,
     assert main(["validate", path, "--tip", "fingertip", "--seconds", "0.5", "--seeds", "1"]) == 0
     out = capsys.readouterr().out
     assert "agrees" in out and "DOF 2 (1T1R)" in out
+
+
+def test_mjcf_rounding_floor_from_the_digits_written(tmp_path: Path) -> None:
+    """dm_control's humanoid writes the waist and pelvis quaternions "1.000 0 -.002 0": four significant
+    digits, known to half a unit of the last, 0.5e-3 relative: the same rule as URDF and SDF (a URDF whose
+    rpy is written "0 0 1.000" gets the same floor). The reacher writes no number of four digits: 0."""
+    humanoid = load(DM / "humanoid.xml", tip="left_hand", base="torso")
+    assert humanoid.mechanism.precision == pytest.approx(5e-4)
+    assert analyze(humanoid.mechanism).tol == pytest.approx(5e-4)  # the floor of the rank tolerance
+    assert load(DM / "reacher.xml").mechanism.precision == 0.0
+    urdf = tmp_path / "one.urdf"
+    urdf.write_text('<robot name="one"><link name="a"/><link name="b"/><joint name="j" type="revolute">'
+                    '<parent link="a"/><child link="b"/><origin rpy="0 0 1.000"/><axis xyz="0 0 1"/>'
+                    '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>')
+    assert load(urdf).mechanism.precision == humanoid.mechanism.precision
+
+
+def test_nonlinear_polycoef_coupling_takes_its_slope_at_the_pose(tmp_path: Path) -> None:
+    """dm_control's reacher (shoulder about z at the origin, wrist about z 0.12 m out along the arm) with a
+    joint equality wrist = 0.5 shoulder + 0.3 shoulder² added: one freedom, the twist ξ_s + k ξ_w with
+    k = p'(s) = 0.5 + 0.6 s, a rotation about z through the point k / (1 + k) of the way from the shoulder
+    to the wrist. At s = 0.5: k = 0.8, the axis 4/9 of the way out (the linear coefficient alone, k = 0.5,
+    would put it at 1/3); at s = 0 the slope is the linear coefficient."""
+    import shutil
+
+    shutil.copytree(DM / "common", tmp_path / "common")
+    text = (DM / "reacher.xml").read_text()
+    equality = '<equality><joint name="gear" joint1="wrist" joint2="shoulder" polycoef="0 0.5 0.3 0 0"/>'
+    path = tmp_path / "reacher_gear.xml"
+    path.write_text(text.replace("</mujoco>", equality + "</equality></mujoco>"))
+    model = load(path)
+    for s, k in ((0.5, 0.8), (0.0, 0.5), (-0.5, 0.2)):
+        q = model.q(shoulder=s, wrist=0.5 * s + 0.3 * s * s)
+        a = analyze(model.mechanism_at(q), q)
+        assert (a.dof, a.mobility) == (1, 1)
+        (t,) = a.plat_rows
+        centre = np.cross(t[:3], t[3:]) / float(t[:3] @ t[:3])
+        wrist = 0.12 * np.array([np.cos(s), np.sin(s)])
+        assert np.allclose(centre[:2], k / (1 + k) * wrist, atol=1e-9)
+    out = storm("analyze", str(path), "--q", "shoulder=0.5,wrist=0.325", "--json")  # the command too
+    assert out.returncode == 0, out.stderr
+    (twist,) = next(s for s in json.loads(out.stdout)["systems"] if s["name"] == "platform_twists")["screws"]
+    assert np.allclose(twist["point"][:2], 0.8 / 1.8 * 0.12 * np.array([np.cos(0.5), np.sin(0.5)]), atol=1e-9)

@@ -22,7 +22,8 @@ import numpy as np
 
 from storm_core._validate import FloatArray
 from storm_core.io._visuals import LinkVisuals
-from storm_core.mechanism._mechanism import Coupling, Mechanism
+from storm_core.mechanism._mechanism import Mechanism
+from storm_core.mechanism._parts import Coupling
 
 #: Half-width of the range a random pose draws an unlimited coordinate from: radians for rotations
 #: (a full turn), metres for translations.

@@ -230,7 +230,7 @@ def _analyze(args: argparse.Namespace) -> int:
         q = closed.q
     space = args.space or registered_space(args.model) or "spatial"
     tol = {} if args.tol is None else {"tol": args.tol}
-    analysis = analyze(model.mechanism, q, method=args.method, space=space, **tol)  # type: ignore[arg-type]
+    analysis = analyze(model.mechanism_at(q), q, method=args.method, space=space, **tol)  # type: ignore[arg-type]
     check = pose_check(analysis, model, point=point)
     if args.csv:
         write_csv(analysis, args.csv)
