@@ -310,18 +310,21 @@ def test_every_command_takes_an_mjcf_file_with_its_tip(tmp_path: Path,
 
 
 def test_mjcf_rounding_floor_from_the_digits_written(tmp_path: Path) -> None:
-    """dm_control's humanoid writes the waist and pelvis quaternions "1.000 0 -.002 0": four significant
-    digits, known to half a unit of the last, 0.5e-3 relative: the same rule as URDF and SDF (a URDF whose
-    rpy is written "0 0 1.000" gets the same floor). The reacher writes no number of four digits: 0."""
-    humanoid = load(DM / "humanoid.xml", tip="left_hand", base="torso")
-    assert humanoid.mechanism.precision == pytest.approx(5e-4)
-    assert analyze(humanoid.mechanism).tol == pytest.approx(5e-4)  # the floor of the rank tolerance
+    """dm_control's CMU humanoid writes rounded numbers: the femur quaternions "1 0 0 0.17365" (sin 10°
+    to five digits, known to half a unit of the last: 0.5e-4 relative) and the foot's "0.707107" (six
+    digits, 0.5e-5): the floor is the coarsest, 5e-5 -- the rule of URDF and SDF (a URDF whose rpy is
+    written "0 0 0.17365" gets the same floor). Trailing zeros are padding, not rounding: the humanoid's
+    "1.000 0 -.002 0" and the reacher's short numbers give no floor (0)."""
+    cmu = load(DM / "humanoid_CMU.xml", tip="lfoot", base="root")
+    assert cmu.mechanism.precision == pytest.approx(5e-5)
+    assert analyze(cmu.mechanism).tol == pytest.approx(5e-5)  # the floor of the rank tolerance
+    assert load(DM / "humanoid.xml", tip="left_hand", base="torso").mechanism.precision == 0.0
     assert load(DM / "reacher.xml").mechanism.precision == 0.0
     urdf = tmp_path / "one.urdf"
     urdf.write_text('<robot name="one"><link name="a"/><link name="b"/><joint name="j" type="revolute">'
-                    '<parent link="a"/><child link="b"/><origin rpy="0 0 1.000"/><axis xyz="0 0 1"/>'
+                    '<parent link="a"/><child link="b"/><origin rpy="0 0 0.17365"/><axis xyz="0 0 1"/>'
                     '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>')
-    assert load(urdf).mechanism.precision == humanoid.mechanism.precision
+    assert load(urdf).mechanism.precision == cmu.mechanism.precision
 
 
 def test_nonlinear_polycoef_coupling_takes_its_slope_at_the_pose(tmp_path: Path) -> None:
