@@ -353,3 +353,69 @@ def test_nonlinear_polycoef_coupling_takes_its_slope_at_the_pose(tmp_path: Path)
     assert out.returncode == 0, out.stderr
     (twist,) = next(s for s in json.loads(out.stdout)["systems"] if s["name"] == "platform_twists")["screws"]
     assert np.allclose(twist["point"][:2], 0.8 / 1.8 * 0.12 * np.array([np.cos(0.5), np.sin(0.5)]), atol=1e-9)
+
+
+FOUR_BAR_MJCF = """<mujoco model="fourbar">
+  <worldbody>
+    <body name="crank"><joint name="crank" type="hinge" axis="0 1 0"/>
+      <geom type="capsule" fromto="0 0 0 0 0 .3" size=".02"/>
+      <body name="coupler" pos="0 0 .3"><joint name="knee" type="hinge" axis="0 1 0"/>
+        <geom type="capsule" fromto="0 0 0 1 0 .3" size=".02"/></body>
+    </body>
+    <body name="rocker" pos="1 0 0"><joint name="rocker" type="hinge" axis="0 1 0"/>
+      <geom type="capsule" fromto="0 0 0 0 0 .6" size=".02"/></body>
+  </worldbody>
+  <equality><connect body1="coupler" body2="rocker" anchor="1 0 .3"/></equality>
+  <actuator><motor joint="crank"/></actuator>
+  <keyframe>{keys}</keyframe>
+</mujoco>"""
+
+
+def _four_bar_pose(theta: float) -> tuple[float, float, float]:
+    """(crank, knee, rocker) of the four-bar below closed at crank angle ``theta`` (about y: z turns to x),
+    by intersecting two circles in the x-z plane: crank 0.3 from (0, 0), rocker 0.6 from (1, 0), coupler
+    |(1, 0.3)| = √1.09 between them (the branch through (1, 0.6), where the model is built)."""
+    import math
+
+    c = 0.3 * np.array([math.sin(theta), math.cos(theta)])
+    b = np.array([1.0, 0.0])
+    d = float(np.linalg.norm(b - c))
+    along = (0.36 - 1.09 + d * d) / (2 * d)
+    mid = b + along * (c - b) / d
+    perp = np.array([-(c - b)[1], (c - b)[0]]) / d
+    tip = min((mid + s * math.sqrt(0.36 - along * along) * perp for s in (1, -1)),
+              key=lambda p: float(np.linalg.norm(p - [1.0, 0.6])))
+    rocker = math.atan2(*(tip - b))
+    coupler = math.atan2(*(tip - c)) - math.atan2(1.0, 0.3)
+    return theta, coupler - theta, rocker
+
+
+def test_settled_keyframe_within_the_files_precision_is_accepted(tmp_path: Path,
+                                                                capsys: pytest.CaptureFixture[str]) -> None:
+    """A four-bar written as MuJoCo users write one (a connect equality closing the loop) with keyframes
+    saved at crank 0.3: "exact" in full digits, "rounded" to four decimals as a user copies them (each
+    known to ±5e-5; the loop then gaps by 3e-5 m), "moved" with the crank turned by 0.05 rad (a gap of
+    about 0.015 m). The connect's own rotation is not in qpos: it is solved from the loop, so the exact
+    keyframe closes (it was refused). The rounded one is within what its digits allow: the mechanism's
+    size (2 × 0.625 m from the joints' centre) times the sum of the three halves, 1.25 · 1.5e-4 =
+    1.9e-4: closed, with a warning, DOF 1. The moved one is refused, naming that tolerance; --close
+    closes it."""
+    exact = _four_bar_pose(0.3)
+    keys = (f'<key name="exact" qpos="{" ".join(repr(x) for x in exact)}"/>'
+            f'<key name="rounded" qpos="{" ".join(f"{x:.4f}" for x in exact)}"/>'
+            f'<key name="moved" qpos="{" ".join(f"{x:.4f}" for x in (0.35, *exact[1:]))}"/>')
+    path = tmp_path / "fourbar.xml"
+    path.write_text(FOUR_BAR_MJCF.format(keys=keys))
+    assert main(["analyze", str(path), "--keyframe", "exact"]) == 0
+    assert "DOF 1" in capsys.readouterr().out
+    assert main(["analyze", str(path), "--keyframe", "rounded"]) == 0
+    out, err = capsys.readouterr()
+    assert "DOF 1" in out
+    assert "storm: warning: --keyframe rounded: loop error" in err and "within the 1.9e-04" in err
+    assert "written to +-5e-05" in err
+    assert main(["analyze", str(path), "--keyframe", "moved"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--keyframe moved: the loops do not close" in err[0]
+    assert "more than the 1.9e-04 the file's precision allows" in err[0] and "--close" in err[0]
+    assert main(["analyze", str(path), "--keyframe", "moved", "--close"]) == 0
+    assert "DOF 1" in capsys.readouterr().out

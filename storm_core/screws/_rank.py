@@ -63,9 +63,9 @@ def written_precision(texts: Iterable[str]) -> float:
     rounded value, known to half a unit of its last digit: ``0.5 · 10^(1 − d)`` relative (1.5708: 5e-5).
     Shorter numbers (0, 1, 0.5, -0.25, 90) and numbers of more than 12 digits (floats printed by a
     program) are taken as exact; trailing zeros do not count (1.000 and 0.2600 are 1 and 0.26: files pad
-    exact values with them, a rounded value ends in zero one time in ten). The analysis of an imported file uses the
-    largest of these as the floor of its rank tolerance (0.0 when no number is rounded), so that an
-    axis rotated by a rounded π/2 counts as the axis the file means.
+    exact values with them, a rounded value ends in zero one time in ten). The analysis of an imported
+    file uses the largest of these as the floor of its rank tolerance (0.0 when no number is rounded), so
+    that an axis rotated by a rounded π/2 counts as the axis the file means.
     """
     worst = 0.0
     for text in texts:

@@ -144,6 +144,8 @@ def _pose(args: argparse.Namespace, model: Any) -> Any:
     q = np.zeros(mech.nq)
     if args.keyframe is not None:
         q = model.keyframe(args.keyframe)
+        if mech.program.closures.shape[0] and not getattr(args, "close", False):
+            q = _settled_keyframe(model, q, args.keyframe)
     elif args.random_pose is not None:
         q = model.random_q(args.random_pose)
         if mech.topology != "serial":
@@ -155,6 +157,32 @@ def _pose(args: argparse.Namespace, model: Any) -> Any:
     if args.q_values is not None:
         q = model.q(args.q_values, q)
     return q
+
+
+def _settled_keyframe(model: Any, q: Any, name: str) -> Any:
+    """A keyframe whose loops are open by no more than the file's precision allows (a keyframe saved from a
+    settled simulation, its numbers rounded) is closed, with a warning; one open by more is refused with the
+    tolerance used."""
+    import warnings
+
+    from storm_core.analysis import CLOSURE_TOL
+    from storm_sim.model._load import keyframe_gap_tolerance
+
+    mech = model.mechanism
+    err = float(mech.closure_error(q))
+    if err <= CLOSURE_TOL:
+        return q
+    tol, why = keyframe_gap_tolerance(model, name)
+    if err > tol:
+        raise ValueError(f"--keyframe {name}: the loops do not close (error {err:.2e}, more than the "
+                         f"{tol:.1e} the file's precision allows: {why}); close them from it with --close")
+    closed = mech.close(q)
+    if not bool(closed.converged):
+        raise ValueError(f"--keyframe {name}: the loops do not close from it (error "
+                         f"{float(closed.error):.2e} after closing)")
+    warnings.warn(f"--keyframe {name}: loop error {err:.2e} closed (within the {tol:.1e} the file's "
+                  f"precision allows: {why})", stacklevel=2)
+    return closed.q
 
 
 def _point(text: str | None) -> Any:

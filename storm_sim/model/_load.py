@@ -103,6 +103,7 @@ def model_from_mujoco(mj: mujoco.MjModel, *, source: str = "", tip: str | None =
     for k in range(mj.nkey):
         kname = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_KEY, k) or str(k)
         keyframes[kname] = converter.q(np.asarray(mj.key_qpos[k], dtype=float), mech.nq)
+    _derived_closed(mech, keyframes, joints)
     locked = _removed_freedoms(mj, joints)
     return ImportedModel(mech, {}, bodies, source=source, format="mjcf", joints=joints, frames=frames,
                          tip=_body_name(mj, imported.tip), keyframes=keyframes, locked=locked,
@@ -253,5 +254,64 @@ def _tendon_terms(mj: mujoco.MjModel, t: int) -> tuple[tuple[str, float], ...]:
                  for k in range(adr, adr + num) if int(mj.wrap_type[k]) == int(mujoco.mjtWrap.mjWRAP_JOINT))
 
 
-__all__ = ["PLACING", "compiled_mjcf", "load", "mjcf_precision", "model_from_mujoco", "model_name",
-           "polynomial_couplings"]
+def written_resolution(text: str) -> float:
+    """Half a unit of the last digit a number is written with (``"0.5236"``: 5e-5, ``"-1.2e-3"``: 5e-5);
+    0 for integers and for numbers of more than 12 digits (exact, or printed in full by a program)."""
+    mantissa, _, exp = text.strip().lower().lstrip("+-").partition("e")
+    whole, dot, frac = mantissa.partition(".")
+    digits = (whole + frac).lstrip("0")
+    if not dot or not (whole + frac).isdigit() or len(digits) > 12:
+        return 0.0
+    try:
+        shift = int(exp) if exp else 0
+    except ValueError:
+        return 0.0
+    return 0.5 * 10.0 ** (shift - len(frac))
+
+
+def keyframe_gap_tolerance(model: ImportedModel, name: str) -> tuple[float, str]:
+    """How far the loops of an MJCF keyframe may be open and still count as assembled, with the reason:
+    each of its ``qpos`` numbers is known to half a unit of its last digit (:func:`written_resolution`),
+    which moves a point of the mechanism by at most that times the mechanism's size; so the loops close to
+    within the size times the sum of those halves (and within the geometry's
+    :attr:`~storm_core.Mechanism.precision` times the size); at least
+    :data:`storm_core.analysis.CLOSURE_TOL`."""
+    from storm_core.analysis import CLOSURE_TOL
+
+    mech = model.mechanism
+    pts = np.array([j.point for j in mech.joints]).reshape(-1, 3)
+    spread = float(np.max(np.linalg.norm(pts - pts.mean(axis=0), axis=1))) if pts.size else 0.0
+    size = max(2.0 * spread, 1.0)
+    halves: list[float] = []
+    if model.format == "mjcf" and os.path.isfile(model.source):
+        data, fname = read_bytes(model.source, "MJCF")
+        keys = list(parse_xml(data, fname).iter("key"))
+        named = [k for k in keys if k.get("name") == name]
+        chosen = named or ([keys[int(name)]] if name.isdigit() and int(name) < len(keys) else [])
+        if chosen:
+            halves = [written_resolution(t) for t in str(chosen[0].get("qpos", "")).split()]
+    from_key, from_geometry = size * sum(halves), mech.precision * size
+    tol = max(CLOSURE_TOL, from_key, from_geometry)
+    if tol == from_key:
+        why = (f"its {len(halves)} qpos numbers are written to +-{max(halves):.0e}, a mechanism of size "
+               f"{size:.3g} m")
+    elif tol == from_geometry:
+        why = f"the file's geometry is written to {mech.precision:.0e} relative"
+    else:
+        why = "the closure tolerance of the analysis"
+    return tol, why
+
+
+def _derived_closed(mech: Mechanism, keyframes: dict[str, FloatArray], joints: dict[str, FileJoint]) -> None:
+    """Keyframes hold the file's joints; the coordinates the file does not have (the S joint of a connect
+    equality) are solved from the loops with those held (least squares: a loop gap stays a gap)."""
+    given = {i for fj in joints.values() for i in fj.indices}
+    if len(given) == mech.nq or not mech.program.closures.shape[0]:
+        return
+    fixed = sorted(given)
+    for kname, q in keyframes.items():
+        keyframes[kname] = np.asarray(mech.close(q, fixed=fixed).q, dtype=float)
+
+
+__all__ = ["PLACING", "compiled_mjcf", "keyframe_gap_tolerance", "load", "mjcf_precision",
+           "model_from_mujoco", "model_name", "polynomial_couplings", "written_resolution"]
