@@ -34,7 +34,7 @@ from storm_core.screws._kernels import (
     cofactor_advance_units,
     cofactor_finish,
 )
-from storm_core.screws._rank import normalized_columns
+from storm_core.screws._rank import cross_columns, normalized_columns
 
 
 @dataclass(frozen=True)
@@ -149,11 +149,9 @@ def _world_rows(
     hat = np.where(np.abs(null) < zero, 0.0, null)
     for j in range(3):
         out[j] = hat[:, j]
-    for j, (a, b) in enumerate(((1, 2), (2, 0), (0, 1))):
-        o = out[3 + j]
-        np.multiply(hat[:, 3 + j], length, out=o)
-        o += centre[a] * hat[:, b]
-        o -= centre[b] * hat[:, a]
+    for j, m in enumerate(cross_columns(centre, [hat[:, 0], hat[:, 1], hat[:, 2]])):
+        np.multiply(hat[:, 3 + j], length, out=out[3 + j])
+        out[3 + j] += m
 
 
 def _solve(cols: FloatArray, tol: float, nulls: bool, track: bool = True, blocks: int = 1) -> _Solved:

@@ -113,8 +113,10 @@ class RankDecision:
 # numpy's check for reusable temporaries costs more than the arithmetic on arrays of this size.
 
 
-def _cross(a: Sequence[FloatArray] | FloatArray, b: Sequence[FloatArray] | FloatArray) -> list[FloatArray]:
-    """``a × b`` of 3-vectors stored as three coordinate arrays (broadcasting)."""
+def cross_columns(a: Sequence[FloatArray] | FloatArray, b: Sequence[FloatArray] | FloatArray
+                  ) -> list[FloatArray]:
+    """``a × b`` of 3-vectors stored by coordinates (three arrays, broadcasting): the column-layout twin of
+    :func:`storm_core.screws._convention.cross` for the batched kernels."""
     out = []
     for i, j in ((1, 2), (2, 0), (0, 1)):
         t = a[i] * b[j]
@@ -152,10 +154,10 @@ def normalized_columns(x: FloatArray, swap: bool = False) -> tuple[FloatArray, F
         inv = np.where(finite, 1.0 / np.where(finite, ss, 1.0), 0.0)
         denom = 1.0 / np.maximum(finite.sum(axis=0), 1.0)
     centre = np.empty((3, n))
-    for j, p in enumerate(_cross(s, s0)):  # points nearest the origin (eq. 2), times |s|²
+    for j, p in enumerate(cross_columns(s, s0)):  # points nearest the origin (eq. 2), times |s|²
         p *= inv
         np.multiply(p.sum(axis=0), denom, out=centre[j])
-    shifted = _cross(centre, s)
+    shifted = cross_columns(centre, s)
     for j in range(3):
         np.subtract(s0[j], shifted[j], out=shifted[j])
     mm = _dot(shifted, shifted)
@@ -252,7 +254,7 @@ def restored_columns(
     rounding = np.sqrt(_dot(s, s)) * np.sqrt(_dot(c, c))
     rounding += np.sqrt(_dot(m_hat, m_hat)) * length
     rounding *= 8 * eps
-    for j, m in enumerate(_cross(centre, s)):
+    for j, m in enumerate(cross_columns(centre, s)):
         hat[:, 3 + j] *= length
         hat[:, 3 + j] += m
     np.abs(hat, out=res)
