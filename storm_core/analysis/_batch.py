@@ -13,13 +13,12 @@ import numpy.typing as npt
 from storm_core._tolerances import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
 from storm_core._validate import BoolArray, FloatArray, IntArray
 from storm_core.analysis._common import Space, _check, _named_failures, _q_batch, motion_type, rotation_count
-from storm_core.analysis._fast import FastRaw, fast_batch
-from storm_core.analysis._run import _run
+from storm_core.analysis._fast import fast_batch
+from storm_core.analysis._run import SUMMARY, _Raw, _run
 from storm_core.mechanism._mechanism import Mechanism
 
 #: Configurations per block of :func:`analyze_batch` (arrays of a block stay in cache).
 BATCH_CHUNK = 4096
-_FIELDS = fields(FastRaw)  # what a batch reads of a run (the same names on _Raw)
 
 
 @dataclass(frozen=True)
@@ -110,7 +109,7 @@ def analyze_batch(
     qq = _q_batch(mechanism, qs, "qs")
     n = qq.shape[0]
     work = qq if n else np.zeros((1, mechanism.nq))  # no configuration: the arrays of one, cut to none
-    blocks: list[FastRaw] = []
+    blocks: list[_Raw] = []  # each block's orders and margins (its systems dropped: memory stays small)
     systems: list[BatchBases] = []
     for a in range(0, work.shape[0], BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
         block = work[a : a + BATCH_CHUNK]
@@ -119,13 +118,10 @@ def analyze_batch(
             # sub-loops, method "svd" or the bases asked for: the reference path (the same fields)
             r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=bases,
                              world=bases)
-        if isinstance(r, FastRaw):
-            blocks.append(r)
-            continue
-        blocks.append(FastRaw(*(getattr(r, f.name) for f in _FIELDS)))
+        blocks.append(r if fast is not None else _Raw.summary(*(getattr(r, name) for name in SUMMARY)))
         if bases:
             systems.append(BatchBases(r.plat_twists, r.leg_con, r.ee_rows, r.leg_kept))
-    raw = FastRaw(*(np.concatenate([getattr(b, f.name) for b in blocks])[:n] for f in _FIELDS))
+    raw = _Raw.summary(*(np.concatenate([getattr(b, name) for b in blocks])[:n] for name in SUMMARY))
     found = None
     if bases:
         found = BatchBases(*(np.concatenate([getattr(b, f.name) for b in systems])[:n]
@@ -133,7 +129,7 @@ def analyze_batch(
     return _batch_analysis(mechanism, raw, t, found)
 
 
-def _batch_analysis(mechanism: Mechanism, raw: FastRaw, t: float, bases: BatchBases | None) -> BatchAnalysis:
+def _batch_analysis(mechanism: Mechanism, raw: _Raw, t: float, bases: BatchBases | None) -> BatchAnalysis:
     """The :class:`BatchAnalysis` of the arrays of a batch run."""
     dof = 6 - raw.plat_con_order
     mobility = dof + raw.leg_idle.sum(axis=1) + sum(j.dof for j in mechanism.carried)

@@ -26,6 +26,7 @@ import numpy as np
 
 from storm_core._tolerances import hat_zero
 from storm_core._validate import FloatArray, IntArray
+from storm_core.analysis._run import _Raw
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._kernels import (
     CofactorState,
@@ -271,26 +272,9 @@ def _stack(solved: Sequence[_Part | _Solved], n: int, extra: FloatArray | None =
     return out
 
 
-@dataclass(frozen=True)
-class FastRaw:
-    """What :func:`storm_core.analyze_batch` reads, for N configurations."""
-
-    plat_con_order: IntArray
-    rotations: IntArray
-    leg_order: IntArray  # (N, L)
-    leg_idle: IntArray  # (N, L)
-    ee_order: IntArray
-    locked_order: IntArray
-    plat_kept: FloatArray
-    plat_dropped: FloatArray
-    leg_kept: FloatArray  # (N, L)
-    leg_dropped: FloatArray  # (N, L)
-    closure: FloatArray
-
-
-def fast_batch(mech: Mechanism, q: FloatArray, tol: float, locked: bool) -> FastRaw | None:
-    """The batch analysis arrays of ``q (N, nq)`` (cofactor method), or None when ``mech`` needs the
-    reference path (sub-loops)."""
+def fast_batch(mech: Mechanism, q: FloatArray, tol: float, locked: bool) -> _Raw | None:
+    """The orders and margins of ``q (N, nq)`` (cofactor method), as
+    :meth:`storm_core.analysis._run._Raw.summary`; None when ``mech`` needs the reference path (sub-loops)."""
     plan = _plan(mech)
     if plan is None:
         return None
@@ -319,7 +303,7 @@ def fast_batch(mech: Mechanism, q: FloatArray, tol: float, locked: bool) -> Fast
             locked_order = _solve(lrows, tol, nulls=False, track=False).order
         else:  # the locked (end-effector) twist system is the reciprocal of the actuation stack
             locked_order = 6 - act.order
-    return FastRaw(
+    return _Raw.summary(
         plat_order,
         rotations,
         leg_order,

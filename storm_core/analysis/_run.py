@@ -26,8 +26,8 @@ from storm_core.mechanism._mechanism import Mechanism
 class _Raw:
     """Arrays of one analysis run over N configurations (all leading axes N): the one raw result of every
     path (the reference :func:`_run`, the compiled kernel for one configuration; the batch path reads its
-    orders and margins). Systems not computed (the locked ones, a hybrid's end effector, when not asked
-    for) are zero rows with orders 0 (locked legs: 6)."""
+    orders and margins: :meth:`summary`). Systems not computed (the locked ones, a hybrid's end effector,
+    when not asked for) are zero rows with orders 0 (locked legs: 6)."""
 
     screws: FloatArray  # (N, K, 6)
     points: FloatArray  # (N, J, 3) joint points
@@ -54,6 +54,25 @@ class _Raw:
     ee_rotations: IntArray  # (N,)
     sub_order: IntArray  # (N, S) order of each sub-loop's twist system
     sub_rows: FloatArray  # (N, S, 6, 6) the sub-loops' twist systems (first sub_order rows)
+
+    @classmethod
+    def summary(cls, plat_con_order: IntArray, rotations: IntArray, leg_order: IntArray, leg_idle: IntArray,
+                ee_order: IntArray, locked_order: IntArray, plat_kept: FloatArray, plat_dropped: FloatArray,
+                leg_kept: FloatArray, leg_dropped: FloatArray, closure: FloatArray) -> _Raw:
+        """The orders and margins of a run, its systems left empty (size-0 arrays; ``ee_rotations`` and the
+        locked margins not computed): what the batch path computes and :func:`analyze_batch` reads."""
+        n, n_legs = leg_order.shape
+        empty = np.zeros((n, 0, 6))
+        legs = np.zeros((n, n_legs, 0, 6))
+        return cls(empty, np.zeros((n, 0, 3)), closure, legs, leg_order, legs, leg_kept, leg_dropped,
+                   np.full((n, n_legs), 6, np.int64), legs, leg_idle, plat_con_order, empty, plat_kept,
+                   plat_dropped, rotations, locked_order, empty, np.full(n, np.inf), np.zeros(n), empty,
+                   ee_order, np.zeros(n, np.int64), np.zeros((n, 0), np.int64), np.zeros((n, 0, 6, 6)))
+
+
+#: The fields of :meth:`_Raw.summary`: what :func:`analyze_batch` reads of a run.
+SUMMARY = ("plat_con_order", "rotations", "leg_order", "leg_idle", "ee_order", "locked_order", "plat_kept",
+           "plat_dropped", "leg_kept", "leg_dropped", "closure")
 
 
 def _run(
