@@ -45,6 +45,7 @@ from storm_core.io import (
     csv_rows,
     exported_systems,
     load,
+    load_graph,
     load_mechanism_xml,
     load_sdf,
     load_urdf,
@@ -86,7 +87,6 @@ from storm_core.mechanism import (
     Mechanism,
     SubLoop,
     analyze_graph,
-    load_graph,
 )
 from storm_core.screws import (
     DEFAULT_RTOL,

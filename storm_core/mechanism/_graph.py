@@ -437,22 +437,6 @@ def analyze_graph(
     )
 
 
-def load_graph(path: str, *, model: str | None = None, check_meshes: bool = False) -> JointGraph:
-    """The whole of a URDF or SDF file (told apart by the root element) as a :class:`JointGraph`."""
-    from storm_core.io._linkgraph import joint_graph
-    from storm_core.io._sdf import sdf_graph
-    from storm_core.io._urdf import urdf_graph
-    from storm_core.io._xml import parse_xml, read_bytes
-
-    data, fname = read_bytes(path, "robot")
-    root = parse_xml(data, fname)
-    if root.tag == "sdf":
-        return joint_graph(sdf_graph(path, model=model, check_meshes=check_meshes))
-    if model is not None:
-        raise ValueError(f"{fname}: model= chooses a model of an SDF file; this is not one")
-    return joint_graph(urdf_graph(path, check_meshes=check_meshes))
-
-
 def _finite(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
@@ -463,4 +447,4 @@ def _unit(rows: FloatArray) -> FloatArray:
     return out
 
 
-__all__ = ["GAP_TOL", "GraphAnalysis", "GraphEdge", "JointGraph", "LoopGap", "analyze_graph", "load_graph"]
+__all__ = ["GAP_TOL", "GraphAnalysis", "GraphEdge", "JointGraph", "LoopGap", "analyze_graph"]
