@@ -419,3 +419,20 @@ def test_settled_keyframe_within_the_files_precision_is_accepted(tmp_path: Path,
     assert "more than the 1.9e-04 the file's precision allows" in err[0] and "--close" in err[0]
     assert main(["analyze", str(path), "--keyframe", "moved", "--close"]) == 0
     assert "DOF 1" in capsys.readouterr().out
+
+
+def test_a_floating_base_is_not_an_actuation_singularity(capsys: pytest.CaptureFixture[str]) -> None:
+    """gymnasium's humanoid to the left foot: the free root (unactuated, 6 freedoms) and 7 motor-driven
+    hinges. With the motors locked the foot still moves with the root: 6 DOF left, by the root's joints --
+    the robot's design, not an actuation singularity, and the free joint is named as the floating base.
+    dm_control's cheetah likewise keeps its planar root's 3 (slides x, z and the hinge y, unactuated)."""
+    assert main(["analyze", str(GYM / "humanoid.xml"), "--tip", "left_foot"]) == 0
+    out = capsys.readouterr().out
+    assert "ACTUATION SINGULARITY" not in out
+    assert ("actuators locked (7 actuated): 6 DOF left, by its unactuated joints (root.x, root.y, root.z, "
+            "root.S): not an actuation singularity") in out
+    assert "free joint 'root': a floating base, not actuated (its 6 freedoms stay" in out
+    assert main(["analyze", str(DM / "cheetah.xml"), "--tip", "ffoot"]) == 0
+    out = capsys.readouterr().out
+    assert "3 DOF left, by its unactuated joints (rootx, rootz, rooty)" in out
+    assert "ACTUATION SINGULARITY" not in out and "free joint" not in out

@@ -219,11 +219,14 @@ class Analysis:
         if m.carried:
             lines.append(f"end effector: DOF {self.end_effector_dof} ({self.end_effector_motion_type})")
         a = self.actuation
-        state = (
-            "rigid"
-            if a.rigid
-            else f"{a.locked_dof} DOF left" + (" (ACTUATION SINGULARITY)" if a.singular else "")
-        )
+        state = "rigid" if a.rigid else f"{a.locked_dof} DOF left"
+        passive = [j.name for j in m.joints if not any(j.actuated)]
+        if not a.rigid and m.topology == "serial" and passive:
+            # a chain moves by its unactuated joints with the actuators locked (a floating base: the free
+            # joint of a mobile robot, say): that is its design, not an actuation singularity
+            state += f", by its unactuated joints ({', '.join(passive)}): not an actuation singularity"
+        elif a.singular:
+            state += " (ACTUATION SINGULARITY)"
         lines.append(f"actuators locked ({a.n_actuated} actuated): {state}")
         return "\n".join(lines)
 

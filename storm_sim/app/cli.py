@@ -267,8 +267,14 @@ def _analyze(args: argparse.Namespace) -> int:
         data["pose"] = check.to_dict()
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
-        print("\n".join([analysis.report(), *check.lines()]))
+        print("\n".join([analysis.report(), *_floating_bases(model), *check.lines()]))
     return 0
+
+
+def _floating_bases(model: Any) -> list[str]:
+    """A line per free joint of the file in the analysed mechanism: a floating base is not actuated."""
+    return [f"free joint {j.name!r}: a floating base, not actuated (its {j.dof} freedoms stay with the "
+            "actuators locked)" for j in model.joints.values() if j.kind == "free" and j.indices]
 
 
 def _analyze_graph(args: argparse.Namespace) -> int:
