@@ -293,15 +293,15 @@ def _analysis_of_raw(mechanism: Mechanism, qq: FloatArray, method: str, t: float
     err = float(raw.closure[0])
     if not err <= CLOSURE_TOL:  # NaN too
         _refuse(mechanism, qq[0], err)
-    dof = 6 - int(raw.plat_con_order[0])
-    rotations = int(raw.rotations[0])
-    mobility = dof + int(raw.leg_idle[0].sum()) + sum(j.dof for j in mechanism.carried)
-    con = raw.leg_con[0].reshape(-1, 6)
-    return _assembled(mechanism, qq, method, t, space, dof, rotations,
-                      int((6 - raw.leg_order[0]).sum()) - int(raw.plat_con_order[0]), mobility,
-                      _cgk_cached(mechanism, space),
-                      _decision(int(raw.plat_con_order[0]), t, raw.plat_kept[0], raw.plat_dropped[0], method),
-                      err, raw.plat_twists[0, :dof], con[np.any(con != 0, axis=1)], parts)
+    p = int(raw.plat_con_order[0])
+    dof = 6 - p
+    orders = raw.leg_order[0].tolist()  # a few numbers: Python arithmetic
+    mobility = dof + sum(raw.leg_idle[0].tolist()) + sum(j.dof for j in mechanism.carried)
+    con = np.concatenate([raw.leg_con[0, i, : 6 - o] for i, o in enumerate(orders)])
+    return _assembled(mechanism, qq, method, t, space, dof, int(raw.rotations[0]),
+                      sum(6 - o for o in orders) - p, mobility, _cgk_cached(mechanism, space),
+                      _decision(p, t, raw.plat_kept[0], raw.plat_dropped[0], method),
+                      err, raw.plat_twists[0, :dof], con, parts)
 
 
 

@@ -85,7 +85,9 @@ class SinglePlan:
     row, as the reference's gather; with the sub-loops' twist systems, the leg's twist system);
     ``leg_joints``: per leg; ``kernel_tables``: the tables of :mod:`storm_core.analysis._kernel` (sizes,
     integers, reals: see ``run`` in ``_kernel.c``); ``subloops``: the mechanism has sub-loops;
-    ``leg_subs``: each leg's sub-loops (indices into the raw result's ``sub_rows``).
+    ``leg_subs``: each leg's sub-loops (indices into the raw result's ``sub_rows``); ``unused``: the
+    systems the kernel does not compute (the locked ones), as the raw result holds them (read-only,
+    shared by every run).
     """
 
     leg_index: IntArray
@@ -93,6 +95,7 @@ class SinglePlan:
     kernel_tables: tuple[IntArray, IntArray, FloatArray]
     subloops: bool
     leg_subs: tuple[tuple[int, ...], ...]
+    unused: tuple[IntArray, FloatArray, IntArray, FloatArray, FloatArray, FloatArray]
 
 
 def plan_of(mech: Mechanism) -> SinglePlan | None:
@@ -120,9 +123,24 @@ def plan_of(mech: Mechanism) -> SinglePlan | None:
             _kernel_tables(mech, index, leg_subs),
             count > 0,
             tuple(leg_subs),
+            _unused(len(plans)),
         )
     memo["single"] = plan
     return plan
+
+
+_NO_POINTS = np.zeros((1, 0, 3))  # the joint points of a kernel run come from its poses (read-only)
+_NO_POINTS.setflags(write=False)
+
+
+def _unused(n_legs: int) -> tuple[IntArray, FloatArray, IntArray, FloatArray, FloatArray, FloatArray]:
+    """The locked systems of a kernel run, not computed: leg orders 6, no wrenches, platform order 0, no
+    twists, margins inf and 0 (read-only arrays)."""
+    out = (np.full((1, n_legs), 6, np.int64), np.zeros((1, n_legs, 6, 6)), np.zeros(1, np.int64),
+           np.zeros((1, 6, 6)), np.full(1, np.inf), np.zeros(1))
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, ...]]
@@ -196,20 +214,21 @@ def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
     for i, order in enumerate(leg_order):
         leg_con[0, i, : 6 - order] = con[start : start + 6 - order]
         start += 6 - order
-    rows = [screws[plan.leg_index[i]] for i in range(n_legs)]
+    leg_rows = screws[plan.leg_index][None]
     if plan.subloops:  # the joints, then each sub-loop's twist system
-        rows = [np.concatenate([r, *(subs[j, : sub_order[j]] for j in plan.leg_subs[i])])
-                for i, r in enumerate(rows)]
-    leg_rows = np.zeros((1, n_legs, max(r.shape[0] for r in rows), 6))
-    for i, r in enumerate(rows):
-        leg_rows[0, i, : r.shape[0]] = r
-    zero = np.zeros(1, np.int64)
+        rows = [np.concatenate([leg_rows[0, i], *(subs[j, : sub_order[j]] for j in plan.leg_subs[i])])
+                for i in range(n_legs)]
+        leg_rows = np.zeros((1, n_legs, max(r.shape[0] for r in rows), 6))
+        for i, r in enumerate(rows):
+            leg_rows[0, i, : r.shape[0]] = r
+    locked_legs, act, locked, locked_twists, locked_kept, locked_dropped = plan.unused
+    ints = np.array([p_order, rot, 6 - p_order], np.int64)  # one array each, rows as views (fewer calls)
+    reals = np.array([closure, p_kept, p_dropped])
+    legs, legs_f = np.array([leg_order, leg_idle], np.int64), np.array([leg_kept, leg_dropped])
     raw = _Raw(
-        screws[None, :-1], np.zeros((1, 0, 3)), np.array([closure]), leg_rows, np.array([leg_order]),
-        leg_con, np.array([leg_kept]), np.array([leg_dropped]), np.full((1, n_legs), 6, np.int64),
-        np.zeros((1, n_legs, 6, 6)), np.array([leg_idle]), np.array([p_order]), twists[None],
-        np.array([p_kept]), np.array([p_dropped]), np.array([rot]), zero, np.zeros((1, 6, 6)),
-        np.full(1, np.inf), np.zeros(1), twists[None], np.array([6 - p_order]), np.array([rot]),
-        np.array([sub_order], np.int64).reshape(1, -1), subs[None, :n_subs],
+        screws[None, :-1], _NO_POINTS, reals[0:1], leg_rows, legs[0:1], leg_con, legs_f[0:1], legs_f[1:2],
+        locked_legs, act, legs[1:2], ints[0:1], twists[None], reals[1:2], reals[2:3], ints[1:2], locked,
+        locked_twists, locked_kept, locked_dropped, twists[None], ints[2:3], ints[1:2],
+        np.array(sub_order, np.int64).reshape(1, -1), subs[None, :n_subs],
     )
     return raw, None if reference else poses
