@@ -293,3 +293,20 @@ def test_reciprocal_of_reciprocal_of_a_slightly_tilted_revolute(tilt: float) -> 
     rec = s.reciprocal()
     assert rec.order == 5 and not rec.near_singular
     assert rec.reciprocal().same_as(s)
+
+
+@pytest.mark.parametrize("method", ["svd", "cofactor"])
+def test_noise_clearing_follows_the_tolerance(method: str) -> None:
+    # a force along z with a 1e-8 direction part along y: at tol 1e-9 that part is real and the reciprocal
+    # screws show it; at tol 1e-6 it is noise, cleared (storm_core._tolerances.hat_zero: a tenth of tol),
+    # and the reciprocal is that of the force along z through the origin: [a; b] ∘ [0, 0, 1; 0] = b_z = 0
+    rows = np.array([[[0.0, 1e-8, 1.0, 0.0, 0.0, 0.0]]])
+    fine = sc.batch_reciprocal(rows, method=method, tol=1e-9)
+    coarse = sc.batch_reciprocal(rows, method=method, tol=1e-6)
+    assert int(fine.counts[0]) == int(coarse.counts[0]) == 5
+    def small(c: np.ndarray) -> np.ndarray:
+        return (np.abs(c) > 0.0) & (np.abs(c) < 1e-6)
+
+    assert small(fine.coords[0, :5]).any()
+    assert not small(coarse.coords[0, :5]).any()
+    np.testing.assert_array_equal(coarse.coords[0, :5, 5], 0.0)
