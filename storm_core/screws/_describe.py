@@ -105,25 +105,31 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
 
 
 def _rref(rows: FloatArray, tol: float = DIRECTION_TOL) -> FloatArray:
-    """Reduced row-echelon form of full-row-rank ``rows (r, 3)``, each row then scaled to unit length."""
-    a = np.array(rows, dtype=float)
-    r = a.shape[0]
+    """Reduced row-echelon form of full-row-rank ``rows (r, 3)``, each row then scaled to unit length (in
+    plain floats: a few 3-vectors, where a numpy call costs more than the arithmetic)."""
+    a = [[float(x) for x in row] for row in np.asarray(rows, dtype=float)]
+    r = len(a)
     lead = 0
     for col in range(3):
         if lead >= r:
             break
-        piv = lead + int(np.argmax(np.abs(a[lead:, col])))
-        if abs(a[piv, col]) <= tol:
+        column = [abs(a[i][col]) for i in range(lead, r)]
+        piv = lead + column.index(max(column))  # the first largest, as np.argmax
+        if abs(a[piv][col]) <= tol:
             continue
-        a[[lead, piv]] = a[[piv, lead]]
-        a[lead] /= a[lead, col]
+        a[lead], a[piv] = a[piv], a[lead]
+        d = a[lead][col]
+        a[lead] = [x / d for x in a[lead]]
         for i in range(r):
             if i != lead:
-                a[i] -= a[i, col] * a[lead]
+                f = a[i][col]
+                a[i] = [x - f * y for x, y in zip(a[i], a[lead], strict=True)]
         lead += 1
-    a = a[:lead]
-    n = np.linalg.norm(a, axis=1, keepdims=True)
-    out: FloatArray = _clean(a / np.where(n > 0, n, 1.0))
+    unit = []
+    for row in a[:lead]:
+        n = math.sqrt(row[0] * row[0] + row[1] * row[1] + row[2] * row[2])
+        unit.append([x / n for x in row] if n > 0 else row)
+    out: FloatArray = _clean(np.array(unit, dtype=float).reshape(-1, 3))
     return out
 
 
