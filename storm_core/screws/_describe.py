@@ -69,8 +69,8 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
     """
     c = np.asarray(coords, dtype=float)
     s, s0 = c[:3], c[3:]
-    ns = float(np.linalg.norm(s))
-    n0 = float(np.linalg.norm(s0))
+    ns = math.sqrt(float(s @ s))  # as np.linalg.norm of a vector, without its overhead
+    n0 = math.sqrt(float(s0 @ s0))
     words = {"wrench": ("force", "couple", "wrench"), "twist": ("rotation", "translation", "twist")}.get(
         role, ("zero-pitch screw", "infinite-pitch screw", "screw")
     )
@@ -88,7 +88,7 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
     u = s / ns
     h = float(u @ s0) / ns
     p = cross(s, s0) / ns**2 if point is None else np.asarray(point, float)
-    scale = 1.0 + float(np.linalg.norm(p))
+    scale = 1.0 + math.sqrt(float(p @ p))
     unit = _clean(c / ns, scale)
     u = _clean(u)
     p = _clean(p, scale)
