@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from storm_core import Joint, Mechanism, analyze, library_names, load_mechanism
-from storm_core.mechanism._poses import exp_twists
+from storm_core.mechanism._poses import exp_twists, rotation_log
 
 pytestmark = pytest.mark.numerics
 
@@ -278,3 +278,52 @@ def test_joint_reference_screws_are_copies() -> None:
     s = j.reference_screws()
     s[:] = 0.0  # the caller's copy; the joint keeps its screws (computed once)
     np.testing.assert_allclose(j.reference_screws(), [[0, 0, 1, 0, -1, 0]])
+
+
+def _turn(axis: list[float], angle: float) -> np.ndarray:
+    """Rodrigues: the rotation by ``angle`` about the unit ``axis``."""
+    u = np.asarray(axis, float) / np.linalg.norm(axis)
+    k = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * (k @ k)
+
+
+def test_rotation_log_of_half_turns_is_pi_about_the_axis() -> None:
+    # diag(1, -1, -1) is the half turn about x; diag(-1, -1, 1) about z; [[0,1,0],[1,0,0],[0,0,-1]] about
+    # (1, 1, 0)/√2 (R = 2 u uᵀ − I). The sign of a half turn's axis is free (u and −u: the same rotation).
+    for rot, axis in ((np.diag([1.0, -1.0, -1.0]), [1, 0, 0]), (np.diag([-1.0, -1.0, 1.0]), [0, 0, 1]),
+                      (np.array([[0.0, 1, 0], [1, 0, 0], [0, 0, -1]]), [1, 1, 0])):
+        log = rotation_log(rot)
+        u = np.asarray(axis, float) / np.linalg.norm(axis)
+        assert np.linalg.norm(log) == pytest.approx(math.pi, abs=1e-12)
+        assert abs(log @ u) == pytest.approx(math.pi, abs=1e-12)
+
+
+@pytest.mark.parametrize("angle", [math.pi - 1e-7, math.pi - 1e-3, 3.0, 2.0, 1.0, 0.5, 1e-5])
+def test_rotation_log_near_a_half_turn_and_below(angle: float) -> None:
+    axis = [2.0, 3.0, 6.0]  # |(2, 3, 6)| = 7
+    want = angle * np.array(axis) / 7.0
+    np.testing.assert_allclose(rotation_log(_turn(axis, angle)), want, rtol=0, atol=1e-9)
+    # batched, mixed with a half turn and the identity
+    batch = np.stack([_turn(axis, angle), np.diag([1.0, -1.0, -1.0]), np.eye(3)])
+    out = rotation_log(batch)
+    np.testing.assert_allclose(out[0], want, rtol=0, atol=1e-9)
+    assert abs(out[1, 0]) == pytest.approx(math.pi, abs=1e-12)
+    np.testing.assert_array_equal(out[2], np.zeros(3))
+
+
+def test_a_loop_opened_by_a_half_turn_is_not_closed() -> None:
+    # The four-bar with its crank turned by π and the other joints held: the two sides of the loop differ
+    # by a half turn about z at the coupler, so the closure residual's rotation part is [0, 0, ±π] and the
+    # largest residual entry at least π, on every path (one configuration, lean; many, by columns).
+    m = load_mechanism("four-bar")
+    for angle in (math.pi, math.pi - 1e-6):
+        q = np.zeros(m.nq)
+        q[m.index("crank")] = angle
+        turn = m.closure_residual(q)[:3]
+        np.testing.assert_allclose(np.abs(turn), [0.0, 0.0, angle], rtol=0, atol=1e-9)
+        err = float(m.closure_error(q))
+        assert err >= angle - 1e-9
+        prog = m.program
+        assert prog.lean(q)[2] == pytest.approx(err, abs=1e-9)
+        assert prog.column_screws(q[None]).closure[0] == pytest.approx(err, abs=1e-9)
+        assert not m.is_closed(q)

@@ -323,3 +323,33 @@ def test_displaced_batches_broadcast() -> None:
     # One rotation per screw (batch of rotations).
     rots = np.broadcast_to(np.eye(3), (3, 2, 3, 3))
     assert s.displaced(rots, np.zeros(3)).shape == (3, 2)
+
+
+def test_screws_compare_by_value_and_hash_alike() -> None:
+    z = [0.0, 0.0, 1.0]
+    a, b = sc.Screw.revolute([1, 0, 0], z), sc.Screw.revolute([1.0, 0.0, 0.0], z)
+    assert a == b and not (a != b) and hash(a) == hash(b) and len({a, b}) == 1
+    assert a != sc.Screw.revolute([2, 0, 0], z)
+    # the same numbers as a wrench are another value (a twist is no wrench), as is a plain Screw
+    assert a != sc.Wrench(a.coords) and a != sc.Screw(a.coords)
+    assert sc.Screw([0.0, 0, 0, 0, 0, 1]) == sc.Screw([-0.0, 0, 0, 0, 0, 1])
+    assert hash(sc.Screw([0.0, 0, 0, 0, 0, 1])) == hash(sc.Screw([-0.0, 0, 0, 0, 0, 1]))
+    # batches: equal only with the same shape and every number; never an array of booleans
+    batch = sc.Screw(np.arange(12.0).reshape(2, 6))
+    assert batch == sc.Screw(np.arange(12.0).reshape(2, 6))
+    assert batch != sc.Screw(np.arange(12.0).reshape(2, 6) + [0, 0, 0, 0, 0, 1e-15])
+    assert batch != sc.Screw(np.arange(12.0).reshape(1, 2, 6))
+    assert (a == "not a screw") is False
+
+
+def test_isclose_compares_within_a_tolerance() -> None:
+    a = sc.Screw([1.0, 0, 0, 0, 2, 0])  # |a| = √5
+    near = sc.Screw([1.0, 0, 0, 0, 2, 1e-10])
+    assert a.isclose(near) is True  # |a − near| = 1e-10 <= SCREW_RTOL · √5 = 2.2e-9
+    assert a.isclose(near, rtol=1e-11) is False
+    assert a.isclose(near, rtol=0.0, atol=2e-10) is True
+    assert a.isclose(a.scaled(2.0)) is False  # the amplitude counts
+    pair = sc.Screw(np.stack([a.coords, near.coords + [0, 0, 0, 0, 0, 1.0]]))
+    np.testing.assert_array_equal(pair.isclose(a), [True, False])
+    with pytest.raises(ValueError, match="rtol"):
+        a.isclose(near, rtol=-1.0)

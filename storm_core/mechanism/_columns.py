@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from storm_core._validate import FloatArray, IntArray
+from storm_core.mechanism._poses import rotation_log
 from storm_core.screws._screw import skew
 
 
@@ -222,6 +223,10 @@ def _column_closure(plan: ColumnPlan, rot: FloatArray, pos: FloatArray, centre: 
         cv = 0.5 * (d[0][0] + d[1][1] + d[2][2] - 1.0)
         angle = np.arctan2(sv, cv)
         factor = np.where(sv > 1e-12, angle / np.where(sv > 1e-12, sv, 1.0), 1.0)
-        big = np.maximum(np.maximum(np.abs(vee[0]), np.abs(vee[1])), np.abs(vee[2]))
-        np.maximum(err, big * factor, out=err)
+        turn = np.maximum(np.maximum(np.abs(vee[0]), np.abs(vee[1])), np.abs(vee[2])) * factor
+        wide = np.flatnonzero(cv < 0.0)  # beyond a quarter turn: rotation_log's axis, from R_D itself
+        if wide.size:
+            rd = np.stack([np.stack([d[i][j][wide] for j in range(3)], -1) for i in range(3)], -2)
+            turn[wide] = np.max(np.abs(rotation_log(rd)), axis=-1)
+        np.maximum(err, turn, out=err)
     return err

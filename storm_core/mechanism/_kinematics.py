@@ -396,12 +396,17 @@ class Program:
             mx = d00 * ux + d01 * uy + d02 * uz + a03 - cx
             my = d10 * ux + d11 * uy + d12 * uz + a13 - cy
             mz = d20 * ux + d21 * uy + d22 * uz + a23 - cz
-            # the rotation vector of R_D, as rotation_log
-            vx, vy, vz = 0.5 * (d21 - d12), 0.5 * (d02 - d20), 0.5 * (d10 - d01)
-            sn = math.sqrt(vx * vx + vy * vy + vz * vz)
-            angle = math.atan2(sn, 0.5 * (d00 + d11 + d22 - 1.0))
-            factor = angle / sn if sn > 1e-12 else 1.0
-            err = max(err, abs(mx), abs(my), abs(mz), max(abs(vx), abs(vy), abs(vz)) * factor)
+            # the rotation vector of R_D, as rotation_log (beyond a quarter turn: rotation_log itself)
+            cosine = 0.5 * (d00 + d11 + d22 - 1.0)
+            if cosine < 0.0:
+                d = np.array([[d00, d01, d02], [d10, d11, d12], [d20, d21, d22]])
+                turn = float(np.max(np.abs(rotation_log(d))))
+            else:
+                vx, vy, vz = 0.5 * (d21 - d12), 0.5 * (d02 - d20), 0.5 * (d10 - d01)
+                sn = math.sqrt(vx * vx + vy * vy + vz * vz)
+                factor = math.atan2(sn, cosine) / sn if sn > 1e-12 else 1.0
+                turn = max(abs(vx), abs(vy), abs(vz)) * factor
+            err = max(err, abs(mx), abs(my), abs(mz), turn)
         return err
 
     @cached_property

@@ -95,7 +95,13 @@ def chain_screws(screws: FloatArray, q: FloatArray) -> FloatArray:
 
 
 def rotation_log(rot: FloatArray) -> FloatArray:
-    """Rotation vectors ``(..., 3)`` of rotations ``(..., 3, 3)`` (axis times angle)."""
+    """Rotation vectors ``(..., 3)`` (axis times angle, the angle in ``[0, π]``) of rotations ``(..., 3, 3)``.
+
+    ``R = I + sin θ [u] + (1 − cos θ) [u]²`` (Rodrigues): up to a quarter turn the axis comes from the
+    skew part, ``(R − Rᵀ)/2 = sin θ [u]``; beyond, where ``sin θ`` vanishes towards a half turn, from the
+    symmetric part, ``(R + Rᵀ)/2 − cos θ I = (1 − cos θ) u uᵀ`` (its largest column), signed as the skew
+    part (at a half turn, where the skew part vanishes, ``u`` and ``−u`` give the same rotation).
+    """
     vee = 0.5 * np.stack(
         [rot[..., 2, 1] - rot[..., 1, 2], rot[..., 0, 2] - rot[..., 2, 0], rot[..., 1, 0] - rot[..., 0, 1]],
         -1,
@@ -105,6 +111,16 @@ def rotation_log(rot: FloatArray) -> FloatArray:
     angle = np.arctan2(s, c)
     factor = np.where(s > 1e-12, angle / np.where(s > 1e-12, s, 1.0), 1.0)
     out: FloatArray = vee * factor[..., None]
+    wide = c < 0.0
+    if np.any(wide):
+        r, cw = rot[wide], c[wide]
+        m = 0.5 * (r + np.swapaxes(r, -1, -2)) - cw[:, None, None] * np.eye(3)
+        k = np.argmax(np.diagonal(m, axis1=-2, axis2=-1), axis=-1)
+        rows = np.arange(k.size)
+        u = m[rows, :, k] / np.sqrt((1.0 - cw) * m[rows, k, k])[:, None]
+        flip = np.einsum("ni,ni->n", u, vee[wide]) < 0.0
+        u[flip] *= -1.0
+        out[wide] = angle[wide][:, None] * u
     return out
 
 

@@ -84,7 +84,7 @@ def adjoint(rotation: npt.ArrayLike, translation: npt.ArrayLike) -> FloatArray:
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Screw:
     """A screw, or a batch of screws, in Plücker coordinates.
 
@@ -92,6 +92,10 @@ class Screw:
     ``[0; s]`` for infinite pitch. The amplitude is part of the value (a twist's rate, a
     wrench's intensity); :meth:`normalized` removes it. Subclasses :class:`Twist` and
     :class:`Wrench` tag the physical meaning so that only a wrench and a twist give power.
+
+    A value: ``==`` is exact equality of the class (a twist is no wrench) and of the coordinates
+    (shape and every number; ``-0.0 == 0.0``), and equal screws hash alike (usable in sets and as
+    keys); :meth:`isclose` compares within a tolerance.
     """
 
     coords: FloatArray
@@ -259,6 +263,27 @@ class Screw:
             raise TypeError("a single screw has no length")
         return int(self.coords.shape[0])
 
+    # ---- comparison ---------------------------------------------------------------------
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Screw):
+            return NotImplemented
+        return type(self) is type(other) and bool(np.array_equal(self.coords, other.coords))
+
+    def __hash__(self) -> int:
+        return hash((type(self).__name__, self.coords.shape, (self.coords + 0.0).tobytes()))  # + 0.0: -0.0
+
+    def isclose(self, other: Screw, rtol: float = SCREW_RTOL, atol: float = 0.0) -> Any:
+        """Whether the coordinates agree within ``atol + rtol · max(|self|, |other|)`` (6-vector norms)
+        screw by screw; the same amplitude counts (compare :meth:`normalized` screws for the same axis and
+        pitch). A bool, or a bool array over the broadcast batch shapes."""
+        if not isinstance(other, Screw):
+            raise ValueError(f"other: expected a Screw, got {type(other).__name__}")
+        rt, at = check_tolerance(rtol, "rtol"), check_tolerance(atol, "atol")
+        a, b = np.broadcast_arrays(self.coords, other.coords)
+        size = np.maximum(np.linalg.norm(a, axis=-1), np.linalg.norm(b, axis=-1))
+        out = np.linalg.norm(a - b, axis=-1) <= at + rt * size
+        return bool(out) if out.ndim == 0 else out
+
     # ---- operations ---------------------------------------------------------------------
     def reciprocal_product(self, other: Screw) -> Any:
         """``self ∘ other = s·s0' + s0·s'`` (eq. 3); float or array over the batch shapes."""
@@ -299,7 +324,7 @@ class Screw:
         return f"{type(self).__name__}([{c}])"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Twist(Screw):
     """An instantaneous motion ``[ω; v]``: angular velocity, velocity of the point at the origin."""
 
@@ -310,7 +335,7 @@ class Twist(Screw):
         return self.reciprocal_product(wrench)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Wrench(Screw):
     """A system of forces ``[f; m]``: resultant force, moment about the origin."""
 
