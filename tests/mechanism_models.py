@@ -60,7 +60,7 @@ def three_rps(rb: float = 1.0, rp: float = 0.5, h: float = 1.0) -> Mechanism:
         legs.append(
             [
                 Joint.revolute(b, [-np.sin(t), np.cos(t), 0.0]),
-                Joint.prismatic(p - b, point=b, actuated=True),
+                Joint.prismatic(b, p - b, actuated=True),
                 Joint.spherical(p),
             ]
         )
@@ -81,7 +81,7 @@ def three_upu(rb: float = 1.0, rp: float = 0.5, h: float = 1.0) -> Mechanism:
         legs.append(
             [
                 Joint.universal(b_pt, a, bb),
-                Joint.prismatic(d, point=b_pt, actuated=True),
+                Joint.prismatic(b_pt, d, actuated=True),
                 Joint.universal(p_pt, bb, a),
             ]
         )
@@ -227,11 +227,11 @@ def exechon(h: float = 1.0) -> Mechanism:
         return [
             Joint.revolute(a, x),
             Joint.revolute(a, y),
-            Joint.prismatic(c - a, point=a, actuated=True),
+            Joint.prismatic(a, c - a, actuated=True),
             Joint.revolute(c, y),
         ]
 
-    spr = [Joint.spherical(b3), Joint.prismatic(c3 - b3, point=b3, actuated=True), Joint.revolute(c3, x)]
+    spr = [Joint.spherical(b3), Joint.prismatic(b3, c3 - b3, actuated=True), Joint.revolute(c3, x)]
     w = np.array([0, 0.1, h - 0.2])
     wrist = [
         Joint.spherical(w, name="wrist.S", actuated=True),

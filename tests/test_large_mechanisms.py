@@ -31,7 +31,7 @@ def n_ups(n: int) -> sc.Mechanism:
         b = np.array([math.cos(t), math.sin(t), 0.0])
         p = 0.5 * np.array([math.cos(t + 0.3), math.sin(t + 0.3), 0.0]) + Z
         legs.append([sc.Joint.universal(b, [-math.sin(t), math.cos(t), 0.0], Z),
-                     sc.Joint.prismatic(p - b, point=b, actuated=True), sc.Joint.spherical(p)])
+                     sc.Joint.prismatic(b, p - b, actuated=True), sc.Joint.spherical(p)])
     return sc.Mechanism.parallel(legs, name=f"{n}-UPS")
 
 

@@ -29,10 +29,12 @@ def test_revolute_screw_is_axis_and_moment_of_the_line() -> None:
 
 
 def test_prismatic_is_infinite_pitch_and_ignores_point() -> None:
-    j = Joint.prismatic([3, 0, 4], point=[5, 5, 5])
+    j = Joint.prismatic([5, 5, 5], [3, 0, 4])
     np.testing.assert_allclose(j.screws(), [[0, 0, 0, 0.6, 0, 0.8]])
     np.testing.assert_allclose(j.point, [5, 5, 5])
-    np.testing.assert_allclose(Joint.prismatic([0, 0, 1]).point, [0, 0, 0])
+    np.testing.assert_allclose(Joint.from_spec("P", axis=[0, 0, 1]).point, [0, 0, 0])  # default: origin
+    with pytest.raises(TypeError):
+        Joint.prismatic([0, 0, 1])  # type: ignore[call-arg]  # (point, axis), as every joint
 
 
 def test_helical_adds_pitch_times_axis() -> None:

@@ -51,7 +51,7 @@ def rps() -> Mechanism:
         b = np.array([np.cos(t), np.sin(t), 0.0])
         p = 0.5 * b + [0, 0, 1.0]
         legs.append([Joint.revolute(b, [-np.sin(t), np.cos(t), 0]),
-                     Joint.prismatic(p - b, point=b, actuated=True), Joint.spherical(p)])
+                     Joint.prismatic(b, p - b, actuated=True), Joint.spherical(p)])
     return Mechanism.parallel(legs=legs, name="3-RPS")
 
 
@@ -89,7 +89,7 @@ def every_kind(order: str) -> Mechanism:
     pts = [np.array([math.cos(t), math.sin(t), 0.2 * math.sin(3 * t)]) for t in angles]
     make = {
         "R": lambda p: Joint.revolute(p, [0.5, 0.5, 1.0], name="r"),
-        "P": lambda p: Joint.prismatic([0.3, 1.0, 0.2], point=p, name="p"),
+        "P": lambda p: Joint.prismatic(p, [0.3, 1.0, 0.2], name="p"),
         "H": lambda p: Joint.helical(p, [0.2, 0.3, 1.0], 0.05, name="h"),
         "C": lambda p: Joint.cylindrical(p, [1.0, 0.1, 0.3], name="c"),
         "U": lambda p: Joint.universal(p, [0, 0, 1.0], [1.0, 0.2, 0], name="u"),
@@ -135,7 +135,7 @@ def test_joint_kinds_become_hinges_slides_and_balls() -> None:
     hinge: each multi-DOF joint in one body, in its elementary order, axes as given."""
     p = np.array([0.1, 0.2, 0.3])
     a, b = np.array([1.0, 0, 0]), np.array([0, 1.0, 0])
-    joints = [Joint.revolute(p, Z, name="R"), Joint.prismatic(a, point=p, name="P"),
+    joints = [Joint.revolute(p, Z, name="R"), Joint.prismatic(p, a, name="P"),
               Joint.helical(p, a, 0.02, name="H"), Joint.cylindrical(p, b, name="C"),
               Joint.universal(p, a, b, name="U"), Joint.planar(p, Z, u=a, name="E"),
               Joint.spherical(p, name="S")]

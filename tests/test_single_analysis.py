@@ -337,8 +337,7 @@ def test_a_leg_at_the_length_noise_edge() -> None:
     # applies the rule itself. Hand values: the S leg leaves the three forces through the origin, the PPP
     # leg the three couples: DOF 0, 3 + 3 constraints, none redundant
     m = Mechanism.parallel(legs=[[Joint.spherical((0.0, 0.0, 0.0))],
-                                 [Joint.prismatic((1.0, 0.0, 0.0)), Joint.prismatic((0.0, 1.0, 0.0)),
-                                  Joint.prismatic((0.0, 0.0, 1.0))]])
+                                 [Joint.prismatic((0.0, 0.0, 0.0), axis) for axis in np.eye(3)]])
     plan = plan_of(m)
     assert plan is not None
     q = np.zeros(m.nq)  # rigid: the only closed configuration
@@ -385,7 +384,7 @@ def _joints(draw: st.DrawFn, points: list[np.ndarray]) -> Joint:
     if kind == "R":
         return Joint.revolute(p, a)
     if kind == "P":
-        return Joint.prismatic(a)
+        return Joint.prismatic([0.0, 0.0, 0.0], a)
     if kind == "H":
         return Joint.helical(p, a, draw(st.sampled_from([0.05, -0.2, 1.0])))
     if kind == "C":

@@ -99,20 +99,20 @@ def delta_leg_subloop() -> Mechanism:
     leg1 = [Joint.revolute(a, u, actuated=True, limits=(-1.0, 1.5)), Joint.revolute(e, u), pa,
             Joint.revolute(f, u)]
     leg2 = [Joint.spherical([-0.2, 0, 0]),
-            Joint.prismatic([0.3, 0.0, -0.45], point=[-0.2, 0, 0], actuated=True)]
+            Joint.prismatic([-0.2, 0, 0], [0.3, 0.0, -0.45], actuated=True)]
     return Mechanism.parallel([leg1, leg2], name="delta-leg", leg_names=["arm", "strut"])
 
 
 def exechon_like_hybrid() -> Mechanism:
     """Two RRPR legs and an SPR leg (Exechon, Fig. 7) carrying a spherical-revolute wrist."""
     def rrpr(a: np.ndarray, c: np.ndarray) -> list[Joint]:
-        return [Joint.revolute(a, X), Joint.revolute(a, Y), Joint.prismatic(c - a, point=a, actuated=True),
+        return [Joint.revolute(a, X), Joint.revolute(a, Y), Joint.prismatic(a, c - a, actuated=True),
                 Joint.revolute(c, Y)]
 
     a1, c1 = np.array([0.4, 0, 0]), np.array([0.15, 0, 0.6])
     a2, c2 = np.array([-0.4, 0, 0]), np.array([-0.15, 0, 0.6])
     b3, c3 = np.array([0, 0.45, 0]), np.array([0, 0.15, 0.6])
-    spr = [Joint.spherical(b3), Joint.prismatic(c3 - b3, point=b3, actuated=True), Joint.revolute(c3, X)]
+    spr = [Joint.spherical(b3), Joint.prismatic(b3, c3 - b3, actuated=True), Joint.revolute(c3, X)]
     w = np.array([0.0, 0.0, 0.5])
     return Mechanism.hybrid([rrpr(a1, c1), rrpr(a2, c2), spr],
                             [Joint.spherical(w, name="wrist"),
@@ -134,7 +134,7 @@ def every_joint_type() -> Mechanism:
     """One joint of each type, actuated freedoms, limits per freedom, a custom coordinate order."""
     joints = [
         Joint.revolute([0.1, 0.2, 0.3], [1, 2, 3], name="r", limits=(-0.5, 0.25)),
-        Joint.prismatic([3, -1, 2], name="p", actuated=True, limits=(0.0, 0.3)),
+        Joint.prismatic([0.0, 0.0, 0.0], [3, -1, 2], name="p", actuated=True, limits=(0.0, 0.3)),
         Joint.helical([0, 1, 0], [0, 1, 1], 0.0125, name="h"),
         Joint.cylindrical([1, 0, 0], [1, 1, 0], name="c", actuated="P",
                           limits=[(-math.pi, math.pi), (0, 0.1)]),

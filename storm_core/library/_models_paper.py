@@ -167,7 +167,7 @@ def deployable_four_bar(*, elevations: Sequence[float] = (DEPLOY_FOLDED,) * 3, r
             legs.append([unit, Joint.revolute(b_i, Z, name=f"crank{i + 1}.R"),
                          Joint.cylindrical(b_i, np.cross(Z, x_i), name=f"crank{i + 1}.C")])
         else:
-            legs.append([unit, Joint.prismatic(Z, point=b_i, name=f"crank{i + 1}.P")])
+            legs.append([unit, Joint.prismatic(b_i, Z, name=f"crank{i + 1}.P")])
     return Mechanism.parallel(legs, name="deployable-four-bar", leg_names=["crank1", "crank2", "crank3"])
 
 
@@ -280,11 +280,11 @@ def exechon(*, wrist: bool = True, base_half_width: float = 0.40, platform_half_
         c = vec(s * hp, 0.0, h)
         n = f"leg{i + 1}"
         legs.append([Joint.revolute(a, X, name=f"{n}.R1"), Joint.revolute(a, Y, name=f"{n}.R2"),
-                     Joint.prismatic(c - a, point=a, name=f"{n}.P", actuated=True),
+                     Joint.prismatic(a, c - a, name=f"{n}.P", actuated=True),
                      Joint.revolute(c, Y, name=f"{n}.R3")])
     pb, pc = vec(0.0, b3, 0.0), vec(0.0, p3, h)
     legs.append([Joint.spherical(pb, name="leg3.S"),
-                 Joint.prismatic(pc - pb, point=pb, name="leg3.P", actuated=True),
+                 Joint.prismatic(pb, pc - pb, name="leg3.P", actuated=True),
                  Joint.revolute(pc, X, name="leg3.R")])
     names = ["leg1", "leg2", "leg3"]
     if not wrist:

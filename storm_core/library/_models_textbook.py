@@ -56,7 +56,7 @@ def three_rps(*, base_radius: float = 0.30, platform_radius: float = 0.15, heigh
         b, p = rb * radial(t), rp * radial(t) + h * Z
         n = f"leg{i + 1}"
         legs.append([Joint.revolute(b, tangent(t), name=f"{n}.R"),
-                     Joint.prismatic(p - b, point=b, name=f"{n}.P", actuated=True),
+                     Joint.prismatic(b, p - b, name=f"{n}.P", actuated=True),
                      Joint.spherical(p, name=f"{n}.S")])
     return Mechanism.parallel(legs, name="3-rps")
 
@@ -78,7 +78,7 @@ def three_prs(*, base_radius: float = 0.30, platform_radius: float = 0.15, slide
     for i, t in enumerate(_THETA):
         b = rb * radial(t)
         n = f"leg{i + 1}"
-        legs.append([Joint.prismatic(Z, point=b, name=f"{n}.P", actuated=True),
+        legs.append([Joint.prismatic(b, Z, name=f"{n}.P", actuated=True),
                      Joint.revolute(b + s * Z, tangent(t), name=f"{n}.R"),
                      Joint.spherical(rp * radial(t) + h * Z, name=f"{n}.S")])
     return Mechanism.parallel(legs, name="3-prs")
@@ -116,7 +116,7 @@ def three_upu(*, base_radius: float = 0.30, platform_radius: float = 0.15, heigh
         c = unit_vector(np.cross(a, d))
         n = f"leg{i + 1}"
         legs.append([Joint.universal(b, a, c, name=f"{n}.U1"),
-                     Joint.prismatic(d, point=b, name=f"{n}.P", actuated=True),
+                     Joint.prismatic(b, d, name=f"{n}.P", actuated=True),
                      Joint.universal(p, c, a, name=f"{n}.U2")])
     return Mechanism.parallel(legs, name="3-upu")
 
@@ -313,7 +313,7 @@ def gough_stewart(*, base_radius: float = 0.50, platform_radius: float = 0.30,
         a2 = unit_vector(np.cross(d, a1))
         n = f"leg{k + 1}"
         legs.append([Joint.universal(b, a1, a2, name=f"{n}.U"),
-                     Joint.prismatic(d, point=b, name=f"{n}.P", actuated=True),
+                     Joint.prismatic(b, d, name=f"{n}.P", actuated=True),
                      Joint.spherical(p, name=f"{n}.S")])
     return Mechanism.parallel(legs, name="gough-stewart")
 

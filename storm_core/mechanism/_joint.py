@@ -208,14 +208,15 @@ class Joint:
     @classmethod
     def prismatic(
         cls,
+        point: npt.ArrayLike,
         axis: npt.ArrayLike,
-        point: npt.ArrayLike | None = None,
         *,
         name: str = "",
         actuated: ActuatedSpec = False,
         limits: LimitsSpec = None,
     ) -> Joint:
-        """P: translation along ``axis`` (infinite pitch); ``point`` only locates it (default: origin)."""
+        """P: translation along ``axis`` (infinite pitch, ``[0; u]``); ``point`` only locates it (where the
+        joint is drawn and the mechanism's extent is measured). ``(point, axis)`` as every joint."""
         return cls._make("P", _pt(point, name, "P"), [axis], 0.0, name, actuated, limits)
 
     @classmethod
@@ -335,7 +336,7 @@ class Joint:
         if k == "R":
             return cls.revolute(need(point, "point"), need(axis, "axis"), **kw)
         if k == "P":
-            return cls.prismatic(need(axis, "axis"), point, **kw)
+            return cls.prismatic(np.zeros(3) if point is None else point, need(axis, "axis"), **kw)
         if k == "H":
             return cls.helical(need(point, "point"), need(axis, "axis"), pitch, **kw)
         if k == "C":

@@ -128,12 +128,12 @@ def _body_joints(model: mujoco.MjModel, data: mujoco.MjData, body: int, helical:
             else:
                 out.append(Joint.revolute(anchor, axis, name=name, actuated=act, limits=limits))
         elif jtype == _SLIDE:
-            out.append(Joint.prismatic(screw[0, 3:], point=anchor, name=name, actuated=act, limits=limits))
+            out.append(Joint.prismatic(anchor, screw[0, 3:], name=name, actuated=act, limits=limits))
         elif jtype == _BALL:
             out.append(Joint.spherical(anchor, name=name))
         else:  # free: translations along the world axes, then the rotations about the body origin
             origin = np.array(data.xpos[body])
-            out.extend(Joint.prismatic(np.eye(3)[k], point=origin, name=f"{name}.{axis}")
+            out.extend(Joint.prismatic(origin, np.eye(3)[k], name=f"{name}.{axis}")
                        for k, axis in enumerate("xyz"))
             out.append(Joint.spherical(origin, name=f"{name}.S"))
     return out
