@@ -35,6 +35,7 @@ from storm_core import (
     analyze_batch,
     batch_reciprocal,
     cgk_count,
+    load_mechanism,
 )
 from storm_core.analysis._recip import _svd_small
 
@@ -505,3 +506,45 @@ def test_batch_without_actuation_keeps_the_mobility() -> None:
     np.testing.assert_array_equal(full.rotations, lean.rotations)
     np.testing.assert_array_equal(full.locked_dof, np.zeros(6))  # all three legs actuated: rigid
     assert not lean.actuation_singular.any()
+
+
+def test_exact_method_on_the_delta_gives_the_translations() -> None:
+    # Clavel's Delta (issue 12): the corners of its parallelograms are a parallelogram only to rounding (a
+    # loop closes only to rounding), so the exact rank of a sub-loop's span ran one too high; there the
+    # numeric decision rules. Hand values: the platform translates (3T), each leg's constraints are two
+    # couples, given as unit screws
+    a = analyze(load_mechanism("delta"), method="exact")
+    assert (a.dof, a.motion_type) == (3, "3T")
+    np.testing.assert_allclose(a.plat_rows[:, :3], 0.0, atol=1e-12)  # translations [0; v]
+    np.testing.assert_allclose(np.linalg.norm(a.plat_rows[:, 3:], axis=1), 1.0, atol=1e-12)
+    for leg in a.legs:
+        rows = leg.constraint_rows
+        assert rows.shape == (2, 6)
+        np.testing.assert_allclose(rows[:, :3], 0.0, atol=1e-12)  # couples [0; m]
+        np.testing.assert_allclose(np.linalg.norm(rows[:, 3:], axis=1), 1.0, atol=1e-12)
+        assert all(d.kind == "couple" for d in leg.constraint_descriptions)
+
+
+def test_batch_bases_of_the_3rps_at_its_reference() -> None:
+    # analyze_batch(bases=True): the systems themselves, world coordinates. Hand values (Hunt 1983): each
+    # 3-RPS leg leaves one constraint, a force through its spherical joint's centre parallel to its
+    # revolute axis; the platform has three freedoms (1T2R), each reciprocal to all three forces
+    m = load_mechanism("3-rps")
+    res = analyze_batch(m, np.zeros((2, m.nq)), method="svd", bases=True)
+    assert res.bases is not None
+    assert (res.bases.platform_twists.shape, res.bases.leg_constraints.shape) == ((2, 6, 6), (2, 3, 6, 6))
+    np.testing.assert_array_equal(res.leg_orders, 5)
+    np.testing.assert_array_equal(res.dof, 3)
+    forces = []
+    for i, leg in enumerate(m.legs):
+        axis, centre = leg.joints[0].axes[0], leg.joints[2].point
+        f = res.bases.leg_constraints[0, i, 0]
+        np.testing.assert_allclose(res.bases.leg_constraints[0, i, 1:], 0.0)  # one row, the rest zero
+        assert abs(abs(f[:3] @ axis) - 1.0) <= 1e-12  # unit force along the revolute axis
+        np.testing.assert_allclose(f[3:], np.cross(centre, f[:3]), atol=1e-12)  # through the centre
+        forces.append(f)
+    twists, w = res.bases.platform_twists[0, :3], np.array(forces)
+    # every freedom reciprocal to every constraint (eq. 3)
+    np.testing.assert_allclose(w[:, :3] @ twists[:, 3:].T + w[:, 3:] @ twists[:, :3].T, 0.0, atol=1e-12)
+    np.testing.assert_array_equal(res.bases.platform_twists[:, 3:], 0.0)
+    np.testing.assert_allclose(res.bases.leg_smallest_kept[0], res.bases.leg_smallest_kept[1])

@@ -20,6 +20,7 @@ from functools import cached_property
 
 import numpy as np
 
+from storm_core._tolerances import ROTATION_SINE
 from storm_core._validate import FloatArray, IntArray
 from storm_core.mechanism._columns import ColumnPlan, ColumnScrews, column_screws
 from storm_core.mechanism._poses import (
@@ -404,7 +405,7 @@ class Program:
             else:
                 vx, vy, vz = 0.5 * (d21 - d12), 0.5 * (d02 - d20), 0.5 * (d10 - d01)
                 sn = math.sqrt(vx * vx + vy * vy + vz * vz)
-                factor = math.atan2(sn, cosine) / sn if sn > 1e-12 else 1.0
+                factor = math.atan2(sn, cosine) / sn if sn > ROTATION_SINE else 1.0
                 turn = max(abs(vx), abs(vy), abs(vz)) * factor
             err = max(err, abs(mx), abs(my), abs(mz), turn)
         return err

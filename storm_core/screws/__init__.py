@@ -4,18 +4,12 @@ Convention (:mod:`storm_core.screws._convention`): a screw is ``[s; r × s + h s
 ``[ω; v]``, wrenches ``[f; m]``, infinite pitch ``[0; s]``; reciprocal product ``a ∘ b`` of eq. 3.
 """
 
+from storm_core._tolerances import ANALYSIS_RTOL_RANGE, DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
 from storm_core.screws._convention import CROSS9, DELTA, SWAP, cross, reciprocal_product_array
 from storm_core.screws._describe import ScrewDescription, describe_screw, describe_system
 from storm_core.screws._exact import ExactReciprocal, exact_reciprocal
 from storm_core.screws._geometry import Reciprocity, ScrewPairGeometry, geometric_reciprocity, pair_geometry
-from storm_core.screws._rank import (
-    ANALYSIS_RTOL_RANGE,
-    DEFAULT_RTOL,
-    NEAR_SINGULAR_FACTOR,
-    RankDecision,
-    unit_screws,
-    written_precision,
-)
+from storm_core.screws._rank import RankDecision, unit_screws, written_precision
 from storm_core.screws._screw import (
     SCREW_RTOL,
     Screw,
