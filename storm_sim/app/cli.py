@@ -61,7 +61,7 @@ def _report(args: argparse.Namespace) -> int:
 
 @subcommand("list", help="list the registered mechanism models, one line each")
 def _list(args: argparse.Namespace) -> int:
-    from storm_core.io._files import registered_models  # Lazy: keep `storm --help` fast.
+    from storm_core.io import registered_models  # Lazy: keep `storm --help` fast.
 
     models = registered_models()
     if not models:
@@ -97,13 +97,13 @@ def _pose_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _open_model(args: argparse.Namespace) -> Any:
     """The :class:`storm_core.ImportedModel` of ``args.model`` (a registered name or a file of any format)."""
-    from storm_core.io._files import file_kind, registered_names
+    from storm_core.io import file_kind, registered_names
 
     name = str(args.model)
     tip, base = getattr(args, "tip", None), getattr(args, "base", None)
     if name in registered_names():
         from storm_core import load_mechanism
-        from storm_core.io._model import library_model
+        from storm_core.io import library_model
 
         if tip is not None or base is not None:
             raise ValueError(f"{'--tip' if tip is not None else '--base'}: {name!r} is a registered model, "
@@ -123,6 +123,15 @@ def _open_model(args: argparse.Namespace) -> Any:
     from storm_core import load as load_core
 
     return load_core(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
+
+
+def _is_mjcf_file(name: str) -> bool:
+    """Whether ``name`` is an MJCF file (not a registered model's name)."""
+    from pathlib import Path
+
+    from storm_core.io import file_kind, registered_names
+
+    return name not in registered_names() and Path(name).is_file() and file_kind(name) == "mjcf"
 
 
 def _pose(args: argparse.Namespace, model: Any) -> Any:
@@ -202,18 +211,16 @@ def _analyze(args: argparse.Namespace) -> int:
     import json
 
     from storm_core import analysis_dict, analyze, write_csv
-    from storm_core.analysis._singular import pose_check
-    from storm_core.io._files import registered_space
+    from storm_core.analysis import pose_check
+    from storm_core.io import NotAMechanismError, registered_space
 
     if args.csv:
         _output(args.csv, None, "--csv")
     point = _point(args.point)
     try:
         model = _open_model(args)
-    except ValueError as exc:
-        if "analyse it as a graph" not in str(exc):
-            raise
-        return _analyze_graph(args)  # not a chain, a loop or legs to one platform: the whole graph
+    except NotAMechanismError:  # not a chain, a loop or legs to one platform: the whole graph
+        return _analyze_graph(args)
     q = _pose(args, model)
     if args.close and model.mechanism.program.closures.shape[0]:
         closed = model.mechanism.close(q)
@@ -243,7 +250,7 @@ def _analyze_graph(args: argparse.Namespace) -> int:
     import json
 
     from storm_core import analyze_graph, load_graph
-    from storm_core.io._model import parse_assignments
+    from storm_core.io import parse_assignments
 
     for flag, value in (("--keyframe", args.keyframe), ("--random-pose", args.random_pose),
                         ("--point", args.point), ("--csv", args.csv)):
@@ -366,7 +373,7 @@ def _render(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast.
     from pathlib import Path
 
-    from storm_core.io._files import registered_names, registered_space
+    from storm_core.io import registered_names, registered_space
     from storm_sim.render._scenes import parse_camera
 
     camera = parse_camera(args.camera)
@@ -419,19 +426,27 @@ def _video(args: argparse.Namespace) -> int:
         raise ValueError(f"seconds x fps: at most {VIDEO_FRAMES} frames, got {args.seconds:g} s x "
                          f"{args.fps:g} fps = {math.ceil(args.seconds * args.fps)}")
     out = _output(args.output, ".mp4")
-    from storm_core.io._files import registered_space
+    from storm_core.io import registered_space
     from storm_sim.render._scenes import parse_camera
 
     camera = parse_camera(args.camera)
-    model = _open_model(args)
-    from storm_sim.model._mjcf import build_sim
-    from storm_sim.render._scenes import simulate_video
+    if _is_mjcf_file(args.model):
+        # an MJCF robot is simulated as written, with its own geoms and meshes (as `storm render` draws it)
+        from storm_sim.render._foreign import video_robot_file
 
-    # a URDF or SDF robot moves with its own meshes (they replace the capsules; a mesh that cannot be
-    # used stops here with its message, as in `storm render`)
-    sim = build_sim(model.mechanism, visuals=getattr(model, "visuals", None) or None)
-    video = simulate_video(sim, out, seconds=args.seconds, fps=args.fps, size=size, camera=camera,
-                           seed=args.seed, space=registered_space(args.model) or "spatial")
+        video = video_robot_file(args.model, out, seconds=args.seconds, fps=args.fps, size=size,
+                                 camera=camera, seed=args.seed, tip=args.tip, base=args.base,
+                                 package_paths=args.package_paths, allow_outside=args.allow_outside_paths)
+    else:
+        model = _open_model(args)
+        from storm_sim.model._mjcf import build_sim
+        from storm_sim.render._scenes import simulate_video
+
+        # a URDF or SDF robot moves with its own meshes (they replace the capsules; a mesh that cannot be
+        # used stops here with its message, as in `storm render`)
+        sim = build_sim(model.mechanism, visuals=getattr(model, "visuals", None) or None)
+        video = simulate_video(sim, out, seconds=args.seconds, fps=args.fps, size=size, camera=camera,
+                               seed=args.seed, space=registered_space(args.model) or "spatial")
     stale = f", {video.stale} frames drew the previous overlays" if video.stale else ""
     print(f"wrote {out} ({video.frames} frames, {video.size[0]}x{video.size[1]}, {video.fps:g} fps) in "
           f"{video.seconds:.1f} s; overlays recomputed from the simulated state at every frame "
@@ -564,7 +579,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 #: Longest message the CLI prints on one line (a safety net; messages echo values through
-#: :func:`storm_core.io._xml.shown`, which already cuts them).
+#: :func:`storm_core._validate.shown`, which already cuts them).
 MESSAGE_CHARS = 2000
 
 
