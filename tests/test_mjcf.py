@@ -415,15 +415,18 @@ def test_menagerie_folder_is_complete_up_to_date_and_compiles(name: str) -> None
     assert model.ncam >= 1 and model.nlight >= 2
 
 
+@pytest.mark.parametrize("actuator", ["position", "motor"])
 @pytest.mark.parametrize("name", ["3-RPS", "2R-cables", "loop-HCUEPS", "delta", "exechon"])
-def test_the_model_file_compiles_to_the_built_model(name: str) -> None:
+def test_the_model_file_compiles_to_the_built_model(name: str, actuator: str) -> None:
     """The one compile of the spec and the model file (its XML) agree: geometry, closures, gains, damping,
     ranges and keyframe, to the last digits (the file writes them in full)."""
-    sim = sim_of(name)
+    sim = sim_of(name) if actuator == "position" else build_sim(mechanism(name), actuator="motor")
     built, read = sim.model, mujoco.MjModel.from_xml_string(sim.xml)
     for field in ("body_pos", "body_mass", "body_inertia", "jnt_pos", "jnt_axis", "jnt_range", "dof_damping",
                   "eq_data", "actuator_gainprm", "actuator_biasprm", "actuator_ctrlrange",
-                  "actuator_forcerange", "actuator_gear", "tendon_width", "key_qpos", "key_ctrl"):
+                  "actuator_forcerange", "actuator_gear", "actuator_gaintype", "actuator_biastype",
+                  "actuator_dyntype", "actuator_ctrlspec", "actuator_ctrllimited", "actuator_forcelimited",
+                  "tendon_width", "key_qpos", "key_ctrl"):
         np.testing.assert_allclose(getattr(read, field), getattr(built, field), rtol=1e-12, atol=1e-15,
                                    err_msg=field)
     assert (read.nbody, read.njnt, read.neq, read.nu, read.nsensor) == (

@@ -74,9 +74,9 @@
     <connect name="leg3.S:connect" body1="leg3.link2" body2="platform" anchor="0.07500000000000007 0.12990381056766576 0.35" />
   </equality>
   <actuator>
-    <general name="leg1.P" joint="leg1.P" ctrlrange="-0.04107919181288747 0.04107919181288747" forcerange="-173.2 173.2" input="pos" biastype="affine" gainprm="1054" biasprm="0 -1054 -41.1" />
-    <general name="leg2.P" joint="leg2.P" ctrlrange="-0.04107919181288747 0.04107919181288747" forcerange="-138.9 138.9" input="pos" biastype="affine" gainprm="845.4" biasprm="0 -845.4 -33.6" />
-    <general name="leg3.P" joint="leg3.P" ctrlrange="-0.04107919181288747 0.04107919181288747" forcerange="-138.9 138.9" input="pos" biastype="affine" gainprm="845.4" biasprm="0 -845.4 -33.6" />
+    <position name="leg1.P" joint="leg1.P" ctrlrange="-0.04107919181288747 0.04107919181288747" forcerange="-173.2 173.2" kp="1054" kv="41.1" />
+    <position name="leg2.P" joint="leg2.P" ctrlrange="-0.04107919181288747 0.04107919181288747" forcerange="-138.9 138.9" kp="845.4" kv="33.6" />
+    <position name="leg3.P" joint="leg3.P" ctrlrange="-0.04107919181288747 0.04107919181288747" forcerange="-138.9 138.9" kp="845.4" kv="33.6" />
   </actuator>
   <keyframe>
     <key name="assembled" />

@@ -74,9 +74,9 @@
     <connect name="leg3.S:connect" body1="leg3.link2" body2="platform" anchor="0.07500000000000007 0.12990381056766576 0.4" />
   </equality>
   <actuator>
-    <general name="leg1.P" joint="leg1.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-148.4 148.4" input="pos" biastype="affine" gainprm="933.3" biasprm="0 -933.3 -36.14" />
-    <general name="leg2.P" joint="leg2.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-114.4 114.4" input="pos" biastype="affine" gainprm="719.5" biasprm="0 -719.5 -28.35" />
-    <general name="leg3.P" joint="leg3.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-114.4 114.4" input="pos" biastype="affine" gainprm="719.5" biasprm="0 -719.5 -28.35" />
+    <position name="leg1.P" joint="leg1.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-148.4 148.4" kp="933.3" kv="36.14" />
+    <position name="leg2.P" joint="leg2.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-114.4 114.4" kp="719.5" kv="28.35" />
+    <position name="leg3.P" joint="leg3.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-114.4 114.4" kp="719.5" kv="28.35" />
   </actuator>
   <keyframe>
     <key name="assembled" />

@@ -84,9 +84,9 @@
     <weld name="leg3.platform:weld" body1="leg3.platform:end" body2="platform" anchor="0.10114490089723424 -0.14060479729542902 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="leg1.base" joint="leg1.base" ctrlrange="-0.25 0.25" forcerange="-6.416 6.416" input="pos" biastype="affine" gainprm="6.416" biasprm="0 -6.416 -1.021" />
-    <general name="leg2.base" joint="leg2.base" ctrlrange="-0.25 0.25" forcerange="-6.399 6.399" input="pos" biastype="affine" gainprm="6.399" biasprm="0 -6.399 -1.019" />
-    <general name="leg3.base" joint="leg3.base" ctrlrange="-0.25 0.25" forcerange="-5.726 5.726" input="pos" biastype="affine" gainprm="5.726" biasprm="0 -5.726 -0.9112" />
+    <position name="leg1.base" joint="leg1.base" ctrlrange="-0.25 0.25" forcerange="-6.416 6.416" kp="6.416" kv="1.021" />
+    <position name="leg2.base" joint="leg2.base" ctrlrange="-0.25 0.25" forcerange="-6.399 6.399" kp="6.399" kv="1.019" />
+    <position name="leg3.base" joint="leg3.base" ctrlrange="-0.25 0.25" forcerange="-5.726 5.726" kp="5.726" kv="0.9112" />
   </actuator>
   <keyframe>
     <key name="assembled" />

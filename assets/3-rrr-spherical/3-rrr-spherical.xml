@@ -84,9 +84,9 @@
     <weld name="leg3.platform:weld" body1="leg3.platform:end" body2="platform" anchor="-0.11999999999999998 0.11999999999999998 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="leg1.base" joint="leg1.base" ctrlrange="-0.25 0.25" forcerange="-1.73 1.73" input="pos" biastype="affine" gainprm="1.73" biasprm="0 -1.73 -0.1271" />
-    <general name="leg2.base" joint="leg2.base" ctrlrange="-0.25 0.25" forcerange="-2.33 2.33" input="pos" biastype="affine" gainprm="2.33" biasprm="0 -2.33 -0.1467" />
-    <general name="leg3.base" joint="leg3.base" ctrlrange="-0.25 0.25" forcerange="-1.645 1.645" input="pos" biastype="affine" gainprm="1.645" biasprm="0 -1.645 -0.1238" />
+    <position name="leg1.base" joint="leg1.base" ctrlrange="-0.25 0.25" forcerange="-1.73 1.73" kp="1.73" kv="0.1271" />
+    <position name="leg2.base" joint="leg2.base" ctrlrange="-0.25 0.25" forcerange="-2.33 2.33" kp="2.33" kv="0.1467" />
+    <position name="leg3.base" joint="leg3.base" ctrlrange="-0.25 0.25" forcerange="-1.645 1.645" kp="1.645" kv="0.1238" />
   </actuator>
   <keyframe>
     <key name="assembled" />

@@ -90,9 +90,9 @@
     <weld name="leg3.U2:weld" body1="leg3.U2:end" body2="platform" anchor="-0.22500000000000006 -0.12990381056766576 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="leg1.P" joint="leg1.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" input="pos" biastype="affine" gainprm="894.8" biasprm="0 -894.8 -96.25" />
-    <general name="leg2.P" joint="leg2.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" input="pos" biastype="affine" gainprm="894.8" biasprm="0 -894.8 -96.25" />
-    <general name="leg3.P" joint="leg3.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" input="pos" biastype="affine" gainprm="894.8" biasprm="0 -894.8 -96.25" />
+    <position name="leg1.P" joint="leg1.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" kp="894.8" kv="96.25" />
+    <position name="leg2.P" joint="leg2.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" kp="894.8" kv="96.25" />
+    <position name="leg3.P" joint="leg3.P" ctrlrange="-0.03976493430146717 0.03976493430146717" forcerange="-142.3 142.3" kp="894.8" kv="96.25" />
   </actuator>
   <keyframe>
     <key name="assembled" />

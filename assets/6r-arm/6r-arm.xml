@@ -59,12 +59,12 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="waist" joint="waist" ctrlrange="-0.25 0.25" forcerange="-10.09 10.09" input="pos" biastype="affine" gainprm="10.09" biasprm="0 -10.09 -1.605" />
-    <general name="shoulder" joint="shoulder" ctrlrange="-0.25 0.25" forcerange="-69.58 69.58" input="pos" biastype="affine" gainprm="69.58" biasprm="0 -69.58 -7.859" />
-    <general name="elbow" joint="elbow" ctrlrange="-0.25 0.25" forcerange="-69.58 69.58" input="pos" biastype="affine" gainprm="69.58" biasprm="0 -69.58 -4.21" />
-    <general name="wrist_roll" joint="wrist_roll" ctrlrange="-0.25 0.25" forcerange="-0.007241 0.007241" input="pos" biastype="affine" gainprm="0.007241" biasprm="0 -0.007241 -0.001152" />
-    <general name="wrist_pitch" joint="wrist_pitch" ctrlrange="-0.25 0.25" forcerange="-0.004827 0.004827" input="pos" biastype="affine" gainprm="0.004827" biasprm="0 -0.004827 -0.0007682" />
-    <general name="flange" joint="flange" ctrlrange="-0.25 0.25" forcerange="-0.002414 0.002414" input="pos" biastype="affine" gainprm="0.002414" biasprm="0 -0.002414 -0.0003841" />
+    <position name="waist" joint="waist" ctrlrange="-0.25 0.25" forcerange="-10.09 10.09" kp="10.09" kv="1.605" />
+    <position name="shoulder" joint="shoulder" ctrlrange="-0.25 0.25" forcerange="-69.58 69.58" kp="69.58" kv="7.859" />
+    <position name="elbow" joint="elbow" ctrlrange="-0.25 0.25" forcerange="-69.58 69.58" kp="69.58" kv="4.21" />
+    <position name="wrist_roll" joint="wrist_roll" ctrlrange="-0.25 0.25" forcerange="-0.007241 0.007241" kp="0.007241" kv="0.001152" />
+    <position name="wrist_pitch" joint="wrist_pitch" ctrlrange="-0.25 0.25" forcerange="-0.004827 0.004827" kp="0.004827" kv="0.0007682" />
+    <position name="flange" joint="flange" ctrlrange="-0.25 0.25" forcerange="-0.002414 0.002414" kp="0.002414" kv="0.0003841" />
   </actuator>
   <keyframe>
     <key name="assembled" />

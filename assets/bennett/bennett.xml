@@ -56,7 +56,7 @@
     <weld name="C:weld" body1="C:end" body2="link2" anchor="-0.25 -0.25 0.2" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="A" joint="A" ctrlrange="-0.25 0.25" forcerange="-13.57 13.57" input="pos" biastype="affine" gainprm="13.57" biasprm="0 -13.57 -1.243" />
+    <position name="A" joint="A" ctrlrange="-0.25 0.25" forcerange="-13.57 13.57" kp="13.57" kv="1.243" />
   </actuator>
   <keyframe>
     <key name="assembled" />

@@ -73,10 +73,10 @@
     </spatial>
   </tendon>
   <actuator>
-    <general name="c1" tendon="c1" ctrlrange="0 18.81" gear="-1" />
-    <general name="c2" tendon="c2" ctrlrange="0 18.81" gear="-1" />
-    <general name="c3" tendon="c3" ctrlrange="0 18.81" gear="-1" />
-    <general name="c4" tendon="c4" ctrlrange="0 18.81" gear="-1" />
+    <motor name="c1" tendon="c1" ctrlrange="0 18.81" gear="-1" />
+    <motor name="c2" tendon="c2" ctrlrange="0 18.81" gear="-1" />
+    <motor name="c3" tendon="c3" ctrlrange="0 18.81" gear="-1" />
+    <motor name="c4" tendon="c4" ctrlrange="0 18.81" gear="-1" />
   </actuator>
   <sensor>
     <actuatorfrc actuator="c1" name="c1:tension" />

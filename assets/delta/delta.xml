@@ -153,9 +153,9 @@
     <weld name="leg3.wrist:weld" body1="leg3.wrist:end" body2="platform" anchor="-0.07500000000000002 -0.04330127018922192 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="leg1.hip" joint="leg1.hip" ctrlrange="-0.25 0.25" forcerange="-198.8 198.8" input="pos" biastype="affine" gainprm="198.8" biasprm="0 -198.8 -12.67" />
-    <general name="leg2.hip" joint="leg2.hip" ctrlrange="-0.25 0.25" forcerange="-198.8 198.8" input="pos" biastype="affine" gainprm="198.8" biasprm="0 -198.8 -12.67" />
-    <general name="leg3.hip" joint="leg3.hip" ctrlrange="-0.25 0.25" forcerange="-198.8 198.8" input="pos" biastype="affine" gainprm="198.8" biasprm="0 -198.8 -12.67" />
+    <position name="leg1.hip" joint="leg1.hip" ctrlrange="-0.25 0.25" forcerange="-198.8 198.8" kp="198.8" kv="12.67" />
+    <position name="leg2.hip" joint="leg2.hip" ctrlrange="-0.25 0.25" forcerange="-198.8 198.8" kp="198.8" kv="12.67" />
+    <position name="leg3.hip" joint="leg3.hip" ctrlrange="-0.25 0.25" forcerange="-198.8 198.8" kp="198.8" kv="12.67" />
   </actuator>
   <keyframe>
     <key name="assembled" />

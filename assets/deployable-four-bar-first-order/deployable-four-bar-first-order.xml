@@ -118,7 +118,7 @@
     <connect name="crank3.S:connect" body1="crank3.link1" body2="platform" anchor="-0.05000000000000002 0 0" />
   </equality>
   <actuator>
-    <general name="crank1.crank1" joint="crank1.crank1" ctrlrange="-0.00390625 0.00390625" forcerange="-28.75 28.75" input="pos" biastype="affine" gainprm="1840" biasprm="0 -1840 -14.72" />
+    <position name="crank1.crank1" joint="crank1.crank1" ctrlrange="-0.00390625 0.00390625" forcerange="-28.75 28.75" kp="1840" kv="14.72" />
   </actuator>
   <keyframe>
     <key name="assembled" />

@@ -134,7 +134,7 @@
     <weld name="crank3.P:weld" body1="crank3.P:end" body2="platform" anchor="-0.42677669529663687 -0.17677669529663687 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="crank1.crank1" joint="crank1.crank1" ctrlrange="-0.26179938779914913 2.356194490192345" forcerange="-180.8 180.8" input="pos" biastype="affine" gainprm="34.53" biasprm="0 -34.53 -4.091" />
+    <position name="crank1.crank1" joint="crank1.crank1" ctrlrange="-0.26179938779914913 2.356194490192345" forcerange="-180.8 180.8" kp="34.53" kv="4.091" />
   </actuator>
   <keyframe>
     <key name="assembled" />

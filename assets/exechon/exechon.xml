@@ -104,13 +104,13 @@
     <weld name="leg3.R:weld" body1="leg3.R:end" body2="platform" anchor="0.15 0.15 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="leg1.P" joint="leg1.P" ctrlrange="-0.05771698190307598 0.05771698190307598" forcerange="-641.3 641.3" input="pos" biastype="affine" gainprm="2778" biasprm="0 -2778 -205.7" />
-    <general name="leg2.P" joint="leg2.P" ctrlrange="-0.05771698190307598 0.05771698190307598" forcerange="-627.8 627.8" input="pos" biastype="affine" gainprm="2719" biasprm="0 -2719 -202.6" />
-    <general name="leg3.P" joint="leg3.P" ctrlrange="-0.05771698190307598 0.05771698190307598" forcerange="-208.4 208.4" input="pos" biastype="affine" gainprm="902.8" biasprm="0 -902.8 -143.7" />
-    <general name="wrist.S[0]" joint="wrist.S[0]" ctrlrange="-0.25 0.25" forcerange="-0.1692 0.1692" input="pos" biastype="affine" gainprm="0.1692" biasprm="0 -0.1692 -0.02692" />
-    <general name="wrist.S[1]" joint="wrist.S[1]" ctrlrange="-0.25 0.25" forcerange="-0.1692 0.1692" input="pos" biastype="affine" gainprm="0.1692" biasprm="0 -0.1692 -0.02692" />
-    <general name="wrist.S[2]" joint="wrist.S[2]" ctrlrange="-0.25 0.25" forcerange="-0.007071 0.007071" input="pos" biastype="affine" gainprm="0.007071" biasprm="0 -0.007071 -0.001125" />
-    <general name="wrist.spindle" joint="wrist.spindle" ctrlrange="-0.25 0.25" forcerange="-0.002215 0.002215" input="pos" biastype="affine" gainprm="0.002215" biasprm="0 -0.002215 -0.0003525" />
+    <position name="leg1.P" joint="leg1.P" ctrlrange="-0.05771698190307598 0.05771698190307598" forcerange="-641.3 641.3" kp="2778" kv="205.7" />
+    <position name="leg2.P" joint="leg2.P" ctrlrange="-0.05771698190307598 0.05771698190307598" forcerange="-627.8 627.8" kp="2719" kv="202.6" />
+    <position name="leg3.P" joint="leg3.P" ctrlrange="-0.05771698190307598 0.05771698190307598" forcerange="-208.4 208.4" kp="902.8" kv="143.7" />
+    <position name="wrist.S[0]" joint="wrist.S[0]" ctrlrange="-0.25 0.25" forcerange="-0.1692 0.1692" kp="0.1692" kv="0.02692" />
+    <position name="wrist.S[1]" joint="wrist.S[1]" ctrlrange="-0.25 0.25" forcerange="-0.1692 0.1692" kp="0.1692" kv="0.02692" />
+    <position name="wrist.S[2]" joint="wrist.S[2]" ctrlrange="-0.25 0.25" forcerange="-0.007071 0.007071" kp="0.007071" kv="0.001125" />
+    <position name="wrist.spindle" joint="wrist.spindle" ctrlrange="-0.25 0.25" forcerange="-0.002215 0.002215" kp="0.002215" kv="0.0003525" />
   </actuator>
   <keyframe>
     <key name="assembled" />

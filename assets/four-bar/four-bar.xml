@@ -56,7 +56,7 @@
     <weld name="coupler_rocker:weld" body1="coupler_rocker:end" body2="link2" anchor="0.3019201365552552 0.177043020597978 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="crank" joint="crank" ctrlrange="-0.25 0.25" forcerange="-0.1191 0.1191" input="pos" biastype="affine" gainprm="0.1191" biasprm="0 -0.1191 -0.01895" />
+    <position name="crank" joint="crank" ctrlrange="-0.25 0.25" forcerange="-0.1191 0.1191" kp="0.1191" kv="0.01895" />
   </actuator>
   <keyframe>
     <key name="assembled" />

@@ -119,12 +119,12 @@
     <connect name="leg6.S:connect" body1="leg6.link2" body2="platform" anchor="0.2070552360820164 0.19318516525781365 0.5" />
   </equality>
   <actuator>
-    <general name="leg1.P" joint="leg1.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-777.9 777.9" input="pos" biastype="affine" gainprm="2835" biasprm="0 -2835 -254.3" />
-    <general name="leg2.P" joint="leg2.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-545.8 545.8" input="pos" biastype="affine" gainprm="1989" biasprm="0 -1989 -196.1" />
-    <general name="leg3.P" joint="leg3.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-624 624" input="pos" biastype="affine" gainprm="2274" biasprm="0 -2274 -204.4" />
-    <general name="leg4.P" joint="leg4.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-523.9 523.9" input="pos" biastype="affine" gainprm="1909" biasprm="0 -1909 -180.9" />
-    <general name="leg5.P" joint="leg5.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-469.3 469.3" input="pos" biastype="affine" gainprm="1710" biasprm="0 -1710 -175.2" />
-    <general name="leg6.P" joint="leg6.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-801.5 801.5" input="pos" biastype="affine" gainprm="2921" biasprm="0 -2921 -257.3" />
+    <position name="leg1.P" joint="leg1.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-777.9 777.9" kp="2835" kv="254.3" />
+    <position name="leg2.P" joint="leg2.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-545.8 545.8" kp="1989" kv="196.1" />
+    <position name="leg3.P" joint="leg3.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-624 624" kp="2274" kv="204.4" />
+    <position name="leg4.P" joint="leg4.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-523.9 523.9" kp="1909" kv="180.9" />
+    <position name="leg5.P" joint="leg5.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-469.3 469.3" kp="1710" kv="175.2" />
+    <position name="leg6.P" joint="leg6.P" ctrlrange="-0.06860707376632864 0.06860707376632864" forcerange="-801.5 801.5" kp="2921" kv="257.3" />
   </actuator>
   <keyframe>
     <key name="assembled" />

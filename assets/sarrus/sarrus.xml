@@ -66,7 +66,7 @@
     <weld name="leg2.top:weld" body1="leg2.top:end" body2="platform" anchor="0.15 0.15 0" relpose="0 0 0 1 0 0 0" />
   </equality>
   <actuator>
-    <general name="leg1.base" joint="leg1.base" ctrlrange="-0.25 0.25" forcerange="-8.691 8.691" input="pos" biastype="affine" gainprm="8.691" biasprm="0 -8.691 -0.4024" />
+    <position name="leg1.base" joint="leg1.base" ctrlrange="-0.25 0.25" forcerange="-8.691 8.691" kp="8.691" kv="0.4024" />
   </actuator>
   <keyframe>
     <key name="assembled" />

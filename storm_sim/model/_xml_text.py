@@ -7,7 +7,8 @@ of the assembled keyframe open by 1e-7 to 1e-6 m. So the numbers that carry the 
 site and geom positions, joint axes and ranges, the capsules' ``fromto``, the equality anchors, mass
 properties given by a file, servo ranges, the keyframe, the camera and light directions as given) are
 written again from the spec in the shortest exact form (``repr``); everything else is MuJoCo's text. The
-tendon ``springlength`` MuJoCo writes (the compiled rest length, unused without stiffness) is left out.
+tendon ``springlength`` MuJoCo writes (the compiled rest length, unused without stiffness) is left out, and
+servos and motors are written as ``<position>`` and ``<motor>`` again (MuJoCo writes their ``<general>``).
 """
 
 from __future__ import annotations
@@ -103,10 +104,31 @@ def _equalities(root: ET.Element, spec: mujoco.MjSpec) -> None:
             _put(el, "polycoef", data[0:5])
 
 
+def _shortcut(el: ET.Element, act: mujoco.MjsActuator) -> None:
+    """Write a servo back as MJCF's ``<position kp kv>`` and a plain force as ``<motor>`` (MuJoCo writes
+    the ``<general>`` each expands to: gains ``kp``, biases ``0, -kp, -kv``; gain 1, no bias)."""
+    gain, bias = np.asarray(act.gainprm), np.asarray(act.biasprm)
+    plain = act.gaintype == mujoco.mjtGain.mjGAIN_FIXED and act.dyntype == mujoco.mjtDyn.mjDYN_NONE
+    if el.tag != "general" or not plain:
+        return
+    if act.biastype == mujoco.mjtBias.mjBIAS_AFFINE and bias[0] == 0 and bias[1] == -gain[0] and not (
+            gain[1:].any() or bias[3:].any()):
+        el.tag = "position"
+        for attr in ("input", "biastype", "gainprm", "biasprm"):
+            el.attrib.pop(attr, None)
+        el.set("kp", _v([gain[0]]))
+        if bias[2]:
+            el.set("kv", _v([-bias[2]]))
+    elif act.biastype == mujoco.mjtBias.mjBIAS_NONE and gain[0] == 1 and not gain[1:].any():
+        el.tag = "motor"
+
+
 def _controls(root: ET.Element, spec: mujoco.MjSpec) -> None:
     section = root.find("actuator")
     for el in section if section is not None else ():
-        _put(el, "ctrlrange", spec.actuator(el.get("name", "")).ctrlrange)
+        act = spec.actuator(el.get("name", ""))
+        _put(el, "ctrlrange", act.ctrlrange)
+        _shortcut(el, act)
     for el, name in _named(root, "key"):
         key = spec.key(name)
         _put(el, "qpos", key.qpos)
