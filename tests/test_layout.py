@@ -20,34 +20,14 @@ MAX_FUNCTION_LINES = 80
 #: Files still over MAX_FILE_LINES (path relative to the repository).
 OVER_FILE: set[str] = {
     'storm_core/cables/_cables.py',
-    'storm_core/io/_xml.py',
-    'storm_sim/model/_from_mujoco.py',
 }
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
-OVER_FUNCTION: set[str] = {
-    'storm_core/io/_sdf.py:sdf_graph',
-    'storm_core/io/_urdf.py:urdf_graph',
-    'storm_core/io/_xml.py:_parse_root',
-}
+OVER_FUNCTION: set[str] = set()
 #: Import cycles still present (each as the sorted tuple of its modules).
-CYCLES: set[tuple[str, ...]] = {
-    ('storm_core.io._linkgraph', 'storm_core.io._sdf', 'storm_core.io._urdf', 'storm_core.mechanism._graph'),
-}
+CYCLES: set[tuple[str, ...]] = set()
 #: storm_sim modules that still import private names of storm_core ("module: storm_core.private.module").
 PRIVATE_USE: set[str] = {
-    'storm_sim.app.cli: storm_core.analysis._singular',
-    'storm_sim.app.cli: storm_core.io._files',
-    'storm_sim.app.cli: storm_core.io._model',
-    'storm_sim.model._file_dynamics: storm_core.io._dynamics',
-    'storm_sim.model._from_mujoco: storm_core.io._xml',
-    'storm_sim.model._from_mujoco: storm_core.mechanism._graph',
-    'storm_sim.model._load: storm_core._validate',
-    'storm_sim.model._load: storm_core.io._files',
-    'storm_sim.model._load: storm_core.io._model',
     'storm_sim.model._mjcf_file: storm_core._validate',
-    'storm_sim.render._foreign: storm_core.io._sdf',
-    'storm_sim.render._foreign: storm_core.io._urdf',
-    'storm_sim.render._foreign: storm_core.io._visuals',
     'storm_sim.validation._validation: storm_core.io._files',
 }
 

@@ -21,8 +21,10 @@ from storm_core.io._files import (
     registered_names,
     registered_space,
 )
-from storm_core.io._load import load
+from storm_core.io._linkgraph import NotAMechanismError
+from storm_core.io._load import load, load_graph
 from storm_core.io._model import FileJoint, ImportedModel, library_model, parse_assignments
+from storm_core.io._reader import parse_xml, read_bytes
 from storm_core.io._sdf import load_sdf, sdf_graph
 from storm_core.io._urdf import load_urdf, urdf_graph
 from storm_core.io._visuals import LinkVisuals, MeshError, MeshSearch, MeshWarning, Visual, require_usable
@@ -32,8 +34,6 @@ from storm_core.io._xml import (
     load_mechanism_xml,
     mechanism_from_xml,
     mechanism_to_xml,
-    parse_xml,
-    read_bytes,
     read_mechanism_document,
     save_mechanism,
     write_library,
@@ -41,8 +41,8 @@ from storm_core.io._xml import (
 
 __all__ = [
     # any file or registered name
-    "file_kind", "load", "open_mechanism", "read_mechanism", "registered_models", "registered_names",
-    "registered_space",
+    "file_kind", "load", "load_graph", "open_mechanism", "read_mechanism", "registered_models",
+    "registered_names", "registered_space", "NotAMechanismError",
     # mechanism XML
     "MECHANISM_XML_VERSION", "MechanismDocument", "load_mechanism_xml", "mechanism_from_xml",
     "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document", "save_mechanism",
