@@ -51,7 +51,7 @@ def rps() -> Mechanism:
         b = np.array([np.cos(t), np.sin(t), 0.0])
         p = 0.5 * b + [0, 0, 1.0]
         legs.append([Joint.revolute(b, [-np.sin(t), np.cos(t), 0]),
-                     Joint.prismatic(p - b, point=b, actuated=True), Joint.spherical(p)])
+                     Joint.prismatic(b, p - b, actuated=True), Joint.spherical(p)])
     return Mechanism.parallel(legs=legs, name="3-RPS")
 
 
@@ -89,7 +89,7 @@ def every_kind(order: str) -> Mechanism:
     pts = [np.array([math.cos(t), math.sin(t), 0.2 * math.sin(3 * t)]) for t in angles]
     make = {
         "R": lambda p: Joint.revolute(p, [0.5, 0.5, 1.0], name="r"),
-        "P": lambda p: Joint.prismatic([0.3, 1.0, 0.2], point=p, name="p"),
+        "P": lambda p: Joint.prismatic(p, [0.3, 1.0, 0.2], name="p"),
         "H": lambda p: Joint.helical(p, [0.2, 0.3, 1.0], 0.05, name="h"),
         "C": lambda p: Joint.cylindrical(p, [1.0, 0.1, 0.3], name="c"),
         "U": lambda p: Joint.universal(p, [0, 0, 1.0], [1.0, 0.2, 0], name="u"),
@@ -135,7 +135,7 @@ def test_joint_kinds_become_hinges_slides_and_balls() -> None:
     hinge: each multi-DOF joint in one body, in its elementary order, axes as given."""
     p = np.array([0.1, 0.2, 0.3])
     a, b = np.array([1.0, 0, 0]), np.array([0, 1.0, 0])
-    joints = [Joint.revolute(p, Z, name="R"), Joint.prismatic(a, point=p, name="P"),
+    joints = [Joint.revolute(p, Z, name="R"), Joint.prismatic(p, a, name="P"),
               Joint.helical(p, a, 0.02, name="H"), Joint.cylindrical(p, b, name="C"),
               Joint.universal(p, a, b, name="U"), Joint.planar(p, Z, u=a, name="E"),
               Joint.spherical(p, name="S")]
@@ -415,15 +415,18 @@ def test_menagerie_folder_is_complete_up_to_date_and_compiles(name: str) -> None
     assert model.ncam >= 1 and model.nlight >= 2
 
 
+@pytest.mark.parametrize("actuator", ["position", "motor"])
 @pytest.mark.parametrize("name", ["3-RPS", "2R-cables", "loop-HCUEPS", "delta", "exechon"])
-def test_the_model_file_compiles_to_the_built_model(name: str) -> None:
+def test_the_model_file_compiles_to_the_built_model(name: str, actuator: str) -> None:
     """The one compile of the spec and the model file (its XML) agree: geometry, closures, gains, damping,
     ranges and keyframe, to the last digits (the file writes them in full)."""
-    sim = sim_of(name)
+    sim = sim_of(name) if actuator == "position" else build_sim(mechanism(name), actuator="motor")
     built, read = sim.model, mujoco.MjModel.from_xml_string(sim.xml)
     for field in ("body_pos", "body_mass", "body_inertia", "jnt_pos", "jnt_axis", "jnt_range", "dof_damping",
                   "eq_data", "actuator_gainprm", "actuator_biasprm", "actuator_ctrlrange",
-                  "actuator_forcerange", "actuator_gear", "tendon_width", "key_qpos", "key_ctrl"):
+                  "actuator_forcerange", "actuator_gear", "actuator_gaintype", "actuator_biastype",
+                  "actuator_dyntype", "actuator_ctrlspec", "actuator_ctrllimited", "actuator_forcelimited",
+                  "tendon_width", "key_qpos", "key_ctrl"):
         np.testing.assert_allclose(getattr(read, field), getattr(built, field), rtol=1e-12, atol=1e-15,
                                    err_msg=field)
     assert (read.nbody, read.njnt, read.neq, read.nu, read.nsensor) == (
