@@ -21,7 +21,7 @@ from storm_core.io._files import (
     registered_names,
     registered_space,
 )
-from storm_core.io._linkgraph import NotAMechanismError
+from storm_core.io._linkgraph import NotAMechanismError, coupled_mechanism
 from storm_core.io._load import load, load_graph
 from storm_core.io._model import (
     FileJoint,
@@ -48,7 +48,7 @@ from storm_core.io._xml import (
 __all__ = [
     # any file or registered name
     "file_kind", "load", "load_graph", "open_mechanism", "read_mechanism", "registered_models",
-    "registered_names", "registered_space", "NotAMechanismError",
+    "registered_names", "registered_space", "NotAMechanismError", "coupled_mechanism",
     # mechanism XML
     "MECHANISM_XML_VERSION", "MechanismDocument", "load_mechanism_xml", "mechanism_from_xml",
     "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document", "save_mechanism",

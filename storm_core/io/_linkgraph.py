@@ -23,6 +23,7 @@ coordinate keeps the meaning it has in the file (child relative to parent).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -335,8 +336,9 @@ def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str], link_of_body
     coords = {c.name for c in mech.coordinates}
     # a coupling with a joint off the mechanism leaves the mechanism free (that joint's rate absorbs it)
     mine = [c for c in g.couplings if all(n in coords for n, _ in c.terms)]
-    if mine or g.precision:
-        mech = replace(mech, couplings=tuple(mine), precision=g.precision)
+    mech = coupled_mechanism(mech, mine)
+    if g.precision:
+        mech = replace(mech, precision=g.precision)
     names = set(mech.link_names)
     missing = sorted(set(link_of_body.values()) - names)
     if missing:  # the naming rules of Mechanism changed
@@ -351,6 +353,28 @@ def _finish(g: LinkGraph, mech: Mechanism, members: dict[str, str], link_of_body
     return ImportedModel(mech, {k: tuple(v) for k, v in visuals.items() if v}, links, source=g.filename,
                          joints=file_joints(mech, kinds), frames=frames, tip=tip,
                          locked=len(g.couplings) - len(mine))
+
+
+def coupled_mechanism(mech: Mechanism, couplings: Sequence[Coupling]) -> Mechanism:
+    """``mech`` with the joint-rate ``couplings`` of its joints. The analysis of a mechanism takes a
+    coupling leg by leg; one that joins joints of two legs (or of a sub-loop, or of the carried chain) is a
+    :class:`NotAMechanismError` naming it and why, so that the file is analysed as a graph, which takes any
+    coupling."""
+    if not couplings:
+        return mech
+    try:
+        return mech.with_couplings(couplings)
+    except ValueError:
+        pass
+    for c in couplings:
+        try:
+            mech.with_couplings([c])
+        except ValueError:
+            joints = ", ".join(repr(n) for n, _ in c.terms)
+            raise _graph_only(f"{c.where or c.name}: the coupling {c.name!r} joins the joints {joints} of "
+                              "different legs (or of a sub-loop or the carried chain), which the "
+                              "leg-by-leg analysis of a mechanism cannot hold") from None
+    return mech.with_couplings(couplings)  # each alone is valid: raise what the set gives
 
 
 def _freedoms(j: GraphJoint) -> int:
@@ -392,4 +416,4 @@ def joint_graph(g: LinkGraph) -> JointGraph:
 
 
 __all__ = ["GraphJoint", "GraphLink", "ImportedModel", "LinkGraph", "NotAMechanismError", "build_mechanism",
-           "joint_graph", "pose_matrix", "rpy_matrix"]
+           "coupled_mechanism", "joint_graph", "pose_matrix", "rpy_matrix"]

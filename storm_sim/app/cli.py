@@ -259,7 +259,7 @@ def _analyze(args: argparse.Namespace) -> int:
     space = args.space or registered_space(args.model) or "spatial"
     tol = {} if args.tol is None else {"tol": args.tol}
     analysis = analyze(model.mechanism_at(q), q, method=args.method, space=space, **tol)  # type: ignore[arg-type]
-    check = pose_check(analysis, model, point=point)
+    check = _whole_body(args, model, pose_check(analysis, model, point=point))
     if args.csv:
         write_csv(analysis, args.csv)
     if args.json:
@@ -271,6 +271,24 @@ def _analyze(args: argparse.Namespace) -> int:
     return 0
 
 
+def _whole_body(args: argparse.Namespace, model: Any, check: Any) -> Any:
+    """``check`` with the whole-body figure of a robot file from the graph of all its bodies and joints
+    (:func:`storm_core.analyze_graph` at the reference: loops and couplings off the analysed chain count);
+    as it was when the file's graph cannot be analysed (a loop open at the reference, say)."""
+    if check.whole_body is None or getattr(model, "format", "") not in ("urdf", "sdf", "mjcf"):
+        return check
+    from dataclasses import replace
+
+    from storm_core import analyze_graph
+
+    try:
+        graph = _whole_graph(args)
+        mobility = analyze_graph(graph).mobility
+    except ValueError:
+        return check
+    return replace(check, whole_body=(graph.nq, mobility))
+
+
 def _floating_bases(model: Any) -> list[str]:
     """A line per free joint of the file in the analysed mechanism: a floating base is not actuated."""
     return [f"free joint {j.name!r}: a floating base, not actuated (its {j.dof} freedoms stay with the "
@@ -278,12 +296,12 @@ def _floating_bases(model: Any) -> list[str]:
 
 
 def _analyze_graph(args: argparse.Namespace) -> int:
-    """``storm analyze`` of a URDF/SDF file whose graph is none of the mechanism shapes: the whole-body
-    mobility and the twists of ``--tip`` (default: the last body) relative to ``--base`` (default: the root)
-    by :func:`storm_core.analyze_graph`; ``--q`` by coordinate name."""
+    """``storm analyze`` of a file whose graph is none of the mechanism shapes (loops inside legs, a coupling
+    across legs): the whole-body mobility and the twists of ``--tip`` (default: the last body) relative to
+    ``--base`` (default: the root) by :func:`storm_core.analyze_graph`; ``--q`` by coordinate name."""
     import json
 
-    from storm_core import analyze_graph, load_graph
+    from storm_core import analyze_graph
     from storm_core.io import parse_assignments
 
     for flag, value in (("--keyframe", args.keyframe), ("--random-pose", args.random_pose),
@@ -291,13 +309,33 @@ def _analyze_graph(args: argparse.Namespace) -> int:
         if value is not None:
             raise ValueError(f"{flag}: {args.model} is analysed as a graph of bodies and joints, which takes "
                              "--q, --tip, --base, --close and --tol only")
-    graph = load_graph(str(args.model))
+    graph = _whole_graph(args)
     values = parse_assignments(args.q_values, f"{args.model}: --q") if args.q_values else {}
     tol = {} if args.tol is None else {"tol": args.tol}
     result = analyze_graph(graph, graph.configuration(values), body=args.tip, relative_to=args.base,
                            close=args.close, **tol)
     print(json.dumps(result.to_dict(), indent=2, allow_nan=False) if args.json else result.report())
     return 0
+
+
+def _whole_graph(args: argparse.Namespace) -> Any:
+    """The whole file as a :class:`storm_core.JointGraph` (URDF, SDF: :func:`storm_core.load_graph`; MJCF:
+    :func:`storm_sim.graph_from_mujoco` at ``qpos0``)."""
+    from storm_core import load_graph
+    from storm_core.io import file_kind
+
+    name = str(args.model)
+    if file_kind(name) != "mjcf":
+        return load_graph(name)
+    from storm_sim.model._load import compiled_mjcf
+    from storm_sim.model._mujoco_graph import graph_from_mujoco
+
+    mj = compiled_mjcf(name, package_paths=tuple(getattr(args, "package_paths", ())),
+                       allow_outside=bool(getattr(args, "allow_outside_paths", False)))
+    try:
+        return graph_from_mujoco(mj)
+    except ValueError as exc:
+        raise ValueError(f"{name}: {exc}") from None
 
 
 # ---- render, video, demo (issue 5) ----------------------------------------------------------------

@@ -46,7 +46,7 @@ import mujoco
 import numpy as np
 
 from storm_core import Cable, Coupling, Joint, Mechanism, SubLoop
-from storm_core.io import parse_xml
+from storm_core.io import NotAMechanismError, coupled_mechanism, parse_xml
 from storm_sim.model._mujoco_graph import (
     Edge,
     Links,
@@ -118,8 +118,8 @@ def _paths(adj: dict[int, list[tuple[int, bool, int]]], base: int, platform: int
         if node == platform:
             out.append(path)
             if len(out) > MAX_PATHS:
-                raise ValueError(f"{where}: more than {MAX_PATHS} paths from the world to the platform; the "
-                                 "model is not a mechanism of legs and sub-loops")
+                raise NotAMechanismError(f"{where}: more than {MAX_PATHS} paths from the world to the "
+                                         "platform; the model is not a mechanism of legs and sub-loops")
             continue
         for e, fwd, nxt in adj.get(node, []):
             if nxt not in seen:
@@ -141,7 +141,7 @@ def _leg(edges: list[Edge], paths: list[list[tuple[int, bool, int]]], base: int,
     order = [n for n in nodes[0] if n in common]
     for ns in nodes[1:]:
         if [n for n in ns if n in common] != order:
-            raise ValueError(f"{where}: the paths of a leg pass its shared links in different orders")
+            raise NotAMechanismError(f"{where}: the paths of a leg pass its shared links in different orders")
     out: list[Joint | SubLoop] = []
     for u, v in zip(order[:-1], order[1:], strict=True):
         segments: list[tuple[tuple[int, bool, int], ...]] = []
@@ -158,7 +158,8 @@ def _leg(edges: list[Edge], paths: list[list[tuple[int, bool, int]]], base: int,
         for a in range(len(inner)):
             for b in range(a + 1, len(inner)):
                 if inner[a] & inner[b]:
-                    raise ValueError(f"{where}: nested sub-loops (branches sharing links) are not supported")
+                    raise NotAMechanismError(f"{where}: nested sub-loops (branches sharing links) are not "
+                                             "supported")
         branches = [[j for e, fwd, _ in seg for j in _edge_joints(edges, e, fwd)] for seg in segments]
         out.append(SubLoop.of(*branches))
     return out
@@ -362,10 +363,10 @@ def _only_leaf(model: mujoco.MjModel, links: Links, adj: dict[int, list[tuple[in
 
 def _coupled(mech: Mechanism, couplings: list[Coupling]) -> Mechanism:
     """``mech`` with the couplings of its joints (one with a joint off the mechanism constrains nothing
-    of it: that joint's rate takes the coupling up)."""
+    of it: that joint's rate takes the coupling up; one across legs is a
+    :class:`storm_core.io.NotAMechanismError`, :func:`storm_core.io.coupled_mechanism`)."""
     names = {c.name for c in mech.coordinates}
-    mine = [c for c in couplings if all(n in names for n, _ in c.terms)]
-    return mech.with_couplings(mine) if mine else mech
+    return coupled_mechanism(mech, [c for c in couplings if all(n in names for n, _ in c.terms)])
 
 
 def _components(adj: dict[int, list[tuple[int, bool, int]]], nodes: set[int]) -> int:
@@ -417,7 +418,12 @@ def mechanism_from_file(path: str | os.PathLike[str], *, keyframe: int | str | N
     try:
         return mechanism_from_mujoco(model, data, platform=platform, end_body=end_body, close=close)
     except ValueError as exc:
-        raise ValueError(element_line(p, str(exc))) from None
+        raise _same_kind(exc, element_line(p, str(exc))) from None
+
+
+def _same_kind(exc: ValueError, message: str) -> ValueError:
+    """A ``ValueError`` of ``exc``'s kind (a :class:`storm_core.io.NotAMechanismError` stays one)."""
+    return NotAMechanismError(message) if isinstance(exc, NotAMechanismError) else ValueError(message)
 
 
 def element_line(path: str, message: str) -> str:

@@ -22,7 +22,14 @@ from scipy.spatial.transform import Rotation
 
 from storm_core import ImportedModel, Mechanism
 from storm_core import load as load_core
-from storm_core.io import FileJoint, PolynomialCoupling, file_kind, parse_xml, read_bytes
+from storm_core.io import (
+    FileJoint,
+    NotAMechanismError,
+    PolynomialCoupling,
+    file_kind,
+    parse_xml,
+    read_bytes,
+)
 from storm_core.screws import written_precision
 from storm_sim.model._from_mujoco import import_mujoco, model_name
 
@@ -86,7 +93,8 @@ def model_from_mujoco(mj: mujoco.MjModel, *, source: str = "", tip: str | None =
     try:
         imported = import_mujoco(mj, data, platform=platform, end_body=tip, base_body=base)
     except ValueError as exc:
-        raise ValueError(f"{source}: {exc}" if source else str(exc)) from None
+        kind = NotAMechanismError if isinstance(exc, NotAMechanismError) else ValueError
+        raise kind(f"{source}: {exc}" if source else str(exc)) from None
     mech = imported.mechanism
     if precision:
         mech = replace(mech, precision=precision)
