@@ -436,3 +436,64 @@ def test_a_floating_base_is_not_an_actuation_singularity(capsys: pytest.CaptureF
     out = capsys.readouterr().out
     assert "3 DOF left, by its unactuated joints (rootx, rootz, rooty)" in out
     assert "ACTUATION SINGULARITY" not in out and "free joint" not in out
+
+
+def test_whole_body_mobility_counts_loops_off_the_analysed_chain(tmp_path: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    """Two copies of the four-bar above side by side (the second 1 m along y): the analysis takes one
+    (mobility 1); the other's three hinges are off it, but its loop leaves them one freedom, not three.
+    The whole body: 6 hinges, mobility 1 + 1 = 2 (counted as 1 + 3 = 4 before)."""
+    one = FOUR_BAR_MJCF.format(keys="")
+    second = (one.split("<worldbody>")[1].split("</worldbody>")[0]
+              .replace('name="crank"', 'name="crank2"').replace('name="coupler"', 'name="coupler2"')
+              .replace('name="knee"', 'name="knee2"').replace('name="rocker"', 'name="rocker2"'))
+    text = one.replace("</worldbody>", f'<body name="copy" pos="0 1 0">{second}</body></worldbody>')
+    loop2 = '<connect body1="coupler2" body2="rocker2" anchor="1 0 .3"/>'
+    text = text.replace("</equality>", f"{loop2}</equality>")
+    path = tmp_path / "two.xml"
+    path.write_text(text)
+    assert main(["analyze", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["mobility"] == 1
+    assert data["pose"]["whole_body"] == {"freedoms": 6, "mobility": 2}
+
+
+FIVE_BAR_URDF = """<robot name="five-bar" xmlns:storm="urn:storm-sim:1">
+  <link name="base"/><link name="l1"/><link name="d1"/><link name="l2"/><link name="d2"/><link name="plat"/>
+  <joint name="A1" type="continuous"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint>
+  <joint name="E1" type="continuous"><parent link="l1"/><child link="d1"/><origin xyz="0 0.8 0"/>
+    <axis xyz="0 0 1"/></joint>
+  <joint name="P1" type="continuous"><parent link="d1"/><child link="plat"/><origin xyz="0.4 0.5 0"/>
+    <axis xyz="0 0 1"/></joint>
+  <joint name="A2" type="continuous"><parent link="base"/><child link="l2"/><origin xyz="1 0 0"/>
+    <axis xyz="0 0 1"/>{mimic}</joint>
+  <joint name="E2" type="continuous"><parent link="l2"/><child link="d2"/><origin xyz="0 0.8 0"/>
+    <axis xyz="0 0 1"/></joint>
+  <storm:loop_closure name="P2" type="revolute"><parent link="d2"/><child link="plat"/>
+    <origin xyz="-0.4 0.5 0"/><axis xyz="0 0 1"/></storm:loop_closure>
+  <storm:platform link="plat"/>
+</robot>
+"""
+
+
+def test_a_coupling_across_legs_is_analysed_as_a_graph(tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    """A planar parallel robot of two RRR legs (all axes z) to a bar from (0.4, 1.3) to (0.6, 1.3): one
+    loop of six hinges, mobility 3(6 − 1) − 2 · 6 = 3, the bar's 2T1R. With the second base hinge mimicking
+    the first (q_A2 = −q_A1, a URDF <mimic>) one rate relation more: mobility 2. The leg-by-leg analysis of
+    a mechanism cannot hold a coupling of two legs: storm_core.load says so naming it; storm analyze
+    analyses the file as a graph instead."""
+    from storm_core import load as load_core
+    from storm_core.io import NotAMechanismError
+
+    free, coupled = tmp_path / "free.urdf", tmp_path / "coupled.urdf"
+    free.write_text(FIVE_BAR_URDF.format(mimic=""))
+    coupled.write_text(FIVE_BAR_URDF.format(mimic='<mimic joint="A1" multiplier="-1"/>'))
+    a = analyze(load_core(free).mechanism)
+    assert (a.dof, a.motion_type) == (3, "2T1R")
+    with pytest.raises(NotAMechanismError, match="the coupling 'mimic:A2' joins the joints 'A2', 'A1' of "
+                                                 "different legs"):
+        load_core(coupled)
+    assert main(["analyze", str(coupled), "--tip", "plat"]) == 0
+    out = capsys.readouterr().out
+    assert "mobility 2" in out and "plat relative to base: DOF 2" in out

@@ -286,7 +286,7 @@ def _whole_body(args: argparse.Namespace, model: Any, check: Any) -> Any:
         mobility = analyze_graph(graph).mobility
     except ValueError:
         return check
-    return replace(check, whole_body=(graph.nq, mobility))
+    return replace(check, whole_body=(check.whole_body[0], mobility))
 
 
 def _floating_bases(model: Any) -> list[str]:
