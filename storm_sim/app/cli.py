@@ -95,111 +95,6 @@ def _pose_arguments(parser: argparse.ArgumentParser) -> None:
                         help="start from a random pose inside the joint limits (deterministic in SEED)")
 
 
-def _open_model(args: argparse.Namespace) -> Any:
-    """The :class:`storm_core.ImportedModel` of ``args.model`` (a registered name or a file of any format)."""
-    from storm_core.io import file_kind, registered_names
-
-    name = str(args.model)
-    tip, base = getattr(args, "tip", None), getattr(args, "base", None)
-    if name in registered_names():
-        from storm_core import load_mechanism
-        from storm_core.io import library_model
-
-        if tip is not None or base is not None:
-            raise ValueError(f"{'--tip' if tip is not None else '--base'}: {name!r} is a registered model, "
-                             "analysed as registered (no tree to pick a chain from)")
-        return library_model(load_mechanism(name), name)
-    from pathlib import Path
-
-    if not Path(name).exists():
-        raise FileNotFoundError(f"{name}: no such file and no registered model of that name "
-                                f"(registered models: {', '.join(registered_names())})")
-    paths = tuple(getattr(args, "package_paths", ()))
-    outside = bool(getattr(args, "allow_outside_paths", False))
-    if file_kind(name) == "mjcf":
-        from storm_sim.model._load import load  # Lazy: MuJoCo only for MJCF.
-
-        return load(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
-    from storm_core import load as load_core
-
-    return load_core(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
-
-
-def _is_mjcf_file(name: str) -> bool:
-    """Whether ``name`` is an MJCF file (not a registered model's name)."""
-    from pathlib import Path
-
-    from storm_core.io import file_kind, registered_names
-
-    return name not in registered_names() and Path(name).is_file() and file_kind(name) == "mjcf"
-
-
-def _pose(args: argparse.Namespace, model: Any) -> Any:
-    """The configuration of ``--keyframe`` / ``--random-pose``, then ``--q`` (closed when it has loops)."""
-    import numpy as np
-
-    if args.keyframe is not None and args.random_pose is not None:
-        raise ValueError("--keyframe and --random-pose: give one of them")
-    mech = model.mechanism
-    q = np.zeros(mech.nq)
-    if args.keyframe is not None:
-        q = model.keyframe(args.keyframe)
-        if mech.program.closures.shape[0] and not getattr(args, "close", False):
-            q = _settled_keyframe(model, q, args.keyframe)
-    elif args.random_pose is not None:
-        q = model.random_q(args.random_pose)
-        if mech.topology != "serial":
-            closed = mech.close(q)
-            if not bool(np.all(closed.converged)):
-                raise ValueError(f"--random-pose {args.random_pose}: the loops do not close at that pose "
-                                 f"(error {float(np.max(closed.error)):.2e}); try another seed")
-            q = closed.q
-    if args.q_values is not None:
-        q = model.q(args.q_values, q)
-    return q
-
-
-def _settled_keyframe(model: Any, q: Any, name: str) -> Any:
-    """A keyframe whose loops are open by no more than the file's precision allows (a keyframe saved from a
-    settled simulation, its numbers rounded) is closed, with a warning; one open by more is refused with the
-    tolerance used."""
-    import warnings
-
-    from storm_core.analysis import CLOSURE_TOL
-    from storm_sim.model._load import keyframe_gap_tolerance
-
-    mech = model.mechanism
-    err = float(mech.closure_error(q))
-    if err <= CLOSURE_TOL:
-        return q
-    tol, why = keyframe_gap_tolerance(model, name)
-    if err > tol:
-        raise ValueError(f"--keyframe {name}: the loops do not close (error {err:.2e}, more than the "
-                         f"{tol:.1e} the file's precision allows: {why}); close them from it with --close")
-    closed = mech.close(q)
-    if not bool(closed.converged):
-        raise ValueError(f"--keyframe {name}: the loops do not close from it (error "
-                         f"{float(closed.error):.2e} after closing)")
-    warnings.warn(f"--keyframe {name}: loop error {err:.2e} closed (within the {tol:.1e} the file's "
-                  f"precision allows: {why})", stacklevel=2)
-    return closed.q
-
-
-def _point(text: str | None) -> Any:
-    if text is None:
-        return None
-    import numpy as np
-
-    try:
-        p = np.array([float(x) for x in text.split(",")])
-    except ValueError:
-        p = np.zeros(0)
-    if p.shape != (3,) or not np.all(np.isfinite(p)):
-        raise ValueError(f"--point: expected X,Y,Z (three finite numbers, metres, in the tip frame), "
-                         f"got {text!r}")
-    return p
-
-
 def _mesh_arguments(parser: argparse.ArgumentParser) -> None:
     """``--package-path DIR`` (repeatable) and ``--allow-outside-paths``: where mesh files may be read."""
     parser.add_argument("--package-path", metavar="DIR", action="append", default=[], dest="package_paths",
@@ -241,15 +136,16 @@ def _analyze(args: argparse.Namespace) -> int:
     from storm_core import analysis_dict, analyze, write_csv
     from storm_core.analysis import pose_check
     from storm_core.io import NotAMechanismError, registered_space
+    from storm_sim.app._models import floating_bases, open_model, parse_point, pose, whole_body
 
     if args.csv:
         _output(args.csv, None, "--csv")
-    point = _point(args.point)
+    point = parse_point(args.point)
     try:
-        model = _open_model(args)
+        model = open_model(args)
     except NotAMechanismError:  # not a chain, a loop or legs to one platform: the whole graph
         return _analyze_graph(args)
-    q = _pose(args, model)
+    q = pose(args, model)
     if args.close and model.mechanism.program.closures.shape[0]:
         closed = model.mechanism.close(q)
         if not bool(closed.converged):
@@ -259,7 +155,7 @@ def _analyze(args: argparse.Namespace) -> int:
     space = args.space or registered_space(args.model) or "spatial"
     tol = {} if args.tol is None else {"tol": args.tol}
     analysis = analyze(model.mechanism_at(q), q, method=args.method, space=space, **tol)  # type: ignore[arg-type]
-    check = _whole_body(args, model, pose_check(analysis, model, point=point))
+    check = whole_body(args, model, pose_check(analysis, model, point=point))
     if args.csv:
         write_csv(analysis, args.csv)
     if args.json:
@@ -267,32 +163,8 @@ def _analyze(args: argparse.Namespace) -> int:
         data["pose"] = check.to_dict()
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
-        print("\n".join([analysis.report(), *_floating_bases(model), *check.lines()]))
+        print("\n".join([analysis.report(), *floating_bases(model), *check.lines()]))
     return 0
-
-
-def _whole_body(args: argparse.Namespace, model: Any, check: Any) -> Any:
-    """``check`` with the whole-body figure of a robot file from the graph of all its bodies and joints
-    (:func:`storm_core.analyze_graph` at the reference: loops and couplings off the analysed chain count);
-    as it was when the file's graph cannot be analysed (a loop open at the reference, say)."""
-    if check.whole_body is None or getattr(model, "format", "") not in ("urdf", "sdf", "mjcf"):
-        return check
-    from dataclasses import replace
-
-    from storm_core import analyze_graph
-
-    try:
-        graph = _whole_graph(args)
-        mobility = analyze_graph(graph).mobility
-    except ValueError:
-        return check
-    return replace(check, whole_body=(check.whole_body[0], mobility))
-
-
-def _floating_bases(model: Any) -> list[str]:
-    """A line per free joint of the file in the analysed mechanism: a floating base is not actuated."""
-    return [f"free joint {j.name!r}: a floating base, not actuated (its {j.dof} freedoms stay with the "
-            "actuators locked)" for j in model.joints.values() if j.kind == "free" and j.indices]
 
 
 def _analyze_graph(args: argparse.Namespace) -> int:
@@ -303,39 +175,20 @@ def _analyze_graph(args: argparse.Namespace) -> int:
 
     from storm_core import analyze_graph
     from storm_core.io import parse_assignments
+    from storm_sim.app._models import whole_graph
 
     for flag, value in (("--keyframe", args.keyframe), ("--random-pose", args.random_pose),
                         ("--point", args.point), ("--csv", args.csv)):
         if value is not None:
             raise ValueError(f"{flag}: {args.model} is analysed as a graph of bodies and joints, which takes "
                              "--q, --tip, --base, --close and --tol only")
-    graph = _whole_graph(args)
+    graph = whole_graph(args)
     values = parse_assignments(args.q_values, f"{args.model}: --q") if args.q_values else {}
     tol = {} if args.tol is None else {"tol": args.tol}
     result = analyze_graph(graph, graph.configuration(values), body=args.tip, relative_to=args.base,
                            close=args.close, **tol)
     print(json.dumps(result.to_dict(), indent=2, allow_nan=False) if args.json else result.report())
     return 0
-
-
-def _whole_graph(args: argparse.Namespace) -> Any:
-    """The whole file as a :class:`storm_core.JointGraph` (URDF, SDF: :func:`storm_core.load_graph`; MJCF:
-    :func:`storm_sim.graph_from_mujoco` at ``qpos0``)."""
-    from storm_core import load_graph
-    from storm_core.io import file_kind
-
-    name = str(args.model)
-    if file_kind(name) != "mjcf":
-        return load_graph(name)
-    from storm_sim.model._load import compiled_mjcf
-    from storm_sim.model._mujoco_graph import graph_from_mujoco
-
-    mj = compiled_mjcf(name, package_paths=tuple(getattr(args, "package_paths", ())),
-                       allow_outside=bool(getattr(args, "allow_outside_paths", False)))
-    try:
-        return graph_from_mujoco(mj)
-    except ValueError as exc:
-        raise ValueError(f"{name}: {exc}") from None
 
 
 # ---- render, video, demo (issue 5) ----------------------------------------------------------------
@@ -446,6 +299,7 @@ def _render(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from storm_core.io import registered_names, registered_space
+    from storm_sim.app._models import open_model, pose
     from storm_sim.render._scenes import parse_camera
 
     camera = parse_camera(args.camera)
@@ -459,8 +313,8 @@ def _render(args: argparse.Namespace) -> int:
                            allow_outside=args.allow_outside_paths)
         print(f"wrote {out} ({size[0]}x{size[1]})" + (f"; {note}" if note else ""))
         return 0
-    model = _open_model(args)
-    q = _pose(args, model)
+    model = open_model(args)
+    q = pose(args, model)
     from storm_sim.model._mjcf import build_sim
     from storm_sim.render._scenes import render_mechanism
 
@@ -499,10 +353,11 @@ def _video(args: argparse.Namespace) -> int:
                          f"{args.fps:g} fps = {math.ceil(args.seconds * args.fps)}")
     out = _output(args.output, ".mp4")
     from storm_core.io import registered_space
+    from storm_sim.app._models import is_mjcf_file, open_model
     from storm_sim.render._scenes import parse_camera
 
     camera = parse_camera(args.camera)
-    if _is_mjcf_file(args.model):
+    if is_mjcf_file(args.model):
         # an MJCF robot is simulated as written, with its own geoms and meshes (as `storm render` draws it)
         from storm_sim.render._foreign import video_robot_file
 
@@ -510,7 +365,7 @@ def _video(args: argparse.Namespace) -> int:
                                  camera=camera, seed=args.seed, tip=args.tip, base=args.base,
                                  package_paths=args.package_paths, allow_outside=args.allow_outside_paths)
     else:
-        model = _open_model(args)
+        model = open_model(args)
         from storm_sim.model._mjcf import build_sim
         from storm_sim.render._scenes import simulate_video
 
