@@ -54,8 +54,7 @@ from storm_sim import (  # noqa: E402
     ScrewOverlay,
     ScrewOverlayCallback,
 )
-from storm_sim.render._gl import active_backend  # noqa: E402
-from storm_sim.render._render import write_primitives  # noqa: E402
+from storm_sim.render import active_backend, write_primitives  # noqa: E402
 
 SIZE = (640, 480)
 COST_TARGET = 0.15

@@ -26,11 +26,9 @@ import numpy as np
 from mujoco import rollout
 
 from storm_core import library_names, load_mechanism
-from storm_sim.model._mjcf import SimMechanism, build_sim
-from storm_sim.validation._compare import compare
-from storm_sim.validation._motion import _CTRL_XFRC, _FULL, Excitation
-from storm_sim.validation._observation import Observation, observe
-from storm_sim.validation._validation import predict
+from storm_sim.model import SimMechanism, build_sim
+from storm_sim.validation import Excitation, Observation, compare, observe, predict
+from storm_sim.validation._motion import _CTRL_XFRC, _FULL
 
 TARGET = 1.5
 
@@ -78,7 +76,7 @@ def validation(sim: SimMechanism, ex: Excitation) -> tuple[float, Observation, b
 
 
 def cable_time(sim: SimMechanism) -> float:
-    from storm_sim.validation._cable_sim import cable_checks
+    from storm_sim.validation import cable_checks
 
     t0 = time.perf_counter()
     cable_checks(sim)

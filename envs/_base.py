@@ -10,8 +10,8 @@ central difference of the coordinates along ``qvel``), the platform pose and its
 (``Mechanism.close`` holding the actuated coordinates as simulated), analyses it
 (:func:`storm_core.analyze`: DOF, motion type, platform freedom system) and measures the relative residual
 of the observed platform twist against the predicted freedoms, in the scaled units of
-:class:`storm_sim.Scale` (twists ``[L ω; v_c]`` about the model's centre), as ``storm validate`` does
-(storm_sim/validation/_validation.py, check (a)).
+:class:`storm_sim.validation.Scale` (twists ``[L ω; v_c]`` about the model's centre), as ``storm validate``
+does (storm_sim/validation/_validation.py, check (a)).
 
 Rendering is off-screen (``render_mode="rgb_array"``) through :class:`storm_sim.OverlayRenderer`, with the
 screw overlays of :class:`storm_sim.MechanismScene` (constraint wrenches, platform twists, cable tensions)
@@ -20,7 +20,7 @@ unless ``overlays=False``.
 
 from __future__ import annotations
 
-from storm_sim import select_backend
+from storm_sim.render import select_backend
 
 select_backend()  # MUJOCO_GL must be set before the first `import mujoco` (rendering is off-screen).
 
@@ -35,10 +35,12 @@ import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
 from storm_core import Analysis, Mechanism, analyze, library_names, load_mechanism, read_mechanism  # noqa: E402
-from storm_sim import RECLOSE_TOL, Scale, Thresholds, body_twist, build_sim  # noqa: E402
+from storm_sim import Thresholds, body_twist, build_sim  # noqa: E402
+from storm_sim.render import RECLOSE_TOL  # noqa: E402
+from storm_sim.validation import Scale  # noqa: E402
 
 if TYPE_CHECKING:
-    from storm_sim.model._mjcf import SimMechanism
+    from storm_sim.model import SimMechanism
 
 FloatArray = npt.NDArray[np.float64]
 ActionArray = npt.NDArray[np.float32]
@@ -128,8 +130,8 @@ def quaternion_angle(a: FloatArray, b: FloatArray) -> float:
 class ScrewProbe:
     """The screw analysis at a simulated configuration and the check of the observed platform twist.
 
-    ``mechanism``; ``scale``: the units of the residual (:class:`storm_sim.Scale`); ``floor``: the twist
-    norm floor (m/s, scaled). :meth:`__call__` closes the loops at the read coordinates ``q (nq,)``
+    ``mechanism``; ``scale``: the units of the residual (:class:`storm_sim.validation.Scale`); ``floor``: the
+    twist norm floor (m/s, scaled). :meth:`__call__` closes the loops at the read coordinates ``q (nq,)``
     (``Mechanism.close`` holding the actuated coordinates at their simulated values, the passive ones
     absorbing the simulation's loop gap; else with nothing held), analyses that configuration and
     returns the info entries: ``dof``, ``motion_type``, ``freedoms``
@@ -227,7 +229,7 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         self.data: Any = self.sim.make_data()
         self._scratch: Any = mujoco.MjData(self.model)
         if self.camera is not None:
-            from storm_sim import scene_camera
+            from storm_sim.render import scene_camera
 
             try:
                 scene_camera(self.sim, self.camera)
@@ -374,7 +376,8 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         if self.render_mode != "rgb_array":
             return None
         if self._renderer is None:
-            from storm_sim import MechanismScene, OverlayRenderer, scene_camera
+            from storm_sim import MechanismScene, OverlayRenderer
+            from storm_sim.render import scene_camera
 
             self._renderer = OverlayRenderer(self.model, (self.width, self.height))
             self._render_camera = scene_camera(self.sim, self.camera, self.frame_configurations)

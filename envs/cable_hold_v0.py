@@ -62,8 +62,8 @@ class CableHoldEnv(StormEnv):
     ## Starting State
     The reference pose at rest, cables slack; the wrench is drawn from ``np_random``
     (``reset(seed=...)``): a force of RMS ``wrench_scale · T_max`` per component through a random point of
-    the chain's span and a random moment, on a random link (``storm_sim.random_wrenches``), halved until
-    storm_core finds tensions within the bounds for it.
+    the chain's span and a random moment, on a random link (``storm_sim.validation.random_wrenches``),
+    halved until storm_core finds tensions within the bounds for it.
 
     ## Episode End
     - Termination: the chain gave way, ``max |q − q_ref| > give_way`` (rad), or the simulation diverged.
@@ -125,7 +125,7 @@ class CableHoldEnv(StormEnv):
 
     # ---- the load ---------------------------------------------------------------------------
     def _draw_wrench(self) -> None:
-        from storm_sim import random_wrenches
+        from storm_sim.validation import random_wrenches
 
         seed = int(self.np_random.integers(2**31 - 1))
         loads, links = random_wrenches(self.mechanism, 1, seed=seed, force=self.wrench_scale * self.t_max)

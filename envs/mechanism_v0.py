@@ -40,7 +40,8 @@ class MechanismEnv(StormEnv):
     Every step is also an experiment on the mobility prediction: the simulated coordinates are projected
     onto the nearest closed configuration, analysed with ``storm_core.analyze`` (STORM Algorithm 1) and
     the observed platform twist is compared with the predicted freedom system (``info["twist_residual"]``,
-    the relative residual of ``storm validate``'s freedom check, eq. 3 units of :class:`storm_sim.Scale`).
+    the relative residual of ``storm validate``'s freedom check, eq. 3 units of
+    :class:`storm_sim.validation.Scale`).
 
     ## Action Space
     ``Box(low, 1, (nu,), float32)``; ``nu`` = number of actuated coordinates ``n_a`` plus number of cables
@@ -71,7 +72,8 @@ class MechanismEnv(StormEnv):
     ``reward = reward_pose + reward_ctrl`` (both in ``info``):
 
     - ``reward_pose = −pose_weight · e``, the tool's pose error ``e = |p − p*| / L + θ`` (``L`` the
-      model's RMS size, :class:`storm_sim.Scale`; ``θ`` the rotation angle to the target orientation);
+      model's RMS size, :class:`storm_sim.validation.Scale`; ``θ`` the rotation angle to the target
+      orientation);
     - ``reward_ctrl = −ctrl_cost_weight · effort``, the mean over the frame's substeps and the actuators of
       ``(actuator force / force scale)²`` (servo: ``kp`` times half its range; cable: its top tension).
 

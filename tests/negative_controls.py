@@ -1,16 +1,16 @@
 """Negative controls shared by the validation tests (tests/test_validation.py, tests/test_validate_arms.py):
 deliberately wrong predictions that the checks must catch on a real simulation.
 
-Each helper takes one :class:`storm_sim.Observation`, makes the wrong prediction from the right one, and
-asserts what must fail and by how much (the thresholds of :class:`storm_sim.Thresholds`: span 0.1, work
-and freedoms 0.05, with a margin). Returns the right prediction.
+Each helper takes one :class:`storm_sim.validation.Observation`, makes the wrong prediction from the right
+one, and asserts what must fail and by how much (the thresholds of :class:`storm_sim.Thresholds`: span 0.1,
+work and freedoms 0.05, with a margin). Returns the right prediction.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from storm_sim import Observation, Prediction, compare, predict
+from storm_sim.validation import Observation, Prediction, compare, predict
 
 
 def assert_dropped_constraint_caught(obs: Observation) -> Prediction:

@@ -14,16 +14,9 @@ import numpy as np
 import pytest
 
 from storm_core import force_closure, load_mechanism
-from storm_sim import (
-    SimMechanism,
-    build_sim,
-    cable_checks,
-    chain_statics,
-    give_way,
-    hold_wrench,
-    random_wrenches,
-)
-from storm_sim import unresisted_direction as unresisted
+from storm_sim import SimMechanism, build_sim
+from storm_sim.validation import cable_checks, chain_statics, give_way, hold_wrench, random_wrenches
+from storm_sim.validation import unresisted_direction as unresisted
 
 
 @pytest.fixture(scope="module", params=["cable-2r", "cable-3r"])

@@ -14,9 +14,10 @@ import pytest
 
 from storm_core import LIBRARY, library_names
 from storm_sim import build_sim
-from storm_sim.app._demo import HEADLINE, QUICK, DemoResult, DemoSettings, run_demo
-from storm_sim.render._legend import draw_legend, legend_entries
-from storm_sim.render._plots import Plot, Series, is_identically_zero, write_plot
+from storm_sim.app import DemoResult, run_demo
+from storm_sim.app._demo import HEADLINE, QUICK, DemoSettings
+from storm_sim.render import Plot, Series, draw_legend, legend_entries, write_plot
+from storm_sim.render._plots import is_identically_zero
 from storm_sim.render._scenes import MechanismScene
 from storm_sim.render._video import _ensure_ffmpeg
 

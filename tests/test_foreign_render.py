@@ -14,8 +14,8 @@ import trimesh
 from storm_core import load_urdf
 from storm_sim import build_sim
 from storm_sim.app import cli
-from storm_sim.render._foreign import compile_urdf, render_robot_file
-from storm_sim.render._scenes import render_mechanism
+from storm_sim.render import render_mechanism, render_robot_file
+from storm_sim.render._foreign import compile_urdf
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.render]
 

@@ -11,14 +11,10 @@ import pytest
 
 from storm_core import Screw, load_mechanism
 from storm_sim import OverlayRenderer, ScrewOverlay, build_sim
-from storm_sim.render._framing import camera_axes, clip_axis, fit_camera, geom_points
+from storm_sim.render import fit_camera, render_mechanism
+from storm_sim.render._framing import camera_axes, clip_axis, geom_points
 from storm_sim.render._scene_overlays import _screw_overlays
-from storm_sim.render._scenes import (
-    GROUND_RGBA,
-    MechanismScene,
-    SceneOptions,
-    render_mechanism,
-)
+from storm_sim.render._scenes import GROUND_RGBA, MechanismScene, SceneOptions
 
 pytestmark = [pytest.mark.mujoco]
 
@@ -128,8 +124,7 @@ def test_import_storm_sim_does_not_load_matplotlib() -> None:
 def test_four_bar_video_labels_the_centrode(tmp_path) -> None:  # type: ignore[no-untyped-def]
     import mediapy
 
-    from storm_sim.render._legend import draw_legend, legend_entries
-    from storm_sim.render._scenes import replay_video
+    from storm_sim.render import draw_legend, legend_entries, replay_video
     from storm_sim.render._video import _ensure_ffmpeg
 
     mech = load_mechanism("four-bar")

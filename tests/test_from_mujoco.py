@@ -11,8 +11,7 @@ import numpy as np
 import pytest
 
 from storm_core import LIBRARY, Joint, SubLoop, analyze, library_names, load_mechanism
-from storm_sim.model._from_mujoco import mechanism_from_file, mechanism_from_mujoco, model_name
-from storm_sim.model._mjcf import build_sim
+from storm_sim.model import build_sim, mechanism_from_file, mechanism_from_mujoco, model_name
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.numerics]
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from storm_core import analyze_graph
-from storm_sim import graph_from_mujoco
+from storm_sim.model import graph_from_mujoco
 
 
 def suite(name: str) -> Path:

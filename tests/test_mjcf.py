@@ -14,7 +14,7 @@ import pytest
 from text_compare import assert_same_text
 
 from storm_core import LIBRARY, Cable, Joint, Mechanism, SubLoop, library_names, load_mechanism
-from storm_sim.model._mjcf import (
+from storm_sim.model import (
     SimMechanism,
     build_sim,
     closure_gaps,
@@ -22,9 +22,9 @@ from storm_sim.model._mjcf import (
     random_controls,
     random_rollout,
     sim_leg_screws,
-    spherical_angles,
     warning_counts,
 )
+from storm_sim.model._mjcf import spherical_angles
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.numerics]
 

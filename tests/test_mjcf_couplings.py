@@ -133,7 +133,7 @@ def test_an_open_connect_is_refused_with_its_gap_and_closed_when_asked(tmp_path:
     the rocker's C."""
     import mujoco
 
-    from storm_sim import close_loops, loop_gaps, mechanism_from_mujoco
+    from storm_sim.model import close_loops, loop_gaps, mechanism_from_mujoco
 
     model = mujoco.MjModel.from_xml_string(FOUR_BAR.format(jac=jac))
     data = mujoco.MjData(model)
@@ -164,7 +164,7 @@ def test_mjcf_whole_body_graph_with_coupled_fingers(m: str, mobility: int, dof: 
     import mujoco
 
     from storm_core import analyze_graph
-    from storm_sim import graph_from_mujoco
+    from storm_sim.model import graph_from_mujoco
 
     g = graph_from_mujoco(mujoco.MjModel.from_xml_string(GRIPPER.format(m=m)))
     a = analyze_graph(g, body="f2", relative_to="f1")

@@ -59,7 +59,7 @@ def _model(folder: Path, *, mesh_file: str | None = None, meshdir: str | None = 
 
 
 def test_a_mesh_inside_the_model_loads(tmp_path: Path) -> None:
-    from storm_sim.model._mjcf_file import compile_mjcf
+    from storm_sim.model import compile_mjcf
 
     model = compile_mjcf(_model(tmp_path, mesh_file="tetra.obj"))
     assert model.nmesh == 1 and model.njnt == 2
@@ -73,7 +73,7 @@ def test_a_mesh_inside_the_model_loads(tmp_path: Path) -> None:
 ])
 def test_files_outside_the_model_are_refused_and_read_with_the_flag(tmp_path: Path, how: str,
                                                                      fragment: str) -> None:
-    from storm_sim.model._mjcf_file import compile_mjcf
+    from storm_sim.model import compile_mjcf
 
     outside = tmp_path / "outside"
     if how == "absolute":

@@ -180,8 +180,8 @@ def test_a_near_singular_leg_is_reported_with_the_tolerance() -> None:
 def test_a_negative_seed_is_refused_naming_the_seed() -> None:
     import mujoco
 
-    from storm_sim.model._mjcf import random_controls
-    from storm_sim.validation._motion import Excitation
+    from storm_sim.model import random_controls
+    from storm_sim.validation import Excitation
 
     model = mujoco.MjModel.from_xml_string("<mujoco/>")
     with pytest.raises(ValueError, match="^seed: must be a non-negative integer"):

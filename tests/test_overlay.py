@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 
 from storm_core import Screw, ScrewSystem
 from storm_sim import OverlayStyle, PencilOverlay, PlaneOverlay, ScrewOverlay
-from storm_sim.render._overlay import GeomType, Primitives, build_primitives
+from storm_sim.render import build_primitives
+from storm_sim.render._overlay import GeomType, Primitives
 from storm_sim.render._primitives import frames, triangles
 
 STYLE = OverlayStyle()

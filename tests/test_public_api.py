@@ -65,3 +65,44 @@ def test_importing_the_packages_loads_no_mujoco(tmp_path: Path) -> None:
                           check=True, cwd=tmp_path)
     loaded = {name.split(".")[0] for name in json.loads(done.stdout)}
     assert not loaded & {"mujoco", "dm_control", "mediapy", "matplotlib", "scipy", "sympy"}
+
+
+#: The top level: what a user calls (issue 12: a narrow API); the rest is public in its subpackage.
+TOP_LEVEL = {
+    "__version__",
+    # models
+    "SimMechanism", "build_sim", "load", "mechanism_from_file", "write_menagerie",
+    # readouts of a simulated state
+    "JointScrews", "StateReadout", "body_twist", "joint_screws", "read_state",
+    # overlays, scenes, stills and videos
+    "MechanismScene", "OverlayRenderer", "OverlayStyle", "PencilOverlay", "PlaneOverlay",
+    "RenderBackendError", "RenderQuality", "SceneOptions", "SceneVideo", "ScrewOverlay",
+    "ScrewOverlayCallback", "VideoInfo",
+    "render_mechanism", "render_still", "render_video", "replay_video", "simulate_video",
+    # validation by simulation
+    "Check", "Excitation", "Thresholds", "Validation", "validate",
+}
+
+
+def test_the_top_level_api_is_pinned() -> None:
+    import storm_sim
+
+    assert set(storm_sim.__all__) == TOP_LEVEL
+    assert len(storm_sim.__all__) == len(TOP_LEVEL)  # no name twice
+
+
+def test_every_top_level_name_has_a_docstring() -> None:
+    import storm_sim
+
+    undocumented = [name for name in storm_sim.__all__ if name != "__version__"
+                    and not (getattr(storm_sim, name).__doc__ or "").strip()]
+    assert undocumented == []
+    assert isinstance(storm_sim.__version__, str) and storm_sim.__version__
+
+
+def test_the_subpackages_are_attributes_of_the_top_level() -> None:
+    import storm_sim
+
+    for sub in storm_sim.SUBPACKAGES:
+        assert getattr(storm_sim, sub) is importlib.import_module(f"storm_sim.{sub}")
+        assert sub in dir(storm_sim)

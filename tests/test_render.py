@@ -28,15 +28,12 @@ from storm_sim import (
     PencilOverlay,
     PlaneOverlay,
     RenderBackendError,
-    SceneOverflowError,
     ScrewOverlay,
     ScrewOverlayCallback,
-    frame_camera,
     render_still,
     render_video,
-    write_png,
 )
-from storm_sim.render._gl import active_backend
+from storm_sim.render import SceneOverflowError, active_backend, frame_camera, write_png
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.render]
 
@@ -460,9 +457,8 @@ def test_bulk_write_leaves_the_geoms_as_mjv_init_geom_does(model: mujoco.MjModel
     # The same shapes (lines, one-/two-sided and translucent triangles) written geom by geom through
     # mujoco.mjv_initGeom and in bulk into the geom buffer: every field of the written geoms, read
     # back through the bindings, must be equal; the geoms before and after must be untouched.
-    from storm_sim.render._overlay import build_primitives
+    from storm_sim.render import build_primitives, write_primitives
     from storm_sim.render._overlay_geoms import geom_writer
-    from storm_sim.render._render import write_primitives
 
     assert geom_writer() is not None  # this MuJoCo build's layout is understood
     items = SCENE + [PlaneOverlay([0, 0, 0], [0, 1, 1.0], rgba=(0.2, 0.4, 0.6, 0.5)),

@@ -21,17 +21,20 @@ import numpy as np
 import pytest
 
 from storm_core import load_mechanism
-from storm_sim import OverlayStyle, build_sim, frame_camera
+from storm_sim import OverlayStyle, build_sim
+from storm_sim.render import (
+    frame_camera,
+    instantaneous_motion,
+    render_mechanism,
+    replay_video,
+    simulate_video,
+)
 from storm_sim.render._scenes import (
     AXIS_PLANE_RGBA,
     MechanismScene,
     SceneOptions,
-    instantaneous_motion,
     joint_planes,
     parse_camera,
-    render_mechanism,
-    replay_video,
-    simulate_video,
     tension_rgba,
 )
 from storm_sim.render._video import _ensure_ffmpeg

@@ -22,8 +22,9 @@ from negative_controls import assert_added_constraint_caught, assert_dropped_con
 
 from storm_core import Mechanism, load_sdf, load_urdf
 from storm_core.io._dynamics import LinkInertia, urdf_dynamics
-from storm_sim import Excitation, Observation, build_sim, compare, observe, predict
-from storm_sim.validation._motion import _body, mechanism_scale
+from storm_sim import Excitation, build_sim
+from storm_sim.validation import Observation, compare, mechanism_scale, observe, predict
+from storm_sim.validation._motion import _body
 from storm_sim.validation._probe import probe_forces, relaxed_model
 
 SHORT = Excitation(seconds=1.0, seeds=(0, 1))
@@ -305,7 +306,7 @@ def test_probe_forces_accelerate_every_platform_direction_equally(arm_files: dic
 
 
 def test_an_sdf_arm_is_simulated_with_its_masses_and_validates(tmp_path: Path) -> None:
-    from storm_sim.model._file_dynamics import file_dynamics
+    from storm_sim.model import file_dynamics
 
     path = tmp_path / "ur5_like.sdf"
     path.write_text(ur5_like_sdf(), encoding="utf-8")
@@ -397,8 +398,7 @@ def test_mjcf_dynamics_of_gymnasiums_reacher_by_hand() -> None:
     """gymnasium's reacher: capsules of radius 0.01 m and length 0.1 m at density 1000 kg/m³, mass
     ρ (π r² l + 4/3 π r³) = 0.035605 kg; the fingertip sphere (4/3 π r³ ρ = 0.004189 kg) rides on the
     second link, 0.11 m from its joint; joint damping 1 and armature 1 (the file's defaults)."""
-    from storm_sim.model._file_dynamics import mjcf_dynamics
-    from storm_sim.model._from_mujoco import mechanism_from_file
+    from storm_sim.model import mechanism_from_file, mjcf_dynamics
 
     path = _gym_asset("reacher.xml")
     mech = mechanism_from_file(path, end_body="fingertip")
@@ -418,8 +418,7 @@ def test_mjcf_dynamics_of_gymnasiums_reacher_by_hand() -> None:
 def test_gymnasiums_7_joint_pusher_arm_validates_with_its_own_masses() -> None:
     """gymnasium's pusher (a PR2-like 7R arm, 0.005-7.3 kg links, damping 0.1-1, armature 0.04, motors on
     every joint): the end effector's twists span 6 of 6; an added constraint is caught."""
-    from storm_sim.model._file_dynamics import mjcf_dynamics
-    from storm_sim.model._from_mujoco import mechanism_from_file
+    from storm_sim.model import mechanism_from_file, mjcf_dynamics
 
     path = _gym_asset("pusher_v5.xml")
     mech = mechanism_from_file(path, end_body="tips_arm")
@@ -440,7 +439,7 @@ def test_gymnasiums_7_joint_pusher_arm_validates_with_its_own_masses() -> None:
 def test_storm_validate_takes_gymnasiums_pusher_with_its_masses(tmp_path: Path) -> None:
     """The MJCF file through the CLI (``--tip`` picks the arm out of the scene's tree) is simulated with
     the file's masses (the chain's bodies weigh what MuJoCo compiles them to) and agrees, 6 of 6."""
-    from storm_sim.validation._validation import open_target
+    from storm_sim.validation import open_target
 
     path = _gym_asset("pusher_v5.xml")
     sim = open_target(str(path), tip="tips_arm")

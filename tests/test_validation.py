@@ -16,20 +16,17 @@ import pytest
 from negative_controls import assert_added_constraint_caught, assert_dropped_constraint_caught
 
 from storm_core import DEPLOY_DEPLOYED, DEPLOY_FOLDED, analyze, cable_wrench, library_names, load_mechanism
-from storm_sim import (
-    Excitation,
+from storm_sim import Excitation, build_sim, read_state, validate
+from storm_sim.validation import (
     Observation,
     Scale,
-    build_sim,
     compare,
     mobility_kind,
     motion_pattern,
     observe,
     predict,
-    read_state,
     summary_table,
     sweep_path,
-    validate,
 )
 
 SHORT = Excitation(seconds=1.0, seeds=(0, 1))

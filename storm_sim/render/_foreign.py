@@ -5,8 +5,8 @@
 ``storm_core`` resolves them, and a small inertia given to massless links so that the model compiles), puts
 it at its first keyframe (else ``qpos0``), fits the camera to its visible geoms and draws on it the screw
 systems of the analysis there: the URDF's mechanism as ``storm_core`` imports it, an MJCF model's as
-:func:`storm_sim.mechanism_from_mujoco` reads it (for a tree, the chain to its deepest body). Both live in
-the world frame of that state, so the overlays sit on the robot. A model whose mechanism cannot be read is
+:func:`storm_sim.model.mechanism_from_mujoco` reads it (for a tree, the chain to its deepest body). Both live
+in the world frame of that state, so the overlays sit on the robot. A model whose mechanism cannot be read is
 drawn without overlays, and the caller is told why.
 """
 
