@@ -11,16 +11,17 @@ import numpy as np
 from storm_core._validate import FloatArray
 from storm_core.analysis._common import _decision, _named_failures
 from storm_core.analysis._run import _Raw, _run
-from storm_core.analysis._single import Single, SinglePlan
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import ScrewDescription, describe_quotient, describe_system
 from storm_core.screws._rank import RankDecision
 from storm_core.screws._system import Role, ScrewSystem
 
 
-def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: float) -> ScrewSystem:
-    """The system spanned by described screws (their readable basis, as given)."""
-    return ScrewSystem(np.array([d.coords for d in descriptions]).reshape(-1, 6), role, tol)
+def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: float,
+               order: int | None = None) -> ScrewSystem:
+    """The system spanned by described screws (their readable basis, as given); ``order``: as decided."""
+    rows = np.array([d.coords for d in descriptions], dtype=float).reshape(-1, 6)
+    return ScrewSystem.from_rows(rows, role, tol, order)
 
 
 
@@ -100,12 +101,13 @@ class LegAnalysis:
     @cached_property
     def twists(self) -> ScrewSystem:
         """The leg twist system (span of its joint screws; sub-loops by intersection)."""
-        return ScrewSystem(self.twist_rows[np.any(self.twist_rows != 0, axis=1)], "twist", self.tol)
+        rows = self.twist_rows[np.any(self.twist_rows != 0, axis=1)]
+        return ScrewSystem.from_rows(rows, "twist", self.tol, self.decision.rank)
 
     @cached_property
     def constraints(self) -> ScrewSystem:
         """The leg constraint wrench system (reciprocal of :attr:`twists`), in the readable basis."""
-        return _system_of(self.constraint_descriptions, "wrench", self.tol)
+        return _system_of(self.constraint_descriptions, "wrench", self.tol, 6 - self.decision.rank)
 
     @cached_property
     def constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
@@ -150,12 +152,12 @@ class ActuationAnalysis:
     @cached_property
     def locked_twists(self) -> ScrewSystem:
         """Platform (end-effector) twists left with the actuators locked."""
-        return ScrewSystem(self.locked_rows, "twist", self.tol)
+        return ScrewSystem.from_rows(self.locked_rows, "twist", self.tol)
 
     @cached_property
     def wrenches(self) -> ScrewSystem:
         """All legs' actuation wrenches together."""
-        return ScrewSystem(self.wrench_rows, "wrench", self.tol)
+        return ScrewSystem.from_rows(self.wrench_rows, "wrench", self.tol)
 
 
 
@@ -236,34 +238,17 @@ class _RunParts(_Parts):
         )
 
 
-class _SingleParts(_Parts):
-    """The parts of the lean path (:func:`storm_core.analysis._single.single`)."""
+class _SingleParts(_RunParts):
+    """The parts of a run of the compiled kernel (:func:`storm_core.analysis._single.single`): the joint
+    points computed from its poses on first use."""
 
-    def __init__(self, mech: Mechanism, plan: SinglePlan, one: Single) -> None:
-        self.mech, self.plan, self.one = mech, plan, one
-        self.screws = one.screws[:-1]
-        self.plat_twists = np.zeros((6, 6))
-        self.plat_twists[: one.plat_twists.shape[0]] = one.plat_twists
+    def __init__(self, mech: Mechanism, raw: _Raw, poses: FloatArray | None) -> None:
+        super().__init__(raw)
+        self.mech, self.poses = mech, poses
 
     def points(self) -> FloatArray:
         prog = self.mech.program
-        if self.one.poses is None:  # the reference configuration
+        if self.poses is None:  # the reference configuration
             out: FloatArray = prog.points
             return out
-        return prog.lean_points(self.one.poses)
-
-    def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
-        one, plan = self.one, self.plan
-        rows = one.screws[plan.leg_index[i]]
-        if one.subs is not None and plan.leg_subs[i]:  # the joints, then each sub-loop's twist system
-            rows = np.concatenate([rows, *(one.subs[s, : one.sub_order[s]] for s in plan.leg_subs[i])])
-        return (
-            rows[np.any(rows != 0, axis=1)],
-            one.leg_con[i],
-            one.leg_order[i],
-            one.leg_kept[i],
-            one.leg_dropped[i],
-            one.leg_idle[i],
-        )
-
-
+        return prog.lean_points(self.poses)

@@ -6,7 +6,6 @@ from storm_core.mechanism._graph import (
     GraphEdge,
     JointGraph,
     analyze_graph,
-    load_graph,
 )
 from storm_core.mechanism._joint import FREEDOMS, KINDS, Joint
 from storm_core.mechanism._kinematics import closure_error
@@ -22,5 +21,5 @@ __all__ = [
     # kinematics (product of exponentials, STORM eq. 4)
     "Poses", "closure_error", "exp_poses", "exp_twists", "reference_point", "rotation_log",
     # general graphs of bodies and joints
-    "GAP_TOL", "GraphAnalysis", "GraphEdge", "JointGraph", "analyze_graph", "load_graph",
+    "GAP_TOL", "GraphAnalysis", "GraphEdge", "JointGraph", "analyze_graph",
 ]

@@ -36,6 +36,7 @@ from functools import cached_property
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CLOSE_SOLVE_TOL, CLOSURE_TOL
 from storm_core._validate import FloatArray, as_float_array, check_tolerance
 from storm_core.mechanism._closure import solve_closure
 from storm_core.mechanism._joint import Joint
@@ -52,7 +53,7 @@ from storm_core.screws._rank import (
 )
 
 #: Largest loop gap (metres / radians) counted as assembled.
-GAP_TOL = 1e-7
+GAP_TOL = CLOSURE_TOL
 
 
 @dataclass(frozen=True)
@@ -392,7 +393,8 @@ def analyze_graph(
         held = {f"{e.joint.name}[{f}]" if e.joint.dof > 1 else e.joint.name
                 for e in graph.edges for f in range(e.joint.dof) if e.joint.actuated[f]}
         free = np.array([i for i, n in enumerate(graph.coordinates) if n not in held], np.int64)
-        res = solve_closure(graph.program, qq[None], free if free.size else np.arange(graph.nq), 1e-12, 100)
+        free = free if free.size else np.arange(graph.nq)
+        res = solve_closure(graph.program, qq[None], free, CLOSE_SOLVE_TOL, 100)
         qq = res[0][0]
         if not bool(res[2][0]):
             raise ValueError(f"{open_[0]}: the loops cannot be closed from the given pose (error "
@@ -435,22 +437,6 @@ def analyze_graph(
     )
 
 
-def load_graph(path: str, *, model: str | None = None, check_meshes: bool = False) -> JointGraph:
-    """The whole of a URDF or SDF file (told apart by the root element) as a :class:`JointGraph`."""
-    from storm_core.io._linkgraph import joint_graph
-    from storm_core.io._sdf import sdf_graph
-    from storm_core.io._urdf import urdf_graph
-    from storm_core.io._xml import parse_xml, read_bytes
-
-    data, fname = read_bytes(path, "robot")
-    root = parse_xml(data, fname)
-    if root.tag == "sdf":
-        return joint_graph(sdf_graph(path, model=model, check_meshes=check_meshes))
-    if model is not None:
-        raise ValueError(f"{fname}: model= chooses a model of an SDF file; this is not one")
-    return joint_graph(urdf_graph(path, check_meshes=check_meshes))
-
-
 def _finite(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
@@ -461,4 +447,4 @@ def _unit(rows: FloatArray) -> FloatArray:
     return out
 
 
-__all__ = ["GAP_TOL", "GraphAnalysis", "GraphEdge", "JointGraph", "LoopGap", "analyze_graph", "load_graph"]
+__all__ = ["GAP_TOL", "GraphAnalysis", "GraphEdge", "JointGraph", "LoopGap", "analyze_graph"]

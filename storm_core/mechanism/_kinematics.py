@@ -20,6 +20,7 @@ from functools import cached_property
 
 import numpy as np
 
+from storm_core._tolerances import ROTATION_SINE
 from storm_core._validate import FloatArray, IntArray
 from storm_core.mechanism._columns import ColumnPlan, ColumnScrews, column_screws
 from storm_core.mechanism._poses import (
@@ -400,7 +401,7 @@ class Program:
             vx, vy, vz = 0.5 * (d21 - d12), 0.5 * (d02 - d20), 0.5 * (d10 - d01)
             sn = math.sqrt(vx * vx + vy * vy + vz * vz)
             angle = math.atan2(sn, 0.5 * (d00 + d11 + d22 - 1.0))
-            factor = angle / sn if sn > 1e-12 else 1.0
+            factor = angle / sn if sn > ROTATION_SINE else 1.0
             err = max(err, abs(mx), abs(my), abs(mz), max(abs(vx), abs(vy), abs(vz)) * factor)
         return err
 
