@@ -208,7 +208,7 @@ def test_first_order_mobile_model_has_no_generic_dof(capsys: pytest.CaptureFixtu
 def test_an_mjcf_file_is_compiled_once_for_its_load_and_its_dynamics(tmp_path: Path) -> None:
     """``storm validate FILE.xml`` loads the file, then reads its masses: one compile serves both, and a
     file changed in between is compiled again."""
-    from storm_sim.model._file_dynamics import mjcf_dynamics
+    from storm_sim.model import mjcf_dynamics
     from storm_sim.model._load import compiled_mjcf
 
     path = tmp_path / "arm.xml"
