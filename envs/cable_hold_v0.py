@@ -8,8 +8,6 @@ import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
 
-from storm_core import cable_wrench, structure_matrix, tensions_for_wrench
-
 from ._base import ActionArray, StormEnv, finite_number, resolve_mechanism
 
 FloatArray = npt.NDArray[np.float64]
@@ -28,7 +26,7 @@ class CableHoldEnv(StormEnv):
     to hold the chain at its reference pose with the cable tensions.
 
     The analytic answer is in ``info``: the tensions storm_core computes for that wrench at the reference
-    pose (``storm_core.tensions_for_wrench``: ``A t = τ`` with ``τ`` the joint torques balancing the wrench,
+    pose (``storm_core.Mechanism.tensions``: ``A t = τ`` with ``τ`` the joint torques balancing the wrench,
     ``A`` the structure matrix of the cable wrenches' reciprocal products with the joint twists, eq. 3;
     pull-only tensions in ``[min_tension · T_max, T_max]``, least total tension), as tensions (N) and as the
     action that applies them, so that an agent's tensions can be compared with them. Gravity is off by
@@ -110,11 +108,9 @@ class CableHoldEnv(StormEnv):
         self.t_max = float(self.ctrl_high.min())
         self.q_ref = np.array(self.sim.q0, dtype=float)
         # the statics at the reference pose (storm_core): joint twists, cable wrenches, structure matrix
-        self.joint_twists = np.asarray(mechanism.joint_screws(self.q_ref), dtype=float)
-        anchors = np.array([c.anchor for c in mechanism.cables], dtype=float)
-        wrenches = cable_wrench(anchors, mechanism.attachment_points(self.q_ref)).coords
-        links = np.array([c.link - 1 for c in mechanism.cables], np.int64)
-        self.structure = np.asarray(structure_matrix(self.joint_twists, wrenches, links), dtype=float)
+        statics = mechanism.cable_statics(self.q_ref)
+        self.joint_twists = np.asarray(statics.twists, dtype=float)
+        self.structure = np.asarray(statics.structure, dtype=float)
         self.link_bodies = [self.body_id(name) for name in mechanism.link_names[1:]]
         self.action_space = spaces.Box(0.0, 1.0, (m,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (3 * n + 6,), dtype=np.float64)
@@ -132,7 +128,7 @@ class CableHoldEnv(StormEnv):
         w, link = np.asarray(loads[0], dtype=float), int(links[0])
         lo = self.min_tension * self.t_max
         for _ in range(WRENCH_HALVINGS):
-            dist = tensions_for_wrench(self.joint_twists, self.structure, w, link - 1, lo, self.t_max)
+            dist = self.mechanism.tensions(w, link, self.q_ref, t_min=lo, t_max=self.t_max)
             if bool(dist.feasible):
                 break
             w = 0.5 * w

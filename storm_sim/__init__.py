@@ -102,7 +102,6 @@ _EXPORTS: dict[str, str] = {
     "CableHold": "storm_sim.validation",
     "GiveWay": "storm_sim.validation",
     "cable_checks": "storm_sim.validation",
-    "chain_statics": "storm_sim.validation",
     "give_way": "storm_sim.validation",
     "hold_wrench": "storm_sim.validation",
     "random_wrenches": "storm_sim.validation",
@@ -184,7 +183,6 @@ if TYPE_CHECKING:
     from storm_sim.validation import Thresholds as Thresholds
     from storm_sim.validation import Validation as Validation
     from storm_sim.validation import cable_checks as cable_checks
-    from storm_sim.validation import chain_statics as chain_statics
     from storm_sim.validation import compare as compare
     from storm_sim.validation import follow_path as follow_path
     from storm_sim.validation import full_cycle as full_cycle

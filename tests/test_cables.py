@@ -38,17 +38,18 @@ Z = (0.0, 0.0, 1.0)
 
 # ---- the planar 2R chain of Fig. 9(c): joints at (0,0,0) and (1,0,0) about z, links of length 1 ----
 JOINTS_2R = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
-# cable: (attachment, anchor, link)
-#  0: link 0 at (0.5, 0), anchor (0.2, 0.4):  d = (-0.3, 0.4), |d| = 0.5, u = (-0.6, 0.8)
-#     τ0 = 0.5·0.8 = 0.4
-#  1: link 0 at (0.8, 0), anchor (0.8, -1):   u = (0, -1);  τ0 = 0.8·(-1) = -0.8
-#  2: link 1 at (2, 0),   anchor (1.4, 0.8):  d = (-0.6, 0.8), |d| = 1, u = (-0.6, 0.8)
-#     τ0 = 2·0.8 = 1.6,  τ1 = 1·0.8 = 0.8
-#  3: link 1 at (1.5, 0), anchor (1.8, -0.4): d = (0.3, -0.4), |d| = 0.5, u = (0.6, -0.8)
-#     τ0 = 1.5·(-0.8) = -1.2,  τ1 = 0.5·(-0.8) = -0.4
+# links numbered from the base (link 0), link k moved by joint k (the storm_core.cables convention);
+# τ1, τ2 the torques about joints 1 and 2 (rows 0 and 1 of A). cable: (attachment, anchor, link)
+#  0: link 1 at (0.5, 0), anchor (0.2, 0.4):  d = (-0.3, 0.4), |d| = 0.5, u = (-0.6, 0.8)
+#     τ1 = 0.5·0.8 = 0.4
+#  1: link 1 at (0.8, 0), anchor (0.8, -1):   u = (0, -1);  τ1 = 0.8·(-1) = -0.8
+#  2: link 2 at (2, 0),   anchor (1.4, 0.8):  d = (-0.6, 0.8), |d| = 1, u = (-0.6, 0.8)
+#     τ1 = 2·0.8 = 1.6,  τ2 = 1·0.8 = 0.8
+#  3: link 2 at (1.5, 0), anchor (1.8, -0.4): d = (0.3, -0.4), |d| = 0.5, u = (0.6, -0.8)
+#     τ1 = 1.5·(-0.8) = -1.2,  τ2 = 0.5·(-0.8) = -0.4
 ATTACH_2R = np.array([[0.5, 0, 0], [0.8, 0, 0], [2.0, 0, 0], [1.5, 0, 0]])
 ANCHOR_2R = np.array([[0.2, 0.4, 0], [0.8, -1.0, 0], [1.4, 0.8, 0], [1.8, -0.4, 0]])
-LINKS_2R = np.array([0, 0, 1, 1])
+LINKS_2R = np.array([1, 1, 2, 2])
 A_2R_HAND = np.array([[0.4, -0.8, 1.6, -1.2], [0.0, 0.0, 0.8, -0.4]])
 
 
@@ -98,24 +99,24 @@ def test_structure_matrix_2r_hand_entries() -> None:
     for j in range(2):
         r = ATTACH_2R - JOINTS_2R[j]
         arm = r[:, 0] * u[:, 1] - r[:, 1] * u[:, 0]
-        np.testing.assert_allclose(a[j], np.where(LINKS_2R >= j, arm, 0.0), atol=1e-15)
+        np.testing.assert_allclose(a[j], np.where(LINKS_2R >= j + 1, arm, 0.0), atol=1e-15)  # joint j + 1
 
 
 def test_structure_matrix_link_to_link_cable() -> None:
-    # cable 2 re-anchored on link 0 (anchor point (1.4, 0.8) fixed to link 0): it pulls link 1 with w
-    # and link 0 with -w, so only joint 1 feels it: column (0, 0.8).
+    # cable 2 re-anchored on link 1 (anchor point (1.4, 0.8) fixed to link 1): it pulls link 2 with w
+    # and link 1 with -w, so only joint 2 feels it: column (0, 0.8).
     a = structure_matrix(
-        twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), LINKS_2R, anchor_links=[-1, -1, 0, -1]
+        twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), LINKS_2R, anchor_links=[0, 0, 1, 0]
     )
     np.testing.assert_allclose(a[:, 2], [0.0, 0.8], atol=1e-15)
     np.testing.assert_allclose(a[:, [0, 1, 3]], A_2R_HAND[:, [0, 1, 3]], atol=1e-15)
 
 
 def test_structure_matrix_prismatic_joint_row_is_force_along_slide() -> None:
-    # P joint along x, then R joint at (1, 0) about z; a cable on link 1 at (2, 0) pulling along
+    # P joint along x, then R joint at (1, 0) about z; a cable on link 2 at (2, 0) pulling along
     # u = (0.6, 0.8)
     twists = np.stack([Screw.prismatic([1, 0, 0]).coords, Screw.revolute([1, 0, 0], Z).coords])
-    a = structure_matrix(twists, cable_wrench([2.6, 0.8, 0.0], [2.0, 0.0, 0.0]), [1])
+    a = structure_matrix(twists, cable_wrench([2.6, 0.8, 0.0], [2.0, 0.0, 0.0]), [2])
     # P row: u · x = 0.6; R row: ((2,0) − (1,0)) × (0.6, 0.8) = 0.8
     np.testing.assert_allclose(a[:, 0], [0.6, 0.8], atol=1e-15)
 
@@ -123,8 +124,8 @@ def test_structure_matrix_prismatic_joint_row_is_force_along_slide() -> None:
 def test_cable_along_joint_axes_1_2_only_loads_joint_0_fig9b() -> None:
     """STORM III-D, Fig. 9(b): the reciprocal screw of joint 1 of a planar 3R passes through axes 2 and 3.
 
-    A cable on the last link whose line passes through the axes of joints 1 and 2 (0-based) applies
-    no torque about them, only about joint 0; its wrench lies in the system reciprocal to those twists.
+    A cable on the last link (link 3) whose line passes through the axes of joints 2 and 3 applies
+    no torque about them, only about joint 1; its wrench lies in the system reciprocal to those twists.
     """
     q = np.radians([20.0, 50.0, -35.0])
     th = np.cumsum(q)
@@ -132,11 +133,11 @@ def test_cable_along_joint_axes_1_2_only_loads_joint_0_fig9b() -> None:
     c1 = c0 + [math.cos(th[0]), math.sin(th[0]), 0]
     c2 = c1 + [math.cos(th[1]), math.sin(th[1]), 0]
     twists = Screw.revolute(np.stack([c0, c1, c2]), Z)
-    attach = c2 + 0.5 * (c2 - c1)  # a point of link 2's body on the line c1-c2
+    attach = c2 + 0.5 * (c2 - c1)  # a point of link 3's body on the line c1-c2
     anchor = c1 - 1.5 * (c2 - c1)  # a base point on the same line
-    a = structure_matrix(twists, cable_wrench(anchor, attach), [2])
+    a = structure_matrix(twists, cable_wrench(anchor, attach), [3])
     assert abs(a[1, 0]) < 1e-14 and abs(a[2, 0]) < 1e-14
-    # joint 0 torque by hand: unit force along (c1 - c2) through c1: (c1 × u) · z, u = -(cos th1, sin th1)
+    # joint 1 torque by hand: unit force along (c1 - c2) through c1: (c1 × u) · z, u = -(cos th1, sin th1)
     u = -(c2 - c1)
     assert a[0, 0] == pytest.approx(c1[0] * u[1] - c1[1] * u[0], abs=1e-14)
     assert abs(a[0, 0]) > 0.1
@@ -213,13 +214,13 @@ def test_three_cables_suffice_for_2r() -> None:
 
 
 def test_rank_deficient_layout_names_the_unreached_joint() -> None:
-    # cables 0, 1 plus a third on link 0 at (0.5, 0) anchored at (0.5, 1) (τ0 = 0.5): row 1 is zero
+    # cables 0, 1 plus a third on link 1 at (0.5, 0) anchored at (0.5, 1) (τ1 = 0.5): row 1 is zero
     attach = np.array([[0.5, 0, 0], [0.8, 0, 0], [0.5, 0, 0]])
     anchor = np.array([[0.2, 0.4, 0], [0.8, -1.0, 0], [0.5, 1.0, 0]])
-    res = force_closure(a_2r(attach, anchor, np.array([0, 0, 0])))
+    res = force_closure(a_2r(attach, anchor, np.array([1, 1, 1])))
     assert not res.force_closed and not res.full_rank and res.rank == 1
     assert res.reason is not None and res.reason.startswith("rank 1 < 2")
-    assert "no cable has a moment about joint 1" in res.reason
+    assert "no cable has a moment about joint 2" in res.reason
     assert res.positive  # row 0 is (0.4, -0.8, 0.5): t = (1, 1, 0.8) > 0 is a null vector
     np.testing.assert_allclose(np.array([0.4, -0.8, 0.5]) @ [1.0, 1.0, 0.8], 0.0, atol=1e-15)
 
@@ -237,12 +238,12 @@ def test_cables_through_a_joint_axis_leave_only_rounding_noise_and_count_as_zero
         [attach[0] + [0, 1, 0], attach[1] + [0, -1, 0], c1 - 1.3 * (tip - c1), c1 - 0.7 * (tip - c1)]
     )
     a = structure_matrix(
-        Screw.revolute(np.stack([np.zeros(3), c1]), Z), cable_wrench(anchor, attach), [0, 0, 1, 1]
+        Screw.revolute(np.stack([np.zeros(3), c1]), Z), cable_wrench(anchor, attach), [1, 1, 2, 2]
     )
     assert np.abs(a[1]).max() < 1e-15
     res = force_closure(a)
     assert not res.force_closed and res.rank == 1
-    assert res.reason is not None and "no cable has a moment about joint 1" in res.reason
+    assert res.reason is not None and "no cable has a moment about joint 2" in res.reason
     # τ = (0.2, 0): row 0 only; its coefficients on t1, t2, t3 are negative, so the least total tension
     # puts t1 = t2 = t3 = 1 and t0 = (0.2 − a01 − a02 − a03) / a00.
     assert a[0, 0] > 0 and np.all(a[0, 1:] < 0)
@@ -263,18 +264,18 @@ def test_tension_bounds_need_margin_above_bound_ratio() -> None:
 
 
 def test_3r_planar_chain_with_four_cables() -> None:
-    # joints at (0,0), (1,0), (2,0) about z; cables (attachment, anchor, link):
-    #  0: (0.5,0) → (0.5,-1), link 0: u = (0,-1): τ = (-0.5, 0, 0)
-    #  1: (1.5,0) → (1.5, 1), link 1: u = (0, 1): τ = (1.5, 0.5, 0)
-    #  2: (3,0)   → (3, 1),   link 2: u = (0, 1): τ = (3, 2, 1)
-    #  3: (2.5,0) → (2.5,-1), link 2: u = (0,-1): τ = (-2.5, -1.5, -0.5)
+    # joints 1, 2, 3 at (0,0), (1,0), (2,0) about z; cables (attachment, anchor, link):
+    #  0: (0.5,0) → (0.5,-1), link 1: u = (0,-1): τ = (-0.5, 0, 0)
+    #  1: (1.5,0) → (1.5, 1), link 2: u = (0, 1): τ = (1.5, 0.5, 0)
+    #  2: (3,0)   → (3, 1),   link 3: u = (0, 1): τ = (3, 2, 1)
+    #  3: (2.5,0) → (2.5,-1), link 3: u = (0,-1): τ = (-2.5, -1.5, -0.5)
     # row 2: t2 = t3/2; row 1: 0.5 t1 + t3 − 1.5 t3 = 0, t1 = t3;
     # row 0: −0.5 t0 + 1.5 t3 + 1.5 t3 − 2.5 t3 = 0, t0 = t3: t = (2, 2, 1, 2), the only null direction,
     # min/max = 1/2.
     joints = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
     attach = np.array([[0.5, 0, 0], [1.5, 0, 0], [3, 0, 0], [2.5, 0, 0]])
     anchor = np.array([[0.5, -1, 0], [1.5, 1, 0], [3, 1, 0], [2.5, -1, 0]])
-    a = structure_matrix(Screw.revolute(joints, Z), cable_wrench(anchor, attach), [0, 1, 2, 2])
+    a = structure_matrix(Screw.revolute(joints, Z), cable_wrench(anchor, attach), [1, 2, 3, 3])
     np.testing.assert_allclose(a, [[-0.5, 1.5, 3, -2.5], [0, 0.5, 2, -1.5], [0, 0, 1, -0.5]], atol=1e-15)
     res = force_closure(a)
     assert res.force_closed and res.rank == 3
@@ -283,7 +284,7 @@ def test_3r_planar_chain_with_four_cables() -> None:
     # flipping cable 0 (anchor (0.5, 1)) makes row 0 force t0 = −t3 < 0
     anchor[0] = [0.5, 1, 0]
     flipped = force_closure(
-        structure_matrix(Screw.revolute(joints, Z), cable_wrench(anchor, attach), [0, 1, 2, 2])
+        structure_matrix(Screw.revolute(joints, Z), cable_wrench(anchor, attach), [1, 2, 3, 3])
     )
     assert not flipped.force_closed and flipped.reason is not None
     assert flipped.reason.startswith("no strictly positive null vector")
@@ -310,16 +311,16 @@ def test_torques_for_wrench_is_minus_jacobian_transpose_2r() -> None:
     # J = [[-s1 - s12, -s12], [c1 + c12, c12]] = [[-1, 0], [1, 1]]. F = (3, 4): Jᵀ F = (-3 + 4, 4) = (1, 4).
     tw = Screw.revolute([[0, 0, 0], [0, 1, 0]], Z)
     force = Screw.force([1, 1, 0], [3, 4, 0]).scaled(5.0)
-    tau = torques_for_wrench(tw, force, 1)
+    tau = torques_for_wrench(tw, force, 2)
     np.testing.assert_allclose(tau, [-1.0, -4.0], atol=1e-14)
-    # the same force on link 0 (at the same world point) loads joint 0 only
-    np.testing.assert_allclose(torques_for_wrench(tw, force, 0), [-1.0, 0.0], atol=1e-14)
+    # the same force on link 1 (at the same world point) loads joint 1 only
+    np.testing.assert_allclose(torques_for_wrench(tw, force, 1), [-1.0, 0.0], atol=1e-14)
     # batched link indices
     np.testing.assert_allclose(
-        torques_for_wrench(tw, force, np.array([0, 1])), [[-1, 0], [-1, -4]], atol=1e-14
+        torques_for_wrench(tw, force, np.array([1, 2])), [[-1, 0], [-1, -4]], atol=1e-14
     )
     # a pure couple of 2 N m about z is needed back at every joint it reaches: τ = (-2, -2)
-    np.testing.assert_allclose(torques_for_wrench(tw, Screw.couple(Z).scaled(2.0), 1), [-2, -2], atol=1e-15)
+    np.testing.assert_allclose(torques_for_wrench(tw, Screw.couple(Z).scaled(2.0), 2), [-2, -2], atol=1e-15)
 
 
 def test_tensions_balance_a_tip_load() -> None:
@@ -328,9 +329,9 @@ def test_tensions_balance_a_tip_load() -> None:
     # row 0: 0.4 t0 − 0.8 t1 + 1.6 (12.5 + t3/2) − 1.2 t3 = 20, so t0 = 2 t1 + t3.
     # Σ t = 3 t1 + 2.5 t3 + 12.5, least at t1 = t3 = 1 (the lower bound): t = (3, 1, 13, 1), Σ t = 18.
     load = Screw.force([2, 0, 0], [0, -1, 0]).scaled(10.0)
-    tau = torques_for_wrench(twists_2r(), load, 1)
+    tau = torques_for_wrench(twists_2r(), load, 2)
     np.testing.assert_allclose(tau, [20.0, 10.0], atol=1e-14)
-    sol = tensions_for_wrench(twists_2r(), a_2r(), load, 1, t_min=1.0, t_max=100.0)
+    sol = tensions_for_wrench(twists_2r(), a_2r(), load, 2, t_min=1.0, t_max=100.0)
     assert sol.all_feasible and sol.reason is None
     np.testing.assert_allclose(sol.tensions, [3.0, 1.0, 13.0, 1.0], atol=1e-7)
     np.testing.assert_allclose(A_2R_HAND @ sol.tensions, [20.0, 10.0], atol=1e-7)
@@ -378,22 +379,22 @@ def test_tensions_batch_with_an_infeasible_member_and_per_cable_bounds() -> None
         ),
         (lambda: structure_matrix(twists_2r(), np.zeros((4, 6, 1)), LINKS_2R), "^cable_wrenches"),
         (
-            lambda: structure_matrix(twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), [0, 1, 1]),
+            lambda: structure_matrix(twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), [1, 2, 2]),
             "^links: expected",
         ),
         (
-            lambda: structure_matrix(twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), [0, 0, 1, 2]),
+            lambda: structure_matrix(twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), [1, 1, 2, 3]),
             "^links: cable 3",
         ),
         (
-            lambda: structure_matrix(twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), [0, 0, 1, 0.5]),
+            lambda: structure_matrix(twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), [1, 1, 2, 1.5]),
             "^links: link",
         ),
         (
             lambda: structure_matrix(
-                twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), LINKS_2R, [-1, -1, 1, -1]
+                twists_2r(), cable_wrench(ANCHOR_2R, ATTACH_2R), LINKS_2R, [0, 1, 0, 0]
             ),
-            "^anchor_links: cable 2",
+            "^anchor_links: cable 1 is anchored on link 1, not before its attachment link 1",
         ),
         (
             lambda: structure_matrix(np.full((2, 6), np.nan), cable_wrench(ANCHOR_2R, ATTACH_2R), LINKS_2R),
@@ -414,7 +415,8 @@ def test_tensions_batch_with_an_infeasible_member_and_per_cable_bounds() -> None
         (lambda: tensions_for_torque(A_2R_HAND, [1.0, 2.0], 5.0, 5.0), "^t_max: must exceed t_min"),
         (lambda: tensions_for_torque(A_2R_HAND, [1.0, 2.0], 1.0, [5.0, 5.0]), "^t_max: expected"),
         (lambda: tensions_for_torque(A_2R_HAND, [1.0, np.inf], 1.0, 5.0), "^tau: contains infinite"),
-        (lambda: torques_for_wrench(twists_2r(), Screw.couple(Z), 2), "^link_index"),
+        (lambda: torques_for_wrench(twists_2r(), Screw.couple(Z), 3), "^link: 3 outside \\[1, 2\\]"),
+        (lambda: torques_for_wrench(twists_2r(), Screw.couple(Z), 0), "^link"),
         (lambda: torques_for_wrench(twists_2r(), np.zeros(5), 1), "^wrench"),
         (
             lambda: tensions_for_wrench(np.zeros((3, 6)), A_2R_HAND, Screw.couple(Z), 1, 1.0, 5.0),
@@ -497,9 +499,9 @@ def planar_layouts(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray,
     # joint angles on a 0.01 rad grid (no vanishingly small angles such as 1e-163 rad)
     q = draw(hnp.arrays(np.int64, (n,), elements=st.integers(-250, 250))) / 100.0
     pts = _planar_chain(q)
-    links = draw(hnp.arrays(np.int64, (m,), elements=st.integers(0, n - 1)))
+    links = draw(hnp.arrays(np.int64, (m,), elements=st.integers(1, n)))  # link k: from c_(k−1) to c_k
     frac = draw(hnp.arrays(float, (m,), elements=st.floats(0.2, 1.0)))
-    attach = pts[links] + frac[:, None] * (pts[links + 1] - pts[links])
+    attach = pts[links - 1] + frac[:, None] * (pts[links] - pts[links - 1])
     # anchors on a 1 cm grid
     grid = draw(hnp.arrays(np.int64, (m, 2), elements=st.integers(-300, 300)))
     anchor = np.concatenate([grid / 100.0, np.zeros((m, 1))], axis=1)
@@ -519,7 +521,8 @@ def test_random_planar_layouts(
     u = (anchor - attach) / np.linalg.norm(anchor - attach, axis=1)[:, None]
     r = attach[None, :, :] - joints[:, None, :]
     arms = r[..., 0] * u[None, :, 1] - r[..., 1] * u[None, :, 0]
-    np.testing.assert_allclose(a, np.where(np.arange(n)[:, None] <= links[None, :], arms, 0.0), atol=1e-12)
+    np.testing.assert_allclose(a, np.where(np.arange(1, n + 1)[:, None] <= links[None, :], arms, 0.0),
+                               atol=1e-12)
     # a rigid motion of the whole layout (a 3D rotation about a tilted axis, and a shift) changes nothing
     k = np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0)
     kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
@@ -555,3 +558,67 @@ def test_random_planar_layouts(
     assert max(res.margin, 0.0) == pytest.approx(max(best, 0.0), abs=1e-6)
     if best > 1e-6 and np.linalg.matrix_rank(unit, tol=1e-6) == n:
         assert res.force_closed
+
+
+# ---- the closed-form and vertex solutions against the linear programs (the reference) ----------------
+@st.composite
+def structure_matrices(draw: st.DrawFn) -> np.ndarray:
+    """Random structure matrices, force-closed by construction or not, with 1 to 4 joints and 1 to 3 more
+    cables (null spaces of dimension 1 to 3); some with a zero row (a joint no cable reaches)."""
+    n = draw(st.integers(1, 4))
+    m = n + draw(st.integers(1, 3))
+    # entries on a 0.01 grid (no vanishingly small moment arms such as 1e-142)
+    b = draw(hnp.arrays(np.int64, (n, m), elements=st.integers(-200, 200))) / 100.0
+    if draw(st.booleans()):
+        t0 = draw(hnp.arrays(np.int64, (m,), elements=st.integers(10, 100))) / 100.0
+        b = b - np.outer(b @ t0, t0) / (t0 @ t0)
+    if n > 1 and draw(st.integers(0, 5)) == 0:
+        b[draw(st.integers(0, n - 1))] = 0.0
+    return b
+
+
+@settings(max_examples=150, deadline=None)
+@given(structure_matrices())
+def test_closed_form_force_closure_matches_the_linear_program(a: np.ndarray) -> None:
+    fast, ref = force_closure(a), force_closure(a, method="lp")
+    assert fast.rank == ref.rank
+    assert fast.margin == pytest.approx(ref.margin, abs=1e-7)
+    if abs(ref.margin - ref.margin_tol) > 1e-7:  # not on the boundary of the decision
+        assert fast.force_closed == ref.force_closed
+    v = fast.null_vector
+    assert np.abs(a @ v).max() <= 1e-9 * max(1.0, float(np.abs(a).max()))
+    if fast.margin > 0:
+        assert v.max() == pytest.approx(1.0) and v.min() == pytest.approx(fast.margin, abs=1e-12)
+    stack = np.stack([a, 2.0 * a, a[:, ::-1]])
+    batch, batch_ref = batch_force_closure(stack), batch_force_closure(stack, method="lp")
+    np.testing.assert_allclose(batch.margins, batch_ref.margins, atol=1e-7)
+
+
+@settings(max_examples=150, deadline=None)
+@given(structure_matrices(), st.data())
+def test_vertex_tensions_match_the_linear_program(a: np.ndarray, data: st.DataObject) -> None:
+    """Reachable torques (``A t*`` with ``t*`` in the bounds) and arbitrary ones: the same feasibility, the
+    same least total tension, every tension within its bounds and ``A t = τ``."""
+    n, m = a.shape
+    lo = data.draw(st.floats(0.0, 2.0))
+    hi = lo + data.draw(st.floats(1.0, 30.0))
+    t_star = data.draw(hnp.arrays(float, (m,), elements=st.floats(lo, hi)))
+    taus = np.stack([a @ t_star, data.draw(hnp.arrays(float, (n,), elements=st.floats(-20.0, 20.0)))])
+    fast = tensions_for_torque(a, taus, lo, hi)
+    ref = tensions_for_torque(a, taus, lo, hi, method="lp")
+    assert fast.feasible[0] and ref.feasible[0]
+    np.testing.assert_array_equal(fast.feasible, ref.feasible)
+    ok = np.asarray(fast.feasible)
+    t = fast.tensions[ok]
+    assert np.all(t >= lo) and np.all(t <= hi)
+    scale = max(1.0, float(np.abs(a).max()) * hi)
+    assert np.abs(t @ a.T - taus[ok]).max() <= 1e-6 * scale
+    np.testing.assert_allclose(t.sum(axis=1), ref.tensions[ok].sum(axis=1), atol=1e-6 * hi)
+    np.testing.assert_allclose(fast.shortfall, ref.shortfall, atol=1e-9)
+
+
+def test_unknown_method_is_refused() -> None:
+    with pytest.raises(ValueError, match="^method: must be 'auto' or 'lp', got 'simplex'"):
+        force_closure(A_2R_HAND, method="simplex")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="^method: must be 'auto' or 'lp', got 'simplex'"):
+        tensions_for_torque(A_2R_HAND, [0.0, 0.0], 1.0, 5.0, method="simplex")  # type: ignore[arg-type]

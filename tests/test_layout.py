@@ -19,7 +19,6 @@ MAX_FUNCTION_LINES = 80
 
 #: Files still over MAX_FILE_LINES (path relative to the repository).
 OVER_FILE: set[str] = {
-    'storm_core/cables/_cables.py',
     'storm_core/io/_xml.py',
     'storm_core/mechanism/_kinematics.py',
     'storm_core/mechanism/_mechanism.py',

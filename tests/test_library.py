@@ -366,9 +366,11 @@ def test_cable_layout_is_force_closed(name: str) -> None:
     n, m = mech.nq, len(mech.cables)
     assert m >= n + 1
     wrenches = np.array([cable_wrench(c.anchor, c.attachment).coords for c in mech.cables])
-    a = structure_matrix(mech.joint_screws(), wrenches, [c.link - 1 for c in mech.cables])
+    a = structure_matrix(mech.joint_screws(), wrenches, [c.link for c in mech.cables])
     fc = force_closure(a)
     assert fc.force_closed and fc.rank == n and fc.margin > 0.05, str(fc)
+    on_the_mechanism = mech.force_closure()  # the same analysis in one call
+    assert on_the_mechanism.force_closed and on_the_mechanism.margin == pytest.approx(fc.margin, abs=1e-12)
 
 
 @pytest.mark.parametrize("name", library_names(), ids=library_names())

@@ -81,14 +81,16 @@ def test_analyze_of_a_mechanism_xml_imports_no_sympy_scipy_or_mujoco(tmp_path: P
 
 
 def test_the_exact_and_lp_paths_load_their_libraries_when_used(tmp_path: Path) -> None:
-    """Lazy imports still work: the exact method pulls in sympy, force closure scipy.optimize."""
+    """Lazy imports still work: the exact method pulls in sympy, force closure's linear program
+    scipy.optimize (the default closed form of a small chain needs no scipy)."""
     result, modules = _modules(_WRAPPER, "analyze", "3-rps", "--method", "exact", cwd=tmp_path)
     assert "sympy" in modules and "1T2R" in result.stdout, result.stdout
-    code = (
-        "import json, sys, storm_core\n"
-        "closure = storm_core.force_closure([[1.0, -1.0]])\n"
-        "assert closure.force_closed, closure\n"
-        "print(json.dumps(sorted(sys.modules)), file=sys.stderr)\n"
-    )
-    _, modules = _modules(code, cwd=tmp_path)
-    assert "scipy.optimize" in modules
+    for method, loads_scipy in (("lp", True), ("auto", False)):
+        code = (
+            "import json, sys, storm_core\n"
+            f"closure = storm_core.force_closure([[1.0, -1.0]], method={method!r})\n"
+            "assert closure.force_closed, closure\n"
+            "print(json.dumps(sorted(sys.modules)), file=sys.stderr)\n"
+        )
+        _, modules = _modules(code, cwd=tmp_path)
+        assert ("scipy.optimize" in modules) == loads_scipy, method

@@ -10,7 +10,7 @@ The format mirrors the data model field by field (see ``docs/mechanism-xml.md``)
       </leg>
       <leg name="leg2"> ... <subloop name="Pa"><branch> <joint .../> ... </branch> ... </subloop> </leg>
       <carried> <joint .../> ... </carried>
-      <cable name="c1" link="1" anchor="x y z" attachment="x y z"/>
+      <cable name="c1" link="1" anchor="x y z" attachment="x y z"/>   (anchor_link="k": anchored on link k)
       <joint_order> <item joint="crank"/> ... </joint_order>
     </mechanism>
 
@@ -129,8 +129,11 @@ def mechanism_to_xml(mechanism: Mechanism, *, description: str = "", source: str
         out.extend("    " + _tag("joint", _joint_attributes(j)) for j in mechanism.carried)
         out.append("  </carried>")
     for c in mechanism.cables:
-        out.append("  " + _tag("cable", {"name": c.name, "link": str(c.link), "anchor": _vec(c.anchor),
-                                         "attachment": _vec(c.attachment)}))
+        attrs = {"name": c.name, "link": str(c.link), "anchor": _vec(c.anchor),
+                 "attachment": _vec(c.attachment)}
+        if c.anchor_link:
+            attrs["anchor_link"] = str(c.anchor_link)
+        out.append("  " + _tag("cable", attrs))
     if mechanism.joint_order:
         out.append("  <joint_order>")
         out.extend("    " + _tag("item", {"joint": n}) for n in mechanism.joint_order)
@@ -487,17 +490,19 @@ def _parse_root(root: Element, filename: str) -> MechanismDocument:
         elif tag == "cable":
             n = where.number(child)
             cat = where.at(child, n)
-            _no_unknown(child, {"name", "link", "anchor", "attachment"}, cat)
+            _no_unknown(child, {"name", "link", "anchor", "attachment", "anchor_link"}, cat)
             link_text = child.get("link")
             if link_text is None:
                 raise ValueError(f"{cat}: missing attribute 'link'")
+            links = []
+            for what, text in (("link", link_text), ("anchor_link", child.get("anchor_link", "0"))):
+                try:
+                    links.append(int(text))
+                except ValueError:
+                    raise ValueError(f"{cat}: {what}: expected a link index, got {shown(text)}") from None
             try:
-                link = int(link_text)
-            except ValueError:
-                raise ValueError(f"{cat}: link: expected a link index, got {shown(link_text)}") from None
-            try:
-                cables.append(Cable(_vector(child, "anchor", cat), _vector(child, "attachment", cat), link,
-                                    child.get("name", "")))
+                cables.append(Cable(_vector(child, "anchor", cat), _vector(child, "attachment", cat),
+                                    links[0], child.get("name", ""), links[1]))
             except ValueError as exc:
                 raise ValueError(f"{cat}: {exc}") from None
         elif tag == "coupling":

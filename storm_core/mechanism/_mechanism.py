@@ -4,9 +4,9 @@ Topologies: a serial chain (one leg; its last link is the end effector), a paral
 (legs from the base to one platform), a single closed loop analysed as two legs to a chosen
 link (Sec. III-A), legs holding closed sub-loops (the Delta's parallelograms), a hybrid (a
 parallel mechanism carrying a serial chain on its platform, Sec. III-C, Fig. 7), and cables
-on a serial chain (Sec. III-D, data only). Everything is given in world coordinates at the
-reference configuration ``q = 0``; a configuration holds one coordinate per joint freedom, in
-the order of :attr:`Mechanism.coordinates`.
+on a serial chain (Sec. III-D; their statics in :mod:`storm_core.cables`). Everything is given in
+world coordinates at the reference configuration ``q = 0``; a configuration holds one coordinate
+per joint freedom, in the order of :attr:`Mechanism.coordinates`.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import Literal, cast
+from typing import TYPE_CHECKING, Literal, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -23,6 +23,17 @@ import numpy.typing as npt
 from storm_core._validate import FloatArray, IntArray, as_float_array, check_coordinates
 from storm_core.mechanism._joint import Joint
 from storm_core.mechanism._kinematics import Poses, Program, closure_error, reference_point, solve_closure
+
+if TYPE_CHECKING:
+    from storm_core.cables import (
+        BatchForceClosure,
+        CableLayout,
+        CableStatics,
+        ClosureMethod,
+        ForceClosure,
+        TensionDistribution,
+        TensionMethod,
+    )
 
 Topology = Literal["serial", "parallel", "loop", "hybrid"]
 TOPOLOGIES: tuple[str, ...] = ("serial", "parallel", "loop", "hybrid")
@@ -89,16 +100,19 @@ class Leg:
 
 @dataclass(frozen=True)
 class Cable:
-    """A cable from ``anchor (3,)`` (on the base, world) to ``attachment (3,)`` on link ``link``.
+    """A cable from ``anchor (3,)`` on link ``anchor_link`` (default 0, the base) to ``attachment (3,)`` on
+    link ``link`` (``> anchor_link``).
 
-    ``attachment`` is given in world coordinates at the reference configuration; for
-    :meth:`Mechanism.serial`, link ``i`` is the body moved by the i-th joint (link 0: the base).
+    Both points are given in world coordinates at the reference configuration and move with their links.
+    Links are numbered as in :mod:`storm_core.cables`: link 0 is the base, link ``k`` the body moved by
+    joint ``k`` of :meth:`Mechanism.serial` (``Mechanism.link_names[k]``).
     """
 
     anchor: FloatArray
     attachment: FloatArray
     link: int
     name: str = ""
+    anchor_link: int = 0
 
     def __post_init__(self) -> None:
         label = f"cable {self.name!r}" if self.name else "cable"
@@ -111,15 +125,21 @@ class Cable:
                 raise ValueError(f"{label}: {what}: expected a 3-vector, got shape {arr.shape}")
             arr.setflags(write=False)
             object.__setattr__(self, what, arr)
-        if isinstance(self.link, bool) or not isinstance(self.link, (int, np.integer)):
-            raise ValueError(f"{label}: link: expected a link index, got {self.link!r}")
-        object.__setattr__(self, "link", int(self.link))
+        for what in ("link", "anchor_link"):
+            value = getattr(self, what)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise ValueError(f"{label}: {what}: expected a link index, got {value!r}")
+            object.__setattr__(self, what, int(value))
+        if not 0 <= self.anchor_link < self.link:
+            raise ValueError(f"{label}: anchor_link: must be in 0..{self.link - 1} (a link before the "
+                             f"attachment link {self.link}), got {self.anchor_link}")
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Cable):
             return NotImplemented
         return (
             self.link == other.link
+            and self.anchor_link == other.anchor_link
             and self.name == other.name
             and np.array_equal(self.anchor, other.anchor)
             and np.array_equal(self.attachment, other.attachment)
@@ -979,6 +999,48 @@ class Mechanism:
         gl = g[..., links, :, :]
         out: FloatArray = np.einsum("...cij,cj->...ci", gl[..., :3, :3], pts) + gl[..., :3, 3]
         return out
+
+    # ---- cables (storm_core.cables; links numbered as there) -------------------------------------
+    @cached_property
+    def cable_layout(self) -> CableLayout:
+        """The configuration-independent part of a cable chain's statics, computed once:
+        :func:`storm_core.cables.cable_layout`."""
+        from storm_core.cables import cable_layout
+
+        return cable_layout(self, self._links[1])
+
+    def cable_statics(self, q: npt.ArrayLike | None = None) -> CableStatics:
+        """Joint twists, cable end points and wrenches, and the structure matrix ``A`` (``τ = A t``) of a
+        cable-driven serial chain at ``q`` (``(nq,)`` or a batch ``(..., nq)``; default: the reference):
+        :func:`storm_core.cables.cable_statics`."""
+        from storm_core.cables import cable_statics
+
+        return cable_statics(self, q)
+
+    def force_closure(self, q: npt.ArrayLike | None = None, *, tension_bounds: Sequence[float] | None = None,
+                      method: ClosureMethod = "auto") -> ForceClosure:
+        """Force closure of the cable-driven chain at one configuration ``q`` (Mustafa & Agrawal 2012):
+        :func:`storm_core.cables.force_closure` of :meth:`cable_statics`' structure matrix."""
+        from storm_core.cables import chain_force_closure
+
+        return chain_force_closure(self, q, tension_bounds=tension_bounds, method=method)
+
+    def force_closure_batch(self, qs: npt.ArrayLike, *, tension_bounds: Sequence[float] | None = None,
+                            method: ClosureMethod = "auto") -> BatchForceClosure:
+        """:meth:`force_closure` at configurations ``qs (N, nq)`` at once (no Python loop over N)."""
+        from storm_core.cables import chain_force_closure_batch
+
+        return chain_force_closure_batch(self, qs, tension_bounds=tension_bounds, method=method)
+
+    def tensions(self, wrench: npt.ArrayLike, link: npt.ArrayLike, q: npt.ArrayLike | None = None, *,
+                 t_min: npt.ArrayLike = 0.0, t_max: npt.ArrayLike, method: TensionMethod = "auto"
+                 ) -> TensionDistribution:
+        """Cable tensions in ``[t_min, t_max]`` with the least total that hold the external ``wrench`` (world
+        ``[f; m]``, moment about the origin) on link ``link`` (``1..n``) at ``q``; batches of wrenches,
+        links and configurations broadcast: :func:`storm_core.cables.chain_tensions`."""
+        from storm_core.cables import chain_tensions
+
+        return chain_tensions(self, wrench, link, q, t_min=t_min, t_max=t_max, method=method)
 
     def __str__(self) -> str:
         lines = [

@@ -474,7 +474,8 @@ def _chain_from(adj: dict[int, list[tuple[int, bool, int]]], start: int, blocked
 
 def _cables(model: mujoco.MjModel, data: mujoco.MjData, links: _Links,
             link_index: dict[int, int]) -> list[Cable]:
-    """Two-site spatial tendons from a site on the base to a site on a chain link."""
+    """Two-site spatial tendons between two chain links (the base is link 0): anchored on the one nearer
+    the base, attached to the other."""
     out = []
     for t in range(model.ntendon):
         adr, num = int(model.tendon_adr[t]), int(model.tendon_num[t])
@@ -482,15 +483,13 @@ def _cables(model: mujoco.MjModel, data: mujoco.MjData, links: _Links,
         if num != 2 or any(int(model.wrap_type[adr + k]) != site for k in range(2)):
             continue
         s1, s2 = int(model.wrap_objid[adr]), int(model.wrap_objid[adr + 1])
-        l1, l2 = links.find(int(model.site_bodyid[s1])), links.find(int(model.site_bodyid[s2]))
-        if link_index.get(l1) == 0 and link_index.get(l2, 0) > 0:
-            anchor, attach, link = s1, s2, link_index[l2]
-        elif link_index.get(l2) == 0 and link_index.get(l1, 0) > 0:
-            anchor, attach, link = s2, s1, link_index[l1]
-        else:
+        k1 = link_index.get(links.find(int(model.site_bodyid[s1])))
+        k2 = link_index.get(links.find(int(model.site_bodyid[s2])))
+        if k1 is None or k2 is None or k1 == k2:
             continue
-        out.append(Cable(np.array(data.site_xpos[anchor]), np.array(data.site_xpos[attach]), link,
-                         name=_name(model, mujoco.mjtObj.mjOBJ_TENDON, t, "tendon")))
+        (low, anchor), (high, attach) = sorted([(k1, s1), (k2, s2)])
+        out.append(Cable(np.array(data.site_xpos[anchor]), np.array(data.site_xpos[attach]), high,
+                         name=_name(model, mujoco.mjtObj.mjOBJ_TENDON, t, "tendon"), anchor_link=low))
     return out
 
 

@@ -181,7 +181,7 @@ class _Plan:
         self.end_body = parent
         for c in mech.cables:
             self._note_point(self.link_body(c.link), c.attachment)
-            self.world_points.append(np.array(c.anchor))
+            self._note_point(self.link_body(c.anchor_link), c.anchor)  # link 0: a world point
 
     def bodies_after_slide(self, body: str, point: FloatArray) -> list[FloatArray]:
         """Points carried by the body that a slide at ``point`` on ``body`` moves (to size the cylinder)."""

@@ -123,7 +123,8 @@ def _world(spec: mujoco.MjSpec, plan: _Plan, look: _Look, classes: dict[str, muj
     for k, p in enumerate(_unique(plan.world_points)):
         world.add_geom(default=classes["base"], name=f"base{k}", pos=p)
     for i, cable in enumerate(plan.mech.cables):
-        world.add_site(name=f"{cable.name or f'cable{i + 1}'}:anchor", pos=cable.anchor)
+        if cable.anchor_link == 0:  # anchored on the base; on a link: in that link's body
+            world.add_site(name=f"{cable.name or f'cable{i + 1}'}:anchor", pos=cable.anchor)
 
 
 def _mesh_names(visuals: LinkVisuals) -> dict[tuple[str, str], str]:
@@ -227,6 +228,8 @@ def _body(spec: mujoco.MjSpec, parent: mujoco.MjsBody, body: _Body, plan: _Plan,
     # with meshes, the capsules stay for the inertia, hidden in group 3
     _geoms(el, body, plan, look, classes, 3 if meshes else 0)
     for i, c in enumerate(plan.mech.cables):
+        if c.anchor_link and plan.link_body(c.anchor_link) == body.name:
+            el.add_site(name=f"{c.name or f'cable{i + 1}'}:anchor", pos=c.anchor - body.origin)
         if plan.link_body(c.link) == body.name:
             el.add_site(name=f"{c.name or f'cable{i + 1}'}:attachment", pos=c.attachment - body.origin)
     return el

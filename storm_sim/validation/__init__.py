@@ -11,7 +11,6 @@ if TYPE_CHECKING:
     from storm_sim.validation._cable_sim import CableHold as CableHold
     from storm_sim.validation._cable_sim import GiveWay as GiveWay
     from storm_sim.validation._cable_sim import cable_checks as cable_checks
-    from storm_sim.validation._cable_sim import chain_statics as chain_statics
     from storm_sim.validation._cable_sim import give_way as give_way
     from storm_sim.validation._cable_sim import hold_wrench as hold_wrench
     from storm_sim.validation._cable_sim import random_wrenches as random_wrenches
@@ -78,7 +77,6 @@ _EXPORTS: dict[str, str] = {
     "CableHold": "storm_sim.validation._cable_sim",
     "GiveWay": "storm_sim.validation._cable_sim",
     "cable_checks": "storm_sim.validation._cable_sim",
-    "chain_statics": "storm_sim.validation._cable_sim",
     "give_way": "storm_sim.validation._cable_sim",
     "hold_wrench": "storm_sim.validation._cable_sim",
     "random_wrenches": "storm_sim.validation._cable_sim",

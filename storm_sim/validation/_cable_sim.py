@@ -1,9 +1,10 @@
 """Cable force closure in simulation (issue 4; STORM Sec. III-D, Mustafa & Agrawal 2012).
 
 A cable-driven serial chain (library models ``cable-2r``, ``cable-3r``) is held at its assembled
-configuration against an external wrench on one link. storm_core computes the tensions
-(:func:`storm_core.tensions_for_wrench`: ``A t = τ_req`` with pull-only tensions in ``[t_min, t_max]``
-and the least total tension) from the joint screws and cable wrenches at that configuration; they are
+configuration against an external wrench on one link (links numbered as in :mod:`storm_core.cables`: 1..n
+from the base). storm_core computes the tensions (:meth:`storm_core.Mechanism.tensions`: ``A t = τ_req``
+with pull-only tensions in ``[t_min, t_max]`` and the least total tension) from the joint screws and
+cable wrenches at that configuration (:meth:`storm_core.Mechanism.cable_statics`); they are
 sent as the commands of the tendon motors (``gear = −1``: a command is a pulling tension), the wrench is
 applied through ``data.xfrc_applied`` and the model is stepped from rest. **Gravity is switched off**
 (it acts along the joint axes of these planar chains, so it would load only the hinges, not the cables;
@@ -27,14 +28,7 @@ import numpy.typing as npt
 from mujoco import rollout
 from scipy.optimize import linprog
 
-from storm_core import (
-    Mechanism,
-    cable_wrench,
-    force_closure,
-    structure_matrix,
-    tensions_for_wrench,
-    torques_for_wrench,
-)
+from storm_core import Mechanism
 from storm_sim.model._mjcf import SimMechanism, build_sim
 from storm_sim.validation._check import Check
 from storm_sim.validation._motion import _CTRL_XFRC, _FULL
@@ -50,21 +44,6 @@ def _check_chain(mech: Mechanism) -> None:
     if mech.topology != "serial" or not mech.cables:
         raise ValueError(f"mechanism {mech.name!r}: expected a serial chain with cables, "
                          f"got a {mech.topology} mechanism with {len(mech.cables)} cables")
-
-
-def chain_statics(mech: Mechanism, q: npt.ArrayLike | None = None
-                  ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``(joint twists (n, 6), cable wrenches (m, 6), structure matrix A (n, m))`` of a cable chain at
-    ``q`` (default: the reference), from storm_core: :meth:`Mechanism.joint_screws`,
-    :func:`storm_core.cable_wrench` on :meth:`Mechanism.attachment_points`,
-    :func:`storm_core.structure_matrix`."""
-    _check_chain(mech)
-    qq = np.zeros(mech.nq) if q is None else np.asarray(q, dtype=float)
-    twists = mech.joint_screws(qq)
-    anchors = np.array([c.anchor for c in mech.cables])
-    wrenches = cable_wrench(anchors, mech.attachment_points(qq)).coords
-    links = np.array([c.link - 1 for c in mech.cables], np.int64)
-    return twists, wrenches, structure_matrix(twists, wrenches, links)
 
 
 @dataclass(frozen=True)
@@ -143,8 +122,7 @@ def hold_wrench(target: Mechanism | SimMechanism, wrench: npt.ArrayLike, link: i
         raise ValueError(f"link: must be in 1..{mech.nq} for this chain, got {link!r}")
     cols = [i for i, a in enumerate(sim.actuators) if a in sim.tendons]
     top = float(sim.model.actuator_ctrlrange[cols, 1].min()) if t_max is None else float(t_max)
-    twists, _, a = chain_statics(mech, sim.q0)
-    dist = tensions_for_wrench(twists, a, w, int(link) - 1, t_min, top)
+    dist = mech.tensions(w, int(link), sim.q0, t_min=t_min, t_max=top)
     feasible = bool(dist.feasible)
     t = np.asarray(dist.tensions, dtype=float)
     applied = np.where(np.isfinite(t), t, 0.0)
@@ -273,24 +251,24 @@ def give_way(target: Mechanism | SimMechanism, removed: int | str, *, load: floa
             raise ValueError(f"removed: no cable {removed!r} (cables: {', '.join(names)})")
     keep = [i for i in range(len(names)) if i != idx]
     reduced = replace(mech, cables=tuple(mech.cables[i] for i in keep))
-    twists, _, a = chain_statics(reduced, sim.q0)
-    fc = force_closure(a)
+    statics = reduced.cable_statics(sim.q0)
+    a = statics.structure
+    fc = reduced.force_closure(sim.q0)
     y = unresisted_direction(a)
     n = mech.nq
     direction = np.zeros(n) if y is None else -y
     link = int(np.flatnonzero(np.abs(direction) >= 0.5)[-1]) + 1 if y is not None else n
     sign = 1.0 if direction[link - 1] >= 0 else -1.0
-    wrench = np.concatenate([np.zeros(3), sign * load * twists[link - 1, :3]])
+    wrench = np.concatenate([np.zeros(3), sign * load * statics.twists[link - 1, :3]])
     cols = [i for i, a_ in enumerate(sim.actuators) if a_ in sim.tendons]
     top = float(sim.model.actuator_ctrlrange[cols, 1].min()) if t_max is None else float(t_max)
-    tau_req = torques_for_wrench(twists, wrench, link - 1)
+    tau_req = statics.torques_for_wrench(wrench, link)
     tensions = np.zeros(len(names))
     tensions[keep] = _closest_tensions(a, tau_req, top)
     unbalanced = a @ tensions[keep] - tau_req  # τ_ext + A t with τ_ext = −τ_req
     qpos, _, _ = _run_chain(sim, wrench, link, tensions, seconds)
     observed = _unbalanced_torque(sim, wrench, link, tensions)
-    _, _, a_full = chain_statics(mech, sim.q0)
-    full = tensions_for_wrench(twists, a_full, wrench, link - 1, 0.0, top)
+    full = mech.tensions(wrench, link, sim.q0, t_min=0.0, t_max=top)
     held_drift = float("inf")
     if bool(full.feasible):
         qf, _, _ = _run_chain(sim, wrench, link, np.asarray(full.tensions, dtype=float), seconds)
@@ -344,13 +322,11 @@ def cable_checks(sim: SimMechanism, *, seed: int = 0, wrenches: int = 4, seconds
     cols = [i for i, a in enumerate(sim.actuators) if a in sim.tendons]
     top = float(sim.model.actuator_ctrlrange[cols, 1].min())
     loads, links = random_wrenches(mech, wrenches, seed=seed, force=0.1 * top)
-    _, _, a = chain_statics(mech, sim.q0)
-    twists = mech.joint_screws(sim.q0)
-    for i, k in enumerate(links):  # shrink a load beyond the tension bounds until it fits
-        for _ in range(10):
-            if bool(tensions_for_wrench(twists, a, loads[i], int(k) - 1, 0.01 * top, top).feasible):
-                break
-            loads[i] *= 0.5
+    for _ in range(10):  # shrink the loads beyond the tension bounds until they fit (all at once)
+        fits = np.asarray(mech.tensions(loads, links, sim.q0, t_min=0.01 * top, t_max=top).feasible)
+        if fits.all():
+            break
+        loads[~fits] *= 0.5
     holds = [hold_wrench(sim, w, int(k), t_min=0.01 * top, seconds=seconds)
              for w, k in zip(loads, links, strict=True)]
     held = sum(h.held for h in holds)
@@ -383,5 +359,5 @@ def cable_checks(sim: SimMechanism, *, seed: int = 0, wrenches: int = 4, seconds
     return hold, way
 
 
-__all__ = ["CableHold", "GiveWay", "HOLD_RATIO", "cable_checks", "chain_statics", "give_way", "hold_wrench",
-           "random_wrenches", "unresisted_direction"]
+__all__ = ["CableHold", "GiveWay", "HOLD_RATIO", "cable_checks", "give_way", "hold_wrench", "random_wrenches",
+           "unresisted_direction"]
