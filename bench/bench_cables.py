@@ -17,9 +17,10 @@ configurations for the batched rows, ``--quick``: N = 100). For each chain (``lo
   matrices (one block-diagonal program per call).
 
 Prints µs per call, the ratio baseline / new and PASS/FAIL against the target (one force closure and one
-tension distribution of a small chain under 200 µs). Times are wall times (best of a few repeats of the
-mean over many calls) with the BLAS/OpenMP thread counts set to 1; the machine's load average is printed,
-since a loaded machine slows both paths. Exit status 0 whatever the figures (a benchmark, not a test).
+tension distribution of a small chain under 200 µs). Times are wall times with the BLAS/OpenMP thread
+counts set to 1: the best of many short batches (20 calls of the new path, 3 of a linear program), so
+that on a shared machine the figure is an uninterrupted batch; the load average is printed beside it.
+Exit status 0 whatever the figures (a benchmark, not a test).
 """
 
 from __future__ import annotations
@@ -59,7 +60,8 @@ T_MIN, T_MAX = 0.5, 50.0  # tension bounds (N)
 
 
 def per_call(f: Callable[[], object], n: int, repeats: int) -> float:
-    """Best over ``repeats`` of the mean wall time of ``n`` calls (seconds per call), after a warm-up."""
+    """Best over ``repeats`` of the mean wall time of ``n`` calls (seconds per call), after a warm-up. Short
+    batches, many of them: on a shared machine the best batch is one no other process interrupted."""
     f()
     out = np.inf
     for _ in range(repeats):
@@ -93,7 +95,7 @@ def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> di
     new_t = m.tensions(wrench, link, q, t_min=T_MIN, t_max=T_MAX).require()
     old_t = tensions_for_torque(a, tau, T_MIN, T_MAX, method="lp").require()
     assert abs(float(new_t.sum() - old_t.sum())) < 1e-7
-    calls, lp_calls = (300, 20) if n < 1000 else (2000, 100)
+    calls, lp_calls = 20, 3  # per batch; the batches: 10 x repeats (the new path), 2 x repeats (the LPs)
 
     def old_closure() -> object:
         return force_closure(chained_structure(m, q)[1], method="lp")
@@ -103,15 +105,15 @@ def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> di
         return tensions_for_wrench(twists, s, wrench, link, T_MIN, T_MAX, method="lp")
 
     out = {
-        "fc": per_call(lambda: m.force_closure(q), calls, repeats),
-        "fc_old": per_call(old_closure, lp_calls, repeats),
-        "tens": per_call(lambda: m.tensions(wrench, link, q, t_min=T_MIN, t_max=T_MAX), calls, repeats),
-        "tens_old": per_call(old_tensions, lp_calls, repeats),
-        "fc_bare": per_call(lambda: force_closure(a), calls, repeats),
-        "fc_bare_lp": per_call(lambda: force_closure(a, method="lp"), lp_calls, repeats),
-        "tens_bare": per_call(lambda: tensions_for_torque(a, tau, T_MIN, T_MAX), calls, repeats),
+        "fc": per_call(lambda: m.force_closure(q), calls, 10 * repeats),
+        "fc_old": per_call(old_closure, lp_calls, 2 * repeats),
+        "tens": per_call(lambda: m.tensions(wrench, link, q, t_min=T_MIN, t_max=T_MAX), calls, 10 * repeats),
+        "tens_old": per_call(old_tensions, lp_calls, 2 * repeats),
+        "fc_bare": per_call(lambda: force_closure(a), calls, 10 * repeats),
+        "fc_bare_lp": per_call(lambda: force_closure(a, method="lp"), lp_calls, 2 * repeats),
+        "tens_bare": per_call(lambda: tensions_for_torque(a, tau, T_MIN, T_MAX), calls, 10 * repeats),
         "tens_bare_lp": per_call(lambda: tensions_for_torque(a, tau, T_MIN, T_MAX, method="lp"), lp_calls,
-                                 repeats),
+                                 2 * repeats),
     }
     qs = rng.uniform(-0.3, 0.3, (n, m.nq))  # near the assembled pose, where the layouts are force-closed
     wrenches = 0.05 * rng.standard_normal((n, 6))
@@ -143,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     n = args.n if args.n is not None else (100 if args.quick else 2000)
     if n < 1:
         p.error("n: must be at least 1")
-    repeats = 2 if args.quick else 5
+    repeats = 2 if args.quick else 10
     rng = np.random.default_rng(0)
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     print(f"issue-12 cable benchmark: N = {n}, one core (OMP/OPENBLAS/MKL_NUM_THREADS=1), numpy "

@@ -182,3 +182,10 @@ def test_a_link_anchored_cable_round_trips_through_the_mechanism_xml() -> None:
     assert back.cables == mech.cables
     with pytest.raises(ValueError, match="anchor_link: expected a link index, got 'one'"):
         mechanism_from_xml(text.replace('anchor_link="1"', 'anchor_link="one"'))
+
+
+def test_a_cable_of_zero_length_at_q_is_a_one_line_error() -> None:
+    """Anchor and attachment at the same point of the elbow (joint 2 at (1, 0)): the cable has no direction."""
+    mech = planar_3r([Cable((1.0, 0.0, 0.0), (1.0, 0.0, 0.0), link=2, name="z", anchor_link=1)])
+    with pytest.raises(ValueError, match="^mechanism 'planar-3r': cable 'z' has zero length at q$"):
+        mech.cable_statics(np.array([0.3, -0.2, 0.0]))

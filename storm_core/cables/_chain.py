@@ -66,7 +66,7 @@ class CableStatics:
         n_links = int(self.coordinate_links.max())
         if idx.dtype.kind not in "iu" or np.any((idx < 1) | (idx > n_links)):
             raise ValueError(f"link: expected link indices in 1..{n_links}, got {np.asarray(link).tolist()}")
-        prod = np.einsum("...ij,...j->...i", self.twists, w[..., _SWAP])  # $_j ∘ w (eq. 3)
+        prod = (self.twists @ w[..., _SWAP, None])[..., 0]  # $_j ∘ w = $_j · [m; f] (eq. 3)
         out: FloatArray = np.where(self.coordinate_links <= idx[..., None], -prod, 0.0)
         return out
 
@@ -132,11 +132,12 @@ def cable_statics(mech: Mechanism, q: npt.ArrayLike | None = None) -> CableStati
     anchors, attachments = ends[..., :m, :], ends[..., m:, :]
     d = anchors - attachments
     length = np.sqrt(np.sum(d * d, axis=-1))
-    short = length <= _ZERO_LENGTH * np.maximum(1.0, np.abs(attachments).max(axis=-1))
-    if np.any(short):
-        i = int(np.argwhere(short)[0, -1])
-        label = mech.cables[i].name or str(i + 1)
-        raise ValueError(f"mechanism {mech.name!r}: cable {label!r} has zero length at q")
+    if float(length.min()) <= _ZERO_LENGTH * max(1.0, float(np.abs(attachments).max())):  # cheap test first
+        short = length <= _ZERO_LENGTH * np.maximum(1.0, np.abs(attachments).max(axis=-1))
+        if short.any():
+            i = int(np.argwhere(short)[0, -1])
+            label = mech.cables[i].name or str(i + 1)
+            raise ValueError(f"mechanism {mech.name!r}: cable {label!r} has zero length at q")
     u = d / length[..., None]
     p = attachments
     moment = np.stack([p[..., 1] * u[..., 2] - p[..., 2] * u[..., 1],

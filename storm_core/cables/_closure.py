@@ -163,22 +163,21 @@ class BatchForceClosure:
         parts: list[str] = []
         if not self.enough_cables:
             parts.append(f"only {m} cables for {n} DOF: need at least {n + 1}")
-        if not self.full_rank[i]:
+        rank, margin = int(self.ranks[i]), float(self.margins[i])
+        if rank != n:
             missing = np.flatnonzero(self.zero_rows[i])
             joints = ", ".join(str(int(j) + 1) for j in missing)  # joints numbered from 1
             extra = f" (no cable has a moment about joint {joints})" if missing.size else ""
-            parts.append(
-                f"rank {int(self.ranks[i])} < {n}: the cables cannot produce every joint torque{extra}"
-            )
-        if not self.positive[i]:
+            parts.append(f"rank {rank} < {n}: the cables cannot produce every joint torque{extra}")
+        if not margin > self.margin_tol:
             parts.append(
                 "no strictly positive null vector: tensions cannot all be positive "
-                f"(best min/max tension ratio {float(self.margins[i]):.3g})"
+                f"(best min/max tension ratio {margin:.3g})"
             )
-        elif not self.fits_bounds[i] and self.tension_bounds is not None:
+        elif self.tension_bounds is not None and not self.fits_bounds[i]:
             lo, hi = self.tension_bounds
             parts.append(
-                f"tension margin {float(self.margins[i]):.3g} does not exceed t_min/t_max = {lo / hi:.3g}: "
+                f"tension margin {margin:.3g} does not exceed t_min/t_max = {lo / hi:.3g}: "
                 "no internal tension state fits the bounds"
             )
         return "; ".join(parts) if parts else None
@@ -190,19 +189,21 @@ class BatchForceClosure:
         )
         vec = np.array(self.null_vectors[i])
         vec.setflags(write=False)
+        full, positive = int(self.ranks[i]) == self.n_joints, float(self.margins[i]) > self.margin_tol
+        fits = None if self.tension_bounds is None else bool(self.fits_bounds[i])
         return ForceClosure(
-            force_closed=bool(self.force_closed[i]),
+            force_closed=self.enough_cables and full and positive and fits is not False,
             n_joints=self.n_joints,
             n_cables=self.n_cables,
             enough_cables=self.enough_cables,
             rank_decision=decision,
-            full_rank=bool(self.full_rank[i]),
+            full_rank=full,
             null_vector=vec,
             margin=float(self.margins[i]),
-            positive=bool(self.positive[i]),
+            positive=positive,
             margin_tol=self.margin_tol,
             tension_bounds=self.tension_bounds,
-            fits_bounds=None if self.tension_bounds is None else bool(self.fits_bounds[i]),
+            fits_bounds=fits,
             reason=self.reason(i),
         )
 
@@ -214,16 +215,17 @@ def _null_vectors(null: FloatArray, ranks: IntArray, method: ClosureMethod) -> F
     n_sys, m = null.shape[0], null.shape[1]
     dims = m - ranks
     vec = np.zeros((n_sys, m))
-    for d in sorted(set(dims.tolist())):
+    present = sorted(set(dims.tolist()))
+    for d in present:
         if d == 0:
             continue
-        group = np.flatnonzero(dims == d) if n_sys > 1 else np.zeros(1, dtype=np.int64)
-        basis = null[group][:, :, m - d:]
+        group: slice | IntArray = slice(None) if len(present) == 1 else np.flatnonzero(dims == d)
+        basis = null[group, :, m - d:]
         if method == "auto" and d <= 2:
             coef = positive_null_direction(basis)
         else:  # the reference linear program
-            coef = positive_null_lp(basis, np.ones((group.size, d), dtype=bool))
-        vec[group] = np.einsum("nij,nj->ni", basis, coef)
+            coef = positive_null_lp(basis, np.ones((basis.shape[0], d), dtype=bool))
+        vec[group] = (basis @ coef[:, :, None])[:, :, 0]
     return vec
 
 
@@ -263,9 +265,12 @@ def _batch_force_closure(a: FloatArray, tol: float, tension_bounds: Sequence[flo
     kept, dropped = padded[rows, ranks], padded[rows, ranks + 1]  # the last kept, the first dropped
     vec = _null_vectors(np.swapaxes(vh, 1, 2), ranks, method)  # rows rank.. of vh span the null space
     top = vec.max(axis=1)
-    vec = vec * (np.where(top > 0.0, 1.0 / np.where(top > 0.0, top, 1.0), 0.0))[:, None]
+    positive = top > 0.0
+    vec = vec / np.where(positive, top, 1.0)[:, None]
+    if not positive.all():
+        vec[~positive] = 0.0
     vec[np.abs(vec) < 4 * np.finfo(float).eps] = 0.0
-    margins = np.where(top > 0.0, vec.min(axis=1), 0.0)
+    margins = np.where(positive, vec.min(axis=1), 0.0)
     fits = np.ones(n_sys, dtype=bool) if bounds is None else margins > bounds[0] / bounds[1] + mt
     vec.setflags(write=False)
     return BatchForceClosure(

@@ -180,16 +180,13 @@ def distribute(a: FloatArray, tau: FloatArray, lo: FloatArray, hi: FloatArray, f
     scale = float(hi.max())
     unit, norms, zero = unit_rows(a_b, DEFAULT_RTOL)
     rhs = tq_b / np.where(zero, 1.0, norms) / scale  # zero rows keep their torque: reachable only if zero
-    tensions = np.full((n_sys, m), np.nan)
-    feasible = np.zeros(n_sys, dtype=bool)
     short = np.zeros(n_sys)
-    todo = np.ones(n_sys, dtype=bool)
     if method == "auto" and 0 < tension_vertex_count(m, n) <= MAX_VERTICES:
-        t, feasible = least_tension_vertex(unit, rhs, lo / scale, hi / scale)
-        tensions[feasible] = t[feasible]
-        todo = ~feasible
-    idx = np.flatnonzero(todo)
-    if idx.size:
+        tensions, feasible = least_tension_vertex(unit, rhs, lo / scale, hi / scale)
+    else:
+        tensions, feasible = np.full((n_sys, m), np.nan), np.zeros(n_sys, dtype=bool)
+    if not feasible.all():  # the rest, and the shortfall of the unreachable torques: the programs
+        idx = np.flatnonzero(~feasible)
         lp = _lp_tensions(unit[idx], rhs[idx], lo / scale, hi / scale, ftol)
         tensions[idx], feasible[idx], short[idx] = lp
     tensions = np.clip(tensions * scale, lo, hi)  # NaN stays NaN

@@ -30,8 +30,9 @@ from storm_core._validate import BoolArray, FloatArray, IntArray
 #: Largest number of candidate vertices per system; beyond it the linear program is solved instead.
 MAX_VERTICES = 512
 
-#: A basis counts as singular when ``|det|`` is at most this times the product of its column norms
-#: (Hadamard's bound on ``|det|``); a degenerate vertex is also reached through a regular basis.
+#: A basis counts as singular when ``|det|`` is at most this. Its columns come from a structure matrix with
+#: unit rows (entries within ±1, so ``|det| ≤ n^(n/2)``, Hadamard); a degenerate vertex is also reached
+#: through a regular basis, and a basis this close to singular would need tensions beyond any bound.
 SINGULAR_DET = 1e-10
 
 #: A candidate is feasible when it violates no bound by more than this (the programs are scaled to unit
@@ -42,8 +43,7 @@ def _solve_square(mats: FloatArray, rhs: FloatArray) -> tuple[FloatArray, BoolAr
     """``x (..., k, r)`` with ``mats x = rhs`` for stacked ``mats (..., k, k)``, ``rhs (..., k, r)``, and
     which systems are regular (:data:`SINGULAR_DET`; the others get ``x = 0``)."""
     det = np.linalg.det(mats)
-    scale = np.prod(np.sqrt(np.sum(mats * mats, axis=-2)), axis=-1)  # column norms
-    regular = np.abs(det) > SINGULAR_DET * scale
+    regular = np.abs(det) > SINGULAR_DET
     x = np.linalg.solve(np.where(regular[..., None, None], mats, np.eye(mats.shape[-1])), rhs)
     out: FloatArray = np.where(regular[..., None, None], x, 0.0)
     return out, regular
@@ -114,6 +114,22 @@ def tension_vertex_count(m: int, n: int) -> int:
     return comb(m, n) * 2 ** (m - n) if m >= n else 0
 
 
+@lru_cache(maxsize=64)
+def _bounded_bases(m: int, n: int, lo: tuple[float, ...], hi: tuple[float, ...]
+                   ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """For :func:`least_tension_vertex` with the bounds ``lo``, ``hi``: the nonbasic tensions per basis and
+    bound choice ``(C, V, m − n)`` and their transpose ``(C, m − n, V)``, their sums ``(C, V)``, and the
+    bounds of the basic tensions with the tolerance ``(C, n, 1)`` (low, high)."""
+    basic, rest, upper = _tension_bases(m, n)
+    lo_a, hi_a = np.array(lo), np.array(hi)
+    fixed = lo_a[rest][:, None, :] + upper[None, :, :] * (hi_a - lo_a)[rest][:, None, :]
+    out = (fixed, np.ascontiguousarray(np.swapaxes(fixed, 1, 2)), fixed.sum(axis=2),
+           (lo_a[basic] - VERTEX_TOL)[:, :, None], (hi_a[basic] + VERTEX_TOL)[:, :, None])
+    for arr in out:
+        arr.setflags(write=False)
+    return out
+
+
 def least_tension_vertex(unit: FloatArray, rhs: FloatArray, lo: FloatArray, hi: FloatArray
                          ) -> tuple[FloatArray, BoolArray]:
     """Tensions ``t (N, m)`` with ``unit t = rhs`` (``unit (N, n, m)``, ``rhs (N, n)``), ``lo ≤ t ≤ hi``
@@ -121,19 +137,18 @@ def least_tension_vertex(unit: FloatArray, rhs: FloatArray, lo: FloatArray, hi: 
     feasible vertex exists (never for a rank-deficient ``unit``)."""
     n_sys, n, m = unit.shape
     basic, rest, upper = _tension_bases(m, n)
-    fixed = lo[rest][:, None, :] + upper[None, :, :] * (hi - lo)[rest][:, None, :]  # (C, V, m − n)
+    fixed, fixed_t, fixed_sum, lo_b, hi_b = _bounded_bases(m, n, tuple(lo.tolist()), tuple(hi.tolist()))
     cols = np.swapaxes(unit[:, :, basic], 1, 2)  # (N, C, n, n): the basic columns per basis
     others = np.swapaxes(unit[:, :, rest], 1, 2)  # (N, C, n, m − n)
-    rhs_v = rhs[:, None, :, None] - others @ np.swapaxes(fixed, 1, 2)  # (N, C, n, V)
+    rhs_v = rhs[:, None, :, None] - others @ fixed_t  # (N, C, n, V)
     t_basic, regular = _solve_square(cols, rhs_v)
-    lo_b, hi_b = lo[basic][None, :, :, None], hi[basic][None, :, :, None]
-    ok = regular[..., None] & np.all((t_basic >= lo_b - VERTEX_TOL) & (t_basic <= hi_b + VERTEX_TOL), axis=2)
-    cost = np.where(ok, t_basic.sum(axis=2) + fixed.sum(axis=2)[None], np.inf).reshape(n_sys, -1)
+    ok = np.all((t_basic >= lo_b) & (t_basic <= hi_b), axis=2) & regular[..., None]
+    cost = np.where(ok, t_basic.sum(axis=2) + fixed_sum, np.inf).reshape(n_sys, -1)
     pick = np.argmin(cost, axis=1)
     rows = np.arange(n_sys)
     found: BoolArray = np.isfinite(cost[rows, pick])
     c_i, v_i = np.divmod(pick, upper.shape[0])
-    t = np.zeros((n_sys, m))
+    t = np.empty((n_sys, m))
     t[rows[:, None], basic[c_i]] = t_basic[rows, c_i, :, v_i]
     t[rows[:, None], rest[c_i]] = fixed[c_i, v_i]
     out: FloatArray = np.clip(t, lo, hi)
