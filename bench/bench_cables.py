@@ -18,8 +18,10 @@ configurations for the batched rows, ``--quick``: N = 100). For each chain (``lo
 
 Prints µs per call, the ratio baseline / new and PASS/FAIL against the target (one force closure and one
 tension distribution of a small chain under 200 µs). Times are wall times with the BLAS/OpenMP thread
-counts set to 1: the best of many short batches (20 calls of the new path, 3 of a linear program), so
-that on a shared machine the figure is an uninterrupted batch; the load average is printed beside it.
+counts set to 1: the best of many rounds, each timing one short batch of every call in turn (10 calls
+of a new path, 1 of a linear program; the new paths and the programs in separate rounds, so that no
+program cools the caches between the new ones), so that on a shared machine every figure sees the same
+load and the best is an uninterrupted batch; the load average is printed beside them.
 Exit status 0 whatever the figures (a benchmark, not a test).
 """
 
@@ -59,17 +61,21 @@ TARGET = 200e-6  # seconds per force closure / tension distribution of a small c
 T_MIN, T_MAX = 0.5, 50.0  # tension bounds (N)
 
 
-def per_call(f: Callable[[], object], n: int, repeats: int) -> float:
-    """Best over ``repeats`` of the mean wall time of ``n`` calls (seconds per call), after a warm-up. Short
-    batches, many of them: on a shared machine the best batch is one no other process interrupted."""
-    f()
-    out = np.inf
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for _ in range(n):
-            f()
-        out = min(out, (time.perf_counter() - t) / n)
-    return float(out)
+def interleaved(calls: dict[str, tuple[Callable[[], object], int]], rounds: int) -> dict[str, float]:
+    """Seconds per call of each ``name: (f, n)``: the best over ``rounds`` of the mean wall time of a batch of
+    ``n`` calls, the batches of all the calls interleaved round by round (after one warm-up call each), so
+    that on a shared machine every figure sees the same load and the best is an uninterrupted batch."""
+    out = {}
+    for name, (f, _) in calls.items():
+        f()
+        out[name] = np.inf
+    for _ in range(rounds):
+        for name, (f, n) in calls.items():
+            t = time.perf_counter()
+            for _ in range(n):
+                f()
+            out[name] = min(out[name], (time.perf_counter() - t) / n)
+    return out
 
 
 def chained_structure(m: Mechanism, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -81,7 +87,7 @@ def chained_structure(m: Mechanism, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return twists, structure_matrix(twists, wrenches, links)
 
 
-def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> dict[str, float]:
+def bench_model(name: str, n: int, rounds: int, rng: np.random.Generator) -> dict[str, float]:
     m = load_mechanism(name)
     q = 0.1 * np.arange(1, m.nq + 1)
     wrench = np.array([0.3, -0.2, 0.0, 0.0, 0.0, 0.05])
@@ -95,7 +101,6 @@ def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> di
     new_t = m.tensions(wrench, link, q, t_min=T_MIN, t_max=T_MAX).require()
     old_t = tensions_for_torque(a, tau, T_MIN, T_MAX, method="lp").require()
     assert abs(float(new_t.sum() - old_t.sum())) < 1e-7
-    calls, lp_calls = 20, 3  # per batch; the batches: 10 x repeats (the new path), 2 x repeats (the LPs)
 
     def old_closure() -> object:
         return force_closure(chained_structure(m, q)[1], method="lp")
@@ -104,30 +109,31 @@ def bench_model(name: str, n: int, repeats: int, rng: np.random.Generator) -> di
         twists, s = chained_structure(m, q)
         return tensions_for_wrench(twists, s, wrench, link, T_MIN, T_MAX, method="lp")
 
-    out = {
-        "fc": per_call(lambda: m.force_closure(q), calls, 10 * repeats),
-        "fc_old": per_call(old_closure, lp_calls, 2 * repeats),
-        "tens": per_call(lambda: m.tensions(wrench, link, q, t_min=T_MIN, t_max=T_MAX), calls, 10 * repeats),
-        "tens_old": per_call(old_tensions, lp_calls, 2 * repeats),
-        "fc_bare": per_call(lambda: force_closure(a), calls, 10 * repeats),
-        "fc_bare_lp": per_call(lambda: force_closure(a, method="lp"), lp_calls, 2 * repeats),
-        "tens_bare": per_call(lambda: tensions_for_torque(a, tau, T_MIN, T_MAX), calls, 10 * repeats),
-        "tens_bare_lp": per_call(lambda: tensions_for_torque(a, tau, T_MIN, T_MAX, method="lp"), lp_calls,
-                                 2 * repeats),
-    }
     qs = rng.uniform(-0.3, 0.3, (n, m.nq))  # near the assembled pose, where the layouts are force-closed
     wrenches = 0.05 * rng.standard_normal((n, 6))
     links = rng.integers(1, m.nq + 1, n)
     big = m.cable_statics(qs)
     taus = big.torques_for_wrench(wrenches, links)
-    out["batch_fc"] = per_call(lambda: m.force_closure_batch(qs), 1, repeats) / n
-    out["batch_fc_lp"] = per_call(lambda: batch_force_closure(big.structure, method="lp"), 1, repeats) / n
-    out["batch_tens"] = per_call(lambda: m.tensions(wrenches, links, qs, t_min=T_MIN, t_max=T_MAX), 1,
-                                 repeats) / n
-    def lp_batch() -> object:
-        return tensions_for_torque(big.structure, taus, T_MIN, T_MAX, method="lp")
-
-    out["batch_tens_lp"] = per_call(lp_batch, 1, repeats) / n
+    new, old = 10, 1  # calls per batch: the new paths, the linear programs
+    out = interleaved({  # the new paths among themselves: a linear program between them would cool the caches
+        "fc": (lambda: m.force_closure(q), new),
+        "tens": (lambda: m.tensions(wrench, link, q, t_min=T_MIN, t_max=T_MAX), new),
+        "fc_bare": (lambda: force_closure(a), new),
+        "tens_bare": (lambda: tensions_for_torque(a, tau, T_MIN, T_MAX), new),
+    }, rounds)
+    out.update(interleaved({
+        "fc_old": (old_closure, old),
+        "tens_old": (old_tensions, old),
+        "fc_bare_lp": (lambda: force_closure(a, method="lp"), old),
+        "tens_bare_lp": (lambda: tensions_for_torque(a, tau, T_MIN, T_MAX, method="lp"), old),
+    }, max(2, rounds // 4)))
+    batched = interleaved({
+        "batch_fc": (lambda: m.force_closure_batch(qs), 1),
+        "batch_fc_lp": (lambda: batch_force_closure(big.structure, method="lp"), 1),
+        "batch_tens": (lambda: m.tensions(wrenches, links, qs, t_min=T_MIN, t_max=T_MAX), 1),
+        "batch_tens_lp": (lambda: tensions_for_torque(big.structure, taus, T_MIN, T_MAX, method="lp"), 1),
+    }, max(2, rounds // 20))
+    out.update({k: v / n for k, v in batched.items()})
     out["closed"] = float(np.mean(m.force_closure_batch(qs).force_closed))
     out["feasible"] = float(np.mean(m.tensions(wrenches, links, qs, t_min=T_MIN, t_max=T_MAX).feasible))
     return out
@@ -145,16 +151,16 @@ def main(argv: list[str] | None = None) -> int:
     n = args.n if args.n is not None else (100 if args.quick else 2000)
     if n < 1:
         p.error("n: must be at least 1")
-    repeats = 2 if args.quick else 10
+    rounds = 10 if args.quick else 200
     rng = np.random.default_rng(0)
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     print(f"issue-12 cable benchmark: N = {n}, one core (OMP/OPENBLAS/MKL_NUM_THREADS=1), numpy "
-          f"{np.__version__}, wall time, best of {repeats}; load average {load}")
+          f"{np.__version__}, wall time, best of {rounds} interleaved rounds; load average {load}")
     header = (f"{'chain':9s} {'call':22s} {'new':>10s} {'baseline':>10s} {'ratio':>8s}  target")
     print(header)
     print("-" * len(header))
     for name in MODELS:
-        r = bench_model(name, n, repeats, rng)
+        r = bench_model(name, n, rounds, rng)
         rows = [("force_closure(q)", r["fc"], r["fc_old"], True),
                 ("tensions(w, link, q)", r["tens"], r["tens_old"], True),
                 ("force_closure(A)", r["fc_bare"], r["fc_bare_lp"], False),
