@@ -17,7 +17,7 @@ import pytest
 
 import storm_core as sc
 from storm_core.analysis._single import kernel_available
-from storm_core.mechanism import _kinematics
+from storm_core.mechanism import _closure
 
 Z = np.array([0.0, 0.0, 1.0])
 
@@ -87,7 +87,7 @@ def test_200_ups_legs_analyse_to_the_hand_derived_answer() -> None:
 
 def test_200_ups_legs_close_by_the_sparse_steps() -> None:
     m = n_ups(200)
-    assert m.nq - m.actuated_indices.size > _kinematics.DENSE_CLOSURE  # the sparse route
+    assert m.nq - m.actuated_indices.size > _closure.DENSE_CLOSURE  # the sparse route
     rng = np.random.default_rng(4)
     q0 = 1e-3 * rng.standard_normal((2, m.nq))
     q0[:, m.actuated_indices] = 0.0
@@ -102,7 +102,7 @@ def test_sparse_and_dense_closure_steps_agree(monkeypatch: pytest.MonkeyPatch) -
     rng = np.random.default_rng(5)
     q0 = 1e-2 * rng.standard_normal((3, m.nq))
     sparse = m.close(q0, fixed=[], tol=1e-13, max_iter=40)
-    monkeypatch.setattr(_kinematics, "DENSE_CLOSURE", 10_000)
+    monkeypatch.setattr(_closure, "DENSE_CLOSURE", 10_000)
     dense = m.close(q0, fixed=[], tol=1e-13, max_iter=40)
     assert sparse.converged.all() and dense.converged.all()
     assert sparse.iterations == dense.iterations
@@ -134,3 +134,26 @@ def test_a_delta_of_n_legs_is_3t_with_2n_minus_3_redundant_constraints(n: int) -
     assert sc.analyze_batch(m, np.zeros((2, m.nq))).dof.tolist() == [3, 3]
     if n == 3:
         assert kernel_available() and sc.analyze(m).dof == sc.analyze(sc.LIBRARY.build("delta")).dof
+
+
+@pytest.mark.mujoco
+@pytest.mark.parametrize(("make", "n", "band"), [(n_ups, 3, "length"), (n_ups, 12, "length"),
+                                                 (n_delta, 3, "angle"), (n_delta, 6, "angle")])
+def test_servo_ranges_of_n_legs(make: object, n: int, band: str) -> None:
+    """n UPS legs move the 6-DOF platform: with 3 legs, one leg's P moves with the other two held (3 DOF
+    left), over the full band ±SERVO_BAND_LENGTH·size; with 12 (redundantly actuated) 11 held legs fix the
+    platform, so no P can move and each servo gets the narrowest band, 1/64 of it. The Delta alike (3T):
+    3 hips move over ±SERVO_BAND_ANGLE, 6 hips are redundant (1/64)."""
+    from storm_sim import build_sim
+    from storm_sim.model._mjcf import SERVO_BAND_ANGLE, SERVO_BAND_LENGTH
+
+    sim = build_sim(make(n))  # type: ignore[operator]
+    model = sim.model
+    half = SERVO_BAND_LENGTH * float(model.stat.extent) if band == "length" else SERVO_BAND_ANGLE
+    if n > 3:
+        half /= 64
+    assert model.nu == n
+    width = np.diff(model.actuator_ctrlrange, axis=1).ravel()
+    np.testing.assert_allclose(width, 2 * half, rtol=1e-5)  # the extent is written with 6 digits
+    np.testing.assert_allclose(model.actuator_ctrlrange.mean(axis=1), sim.q0[sim.mechanism.actuated_indices],
+                               atol=1e-12)
