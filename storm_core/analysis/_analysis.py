@@ -15,8 +15,9 @@ from functools import cached_property
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CLOSE_SOLVE_TOL, DEFAULT_RTOL
 from storm_core._validate import FloatArray
-from storm_core.analysis._batch import BatchAnalysis, analyze_batch
+from storm_core.analysis._batch import BatchAnalysis, BatchBases, analyze_batch
 from storm_core.analysis._common import (
     CLOSURE_TOL,
     Method,
@@ -40,11 +41,11 @@ from storm_core.analysis._results import (
     _SingleParts,
     _system_of,
 )
-from storm_core.analysis._run import _end_effector, _run
+from storm_core.analysis._run import _end_effector, _Raw, _run
 from storm_core.analysis._single import plan_of, single
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import ScrewDescription, describe_system
-from storm_core.screws._rank import DEFAULT_RTOL, RankDecision
+from storm_core.screws._rank import RankDecision
 from storm_core.screws._system import ScrewSystem
 
 #: Nearby poses analysed, and the size of the random step (radians, metres) to each.
@@ -142,14 +143,14 @@ class Analysis:
         """The platform freedom system (reciprocal of the platform constraints), spanned by :attr:`plat_rows`
         (unit screws; translations as translations). The readable basis is
         :attr:`platform_twist_descriptions`."""
-        return ScrewSystem.from_rows(self.plat_rows, "twist", self.tol)
+        return ScrewSystem.from_rows(self.plat_rows, "twist", self.tol, self.dof)
 
     @cached_property
     def platform_constraints(self) -> ScrewSystem:
         """Span of the leg constraint systems: the leg constraint wrenches stacked (:attr:`plat_con_rows`,
         dependent when constraints are redundant). The readable basis is
         :attr:`platform_constraint_descriptions`."""
-        return ScrewSystem.from_rows(self.plat_con_rows, "wrench", self.tol)
+        return ScrewSystem.from_rows(self.plat_con_rows, "wrench", self.tol, 6 - self.dof)
 
     @cached_property
     def platform_twist_descriptions(self) -> tuple[ScrewDescription, ...]:
@@ -170,7 +171,7 @@ class Analysis:
 
     @property
     def near_singular(self) -> bool:
-        """True when the platform or a leg order decision is within a factor 1000 of ``tol``."""
+        """True when the platform or a leg order decision is within ``NEAR_SINGULAR_FACTOR`` of ``tol``."""
         return self.platform_decision.near_singular or any(leg.decision.near_singular for leg in self.legs)
 
     @cached_property
@@ -256,23 +257,14 @@ def analyze(
 
 
 def _analyze_one(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str) -> Analysis:
-    """:func:`analyze` of the checked arguments."""
+    """:func:`analyze` of the checked arguments: by the compiled kernel (method "svd", when it is
+    installed), else by the reference path (:func:`_run`); both give the one raw result."""
     plan = plan_of(mechanism) if method == "svd" else None
     one = single(mechanism, plan, qq[0], t) if plan is not None else None
-    if plan is None or one is None:  # methods "cofactor" and "exact"; without the kernel: sub-loops, a
-        # length at noise level
-        return _analysis_of_run(mechanism, qq, method, t, space)
-    if not one.closure <= CLOSURE_TOL:  # NaN too
-        _refuse(mechanism, qq[0], one.closure)
-    dof = 6 - one.plat_order
-    rotations = one.rotations
-    idle = sum(one.leg_idle)
-    mobility = dof + idle + plan.carried_dof
-    cgk = _cgk_cached(mechanism, space)
-    return _assembled(mechanism, qq, method, t, space, dof, rotations,
-                      sum(6 - o for o in one.leg_order) - one.plat_order, mobility, cgk,
-                      RankDecision(one.plat_order, t, one.plat_kept, one.plat_dropped, 1.0, method),
-                      one.closure, one.plat_twists, one.plat_con, _SingleParts(mechanism, plan, one))
+    if one is None:
+        raw = _run(mechanism, qq, method, t, locked=False, ee=False, world=False)
+        return _analysis_of_raw(mechanism, qq, method, t, space, raw, _RunParts(raw))
+    return _analysis_of_raw(mechanism, qq, method, t, space, one[0], _SingleParts(mechanism, *one))
 
 
 def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str, dof: int,
@@ -292,6 +284,12 @@ def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, spac
 def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str) -> Analysis:
     """:func:`analyze` by the reference path (:func:`_run` on the one configuration)."""
     raw = _run(mechanism, qq, method, t, locked=False, ee=False, world=False)
+    return _analysis_of_raw(mechanism, qq, method, t, space, raw, _RunParts(raw))
+
+
+def _analysis_of_raw(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str, raw: _Raw,
+                     parts: _Parts) -> Analysis:
+    """The :class:`Analysis` of the raw result of one configuration (either path)."""
     err = float(raw.closure[0])
     if not err <= CLOSURE_TOL:  # NaN too
         _refuse(mechanism, qq[0], err)
@@ -303,7 +301,7 @@ def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float
                       int((6 - raw.leg_order[0]).sum()) - int(raw.plat_con_order[0]), mobility,
                       _cgk_cached(mechanism, space),
                       _decision(int(raw.plat_con_order[0]), t, raw.plat_kept[0], raw.plat_dropped[0], method),
-                      err, raw.plat_twists[0, :dof], con[np.any(con != 0, axis=1)], _RunParts(raw))
+                      err, raw.plat_twists[0, :dof], con[np.any(con != 0, axis=1)], parts)
 
 
 
@@ -316,7 +314,7 @@ def nearby_analyses(analysis: Analysis, samples: int = NEARBY_SAMPLES, step: flo
     rng = np.random.default_rng(seed)
     qs: FloatArray = q[None] + step * rng.standard_normal((samples, q.size))
     if mech.topology != "serial":
-        closed = mech.close(qs, fixed=[], tol=1e-12, max_iter=60)
+        closed = mech.close(qs, fixed=[], tol=CLOSE_SOLVE_TOL, max_iter=60)
         qs = closed.q[np.asarray(closed.converged, bool)]
     return tuple(analyze(mech, qq, method="svd", tol=analysis.tol, space=analysis.space)  # type: ignore[arg-type]
                  for qq in qs)
@@ -333,7 +331,6 @@ def most_common(values: tuple[int, ...], default: int) -> int:
 
 __all__ = [
     "CLOSURE_TOL", "NEARBY_SAMPLES", "NEARBY_SEED", "NEARBY_STEP", "ActuationAnalysis", "Analysis",
-    "BatchAnalysis", "LegAnalysis", "Method", "Space", "analyze", "analyze_batch", "cgk_count", "most_common",
-    "motion_type", "nearby_analyses", "rotation_count",
-    "_run",  # storm_sim.validation reads the batched platform bases (until a public accessor)
+    "BatchAnalysis", "BatchBases", "LegAnalysis", "Method", "Space", "analyze", "analyze_batch", "cgk_count",
+    "most_common", "motion_type", "nearby_analyses", "rotation_count",
 ]

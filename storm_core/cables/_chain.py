@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CABLE_ZERO_LENGTH
 from storm_core._validate import FloatArray, IntArray, as_float_array, check_tolerance
 from storm_core.cables._closure import (
     BatchForceClosure,
@@ -25,7 +26,7 @@ from storm_core.cables._closure import (
     batch_force_closure,
     force_closure,
 )
-from storm_core.cables._statics import _ZERO_LENGTH, screw_rows
+from storm_core.cables._statics import screw_rows
 from storm_core.cables._tensions import (
     TENSION_FEAS_TOL,
     TensionDistribution,
@@ -132,8 +133,8 @@ def cable_statics(mech: Mechanism, q: npt.ArrayLike | None = None) -> CableStati
     anchors, attachments = ends[..., :m, :], ends[..., m:, :]
     d = anchors - attachments
     length = np.sqrt(np.sum(d * d, axis=-1))
-    if float(length.min()) <= _ZERO_LENGTH * max(1.0, float(np.abs(attachments).max())):  # cheap test first
-        short = length <= _ZERO_LENGTH * np.maximum(1.0, np.abs(attachments).max(axis=-1))
+    if float(length.min()) <= CABLE_ZERO_LENGTH * max(1.0, float(np.abs(attachments).max())):  # cheap first
+        short = length <= CABLE_ZERO_LENGTH * np.maximum(1.0, np.abs(attachments).max(axis=-1))
         if short.any():
             i = int(np.argwhere(short)[0, -1])
             label = mech.cables[i].name or str(i + 1)

@@ -17,13 +17,11 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CLOSURE_MARGIN_TOL, DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
 from storm_core._validate import BoolArray, FloatArray, IntArray, as_float_array, check_tolerance
 from storm_core.cables._lp import positive_null_lp
 from storm_core.cables._vertex import positive_null_direction
-from storm_core.screws._rank import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR, RankDecision
-
-#: A positive null vector counts only when its min/max tension ratio exceeds this (see :func:`force_closure`).
-CLOSURE_MARGIN_TOL = 1e-9
+from storm_core.screws._rank import RankDecision
 
 #: How the positive null vector is found: "auto" (closed form where the null space has dimension 1 or 2,
 #: the linear program elsewhere) or "lp" (the linear program everywhere, the reference).

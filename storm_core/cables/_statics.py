@@ -10,12 +10,10 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CABLE_ZERO_LENGTH
 from storm_core._validate import FloatArray, IntArray, as_float_array, as_vector3
 from storm_core.screws._convention import reciprocal_product_array
 from storm_core.screws._screw import Screw, Wrench
-
-#: A cable shorter than this times the size of its end points counts as zero length.
-_ZERO_LENGTH = 1e-12
 
 
 def cable_wrench(anchor: npt.ArrayLike, attachment: npt.ArrayLike) -> Wrench:
@@ -31,7 +29,7 @@ def cable_wrench(anchor: npt.ArrayLike, attachment: npt.ArrayLike) -> Wrench:
     d = a - p
     length = np.linalg.norm(d, axis=-1)
     size = np.maximum(1.0, np.maximum(np.linalg.norm(a, axis=-1), np.linalg.norm(p, axis=-1)))
-    short = length <= _ZERO_LENGTH * size
+    short = length <= CABLE_ZERO_LENGTH * size
     if np.any(short):
         where = "" if short.ndim == 0 else f" at index {tuple(int(i) for i in np.argwhere(short)[0])}"
         raise ValueError(f"anchor: zero-length cable{where} (the anchor coincides with the attachment point)")

@@ -16,16 +16,13 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import DEFAULT_RTOL, TENSION_FEAS_TOL
 from storm_core._validate import BoolArray, FloatArray, as_float_array, check_tolerance
 from storm_core.cables._closure import structure_arrays, unit_rows
 from storm_core.cables._lp import block_lp
 from storm_core.cables._statics import screw_rows, torques_for_wrench
 from storm_core.cables._vertex import MAX_VERTICES, least_tension_vertex, tension_vertex_count
-from storm_core.screws._rank import DEFAULT_RTOL
 from storm_core.screws._screw import Screw
-
-#: Torque residual allowed by :func:`tensions_for_torque`, relative to ``t_max`` times each row of ``A``.
-TENSION_FEAS_TOL = 1e-8
 
 #: How the tensions are found: "auto" (vertex enumeration for small chains, the linear programs for the
 #: rest and for unreachable torques) or "lp" (the linear programs everywhere, the reference).

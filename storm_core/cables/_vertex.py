@@ -25,23 +25,17 @@ from itertools import combinations, product
 
 import numpy as np
 
+from storm_core._tolerances import SINGULAR_DET, VERTEX_TOL
 from storm_core._validate import BoolArray, FloatArray, IntArray
 
 #: Largest number of candidate vertices per system; beyond it the linear program is solved instead.
 MAX_VERTICES = 512
 
-#: A basis counts as singular when ``|det|`` is at most this. Its columns come from a structure matrix with
-#: unit rows (entries within ±1, so ``|det| ≤ n^(n/2)``, Hadamard); a degenerate vertex is also reached
-#: through a regular basis, and a basis this close to singular would need tensions beyond any bound.
-SINGULAR_DET = 1e-10
-
-#: A candidate is feasible when it violates no bound by more than this (the programs are scaled to unit
-#: size: unit null-space rows, tensions in units of the largest upper bound).
-VERTEX_TOL = 1e-9
 
 def _solve_square(mats: FloatArray, rhs: FloatArray) -> tuple[FloatArray, BoolArray]:
     """``x (..., k, r)`` with ``mats x = rhs`` for stacked ``mats (..., k, k)``, ``rhs (..., k, r)``, and
-    which systems are regular (:data:`SINGULAR_DET`; the others get ``x = 0``)."""
+    which systems are regular (``SINGULAR_DET`` of :mod:`storm_core._tolerances`; the others get
+    ``x = 0``)."""
     det = np.linalg.det(mats)
     regular = np.abs(det) > SINGULAR_DET
     x = np.linalg.solve(np.where(regular[..., None, None], mats, np.eye(mats.shape[-1])), rhs)
@@ -68,7 +62,7 @@ _QUARTER = np.array([[0.0, 1.0], [-1.0, 0.0]])  # (x, y) @ _QUARTER = (−y, x):
 def positive_null_direction(null: FloatArray) -> FloatArray:
     """Coefficients ``c (N, d)`` of the null vector ``N c`` with the largest min/max entry ratio, scaled to
     largest entry 1, for orthonormal null-space bases ``null (N, m, d)`` with ``d`` 1 or 2 (see the module
-    docstring). Where no null vector has all entries ``≥ 0`` (up to :data:`VERTEX_TOL`), ``c = 0``, as the
+    docstring). Where no null vector has all entries ``≥ 0`` (up to ``VERTEX_TOL``), ``c = 0``, as the
     linear program of :func:`storm_core.cables._lp.positive_null_lp` gives (its optimum ``s = 0`` at
     ``c = 0``).
 
@@ -133,7 +127,7 @@ def _bounded_bases(m: int, n: int, lo: tuple[float, ...], hi: tuple[float, ...]
 def least_tension_vertex(unit: FloatArray, rhs: FloatArray, lo: FloatArray, hi: FloatArray
                          ) -> tuple[FloatArray, BoolArray]:
     """Tensions ``t (N, m)`` with ``unit t = rhs`` (``unit (N, n, m)``, ``rhs (N, n)``), ``lo ≤ t ≤ hi``
-    (``(m,)``, up to :data:`VERTEX_TOL`, then clipped) and the least ``Σ t``, and per system whether a
+    (``(m,)``, up to ``VERTEX_TOL``, then clipped) and the least ``Σ t``, and per system whether a
     feasible vertex exists (never for a rank-deficient ``unit``)."""
     n_sys, n, m = unit.shape
     basic, rest, upper = _tension_bases(m, n)

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from storm_core._tolerances import ROTATION_SINE
 from storm_core._validate import FloatArray, IntArray
 from storm_core.screws._screw import skew
 
@@ -221,7 +222,7 @@ def _column_closure(plan: ColumnPlan, rot: FloatArray, pos: FloatArray, centre: 
         sv = np.sqrt(vee[0] * vee[0] + vee[1] * vee[1] + vee[2] * vee[2])
         cv = 0.5 * (d[0][0] + d[1][1] + d[2][2] - 1.0)
         angle = np.arctan2(sv, cv)
-        factor = np.where(sv > 1e-12, angle / np.where(sv > 1e-12, sv, 1.0), 1.0)
+        factor = np.where(sv > ROTATION_SINE, angle / np.where(sv > ROTATION_SINE, sv, 1.0), 1.0)
         big = np.maximum(np.maximum(np.abs(vee[0]), np.abs(vee[1])), np.abs(vee[2]))
         np.maximum(err, big * factor, out=err)
     return err

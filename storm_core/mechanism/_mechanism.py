@@ -14,12 +14,14 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import TYPE_CHECKING, cast
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._tolerances import CLOSE_SOLVE_TOL, CLOSED_TOL
 from storm_core._validate import FloatArray, IntArray, as_float_array
+from storm_core.mechanism._cable_methods import CableMethods
 from storm_core.mechanism._closure import solve_closure
 from storm_core.mechanism._compile import (
     Compiled,
@@ -34,9 +36,6 @@ from storm_core.mechanism._joint import Joint
 from storm_core.mechanism._kinematics import Program, closure_error
 from storm_core.mechanism._parts import Cable, Closure, Coordinate, Coupling, Element, Leg, LoopGap, SubLoop
 from storm_core.mechanism._poses import Poses
-
-if TYPE_CHECKING:
-    import storm_core.cables as cb
 
 TOPOLOGIES: tuple[str, ...] = ("serial", "parallel", "loop", "hybrid")
 
@@ -62,7 +61,7 @@ def _as_leg(value: object, i: int) -> Leg:
 
 
 @dataclass(frozen=True)
-class Mechanism:
+class Mechanism(CableMethods):
     """A mechanism: ``legs`` from the base to the platform, an optional serial chain ``carried`` by
     the platform (hybrid), ``cables`` (data), a ``topology`` tag and a ``name``.
 
@@ -481,7 +480,9 @@ class Mechanism:
             out.append(LoopGap(label, label, float(np.linalg.norm(gap)), float(angle)))
         return tuple(out)
 
-    def is_closed(self, q: npt.ArrayLike | None = None, tol: float = 1e-9) -> bool | npt.NDArray[np.bool_]:
+    def is_closed(
+        self, q: npt.ArrayLike | None = None, tol: float = CLOSED_TOL
+    ) -> bool | npt.NDArray[np.bool_]:
         """Whether every loop closes at ``q`` (largest residual <= ``tol``)."""
         e = np.asarray(self.closure_error(q))
         return bool(e <= tol) if e.ndim == 0 else e <= tol
@@ -491,7 +492,7 @@ class Mechanism:
         q0: npt.ArrayLike | None = None,
         *,
         fixed: Sequence[int] | npt.ArrayLike | None = None,
-        tol: float = 1e-12,
+        tol: float = CLOSE_SOLVE_TOL,
         max_iter: int = 50,
     ) -> Closure:
         """Solve the loop closure from ``q0 (..., nq)`` holding ``fixed`` coordinates (default: the actuated
@@ -514,7 +515,7 @@ class Mechanism:
         actuated_path: npt.ArrayLike,
         q0: npt.ArrayLike | None = None,
         *,
-        tol: float = 1e-12,
+        tol: float = CLOSE_SOLVE_TOL,
         max_iter: int = 50,
     ) -> FloatArray:
         """Closed configurations ``(N, nq)`` along a path of actuated values ``(N, n_act)``.
@@ -549,36 +550,6 @@ class Mechanism:
         gl = g[..., links, :, :]
         out: FloatArray = np.einsum("...cij,cj->...ci", gl[..., :3, :3], pts) + gl[..., :3, 3]
         return out
-
-    @cached_property  # cables: thin calls into storm_core.cables (links numbered as there)
-    def cable_layout(self) -> cb.CableLayout:
-        """The part of the cable statics that does not change with ``q`` (computed once)."""
-        from storm_core.cables import cable_layout
-        return cable_layout(self, self._links[1])
-
-    def cable_statics(self, q: npt.ArrayLike | None = None) -> cb.CableStatics:
-        """Joint twists, cable wrenches and the structure matrix ``A`` (``τ = A t``) at ``q (..., nq)``."""
-        from storm_core.cables import cable_statics
-        return cable_statics(self, q)
-
-    def force_closure(self, q: npt.ArrayLike | None = None, *, tension_bounds: Sequence[float] | None = None,
-                      method: cb.ClosureMethod = "auto") -> cb.ForceClosure:
-        """Force closure of the cable-driven chain at one configuration ``q`` (Mustafa & Agrawal 2012)."""
-        from storm_core.cables import chain_force_closure
-        return chain_force_closure(self, q, tension_bounds=tension_bounds, method=method)
-
-    def force_closure_batch(self, qs: npt.ArrayLike, *, tension_bounds: Sequence[float] | None = None,
-                            method: cb.ClosureMethod = "auto") -> cb.BatchForceClosure:
-        """:meth:`force_closure` at configurations ``qs (N, nq)`` at once (no Python loop over N)."""
-        from storm_core.cables import chain_force_closure_batch
-        return chain_force_closure_batch(self, qs, tension_bounds=tension_bounds, method=method)
-
-    def tensions(self, wrench: npt.ArrayLike, link: npt.ArrayLike, q: npt.ArrayLike | None = None, *,
-                 t_min: npt.ArrayLike = 0.0, t_max: npt.ArrayLike, method: cb.TensionMethod = "auto"
-                 ) -> cb.TensionDistribution:
-        """Least-total tensions in ``[t_min, t_max]`` holding ``wrench [f; m]`` on link ``link`` at ``q``."""
-        from storm_core.cables import chain_tensions
-        return chain_tensions(self, wrench, link, q, t_min=t_min, t_max=t_max, method=method)
 
     def __str__(self) -> str:
         lines = [
