@@ -26,6 +26,7 @@ import numpy as np
 
 from storm_core._tolerances import hat_zero
 from storm_core._validate import FloatArray, IntArray
+from storm_core.analysis._run import _Raw
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._kernels import (
     CofactorState,
@@ -34,7 +35,7 @@ from storm_core.screws._kernels import (
     cofactor_advance_units,
     cofactor_finish,
 )
-from storm_core.screws._rank import normalized_columns
+from storm_core.screws._rank import cross_columns, normalized_columns
 
 
 @dataclass(frozen=True)
@@ -149,11 +150,9 @@ def _world_rows(
     hat = np.where(np.abs(null) < zero, 0.0, null)
     for j in range(3):
         out[j] = hat[:, j]
-    for j, (a, b) in enumerate(((1, 2), (2, 0), (0, 1))):
-        o = out[3 + j]
-        np.multiply(hat[:, 3 + j], length, out=o)
-        o += centre[a] * hat[:, b]
-        o -= centre[b] * hat[:, a]
+    for j, m in enumerate(cross_columns(centre, [hat[:, 0], hat[:, 1], hat[:, 2]])):
+        np.multiply(hat[:, 3 + j], length, out=out[3 + j])
+        out[3 + j] += m
 
 
 def _solve(cols: FloatArray, tol: float, nulls: bool, track: bool = True, blocks: int = 1) -> _Solved:
@@ -273,26 +272,9 @@ def _stack(solved: Sequence[_Part | _Solved], n: int, extra: FloatArray | None =
     return out
 
 
-@dataclass(frozen=True)
-class FastRaw:
-    """What :func:`storm_core.analyze_batch` reads, for N configurations."""
-
-    plat_con_order: IntArray
-    rotations: IntArray
-    leg_order: IntArray  # (N, L)
-    leg_idle: IntArray  # (N, L)
-    ee_order: IntArray
-    locked_order: IntArray
-    plat_kept: FloatArray
-    plat_dropped: FloatArray
-    leg_kept: FloatArray  # (N, L)
-    leg_dropped: FloatArray  # (N, L)
-    closure: FloatArray
-
-
-def fast_batch(mech: Mechanism, q: FloatArray, tol: float, locked: bool) -> FastRaw | None:
-    """The batch analysis arrays of ``q (N, nq)`` (cofactor method), or None when ``mech`` needs the
-    reference path (sub-loops)."""
+def fast_batch(mech: Mechanism, q: FloatArray, tol: float, locked: bool) -> _Raw | None:
+    """The orders and margins of ``q (N, nq)`` (cofactor method), as
+    :meth:`storm_core.analysis._run._Raw.summary`; None when ``mech`` needs the reference path (sub-loops)."""
     plan = _plan(mech)
     if plan is None:
         return None
@@ -321,7 +303,7 @@ def fast_batch(mech: Mechanism, q: FloatArray, tol: float, locked: bool) -> Fast
             locked_order = _solve(lrows, tol, nulls=False, track=False).order
         else:  # the locked (end-effector) twist system is the reciprocal of the actuation stack
             locked_order = 6 - act.order
-    return FastRaw(
+    return _Raw.summary(
         plat_order,
         rotations,
         leg_order,
