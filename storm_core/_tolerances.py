@@ -105,6 +105,30 @@ CLOSE_SOLVE_TOL = 1e-12
 ROTATION_SINE = 1e-12
 
 
+# ---- cables (storm_core.cables) ------------------------------------------------------------------
+
+#: A positive null vector of a structure matrix counts only when its min/max tension ratio exceeds this
+#: (:func:`storm_core.cables.force_closure`).
+CLOSURE_MARGIN_TOL = 1e-9
+
+#: Torque shortfall allowed by :func:`storm_core.cables.tensions_for_torque`, relative to ``t_max`` times
+#: each row of ``A`` (the rows scaled to unit norm).
+TENSION_FEAS_TOL = 1e-8
+
+#: A cable shorter than this times the size of its end points (at least 1) counts as zero length.
+CABLE_ZERO_LENGTH = 1e-12
+
+#: The exact vertex solutions of the small cable programs (:mod:`storm_core.cables._vertex`): a candidate
+#: is feasible when it violates no bound by more than this (unit null-space rows, tensions in units of
+#: the largest upper bound) ...
+VERTEX_TOL = 1e-9
+
+#: ... and a basis of unit-row columns (entries within ±1, so ``|det| ≤ n^(n/2)``) counts as singular when
+#: ``|det|`` is at most this (a degenerate vertex is also reached through a regular basis, and a basis this
+#: close to singular would need tensions beyond any bound).
+SINGULAR_DET = 1e-10
+
+
 # ---- the compiled kernel ------------------------------------------------------------------------
 
 

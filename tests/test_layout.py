@@ -18,9 +18,7 @@ MAX_FILE_LINES = 600
 MAX_FUNCTION_LINES = 80
 
 #: Files still over MAX_FILE_LINES (path relative to the repository).
-OVER_FILE: set[str] = {
-    'storm_core/cables/_cables.py',
-}
+OVER_FILE: set[str] = set()
 #: Functions still over MAX_FUNCTION_LINES ("path:qualified name").
 OVER_FUNCTION: set[str] = set()
 #: Import cycles still present (each as the sorted tuple of its modules).

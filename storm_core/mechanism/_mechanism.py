@@ -21,6 +21,7 @@ import numpy.typing as npt
 
 from storm_core._tolerances import CLOSE_SOLVE_TOL, CLOSED_TOL
 from storm_core._validate import FloatArray, IntArray, as_float_array
+from storm_core.mechanism._cable_methods import CableMethods
 from storm_core.mechanism._closure import solve_closure
 from storm_core.mechanism._compile import (
     Compiled,
@@ -60,7 +61,7 @@ def _as_leg(value: object, i: int) -> Leg:
 
 
 @dataclass(frozen=True)
-class Mechanism:
+class Mechanism(CableMethods):
     """A mechanism: ``legs`` from the base to the platform, an optional serial chain ``carried`` by
     the platform (hybrid), ``cables`` (data), a ``topology`` tag and a ``name``.
 
