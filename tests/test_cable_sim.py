@@ -14,15 +14,9 @@ import numpy as np
 import pytest
 
 from storm_core import force_closure, load_mechanism
-from storm_sim import (
-    SimMechanism,
-    build_sim,
-    cable_checks,
-    give_way,
-    hold_wrench,
-    random_wrenches,
-)
-from storm_sim import unresisted_direction as unresisted
+from storm_sim import SimMechanism, build_sim
+from storm_sim.validation import cable_checks, give_way, hold_wrench, random_wrenches
+from storm_sim.validation import unresisted_direction as unresisted
 
 
 @pytest.fixture(scope="module", params=["cable-2r", "cable-3r"])
@@ -150,7 +144,7 @@ def test_cables_between_links_are_anchored_on_the_link_in_simulation() -> None:
     assert hold.feasible and hold.held
     assert hold.free_speed > 0.01 and hold.max_speed < 1e-9
     # read back from the MuJoCo model: the tendons between two links are cables anchored on the lower one
-    from storm_sim import mechanism_from_mujoco
+    from storm_sim.model import mechanism_from_mujoco
 
     back = mechanism_from_mujoco(sim.model, sim.make_data())
     assert [(c.name, c.link, c.anchor_link) for c in back.cables] == [
