@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -28,6 +28,7 @@ from storm_core._validate import (
     unit_vector,
 )
 from storm_core.mechanism._poses import chain_screws
+from storm_core.screws._convention import cross
 
 #: Joint kinds and their elementary freedoms, in order.
 FREEDOMS: dict[str, tuple[str, ...]] = {
@@ -114,7 +115,7 @@ class Joint:
         if raw.shape != (_N_AXES[kind], 3):
             raise ValueError(f"{label}: axes: expected shape ({_N_AXES[kind]}, 3), got {raw.shape}")
         axes = np.stack([_unit(a, f"axes[{i}]", label) for i, a in enumerate(raw)])
-        if kind == "U" and np.linalg.norm(np.cross(axes[0], axes[1])) < PARALLEL_SINE:
+        if kind == "U" and np.linalg.norm(cross(axes[0], axes[1])) < PARALLEL_SINE:
             raise ValueError(
                 f"{label}: axis1 and axis2 are parallel (a universal joint needs two distinct axes)"
             )
@@ -380,20 +381,21 @@ class Joint:
         rows = []
         if self.kind in ("R", "H"):
             a = self.axes[0]
-            rows.append(np.concatenate([a, np.cross(p, a) + self.pitch * a]))
+            rows.append(np.concatenate([a, cross(p, a) + self.pitch * a]))
         elif self.kind == "P":
             rows.append(np.concatenate([np.zeros(3), self.axes[0]]))
         elif self.kind == "C":
             a = self.axes[0]
-            rows.append(np.concatenate([a, np.cross(p, a)]))
+            rows.append(np.concatenate([a, cross(p, a)]))
             rows.append(np.concatenate([np.zeros(3), a]))
         elif self.kind in ("U", "S"):
-            rows.extend(np.concatenate([a, np.cross(p, a)]) for a in self.axes)
+            both: FloatArray = np.concatenate([self.axes, cross(p, self.axes)], axis=1)
+            return both
         else:  # E
             u, v, n = self.axes
             rows.append(np.concatenate([np.zeros(3), u]))
             rows.append(np.concatenate([np.zeros(3), v]))
-            rows.append(np.concatenate([n, np.cross(p, n)]))
+            rows.append(np.concatenate([n, cross(p, n)]))
         out: FloatArray = np.array(rows)
         return out
 
@@ -432,11 +434,21 @@ class Joint:
 
     def inverse(self) -> Joint:
         """The same joint traversed from its distal to its proximal link."""
-        return replace(self, inverted=not self.inverted)
+        return self._with(inverted=not self.inverted)
 
     def renamed(self, name: str) -> Joint:
         """A copy with another name."""
-        return replace(self, name=name)
+        if not isinstance(name, str):
+            raise ValueError(f"{self.label}: name: expected a string, got {type(name).__name__}")
+        return self._with(name=name)
+
+    def _with(self, **changes: object) -> Joint:
+        """A copy with ``changes`` to fields that no check depends on (the name, the direction of
+        traversal): the checked arrays (read-only) and the cached screws are shared, not checked again."""
+        out = object.__new__(Joint)
+        out.__dict__.update(self.__dict__)
+        out.__dict__.update(changes)
+        return out
 
     def __str__(self) -> str:
         p = ", ".join(f"{x:.4g}" for x in self.point)

@@ -141,10 +141,10 @@ class Mechanism:
                 )
         object.__setattr__(self, "joint_order", order)
         cables = tuple(self.cables)
-        n_links = self.n_links
         for c_i, c in enumerate(cables):
             if not isinstance(c, Cable):
                 raise ValueError(f"{label}: cables[{c_i}]: expected a Cable, got {type(c).__name__}")
+            n_links = self.n_links  # compiles the mechanism: only with cables
             if not 1 <= c.link < n_links:
                 raise ValueError(f"{label}: cables[{c_i}]: link {c.link} out of range 1..{n_links - 1}")
         object.__setattr__(self, "cables", cables)
