@@ -76,16 +76,19 @@ class Leg:
 
 @dataclass(frozen=True)
 class Cable:
-    """A cable from ``anchor (3,)`` (on the base, world) to ``attachment (3,)`` on link ``link``.
+    """A cable from ``anchor (3,)`` on link ``anchor_link`` (default 0, the base) to ``attachment (3,)`` on
+    link ``link`` (``> anchor_link``).
 
-    ``attachment`` is given in world coordinates at the reference configuration; for
-    :meth:`Mechanism.serial`, link ``i`` is the body moved by the i-th joint (link 0: the base).
+    Both points are given in world coordinates at the reference configuration and move with their links.
+    Links are numbered as in :mod:`storm_core.cables`: link 0 is the base, link ``k`` the body moved by
+    joint ``k`` of :meth:`Mechanism.serial` (``Mechanism.link_names[k]``).
     """
 
     anchor: FloatArray
     attachment: FloatArray
     link: int
     name: str = ""
+    anchor_link: int = 0
 
     def __post_init__(self) -> None:
         label = f"cable {self.name!r}" if self.name else "cable"
@@ -98,15 +101,21 @@ class Cable:
                 raise ValueError(f"{label}: {what}: expected a 3-vector, got shape {arr.shape}")
             arr.setflags(write=False)
             object.__setattr__(self, what, arr)
-        if isinstance(self.link, bool) or not isinstance(self.link, (int, np.integer)):
-            raise ValueError(f"{label}: link: expected a link index, got {self.link!r}")
-        object.__setattr__(self, "link", int(self.link))
+        for what in ("link", "anchor_link"):
+            value = getattr(self, what)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise ValueError(f"{label}: {what}: expected a link index, got {value!r}")
+            object.__setattr__(self, what, int(value))
+        if not 0 <= self.anchor_link < self.link:
+            raise ValueError(f"{label}: anchor_link: must be in 0..{self.link - 1} (a link before the "
+                             f"attachment link {self.link}), got {self.anchor_link}")
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Cable):
             return NotImplemented
         return (
             self.link == other.link
+            and self.anchor_link == other.anchor_link
             and self.name == other.name
             and np.array_equal(self.anchor, other.anchor)
             and np.array_equal(self.attachment, other.attachment)
