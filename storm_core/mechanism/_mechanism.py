@@ -21,6 +21,7 @@ import numpy.typing as npt
 
 from storm_core._tolerances import CLOSE_SOLVE_TOL, CLOSED_TOL
 from storm_core._validate import FloatArray, IntArray, as_float_array
+from storm_core.mechanism._cable_methods import CableMethods
 from storm_core.mechanism._closure import solve_closure
 from storm_core.mechanism._compile import (
     Compiled,
@@ -60,7 +61,7 @@ def _as_leg(value: object, i: int) -> Leg:
 
 
 @dataclass(frozen=True)
-class Mechanism:
+class Mechanism(CableMethods):
     """A mechanism: ``legs`` from the base to the platform, an optional serial chain ``carried`` by
     the platform (hybrid), ``cables`` (data), a ``topology`` tag and a ``name``.
 
@@ -141,10 +142,10 @@ class Mechanism:
                 )
         object.__setattr__(self, "joint_order", order)
         cables = tuple(self.cables)
-        n_links = self.n_links
         for c_i, c in enumerate(cables):
             if not isinstance(c, Cable):
                 raise ValueError(f"{label}: cables[{c_i}]: expected a Cable, got {type(c).__name__}")
+            n_links = self.n_links  # compiles the mechanism: only with cables
             if not 1 <= c.link < n_links:
                 raise ValueError(f"{label}: cables[{c_i}]: link {c.link} out of range 1..{n_links - 1}")
         object.__setattr__(self, "cables", cables)
