@@ -62,22 +62,25 @@ def load(path: PathLike, *, tip: str | None = None, base: str | None = None, mod
     return replace(build_mechanism(graph, tip=tip, base=base), format=kind)
 
 
-def load_graph(path: PathLike, *, model: str | None = None, check_meshes: bool = False) -> JointGraph:
+def load_graph(path: PathLike, *, model: str | None = None, check_meshes: bool = False,
+               package_paths: Iterable[PathLike] = (), allow_outside: bool = False) -> JointGraph:
     """The whole of a URDF or SDF file (told apart by the root element) as a :class:`~storm_core.JointGraph`
     (bodies: links merged over fixed joints; every moving joint and loop closure; the couplings), for
-    :func:`storm_core.analyze_graph`."""
+    :func:`storm_core.analyze_graph`; meshes as in :func:`load`."""
     from storm_core.io._linkgraph import joint_graph
 
     p = os.fspath(path)
     if file_kind(p) == "sdf":
         from storm_core.io._sdf import sdf_graph
 
-        return joint_graph(sdf_graph(p, model=model, check_meshes=check_meshes))
+        return joint_graph(sdf_graph(p, model=model, check_meshes=check_meshes, package_paths=package_paths,
+                                     allow_outside=allow_outside))
     if model is not None:
         raise ValueError(f"{p}: model= chooses a model of an SDF file; this is not one")
     from storm_core.io._urdf import urdf_graph
 
-    return joint_graph(urdf_graph(p, check_meshes=check_meshes))
+    return joint_graph(urdf_graph(p, check_meshes=check_meshes, package_paths=package_paths,
+                                  allow_outside=allow_outside))
 
 
 __all__ = ["load", "load_graph"]

@@ -120,12 +120,15 @@ def whole_body(args: argparse.Namespace, model: Any, check: Any) -> Any:
     as it was when the file's graph cannot be analysed (a loop open at the reference, say)."""
     if check.whole_body is None or getattr(model, "format", "") not in ("urdf", "sdf", "mjcf"):
         return check
+    import warnings
     from dataclasses import replace
 
     from storm_core import analyze_graph
 
     try:
-        graph = whole_graph(args)
+        with warnings.catch_warnings():  # a mesh the analysis does not need was reported by the load already
+            warnings.simplefilter("ignore")
+            graph = whole_graph(args)
         mobility = analyze_graph(graph).mobility
     except ValueError:
         return check
@@ -145,8 +148,10 @@ def whole_graph(args: argparse.Namespace) -> Any:
     from storm_core.io import file_kind
 
     name = str(args.model)
+    paths = tuple(getattr(args, "package_paths", ()))
+    outside = bool(getattr(args, "allow_outside_paths", False))
     if file_kind(name) != "mjcf":
-        return load_graph(name)
+        return load_graph(name, package_paths=paths, allow_outside=outside)
     from storm_sim.model._load import compiled_mjcf
     from storm_sim.model._mujoco_graph import graph_from_mujoco
 
