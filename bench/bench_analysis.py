@@ -50,7 +50,9 @@ if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
 import storm_core.analysis._single as _single  # noqa: E402
-from storm_core import Mechanism, analyze, analyze_batch, batch_reciprocal, load_mechanism  # noqa: E402
+from storm_core import Mechanism, analyze, analyze_batch  # noqa: E402
+from storm_core.library import load_mechanism  # noqa: E402
+from storm_core.screws import batch_reciprocal  # noqa: E402
 
 MODELS = ("exechon", "3-rps")
 TARGET_RATE = 100_000.0  # configurations per second

@@ -33,7 +33,8 @@ _REPO = Path(__file__).resolve().parent.parent
 if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
-from storm_core import analyze, library_names, load_mechanism  # noqa: E402
+from storm_core import analyze, library_names  # noqa: E402
+from storm_core.library import load_mechanism  # noqa: E402
 
 
 def per_call(fn: Callable[[], object], calls: int, repeats: int) -> float:

@@ -48,13 +48,13 @@ if (_REPO / "storm_core" / "__init__.py").exists():
 from storm_core import (  # noqa: E402
     Mechanism,
     batch_force_closure,
-    cable_wrench,
     force_closure,
-    load_mechanism,
     structure_matrix,
     tensions_for_torque,
     tensions_for_wrench,
 )
+from storm_core.cables import cable_wrench  # noqa: E402
+from storm_core.library import load_mechanism  # noqa: E402
 
 MODELS = ("cable-2r", "cable-3r")
 TARGET = 200e-6  # seconds per force closure / tension distribution of a small chain

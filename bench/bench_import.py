@@ -5,8 +5,8 @@ Usage: ``python bench/bench_import.py [--quick] [--repeat R]`` from the reposito
 The script writes a 7-joint URDF arm (axes z y z y z y z, 0.3 m apart, a fixed tool flange; inertials so
 MuJoCo compiles it too) into a temporary folder and times, best of ``--repeat``:
 
-- in Python: ``storm_core.load`` of the URDF (parse, link graph, mechanism), one ``analyze`` at a random
-  pose, and the singularity check of that pose (:func:`storm_core.analysis._singular.pose_check`: six
+- in Python: ``storm_core.io.load_model`` of the URDF (parse, link graph, mechanism), one ``analyze`` at a
+  random pose, and the singularity check of that pose (:func:`storm_core.analysis._singular.pose_check`: six
   nearby poses
   analysed); the same ``analyze`` + check of the library model ``3-rps``; ``storm_sim.load`` of
   gymnasium's ``pusher.xml`` (MuJoCo compiles it) for comparison;
@@ -82,17 +82,19 @@ def main() -> int:
     inner = 3 if args.quick else 50
 
     import storm_core
-    from storm_core import analyze, load_mechanism
+    from storm_core import analyze
     from storm_core.analysis._singular import pose_check
+    from storm_core.library import load_mechanism
 
     folder = Path(tempfile.mkdtemp(prefix="bench_import_"))
     urdf = folder / "arm7.urdf"
     urdf.write_text(arm_urdf(), encoding="utf-8")
-    model = storm_core.load(urdf)
+    model = storm_core.io.load_model(urdf)
     q = model.random_q(1)
     library = load_mechanism(LIBRARY_MODEL)
     rows: list[tuple[str, float]] = [
-        ("load 7-joint URDF (storm_core.load)", best(lambda: storm_core.load(urdf), repeat, inner)),
+        ("load 7-joint URDF (storm_core.io.load_model)",
+         best(lambda: storm_core.io.load_model(urdf), repeat, inner)),
         ("analyze URDF arm at a random pose", best(lambda: analyze(model.mechanism, q), repeat, inner)),
         ("  + singularity check (6 nearby poses)",
          best(lambda: pose_check(analyze(model.mechanism, q), model), repeat, inner)),

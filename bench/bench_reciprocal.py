@@ -44,7 +44,7 @@ if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
 import storm_core  # noqa: E402
-from storm_core import SWAP, batch_reciprocal, exact_reciprocal  # noqa: E402
+from storm_core.screws import SWAP, batch_reciprocal, exact_reciprocal  # noqa: E402
 
 RATIO_TARGET = 30.0
 RATE_TARGET_5 = 1_000_000.0

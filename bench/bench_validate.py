@@ -25,7 +25,8 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from storm_core import library_names, load_mechanism
+from storm_core import library_names
+from storm_core.library import load_mechanism
 from storm_sim.model._mjcf import SimMechanism, build_sim
 from storm_sim.validation._compare import compare
 from storm_sim.validation._motion import _CTRL_XFRC, _FULL, Excitation

@@ -36,7 +36,8 @@ _REPO = Path(__file__).resolve().parent.parent
 if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
-from storm_core import Analysis, Mechanism, analyze, library_names, load_mechanism  # noqa: E402
+from storm_core import Analysis, Mechanism, analyze, library_names  # noqa: E402
+from storm_core.library import load_mechanism  # noqa: E402
 
 TARGET_RATIO = 3.0  # whole call / bare analyze
 

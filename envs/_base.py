@@ -34,7 +34,9 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
-from storm_core import Analysis, Mechanism, analyze, library_names, load_mechanism, read_mechanism  # noqa: E402
+from storm_core import Analysis, Mechanism, analyze, library_names  # noqa: E402
+from storm_core.io import read_mechanism  # noqa: E402
+from storm_core.library import load_mechanism  # noqa: E402
 from storm_sim import RECLOSE_TOL, Scale, Thresholds, body_twist, build_sim  # noqa: E402
 
 if TYPE_CHECKING:

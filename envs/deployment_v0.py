@@ -8,7 +8,7 @@ import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
 
-from storm_core import DEPLOY_DEPLOYED, DEPLOY_FOLDED
+from storm_core.library import DEPLOY_DEPLOYED, DEPLOY_FOLDED
 
 from ._base import ActionArray, StormEnv, finite_number, resolve_mechanism
 

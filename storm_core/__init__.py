@@ -3,139 +3,63 @@
 Convention (stated once, in :mod:`storm_core.screws._convention`): a screw is ``[s; r × s + h s]``
 (STORM eq. 1); twists ``[ω; v]``, wrenches ``[f; m]``; infinite pitch ``[0; s]``; the
 reciprocal product is ``a ∘ b = a[:3]·b[3:] + a[3:]·b[:3]`` (eq. 3).
+
+The names a user needs are here: screws, joints and mechanisms, :func:`load` (a registered model by name
+or a file of any format), the analyses and the cable computations. Everything else is in the
+subpackages: :mod:`storm_core.screws` (screw systems, reciprocals, descriptions),
+:mod:`storm_core.mechanism` (kinematics, graphs), :mod:`storm_core.analysis`, :mod:`storm_core.cables`,
+:mod:`storm_core.io` (the format-specific readers and writers, export) and :mod:`storm_core.library`
+(the registry of models and the paper's worked examples).
 """
 
-from storm_core.analysis import (
-    ActuationAnalysis,
-    Analysis,
-    BatchAnalysis,
-    LegAnalysis,
-    analyze,
-    analyze_batch,
-    cgk_count,
-    motion_type,
-)
+from storm_core import analysis, cables, io, library, mechanism, screws
+from storm_core._load import load
+from storm_core.analysis import Analysis, BatchAnalysis, LegAnalysis, analyze, analyze_batch
 from storm_core.cables import (
-    CLOSURE_MARGIN_TOL,
-    TENSION_FEAS_TOL,
-    BatchForceClosure,
     ForceClosure,
     TensionDistribution,
     batch_force_closure,
-    cable_wrench,
     force_closure,
     structure_matrix,
     tensions_for_torque,
     tensions_for_wrench,
-    torques_for_wrench,
 )
-from storm_core.io import (
-    CSV_COLUMNS,
-    EXPORTED_SYSTEMS,
-    MECHANISM_XML_VERSION,
-    ExportedSystem,
-    FileJoint,
-    ImportedModel,
-    LinkVisuals,
-    MechanismDocument,
-    Visual,
-    analysis_csv,
-    analysis_dict,
-    analysis_json,
-    csv_rows,
-    exported_systems,
-    load,
-    load_graph,
-    load_mechanism_xml,
-    load_sdf,
-    load_urdf,
-    mechanism_from_xml,
-    mechanism_to_xml,
-    open_mechanism,
-    read_mechanism,
-    read_mechanism_document,
-    save_mechanism,
-    write_csv,
-    write_json,
-    write_library,
-)
-from storm_core.library import (
-    DEPLOY_DEPLOYED,
-    DEPLOY_FOLDED,
-    LIBRARY,
-    Expected,
-    Library,
-    MechanismEntry,
-    SingularCase,
-    WorkedExample,
-    library_names,
-    load_mechanism,
-    worked_examples,
-    worked_examples_report,
-)
+from storm_core.io import save_mechanism
+from storm_core.library import library_names
 from storm_core.mechanism import (
     Cable,
-    Closure,
-    Coordinate,
     Coupling,
     GraphAnalysis,
-    GraphEdge,
     Joint,
     JointGraph,
     Leg,
-    LoopGap,
     Mechanism,
     SubLoop,
     analyze_graph,
 )
 from storm_core.screws import (
     DEFAULT_RTOL,
-    DELTA,
-    SCREW_RTOL,
-    SWAP,
-    BatchReciprocal,
-    ExactReciprocal,
-    RankDecision,
-    Reciprocity,
     Screw,
-    ScrewDescription,
     ScrewKind,
-    ScrewPairGeometry,
     ScrewSystem,
     Twist,
     Wrench,
-    adjoint,
-    batch_reciprocal,
-    describe_screw,
-    describe_system,
-    exact_reciprocal,
-    geometric_reciprocity,
     is_reciprocal,
-    pair_geometry,
     reciprocal_product,
-    skew,
 )
 
 __all__ = [
-    "DELTA", "SWAP", "DEFAULT_RTOL", "SCREW_RTOL",
-    "Screw", "Twist", "Wrench", "ScrewKind", "ScrewSystem", "BatchReciprocal", "RankDecision",
-    "ExactReciprocal", "Reciprocity", "ScrewPairGeometry", "WorkedExample",
-    "adjoint", "skew", "reciprocal_product", "is_reciprocal", "batch_reciprocal", "exact_reciprocal",
-    "geometric_reciprocity", "pair_geometry", "worked_examples", "worked_examples_report",
-    "CLOSURE_MARGIN_TOL", "TENSION_FEAS_TOL", "ForceClosure", "BatchForceClosure", "TensionDistribution",
-    "cable_wrench", "structure_matrix", "torques_for_wrench", "force_closure", "batch_force_closure",
+    # screws (STORM Sec. II-B..D)
+    "DEFAULT_RTOL", "Screw", "ScrewKind", "ScrewSystem", "Twist", "Wrench", "is_reciprocal",
+    "reciprocal_product",
+    # mechanisms, and the one way to get one
+    "Cable", "Coupling", "Joint", "Leg", "Mechanism", "SubLoop", "library_names", "load", "save_mechanism",
+    # analysis (Sec. II-E, III)
+    "Analysis", "BatchAnalysis", "LegAnalysis", "analyze", "analyze_batch",
+    "GraphAnalysis", "JointGraph", "analyze_graph",
+    # cables (Sec. III-D)
+    "ForceClosure", "TensionDistribution", "batch_force_closure", "force_closure", "structure_matrix",
     "tensions_for_torque", "tensions_for_wrench",
-    "Joint", "SubLoop", "Leg", "Cable", "Coordinate", "Closure", "Coupling", "Mechanism", "Analysis",
-    "LegAnalysis", "ActuationAnalysis", "BatchAnalysis", "ScrewDescription", "analyze", "analyze_batch",
-    "cgk_count", "JointGraph", "GraphEdge", "GraphAnalysis", "LoopGap", "analyze_graph", "load_graph",
-    "motion_type", "describe_screw", "describe_system",
-    # mechanism files (XML, URDF, SDF), visuals, analysis export
-    "MECHANISM_XML_VERSION", "MechanismDocument", "save_mechanism", "load_mechanism_xml", "mechanism_to_xml",
-    "mechanism_from_xml", "read_mechanism_document", "write_library", "read_mechanism", "open_mechanism",
-    "load", "load_urdf", "load_sdf", "ImportedModel", "FileJoint", "Visual", "LinkVisuals",
-    "CSV_COLUMNS", "EXPORTED_SYSTEMS", "ExportedSystem", "analysis_csv", "analysis_dict", "analysis_json",
-    "csv_rows", "exported_systems", "write_csv", "write_json",
-    # the library of mechanisms
-    "LIBRARY", "Library", "MechanismEntry", "Expected", "SingularCase", "library_names", "load_mechanism",
-    "DEPLOY_FOLDED", "DEPLOY_DEPLOYED",
+    # the subpackages
+    "analysis", "cables", "io", "library", "mechanism", "screws",
 ]

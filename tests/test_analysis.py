@@ -25,19 +25,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from storm_core import (
-    Analysis,
-    Joint,
-    Mechanism,
-    Screw,
-    ScrewSystem,
-    analyze,
-    analyze_batch,
-    batch_reciprocal,
-    cgk_count,
-    load_mechanism,
-)
+from storm_core import Analysis, Joint, Mechanism, Screw, ScrewSystem, analyze, analyze_batch
+from storm_core.analysis import cgk_count
 from storm_core.analysis._recip import _svd_small
+from storm_core.library import load_mechanism
+from storm_core.screws import batch_reciprocal
 
 pytestmark = pytest.mark.numerics
 

@@ -93,7 +93,7 @@ def test_bad_tolerance_of_is_reciprocal(tol: Any) -> None:
     a = sc.Screw.revolute([0, 0, 0], Z)
     raises_naming("tol", "must be", lambda: sc.is_reciprocal(a, a, tol))
     raises_naming("tol", "must be", lambda: a.is_reciprocal(a, tol))
-    raises_naming("tol", "must be", lambda: sc.geometric_reciprocity(a, a, tol))
+    raises_naming("tol", "must be", lambda: sc.screws.geometric_reciprocity(a, a, tol))
 
 
 def test_bad_screw_arrays_in_functions() -> None:
@@ -104,11 +104,11 @@ def test_bad_screw_arrays_in_functions() -> None:
 
 def test_bad_rigid_motions() -> None:
     s = sc.Screw.revolute([0, 0, 0], Z)
-    raises_naming("rotation", "shape", lambda: sc.adjoint(np.eye(2), np.zeros(3)))
-    raises_naming("rotation", "rotation", lambda: sc.adjoint(2 * np.eye(3), np.zeros(3)))
-    raises_naming("rotation", "rotation", lambda: sc.adjoint(np.diag([1.0, 1.0, -1.0]), np.zeros(3)))
-    raises_naming("rotation", "NaN", lambda: sc.adjoint(np.full((3, 3), NAN), np.zeros(3)))
-    raises_naming("translation", "shape", lambda: sc.adjoint(np.eye(3), np.zeros(2)))
+    raises_naming("rotation", "shape", lambda: sc.screws.adjoint(np.eye(2), np.zeros(3)))
+    raises_naming("rotation", "rotation", lambda: sc.screws.adjoint(2 * np.eye(3), np.zeros(3)))
+    raises_naming("rotation", "rotation", lambda: sc.screws.adjoint(np.diag([1.0, 1.0, -1.0]), np.zeros(3)))
+    raises_naming("rotation", "NaN", lambda: sc.screws.adjoint(np.full((3, 3), NAN), np.zeros(3)))
+    raises_naming("translation", "shape", lambda: sc.screws.adjoint(np.eye(3), np.zeros(2)))
     raises_naming("translation", "infinite", lambda: s.displaced(np.eye(3), [INF, 0, 0]))
     raises_naming("rotation", "shape", lambda: s.in_frame(np.eye(2), np.zeros(3)))
     raises_naming("rotation", "rotation", lambda: s.in_frame(2 * np.eye(3), np.zeros(3)))
@@ -117,7 +117,7 @@ def test_bad_rigid_motions() -> None:
 
 def test_pair_geometry_takes_single_screws() -> None:
     batch = sc.Screw.revolute(np.zeros((2, 3)), Z)
-    raises_naming("a, b", "single", lambda: sc.pair_geometry(batch, batch[0]))
+    raises_naming("a, b", "single", lambda: sc.screws.pair_geometry(batch, batch[0]))
 
 
 # ---- systems --------------------------------------------------------------------------------------
@@ -140,7 +140,7 @@ def test_bad_system_coords(coords: Any, problem: str) -> None:
 def test_bad_system_tolerance(tol: Any) -> None:
     raises_naming("tol", "must be", lambda: sc.ScrewSystem(GOOD, tol=tol))
     raises_naming("tol", "must be", lambda: sc.ScrewSystem.from_screws(GOOD, tol=tol))
-    raises_naming("tol", "must be", lambda: sc.batch_reciprocal(GOOD[None], tol=tol))
+    raises_naming("tol", "must be", lambda: sc.screws.batch_reciprocal(GOOD[None], tol=tol))
 
 
 def test_bad_role_and_method() -> None:
@@ -148,8 +148,8 @@ def test_bad_role_and_method() -> None:
     raises_naming("role", "must be one of", lambda: sc.ScrewSystem.empty("joint"))  # type: ignore[arg-type]
     s = sc.ScrewSystem(GOOD)
     raises_naming("method", "qr", lambda: s.reciprocal("qr"))  # type: ignore[arg-type]
-    raises_naming("method", "must be one of", lambda: sc.batch_reciprocal(GOOD[None], method="exact"))  # type: ignore[arg-type]
-    raises_naming("method", "must be one of", lambda: sc.batch_reciprocal(GOOD[None], method="SVD"))  # type: ignore[arg-type]
+    raises_naming("method", "must be one of", lambda: sc.screws.batch_reciprocal(GOOD[None], method="exact"))  # type: ignore[arg-type]
+    raises_naming("method", "must be one of", lambda: sc.screws.batch_reciprocal(GOOD[None], method="SVD"))  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(
@@ -164,7 +164,7 @@ def test_bad_role_and_method() -> None:
     ],
 )
 def test_bad_batch(batch: np.ndarray, problem: str) -> None:
-    raises_naming("screws", problem, lambda: sc.batch_reciprocal(batch))
+    raises_naming("screws", problem, lambda: sc.screws.batch_reciprocal(batch))
 
 
 def test_bad_other_system_in_relations() -> None:
@@ -185,21 +185,21 @@ def test_exact_method_refuses_floats_whose_exact_rank_differs() -> None:
     w = (u + v) / np.linalg.norm(u + v)
     near = np.array([np.r_[u, 0, 0, 0], np.r_[v, 0, 0, 0], np.r_[w, 0, 0, 0]])
     assert sc.ScrewSystem(near).order == 2
-    assert sc.exact_reciprocal(near).order == 3
+    assert sc.screws.exact_reciprocal(near).order == 3
     raises_naming("method", "exact rank", lambda: sc.ScrewSystem(near).reciprocal("exact"))
 
 
 def test_exact_reciprocal_bad_rows() -> None:
-    raises_naming("rows", "shape", lambda: sc.exact_reciprocal([[1, 2, 3]]))
-    raises_naming("rows", "columns", lambda: sc.exact_reciprocal(sympy.Matrix([[1, 2, 3]])))
+    raises_naming("rows", "shape", lambda: sc.screws.exact_reciprocal([[1, 2, 3]]))
+    raises_naming("rows", "columns", lambda: sc.screws.exact_reciprocal(sympy.Matrix([[1, 2, 3]])))
     a = sympy.Symbol("a")
-    symbolic = sc.exact_reciprocal(sympy.Matrix([[0, 0, 1, 0, -a, 0]]))
+    symbolic = sc.screws.exact_reciprocal(sympy.Matrix([[0, 0, 1, 0, -a, 0]]))
     assert symbolic.basis.free_symbols == {a}
     raises_naming("basis", "symbols", symbolic.as_float)
 
 
 # ---- BatchReciprocal: uniform() and groups() -------------------------------------------------------
-def mixed_batch() -> sc.BatchReciprocal:
+def mixed_batch() -> sc.screws.BatchReciprocal:
     z_line = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
     x_line = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     zero = [0.0] * 6
@@ -211,7 +211,7 @@ def mixed_batch() -> sc.BatchReciprocal:
             [x_line, 2 * np.array(x_line), zero],  # order 1
         ]
     )
-    return sc.batch_reciprocal(batch)
+    return sc.screws.batch_reciprocal(batch)
 
 
 def test_uniform_raises_on_mixed_orders() -> None:
@@ -233,7 +233,7 @@ def test_groups_split_a_mixed_batch() -> None:
 
 def test_uniform_on_one_order() -> None:
     batch = np.array([[[0.0, 0, 1, 0, 0, 0]], [[0.0, 0, 0, 0, 0, 1]]])
-    out = sc.batch_reciprocal(batch)
+    out = sc.screws.batch_reciprocal(batch)
     assert out.uniform().shape == (2, 5, 6)
 
 
@@ -432,7 +432,7 @@ def test_csv_text_cells_cannot_run_as_spreadsheet_formulas(tmp_path: Path) -> No
     for row in rows:
         for column in ("system", "leg", "kind", "text"):
             assert not row[column].startswith(("=", "+", "-", "@", "\t", "\r")), row
-    negative = [r[c] for r in rows for c in sc.CSV_COLUMNS[4:16] if r[c].startswith("-")]
+    negative = [r[c] for r in rows for c in sc.io.CSV_COLUMNS[4:16] if r[c].startswith("-")]
     assert negative and all(isinstance(float(x), float) for x in negative)  # still plain numbers
 
 

@@ -15,7 +15,7 @@ def test_quick_benchmark_exits_0_and_prints_every_figure() -> None:
                             timeout=300, check=False)
     assert result.returncode == 0, result.stderr
     out = result.stdout
-    for what in ("load 7-joint URDF (storm_core.load)", "analyze URDF arm at a random pose",
+    for what in ("load 7-joint URDF (storm_core.io.load_model)", "analyze URDF arm at a random pose",
                  "+ singularity check (6 nearby poses)", "analyze 3-rps (library)",
                  "load gymnasium pusher.xml (storm_sim.load, MJCF)"):
         row = rf"^\s*{re.escape(what)}\s+[\d.]+ ms$"

@@ -9,7 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-from storm_core import library_names, load_mechanism
+from storm_core import library_names
+from storm_core.library import load_mechanism
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "bench" / "bench_whole_call.py"

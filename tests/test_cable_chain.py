@@ -12,17 +12,9 @@ import math
 import numpy as np
 import pytest
 
-from storm_core import (
-    Cable,
-    Joint,
-    Mechanism,
-    Screw,
-    force_closure,
-    load_mechanism,
-    structure_matrix,
-    tensions_for_torque,
-    torques_for_wrench,
-)
+from storm_core import Cable, Joint, Mechanism, Screw, force_closure, structure_matrix, tensions_for_torque
+from storm_core.cables import torques_for_wrench
+from storm_core.library import load_mechanism
 
 pytestmark = pytest.mark.numerics
 
@@ -173,7 +165,7 @@ def test_bad_input_is_a_one_line_error() -> None:
 
 
 def test_a_link_anchored_cable_round_trips_through_the_mechanism_xml() -> None:
-    from storm_core import mechanism_from_xml, mechanism_to_xml
+    from storm_core.io import mechanism_from_xml, mechanism_to_xml
 
     mech = planar_3r([BETWEEN, Cable((0.5, -1.0, 0.0), (0.5, 0.0, 0.0), link=1, name="base")])
     text = mechanism_to_xml(mech)

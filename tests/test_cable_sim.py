@@ -13,7 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from storm_core import force_closure, load_mechanism
+from storm_core import force_closure
+from storm_core.library import load_mechanism
 from storm_sim import (
     SimMechanism,
     build_sim,

@@ -24,13 +24,12 @@ from storm_core import (
     ScrewSystem,
     Wrench,
     batch_force_closure,
-    cable_wrench,
     force_closure,
     structure_matrix,
     tensions_for_torque,
     tensions_for_wrench,
-    torques_for_wrench,
 )
+from storm_core.cables import cable_wrench, torques_for_wrench
 
 pytestmark = pytest.mark.numerics
 

@@ -64,7 +64,8 @@ def test_analyze_urdf_file_as_json_and_csv(tmp_path: Path) -> None:
 
 
 def test_analyze_sdf_and_xml_files_and_methods(tmp_path: Path) -> None:
-    from storm_core import load_urdf, save_mechanism
+    from storm_core import save_mechanism
+    from storm_core.io import load_urdf
 
     xml = save_mechanism(load_urdf(DATA / "planar_3rrr.urdf").mechanism, tmp_path / "3rrr.xml")
     for method in ("svd", "cofactor", "exact"):

@@ -8,7 +8,8 @@ from pathlib import Path
 
 from cli_helpers import assert_one_line_error, storm
 
-from storm_core import LIBRARY, save_mechanism
+from storm_core import save_mechanism
+from storm_core.library import LIBRARY
 
 
 def test_validate_a_registered_model_agrees_and_writes_json(tmp_path: Path) -> None:

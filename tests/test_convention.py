@@ -78,10 +78,10 @@ def test_infinite_pitch_is_zero_then_direction() -> None:
 
 def test_delta_swaps_halves() -> None:
     x = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
-    np.testing.assert_array_equal(sc.DELTA @ x, [4, 5, 6, 1, 2, 3])
-    np.testing.assert_array_equal(x[list(sc.SWAP)], [4, 5, 6, 1, 2, 3])
-    np.testing.assert_array_equal(sc.DELTA @ sc.DELTA, np.eye(6))
-    assert not sc.DELTA.flags.writeable
+    np.testing.assert_array_equal(sc.screws.DELTA @ x, [4, 5, 6, 1, 2, 3])
+    np.testing.assert_array_equal(x[list(sc.screws.SWAP)], [4, 5, 6, 1, 2, 3])
+    np.testing.assert_array_equal(sc.screws.DELTA @ sc.screws.DELTA, np.eye(6))
+    assert not sc.screws.DELTA.flags.writeable
 
 
 def test_reciprocal_product_by_hand() -> None:
@@ -90,7 +90,7 @@ def test_reciprocal_product_by_hand() -> None:
     # a[:3]·b[3:] = 10 + 22 + 36 = 68, a[3:]·b[:3] = 28 + 40 + 54 = 122.
     assert sc.reciprocal_product(a, b) == 190.0
     assert sc.reciprocal_product(b, a) == 190.0
-    assert np.asarray(a, float) @ sc.DELTA @ np.asarray(b, float) == 190.0
+    assert np.asarray(a, float) @ sc.screws.DELTA @ np.asarray(b, float) == 190.0
 
 
 @settings(max_examples=50, deadline=None)
@@ -100,7 +100,7 @@ def test_reciprocal_product_formula(ab: np.ndarray) -> None:
     expected = sum(a[i] * b[i + 3] + a[i + 3] * b[i] for i in range(3))
     got = sc.reciprocal_product(a, b)
     assert got == pytest.approx(expected, rel=1e-12, abs=1e-9)
-    assert got == pytest.approx(a @ sc.DELTA @ b, rel=1e-12, abs=1e-9)
+    assert got == pytest.approx(a @ sc.screws.DELTA @ b, rel=1e-12, abs=1e-9)
     assert sc.Screw.from_plucker(a).reciprocal_product(sc.Screw.from_plucker(b)) == pytest.approx(got)
 
 

@@ -9,9 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from storm_core import Coupling, Joint, Mechanism, analyze, analyze_batch, cgk_count, load_urdf
+from storm_core import Coupling, Joint, Mechanism, analyze, analyze_batch
+from storm_core.analysis import cgk_count
 from storm_core.analysis._fast import fast_batch
 from storm_core.analysis._single import plan_of
+from storm_core.io import load_urdf
 
 pytestmark = pytest.mark.numerics
 
@@ -232,7 +234,7 @@ def test_rounded_urdf_and_sdf_give_the_same_dof(tmp_path: Path) -> None:
     give 3, and say the tolerance."""
     from dataclasses import replace
 
-    from storm_core import load_sdf
+    from storm_core.io import load_sdf
     from storm_core.io._linkgraph import build_mechanism
     from storm_core.io._sdf import sdf_graph
 
@@ -274,7 +276,8 @@ def test_reference_path_with_a_coupling_agrees_with_the_kernel_on_the_substitute
 
 
 def test_couplings_and_precision_survive_the_mechanism_xml(tmp_path: Path) -> None:
-    from storm_core import read_mechanism_document, save_mechanism
+    from storm_core import save_mechanism
+    from storm_core.io import read_mechanism_document
 
     path = tmp_path / "finger.urdf"
     path.write_text(FINGER.format(mimic='<mimic joint="J2" multiplier="0.5" offset="0.1"/>'))

@@ -12,7 +12,8 @@ import mediapy
 import numpy as np
 import pytest
 
-from storm_core import LIBRARY, library_names
+from storm_core import library_names
+from storm_core.library import LIBRARY
 from storm_sim import build_sim
 from storm_sim.app._demo import HEADLINE, QUICK, DemoResult, DemoSettings, run_demo
 from storm_sim.render._legend import draw_legend, legend_entries

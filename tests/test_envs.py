@@ -192,7 +192,8 @@ def test_mechanism_observation_blocks() -> None:
 
 
 def test_model_from_a_mechanism_file_or_object(tmp_path: Path) -> None:
-    from storm_core import load_mechanism, save_mechanism
+    from storm_core import save_mechanism
+    from storm_core.library import load_mechanism
 
     path = save_mechanism(load_mechanism("four-bar"), tmp_path / "four-bar.xml")
     for model in (path, str(path), load_mechanism("four-bar")):

@@ -14,14 +14,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from storm_core import (
+from storm_core import Joint, Mechanism, analyze
+from storm_core.io import (
     CSV_COLUMNS,
-    Joint,
-    Mechanism,
     analysis_csv,
     analysis_dict,
     analysis_json,
-    analyze,
     exported_systems,
     write_csv,
     write_json,

@@ -16,9 +16,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from storm_core import Mechanism, analyze_batch, load_mechanism
+from storm_core import Mechanism, analyze_batch
 from storm_core.analysis._fast import fast_batch
 from storm_core.analysis._run import _run
+from storm_core.library import load_mechanism
 from storm_core.screws._kernels import (
     CofactorState,
     _null_from_minors,

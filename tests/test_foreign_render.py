@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from storm_core import load_urdf
+from storm_core.io import load_urdf
 from storm_sim import build_sim
 from storm_sim.app import cli
 from storm_sim.render._foreign import compile_urdf, render_robot_file

@@ -9,7 +9,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from storm_core import Screw, load_mechanism
+from storm_core import Screw
+from storm_core.library import load_mechanism
 from storm_sim import OverlayRenderer, ScrewOverlay, build_sim
 from storm_sim.render._framing import camera_axes, clip_axis, fit_camera, geom_points
 from storm_sim.render._scene_overlays import _screw_overlays

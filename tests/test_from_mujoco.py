@@ -10,7 +10,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from storm_core import LIBRARY, Joint, SubLoop, analyze, library_names, load_mechanism
+from storm_core import Joint, SubLoop, analyze, library_names
+from storm_core.library import LIBRARY, load_mechanism
 from storm_sim.model._from_mujoco import mechanism_from_file, mechanism_from_mujoco, model_name
 from storm_sim.model._mjcf import build_sim
 

@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from storm_core import Joint, JointGraph, analyze_graph, load_graph
+from storm_core import Joint, JointGraph, analyze_graph
+from storm_core.io import load_graph
 
 pytestmark = pytest.mark.numerics
 
@@ -153,8 +154,8 @@ def test_a_graph_of_no_mechanism_shape_is_its_own_error_type(tmp_path: Path, mak
     """The biped's loops are inside its legs: no chain, loop or legs to one platform. ``storm_core.load``
     says so with :class:`storm_core.io.NotAMechanismError` (a ``ValueError``), which is what sends
     ``storm analyze`` to the graph analysis (the whole body: 12 joints, 2 loops, mobility 6)."""
-    from storm_core import load
     from storm_core.io import NotAMechanismError
+    from storm_core.io import load_model as load
     from storm_sim.app.cli import main
 
     path = make(tmp_path)  # type: ignore[operator]

@@ -252,7 +252,7 @@ def test_reciprocal_of_everything_is_empty(method: str) -> None:
 
 
 def test_exact_reciprocal_of_no_rows() -> None:
-    out = sc.exact_reciprocal(np.zeros((0, 6)))
+    out = sc.screws.exact_reciprocal(np.zeros((0, 6)))
     assert out.order == 0
     assert out.basis == sympy.eye(6)
 
@@ -260,7 +260,7 @@ def test_exact_reciprocal_of_no_rows() -> None:
 def test_exact_reciprocal_hand_example() -> None:
     # Two revolutes along z at O and (1, 0, 0) (the 2R chain) in integers: the basis is
     # {f_y = 0, m_z = 0} exactly.
-    out = sc.exact_reciprocal([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0]])
+    out = sc.screws.exact_reciprocal([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0]])
     assert out.order == 2 and out.basis.shape == (4, 6)
     assert all(out.basis[i, 1] == 0 and out.basis[i, 5] == 0 for i in range(4))
     assert out.basis.rank() == 4
@@ -273,9 +273,9 @@ def test_exact_reciprocal_symbolic_revolutes() -> None:
     # through O: [0, 0, 1; 0, 0, 0]. For a ≠ 0 this is the 2R chain: reciprocal order 4.
     a = sympy.Symbol("a")
     rows = sympy.Matrix([[0, 0, 1, 0, -a, 0], [0, 0, 1, 0, 0, 0]])
-    out = sc.exact_reciprocal(rows)
+    out = sc.screws.exact_reciprocal(rows)
     assert out.order == 2 and out.basis.shape == (4, 6)
-    delta = sympy.Matrix(sc.DELTA.astype(int))
+    delta = sympy.Matrix(sc.screws.DELTA.astype(int))
     products = rows * delta * out.basis.T
     assert all(sympy.simplify(e) == 0 for e in products)
     assert sympy.simplify(out.basis.rank()) == 4
@@ -289,7 +289,7 @@ def test_exact_reciprocal_reports_what_it_divided_by() -> None:
     # holds only for a ≠ 0: `divided_by` must name a (documented in storm_core/screws/_exact.py).
     a = sympy.Symbol("a")
     rows = sympy.Matrix([[0, 0, 1, 0, -a, 0], [0, 0, 1, 0, 0, 0]])
-    assert sc.exact_reciprocal(rows.subs(a, 0)).order == 1
-    out = sc.exact_reciprocal(rows)
+    assert sc.screws.exact_reciprocal(rows.subs(a, 0)).order == 1
+    out = sc.screws.exact_reciprocal(rows)
     names_a = [f for f in out.divided_by if sympy.simplify(f - a) == 0 or sympy.simplify(f + a) == 0]
     assert names_a, out.divided_by

@@ -12,17 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from storm_core import (
-    ImportedModel,
-    Joint,
-    Mechanism,
-    analyze,
-    load_sdf,
-    load_urdf,
-    read_mechanism,
-    read_mechanism_document,
-    save_mechanism,
-)
+from storm_core import Joint, Mechanism, analyze, save_mechanism
+from storm_core.io import ImportedModel, load_sdf, load_urdf, read_mechanism, read_mechanism_document
 
 pytestmark = pytest.mark.numerics
 

@@ -96,8 +96,8 @@ def test_non_finite_entries_raise() -> None:
 
 def test_tables_out_of_range_are_refused_not_read() -> None:
     # the kernel checks the plan's indices before it reads through them (no read outside the buffers)
-    from storm_core import load_mechanism
     from storm_core.analysis._single import _kernel, plan_of
+    from storm_core.library import load_mechanism
 
     m = load_mechanism("3-rps")
     plan = plan_of(m)

@@ -16,7 +16,8 @@ import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from storm_core import Joint, Mechanism, analyze, library_names, load_mechanism
+from storm_core import Joint, Mechanism, analyze, library_names
+from storm_core.library import load_mechanism
 from storm_core.mechanism._poses import exp_twists, rotation_log
 
 pytestmark = pytest.mark.numerics

@@ -133,7 +133,7 @@ def test_a_delta_of_n_legs_is_3t_with_2n_minus_3_redundant_constraints(n: int) -
         assert all(leg.decision.rank == 4 for leg in a.legs)
     assert sc.analyze_batch(m, np.zeros((2, m.nq))).dof.tolist() == [3, 3]
     if n == 3:
-        assert kernel_available() and sc.analyze(m).dof == sc.analyze(sc.LIBRARY.build("delta")).dof
+        assert kernel_available() and sc.analyze(m).dof == sc.analyze(sc.library.LIBRARY.build("delta")).dof
 
 
 @pytest.mark.mujoco

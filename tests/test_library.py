@@ -20,21 +20,10 @@ from typing import Literal
 import numpy as np
 import pytest
 
-from storm_core import (
-    DEPLOY_DEPLOYED,
-    DEPLOY_FOLDED,
-    LIBRARY,
-    Expected,
-    Library,
-    Mechanism,
-    analyze_batch,
-    cable_wrench,
-    force_closure,
-    library_names,
-    load_mechanism,
-    structure_matrix,
-)
+from storm_core import Mechanism, analyze_batch, force_closure, library_names, structure_matrix
 from storm_core import analyze as _analyze
+from storm_core.cables import cable_wrench
+from storm_core.library import DEPLOY_DEPLOYED, DEPLOY_FOLDED, LIBRARY, Expected, Library, load_mechanism
 
 pytestmark = pytest.mark.numerics
 

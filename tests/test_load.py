@@ -1,5 +1,5 @@
-"""One loader for every format (``storm_core.load``, ``storm_sim.load``): URDF and SDF robots written here
-(a 7-joint arm, an arm with a two-finger gripper), the tip and base chosen, poses as arguments of the
+"""One loader for every format (``storm_core.io.load_model``, ``storm_sim.load``): URDF and SDF robots written
+here (a 7-joint arm, an arm with a two-finger gripper), the tip and base chosen, poses as arguments of the
 analysis, and MuJoCo's Jacobian of the same URDF as the independent check."""
 
 from __future__ import annotations
@@ -87,19 +87,19 @@ def _json(capsys: pytest.CaptureFixture[str], *args: str) -> dict:  # type: igno
 
 
 def test_every_format_gives_an_imported_model(files: dict[str, Path]) -> None:
-    urdf = storm_core.load(files["arm7.urdf"])
-    sdf = storm_core.load(files["arm7.sdf"])
+    urdf = storm_core.io.load_model(files["arm7.urdf"])
+    sdf = storm_core.io.load_model(files["arm7.sdf"])
     same = storm_sim.load(files["robot.txt"])
     assert (urdf.format, sdf.format, same.format) == ("urdf", "sdf", "urdf")
     assert [j.name for j in urdf.mechanism.joints] == [f"j{i}" for i in range(1, 8)]
     for m in (sdf, same):  # the same arm, joint for joint
         np.testing.assert_allclose(m.mechanism.joint_screws(), urdf.mechanism.joint_screws(), atol=1e-12)
     assert urdf.tip == "link7" and set(urdf.joints) == {f"j{i}" for i in range(1, 8)}
-    assert storm_core.load_urdf(files["arm7.urdf"]).mechanism.joint_screws().shape == (7, 6)  # old API
+    assert storm_core.io.load_urdf(files["arm7.urdf"]).mechanism.joint_screws().shape == (7, 6)  # old API
     mjcf = files["arm7.urdf"].with_name("m.xml")
     mjcf.write_text("<mujoco><worldbody/></mujoco>", encoding="utf-8")
     with pytest.raises(ValueError, match="storm_sim.load"):
-        storm_core.load(mjcf)
+        storm_core.io.load_model(mjcf)
 
 
 def test_straight_seven_joint_arm_is_rank_3_of_6(files: dict[str, Path],
@@ -160,7 +160,7 @@ def test_gripper_tip_choice_and_base(files: dict[str, Path], capsys: pytest.Capt
     # finger against finger: two slides on one line, rank 1 (1T)
     data = _json(capsys, path, "--base", "left_finger", "--tip", "right_finger")
     assert (data["pose"]["dof"], data["motion_type"]) == (1, "1T")
-    model = storm_core.load(path, base="left_finger", tip="right_finger")
+    model = storm_core.io.load_model(path, base="left_finger", tip="right_finger")
     # coordinates keep their file meaning (child relative to parent) though "left" is traversed backwards:
     # seen from the left finger, the right finger moves by -(left + right) along y
     p0 = model.point(model.q(), np.zeros(3))
@@ -183,14 +183,14 @@ def test_pose_is_an_argument_of_the_analysis(files: dict[str, Path]) -> None:
         model.q(j9=1.0)
 
 
-@pytest.mark.parametrize(("name", "case"), [(e.name, c.name) for e in storm_core.LIBRARY for c in e.singular
-                                            if c.constraint_singular])
+@pytest.mark.parametrize(("name", "case"), [(e.name, c.name) for e in storm_core.library.LIBRARY
+                                            for c in e.singular if c.constraint_singular])
 def test_pose_check_finds_the_librarys_constraint_singularities(name: str, case: str) -> None:
     """The library's constraint-singular geometries (literature values: the four-bar flat at crank angle
     π, the 3-UPU with equal radii): DOF here as recorded, generic DOF the entry's own."""
     from storm_core.analysis._singular import pose_check
 
-    entry = storm_core.LIBRARY[name]
+    entry = storm_core.library.LIBRARY[name]
     c = entry.singular_case(case)
     check = pose_check(analyze(entry.build(**c.params)))
     assert (check.dof, check.generic_dof, check.singular) == (c.dof, entry.expected.dof, True)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from cli_helpers import storm_batch
 
-from storm_core import load_sdf, load_urdf
+from storm_core.io import load_sdf, load_urdf
 from storm_core.io._visuals import MeshWarning
 
 URDF = ('<robot name="r"><link name="a"/><link name="b"><visual><geometry>'

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 from text_compare import assert_same_text
 
-from storm_core import LIBRARY, Cable, Joint, Mechanism, SubLoop, library_names, load_mechanism
+from storm_core import Cable, Joint, Mechanism, SubLoop, library_names
+from storm_core.library import LIBRARY, load_mechanism
 from storm_sim.model._mjcf import (
     SimMechanism,
     build_sim,
@@ -462,7 +463,7 @@ def test_link_meshes_replace_the_capsules(tmp_path: Path) -> None:
     group 3 and still carry the inertia."""
     trimesh = pytest.importorskip("trimesh")
     trimesh.creation.box(extents=[0.5, 0.1, 0.1]).export(tmp_path / "bar.stl")
-    from storm_core import Visual
+    from storm_core.io import Visual
 
     joints = [Joint.revolute([0, 0, 0], Z, name="j1"), Joint.revolute([0.5, 0, 0], Z, name="j2")]
     mech = Mechanism.serial(joints, name="meshes")

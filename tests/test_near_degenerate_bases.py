@@ -18,7 +18,9 @@ import strategies
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from storm_core import ScrewSystem, analyze, analyze_batch, batch_reciprocal, load_mechanism
+from storm_core import ScrewSystem, analyze, analyze_batch
+from storm_core.library import load_mechanism
+from storm_core.screws import batch_reciprocal
 
 pytestmark = pytest.mark.numerics
 

@@ -17,7 +17,7 @@ from storm_core.analysis._common import _named_failures, rotation_count
 from storm_core.screws._rank import ANALYSIS_RTOL_RANGE
 
 Z = [0.0, 0.0, 1.0]
-FOUR_BAR_XML = sc.mechanism_to_xml(sc.LIBRARY.build("four-bar"))
+FOUR_BAR_XML = sc.io.mechanism_to_xml(sc.library.LIBRARY.build("four-bar"))
 
 
 def one_line(exc: pytest.ExceptionInfo[ValueError], *needles: str) -> str:
@@ -31,7 +31,7 @@ def one_line(exc: pytest.ExceptionInfo[ValueError], *needles: str) -> str:
 # ---- the tolerance of an analysis and the motion type ----------------------------------------------
 @pytest.mark.parametrize("tol", [1.0, 0.5, 0.011, 0.0, -1e-9, 1e-12, math.nan, math.inf])
 def test_tolerance_outside_the_documented_range_is_refused(tol: float) -> None:
-    m = sc.LIBRARY.build("3-rps")
+    m = sc.library.LIBRARY.build("3-rps")
     with pytest.raises(ValueError) as info:
         sc.analyze(m, tol=tol)
     assert one_line(info, "between 1e-09 and 1e-02").startswith("tol:")
@@ -40,7 +40,7 @@ def test_tolerance_outside_the_documented_range_is_refused(tol: float) -> None:
 
 
 def test_tolerance_range_ends_are_accepted_and_give_the_literature_answer() -> None:
-    m = sc.LIBRARY.build("3-rps")  # Hunt's 3-RPS: 1T2R at its reference geometry (well-conditioned)
+    m = sc.library.LIBRARY.build("3-rps")  # Hunt's 3-RPS: 1T2R at its reference geometry (well-conditioned)
     for tol in ANALYSIS_RTOL_RANGE:
         a = sc.analyze(m, tol=tol)
         assert (a.dof, a.motion_type) == (3, "1T2R")
@@ -49,10 +49,10 @@ def test_tolerance_range_ends_are_accepted_and_give_the_literature_answer() -> N
 @pytest.mark.parametrize("name", sc.library_names())
 @pytest.mark.parametrize("tol", [1e-9, 1e-6, 1e-3, 1e-2])
 def test_motion_type_always_adds_up_to_the_dof(name: str, tol: float) -> None:
-    a = sc.analyze(sc.LIBRARY.build(name), tol=tol)
+    a = sc.analyze(sc.library.LIBRARY.build(name), tol=tol)
     assert 0 <= a.translations <= 3 and 0 <= a.rotations <= 3
     assert a.translations + a.rotations == a.dof
-    assert a.motion_type == sc.motion_type(a.translations, a.rotations)
+    assert a.motion_type == sc.analysis.motion_type(a.translations, a.rotations)
 
 
 @pytest.mark.parametrize(
@@ -69,7 +69,7 @@ def test_rotation_count_is_clamped_to_what_a_dof_system_can_hold(dof: int, rotat
 @pytest.mark.parametrize("method", ["cofactor", "svd"])
 @pytest.mark.parametrize("empty", ["rows", "flat"])
 def test_analyze_batch_of_no_configuration_is_empty(name: str, method: str, empty: str) -> None:
-    m = sc.LIBRARY.build(name)
+    m = sc.library.LIBRARY.build(name)
     qs = np.zeros((0, m.nq)) if empty == "rows" else []
     b = sc.analyze_batch(m, qs, method=method)  # type: ignore[arg-type]
     assert len(b) == 0
@@ -80,7 +80,7 @@ def test_analyze_batch_of_no_configuration_is_empty(name: str, method: str, empt
 
 
 def test_analyze_batch_still_refuses_a_wrong_width() -> None:
-    m = sc.LIBRARY.build("3-rps")
+    m = sc.library.LIBRARY.build("3-rps")
     with pytest.raises(ValueError, match=r"^qs: expected shape"):
         sc.analyze_batch(m, np.zeros((0, m.nq + 1)))
 
@@ -104,7 +104,7 @@ def test_huge_and_tiny_axes_are_normalized_without_overflow(axis: list[float], u
 @pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
 def test_a_four_bar_with_axes_of_1e200_is_still_a_one_dof_loop() -> None:
     xml = FOUR_BAR_XML.replace('axis="0.0 0.0 1.0"', 'axis="0.0 1e200 1e200"')
-    a = sc.analyze(sc.mechanism_from_xml(xml))  # every axis (0, 1, 1)/√2: a planar four-bar, tilted
+    a = sc.analyze(sc.io.mechanism_from_xml(xml))  # every axis (0, 1, 1)/√2: a planar four-bar, tilted
     assert (a.dof, a.motion_type) == (1, "1R")
 
 
@@ -115,7 +115,7 @@ def test_a_point_beyond_the_coordinate_range_is_refused_naming_the_file_and_join
     path = tmp_path / "far.xml"
     path.write_text(FOUR_BAR_XML.replace('point="0.4 0.0 0.0"', f'point="{value} 0.0 0.0"'), encoding="utf-8")
     with pytest.raises(ValueError) as info:
-        sc.load_mechanism_xml(path)
+        sc.io.load_mechanism_xml(path)
     one_line(info, "far.xml", "rocker", "point", "outside the meaningful range", "1e+09")
 
 
@@ -132,7 +132,7 @@ def test_points_and_pitches_beyond_the_range_are_refused_by_the_constructors() -
 
 
 def test_a_configuration_beyond_the_range_is_refused() -> None:
-    m = sc.LIBRARY.build("6r-arm")  # an open chain: no closure error would catch it
+    m = sc.library.LIBRARY.build("6r-arm")  # an open chain: no closure error would catch it
     with pytest.raises(ValueError) as info:
         sc.analyze(m, np.full(m.nq, 1e300))
     assert one_line(info, "outside the meaningful range").startswith("q:")
@@ -147,13 +147,13 @@ def test_screw_rows_whose_squares_overflow_are_refused_not_svd_errors(entry: flo
         sc.ScrewSystem(rows)
     assert one_line(info, "row 1", "scale the row").startswith("coords:")
     with pytest.raises(ValueError, match="^screws: row \\(0, 1\\)"):
-        sc.batch_reciprocal(np.array([rows]))
+        sc.screws.batch_reciprocal(np.array([rows]))
     # scaled to unit entries the same screw is the pitch-1 screw along x through the origin: a 2-system
     assert sc.ScrewSystem([[1.0, 0, 0, 0, 0, 0], [1.0, 0, 0, 0, 0, 1.0]]).order == 2
 
 
 def test_a_lapack_failure_names_the_mechanism() -> None:
-    m = sc.LIBRARY.build("delta")
+    m = sc.library.LIBRARY.build("delta")
     with pytest.raises(ValueError) as info, _named_failures(m):
         raise np.linalg.LinAlgError("SVD did not converge")
     assert one_line(info, "SVD did not converge").startswith("mechanism 'delta':")

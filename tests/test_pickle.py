@@ -50,9 +50,9 @@ def _round_trip(value: Any) -> Any:
 
 
 def _values() -> dict[str, Any]:
-    rps = sc.load_mechanism("3-rps")
-    delta = sc.load_mechanism("delta")  # legs with parallelogram sub-loops
-    cables = sc.load_mechanism("cable-2r")
+    rps = sc.library.load_mechanism("3-rps")
+    delta = sc.library.load_mechanism("delta")  # legs with parallelogram sub-loops
+    cables = sc.library.load_mechanism("cable-2r")
     z = np.array([0.0, 0.0, 1.0])
     return {
         "twist": sc.Screw.revolute([0.0, 1.0, 0.0], z),
@@ -81,6 +81,6 @@ def test_value_round_trips_through_pickle(name: str) -> None:
 
 
 def test_a_pickled_mechanism_analyses_as_before() -> None:
-    back = _round_trip(sc.load_mechanism("3-rps"))
+    back = _round_trip(sc.library.load_mechanism("3-rps"))
     a = sc.analyze(back)
     assert (a.dof, a.motion_type) == (3, "1T2R")  # Hunt 1983

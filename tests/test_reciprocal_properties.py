@@ -146,7 +146,7 @@ def test_svd_and_cofactor_agree(case: SystemCase) -> None:
 def test_svd_cofactor_and_exact_agree_on_exactly_representable_systems(case: SystemCase) -> None:
     s = system_of(case)
     assert s.order == case.order
-    exact = sc.exact_reciprocal(case.rows)
+    exact = sc.screws.exact_reciprocal(case.rows)
     assert exact.order == case.order
     assert exact.basis.shape == (6 - case.order, 6)
     # Every exact basis screw is exactly reciprocal to every row (rational arithmetic).
@@ -154,7 +154,7 @@ def test_svd_cofactor_and_exact_agree_on_exactly_representable_systems(case: Sys
         rows = sympy.Matrix([[sympy.Rational(float(v)) for v in r] for r in case.rows]).reshape(
             case.rows.shape[0], 6
         )
-        assert (rows * sympy.Matrix(sc.DELTA.astype(int)) * exact.basis.T).is_zero_matrix
+        assert (rows * sympy.Matrix(sc.screws.DELTA.astype(int)) * exact.basis.T).is_zero_matrix
     results = {m: s.reciprocal(m) for m in ("svd", "cofactor", "exact")}  # type: ignore[arg-type]
     for m, r in results.items():
         assert r.order == 6 - case.order, m
@@ -169,7 +169,7 @@ def test_batch_reciprocal_equals_the_single_results(cases: list[SystemCase], met
     batch = np.zeros((len(cases), k, 6))
     for i, c in enumerate(cases):
         batch[i, : c.rows.shape[0]] = c.rows  # zero rows pad
-    out = sc.batch_reciprocal(batch, method=method)  # type: ignore[arg-type]
+    out = sc.screws.batch_reciprocal(batch, method=method)  # type: ignore[arg-type]
     orders = np.array([c.order for c in cases])
     np.testing.assert_array_equal(out.orders, orders)
     np.testing.assert_array_equal(out.counts, 6 - orders)
@@ -205,12 +205,12 @@ def test_geometric_and_algebraic_reciprocity_agree(case: SystemCase) -> None:
     # normal and angle) agrees with the algebraic one (eq. 3), pair by pair.
     for a in rows:
         for b in recs:
-            geometric = sc.geometric_reciprocity(a, b) is not sc.Reciprocity.NOT_RECIPROCAL
+            geometric = sc.screws.geometric_reciprocity(a, b) is not sc.screws.Reciprocity.NOT_RECIPROCAL
             assert geometric == sc.is_reciprocal(a, b), (a, b)
     # Within the system, the two decisions agree pair by pair (reciprocal or not).
     for i, a in enumerate(rows):
         for b in rows[i + 1 :]:
-            geometric = sc.geometric_reciprocity(a, b) is not sc.Reciprocity.NOT_RECIPROCAL
+            geometric = sc.screws.geometric_reciprocity(a, b) is not sc.screws.Reciprocity.NOT_RECIPROCAL
             assert geometric == sc.is_reciprocal(a, b), (a, b)
 
 

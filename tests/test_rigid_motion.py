@@ -59,7 +59,7 @@ def _placed_q(m: sc.Mechanism, q: np.ndarray, scale: float) -> np.ndarray:
 @pytest.mark.parametrize("placement", list(PLACEMENTS))
 @pytest.mark.parametrize("name", sc.library_names())
 def test_a_placed_model_keeps_every_answer(name: str, placement: str) -> None:
-    entry = sc.LIBRARY.get(name)
+    entry = sc.library.LIBRARY.get(name)
     m = entry.build()
     rot, shift, scale = PLACEMENTS[placement]
     placed = models.moved(m, rot, shift, scale)
@@ -90,7 +90,7 @@ def _displaced(rows: np.ndarray, rot: np.ndarray, shift: np.ndarray, scale: floa
 @pytest.mark.parametrize("placement", ["3 km turned", "mm, 1 m away"])
 @pytest.mark.parametrize("name", ["delta", "exechon", "deployable-four-bar", "3-rps", "cable-3r"])
 def test_world_screws_and_points_are_the_displaced_ones(name: str, placement: str) -> None:
-    m = sc.LIBRARY.build(name)
+    m = sc.library.LIBRARY.build(name)
     rot, shift, scale = PLACEMENTS[placement]
     placed = models.moved(m, rot, shift, scale)
     q = _closed(m)[-1]
@@ -128,12 +128,12 @@ def test_the_reference_point_is_the_world_origin_near_it_and_the_rounded_centroi
     np.testing.assert_array_equal(reference_point(pts), np.zeros(3))
     np.testing.assert_array_equal(reference_point(pts + [3000.3, -7.6, 2.2]), [3000.0, -8.0, 2.0])
     np.testing.assert_array_equal(reference_point(np.array([[5.0, 6.0, 7.0]])), [5.0, 6.0, 7.0])
-    for e in sc.LIBRARY:  # every model is built around the world origin: computed there, as before
+    for e in sc.library.LIBRARY:  # every model is built around the world origin: computed there, as before
         assert not np.any(e.build().program.origin), e.name
 
 
 def test_the_frame_of_the_computation_is_local() -> None:
-    placed = models.moved(sc.LIBRARY.build("delta"), ROTATION, 3000.0 * DIRECTION)
+    placed = models.moved(sc.library.LIBRARY.build("delta"), ROTATION, 3000.0 * DIRECTION)
     prog = placed.program
     # the program's points and moments are of the mechanism's size, not 3 km
     assert np.abs(prog.points).max() < 1.0 and np.abs(prog.screws[:, 3:]).max() < 1.0
@@ -142,7 +142,8 @@ def test_the_frame_of_the_computation_is_local() -> None:
 
 @pytest.mark.parametrize("method", ["svd", "cofactor"])
 def test_too_far_for_its_size_is_refused(method: str) -> None:
-    m = sc.LIBRARY.build("delta")  # 0.44 across: eps 1e6 / 0.44 = 5e-10 of its size, above tol/10 = 1e-10
+    # 0.44 across: eps 1e6 / 0.44 = 5e-10 of its size, above tol/10 = 1e-10
+    m = sc.library.LIBRARY.build("delta")
     far = models.moved(m, ROTATION, 1e6 * DIRECTION)
     with pytest.raises(ValueError) as info:
         sc.analyze(far, method=method)  # type: ignore[arg-type]
@@ -156,7 +157,7 @@ def test_too_far_for_its_size_is_refused(method: str) -> None:
 
 
 def test_too_small_for_the_length_rule_is_refused() -> None:
-    tiny = models.moved(sc.LIBRARY.build("delta"), np.eye(3), np.zeros(3), 1e-5)  # 4.4e-6 across
+    tiny = models.moved(sc.library.LIBRARY.build("delta"), np.eye(3), np.zeros(3), 1e-5)  # 4.4e-6 across
     with pytest.raises(ValueError) as info:
         sc.analyze(tiny)
     msg = str(info.value)
@@ -168,7 +169,7 @@ def test_too_small_for_the_length_rule_is_refused() -> None:
 
 
 def test_loop_gaps_are_the_same_wherever_the_mechanism_is() -> None:
-    m = sc.LIBRARY.build("delta")
+    m = sc.library.LIBRARY.build("delta")
     placed = models.moved(m, ROTATION, 3000.0 * DIRECTION)
     q = np.zeros(m.nq)
     q[m.actuated_indices] = 0.02  # the hips turned, the rest not: the loops open

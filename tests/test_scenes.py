@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from storm_core import load_mechanism
+from storm_core.library import load_mechanism
 from storm_sim import OverlayStyle, build_sim, frame_camera
 from storm_sim.render._scenes import (
     AXIS_PLANE_RGBA,

@@ -238,12 +238,12 @@ def test_two_infinite_pitches_are_always_reciprocal() -> None:
 def test_adjoint_structure_by_hand() -> None:
     r = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # 90° about z
     p = np.array([1.0, 2.0, 3.0])
-    ad = sc.adjoint(r, p)
+    ad = sc.screws.adjoint(r, p)
     np.testing.assert_array_equal(ad[:3, :3], r)
     np.testing.assert_array_equal(ad[3:, 3:], r)
     np.testing.assert_array_equal(ad[:3, 3:], np.zeros((3, 3)))
     px = np.array([[0, -3, 2], [3, 0, -1], [-2, 1, 0]], dtype=float)  # [p]× by hand
-    np.testing.assert_array_equal(sc.skew(p), px)
+    np.testing.assert_array_equal(sc.screws.skew(p), px)
     np.testing.assert_allclose(ad[3:, :3], px @ r)
 
 
@@ -281,12 +281,12 @@ def test_displaced_matches_the_hand_rule_and_in_frame_undoes_it(
     moved = x.displaced(r1, p1)
     scale = 1.0 + np.linalg.norm(p1) + np.linalg.norm(x.coords)
     np.testing.assert_allclose(moved.coords, move(x.coords, r1, p1), atol=1e-12 * scale)
-    np.testing.assert_allclose(sc.adjoint(r1, p1) @ x.coords, moved.coords, atol=1e-12 * scale)
+    np.testing.assert_allclose(sc.screws.adjoint(r1, p1) @ x.coords, moved.coords, atol=1e-12 * scale)
     np.testing.assert_allclose(moved.in_frame(r1, p1).coords, x.coords, atol=1e-11 * scale)
     # Composition: Ad(R1, p1) Ad(R2, p2) = Ad(R1 R2, p1 + R1 p2).
-    both = sc.adjoint(r1, p1) @ sc.adjoint(r2, p2)
+    both = sc.screws.adjoint(r1, p1) @ sc.screws.adjoint(r2, p2)
     atol = 1e-12 * (scale + np.linalg.norm(p2))
-    np.testing.assert_allclose(both, sc.adjoint(r1 @ r2, p1 + r1 @ p2), atol=atol)
+    np.testing.assert_allclose(both, sc.screws.adjoint(r1 @ r2, p1 + r1 @ p2), atol=atol)
     # The moved screw has the same pitch (a rigid motion keeps the geometry).
     if math.isinf(screw[2]):
         assert math.isinf(moved.pitch)
@@ -309,8 +309,8 @@ def test_reciprocal_product_is_frame_invariant(
     assert after == pytest.approx(before, abs=tol)
     assert seen == pytest.approx(before, abs=tol)
     # In matrix form: Adᵀ Δ Ad = Δ.
-    ad = sc.adjoint(rot, p)
-    np.testing.assert_allclose(ad.T @ sc.DELTA @ ad, sc.DELTA, atol=1e-12 * (1.0 + dist))
+    ad = sc.screws.adjoint(rot, p)
+    np.testing.assert_allclose(ad.T @ sc.screws.DELTA @ ad, sc.screws.DELTA, atol=1e-12 * (1.0 + dist))
 
 
 def test_displaced_batches_broadcast() -> None:

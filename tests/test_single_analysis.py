@@ -22,21 +22,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from storm_core import (
-    LIBRARY,
-    Analysis,
-    Joint,
-    Mechanism,
-    ScrewSystem,
-    analyze,
-    library_names,
-    load_mechanism,
-)
+from storm_core import Analysis, Joint, Mechanism, ScrewSystem, analyze, library_names
 from storm_core.analysis import _single
 from storm_core.analysis._analysis import _analysis_of_run
 from storm_core.analysis._results import _SingleParts
 from storm_core.analysis._run import _Raw, _run
 from storm_core.analysis._single import kernel_available, plan_of, single_compiled
+from storm_core.library import LIBRARY, load_mechanism
 
 pytestmark = pytest.mark.numerics
 

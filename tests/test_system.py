@@ -301,8 +301,8 @@ def test_noise_clearing_follows_the_tolerance(method: str) -> None:
     # screws show it; at tol 1e-6 it is noise, cleared (storm_core._tolerances.hat_zero: a tenth of tol),
     # and the reciprocal is that of the force along z through the origin: [a; b] ∘ [0, 0, 1; 0] = b_z = 0
     rows = np.array([[[0.0, 1e-8, 1.0, 0.0, 0.0, 0.0]]])
-    fine = sc.batch_reciprocal(rows, method=method, tol=1e-9)
-    coarse = sc.batch_reciprocal(rows, method=method, tol=1e-6)
+    fine = sc.screws.batch_reciprocal(rows, method=method, tol=1e-9)
+    coarse = sc.screws.batch_reciprocal(rows, method=method, tol=1e-6)
     assert int(fine.counts[0]) == int(coarse.counts[0]) == 5
     def small(c: np.ndarray) -> np.ndarray:
         return (np.abs(c) > 0.0) & (np.abs(c) < 1e-6)

@@ -29,7 +29,8 @@ def test_a_real_difference_is_named(expected: str, actual: str, fragment: str) -
 
 def test_a_library_file_with_its_numbers_nudged() -> None:
     """A whole generated library file: one ulp on every number passes, 1e-7 relative on one fails."""
-    from storm_core import LIBRARY, mechanism_to_xml
+    from storm_core.io import mechanism_to_xml
+    from storm_core.library import LIBRARY
 
     text = mechanism_to_xml(LIBRARY["3-upu"].build())
     numbers = re.compile(r"\d+\.\d{6,}")

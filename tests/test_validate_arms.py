@@ -20,7 +20,8 @@ import pytest
 from cli_helpers import assert_one_line_error, storm
 from negative_controls import assert_added_constraint_caught, assert_dropped_constraint_caught
 
-from storm_core import Mechanism, load_sdf, load_urdf
+from storm_core import Mechanism
+from storm_core.io import load_sdf, load_urdf
 from storm_core.io._dynamics import LinkInertia, urdf_dynamics
 from storm_sim import Excitation, Observation, build_sim, compare, observe, predict
 from storm_sim.validation._motion import _body, mechanism_scale

@@ -15,7 +15,9 @@ import numpy as np
 import pytest
 from negative_controls import assert_added_constraint_caught, assert_dropped_constraint_caught
 
-from storm_core import DEPLOY_DEPLOYED, DEPLOY_FOLDED, analyze, cable_wrench, library_names, load_mechanism
+from storm_core import analyze, library_names
+from storm_core.cables import cable_wrench
+from storm_core.library import DEPLOY_DEPLOYED, DEPLOY_FOLDED, load_mechanism
 from storm_sim import (
     Excitation,
     Observation,
@@ -51,7 +53,7 @@ def test_library_model_validates(name: str) -> None:
     assert {"freedoms", "span", "work", "closure"} <= names
     span = result.check("span").figures
     # the observed dimension is the registered DOF (literature value of the library entry)
-    from storm_core import LIBRARY
+    from storm_core.library import LIBRARY
 
     dof = LIBRARY[name].expected.dof
     assert int(np.median(result.prediction.dof)) == dof

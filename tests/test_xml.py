@@ -12,19 +12,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from text_compare import ATOL, RTOL, assert_same_text
 
-from storm_core import (
-    Cable,
-    Joint,
-    Mechanism,
-    SubLoop,
+from storm_core import Cable, Joint, Mechanism, SubLoop, analyze, save_mechanism
+from storm_core.io import (
     Visual,
     analysis_csv,
-    analyze,
     load_mechanism_xml,
     mechanism_from_xml,
     mechanism_to_xml,
     read_mechanism_document,
-    save_mechanism,
     write_library,
 )
 

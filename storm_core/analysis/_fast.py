@@ -157,7 +157,7 @@ def _world_rows(
 
 def _solve(cols: FloatArray, tol: float, nulls: bool, track: bool = True, blocks: int = 1) -> _Solved:
     """The cofactor reciprocal of the systems ``cols (6, k, M)`` (by coordinates; normalized, then
-    Algorithm 1): the decisions of :func:`storm_core.batch_reciprocal` with ``method="cofactor"``."""
+    Algorithm 1): the decisions of :func:`storm_core.screws.batch_reciprocal` with ``method="cofactor"``."""
     m = cols.shape[2]
     if cols.shape[1] == 0:  # the 0-system: its reciprocal is everything
         eye = np.broadcast_to(np.eye(6)[:, :, None], (6, 6, m))

@@ -41,8 +41,8 @@ _COUPLES: FloatArray = np.concatenate([np.zeros((3, 3)), np.eye(3)], axis=1)
 def _recip(rows: FloatArray, method: str, tol: float, loop: bool = False) -> _Recip:
     """Reciprocal systems of ``rows (M, k, 6)`` (zero rows allowed) by ``method``.
 
-    "svd" and "cofactor" go through :func:`storm_core.batch_reciprocal` (one call for all M
-    systems); "exact" through :func:`storm_core.exact_reciprocal`, one system at a time (``loop``: the
+    "svd" and "cofactor" go through :func:`storm_core.screws.batch_reciprocal` (one call for all M
+    systems); "exact" through :func:`storm_core.screws.exact_reciprocal`, one system at a time (``loop``: the
     systems are sub-loop intersections, see :func:`_exact_recip`).
     """
     m = rows.shape[0]
@@ -190,13 +190,13 @@ def _recip_blocks(
 
 
 #: Up to this many stacked rows the "svd" method runs :func:`_svd_small` (fewer, larger numpy
-#: operations in row layout); above, :func:`storm_core.batch_reciprocal` (column layout, chunked).
+#: operations in row layout); above, :func:`storm_core.screws.batch_reciprocal` (column layout, chunked).
 SMALL_ROWS = 4096
 _COLS = np.arange(6)[None, :]
 
 
 def _svd_small(rows: FloatArray, tol: float) -> _Recip:
-    """:func:`storm_core.batch_reciprocal` with ``method="svd"``, the same decisions, for small stacks.
+    """:func:`storm_core.screws.batch_reciprocal` with ``method="svd"``, the same decisions, for small stacks.
 
     The normalization of :func:`storm_core.screws._rank.normalized_columns` (centre of the axes' points,
     RMS moment length ``L`` unless at rounding level, unit rows, swapped halves), SVD, kept when

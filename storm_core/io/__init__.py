@@ -15,14 +15,14 @@ from storm_core.io._export import (
 from storm_core.io._export import SYSTEMS as EXPORTED_SYSTEMS
 from storm_core.io._files import (
     file_kind,
-    open_mechanism,
     read_mechanism,
     registered_models,
     registered_names,
     registered_space,
 )
 from storm_core.io._linkgraph import NotAMechanismError
-from storm_core.io._load import load, load_graph
+from storm_core.io._load import load as load_model
+from storm_core.io._load import load_graph
 from storm_core.io._model import FileJoint, ImportedModel, library_model, parse_assignments
 from storm_core.io._reader import parse_xml, read_bytes
 from storm_core.io._sdf import load_sdf, sdf_graph
@@ -41,7 +41,7 @@ from storm_core.io._xml import (
 
 __all__ = [
     # any file or registered name
-    "file_kind", "load", "load_graph", "open_mechanism", "read_mechanism", "registered_models",
+    "file_kind", "load_model", "load_graph", "read_mechanism", "registered_models",
     "registered_names", "registered_space", "NotAMechanismError",
     # mechanism XML
     "MECHANISM_XML_VERSION", "MechanismDocument", "load_mechanism_xml", "mechanism_from_xml",

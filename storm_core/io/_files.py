@@ -1,4 +1,4 @@
-"""Mechanism files and registered models by one name: :func:`read_mechanism`, :func:`open_mechanism`."""
+"""Mechanism files (:func:`read_mechanism`) and the names of the registered models."""
 
 from __future__ import annotations
 
@@ -75,25 +75,5 @@ def registered_space(name: str) -> str | None:
     return LIBRARY[name].expected.space if name in LIBRARY else None
 
 
-def open_mechanism(name_or_path: str | os.PathLike[str], *, package_paths: Iterable[PathLike] = (),
-                   allow_outside: bool = False) -> Mechanism:
-    """A registered model by name, or else the mechanism of a file (XML, URDF, SDF; ``package_paths`` and
-    ``allow_outside`` as in :func:`read_mechanism`).
-
-    An argument that is neither a registered name nor an existing file is a ``FileNotFoundError``
-    naming it and listing the registered names.
-    """
-    text = os.fspath(name_or_path)
-    names = registered_names()
-    if isinstance(name_or_path, str) and text in names:
-        from storm_core.library._library import load_mechanism
-
-        return load_mechanism(text)
-    if not Path(text).exists():
-        raise FileNotFoundError(f"{text}: no such file and no registered model of that name "
-                                f"(registered models: {', '.join(names)})")
-    return read_mechanism(text, package_paths=package_paths, allow_outside=allow_outside)
-
-
-__all__ = ["file_kind", "open_mechanism", "read_mechanism", "registered_models", "registered_names",
+__all__ = ["file_kind", "read_mechanism", "registered_models", "registered_names",
            "registered_space"]

@@ -158,13 +158,13 @@ class _Tree:
 class NotAMechanismError(ValueError):
     """The file's graph is none of the mechanism shapes (a chain, one loop through the base, legs to one
     platform): it is analysed as a graph of bodies and joints instead,
-    ``storm_core.analyze_graph(storm_core.load_graph(path))`` (``storm analyze`` does so by itself)."""
+    ``storm_core.analyze_graph(storm_core.io.load_graph(path))`` (``storm analyze`` does so by itself)."""
 
 
 def _graph_only(message: str) -> NotAMechanismError:
     """The error for a graph of no mechanism shape, with the hint to analyse it as a graph."""
     return NotAMechanismError(message + "; analyse it as a graph: "
-                              "storm_core.analyze_graph(storm_core.load_graph(path))")
+                              "storm_core.analyze_graph(storm_core.io.load_graph(path))")
 
 
 def build_mechanism(graph: LinkGraph, tip: str | None = None, base: str | None = None) -> ImportedModel:

@@ -1,7 +1,7 @@
 """One entry point for robot files: :func:`load` (mechanism XML, URDF, SDF; MJCF: :func:`storm_sim.load`).
 
 The format is told by the file's content (its root element: ``<mechanism>``, ``<robot>``, ``<sdf>``,
-``<mujoco>``), never by its name. Every format gives an :class:`~storm_core.ImportedModel`.
+``<mujoco>``), never by its name. Every format gives an :class:`~storm_core.io.ImportedModel`.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ def load(path: PathLike, *, tip: str | None = None, base: str | None = None, mod
     from the root link to the one leaf, when there is one leaf; otherwise ``tip`` is required and the
     error lists the candidates); ``model``: the model of an SDF file with several; ``check_meshes``:
     read every mesh with trimesh (an analysis does not need them); ``package_paths`` / ``allow_outside``:
-    where mesh files may be looked for (see :func:`storm_core.read_mechanism`). An MJCF file is a
+    where mesh files may be looked for (see :func:`storm_core.io.read_mechanism`). An MJCF file is a
     ``ValueError`` pointing to :func:`storm_sim.load` (storm_core imports no MuJoCo).
     """
     kind = file_kind(path)

@@ -20,7 +20,7 @@ sweeping outwards from the base; a joint whose child is already reached closes a
 (a loop closure, see :mod:`storm_core.io._linkgraph`). Extension elements in the namespace
 ``urn:storm-sim:1`` inside ``<model>``: ``<storm:platform link="..."/>``,
 ``<storm:actuated joint="..."/>``. Mesh visuals (``<visual><geometry><mesh><uri>``, ``<scale>``)
-become :class:`~storm_core.Visual` items.
+become :class:`~storm_core.io.Visual` items.
 """
 
 from __future__ import annotations

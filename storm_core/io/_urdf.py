@@ -20,7 +20,7 @@ URDF has no closed loops, so loops are declared in the storm extension namespace
     <storm:platform link="coupler"/>
     <storm:actuated joint="J1"/>                         <!-- or a standard <transmission> -->
 
-Mesh visuals (``<visual><geometry><mesh filename scale>``) are kept as :class:`~storm_core.Visual`
+Mesh visuals (``<visual><geometry><mesh filename scale>``) are kept as :class:`~storm_core.io.Visual`
 items per mechanism link, placed in the world; files are resolved inside the URDF's package or folder
 and the package paths (``package://``, see :class:`storm_core.io._visuals.MeshSearch`) and, with
 ``check_meshes=True``, read with trimesh; a mesh that cannot be used is a warning, not an error.

@@ -39,14 +39,8 @@ from typing import Any, TextIO  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
-from storm_core import (  # noqa: E402
-    DEPLOY_DEPLOYED,
-    DEPLOY_FOLDED,
-    LIBRARY,
-    Mechanism,
-    analyze,
-    library_names,
-)
+from storm_core import Mechanism, analyze, library_names  # noqa: E402
+from storm_core.library import DEPLOY_DEPLOYED, DEPLOY_FOLDED, LIBRARY  # noqa: E402
 from storm_sim.app._demo_page import DemoSettings, ModelResult, _page, _space  # noqa: E402
 from storm_sim.model._mjcf import SimMechanism, build_sim  # noqa: E402
 from storm_sim.render._plots import (  # noqa: E402

@@ -9,7 +9,9 @@ import platform
 import sys
 from dataclasses import dataclass, field
 
-from storm_core import LIBRARY, Analysis, analyze, cgk_count
+from storm_core import Analysis, analyze
+from storm_core.analysis import cgk_count
+from storm_core.library import LIBRARY
 from storm_sim import __version__
 
 

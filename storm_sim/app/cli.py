@@ -53,7 +53,7 @@ def subcommand(name: str, help: str, configure: Configure | None = None) -> Call
 
 @subcommand("report", help="print the reciprocal screw systems of the paper's worked examples")
 def _report(args: argparse.Namespace) -> int:
-    from storm_core import worked_examples_report  # Lazy: keep `storm --help` fast.
+    from storm_core.library import worked_examples_report  # Lazy: keep `storm --help` fast.
 
     print(worked_examples_report())
     return 0
@@ -102,8 +102,8 @@ def _open_model(args: argparse.Namespace) -> Any:
     name = str(args.model)
     tip, base = getattr(args, "tip", None), getattr(args, "base", None)
     if name in registered_names():
-        from storm_core import load_mechanism
         from storm_core.io import library_model
+        from storm_core.library import load_mechanism
 
         if tip is not None or base is not None:
             raise ValueError(f"{'--tip' if tip is not None else '--base'}: {name!r} is a registered model, "
@@ -120,7 +120,7 @@ def _open_model(args: argparse.Namespace) -> Any:
         from storm_sim.model._load import load  # Lazy: MuJoCo only for MJCF.
 
         return load(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
-    from storm_core import load as load_core
+    from storm_core.io import load_model as load_core
 
     return load_core(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
 
@@ -210,9 +210,9 @@ def _analyze(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast.
     import json
 
-    from storm_core import analysis_dict, analyze, write_csv
+    from storm_core import analyze
     from storm_core.analysis import pose_check
-    from storm_core.io import NotAMechanismError, registered_space
+    from storm_core.io import NotAMechanismError, analysis_dict, registered_space, write_csv
 
     if args.csv:
         _output(args.csv, None, "--csv")
@@ -249,8 +249,8 @@ def _analyze_graph(args: argparse.Namespace) -> int:
     by :func:`storm_core.analyze_graph`; ``--q`` by coordinate name."""
     import json
 
-    from storm_core import analyze_graph, load_graph
-    from storm_core.io import parse_assignments
+    from storm_core import analyze_graph
+    from storm_core.io import load_graph, parse_assignments
 
     for flag, value in (("--keyframe", args.keyframe), ("--random-pose", args.random_pose),
                         ("--point", args.point), ("--csv", args.csv)):

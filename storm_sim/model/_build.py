@@ -16,8 +16,8 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from storm_core import LinkVisuals, Mechanism
-from storm_core.io import Dynamics, require_usable
+from storm_core import Mechanism
+from storm_core.io import Dynamics, LinkVisuals, require_usable
 from storm_sim.model._gains import _actuated_joint_names, _measure_gains, _per_mj_joint, _servo_ranges
 from storm_sim.model._plan import _Plan, _scale
 from storm_sim.model._settings import TIMESTEP, Actuator, FloatArray, IntArray, Spherical

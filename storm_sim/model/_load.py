@@ -19,9 +19,9 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
-from storm_core import ImportedModel, Mechanism
-from storm_core import load as load_core
-from storm_core.io import FileJoint, file_kind
+from storm_core import Mechanism
+from storm_core.io import FileJoint, ImportedModel, file_kind
+from storm_core.io import load_model as load_core
 from storm_sim.model._from_mujoco import import_mujoco, model_name
 
 PathLike = str | os.PathLike[str]

@@ -13,7 +13,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from storm_core import LinkVisuals
+from storm_core.io import LinkVisuals
 from storm_sim.model._build import build_sim
 from storm_sim.model._numbers import _f, _v, rounded, rounded_all
 from storm_sim.model._settings import EQUALITY_SOLIMP, KEYFRAME, FloatArray
@@ -120,7 +120,8 @@ def model_files(sim: SimMechanism, folder: str, description: str = "") -> dict[s
 def menagerie_folders(names: Sequence[str] | None = None) -> dict[str, dict[str, str]]:
     """Folder name -> file name -> text, for the models of ``storm_core.LIBRARY`` (``names``: a subset;
     default all). The folder of a model is its registered name."""
-    from storm_core import LIBRARY, library_names
+    from storm_core import library_names
+    from storm_core.library import LIBRARY
 
     chosen = list(library_names()) if names is None else list(names)
     out: dict[str, dict[str, str]] = {}

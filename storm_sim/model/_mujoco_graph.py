@@ -10,8 +10,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from storm_core import Coupling, GraphEdge, Joint, JointGraph, LoopGap
-from storm_core.mechanism import GAP_TOL
+from storm_core import Coupling, Joint, JointGraph
+from storm_core.mechanism import GAP_TOL, GraphEdge, LoopGap
 from storm_sim.readouts._readouts import joint_screws
 
 #: Two axes count as the same line direction when the sine of their angle is below this.

@@ -12,8 +12,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from storm_core import LinkVisuals
-from storm_core.io import Dynamics
+from storm_core.io import Dynamics, LinkVisuals
 from storm_sim.model._numbers import _v, rounded, rounded_all
 from storm_sim.model._plan import _Body, _Plan, _scale, _unique
 from storm_sim.model._settings import DENSITY, EQUALITY_SOLIMP, GAIN_DIGITS, RADIUS_FRACTION, FloatArray

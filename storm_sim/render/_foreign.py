@@ -327,7 +327,7 @@ def render_file(path: str | Path, out: str | Path, *, size: tuple[int, int] = (9
     :func:`storm_sim.build_sim` makes of its mechanism, with its meshes), SDF and the mechanism XML through
     :func:`storm_sim.build_sim` with the file's meshes (found as ``package_paths`` and ``allow_outside``
     say). Returns a note for the user ("" if none)."""
-    from storm_core import open_mechanism
+    from storm_core import load as load_core
     from storm_sim.model._mjcf import build_sim
     from storm_sim.render._scenes import render_mechanism
 
@@ -355,7 +355,7 @@ def render_file(path: str | Path, out: str | Path, *, size: tuple[int, int] = (9
         imported = load_sdf(p, package_paths=paths, allow_outside=allow_outside)
         mech, visuals = imported.mechanism, imported.visuals
     else:
-        mech = open_mechanism(str(p), package_paths=paths, allow_outside=allow_outside)
+        mech = load_core(str(p), package_paths=paths, allow_outside=allow_outside)
     render_mechanism(build_sim(mech, visuals=visuals or None), out, size=size, camera=camera, space=space)
     return note
 

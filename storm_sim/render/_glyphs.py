@@ -22,7 +22,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 import numpy.typing as npt
 
-from storm_core import SCREW_RTOL
+from storm_core.screws import SCREW_RTOL
 from storm_sim.render._overlay_style import RGBA, OverlayStyle
 from storm_sim.render._primitives import (
     _EYE3,

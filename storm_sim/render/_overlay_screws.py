@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from storm_core import SCREW_RTOL
+from storm_core.screws import SCREW_RTOL
 from storm_sim.render._glyphs import _AXES_COLUMNS, _classify, _pack_axes, _row_constants, glyph_primitives
 from storm_sim.render._overlay_style import (
     RGBA,

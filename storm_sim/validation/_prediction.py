@@ -12,7 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from storm_core import DEFAULT_RTOL, Mechanism, analyze_batch, batch_reciprocal, motion_type
+from storm_core import DEFAULT_RTOL, Mechanism, analyze_batch
+from storm_core.analysis import motion_type
+from storm_core.screws import batch_reciprocal
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]

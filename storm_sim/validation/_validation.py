@@ -193,7 +193,7 @@ def open_target(target: str, *, tip: str | None = None, base: str | None = None,
     :func:`storm_sim.model._file_dynamics.simulate_file`."""
     from pathlib import Path
 
-    from storm_core import open_mechanism
+    from storm_core import load as load_core
     from storm_core.io._files import registered_names
     from storm_sim.model._file_dynamics import simulate_file
     from storm_sim.model._load import load
@@ -203,7 +203,7 @@ def open_target(target: str, *, tip: str | None = None, base: str | None = None,
         if tip is not None or base is not None:
             flag = "--tip" if tip is not None else "--base"
             raise ValueError(f"{flag}: {target!r} is not a file with a tree to pick a chain from")
-        return open_mechanism(target, package_paths=paths, allow_outside=allow_outside)
+        return load_core(target, package_paths=paths, allow_outside=allow_outside)
     imported = load(target, tip=tip, base=base, package_paths=paths, allow_outside=allow_outside)
     if imported.format in ("urdf", "sdf", "mjcf"):
         return simulate_file(imported.mechanism, target, imported.format, imported.links,
