@@ -12,8 +12,7 @@ import pytest
 
 from storm_core import Joint, SubLoop, analyze, library_names
 from storm_core.library import LIBRARY, load_mechanism
-from storm_sim.model._from_mujoco import mechanism_from_file, mechanism_from_mujoco, model_name
-from storm_sim.model._mjcf import build_sim
+from storm_sim.model import build_sim, mechanism_from_file, mechanism_from_mujoco, model_name
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.numerics]
 

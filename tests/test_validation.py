@@ -18,20 +18,17 @@ from negative_controls import assert_added_constraint_caught, assert_dropped_con
 from storm_core import analyze, library_names
 from storm_core.cables import cable_wrench
 from storm_core.library import DEPLOY_DEPLOYED, DEPLOY_FOLDED, load_mechanism
-from storm_sim import (
-    Excitation,
+from storm_sim import Excitation, build_sim, read_state, validate
+from storm_sim.validation import (
     Observation,
     Scale,
-    build_sim,
     compare,
     mobility_kind,
     motion_pattern,
     observe,
     predict,
-    read_state,
     summary_table,
     sweep_path,
-    validate,
 )
 
 SHORT = Excitation(seconds=1.0, seeds=(0, 1))
