@@ -15,14 +15,14 @@ from storm_core.io._export import (
 from storm_core.io._export import SYSTEMS as EXPORTED_SYSTEMS
 from storm_core.io._files import (
     file_kind,
-    open_mechanism,
     read_mechanism,
     registered_models,
     registered_names,
     registered_space,
 )
 from storm_core.io._linkgraph import NotAMechanismError, coupled_mechanism
-from storm_core.io._load import load, load_graph
+from storm_core.io._load import load as load_model
+from storm_core.io._load import load_graph
 from storm_core.io._model import (
     FileJoint,
     ImportedModel,
@@ -47,7 +47,7 @@ from storm_core.io._xml import (
 
 __all__ = [
     # any file or registered name
-    "file_kind", "load", "load_graph", "open_mechanism", "read_mechanism", "registered_models",
+    "file_kind", "load_model", "load_graph", "read_mechanism", "registered_models",
     "registered_names", "registered_space", "NotAMechanismError", "coupled_mechanism",
     # mechanism XML
     "MECHANISM_XML_VERSION", "MechanismDocument", "load_mechanism_xml", "mechanism_from_xml",

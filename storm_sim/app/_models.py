@@ -16,8 +16,8 @@ def open_model(args: argparse.Namespace) -> Any:
     name = str(args.model)
     tip, base = getattr(args, "tip", None), getattr(args, "base", None)
     if name in registered_names():
-        from storm_core import load_mechanism
         from storm_core.io import library_model
+        from storm_core.library import load_mechanism
 
         if tip is not None or base is not None:
             raise ValueError(f"{'--tip' if tip is not None else '--base'}: {name!r} is a registered model, "
@@ -34,7 +34,7 @@ def open_model(args: argparse.Namespace) -> Any:
         from storm_sim.model._load import load  # Lazy: MuJoCo only for MJCF.
 
         return load(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
-    from storm_core import load as load_core
+    from storm_core.io import load_model as load_core
 
     return load_core(name, tip=tip, base=base, package_paths=paths, allow_outside=outside)
 
@@ -144,8 +144,7 @@ def floating_bases(model: Any) -> list[str]:
 def whole_graph(args: argparse.Namespace) -> Any:
     """The whole file as a :class:`storm_core.JointGraph` (URDF, SDF: :func:`storm_core.load_graph`; MJCF:
     :func:`storm_sim.graph_from_mujoco` at ``qpos0``)."""
-    from storm_core import load_graph
-    from storm_core.io import file_kind
+    from storm_core.io import file_kind, load_graph
 
     name = str(args.model)
     paths = tuple(getattr(args, "package_paths", ()))

@@ -53,7 +53,7 @@ def subcommand(name: str, help: str, configure: Configure | None = None) -> Call
 
 @subcommand("report", help="print the reciprocal screw systems of the paper's worked examples")
 def _report(args: argparse.Namespace) -> int:
-    from storm_core import worked_examples_report  # Lazy: keep `storm --help` fast.
+    from storm_core.library import worked_examples_report  # Lazy: keep `storm --help` fast.
 
     print(worked_examples_report())
     return 0
@@ -133,9 +133,9 @@ def _analyze(args: argparse.Namespace) -> int:
     # Lazy: keep `storm --help` fast.
     import json
 
-    from storm_core import analysis_dict, analyze, write_csv
+    from storm_core import analyze
     from storm_core.analysis import pose_check
-    from storm_core.io import NotAMechanismError, registered_space
+    from storm_core.io import NotAMechanismError, analysis_dict, registered_space, write_csv
     from storm_sim.app._models import floating_bases, open_model, parse_point, pose, whole_body
 
     if args.csv:

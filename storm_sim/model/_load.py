@@ -20,16 +20,17 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
-from storm_core import ImportedModel, Mechanism
-from storm_core import load as load_core
+from storm_core import Mechanism
 from storm_core.io import (
     FileJoint,
+    ImportedModel,
     NotAMechanismError,
     PolynomialCoupling,
     file_kind,
     parse_xml,
     read_bytes,
 )
+from storm_core.io import load_model as load_core
 from storm_core.screws import written_precision
 from storm_sim.model._from_mujoco import import_mujoco, model_name
 
