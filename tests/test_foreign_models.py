@@ -483,8 +483,8 @@ def test_a_coupling_across_legs_is_analysed_as_a_graph(tmp_path: Path,
     the first (q_A2 = −q_A1, a URDF <mimic>) one rate relation more: mobility 2. The leg-by-leg analysis of
     a mechanism cannot hold a coupling of two legs: storm_core.load says so naming it; storm analyze
     analyses the file as a graph instead."""
-    from storm_core.io import load_model as load_core
     from storm_core.io import NotAMechanismError
+    from storm_core.io import load_model as load_core
 
     free, coupled = tmp_path / "free.urdf", tmp_path / "coupled.urdf"
     free.write_text(FIVE_BAR_URDF.format(mimic=""))
