@@ -1,8 +1,9 @@
 """The layout that shows the architecture (issue 12): subpackages by concept, small files and functions,
 no import cycles, and ``storm_sim`` using only public names of ``storm_core``.
 
-Checked on the source tree (not the installed copy). ``OVER_*`` list what is still too long; the lists
-may only shrink: an entry that now fits fails the test too, so that it is removed.
+Checked on the source tree (not the installed copy). The allowlists below (``OVER_*``, ``CYCLES``,
+``PRIVATE_USE``) held the violations left when the layout was introduced; they are empty now and may
+only stay so: an entry that is no longer a violation fails the test too.
 """
 
 from __future__ import annotations
@@ -24,10 +25,7 @@ OVER_FUNCTION: set[str] = set()
 #: Import cycles still present (each as the sorted tuple of its modules).
 CYCLES: set[tuple[str, ...]] = set()
 #: storm_sim modules that still import private names of storm_core ("module: storm_core.private.module").
-PRIVATE_USE: set[str] = {
-    'storm_sim.model._mjcf_file: storm_core._validate',
-    'storm_sim.validation._validation: storm_core.io._files',
-}
+PRIVATE_USE: set[str] = set()
 
 
 def _sources() -> list[Path]:

@@ -1,5 +1,6 @@
 """Files: mechanism XML, URDF and SDF import, link visuals, CSV/JSON export."""
 
+from storm_core._validate import shown
 from storm_core.io._dynamics import Dynamics, LinkInertia, sdf_dynamics, urdf_dynamics
 from storm_core.io._export import (
     CSV_COLUMNS,
@@ -52,7 +53,7 @@ __all__ = [
     # mechanism XML
     "MECHANISM_XML_VERSION", "MechanismDocument", "load_mechanism_xml", "mechanism_from_xml",
     "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document", "save_mechanism",
-    "write_library",
+    "write_library", "shown",
     # URDF and SDF
     "FileJoint", "ImportedModel", "PolynomialCoupling", "library_model", "load_sdf", "load_urdf",
     "parse_assignments", "sdf_graph", "urdf_graph",

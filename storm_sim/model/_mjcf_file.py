@@ -22,8 +22,7 @@ from typing import Any
 
 import mujoco
 
-from storm_core._validate import shown
-from storm_core.io import MeshError, MeshSearch, parse_xml, read_bytes
+from storm_core.io import MeshError, MeshSearch, parse_xml, read_bytes, shown
 
 PathLike = str | os.PathLike[str]
 

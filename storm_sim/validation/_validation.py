@@ -194,7 +194,7 @@ def open_target(target: str, *, tip: str | None = None, base: str | None = None,
     from pathlib import Path
 
     from storm_core import load as load_core
-    from storm_core.io._files import registered_names
+    from storm_core.io import registered_names
     from storm_sim.model._file_dynamics import simulate_file
     from storm_sim.model._load import load
 
