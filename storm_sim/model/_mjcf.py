@@ -41,7 +41,7 @@ ends still close the loops (so random set points stay reachable).
 from __future__ import annotations
 
 from storm_sim.model._build import build_sim
-from storm_sim.model._gains import _equality_jacobian, _Gains, _measure_gains, servo_attributes
+from storm_sim.model._gains import servo_attributes
 from storm_sim.model._gaps import ClosureGaps, closure_gaps, warning_counts
 from storm_sim.model._menagerie import (
     DEFAULT_ASSETS,
@@ -68,12 +68,12 @@ from storm_sim.model._settings import (
     Spherical,
 )
 from storm_sim.model._sim import SimMechanism, sim_leg_screws
-from storm_sim.model._spherical import _spherical_steps, spherical_angles, spherical_rotation
+from storm_sim.model._spherical import spherical_angles, spherical_rotation
 
 __all__ = ["DAMPING_TIME", "DEFAULT_ASSETS", "DENSITY", "EQUALITY_SOLIMP", "KEYFRAME", "RADIUS_FRACTION",
            "SERVO_BAND_ANGLE", "SERVO_BAND_LENGTH", "SERVO_HZ", "TIMESTEP", "Actuator", "ClosureGaps",
            "Rollout",
-           "SimMechanism", "Spherical", "_Gains", "_equality_jacobian", "_measure_gains", "_spherical_steps",
+           "SimMechanism", "Spherical",
            "build_sim", "closure_gaps", "copy_meshes", "main", "menagerie_folders", "model_files",
            "random_controls", "random_rollout", "readme", "scene_xml", "servo_attributes", "sim_leg_screws",
            "spherical_angles", "spherical_rotation", "warning_counts", "write_menagerie"]

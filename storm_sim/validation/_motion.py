@@ -38,14 +38,10 @@ import numpy as np
 import numpy.typing as npt
 from mujoco import rollout
 
-from storm_sim.model._mjcf import (
-    SimMechanism,
-    _equality_jacobian,
-    _measure_gains,
-    random_controls,
-    servo_attributes,
-    warning_counts,
-)
+from storm_sim.model._gains import _equality_jacobian, _measure_gains, servo_attributes
+from storm_sim.model._gaps import warning_counts
+from storm_sim.model._rollout import random_controls
+from storm_sim.model._sim import SimMechanism
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]

@@ -119,7 +119,7 @@ class CoordinateReader:
     Tait-Bryan solution of :func:`storm_sim.model._mjcf.spherical_angles`, angles in ``(−π, π]``)."""
 
     def __init__(self, sim: SimMechanism) -> None:
-        from storm_sim.model._mjcf import _spherical_steps
+        from storm_sim.model._spherical import _spherical_steps
 
         self.sim = sim
         model = sim.model
