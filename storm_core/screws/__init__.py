@@ -5,10 +5,12 @@ Convention (:mod:`storm_core.screws._convention`): a screw is ``[s; r × s + h s
 """
 
 from storm_core._tolerances import ANALYSIS_RTOL_RANGE, DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
+from storm_core.screws._classify import KINDS, SystemType, TypeMargin, classify_batch, classify_system
 from storm_core.screws._convention import CROSS9, DELTA, SWAP, cross, reciprocal_product_array
 from storm_core.screws._describe import ScrewDescription, describe_screw, describe_system
 from storm_core.screws._exact import ExactReciprocal, exact_reciprocal
 from storm_core.screws._geometry import Reciprocity, ScrewPairGeometry, geometric_reciprocity, pair_geometry
+from storm_core.screws._principal import PrincipalScrews, principal_screws
 from storm_core.screws._rank import RankDecision, unit_screws, written_precision
 from storm_core.screws._screw import (
     SCREW_RTOL,
@@ -37,4 +39,7 @@ __all__ = [
     "exact_reciprocal",
     # described screws
     "ScrewDescription", "describe_screw", "describe_system",
+    # screw-system geometry: principal screws and named types (Sec. II-D, Table III)
+    "PrincipalScrews", "principal_screws", "KINDS", "SystemType", "TypeMargin", "classify_system",
+    "classify_batch",
 ]
