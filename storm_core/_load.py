@@ -19,7 +19,9 @@ def load(name_or_path: PathLike, *, tip: str | None = None, base: str | None = N
          **params: Any) -> Mechanism:
     """A mechanism: a registered model by name (``storm list``; ``params`` over its builder's defaults,
     e.g. ``load("3-upu", platform_radius=0.30)``), or else the mechanism of a file, mechanism XML, URDF or
-    SDF (the content tells which, never the name). ``tip`` / ``base``, ``model``, ``check_meshes``,
+    SDF (the content tells which, never the name); ``params`` for a mechanism XML file: the values of the
+    design parameters it declares (``<parameter>``, ``docs/mechanism-xml.md``). ``tip`` / ``base``,
+    ``model``, ``check_meshes``,
     ``package_paths`` / ``allow_outside``: for files, as in :func:`storm_core.io.load_model` (which also
     returns the file's link names and visuals). An MJCF file: :func:`storm_sim.load`.
 
@@ -41,8 +43,14 @@ def load(name_or_path: PathLike, *, tip: str | None = None, base: str | None = N
         raise FileNotFoundError(f"{text}: no such file and no registered model of that name "
                                 f"(registered models: {', '.join(LIBRARY.names())})")
     if params:
-        raise ValueError(f"{text}: {', '.join(params)}: builder parameters are for a registered model, "
-                         "not a file")
+        from storm_core.io._files import file_kind
+        from storm_core.io._xml import read_parametric
+
+        document = read_parametric(text) if file_kind(text) == "xml" else None
+        if document is None or not document.design_parameters:
+            raise ValueError(f"{text}: {', '.join(params)}: builder parameters are for a registered model "
+                             "or a mechanism XML file that declares them (<parameter>), not this file")
+        return document.build_design(**params)
     return load_model(text, tip=tip, base=base, model=model, check_meshes=check_meshes,
                       package_paths=package_paths, allow_outside=allow_outside).mechanism
 

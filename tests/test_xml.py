@@ -274,8 +274,8 @@ def _file(tmp_path: Path, body: str, version: str = 'version="1"', name: str = "
      r"<cable> #1: missing attribute 'link'"),
     (f"<leg>{GOOD_JOINT}</leg><joint_order><item joint='zz'/></joint_order>", V1,
      r"joint_order: must list every joint once"),
-    (f"<leg>{GOOD_JOINT}</leg>", 'version="2"',
-     r"bad\.xml:2: <mechanism> 't': unsupported format version '2'"),
+    (f"<leg>{GOOD_JOINT}</leg>", 'version="3"',
+     r"bad\.xml:2: <mechanism> 't': unsupported format version '3'"),
     (f"<leg>{GOOD_JOINT}</leg>", "", r"bad\.xml:2: <mechanism> 't': missing attribute 'version'"),
     (f"<leg>{GOOD_JOINT}</leg", V1, r"bad\.xml:\d+: malformed XML: "),
 ])

@@ -38,10 +38,12 @@ from storm_core.io._visuals import LinkVisuals, MeshError, MeshSearch, MeshWarni
 from storm_core.io._xml import FORMAT_VERSION as MECHANISM_XML_VERSION
 from storm_core.io._xml import (
     MechanismDocument,
+    ParametricDocument,
     load_mechanism_xml,
     mechanism_from_xml,
     mechanism_to_xml,
     read_mechanism_document,
+    read_parametric,
     save_mechanism,
     write_library,
 )
@@ -53,7 +55,7 @@ __all__ = [
     # mechanism XML
     "MECHANISM_XML_VERSION", "MechanismDocument", "load_mechanism_xml", "mechanism_from_xml",
     "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document", "save_mechanism",
-    "write_library", "shown",
+    "write_library", "shown", "ParametricDocument", "read_parametric",
     # URDF and SDF
     "FileJoint", "ImportedModel", "PolynomialCoupling", "library_model", "load_sdf", "load_urdf",
     "parse_assignments", "sdf_graph", "urdf_graph",

@@ -22,7 +22,7 @@ naming the file, the line, the element and the problem; a missing file is a ``Fi
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -32,135 +32,17 @@ import numpy as np
 from storm_core._validate import FloatArray, shown
 from storm_core.io._reader import MAX_FILE_BYTES, Where, parse_xml, read_bytes
 from storm_core.io._visuals import LinkVisuals, MeshSearch, Visual, resolve_visuals
+from storm_core.io._xml_parameters import ParametricDocument, parametric_root, with_defaults
+from storm_core.io._xml_write import FORMAT_VERSION, mechanism_to_xml, save_mechanism
 from storm_core.mechanism._joint import FREEDOMS, KINDS, Joint
 from storm_core.mechanism._mechanism import TOPOLOGIES, Mechanism
 from storm_core.mechanism._parts import Cable, Coupling, Leg, SubLoop
 
-#: The format version this module writes and reads.
-FORMAT_VERSION = "1"
 #: Versions this module reads.
-READABLE_VERSIONS: tuple[str, ...] = ("1",)
+READABLE_VERSIONS: tuple[str, ...] = ("1", "2")
 
 PathLike = str | os.PathLike[str]
 Element = Any  # an lxml element (lxml ships no type stubs)
-
-
-# ---- writing ------------------------------------------------------------------------------
-
-def _num(x: float) -> str:
-    """A float as the shortest string that reads back to the same double (``repr``)."""
-    return repr(float(x))
-
-
-def _vec(v: FloatArray) -> str:
-    return " ".join(_num(x) for x in np.asarray(v, dtype=float).reshape(-1))
-
-
-def _rows(a: FloatArray) -> str:
-    return "; ".join(_vec(r) for r in np.asarray(a, dtype=float))
-
-
-def _joint_attributes(j: Joint) -> dict[str, str]:
-    attrs = {"type": j.kind, "name": j.name, "point": _vec(j.point)}
-    if j.kind in ("R", "P", "H", "C"):
-        attrs["axis"] = _vec(j.axes[0])
-    elif j.kind == "U":
-        attrs["axis"] = _vec(j.axes[0])
-        attrs["axis2"] = _vec(j.axes[1])
-    else:  # S, E
-        attrs["axes"] = _rows(j.axes)
-    if j.kind == "H":
-        attrs["pitch"] = _num(j.pitch)
-    if any(j.actuated):
-        flags = " ".join("true" if a else "false" for a in j.actuated)
-        attrs["actuated"] = "true" if all(j.actuated) else flags
-    if not (np.all(j.limits[:, 0] == -np.inf) and np.all(j.limits[:, 1] == np.inf)):
-        attrs["limits"] = _rows(j.limits)
-    if j.inverted:
-        attrs["inverted"] = "true"
-    return attrs
-
-
-def _escape(text: str) -> str:
-    return (text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-            .replace('"', "&quot;").replace("\n", "&#10;").replace("\r", "&#13;").replace("\t", "&#9;"))
-
-
-def _tag(name: str, attrs: Mapping[str, str], close: bool = True) -> str:
-    body = "".join(f' {k}="{_escape(v)}"' for k, v in attrs.items())
-    return f"<{name}{body}{'/' if close else ''}>"
-
-
-def mechanism_to_xml(mechanism: Mechanism, *, description: str = "", source: str = "",
-                     visuals: LinkVisuals | None = None) -> str:
-    """The mechanism as a version-1 XML document (a string; floats by ``repr``, exact round trip).
-
-    ``description`` and ``source`` are stored as documentation elements; ``visuals`` (meshes per
-    link, e.g. from :func:`load_urdf`) as ``<visual>`` elements. Neither changes the mechanism.
-    """
-    if not isinstance(mechanism, Mechanism):
-        raise ValueError(f"mechanism: expected a Mechanism, got {type(mechanism).__name__}")
-    out = ['<?xml version="1.0" encoding="utf-8"?>']
-    root: dict[str, str] = {"version": FORMAT_VERSION, "name": mechanism.name, "topology": mechanism.topology}
-    if mechanism.loop_size:
-        root["loop_size"] = str(mechanism.loop_size)
-    if mechanism.precision:
-        root["precision"] = _num(mechanism.precision)
-    out.append(_tag("mechanism", root, close=False))
-    if description:
-        out.append(f"  <description>{_escape(description)}</description>")
-    if source:
-        out.append(f"  <source>{_escape(source)}</source>")
-    for leg in mechanism.legs:
-        out.append("  " + _tag("leg", {"name": leg.name}, close=False))
-        for e in leg.elements:
-            if isinstance(e, Joint):
-                out.append("    " + _tag("joint", _joint_attributes(e)))
-            else:
-                out.append("    " + _tag("subloop", {"name": e.name}, close=False))
-                for br in e.branches:
-                    out.append("      <branch>")
-                    out.extend("        " + _tag("joint", _joint_attributes(j)) for j in br)
-                    out.append("      </branch>")
-                out.append("    </subloop>")
-        out.append("  </leg>")
-    if mechanism.carried:
-        out.append("  <carried>")
-        out.extend("    " + _tag("joint", _joint_attributes(j)) for j in mechanism.carried)
-        out.append("  </carried>")
-    for c in mechanism.cables:
-        attrs = {"name": c.name, "link": str(c.link), "anchor": _vec(c.anchor),
-                 "attachment": _vec(c.attachment)}
-        if c.anchor_link:
-            attrs["anchor_link"] = str(c.anchor_link)
-        out.append("  " + _tag("cable", attrs))
-    if mechanism.joint_order:
-        out.append("  <joint_order>")
-        out.extend("    " + _tag("item", {"joint": n}) for n in mechanism.joint_order)
-        out.append("  </joint_order>")
-    for cp in mechanism.couplings:
-        out.append("  " + _tag("coupling", {"name": cp.name, "value": _num(cp.value)}, close=False))
-        out.extend("    " + _tag("term", {"coordinate": n, "coefficient": _num(v)}) for n, v in cp.terms)
-        out.append("  </coupling>")
-    if visuals is not None:
-        for link, items in visuals.items():
-            for vis in items:
-                attrs = {"link": link, "mesh": vis.mesh, "scale": _vec(vis.scale),
-                         "pose": _rows(vis.pose[:3])}
-                if vis.source_link:
-                    attrs["source_link"] = vis.source_link
-                out.append("  " + _tag("visual", attrs))
-    out.append("</mechanism>")
-    return "\n".join(out) + "\n"
-
-
-def save_mechanism(mechanism: Mechanism, path: PathLike, *, description: str = "", source: str = "",
-                   visuals: LinkVisuals | None = None) -> Path:
-    """Write :func:`mechanism_to_xml` to ``path`` (UTF-8; parent folders must exist); returns the path."""
-    text = mechanism_to_xml(mechanism, description=description, source=source, visuals=visuals)
-    p = Path(path)
-    p.write_text(text, encoding="utf-8")
-    return p
 
 
 # ---- reading ------------------------------------------------------------------------------
@@ -516,15 +398,24 @@ class _Parts:
             self.couplings.append(_coupling_el(child, where))
         elif tag == "joint_order":
             self.order.extend(_order_el(child, where))
+        elif tag == "parameter":  # design parameters: read by _xml_parameters, their values filled in
+            where.number(child)
         else:  # visual
             link, vis = _visual_el(child, where)
             self.visuals.setdefault(link, []).append(vis)
 
 
-_ROOT_CHILDREN = ("description", "source", "leg", "carried", "cable", "joint_order", "visual", "coupling")
+_ROOT_CHILDREN = ("description", "source", "parameter", "leg", "carried", "cable", "joint_order", "visual",
+                  "coupling")
 
 
 def _parse_root(root: Element, filename: str) -> MechanismDocument:
+    """The document of a parsed root; design-parameter expressions filled with their defaults."""
+    return parse_document_root(with_defaults(root, filename), filename)
+
+
+def parse_document_root(root: Element, filename: str) -> MechanismDocument:
+    """The document of a parsed root whose attributes hold plain values (no parameter expressions)."""
     where = Where(filename)
     at, topology, loop_size = _root_attributes(root, where)
     parts = _Parts()
@@ -580,6 +471,13 @@ def read_mechanism_document(path: PathLike, *, package_paths: Iterable[PathLike]
     return replace(doc, visuals=resolve_visuals(doc.visuals, search, name))
 
 
+def read_parametric(path: PathLike) -> ParametricDocument:
+    """A mechanism XML file with its design parameters (``<parameter>``), parsed once:
+    :meth:`~storm_core.io.ParametricDocument.build_design` reads the mechanism for new values."""
+    data, name = read_bytes(path, "mechanism XML")
+    return parametric_root(parse_xml(data, name), name, parse_document_root)
+
+
 # ---- the registered models as files -------------------------------------------------------
 
 def write_library(folder: PathLike) -> list[Path]:
@@ -593,6 +491,7 @@ def write_library(folder: PathLike) -> list[Path]:
                            source=entry.source) for entry in LIBRARY]
 
 
-__all__ = ["FORMAT_VERSION", "MAX_FILE_BYTES", "MechanismDocument", "document_from_xml", "load_mechanism_xml",
+__all__ = ["FORMAT_VERSION", "MAX_FILE_BYTES", "MechanismDocument", "ParametricDocument", "document_from_xml",
+           "read_parametric", "load_mechanism_xml",
            "mechanism_from_xml", "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document",
            "save_mechanism", "write_library"]

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
+from storm_core.library._parameters import DesignParameter, check_values, declared
 from storm_core.mechanism._mechanism import Mechanism
 
 Builder = Callable[..., Mechanism]
@@ -127,7 +128,8 @@ class Expected:
 @dataclass(frozen=True)
 class MechanismEntry:
     """One registered model: ``name``, ``description``, literature ``source``, ``tags`` (e.g. "paper",
-    "cable", "closed-loop", "hybrid"), its ``builder`` and the ``expected`` literature values."""
+    "cable", "closed-loop", "hybrid"), its ``builder``, the ``expected`` literature values and its
+    ``design_parameters`` (the builder keywords a sweep may vary, with their ranges)."""
 
     name: str
     description: str
@@ -135,6 +137,7 @@ class MechanismEntry:
     tags: tuple[str, ...]
     builder: Builder = field(repr=False)
     expected: Expected
+    design_parameters: tuple[DesignParameter, ...] = ()
 
     @property
     def singular(self) -> tuple[SingularCase, ...]:
@@ -157,6 +160,11 @@ class MechanismEntry:
                              f"(parameters: {known})")
         return self.builder(**params)
 
+    def build_design(self, **values: Any) -> Mechanism:
+        """The mechanism for design-parameter ``values`` (over the defaults), each checked against its
+        declared range (an unknown name or a value outside the range: one-line ``ValueError``)."""
+        return self.builder(**check_values(self.design_parameters, values, f"mechanism {self.name!r}"))
+
     def singular_case(self, name: str) -> SingularCase:
         """The singular case called ``name``."""
         for case in self.singular:
@@ -173,8 +181,10 @@ class Library:
         self._entries: dict[str, MechanismEntry] = {}
 
     def register(self, name: str, builder: Builder, *, description: str, source: str,
-                 tags: tuple[str, ...] | list[str] = (), expected: Expected) -> MechanismEntry:
-        """Add a model; a name already registered raises ``ValueError``."""
+                 tags: tuple[str, ...] | list[str] = (), expected: Expected,
+                 design: Mapping[str, tuple[Any, ...]] | None = None) -> MechanismEntry:
+        """Add a model; a name already registered raises ``ValueError``. ``design``: its design parameters,
+        builder keyword -> ``(low, high)`` or ``(low, high, unit)`` (defaults: the builder's)."""
         if not isinstance(name, str) or not _NAME.match(name):
             raise ValueError(f"name: expected lower-case letters, digits and '-', got {name!r}")
         if name in self._entries:
@@ -192,6 +202,8 @@ class Library:
             raise ValueError(f"expected: mechanism {name!r}: needs Expected, got {type(expected).__name__}")
         entry = MechanismEntry(name, description, source, tag_tuple, builder, expected)
         params = entry.parameters
+        entry = MechanismEntry(name, description, source, tag_tuple, builder, expected,
+                               declared(params, design or {}, f"mechanism {name!r}"))
         for case in expected.singular:
             bad = sorted(set(case.params) - set(params))
             if bad:
@@ -201,10 +213,12 @@ class Library:
         return entry
 
     def add(self, name: str, *, description: str, source: str, tags: tuple[str, ...] | list[str] = (),
-            expected: Expected) -> Callable[[Builder], Builder]:
+            expected: Expected, design: Mapping[str, tuple[Any, ...]] | None = None
+            ) -> Callable[[Builder], Builder]:
         """Decorator form of :meth:`register` (returns the builder unchanged)."""
         def deco(builder: Builder) -> Builder:
-            self.register(name, builder, description=description, source=source, tags=tags, expected=expected)
+            self.register(name, builder, description=description, source=source, tags=tags, expected=expected,
+                          design=design)
             return builder
         return deco
 

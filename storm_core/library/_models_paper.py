@@ -32,6 +32,8 @@ from storm_core.mechanism._parts import Cable, Element, SubLoop
     description="Planar four-bar crank-rocker analysed as two 2R legs to the coupler (Fig. 4).",
     source="STORM paper, Sec. III-A, Fig. 4",
     tags=("paper", "closed-loop", "loop", "planar", "overconstrained"),
+    design={"ground": (0.25, 0.60), "crank": (0.05, 0.20), "coupler": (0.20, 0.50), "rocker": (0.15, 0.45),
+            "crank_angle": (-3.1416, 3.1416, "rad")},
     expected=Expected(dof=1, motion_type="1R", cgk=-2, mobility=1, leg_constraints=(4, 4),
                       platform_constraints=5, redundant_constraints=3, space="planar", cgk_in_space=1,
                       singular=(
@@ -114,6 +116,7 @@ DEPLOY_DEPLOYED = math.pi / 6.0
                 "(Figs. 5-6).",
     source="STORM paper, Sec. III-B, Figs. 5-6 (ref. [33]); geometry designed from the text",
     tags=("paper", "closed-loop", "parallel", "overconstrained"),
+    design={"reach": (0.15, 0.40), "crank": (0.10, 0.30), "width": (0.05, 0.20), "height": (0.25, 0.50)},
     expected=Expected(dof=1, motion_type="1T", cgk=-11, mobility=1, leg_constraints=(2, 2, 4),
                       platform_constraints=5, redundant_constraints=3, singular=(
         SingularCase("unequal-elevations", "crank 2 at 120° (cranks 1, 3 at 150°): the crank forces of "
@@ -182,6 +185,8 @@ def deployable_four_bar(*, elevations: Sequence[float] = (DEPLOY_FOLDED,) * 3, r
                 "order only.",
     source="STORM paper, Sec. III-B, Fig. 5 (ref. [33]), reconstructed from the text",
     tags=("paper-variant", "closed-loop", "parallel", "overconstrained", "first-order"),
+    design={"radius": (0.15, 0.40), "crank": (0.10, 0.30), "width": (0.05, 0.20),
+            "height": (0.25, 0.50)},
     expected=Expected(dof=1, motion_type="1R", cgk=-13, mobility=1, leg_constraints=(4, 4, 2),
                       platform_constraints=5, redundant_constraints=5, singular=(
         SingularCase("unequal-elevations", "crank 2 raised to 60° (cranks 1, 3 at 45°): the two "
@@ -252,6 +257,8 @@ def deployable_four_bar_first_order(*, elevations: Sequence[float] = (math.pi / 
                 "wrist.",
     source="STORM paper, Sec. III-C, Figs. 7-8; Zoppi, Zlatanov & Molfino 2006 (MMT 41(11))",
     tags=("paper", "closed-loop", "hybrid", "overconstrained"),
+    design={"base_half_width": (0.25, 0.60), "platform_half_width": (0.08, 0.25), "height": (0.40, 0.90),
+            "third_leg_base": (0.25, 0.65), "third_leg_platform": (0.05, 0.25)},
     expected=Expected(dof=3, motion_type="1T2R", cgk=5, mobility=7, leg_constraints=(2, 2, 1),
                       platform_constraints=3, redundant_constraints=2, end_effector_dof=6,
                       end_effector_motion_type="3T3R"))

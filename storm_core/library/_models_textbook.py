@@ -44,6 +44,7 @@ _THETA = (0.0, 2.0 * math.pi / 3.0, 4.0 * math.pi / 3.0)
     description="3-RPS in-parallel platform: translation along z and two rotations (1T2R).",
     source="Hunt 1983 (J. Mech. Trans. Autom. Des. 105(4))",
     tags=("textbook", "closed-loop", "parallel"),
+    design={"base_radius": (0.15, 0.50), "platform_radius": (0.05, 0.30), "height": (0.20, 0.80)},
     expected=Expected(dof=3, motion_type="1T2R", cgk=3, mobility=3, leg_constraints=(1, 1, 1),
                       platform_constraints=3, redundant_constraints=0))
 def three_rps(*, base_radius: float = 0.30, platform_radius: float = 0.15, height: float = 0.40) -> Mechanism:
@@ -66,6 +67,8 @@ def three_rps(*, base_radius: float = 0.30, platform_radius: float = 0.15, heigh
     description="3-PRS platform with vertical actuated slides (1T2R).",
     source="Carretero, Podhorodeski, Nahon & Gosselin 2000 (J. Mech. Des. 122(1)); Tsai 1999",
     tags=("textbook", "closed-loop", "parallel"),
+    design={"base_radius": (0.15, 0.50), "platform_radius": (0.05, 0.30), "slider_height": (0.02, 0.30),
+            "height": (0.25, 0.80)},
     expected=Expected(dof=3, motion_type="1T2R", cgk=3, mobility=3, leg_constraints=(1, 1, 1),
                       platform_constraints=3, redundant_constraints=0))
 def three_prs(*, base_radius: float = 0.30, platform_radius: float = 0.15, slider_height: float = 0.10,
@@ -91,6 +94,7 @@ def three_prs(*, base_radius: float = 0.30, platform_radius: float = 0.15, slide
     description="Tsai's 3-UPU translational parallel manipulator (3T); equal radii: constraint singular.",
     source="Tsai 1996; Tsai & Joshi 2000 (J. Mech. Des. 122(4)); Zlatanov, Bonev & Gosselin 2002 (ICRA)",
     tags=("textbook", "closed-loop", "parallel"),
+    design={"base_radius": (0.15, 0.50), "platform_radius": (0.05, 0.35), "height": (0.20, 0.80)},
     expected=Expected(dof=3, motion_type="3T", cgk=3, mobility=3, leg_constraints=(1, 1, 1),
                       platform_constraints=3, redundant_constraints=0, singular=(
         SingularCase("equal-radii", "platform radius = base radius: parallel vertical legs, the three "
@@ -128,6 +132,8 @@ def three_upu(*, base_radius: float = 0.30, platform_radius: float = 0.15, heigh
     description="Clavel's Delta robot with its parallelograms as four-R sub-loops (3T).",
     source="Clavel 1988 (Proc. 18th ISIR)",
     tags=("textbook", "closed-loop", "parallel", "overconstrained"),
+    design={"base_radius": (0.10, 0.30), "platform_radius": (0.02, 0.10), "upper_arm": (0.15, 0.35),
+            "forearm": (0.35, 0.70), "rod_spacing": (0.03, 0.10), "arm_angle": (0.0, 1.0, "rad")},
     expected=Expected(dof=3, motion_type="3T", cgk=-9, mobility=3, leg_constraints=(2, 2, 2),
                       platform_constraints=3, redundant_constraints=3))
 def delta(*, base_radius: float = 0.20, platform_radius: float = 0.05, upper_arm: float = 0.25,
@@ -173,6 +179,7 @@ def delta(*, base_radius: float = 0.20, platform_radius: float = 0.05, upper_arm
     description="Spherical 3-RRR (Agile Eye design): three rotations about the common centre.",
     source="Gosselin & Angeles 1989 (J. Mech. Trans. Autom. Des. 111(2)); Gosselin & Hamel 1994 (ICRA)",
     tags=("textbook", "closed-loop", "parallel", "spherical", "overconstrained"),
+    design={"tilt": (0.0, 0.6, "rad"), "radius": (0.10, 0.30), "centre_height": (0.15, 0.40)},
     expected=Expected(dof=3, motion_type="3R", cgk=-3, mobility=3, leg_constraints=(3, 3, 3),
                       platform_constraints=3, redundant_constraints=6, space="spherical", cgk_in_space=3))
 def spherical_3rrr(*, tilt: float = 0.3, radius: float = 0.20, centre_height: float = 0.25) -> Mechanism:
@@ -213,6 +220,8 @@ def spherical_3rrr(*, tilt: float = 0.3, radius: float = 0.20, centre_height: fl
     description="Planar 3-RRR parallel manipulator (2T1R).",
     source="Gosselin & Angeles 1988 (J. Mech. Trans. Autom. Des. 110(1))",
     tags=("textbook", "closed-loop", "parallel", "planar", "overconstrained"),
+    design={"base_radius": (0.30, 0.50), "platform_radius": (0.05, 0.15), "proximal": (0.15, 0.35),
+            "distal": (0.15, 0.35), "platform_angle": (-0.5, 0.5, "rad")},
     expected=Expected(dof=3, motion_type="2T1R", cgk=-3, mobility=3, leg_constraints=(3, 3, 3),
                       platform_constraints=3, redundant_constraints=6, space="planar", cgk_in_space=3))
 def planar_3rrr(*, base_radius: float = 0.40, platform_radius: float = 0.10, proximal: float = 0.25,
@@ -270,6 +279,7 @@ def bennett(*, a: Sequence[float] = (0.20, 0.0, 0.10), b: Sequence[float] = (0.0
     description="Sarrus linkage: two hinged 3R chains give the top plate a straight-line translation.",
     source="Sarrus 1853 (C. R. Acad. Sci. Paris 36)",
     tags=("textbook", "closed-loop", "parallel", "overconstrained"),
+    design={"height": (0.10, 0.50), "offset": (0.05, 0.25), "knee": (0.03, 0.20)},
     expected=Expected(dof=1, motion_type="1T", cgk=0, mobility=1, leg_constraints=(3, 3),
                       platform_constraints=5, redundant_constraints=1))
 def sarrus(*, height: float = 0.30, offset: float = 0.15, knee: float = 0.10) -> Mechanism:
@@ -293,6 +303,7 @@ def sarrus(*, height: float = 0.30, offset: float = 0.15, knee: float = 0.10) ->
     description="Gough-Stewart platform, 6-UPS (3T3R).",
     source="Merlet 2006, Parallel Robots (2nd ed.), Springer",
     tags=("textbook", "closed-loop", "parallel"),
+    design={"base_radius": (0.30, 0.70), "platform_radius": (0.15, 0.45), "height": (0.30, 0.80)},
     expected=Expected(dof=6, motion_type="3T3R", cgk=6, mobility=6, leg_constraints=(0,) * 6,
                       platform_constraints=0, redundant_constraints=0))
 def gough_stewart(*, base_radius: float = 0.50, platform_radius: float = 0.30,
@@ -323,6 +334,7 @@ def gough_stewart(*, base_radius: float = 0.50, platform_radius: float = 0.30,
     description="Anthropomorphic 6R arm with a spherical wrist (PUMA-like), non-singular pose (3T3R).",
     source="Siciliano, Sciavicco, Villani & Oriolo 2009, Robotics, Sec. 2.9.7",
     tags=("textbook", "serial"),
+    design={"shoulder_height": (0.40, 0.90), "upper_arm": (0.30, 0.60), "forearm": (0.30, 0.60)},
     expected=Expected(dof=6, motion_type="3T3R", cgk=6, mobility=6, leg_constraints=(0,),
                       platform_constraints=0, redundant_constraints=0))
 def arm_6r(*, shoulder_height: float = 0.66, upper_arm: float = 0.432, forearm: float = 0.432) -> Mechanism:
