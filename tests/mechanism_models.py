@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+from hypothesis import strategies as st
 
 from storm_core import Cable, Joint, Leg, Mechanism, SubLoop
 
@@ -262,3 +263,39 @@ def moved(mech: Mechanism, rotation: np.ndarray, translation: np.ndarray, scale:
     cables = tuple(dataclasses.replace(c, anchor=place(c.anchor), attachment=place(c.attachment))
                    for c in mech.cables)
     return dataclasses.replace(mech, legs=legs, carried=tuple(joint(j) for j in mech.carried), cables=cables)
+
+
+# ---- random mechanisms (hypothesis): degenerate legs come up often -----------------------------------
+
+_AXES = [np.array(a, float) for a in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (0, 1, 1), (1, -1, 2))]
+
+
+@st.composite
+def random_joints(draw: st.DrawFn, points: list[np.ndarray]) -> Joint:
+    """A random joint; axes and points drawn from small sets, so that parallel axes, common points and
+    axes through the origin (degenerate legs) come up often; pitches zero, finite or (P) infinite."""
+    kind = draw(st.sampled_from("RPHCUS"))
+    p = points[draw(st.integers(0, len(points) - 1))]
+    a = _AXES[draw(st.integers(0, len(_AXES) - 1))]
+    if kind == "R":
+        return Joint.revolute(p, a)
+    if kind == "P":
+        return Joint.prismatic([0.0, 0.0, 0.0], a)
+    if kind == "H":
+        return Joint.helical(p, a, draw(st.sampled_from([0.05, -0.2, 1.0])))
+    if kind == "C":
+        return Joint.cylindrical(p, a)
+    if kind == "U":
+        b = _AXES[draw(st.integers(0, len(_AXES) - 1).filter(lambda i: abs(_AXES[i] @ a) < 0.99 *
+                                                               np.linalg.norm(_AXES[i]) * np.linalg.norm(a)))]
+        return Joint.universal(p, a, b)
+    return Joint.spherical(p)
+
+
+@st.composite
+def random_parallel(draw: st.DrawFn) -> Mechanism:
+    """2 to 4 legs of 1 to 4 joints each (rank-deficient legs, redundant and missing constraints)."""
+    points = [np.zeros(3), np.array([0.5, 0.0, 0.0]), np.array([0.0, 0.4, 0.3]), np.array([-0.2, 0.1, 0.8])]
+    n_legs = draw(st.integers(2, 4))
+    legs = [draw(st.lists(random_joints(points), min_size=1, max_size=4)) for _ in range(n_legs)]
+    return Mechanism.parallel(legs=legs)

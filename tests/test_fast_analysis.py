@@ -122,12 +122,12 @@ def test_batch_falls_back_for_sub_loops() -> None:
 
 
 def test_batch_blocks_give_the_same_results(monkeypatch: pytest.MonkeyPatch) -> None:
-    import storm_core.analysis._batch as batch
+    import storm_core.analysis._engine as engine
 
     m = models.exechon()
     qs = _configurations(m, 30, 0.05, 4)
     whole = analyze_batch(m, qs)
-    monkeypatch.setattr(batch, "BATCH_CHUNK", 7)
+    monkeypatch.setattr(engine, "BATCH_CHUNK", 7)
     parts = analyze_batch(m, qs)
     np.testing.assert_array_equal(whole.dof, parts.dof)
     np.testing.assert_array_equal(whole.idle_dof, parts.idle_dof)

@@ -1,7 +1,8 @@
 """The compiled single-configuration path of ``analyze`` (storm_core.analysis._single) against the reference.
 
 The reference is the batched ``_run`` of storm_core.analysis._run on the one configuration, with method
-"svd" (``_analysis_of_run``: the same normalization and kernel, so the same decisions and, to rounding,
+"svd" (``_analyze_one`` forced onto ``path="reference"``: the same normalization and kernel, so the same
+decisions and, to rounding,
 the same margins) and with method "cofactor" (Algorithm 1: the same orders and systems, margins of its
 own kind). Every library model is checked at its reference configuration and at random closed
 configurations (``Mechanism.close`` of small random actuated coordinates), every registered singular
@@ -24,7 +25,7 @@ from scipy.spatial.transform import Rotation
 
 from storm_core import Analysis, Joint, Mechanism, ScrewSystem, analyze, library_names
 from storm_core.analysis import _single
-from storm_core.analysis._analysis import _analysis_of_run
+from storm_core.analysis._analysis import _analyze_one
 from storm_core.analysis._results import _SingleParts
 from storm_core.analysis._run import _Raw, _run
 from storm_core.analysis._single import kernel_available, plan_of, single_compiled
@@ -144,7 +145,7 @@ def test_the_compiled_kernel_is_installed() -> None:
 
 
 def _reference(m: Mechanism, q: np.ndarray) -> Analysis:
-    return _analysis_of_run(m, q[None], "svd", TOL, "spatial")
+    return _analyze_one(m, q[None], "svd", TOL, "spatial", path="reference")
 
 
 def _non_unique_leg_bases(ref: Analysis) -> bool:
@@ -405,42 +406,8 @@ def test_sub_loops_by_the_kernel(name: str) -> None:
 
 # ---- random mechanisms: the kernel against the reference path -------------------------------------
 
-_AXES = [np.array(a, float) for a in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (0, 1, 1), (1, -1, 2))]
-
-
-@st.composite
-def _joints(draw: st.DrawFn, points: list[np.ndarray]) -> Joint:
-    """A random joint; axes and points drawn from small sets, so that parallel axes, common points and
-    axes through the origin (degenerate legs) come up often; pitches zero, finite or (P) infinite."""
-    kind = draw(st.sampled_from("RPHCUS"))
-    p = points[draw(st.integers(0, len(points) - 1))]
-    a = _AXES[draw(st.integers(0, len(_AXES) - 1))]
-    if kind == "R":
-        return Joint.revolute(p, a)
-    if kind == "P":
-        return Joint.prismatic([0.0, 0.0, 0.0], a)
-    if kind == "H":
-        return Joint.helical(p, a, draw(st.sampled_from([0.05, -0.2, 1.0])))
-    if kind == "C":
-        return Joint.cylindrical(p, a)
-    if kind == "U":
-        b = _AXES[draw(st.integers(0, len(_AXES) - 1).filter(lambda i: abs(_AXES[i] @ a) < 0.99 *
-                                                               np.linalg.norm(_AXES[i]) * np.linalg.norm(a)))]
-        return Joint.universal(p, a, b)
-    return Joint.spherical(p)
-
-
-@st.composite
-def _mechanisms(draw: st.DrawFn) -> Mechanism:
-    """2 to 4 legs of 1 to 4 joints each (rank-deficient legs, redundant and missing constraints)."""
-    points = [np.zeros(3), np.array([0.5, 0.0, 0.0]), np.array([0.0, 0.4, 0.3]), np.array([-0.2, 0.1, 0.8])]
-    n_legs = draw(st.integers(2, 4))
-    legs = [draw(st.lists(_joints(points), min_size=1, max_size=4)) for _ in range(n_legs)]
-    return Mechanism.parallel(legs=legs)
-
-
 @settings(max_examples=200, deadline=None)
-@given(_mechanisms(), st.sampled_from(["compiled", "reference"]))
+@given(models.random_parallel(), st.sampled_from(["compiled", "reference"]))
 def test_random_mechanisms_agree_with_the_reference(m: Mechanism, backend: str) -> None:
     if backend == "compiled" and not kernel_available():
         return

@@ -1,9 +1,8 @@
 """Mobility and constraint analysis of one configuration (:func:`analyze`, STORM Sec. II-E, III).
 
-The reference path is :func:`storm_core.analysis._run._run` on the one configuration; the lean path
-(:mod:`storm_core.analysis._single`, the compiled kernel) computes the same systems with fewer calls. Legs,
-descriptions, the locked systems and a hybrid's end effector are computed on first access
-(:mod:`storm_core.analysis._results`).
+Which implementation computes it (the compiled kernel or the reference path) is decided in one place,
+:func:`storm_core.analysis._engine.choose`. Legs, descriptions, the locked systems and a hybrid's end
+effector are computed on first access (:mod:`storm_core.analysis._results`).
 """
 
 from __future__ import annotations
@@ -32,17 +31,9 @@ from storm_core.analysis._common import (
     motion_type,
     rotation_count,
 )
-from storm_core.analysis._results import (
-    ActuationAnalysis,
-    LegAnalysis,
-    _Locked,
-    _Parts,
-    _RunParts,
-    _SingleParts,
-    _system_of,
-)
-from storm_core.analysis._run import _end_effector, _Raw, _run
-from storm_core.analysis._single import plan_of, single
+from storm_core.analysis._engine import Path, compute
+from storm_core.analysis._results import ActuationAnalysis, LegAnalysis, _Locked, _Parts, _system_of
+from storm_core.analysis._run import _end_effector, _Raw
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import ScrewDescription, describe_system
 from storm_core.screws._rank import RankDecision
@@ -259,15 +250,14 @@ def analyze(
 
 
 
-def _analyze_one(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str) -> Analysis:
-    """:func:`analyze` of the checked arguments: by the compiled kernel (method "svd", when it is
-    installed), else by the reference path (:func:`_run`); both give the one raw result."""
-    plan = plan_of(mechanism) if method == "svd" else None
-    one = single(mechanism, plan, qq[0], t) if plan is not None else None
-    if one is None:
-        raw = _run(mechanism, qq, method, t, locked=False, ee=False, world=False)
-        return _analysis_of_raw(mechanism, qq, method, t, space, raw, _RunParts(raw))
-    return _analysis_of_raw(mechanism, qq, method, t, space, one[0], _SingleParts(mechanism, *one))
+def _analyze_one(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str,
+                 path: Path = "auto") -> Analysis:
+    """:func:`analyze` of the checked arguments by ``path`` (:func:`storm_core.analysis._engine.compute`:
+    the compiled kernel for method "svd" when it is installed, else the reference path; the tests force
+    each)."""
+    one = compute(mechanism, qq, method, t, want="analysis", path=path)
+    assert one.parts is not None
+    return _analysis_of_raw(mechanism, qq, method, t, space, one.raw, one.parts)
 
 
 def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str, dof: int,
@@ -282,12 +272,6 @@ def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, spac
         _Locked(mechanism, qq, method, t), closure, w(twists), w(constraints), parts,
     )
 
-
-
-def _analysis_of_run(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str) -> Analysis:
-    """:func:`analyze` by the reference path (:func:`_run` on the one configuration)."""
-    raw = _run(mechanism, qq, method, t, locked=False, ee=False, world=False)
-    return _analysis_of_raw(mechanism, qq, method, t, space, raw, _RunParts(raw))
 
 
 def _analysis_of_raw(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str, raw: _Raw,

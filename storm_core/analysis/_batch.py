@@ -4,7 +4,7 @@ axis N."""
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -13,12 +13,9 @@ import numpy.typing as npt
 from storm_core._tolerances import DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
 from storm_core._validate import BoolArray, FloatArray, IntArray
 from storm_core.analysis._common import Space, _check, _named_failures, _q_batch, motion_type, rotation_count
-from storm_core.analysis._fast import fast_batch
-from storm_core.analysis._run import SUMMARY, _Raw, _run
+from storm_core.analysis._engine import Path, compute
+from storm_core.analysis._run import _Raw
 from storm_core.mechanism._mechanism import Mechanism
-
-#: Configurations per block of :func:`analyze_batch` (arrays of a block stay in cache).
-BATCH_CHUNK = 4096
 
 
 @dataclass(frozen=True)
@@ -105,27 +102,18 @@ def analyze_batch(
     (``locked_dof`` and ``actuation_singular`` are then zero / False). Configurations that do not close
     are analysed as given and reported in ``closure_error``. ``bases=True`` adds the screw systems
     (:attr:`BatchAnalysis.bases`; the reference path, every system computed)."""
+    return _analyze_batch(mechanism, qs, method, tol, space, actuation, bases)
+
+
+def _analyze_batch(mechanism: Mechanism, qs: npt.ArrayLike, method: str, tol: float, space: str,
+                   actuation: bool, bases: bool, path: Path = "auto") -> BatchAnalysis:
+    """:func:`analyze_batch` by ``path`` (:func:`storm_core.analysis._engine.compute`; tests force each)."""
     t = _check(mechanism, method, tol, space, ("svd", "cofactor"))
     qq = _q_batch(mechanism, qs, "qs")
-    n = qq.shape[0]
-    work = qq if n else np.zeros((1, mechanism.nq))  # no configuration: the arrays of one, cut to none
-    blocks: list[_Raw] = []  # each block's orders and margins (its systems dropped: memory stays small)
-    systems: list[BatchBases] = []
-    for a in range(0, work.shape[0], BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
-        block = work[a : a + BATCH_CHUNK]
-        with _named_failures(mechanism):
-            fast = fast_batch(mechanism, block, t, actuation) if method == "cofactor" and not bases else None
-            # sub-loops, method "svd" or the bases asked for: the reference path (the same fields)
-            r = fast or _run(mechanism, block, method, t, points=False, locked=actuation, rows=bases,
-                             world=bases)
-        blocks.append(r if fast is not None else _Raw.summary(*(getattr(r, name) for name in SUMMARY)))
-        if bases:
-            systems.append(BatchBases(r.plat_twists, r.leg_con, r.ee_rows, r.leg_kept))
-    raw = _Raw.summary(*(np.concatenate([getattr(b, name) for b in blocks])[:n] for name in SUMMARY))
-    found = None
-    if bases:
-        found = BatchBases(*(np.concatenate([getattr(b, f.name) for b in systems])[:n]
-                             for f in fields(BatchBases)))
+    with _named_failures(mechanism):
+        raw = compute(mechanism, qq, method, t, want="bases" if bases else "orders", locked=actuation,
+                      path=path).raw
+    found = BatchBases(raw.plat_twists, raw.leg_con, raw.ee_rows, raw.leg_kept) if bases else None
     return _batch_analysis(mechanism, raw, t, found)
 
 

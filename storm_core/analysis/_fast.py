@@ -58,7 +58,7 @@ class FastPlan:
     leg_joints: IntArray
 
 
-def _plan(mech: Mechanism) -> FastPlan | None:
+def batch_plan(mech: Mechanism) -> FastPlan | None:
     """The plan of ``mech`` (remembered on its program: :func:`fast_batch` runs once per block), or None
     when it has sub-loops or couplings (the reference path handles those)."""
     memo = mech.program.memo
@@ -275,7 +275,7 @@ def _stack(solved: Sequence[_Part | _Solved], n: int, extra: FloatArray | None =
 def fast_batch(mech: Mechanism, q: FloatArray, tol: float, locked: bool) -> _Raw | None:
     """The orders and margins of ``q (N, nq)`` (cofactor method), as
     :meth:`storm_core.analysis._run._Raw.summary`; None when ``mech`` needs the reference path (sub-loops)."""
-    plan = _plan(mech)
+    plan = batch_plan(mech)
     if plan is None:
         return None
     n = q.shape[0]
