@@ -10,6 +10,7 @@ from storm_core.io._export import (
     analysis_json,
     csv_rows,
     exported_systems,
+    system_type_lines,
     write_csv,
     write_json,
 )
@@ -62,5 +63,5 @@ __all__ = [
     "Dynamics", "LinkInertia", "sdf_dynamics", "urdf_dynamics",
     # analysis export
     "CSV_COLUMNS", "EXPORTED_SYSTEMS", "ExportedSystem", "analysis_csv", "analysis_dict", "analysis_json",
-    "csv_rows", "exported_systems", "write_csv", "write_json",
+    "csv_rows", "exported_systems", "write_csv", "write_json", "system_type_lines",
 ]

@@ -11,8 +11,15 @@ twist), the six coordinates ``[s; s0]`` (eq. 1: twists ``[ω; v]``, wrenches ``[
 ``= + - @``, a tab or a carriage return is written with a leading ``'`` (:func:`csv_text`), so that a
 spreadsheet shows it instead of running it as a formula; number cells (``-0.5``) stay numbers.
 
+The systems are also named by type (:func:`storm_core.screws.classify_system`, STORM Sec. II-D and
+Table III): the CSV's last columns ``system_type`` (a kind of :data:`storm_core.screws.KINDS`, or
+``reciprocal_of_<kind>``) and ``system_text`` (the sentence) repeat the type of the row's system (empty for
+the actuation wrenches and locked twists, which are not named); :func:`system_type_lines` gives the text
+report's lines.
+
 JSON: the whole analysis (:func:`analysis_dict`): counts, motion type, CGK comparison,
-redundant constraints, every system with its description and screws, and the rank margins.
+redundant constraints, every system with its description, its ``type`` (the named type and its data,
+:meth:`storm_core.screws.SystemType.to_dict`, or null) and screws, and the rank margins.
 JSON has no infinity: an infinite pitch and a missing point are written as ``null``.
 """
 
@@ -23,13 +30,15 @@ import io
 import json
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from storm_core.analysis._analysis import Analysis
+from storm_core.screws import ScrewSystem, SystemType, classify_system
 from storm_core.screws._describe import ScrewDescription, describe_system
 from storm_core.screws._rank import RankDecision
 
@@ -46,6 +55,7 @@ SYSTEMS: tuple[str, ...] = (
 CSV_COLUMNS: tuple[str, ...] = (
     "system", "leg", "index", "kind", "s_x", "s_y", "s_z", "s0_x", "s0_y", "s0_z",
     "direction_x", "direction_y", "direction_z", "point_x", "point_y", "point_z", "pitch", "text",
+    "system_type", "system_text",
 )
 
 PathLike = str | os.PathLike[str]
@@ -54,18 +64,25 @@ PathLike = str | os.PathLike[str]
 @dataclass(frozen=True)
 class ExportedSystem:
     """One exported screw system: ``name`` (in :data:`SYSTEMS`), ``leg`` (name or ""), ``role``
-    ("twist" / "wrench"), a one-line ``description`` and its ``screws`` (readable basis)."""
+    ("twist" / "wrench"), a one-line ``description``, its ``screws`` (readable basis) and the ``system``
+    itself when it is named by type (:attr:`system_type`), else None."""
 
     name: str
     leg: str
     role: str
     description: str
     screws: tuple[ScrewDescription, ...]
+    system: ScrewSystem | None = field(default=None, compare=False, repr=False)
 
     @property
     def order(self) -> int:
         """Number of screws (the order of the system)."""
         return len(self.screws)
+
+    @cached_property
+    def system_type(self) -> SystemType | None:
+        """The system's named type and data (:func:`storm_core.screws.classify_system`), or None."""
+        return None if self.system is None else classify_system(self.system, self.role)
 
 
 def exported_systems(analysis: Analysis) -> tuple[ExportedSystem, ...]:
@@ -77,27 +94,56 @@ def exported_systems(analysis: Analysis) -> tuple[ExportedSystem, ...]:
     for leg in analysis.legs:
         n = leg.name
         out.append(ExportedSystem("leg_twists", n, "twist", f"twists of leg {n} (span of its joint screws)",
-                                  leg.twist_descriptions))
+                                  leg.twist_descriptions, leg.twists))
         out.append(ExportedSystem("leg_constraints", n, "wrench",
                                   f"constraint wrenches of leg {n} (reciprocal to its twists)",
-                                  leg.constraint_descriptions))
+                                  leg.constraint_descriptions, leg.constraints))
         out.append(ExportedSystem("leg_actuation_wrenches", n, "wrench",
                                   f"actuation wrenches of leg {n} (reciprocal to its unactuated screws, "
                                   "modulo its constraints)", leg.actuation_descriptions))
     out.append(ExportedSystem("platform_constraints", "", "wrench",
                               "platform constraint wrenches (span of the leg constraints)",
-                              analysis.platform_constraint_descriptions))
+                              analysis.platform_constraint_descriptions, analysis.platform_constraints))
     out.append(ExportedSystem("platform_twists", "", "twist",
                               "platform twists (reciprocal to the platform constraints)",
-                              analysis.platform_twist_descriptions))
+                              analysis.platform_twist_descriptions, analysis.platform_twists))
     if analysis.mechanism.carried:
         out.append(ExportedSystem("end_effector_twists", "", "twist",
                                   "end-effector twists (platform twists with the carried chain's)",
-                                  describe_system(analysis.ee_rows, "twist", analysis.ref)))
+                                  describe_system(analysis.ee_rows, "twist", analysis.ref),
+                                  analysis.end_effector_twists))
     out.append(ExportedSystem("locked_twists", "", "twist",
                               "twists left with the actuated joints locked (empty: rigid)",
                               describe_system(analysis.actuation.locked_rows, "twist", analysis.ref)))
     return tuple(out)
+
+
+#: The systems the text report names by type (:func:`system_type_lines`), with their labels.
+NAMED_IN_TEXT: dict[str, str] = {
+    "leg_constraints": "constraints", "platform_constraints": "platform constraints",
+    "platform_twists": "platform freedoms", "end_effector_twists": "end-effector freedoms",
+}
+
+
+def system_type_line(label: str, kind: SystemType) -> str:
+    """``label: <the type's sentence>`` and, when the system is within NEAR_SINGULAR_FACTOR of the
+    tolerance of a more special type, that type and the margin."""
+    line = f"{label}: {kind.text}"
+    if kind.margin.near_special:
+        line += f" [NEAR a special type: {kind.margin}]"
+    return line
+
+
+def system_type_lines(analysis: Analysis) -> list[str]:
+    """The text report's lines naming the systems by type: each leg's constraint system, the platform's
+    constraint and freedom systems (and the end effector's freedoms when a chain is carried)."""
+    lines = ["screw systems by type (STORM Sec. II-D, Table III):"]
+    for system in exported_systems(analysis):
+        kind = system.system_type if system.name in NAMED_IN_TEXT else None
+        if kind is not None:
+            owner = f"leg {system.leg} " if system.leg else ""
+            lines.append("  " + system_type_line(owner + NAMED_IN_TEXT[system.name], kind))
+    return lines
 
 
 def _csv_num(x: float) -> str:
@@ -118,6 +164,7 @@ def csv_rows(analysis: Analysis) -> list[dict[str, str]]:
     """The CSV rows (column name -> text), one per screw of every exported system."""
     rows: list[dict[str, str]] = []
     for system in exported_systems(analysis):
+        kind = system.system_type if system.screws else None
         for i, d in enumerate(system.screws):
             row = {"system": csv_text(system.name), "leg": csv_text(system.leg), "index": str(i),
                    "kind": csv_text(d.kind)}
@@ -128,6 +175,8 @@ def csv_rows(analysis: Analysis) -> list[dict[str, str]]:
                 row[f"point_{axis}"] = _csv_num(pv)
             row["pitch"] = _csv_num(d.pitch)
             row["text"] = csv_text(d.text)
+            row["system_type"] = csv_text(kind.kind) if kind is not None else ""
+            row["system_text"] = csv_text(kind.text) if kind is not None else ""
             rows.append(row)
     return rows
 
@@ -164,6 +213,10 @@ def _decision(d: RankDecision) -> dict[str, Any]:
             "largest_dropped": _finite(d.largest_dropped), "near_singular": d.near_singular}
 
 
+def _type(kind: SystemType | None) -> dict[str, Any] | None:
+    return None if kind is None else kind.to_dict()
+
+
 def analysis_dict(analysis: Analysis) -> dict[str, Any]:
     """The whole analysis as plain JSON-ready data (see the module doc and ``docs/mechanism-xml.md``)."""
     a = analysis
@@ -197,7 +250,8 @@ def analysis_dict(analysis: Analysis) -> dict[str, Any]:
                   "twist_order": len(leg.twist_descriptions),
                   "constraint_order": len(leg.constraint_descriptions)} for leg in a.legs],
         "systems": [{"name": s.name, "leg": s.leg or None, "role": s.role, "order": s.order,
-                     "description": s.description, "screws": [_screw(d) for d in s.screws]} for s in systems],
+                     "description": s.description, "type": _type(s.system_type),
+                     "screws": [_screw(d) for d in s.screws]} for s in systems],
         "rank_margins": {
             "platform_constraints": _decision(a.platform_decision),
             "legs": {leg.name: _decision(leg.decision) for leg in a.legs},
@@ -233,5 +287,5 @@ def write_json(analysis: Analysis, path: PathLike) -> Path:
 
 
 __all__ = ["CSV_COLUMNS", "ExportedSystem", "FORMULA_STARTS", "JSON_FORMAT", "JSON_VERSION", "SYSTEMS",
-           "analysis_csv", "analysis_dict", "analysis_json", "csv_rows", "csv_text", "exported_systems",
-           "write_csv", "write_json"]
+           "NAMED_IN_TEXT", "analysis_csv", "analysis_dict", "analysis_json", "csv_rows", "csv_text",
+           "exported_systems", "system_type_line", "system_type_lines", "write_csv", "write_json"]

@@ -79,15 +79,15 @@ def type_text(kind: str, role: str, point: FloatArray, normal: FloatArray, direc
         "3_system_two_equal_pitches": lambda: f"3-system with two equal principal pitches: principal {w[5]} "
                                               f"of {pr}, meeting at {p}",
         "bundle": lambda: f"bundle of {_of_pitch(h0, w)} through {p}",
-        "planar_field": lambda: f"planar field of {_of_pitch(h0, w)}: every one in the plane through {p} "
-                                f"normal to {n}",
+        "planar_field": lambda: f"planar field of {_of_pitch(h0, w)}: every {_of_pitch(h0, w, many=False)} "
+                                f"in the plane through {p} normal to {n}",
         "3_system_normal_couple": lambda: f"3-system of {w[5]} in the plane through {p} normal to {n} with "
                                           f"the {w[2]} along the normal: principal {w[5]} of "
                                           f"{_principal(directions[:2], pitches[:2])}",
         "3_system_one_couple": lambda: f"3-system with a {w[2]} along {vec(directions[-1])} and directions "
                                        f"normal to {n}",
-        "parallel_lines_all": lambda: f"every {_of_pitch(h0, w, many=False)} along {d0} (a plane of parallel "
-                                      f"{w[1]} with a {w[2]} normal to them)",
+        "parallel_lines_all": lambda: f"every {_of_pitch(h0, w, many=False)} parallel to {d0}, anywhere "
+                                      f"(with the {w[3]} normal to it)",
         "parallel_plane_axial_couple": lambda: f"plane of parallel {w[1]} along {d0} through {p} normal to "
                                                f"{n} with a {w[2]} along them",
         "3_system_two_couples": lambda: f"3-system of {w[5]} along {d0} with the {w[3]} normal to {n}",

@@ -40,6 +40,7 @@ import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
 from storm_core import Mechanism, analyze, library_names  # noqa: E402
+from storm_core.io import system_type_lines  # noqa: E402
 from storm_core.library import DEPLOY_DEPLOYED, DEPLOY_FOLDED, LIBRARY  # noqa: E402
 from storm_sim.app._demo_page import DemoSettings, ModelResult, _page, _space  # noqa: E402
 from storm_sim.model._mjcf import SimMechanism, build_sim  # noqa: E402
@@ -134,7 +135,7 @@ def _model_result(name: str, out: Path, settings: DemoSettings, log: _Log,
     space = _space(name)
     analysis = analyze(mech, space=space)  # type: ignore[arg-type]
     res = ModelResult(name, analysis)
-    report = analysis.report()
+    report = "\n".join([analysis.report(), *system_type_lines(analysis)])
     (out / "reports" / f"{name}.txt").write_text(report + "\n", encoding="utf-8")
     res.report = f"reports/{name}.txt"
     sim = build_sim(mech)

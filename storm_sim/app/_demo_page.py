@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 from storm_core import Analysis, analyze
 from storm_core.analysis import cgk_count
+from storm_core.io import exported_systems
 from storm_core.library import LIBRARY
 from storm_sim import __version__
 
@@ -91,6 +92,23 @@ def _expected_ok(name: str, a: Analysis) -> bool:
             and a.redundant_constraints == x.redundant_constraints)
 
 
+#: The systems the page names by type, with their labels.
+_NAMED = {"leg_constraints": "constraints", "platform_constraints": "platform constraints",
+          "platform_twists": "platform freedoms"}
+
+
+def _system_types(a: Analysis) -> str:
+    """Each leg's constraint system and the platform's constraint and freedom systems, by type (a list)."""
+    e = html.escape
+    items = []
+    for s in exported_systems(a):
+        kind = s.system_type if s.name in _NAMED else None
+        if kind is not None:
+            label = (f"leg {s.leg} " if s.leg else "") + _NAMED[s.name]
+            items.append(f"<li><b>{e(label)}</b>: {e(kind.text)}</li>")
+    return "<ul>" + "".join(items) + "</ul>"
+
+
 def _analysis_table(name: str, a: Analysis, time_text: str = "") -> str:
     e = html.escape
     x = LIBRARY[name].expected if name in LIBRARY else None
@@ -112,6 +130,7 @@ def _analysis_table(name: str, a: Analysis, time_text: str = "") -> str:
                                      f"(redundant {a.redundant_constraints})")]
     if a.mechanism.carried:
         rows.append(("end effector", f"DOF {a.end_effector_dof} ({e(a.end_effector_motion_type)})"))
+    rows.append(("screw systems by type (Table III)", _system_types(a)))
     rows.append(("matches the library's literature values", _mark(_expected_ok(name, a))))
     if time_text:
         rows.append(("time on this machine", e(time_text)))

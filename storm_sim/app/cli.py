@@ -135,7 +135,13 @@ def _analyze(args: argparse.Namespace) -> int:
 
     from storm_core import analyze
     from storm_core.analysis import pose_check
-    from storm_core.io import NotAMechanismError, analysis_dict, registered_space, write_csv
+    from storm_core.io import (
+        NotAMechanismError,
+        analysis_dict,
+        registered_space,
+        system_type_lines,
+        write_csv,
+    )
     from storm_sim.app._models import floating_bases, open_model, parse_point, pose, whole_body
 
     if args.csv:
@@ -163,7 +169,8 @@ def _analyze(args: argparse.Namespace) -> int:
         data["pose"] = check.to_dict()
         print(json.dumps(data, indent=2, allow_nan=False))
     else:
-        print("\n".join([analysis.report(), *floating_bases(model), *check.lines()]))
+        named = system_type_lines(analysis)
+        print("\n".join([analysis.report(), *named, *floating_bases(model), *check.lines()]))
     return 0
 
 
