@@ -32,9 +32,9 @@ from storm_core.screws._principal import (
     NormalizedSystem,
     PrincipalScrews,
     as_system,
-    normalized_system,
     principal_of,
     principal_screws,
+    system_frame,
 )
 from storm_core.screws._system import ScrewSystem
 
@@ -311,7 +311,7 @@ def classify_system(screws: object, role: str | None = None, tol: float = DEFAUL
     n, t = system.order, system.tol
     if n in (0, 6) or n >= 4:
         return _whole_or_reciprocal(system, role)
-    ns = normalized_system(system.coords, n, t)
+    ns = system_frame(system)
     pr = principal_of(ns, n, t)
     checks = _Checks(t)
     checks.decision(ns.direction_decision, "an infinite-pitch screw")

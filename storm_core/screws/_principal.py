@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from storm_core._tolerances import DEFAULT_RTOL
-from storm_core._validate import FloatArray, as_float_array, check_screw_magnitudes, check_tolerance
+from storm_core._validate import FloatArray, check_tolerance
 from storm_core.screws._convention import cross
 from storm_core.screws._rank import normalization, to_normalized, unit_rows
 from storm_core.screws._system import ScrewSystem
@@ -77,10 +77,12 @@ class NormalizedSystem:
         return out
 
 
-def normalized_system(rows: FloatArray, order: int, tol: float) -> NormalizedSystem:
+def normalized_system(rows: FloatArray, order: int, tol: float,
+                      frame: tuple[FloatArray, FloatArray] | None = None) -> NormalizedSystem:
     """The system spanned by ``rows (k, 6)`` (of order ``order``, decided before at ``tol``) in normalized
-    coordinates, split into its finite screws and its couples (the direction rank decided at ``tol``)."""
-    centre, length = normalization(rows[None])
+    coordinates, split into its finite screws and its couples (the direction rank decided at ``tol``).
+    ``frame``: the centre ``(1, 3)`` and length ``(1,)`` of :func:`normalization` when already known."""
+    centre, length = normalization(rows[None]) if frame is None else frame
     c, L = centre[0], float(length[0])
     if order == 0:
         empty = np.zeros((0, 6))
@@ -229,18 +231,23 @@ def principal_screws(screws: object, tol: float = DEFAULT_RTOL) -> PrincipalScre
     1990); its ``couples`` are its own.
     """
     system = as_system(screws, tol)
-    rows = check_screw_magnitudes(as_float_array(system.coords, "screws"), "screws")
-    ns = normalized_system(rows, system.order, system.tol)
+    ns = system_frame(system)
     if system.order < 4:
         return principal_of(ns, system.order, system.tol)
     recip = system.reciprocal()
-    other = principal_of(normalized_system(recip.coords, recip.order, system.tol), recip.order, system.tol)
+    other = principal_of(system_frame(recip), recip.order, system.tol)
     screws_out = other.screws.copy()
     screws_out[:, 3:] -= 2.0 * other.pitches[:, None] * screws_out[:, :3]
     return PrincipalScrews(system.order, screws_out[::-1], -other.pitches[::-1], ns.couples.copy(),
                            other.centre, other.nodal_axis, other.free_directions, other.length_scale,
                            system.tol,
                            (ns.direction_decision, *other.decisions[1:]))
+
+
+def system_frame(system: ScrewSystem) -> NormalizedSystem:
+    """:func:`normalized_system` of a :class:`ScrewSystem`, with the normalization its order decision used."""
+    _, _, centre, length = system._svd  # the one normalization of the system (cached there)
+    return normalized_system(system.coords, system.order, system.tol, (centre, length))
 
 
 def as_system(screws: object, tol: float) -> ScrewSystem:
