@@ -11,12 +11,14 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core import Analysis, Mechanism
+from storm_core.screws import ScrewSystem, classify_system
 from storm_sim.render._framing import clip_axis
 from storm_sim.render._overlay import (
     Overlay,
     PlaneOverlay,
     ScrewOverlay,
 )
+from storm_sim.render._overlay_patterns import PATTERN_KINDS, pattern_overlays
 
 FloatArray = npt.NDArray[np.float64]
 RGBA = tuple[float, float, float, float]
@@ -49,7 +51,9 @@ class SceneOptions:
     moving geoms (``None``: as modelled; the base stays opaque); ``trail``: draw the last this many
     points of the platform's instantaneous axis (0: none); ``cable_width``: pixels at 480 rows;
     ``tension_max``: tension (N) drawn full red (``None``: the largest cable actuator's ``ctrlrange``);
-    ``ground``: draw the ground link, a thick grey line through the fixed joints (the base).
+    ``ground``: draw the ground link, a thick grey line through the fixed joints (the base);
+    ``patterns``: draw each classified screw system as its pattern (:mod:`storm_sim.render._overlay_patterns`:
+    a fan of lines in its plane, a bundle, a field, a cylindroid ...); False: draw every system's basis.
     """
 
     constraints: bool = True
@@ -66,6 +70,7 @@ class SceneOptions:
     cable_width: float = 4.0
     tension_max: float | None = None
     ground: bool = True
+    patterns: bool = True
 
     def __post_init__(self) -> None:
         for name in ("max_planes", "trail"):
@@ -126,6 +131,26 @@ def _screw_overlays(rows: FloatArray, role: str, anchor: FloatArray, scale: floa
         out.append(ScrewOverlay(infinite, role=role, anchor=anchor,  # type: ignore[arg-type]
                                 length=arrow * scale))
     return out, hidden
+
+
+def _pattern(system: ScrewSystem, anchor: FloatArray, scale: float, options: SceneOptions,
+             view: Box | None) -> list[Overlay] | None:
+    """The pattern overlays of ``system`` (:func:`pattern_overlays`), or None: draw its basis (patterns off,
+    a type without a pattern, or a pattern whose point lies outside the ``view`` box)."""
+    if not options.patterns:
+        return None
+    kind = classify_system(system)
+    if kind.kind not in PATTERN_KINDS:
+        return None
+    if view is not None and np.all(np.isfinite(kind.point)):
+        lo, hi = view
+        if np.any(kind.point < lo) or np.any(kind.point > hi):
+            return None
+    twist = system.role == "twist"
+    line = (options.twist_line_length if twist else options.line_length) * scale
+    arrow = (options.twist_arrow_length if twist else options.arrow_length) * scale
+    drawn: list[Overlay] | None = pattern_overlays(kind, anchor, line, arrow)
+    return drawn
 
 
 def _leg_axes(mechanism: Mechanism, analysis: Analysis) -> list[tuple[FloatArray, FloatArray, bool]]:
@@ -217,11 +242,19 @@ def _analysis_overlays(analysis: Analysis, scale: float, options: SceneOptions |
     if opts.constraints:
         for leg in analysis.legs:
             if leg.constraint_rows.shape[0]:  # the readable basis of legs[i].constraints
+                pattern = _pattern(leg.constraints, leg.ref, scale, opts, view)
+                if pattern is not None:
+                    out.extend(pattern)
+                    continue
                 rows = np.array([d.coords for d in leg.constraint_descriptions]).reshape(-1, 6)
                 drawn, left = _screw_overlays(rows, "wrench", leg.ref, scale, opts, view)
                 out.extend(drawn)
                 hidden += left
     if opts.twists and analysis.dof:  # the readable basis of platform_twists
+        pattern = _pattern(analysis.platform_twists, analysis.ref, scale, opts, view)
+        if pattern is not None:
+            out.extend(pattern)
+            return out, hidden
         rows = np.array([d.coords for d in analysis.platform_twist_descriptions]).reshape(-1, 6)
         drawn, left = _screw_overlays(rows, "twist", analysis.ref, scale, opts, view)
         out.extend(drawn)
