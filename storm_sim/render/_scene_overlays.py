@@ -137,7 +137,7 @@ def _pattern(system: ScrewSystem, anchor: FloatArray, scale: float, options: Sce
              view: Box | None) -> list[Overlay] | None:
     """The pattern overlays of ``system`` (:func:`pattern_overlays`), or None: draw its basis (patterns off,
     a type without a pattern, or a pattern whose point lies outside the ``view`` box)."""
-    if not options.patterns:
+    if not options.patterns or system.order not in (2, 3):  # the patterns are of 2- and 3-systems
         return None
     kind = classify_system(system)
     if kind.kind not in PATTERN_KINDS:
