@@ -10,7 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from strategies import couple, line, move, rodrigues, scale_moments
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from strategies import couple, length_scales, line, move, rigid_motions, rodrigues, scale_moments
 
 from storm_core.screws import ScrewSystem, classify_system
 
@@ -267,3 +269,20 @@ def test_batch_classification_agrees_with_one_at_a_time() -> None:
                     CASES["planar parallel pencil"].rows])
     kinds = [t.kind for t in classify_batch(arr, "wrench")]
     assert kinds == ["planar_pencil_concurrent", "cylindroid", "planar_pencil_parallel"]
+
+
+# ---- properties: the type does not depend on the frame, the length unit or the basis chosen ---------------
+@settings(max_examples=60)
+@given(st.sampled_from(sorted(CASES)), rigid_motions(), length_scales(),
+       st.lists(st.floats(0.5, 2.0), min_size=6, max_size=6))
+def test_type_is_invariant_under_motion_unit_and_basis(name: str, motion, unit: float, coef) -> None:
+    case = CASES[name]
+    rows = np.array(case.rows).reshape(-1, 6)
+    if rows.shape[0] == 0:
+        return
+    rot, shift = motion
+    n = rows.shape[0]
+    mix = np.triu(np.outer(coef[:n], np.ones(n))) + np.eye(n)  # invertible: unit-dominated triangle
+    moved = move(scale_moments(mix @ rows, unit), rot, shift * unit)
+    got = classify_system(ScrewSystem(moved, case.role))
+    assert got.kind == case.kind, (name, got.text)
