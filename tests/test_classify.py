@@ -286,3 +286,14 @@ def test_type_is_invariant_under_motion_unit_and_basis(name: str, motion, unit: 
     moved = move(scale_moments(mix @ rows, unit), rot, shift * unit)
     got = classify_system(ScrewSystem(moved, case.role))
     assert got.kind == case.kind, (name, got.text)
+
+
+def test_the_tolerance_is_the_rank_tolerance_of_the_system() -> None:
+    # the same 1e-7 offset of a planar pencil (|Δĥ| about 1e-6): general at the default tol 1e-9, special at
+    # tol 1e-5 (the ScrewSystem's own tol, as for its order), and the margin reports the tolerance used
+    rows = _offset(CASES["planar pencil of forces"].rows, 1e-7)
+    assert classify_system(ScrewSystem(rows, "wrench")).kind == "cylindroid"
+    loose = classify_system(ScrewSystem(rows, "wrench", tol=1e-5))
+    assert loose.kind == "planar_pencil_concurrent" and loose.margin.tol == 1e-5
+    assert 1e-8 < loose.margin.slack <= 1e-5
+    assert classify_system(rows, "wrench", tol=1e-5).kind == "planar_pencil_concurrent"

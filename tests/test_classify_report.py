@@ -116,3 +116,9 @@ def test_demo_page_table_names_the_systems() -> None:
     assert ("<li><b>platform constraints</b>: planar field of forces: every force in the plane through"
             in html_text)
     assert html_text.count("<li><b>leg leg") == 3
+
+
+def test_types_are_decided_at_the_analysis_tolerance() -> None:
+    a = storm_core.analyze(storm_core.load("3-rps"), tol=1e-6)
+    kinds = [s.system_type for s in exported_systems(a) if s.system_type is not None]
+    assert kinds and all(k.margin.tol == 1e-6 for k in kinds)

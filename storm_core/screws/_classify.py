@@ -303,9 +303,11 @@ def _found(ns: NormalizedSystem, pr: PrincipalScrews, checks: _Checks, order: in
     return _Found("all_infinite_pitch", _NAN3, _NAN3, pr.couples, np.full(3, math.inf))
 
 
-def classify_system(screws: object, role: str | None = None, tol: float = DEFAULT_RTOL) -> SystemType:
+def classify_system(screws: object, role: str | None = None, tol: float | None = None) -> SystemType:
     """The named type of the system spanned by ``screws`` (a :class:`ScrewSystem`, a ``(k, 6)`` array or
-    screws) with its data; ``role`` ("twist", "wrench", "screw") names the words, default the system's."""
+    screws) with its data; ``role`` ("twist", "wrench", "screw") names the words, default the system's;
+    ``tol``: the tolerance of every decision (default: the system's own, as for its order; ``DEFAULT_RTOL``
+    for an array)."""
     system = as_system(screws, tol)
     role = role or system.role
     n, t = system.order, system.tol

@@ -221,9 +221,10 @@ def principal_of(ns: NormalizedSystem, order: int, tol: float) -> PrincipalScrew
                            ns.finite.shape[0] - m, ns.length, tol, (ns.direction_decision, decision))
 
 
-def principal_screws(screws: object, tol: float = DEFAULT_RTOL) -> PrincipalScrews:
+def principal_screws(screws: object, tol: float | None = None) -> PrincipalScrews:
     """The principal screws and pitches of the system spanned by ``screws`` (a :class:`ScrewSystem`, a
-    ``(k, 6)`` array or screws); its order decided as :attr:`ScrewSystem.order` at ``tol``.
+    ``(k, 6)`` array or screws); its order decided as :attr:`ScrewSystem.order` at ``tol`` (default: the
+    system's own ``tol``, ``DEFAULT_RTOL`` for an array).
 
     A 2-system gives its cylindroid (two principal screws, centre, nodal axis), a 3-system its three
     principal screws and centre (:meth:`PrincipalScrews.pitch_quadric`). A 4- or 5-system is given the
@@ -250,8 +251,12 @@ def system_frame(system: ScrewSystem) -> NormalizedSystem:
     return normalized_system(system.coords, system.order, system.tol, (centre, length))
 
 
-def as_system(screws: object, tol: float) -> ScrewSystem:
-    """``screws`` (a :class:`ScrewSystem`, a ``(k, 6)`` array or screws) as a system at ``tol``."""
+def as_system(screws: object, tol: float | None) -> ScrewSystem:
+    """``screws`` (a :class:`ScrewSystem`, a ``(k, 6)`` array or screws) as a system at ``tol`` (None: a
+    system's own tolerance, ``DEFAULT_RTOL`` for anything else)."""
     if isinstance(screws, ScrewSystem):
-        return screws if tol == screws.tol else ScrewSystem(screws.coords, screws.role, check_tolerance(tol))
-    return ScrewSystem.from_screws(screws, tol=check_tolerance(tol))  # type: ignore[arg-type]
+        if tol is None or tol == screws.tol:
+            return screws
+        return ScrewSystem(screws.coords, screws.role, check_tolerance(tol))
+    t = DEFAULT_RTOL if tol is None else check_tolerance(tol)
+    return ScrewSystem.from_screws(screws, tol=t)  # type: ignore[arg-type]
