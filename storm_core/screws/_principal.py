@@ -246,9 +246,8 @@ def principal_screws(screws: object, tol: float | None = None) -> PrincipalScrew
 
 
 def system_frame(system: ScrewSystem) -> NormalizedSystem:
-    """:func:`normalized_system` of a :class:`ScrewSystem`, with the normalization its order decision used."""
-    _, _, centre, length = system._svd  # the one normalization of the system (cached there)
-    return normalized_system(system.coords, system.order, system.tol, (centre, length))
+    """:func:`normalized_system` of a :class:`ScrewSystem` at its order and tolerance."""
+    return normalized_system(system.coords, system.order, system.tol)
 
 
 def as_system(screws: object, tol: float | None) -> ScrewSystem:
