@@ -10,7 +10,6 @@ elementary screws taken in a fixed order (product of exponentials inside the joi
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -19,52 +18,33 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from storm_core._validate import (
-    MAX_COORDINATE,
-    FloatArray,
-    as_float_array,
-    check_coordinates,
-    check_pitch,
-    unit_vector,
+from storm_core._validate import FloatArray, as_float_array
+from storm_core.mechanism._joint_checks import (
+    FREE_LIMITS,
+    FREEDOMS,
+    KINDS,
+    PARALLEL_SINE,
+    checked_axes,
+    checked_limits,
+    checked_pitch,
+    checked_point,
+    label,
+    unit_axis,
 )
 from storm_core.mechanism._poses import chain_screws
-from storm_core.screws._convention import cross
-
-#: Joint kinds and their elementary freedoms, in order.
-FREEDOMS: dict[str, tuple[str, ...]] = {
-    "R": ("R",),
-    "P": ("P",),
-    "H": ("H",),
-    "C": ("R", "P"),
-    "U": ("R", "R"),
-    "S": ("R", "R", "R"),
-    "E": ("P", "P", "R"),
-}
-KINDS: tuple[str, ...] = tuple(FREEDOMS)
-_N_AXES = {"R": 1, "P": 1, "H": 1, "C": 1, "U": 2, "S": 3, "E": 3}
-
-#: Two axes count as parallel when the sine of their angle is below this.
-PARALLEL_SINE = 1e-9
 
 ActuatedSpec = bool | int | str | Sequence[int] | Sequence[bool]
 LimitsSpec = Sequence[float] | Sequence[Sequence[float]] | npt.ArrayLike | None
 
+__all__ = ["FREEDOMS", "KINDS", "PARALLEL_SINE", "ActuatedSpec", "Joint", "LimitsSpec"]
+
 
 def _label(name: str, kind: str) -> str:
-    return f"joint {name!r} ({kind})" if name else f"joint ({kind})"
+    return label(name, kind)
 
 
-def _unit(v: object, what: str, label: str) -> FloatArray:
-    try:
-        arr = as_float_array(v, what, last_dim=3)
-    except ValueError as exc:
-        raise ValueError(f"{label}: {exc}") from None
-    if arr.shape != (3,):
-        raise ValueError(f"{label}: {what}: expected a 3-vector, got shape {arr.shape}")
-    out, n = unit_vector(arr)
-    if n == 0.0:
-        raise ValueError(f"{label}: {what}: zero-length direction")
-    return out
+def _unit(v: object, what: str, where: str) -> FloatArray:
+    return unit_axis(v, what, where)
 
 
 def _perpendicular(n: FloatArray) -> FloatArray:
@@ -93,64 +73,28 @@ class Joint:
     pitch: float = 0.0
     name: str = ""
     actuated: tuple[bool, ...] = ()
-    limits: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
+    limits: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))  # none: (-inf, inf) per freedom
     inverted: bool = False
 
     def __post_init__(self) -> None:
         kind = self.kind
-        if kind not in FREEDOMS:
+        if not isinstance(kind, str) or kind not in FREEDOMS:
             raise ValueError(
                 f"{_label(self.name, str(kind))}: unknown joint type {kind!r} "
                 f"(expected one of {', '.join(KINDS)})"
             )
-        label = _label(self.name, kind)
-        try:
-            point = check_coordinates(as_float_array(self.point, "point", last_dim=3), "point")
-        except ValueError as exc:
-            raise ValueError(f"{label}: {exc}") from None
-        if point.shape != (3,):
-            raise ValueError(f"{label}: point: expected a 3-vector, got shape {point.shape}")
-        raw = np.asarray(self.axes, dtype=float) if not isinstance(self.axes, np.ndarray) else self.axes
-        raw = np.atleast_2d(raw)
-        if raw.shape != (_N_AXES[kind], 3):
-            raise ValueError(f"{label}: axes: expected shape ({_N_AXES[kind]}, 3), got {raw.shape}")
-        axes = np.stack([_unit(a, f"axes[{i}]", label) for i, a in enumerate(raw)])
-        if kind == "U" and np.linalg.norm(cross(axes[0], axes[1])) < PARALLEL_SINE:
-            raise ValueError(
-                f"{label}: axis1 and axis2 are parallel (a universal joint needs two distinct axes)"
-            )
-        if kind == "S" and abs(np.linalg.det(axes)) < PARALLEL_SINE:
-            raise ValueError(f"{label}: the three axes of a spherical joint are not independent")
-        if kind == "E" and not np.allclose(axes @ axes.T, np.eye(3), atol=1e-9):
-            raise ValueError(f"{label}: axes of a planar joint must be orthonormal rows u, v, normal")
-        pitch = check_pitch(self.pitch, f"{label}: pitch")
-        if kind == "H" and not math.isfinite(pitch):
-            raise ValueError(f"{label}: pitch: a helical joint needs a finite pitch (use a prismatic joint)")
-        if abs(pitch) > MAX_COORDINATE:
-            raise ValueError(f"{label}: pitch: {pitch:.3g} is outside the meaningful range "
-                             f"|h| <= {MAX_COORDINATE:.0e} (model length units per radian)")
-        if kind != "H" and pitch != 0.0:
-            raise ValueError(f"{label}: pitch: only a helical joint has a pitch")
+        point = checked_point(self.point, self.name, kind)
+        axes = checked_axes(self.axes, self.name, kind)
+        pitch = checked_pitch(self.pitch, self.name, kind)
         dof = len(FREEDOMS[kind])
         act = tuple(bool(a) for a in self.actuated) if self.actuated else (False,) * dof
         if len(act) != dof:
-            raise ValueError(f"{label}: actuated: expected {dof} flags, got {len(act)}")
-        lim = np.asarray(self.limits, dtype=float)
-        if lim.size == 0:
-            lim = np.tile([-np.inf, np.inf], (dof, 1))
-        if lim.shape != (dof, 2):
-            raise ValueError(f"{label}: limits: expected shape ({dof}, 2), got {lim.shape}")
-        if np.any(np.isnan(lim)) or np.any(lim[:, 0] > lim[:, 1]):
-            raise ValueError(f"{label}: limits: each range must be (lower, upper) with lower <= upper")
-        point = np.array(point)
-        lim = np.array(lim)
-        for arr in (point, axes, lim):
-            arr.setflags(write=False)
+            raise ValueError(f"{_label(self.name, kind)}: actuated: expected {dof} flags, got {len(act)}")
         object.__setattr__(self, "point", point)
         object.__setattr__(self, "axes", axes)
         object.__setattr__(self, "pitch", pitch)
         object.__setattr__(self, "actuated", act)
-        object.__setattr__(self, "limits", lim)
+        object.__setattr__(self, "limits", checked_limits(self.limits, dof, self.name, kind))
         object.__setattr__(self, "inverted", bool(self.inverted))
 
     def __eq__(self, other: object) -> bool:
@@ -185,8 +129,8 @@ class Joint:
         label = _label(name, kind)
         return cls(
             kind,
-            np.asarray(point, dtype=float),
-            np.asarray(axes, dtype=float),
+            point,  # type: ignore[arg-type]  # checked and made an array by __post_init__
+            axes,  # type: ignore[arg-type]
             pitch,
             name,
             _actuated_flags(actuated, kind, label),
@@ -377,27 +321,32 @@ class Joint:
         return out
 
     def _screws_through(self, p: FloatArray) -> FloatArray:
-        """The freedoms' unit twists ``(dof, 6)`` with the joint's point at ``p`` (its axes as they are)."""
-        rows = []
-        if self.kind in ("R", "H"):
-            a = self.axes[0]
-            rows.append(np.concatenate([a, cross(p, a) + self.pitch * a]))
-        elif self.kind == "P":
-            rows.append(np.concatenate([np.zeros(3), self.axes[0]]))
-        elif self.kind == "C":
-            a = self.axes[0]
-            rows.append(np.concatenate([a, cross(p, a)]))
-            rows.append(np.concatenate([np.zeros(3), a]))
-        elif self.kind in ("U", "S"):
-            both: FloatArray = np.concatenate([self.axes, cross(p, self.axes)], axis=1)
-            return both
-        else:  # E
-            u, v, n = self.axes
-            rows.append(np.concatenate([np.zeros(3), u]))
-            rows.append(np.concatenate([np.zeros(3), v]))
-            rows.append(np.concatenate([n, cross(p, n)]))
-        out: FloatArray = np.array(rows)
-        return out
+        """The freedoms' unit twists ``(dof, 6)`` with the joint's point at ``p`` (its axes as they are):
+        ``[a; p × a + h a]`` for a rotation (``h`` the pitch of H), ``[0; a]`` for a translation. On plain
+        floats: a few 3-vectors, where a numpy call costs more than the arithmetic (the same roundings)."""
+        px, py, pz = (float(x) for x in p)
+        axes = self.axes.tolist()
+
+        def turn(a: list[float], h: float | None = None) -> list[float]:
+            x, y, z = a
+            m = [py * z - pz * y, pz * x - px * z, px * y - py * x]
+            return [x, y, z, *(m if h is None else [m[0] + h * x, m[1] + h * y, m[2] + h * z])]
+
+        def slide(a: list[float]) -> list[float]:
+            return [0.0, 0.0, 0.0, *a]
+
+        kind = self.kind
+        if kind in ("R", "H"):
+            rows = [turn(axes[0], self.pitch)]
+        elif kind == "P":
+            rows = [slide(axes[0])]
+        elif kind == "C":
+            rows = [turn(axes[0]), slide(axes[0])]
+        elif kind in ("U", "S"):
+            rows = [turn(a) for a in axes]
+        else:  # E: slides along u and v, then the turn about the normal
+            rows = [slide(axes[0]), slide(axes[1]), turn(axes[2])]
+        return np.array(rows)
 
     def elementary(self, origin: FloatArray | None = None) -> tuple[tuple[int, ...], FloatArray]:
         """Elementary steps in traversal order: ``(freedom index per step, screws (dof, 6))``.
@@ -408,7 +357,7 @@ class Joint:
         where the world moments would round at ``eps |point|``).
         """
         if origin is None or not origin.any():
-            s = self.reference_screws()
+            s = self._reference_screws  # read-only: shared, not copied
         else:
             s = self._screws_through(self.point - origin)
         idx = tuple(range(self.dof))
@@ -459,17 +408,9 @@ class Joint:
         return f"{self.kind} {self.name!r} at ({p}) axes {ax}{extra}{acts}"
 
 
-def _pt(point: npt.ArrayLike | None, name: str, kind: str) -> FloatArray:
-    if point is None:
-        return np.zeros(3)
-    label = _label(name, kind)
-    try:
-        arr = as_float_array(point, "point", last_dim=3)
-    except ValueError as exc:
-        raise ValueError(f"{label}: {exc}") from None
-    if arr.shape != (3,):
-        raise ValueError(f"{label}: point: expected a 3-vector, got shape {arr.shape}")
-    return arr
+def _pt(point: npt.ArrayLike | None, name: str, kind: str) -> npt.ArrayLike:
+    """The point given, or the origin (the joint checks it, once)."""
+    return np.zeros(3) if point is None else point
 
 
 def _actuated_flags(spec: ActuatedSpec, kind: str, label: str) -> tuple[bool, ...]:
@@ -507,7 +448,7 @@ def _actuated_flags(spec: ActuatedSpec, kind: str, label: str) -> tuple[bool, ..
 
 def _limits_array(spec: LimitsSpec, dof: int, label: str) -> FloatArray:
     if spec is None:
-        return np.tile([-np.inf, np.inf], (dof, 1))
+        return FREE_LIMITS[dof]
     try:
         arr = np.asarray(spec, dtype=float)
     except (TypeError, ValueError):
