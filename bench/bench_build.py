@@ -41,10 +41,10 @@ def per_call(fn: Callable[[], object], calls: int, repeats: int) -> float:
     """Best over ``repeats`` of the mean wall time of ``calls`` calls."""
     best = np.inf
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         for _ in range(calls):
             fn()
-        best = min(best, (time.perf_counter() - t0) / calls)
+        best = min(best, (time.process_time() - t0) / calls)
     return float(best)
 
 

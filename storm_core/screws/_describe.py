@@ -53,55 +53,69 @@ def _num(x: float) -> str:
     return "0" if s in ("-0", "0", "-0.0") else s
 
 
-def _fmt(v: FloatArray) -> str:
-    return "(" + ", ".join(_num(float(x)) for x in v) + ")"
-
-
 def _clean(v: FloatArray, scale: float = 1.0) -> FloatArray:
     out: FloatArray = np.where(np.abs(v) < PRINT_ZERO * max(scale, 1.0), 0.0, v)
     return out
 
 
-def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = None) -> ScrewDescription:
-    """Describe one screw ``[s; s0]`` (``role``: "wrench", "twist" or "screw").
+def _cleaned(v: list[float], scale: float = 1.0) -> list[float]:
+    """:func:`_clean` on plain floats."""
+    t = PRINT_ZERO * max(scale, 1.0)
+    return [0.0 if abs(x) < t else x for x in v]
 
-    ``point`` is a point of the axis to report (default: the point nearest the origin, eq. 2).
-    """
-    c = np.asarray(coords, dtype=float)
-    s, s0 = c[:3], c[3:]
-    ns = math.sqrt(float(s @ s))  # as np.linalg.norm of a vector, without its overhead
-    n0 = math.sqrt(float(s0 @ s0))
-    words = {"wrench": ("force", "couple", "wrench"), "twist": ("rotation", "translation", "twist")}.get(
-        role, ("zero-pitch screw", "infinite-pitch screw", "screw")
-    )
+
+def _fmt3(v: list[float]) -> str:
+    return f"({_num(v[0])}, {_num(v[1])}, {_num(v[2])})"
+
+
+_WORDS = {"wrench": ("force", "couple", "wrench"), "twist": ("rotation", "translation", "twist")}
+_SCREW_WORDS = ("zero-pitch screw", "infinite-pitch screw", "screw")
+
+
+def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = None) -> ScrewDescription:
+    """Describe one screw ``[s; s0]`` (``role``: "wrench", "twist" or "screw"): its kind, unit direction,
+    pitch ``h = s·s0 / s·s`` and a point of its axis (default: the point nearest the origin,
+    ``s × s0 / s·s``, eq. 2). On plain floats (six numbers, where a numpy call costs more than the
+    arithmetic)."""
+    x = [float(v) for v in np.asarray(coords, dtype=float).reshape(6)]
+    sx, sy, sz, mx, my, mz = x
+    ns = math.sqrt(sx * sx + sy * sy + sz * sz)
+    n0 = math.sqrt(mx * mx + my * my + mz * mz)
+    words = _WORDS.get(role, _SCREW_WORDS)
     if ns <= DIRECTION_TOL * max(n0, 1e-300) or ns == 0.0:
-        d = _clean(s0 / n0) if n0 > 0 else np.zeros(3)
+        d = _cleaned([mx / n0, my / n0, mz / n0]) if n0 > 0 else [0.0, 0.0, 0.0]
+        n = max(n0, 1e-300)
         verb = "about" if role == "wrench" else "along"
         return ScrewDescription(
             words[1],
             np.full(3, np.nan),
-            d,
+            np.array(d),
             math.inf,
-            _clean(c / max(n0, 1e-300)),
-            f"{words[1]} {verb} {_fmt(d)}",
+            np.array(_cleaned([v / n for v in x])),
+            f"{words[1]} {verb} {_fmt3(d)}",
         )
-    u = s / ns
-    h = float(u @ s0) / ns
-    p = cross(s, s0) / ns**2 if point is None else np.asarray(point, float)
-    scale = 1.0 + math.sqrt(float(p @ p))
-    unit = _clean(c / ns, scale)
-    u = _clean(u)
-    p = _clean(p, scale)
+    u = [sx / ns, sy / ns, sz / ns]
+    h = (u[0] * mx + u[1] * my + u[2] * mz) / ns
+    if point is None:
+        n2 = ns * ns
+        p = [(sy * mz - sz * my) / n2, (sz * mx - sx * mz) / n2, (sx * my - sy * mx) / n2]
+    else:
+        p = [float(v) for v in point]
+    scale = 1.0 + math.sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2])
+    unit = np.array(_cleaned([v / ns for v in x], scale))
+    u = _cleaned(u)
+    p = _cleaned(p, scale)
+    where = f"through {_fmt3(p)} along {_fmt3(u)}"
     if abs(h) <= ZERO_PITCH_TOL * scale:
         if role == "wrench":
-            text = f"force through {_fmt(p)} along {_fmt(u)}"
+            text = f"force {where}"
         elif role == "twist":
-            text = f"rotation about the axis through {_fmt(p)} along {_fmt(u)}"
+            text = f"rotation about the axis {where}"
         else:
-            text = f"zero-pitch screw on the axis through {_fmt(p)} along {_fmt(u)}"
-        return ScrewDescription(words[0], p, u, 0.0, unit, text)
-    text = f"{words[2]} of pitch {_num(h)} on the axis through {_fmt(p)} along {_fmt(u)}"
-    return ScrewDescription(words[2], p, u, h, unit, text)
+            text = f"zero-pitch screw on the axis {where}"
+        return ScrewDescription(words[0], np.array(p), np.array(u), 0.0, unit, text)
+    text = f"{words[2]} of pitch {_num(h)} on the axis {where}"
+    return ScrewDescription(words[2], np.array(p), np.array(u), h, unit, text)
 
 
 def _rref(rows: FloatArray, tol: float = DIRECTION_TOL) -> FloatArray:
@@ -128,9 +142,8 @@ def _rref(rows: FloatArray, tol: float = DIRECTION_TOL) -> FloatArray:
     unit = []
     for row in a[:lead]:
         n = math.sqrt(row[0] * row[0] + row[1] * row[1] + row[2] * row[2])
-        unit.append([x / n for x in row] if n > 0 else row)
-    out: FloatArray = _clean(np.array(unit, dtype=float).reshape(-1, 3))
-    return out
+        unit.append(_cleaned([x / n for x in row] if n > 0 else row))
+    return np.array(unit, dtype=float).reshape(-1, 3)
 
 
 def _orth(rows: FloatArray, tol: float = DIRECTION_TOL) -> FloatArray:
@@ -178,6 +191,14 @@ def _split(rows: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     """
     if rows.shape[0] == 0:
         return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 6))
+    if rows.shape[0] == 1:  # one screw: its direction, or (s = 0) its moment's
+        x = rows[0].tolist()
+        ns = math.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])
+        if ns > DIRECTION_TOL * max(1.0, ns):
+            return np.zeros((0, 3)), rows[:, :3] / ns, rows / ns
+        n0 = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5])
+        pure1 = rows[:, 3:] / n0 if n0 > DIRECTION_TOL * max(1.0, n0) else np.zeros((0, 3))
+        return pure1, np.zeros((0, 3)), np.zeros((0, 6))
     s = rows[:, :3]
     u, sv, vh = np.linalg.svd(s, full_matrices=True)
     r = int(np.sum(sv > DIRECTION_TOL * max(1.0, float(sv[0]) if sv.size else 1.0)))
@@ -212,41 +233,84 @@ def describe_quotient(
     # screws of span(a) with these directions, moments reduced modulo the pure part of a
     coef = ext_dirs @ dirs_a.T
     moments = coef @ line_a[:, 3:]
+    ref = np.asarray(ref, float)
+    if pure_a.shape[0] == 0:  # perp = I: closed forms, no least squares
+        out.extend(_lines_described(ext_dirs, moments, role, ref))
+        return tuple(out)
     perp = np.eye(3) - pure_a.T @ pure_a
     moments = moments @ perp
-    ref = np.asarray(ref, float)
     scale = 1.0 + float(np.linalg.norm(ref)) + float(np.max(np.abs(moments), initial=0.0))
-
-    def solve(idx: list[int]) -> tuple[FloatArray, float]:
-        # perp (m_j + f_j × p) = 0 for j in idx, least squares, minimum norm around ref
-        mats = np.concatenate([perp @ _skew3(ext_dirs[j]) for j in idx])
-        rhs = -np.concatenate([perp @ moments[j] for j in idx])
-        p = ref + _least_squares(mats, rhs - mats @ ref)
-        res = float(np.max(np.abs(mats @ p - rhs), initial=0.0))
-        return p, res
-
-    p, res = solve(list(range(ext_dirs.shape[0])))
+    # perp (m_j + f_j × p) = 0 for every j, least squares, minimum norm around ref
+    mats = perp @ _skew3s(ext_dirs)  # (r, 3, 3)
+    rhs = -(moments @ perp.T)  # (r, 3)
+    p = ref + _least_squares(mats.reshape(-1, 3), (rhs - mats @ ref).reshape(-1))
+    res = float(np.max(np.abs(mats @ p - rhs), initial=0.0))
     if res <= COMMON_POINT_TOL * scale:
-        for f in ext_dirs:
-            out.append(describe_screw(np.concatenate([f, cross(p, f)]), role, point=p))
+        out.extend(describe_screw(np.concatenate([f, cross(p, f)]), role, point=p) for f in ext_dirs)
         return tuple(out)
-    for j, f in enumerate(ext_dirs):
-        pj, _ = solve([j])
-        m = moments[j]
-        # the screw [f; m + couple] with the best point: pitch and axis from its own coordinates
-        resid = perp @ (m - cross(pj, f))
-        m_best = cross(pj, f) + resid
-        row = np.concatenate([f, m_best])
-        h = float(f @ m_best)
-        axis_pt = cross(f, m_best - h * f)
-        # the point of the axis nearest ref
-        axis_pt = axis_pt + ((ref - axis_pt) @ f) * f
-        out.append(describe_screw(row, role, point=axis_pt))
+    # each on its own: its best point p_j (the r small solves at once), the screw [f; m + couple] with it,
+    # pitch and axis from its own coordinates, the point of the axis nearest ref
+    pj = ref + _least_squares_each(mats, rhs - mats @ ref)
+    turn = cross(pj, ext_dirs)
+    m_best = turn + (moments - turn) @ perp.T
+    h = np.einsum("ij,ij->i", ext_dirs, m_best)
+    axis_pt = cross(ext_dirs, m_best - h[:, None] * ext_dirs)
+    axis_pt = axis_pt + np.einsum("ij,ij->i", ref - axis_pt, ext_dirs)[:, None] * ext_dirs
+    rows = np.concatenate([ext_dirs, m_best], axis=1)
+    out.extend(describe_screw(row, role, point=pt) for row, pt in zip(rows, axis_pt, strict=True))
     return tuple(out)
 
 
-def _skew3(v: FloatArray) -> FloatArray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+def _lines_described(dirs: FloatArray, moments: FloatArray, role: str, ref: FloatArray
+                     ) -> list[ScrewDescription]:
+    """The screws ``[f_j; m_j]`` (unit directions ``f_j``, no pure part to reduce the moments by): through a
+    common point when there is one, else each on its own axis through the point nearest ``ref``."""
+    r = dirs.shape[0]
+    rx, ry, rz = ref.tolist()
+    big = max((abs(v) for row in moments.tolist() for v in row), default=0.0)
+    scale = 1.0 + math.sqrt(rx * rx + ry * ry + rz * rz) + big
+    if r == 1:  # the least-squares point of f × p = -m nearest ref: the axis point nearest ref
+        f, m = dirs[0].tolist(), moments[0].tolist()
+        p = _axis_point(f, m, ref)
+        h = f[0] * m[0] + f[1] * m[1] + f[2] * m[2]
+        res = abs(h) * max(abs(f[0]), abs(f[1]), abs(f[2]))  # the residual h f of that point
+    else:
+        mats = _skew3s(dirs)
+        rhs = -moments
+        p = ref + _least_squares(mats.reshape(-1, 3), (rhs - mats @ ref).reshape(-1))
+        res = float(np.max(np.abs(mats @ p - rhs), initial=0.0))
+    if res <= COMMON_POINT_TOL * scale:
+        return [describe_screw(np.concatenate([f, cross(p, f)]), role, point=p) for f in dirs]
+    return [describe_screw(np.array(f + m), role, point=_axis_point(f, m, ref))
+            for f, m in zip(dirs.tolist(), moments.tolist(), strict=True)]
+
+
+def _least_squares_each(a: FloatArray, b: FloatArray) -> FloatArray:
+    """:func:`_least_squares` of each ``a[j] (3, 3)``, ``b[j] (3,)``, in one call."""
+    u, sv, vh = np.linalg.svd(a)
+    inv = np.divide(1.0, sv, out=np.zeros_like(sv), where=sv > DIRECTION_TOL)
+    out: FloatArray = np.einsum("jki,jk->ji", vh, inv * np.einsum("jki,jk->ji", u, b))
+    return out
+
+
+def _axis_point(f: list[float], m: list[float], ref: FloatArray) -> FloatArray:
+    """The point nearest ``ref`` of the axis of the screw ``[f; m]`` (``f`` a unit direction): the axis
+    passes through ``f × (m − h f)``, ``h = f·m``."""
+    fx, fy, fz = f
+    h = fx * m[0] + fy * m[1] + fz * m[2]
+    mx, my, mz = m[0] - h * fx, m[1] - h * fy, m[2] - h * fz
+    ax, ay, az = fy * mz - fz * my, fz * mx - fx * mz, fx * my - fy * mx
+    rx, ry, rz = (float(v) for v in ref)
+    t = (rx - ax) * fx + (ry - ay) * fy + (rz - az) * fz
+    return np.array([ax + t * fx, ay + t * fy, az + t * fz])
+
+
+def _skew3s(v: FloatArray) -> FloatArray:
+    """``(r, 3, 3)``: the matrices of ``x -> v_j × x`` for the rows ``v (r, 3)``."""
+    out = np.zeros((v.shape[0], 3, 3))
+    out[:, 0, 1], out[:, 0, 2], out[:, 1, 2] = -v[:, 2], v[:, 1], -v[:, 0]
+    out[:, 1, 0], out[:, 2, 0], out[:, 2, 1] = v[:, 2], -v[:, 1], v[:, 0]
+    return out
 
 
 def describe_system(rows: FloatArray, role: str, ref: FloatArray) -> tuple[ScrewDescription, ...]:
