@@ -191,21 +191,19 @@ class _Parts:
         """The :class:`LegAnalysis` of every leg."""
         out = []
         w = mech.program.world_screws
-        for i, (leg, plan) in enumerate(zip(mech.legs, mech.leg_plans, strict=True)):
+        for i, (name, freedoms, ids) in enumerate(mech.leg_layout):
             rows, con, order, kept, dropped, idle = self.leg_arrays(i)
-            rows, con = w(rows), w(con)
-            freedoms = len(plan.joints) + sum(len(b) for sub in plan.subloops for b in sub)
             out.append(
                 LegAnalysis(
                     i,
-                    leg.name,
+                    name,
                     freedoms,
                     idle,
-                    rows,
-                    con,
+                    w(rows),
+                    w(con),
                     _decision(order, tol, kept, dropped, method),
                     tol,
-                    points[list(plan.joint_ids)],
+                    points[ids],
                     locked,
                 )
             )
@@ -224,17 +222,24 @@ class _RunParts(_Parts):
         out: FloatArray = self.raw.points[0]
         return out
 
+    @cached_property
+    def _leg_table(self) -> tuple[list[int], list[float], list[float], list[int], list[list[bool]]]:
+        """Every leg's order, margins, idle freedoms and nonzero generator rows, read at once."""
+        raw = self.raw
+        return (raw.leg_order[0].tolist(), raw.leg_kept[0].tolist(), raw.leg_dropped[0].tolist(),
+                raw.leg_idle[0].tolist(), np.any(raw.leg_rows[0] != 0, axis=2).tolist())
+
     def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
         raw = self.raw
-        rows = raw.leg_rows[0, i]
-        order = int(raw.leg_order[0, i])
+        orders, kept, dropped, idle, nonzero = self._leg_table
+        order = int(orders[i])
         return (
-            rows[np.any(rows != 0, axis=1)],
+            raw.leg_rows[0, i][nonzero[i]],
             raw.leg_con[0, i, : 6 - order],
             order,
-            float(raw.leg_kept[0, i]),
-            float(raw.leg_dropped[0, i]),
-            int(raw.leg_idle[0, i]),
+            float(kept[i]),
+            float(dropped[i]),
+            int(idle[i]),
         )
 
 

@@ -356,10 +356,18 @@ class Joint:
         are in the frame translated to it: moments about ``origin``, from ``point − origin`` (exact
         where the world moments would round at ``eps |point|``).
         """
-        if origin is None or not origin.any():
-            s = self._reference_screws  # read-only: shared, not copied
-        else:
-            s = self._screws_through(self.point - origin)
+        if origin is None or not (origin[0] or origin[1] or origin[2]):
+            return self._elementary  # read-only: shared, not copied
+        return self._traversed(self._screws_through(self.point - origin))
+
+    @cached_property
+    def _elementary(self) -> tuple[tuple[int, ...], FloatArray]:
+        """:meth:`elementary` about the world origin, computed once (read-only screws)."""
+        idx, s = self._traversed(self._reference_screws)
+        s.flags.writeable = False
+        return idx, s
+
+    def _traversed(self, s: FloatArray) -> tuple[tuple[int, ...], FloatArray]:
         idx = tuple(range(self.dof))
         if self.inverted:
             out: FloatArray = -s[::-1]
@@ -397,6 +405,8 @@ class Joint:
         out = object.__new__(Joint)
         out.__dict__.update(self.__dict__)
         out.__dict__.update(changes)
+        if "inverted" in changes:
+            out.__dict__.pop("_elementary", None)  # in traversal order: not the same once inverted
         return out
 
     def __str__(self) -> str:

@@ -271,14 +271,10 @@ class Mechanism(CableMethods):
         """One :class:`Coordinate` per joint freedom: the layout of a configuration ``q``."""
         out = []
         for j in self.joints:
-            for f, kind in enumerate(j.freedoms):
-                cname = j.name if j.dof == 1 else f"{j.name}[{f}]"
-                lo, hi = j.limits[f]
-                out.append(
-                    Coordinate(
-                        cname, j.name, f, "H" if j.kind == "H" else kind, j.actuated[f], float(lo), float(hi)
-                    )
-                )
+            freedoms, name = j.freedoms, j.name
+            for f, ((lo, hi), act) in enumerate(zip(j.limits.tolist(), j.actuated, strict=True)):
+                cname = name if len(freedoms) == 1 else f"{name}[{f}]"
+                out.append(Coordinate(cname, name, f, "H" if j.kind == "H" else freedoms[f], act, lo, hi))
         return tuple(out)
 
     @property
@@ -371,6 +367,18 @@ class Mechanism(CableMethods):
     def coupling_rank(self) -> int:
         """Freedoms the couplings remove (the rank of their rows)."""
         return sum(m.rank for m in self.leg_mixes)
+
+    @cached_property
+    def leg_layout(self) -> tuple[tuple[str, int, slice | list[int]], ...]:
+        """Per leg: its name, its joint-space freedoms and the index of its joints' points in the program's
+        (a slice when they are consecutive, as :func:`compile_legs` lays them out)."""
+        out = []
+        for leg, plan in zip(self.legs, self.leg_plans, strict=True):
+            freedoms = len(plan.joints) + sum(len(b) for sub in plan.subloops for b in sub)
+            ids = list(plan.joint_ids)
+            consecutive = bool(ids) and ids == list(range(ids[0], ids[0] + len(ids)))
+            out.append((leg.name, freedoms, slice(ids[0], ids[0] + len(ids)) if consecutive else ids))
+        return tuple(out)
 
     @property
     def end_step(self) -> int:
