@@ -76,7 +76,7 @@ def test_value_round_trips_through_pickle(name: str) -> None:
     value = _values()[name]
     back = _round_trip(value)
     _same(value, back, name)
-    if isinstance(value, (sc.Screw, sc.Joint, sc.Mechanism)):
+    if isinstance(value, (sc.Screw, sc.Joint, sc.Mechanism, sc.ScrewSystem, sc.Analysis, sc.LegAnalysis)):
         assert back == value
 
 

@@ -40,6 +40,7 @@ from storm_core.analysis._results import (
     _RunParts,
     _SingleParts,
     _system_of,
+    results_equal,
 )
 from storm_core.analysis._run import _end_effector, _Raw, _run
 from storm_core.analysis._single import plan_of, single
@@ -77,6 +78,9 @@ class Analysis:
     plat_rows: FloatArray  # (dof, 6) platform twists (unit screws)
     plat_con_rows: FloatArray  # (C, 6) the leg constraint wrenches, stacked
     parts: _Parts  # per-leg arrays and joint points, made into objects on first access
+
+    __eq__ = results_equal  # value equality: every field but the lazily made locked and parts, arrays exactly
+    __hash__ = None  # type: ignore[assignment]
 
     @cached_property
     def legs(self) -> tuple[LegAnalysis, ...]:

@@ -3,7 +3,7 @@ of one run (:class:`_Parts`): the leg systems, their descriptions, the locked sy
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import cached_property
 
 import numpy as np
@@ -23,6 +23,31 @@ def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: floa
     rows = np.array([d.coords for d in descriptions], dtype=float).reshape(-1, 6)
     return ScrewSystem.from_rows(rows, role, tol, order)
 
+
+
+def _equal_values(a: object, b: object) -> bool:
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return (isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.shape == b.shape
+                and bool(np.array_equal(a, b)))
+    return bool(a == b)
+
+
+def results_equal(a: object, b: object) -> bool:
+    """Value equality of two results of one class (:class:`LegAnalysis`, :class:`ActuationAnalysis`, the
+    ``Analysis``): every field equal, arrays exactly (shape and every number, as ``Screw ==``), floats by
+    ``==``; the lazily made parts (the locked systems, the per-leg arrays of the run) are not compared, being
+    computed from the compared fields (the mechanism, the configuration, the method and the tolerance)."""
+    if type(a) is not type(b):
+        return NotImplemented  # type: ignore[no-any-return]
+    return all(
+        _equal_values(getattr(a, f.name), getattr(b, f.name))
+        for f in fields(a)  # type: ignore[arg-type]
+        if f.name not in _DERIVED
+    )
+
+
+#: Fields of the results computed from the others on first use (not compared by :func:`results_equal`).
+_DERIVED = frozenset({"locked", "parts"})
 
 
 # ---- results -----------------------------------------------------------------------------------
@@ -80,6 +105,9 @@ class LegAnalysis:
     tol: float
     points: FloatArray  # (n_joints_of_leg, 3) at q
     locked: _Locked
+
+    __eq__ = results_equal
+    __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
         return (
@@ -148,6 +176,9 @@ class ActuationAnalysis:
     locked_rows: FloatArray
     wrench_rows: FloatArray
     tol: float
+
+    __eq__ = results_equal
+    __hash__ = None  # type: ignore[assignment]
 
     @cached_property
     def locked_twists(self) -> ScrewSystem:

@@ -102,6 +102,21 @@ class ScrewSystem:
         object.__setattr__(self, "role", _check_role(self.role))
         object.__setattr__(self, "tol", check_tolerance(self.tol))
 
+    def __eq__(self, other: object) -> bool:
+        """Value equality, as :class:`Screw`'s: the same role, tolerance and rows, exactly (shape and every
+        number; ``-0.0 == 0.0``). Two bases of one subspace are not equal: compare with :meth:`same_as`."""
+        if not isinstance(other, ScrewSystem):
+            return NotImplemented
+        return (
+            self.role == other.role
+            and self.tol == other.tol
+            and self.coords.shape == other.coords.shape
+            and bool(np.array_equal(self.coords, other.coords))
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.role, self.tol, self.coords.shape, (self.coords + 0.0).tobytes()))  # + 0.0: -0.0
+
     # ---- constructors -------------------------------------------------------------------
     @classmethod
     def from_screws(
