@@ -6,14 +6,18 @@ whose topology is parallel or hybrid it measures, in the same run, on one core:
 * ``bare``: ``analyze(m, q)`` on a mechanism built beforehand, nothing read (the results are lazy);
 * ``whole``: build the mechanism (``load_mechanism(name)``), ``analyze`` it at ``q`` and read every result:
   DOF, motion type, each leg's constraint system with its order and described screws, the platform's
-  constraints and freedoms (orders and described screws).
+  constraints and freedoms (orders and described screws);
+* ``whole xml``: the same with the mechanism read from its mechanism XML file
+  (``storm_core.io.load_mechanism_xml``, the file written once beforehand by ``save_mechanism``).
 
 ``q`` is a closed configuration near the reference (small random actuated values, closed by
 ``Mechanism.close``; the reference configuration when that does not converge). Prints, per mechanism,
-both times (best of a few repeats of the mean over a batch of calls) and their ratio, then PASS/FAIL
-against the target (whole <= 3x bare); for information, the two parts of the whole call alone: the build
-and the analysis with every result read, on a mechanism built beforehand. Exit status 0 whatever the
-figures (a benchmark, not a test).
+the times (best of a few repeats of the mean over a batch of calls; CPU time of this process,
+``time.process_time``, so that other processes on a shared machine do not move the figures) and the
+ratios whole/bare and whole xml/bare, then PASS/FAIL of the first against the target (whole <= 3x bare);
+for information, the parts of the whole call alone: the build (from the builder, from the XML file) and
+the analysis with every result read, on a mechanism built beforehand. Exit status 0 whatever the figures
+(a benchmark, not a test).
 """
 
 from __future__ import annotations
@@ -25,9 +29,11 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import sys  # noqa: E402
+import tempfile  # noqa: E402
 import time  # noqa: E402
 from collections.abc import Callable  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import NamedTuple  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -37,6 +43,7 @@ if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
 from storm_core import Analysis, Mechanism, analyze, library_names  # noqa: E402
+from storm_core.io import load_mechanism_xml, save_mechanism  # noqa: E402
 from storm_core.library import load_mechanism  # noqa: E402
 
 TARGET_RATIO = 3.0  # whole call / bare analyze
@@ -63,7 +70,7 @@ def read_everything(a: Analysis) -> int:
 
 
 def per_call(fn: Callable[[], object], calls: int, repeats: int) -> float:
-    """Best over ``repeats`` of the mean wall time of ``calls`` calls."""
+    """Best over ``repeats`` of the mean CPU time of ``calls`` calls."""
     best = np.inf
     for _ in range(repeats):
         t0 = time.process_time()
@@ -73,21 +80,41 @@ def per_call(fn: Callable[[], object], calls: int, repeats: int) -> float:
     return float(best)
 
 
-def bench(name: str, calls: int, repeats: int, rng: np.random.Generator
-          ) -> tuple[str, float, float, float, float]:
+class Figures(NamedTuple):
+    """Seconds per call of one mechanism (see the module doc)."""
+
+    topology: str
+    bare: float
+    whole: float
+    whole_xml: float
+    build: float
+    build_xml: float
+    read: float
+
+
+def bench(name: str, calls: int, repeats: int, rng: np.random.Generator, folder: Path) -> Figures:
     m = load_mechanism(name)
     q = configuration(m, rng)
     analyze(m, q)  # warm: the mechanism's cached plans, as a user's second call
+    path = save_mechanism(m, folder / f"{name}.xml")
 
     def whole() -> int:
         return read_everything(analyze(load_mechanism(name), q))
 
+    def whole_xml() -> int:
+        return read_everything(analyze(load_mechanism_xml(path), q))
+
     whole()
-    t_bare = per_call(lambda: analyze(m, q), calls, repeats)
-    t_whole = per_call(whole, calls, repeats)
-    t_build = per_call(lambda: load_mechanism(name), calls, repeats)
-    t_read = per_call(lambda: read_everything(analyze(m, q)), calls, repeats)
-    return m.topology, t_bare, t_whole, t_build, t_read
+    whole_xml()
+    return Figures(
+        m.topology,
+        per_call(lambda: analyze(m, q), calls, repeats),
+        per_call(whole, calls, repeats),
+        per_call(whole_xml, calls, repeats),
+        per_call(lambda: load_mechanism(name), calls, repeats),
+        per_call(lambda: load_mechanism_xml(path), calls, repeats),
+        per_call(lambda: read_everything(analyze(m, q)), calls, repeats),
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -97,22 +124,26 @@ def main(argv: list[str] | None = None) -> int:
     calls, repeats = (3, 1) if args.quick else (30, 3)
     rng = np.random.default_rng(0)
     names = [n for n in library_names() if load_mechanism(n).topology in ("parallel", "hybrid")]
-    print(f"issue-12 whole-call benchmark: {calls} calls x best of {repeats}, one core, wall time")
+    print(f"issue-12 whole-call benchmark: {calls} calls x best of {repeats}, one core, CPU time")
     width = max(len(n) for n in names)
-    header = (f"{'mechanism':{width}s} {'topology':9s} {'bare analyze':>13s} {'whole call':>11s} "
-              f"{'ratio':>7s}  target {'build':>9s} {'analyze+read':>12s}")
+    header = (f"{'mechanism':{width}s} {'topology':9s} {'bare':>9s} {'whole':>9s} {'ratio':>7s}  target "
+              f"{'whole xml':>9s} {'ratio':>7s} {'build':>9s} {'build xml':>9s} {'analyze+read':>12s}")
     print(header)
     print("-" * len(header))
-    ratios = []
-    for name in names:
-        topology, t_bare, t_whole, t_build, t_read = bench(name, calls, repeats, rng)
-        ratio = t_whole / t_bare
-        ratios.append(ratio)
-        verdict = "PASS" if ratio <= TARGET_RATIO else "FAIL"
-        print(f"{name:{width}s} {topology:9s} {t_bare * 1e3:10.3f} ms {t_whole * 1e3:8.3f} ms {ratio:6.1f}x"
-              f"  {verdict}   {t_build * 1e3:6.3f} ms {t_read * 1e3:9.3f} ms")
+    ratios, ratios_xml = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in names:
+            f = bench(name, calls, repeats, rng, Path(tmp))
+            ratio, ratio_xml = f.whole / f.bare, f.whole_xml / f.bare
+            ratios.append(ratio)
+            ratios_xml.append(ratio_xml)
+            verdict = "PASS" if ratio <= TARGET_RATIO else "FAIL"
+            print(f"{name:{width}s} {f.topology:9s} {f.bare * 1e3:6.3f} ms {f.whole * 1e3:6.3f} ms "
+                  f"{ratio:6.1f}x  {verdict}   {f.whole_xml * 1e3:6.3f} ms {ratio_xml:6.1f}x "
+                  f"{f.build * 1e3:6.3f} ms {f.build_xml * 1e3:6.3f} ms {f.read * 1e3:9.3f} ms")
     print(f"target: whole call (build + analyze + read everything) <= {TARGET_RATIO:g}x the bare analyze; "
-          f"median ratio {float(np.median(ratios)):.1f}x")
+          f"median ratio {float(np.median(ratios)):.1f}x (from the builder), "
+          f"{float(np.median(ratios_xml)):.1f}x (from the XML file)")
     return 0
 
 

@@ -1,5 +1,5 @@
 """Smoke run of bench/bench_whole_call.py --quick: it exits 0 and prints a row per library parallel and
-hybrid mechanism (no timing assertions)."""
+hybrid mechanism, with the figures from the builder and from the XML file (no timing assertions)."""
 
 from __future__ import annotations
 
@@ -22,12 +22,14 @@ def test_quick_benchmark_exits_0_and_prints_a_row_per_mechanism() -> None:
                             timeout=300, check=False, env=env)
     assert result.returncode == 0, result.stderr
     out = result.stdout
-    header = r"mechanism\s+topology\s+bare analyze\s+whole call\s+ratio\s+target\s+build\s+analyze\+read"
+    header = (r"mechanism\s+topology\s+bare\s+whole\s+ratio\s+target\s+whole xml\s+ratio\s+build\s+build xml"
+              r"\s+analyze\+read")
     assert re.search(header, out), out
     names = [n for n in library_names() if load_mechanism(n).topology in ("parallel", "hybrid")]
     assert names
     for name in names:
         row = (rf"^{re.escape(name)}\s+(parallel|hybrid)\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+x\s+(PASS|FAIL)"
-               r"\s+[\d.]+ ms\s+[\d.]+ ms$")
+               r"\s+[\d.]+ ms\s+[\d.]+x\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+ ms$")
         assert re.search(row, out, re.MULTILINE), f"no row for {name}:\n{out}"
-    assert re.search(r"^target: .* median ratio [\d.]+x$", out, re.MULTILINE), out
+    assert re.search(r"^target: .* median ratio [\d.]+x \(from the builder\), [\d.]+x \(from the XML file\)$",
+                     out, re.MULTILINE), out
