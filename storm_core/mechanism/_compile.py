@@ -197,7 +197,8 @@ class _Compiler:
 
     def __init__(self, offsets: dict[str, int], origin: FloatArray, topology: str, loop_size: int) -> None:
         self.offsets, self.origin, self.topology, self.loop_size = offsets, origin, topology, loop_size
-        self.screws: list[FloatArray] = []
+        self.at_origin = not origin.any()  # the world frame: every joint's screws as cached by the joint
+        self.screws: list[FloatArray] = []  # per joint, its steps' screws (dof, 6)
         self.coord: list[int] = []
         self.parent: list[int] = []
         self.points: list[FloatArray] = []
@@ -208,17 +209,17 @@ class _Compiler:
 
     def add(self, joint: Joint, par: int) -> tuple[int, list[int], list[bool]]:
         """Append the steps of ``joint`` after step ``par``: the last step, the steps, their actuation."""
-        self.points.append(joint.point - self.origin)
+        self.points.append(joint.point)  # in the frame of origin: all at once in compile_legs
         self.point_parent.append(par)
-        idx, rows = joint.elementary(self.origin)
-        steps = []
-        for f, row in zip(idx, rows, strict=True):
-            self.screws.append(row)
-            self.coord.append(self.offsets[joint.name] + f)
-            self.parent.append(par)
-            par = len(self.coord) - 1
-            steps.append(par)
-        return par, steps, [joint.actuated[f] for f in idx]
+        idx, rows = joint.elementary() if self.at_origin else joint.elementary(self.origin)
+        first = len(self.coord)
+        steps = list(range(first, first + len(idx)))
+        offset = self.offsets[joint.name]
+        self.screws.append(rows)
+        self.coord.extend([offset + f for f in idx])
+        self.parent.append(par)  # each step's parent is the step before it
+        self.parent.extend(steps[:-1])
+        return steps[-1], steps, [joint.actuated[f] for f in idx]
 
     def link(self, name: str, step: int) -> None:
         self.link_names.append(name)
@@ -299,6 +300,8 @@ def compile_legs(legs: Sequence[Leg], carried: Sequence[Joint], topology: str, l
     if topology == "loop":  # reorder link names 0..n-1
         order = sorted(range(len(names)), key=lambda i: int(names[i][4:]) if i else -1)
         names, steps = [names[i] for i in order], [steps[i] for i in order]
-    program = Program.build(np.array(c.screws), c.coord, c.parent, c.closures, nq, np.array(c.points),
+    screws = np.concatenate(c.screws) if c.screws else np.zeros((0, 6))
+    points = np.array(c.points).reshape(-1, 3) - origin
+    program = Program.build(screws, c.coord, c.parent, c.closures, nq, points,
                             c.point_parent, origin)
     return Compiled(program, plans, tuple(names), tuple(steps), par)

@@ -102,17 +102,17 @@ def unit_axis(value: object, what: str, where: str) -> FloatArray:
 
 
 def _unit_rows(raw: FloatArray, name: str, kind: str) -> FloatArray:
-    """Each row of ``raw (k, 3)`` divided by its length (``row / np.linalg.norm(row)``, as
-    :func:`~storm_core._validate.unit_vector` does for lengths of safe squares; other rows take it)."""
-    norms = []
-    for i, xs in enumerate(raw.tolist()):
-        big = max(abs(xs[0]), abs(xs[1]), abs(xs[2]))
-        if not (math.isfinite(xs[0] + xs[1] + xs[2]) and 1e-150 < big < 1e150):
+    """Each row of ``raw (k, 3)`` divided by its length, on plain floats (``x / sqrt(x·x)``, the roundings
+    of ``row / np.linalg.norm(row)``); rows outside the range of safe squares, or not finite, take
+    :func:`~storm_core._validate.unit_vector` and its checks."""
+    out = []
+    for i, (x, y, z) in enumerate(raw.tolist()):
+        big = max(abs(x), abs(y), abs(z))
+        if not (math.isfinite(x + y + z) and 1e-150 < big < 1e150):
             return np.stack([unit_axis(a, f"axes[{i}]", label(name, kind)) for i, a in enumerate(raw)])
-        row = raw[i]
-        norms.append(math.sqrt(float(row @ row)))  # np.linalg.norm of a vector, without its overhead
-    out: FloatArray = raw / np.array(norms)[:, None]
-    return out
+        n = math.sqrt(x * x + y * y + z * z)
+        out.append([x / n, y / n, z / n])
+    return np.array(out)
 
 
 def checked_axes(value: object, name: str, kind: str) -> FloatArray:

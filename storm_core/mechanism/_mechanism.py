@@ -274,7 +274,7 @@ class Mechanism(CableMethods):
             freedoms, name = j.freedoms, j.name
             for f, ((lo, hi), act) in enumerate(zip(j.limits.tolist(), j.actuated, strict=True)):
                 cname = name if len(freedoms) == 1 else f"{name}[{f}]"
-                out.append(Coordinate(cname, name, f, "H" if j.kind == "H" else freedoms[f], act, lo, hi))
+                out.append(Coordinate._of(cname, name, f, "H" if j.kind == "H" else freedoms[f], act, lo, hi))
         return tuple(out)
 
     @property

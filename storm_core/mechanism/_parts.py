@@ -137,6 +137,16 @@ class Coordinate:
     lower: float
     upper: float
 
+    @classmethod
+    def _of(cls, name: str, joint: str, freedom: int, kind: str, actuated: bool, lower: float, upper: float
+            ) -> Coordinate:
+        """The same as the constructor, for values a :class:`Mechanism` has checked already (its joints'):
+        the fields set at once, not one frozen ``__setattr__`` at a time."""
+        out = object.__new__(cls)
+        out.__dict__.update(name=name, joint=joint, freedom=freedom, kind=kind, actuated=actuated,
+                            lower=lower, upper=upper)
+        return out
+
 
 @dataclass(frozen=True)
 class Coupling:

@@ -315,4 +315,15 @@ def _skew3s(v: FloatArray) -> FloatArray:
 
 def describe_system(rows: FloatArray, role: str, ref: FloatArray) -> tuple[ScrewDescription, ...]:
     """A readable basis of ``span(rows)`` (``rows (k, 6)`` independent or not), described."""
-    return describe_quotient(rows, np.zeros((0, 6)), role, ref)
+    a = np.asarray(rows, float).reshape(-1, 6)
+    if a.shape[0] == 1:  # one screw (a leg's one constraint): its direction, or its moment's, in echelon form
+        pure, dirs, line = _split(a)
+        if dirs.shape[0]:
+            f = _rref(dirs)
+            return tuple(_lines_described(f, (f @ dirs.T) @ line[:, 3:], role, np.asarray(ref, float)))
+        return tuple(describe_screw(np.concatenate([np.zeros(3), e]), role) for e in _rref(pure))
+    return describe_quotient(a, _NO_ROWS, role, ref)
+
+
+_NO_ROWS = np.zeros((0, 6))
+_NO_ROWS.setflags(write=False)
