@@ -121,7 +121,7 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
 def _rref(rows: FloatArray, tol: float = DIRECTION_TOL) -> FloatArray:
     """Reduced row-echelon form of full-row-rank ``rows (r, 3)``, each row then scaled to unit length (in
     plain floats: a few 3-vectors, where a numpy call costs more than the arithmetic)."""
-    a = [[float(x) for x in row] for row in np.asarray(rows, dtype=float)]
+    a: list[list[float]] = np.asarray(rows, dtype=float).tolist()
     r = len(a)
     lead = 0
     for col in range(3):
@@ -150,6 +150,10 @@ def _orth(rows: FloatArray, tol: float = DIRECTION_TOL) -> FloatArray:
     """Orthonormal basis ``(r, 3)`` of the span of ``rows (k, 3)``."""
     if rows.shape[0] == 0:
         return np.zeros((0, 3))
+    if rows.shape[0] == 1:  # one row: itself, unit (the SVD's vh[0] up to its sign), unless below tol
+        x, y, z = rows[0].tolist()
+        n = math.sqrt(x * x + y * y + z * z)
+        return rows / n if n > tol * max(1.0, n) else np.zeros((0, 3))
     _, sv, vh = np.linalg.svd(rows, full_matrices=False)
     r = int(np.sum(sv > tol * max(1.0, float(sv[0]) if sv.size else 1.0)))
     out: FloatArray = vh[:r]
@@ -253,11 +257,8 @@ def describe_quotient(
     pj = ref + _least_squares_each(mats, rhs - mats @ ref)
     turn = cross(pj, ext_dirs)
     m_best = turn + (moments - turn) @ perp.T
-    h = np.einsum("ij,ij->i", ext_dirs, m_best)
-    axis_pt = cross(ext_dirs, m_best - h[:, None] * ext_dirs)
-    axis_pt = axis_pt + np.einsum("ij,ij->i", ref - axis_pt, ext_dirs)[:, None] * ext_dirs
-    rows = np.concatenate([ext_dirs, m_best], axis=1)
-    out.extend(describe_screw(row, role, point=pt) for row, pt in zip(rows, axis_pt, strict=True))
+    for f, m in zip(ext_dirs.tolist(), m_best.tolist(), strict=True):
+        out.append(describe_screw(np.array(f + m), role, point=_axis_point(f, m, ref)))
     return tuple(out)
 
 
