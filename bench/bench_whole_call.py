@@ -69,15 +69,17 @@ def read_everything(a: Analysis) -> int:
     return count
 
 
-def per_call(fn: Callable[[], object], calls: int, repeats: int) -> float:
-    """Best over ``repeats`` of the mean CPU time of ``calls`` calls."""
-    best = np.inf
+def per_call(fns: list[Callable[[], object]], calls: int, repeats: int) -> list[float]:
+    """Per function, the best over ``repeats`` of the mean CPU time of ``calls`` calls; the functions take
+    turns within each repeat, so that a change of load on a shared machine moves them alike."""
+    best = [np.inf] * len(fns)
     for _ in range(repeats):
-        t0 = time.process_time()
-        for _ in range(calls):
-            fn()
-        best = min(best, (time.process_time() - t0) / calls)
-    return float(best)
+        for i, fn in enumerate(fns):
+            t0 = time.process_time()
+            for _ in range(calls):
+                fn()
+            best[i] = min(best[i], (time.process_time() - t0) / calls)
+    return [float(x) for x in best]
 
 
 class Figures(NamedTuple):
@@ -106,22 +108,18 @@ def bench(name: str, calls: int, repeats: int, rng: np.random.Generator, folder:
 
     whole()
     whole_xml()
-    return Figures(
-        m.topology,
-        per_call(lambda: analyze(m, q), calls, repeats),
-        per_call(whole, calls, repeats),
-        per_call(whole_xml, calls, repeats),
-        per_call(lambda: load_mechanism(name), calls, repeats),
-        per_call(lambda: load_mechanism_xml(path), calls, repeats),
-        per_call(lambda: read_everything(analyze(m, q)), calls, repeats),
-    )
+    fns: list[Callable[[], object]] = [
+        lambda: analyze(m, q), whole, whole_xml, lambda: load_mechanism(name),
+        lambda: load_mechanism_xml(path), lambda: read_everything(analyze(m, q)),
+    ]
+    return Figures(m.topology, *per_call(fns, calls, repeats))
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="few calls (smoke run)")
     args = p.parse_args(argv)
-    calls, repeats = (3, 1) if args.quick else (30, 3)
+    calls, repeats = (3, 1) if args.quick else (20, 7)
     rng = np.random.default_rng(0)
     names = [n for n in library_names() if load_mechanism(n).topology in ("parallel", "hybrid")]
     print(f"issue-12 whole-call benchmark: {calls} calls x best of {repeats}, one core, CPU time")
