@@ -1,14 +1,17 @@
-"""Issue 10: ``build_sim`` time for mechanisms of 3, 6, 12 and 24 legs (it must grow with the legs, not their
-square: the servo ranges once closed the loops for every actuator, ~legs² work).
+"""Issue 10: ``build_sim`` time for mechanisms of 6, 24, 48 and 96 legs (it must grow with the legs, not their
+square or cube: the servo ranges once closed the loops for every actuator, ~legs² work, and one dense
+decomposition of the whole closure Jacobian per build was ~legs³).
 
 The mechanisms are the builders of ``tests/test_large_mechanisms.py``: n UPS legs (P actuated) and Clavel's
 Delta with n legs (hips actuated). For each size it prints the best of ``--runs`` calls of
-``storm_sim.build_sim`` (after one warm-up call), the time per leg and its ratio to the 3-leg time per
-leg, and, as the baseline of the same run, MuJoCo compiling the model file ``build_sim`` wrote
+``storm_sim.build_sim`` (after one warm-up call), the time per leg and its ratio to the time per leg of
+the smallest size, and, as the baseline of the same run, MuJoCo compiling the model file ``build_sim`` wrote
 (``MjModel.from_xml_string(sim.xml)``: the least a model of that size costs). The last line per family is
-the ratio ``(time / legs at 24 legs) / (time / legs at 3 legs)``: about 1 is linear, 8 quadratic.
+the ratio ``(time / legs at 96 legs) / (time / legs at 6 legs)``: about 1 is linear, 16 quadratic (the
+target: at most 1.5).
 
-Usage: ``python bench/bench_build_sim.py [--runs 3] [--quick]`` (``--quick``: 3 and 6 legs, one run).
+Usage: ``python bench/bench_build_sim.py [--runs 3] [--quick] [--legs 6 24 48 96]`` (``--quick``: 3 and 6
+legs, one run).
 Exit status 0 whatever the figures (a benchmark, not a test).
 """
 
@@ -50,11 +53,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--quick", action="store_true", help="3 and 6 legs, one run")
+    parser.add_argument("--legs", type=int, nargs="+", default=[6, 24, 48, 96], help="leg counts, ascending")
     args = parser.parse_args(argv)
-    legs = (3, 6) if args.quick else (3, 6, 12, 24)
+    legs = (3, 6) if args.quick else tuple(args.legs)
     runs = 1 if args.quick else max(1, args.runs)
     print(f"build_sim, best of {runs} run(s); baseline: MuJoCo compiling the model file")
-    print(f"{'family':8s} {'legs':>4s} {'build_sim':>10s} {'per leg':>9s} {'vs 3 legs':>9s} {'compile':>9s} "
+    versus = f"vs {legs[0]} legs"
+    print(f"{'family':8s} {'legs':>4s} {'build_sim':>10s} {'per leg':>9s} {versus:>9s} {'compile':>9s} "
           f"{'ratio':>7s}")
     for family, make in FAMILIES.items():
         per_leg: dict[int, float] = {}
@@ -68,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"{per_leg[n] / per_leg[legs[0]]:8.2f}x {1e3 * compile_s:7.1f}ms {build / compile_s:6.1f}x")
         last = legs[-1]
         print(f"{family}: per-leg time at {last} legs / at {legs[0]} legs: "
-              f"{per_leg[last] / per_leg[legs[0]]:.2f}x (linear ~1, quadratic {last // legs[0]})")
+              f"{per_leg[last] / per_leg[legs[0]]:.2f}x (linear ~1, quadratic {last / legs[0]:g})")
     return 0
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import time
+import tracemalloc
 
 import numpy as np
 import pytest
@@ -157,3 +158,34 @@ def test_servo_ranges_of_n_legs(make: object, n: int, band: str) -> None:
     np.testing.assert_allclose(width, 2 * half, rtol=1e-5)  # the extent is written with 6 digits
     np.testing.assert_allclose(model.actuator_ctrlrange.mean(axis=1), sim.q0[sim.mechanism.actuated_indices],
                                atol=1e-12)
+
+
+@pytest.mark.mujoco
+def test_a_delta_of_300_legs_builds_and_analyses_in_memory_linear_in_the_legs() -> None:
+    """``build_sim`` eliminates leg by leg: no array grows with the square of the legs. At 300 legs a dense
+    closure Jacobian (12 n rows x 7 n coordinates, ~60 MB), the dense joint-space inertia ((7 n)², ~35 MB)
+    or a square factor of the stacked legs' rows would each pass the bound of 100 kB per leg (the Python
+    side of the build takes about 45 kB per leg; MuJoCo's own memory is not traced). By hand: every hip is
+    redundant (2n - 3 redundant constraints), so each servo gets the narrowest band, and the closed loops
+    leave the platform's 3 translations."""
+    from storm_sim import build_sim
+    from storm_sim.model._gains import _loop_motions
+    from storm_sim.model._mjcf import SERVO_BAND_ANGLE
+
+    n = 300
+    m = n_delta(n)
+    a = sc.analyze(m)
+    assert (a.dof, a.motion_type, a.redundant_constraints) == (3, "3T", 2 * n - 3)
+    tracemalloc.start()
+    try:
+        sim = build_sim(m)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 100_000 * n, f"build_sim of {n} legs peaked at {peak / 1e6:.1f} MB of Python memory"
+    model = sim.model
+    assert model.nu == n
+    np.testing.assert_allclose(np.diff(model.actuator_ctrlrange, axis=1).ravel(), 2 * SERVO_BAND_ANGLE / 64,
+                               rtol=1e-9)
+    loops, _ = _loop_motions(model, sim.make_data())
+    assert loops.shape == (model.nv, 3)

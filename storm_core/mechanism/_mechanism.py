@@ -295,11 +295,15 @@ class Mechanism(CableMethods):
             i += j.dof
         return out
 
+    @cached_property
+    def _dofs(self) -> dict[str, int]:
+        return {j.name: j.dof for j in self.joints}
+
     def index(self, joint: str, freedom: int = 0) -> int:
         """Index in ``q`` of freedom ``freedom`` of the joint named ``joint``."""
         if joint not in self._offsets:
             raise ValueError(f"joint: no joint named {joint!r} in {self.name or 'the mechanism'}")
-        dof = next(j.dof for j in self.joints if j.name == joint)
+        dof = self._dofs[joint]
         if not 0 <= freedom < dof:
             raise ValueError(f"freedom: joint {joint!r} has freedoms 0..{dof - 1}, got {freedom}")
         return self._offsets[joint] + freedom

@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core import Mechanism
+from storm_sim.model._blocks import Arrow, Entries
 from storm_sim.model._numbers import _f
 from storm_sim.model._plan import _Plan
 from storm_sim.model._settings import (
@@ -25,6 +26,7 @@ from storm_sim.model._settings import (
     SERVO_BAND_LENGTH,
     SERVO_HZ,
     FloatArray,
+    IntArray,
 )
 from storm_sim.model._sim import _jid
 
@@ -76,14 +78,45 @@ def _equality_jacobian(model: mujoco.MjModel, data: mujoco.MjData) -> FloatArray
     return out
 
 
-def _null_space(a: FloatArray, tol: float) -> FloatArray:
-    """Columns spanning the null space of ``a (m, n)`` (singular values up to ``tol`` count as zero)."""
-    if not a.shape[0]:
-        return np.eye(a.shape[1])
-    _, sv, vt = np.linalg.svd(a)
-    rank = int(np.sum(sv > tol))
-    out: FloatArray = vt[rank:].T
+def _equality_entries(model: mujoco.MjModel, data: mujoco.MjData) -> Entries:
+    """The equality rows of the constraint Jacobian at ``data`` as entries (:func:`_equality_jacobian`
+    without its dense ``(rows, nv)`` array: MuJoCo's sparse rows when the model has them)."""
+    n = int(data.nefc)
+    keep = np.asarray(data.efc_type[:n]) == int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
+    renumber = np.cumsum(keep) - 1
+    if mujoco.mj_isSparse(model):
+        nnz = np.asarray(data.efc_J_rownnz[:n], np.int64)
+        adr = np.asarray(data.efc_J_rowadr[:n], np.int64)
+        row = np.repeat(np.arange(n), nnz)
+        at = np.repeat(adr - np.concatenate([[0], np.cumsum(nnz)[:-1]]), nnz) + np.arange(int(nnz.sum()))
+        col = np.asarray(data.efc_J_colind, np.int64)[at]
+        val = np.asarray(data.efc_J, float)[at]
+    else:
+        dense = np.asarray(data.efc_J[: n * model.nv]).reshape(n, model.nv)
+        row, col = np.nonzero(dense)
+        val = dense[row, col]
+    sel = keep[row]
+    return Entries(renumber[row[sel]], col[sel], val[sel], int(keep.sum()), int(model.nv))
+
+
+def _mass_diagonal(model: mujoco.MjModel, data: mujoco.MjData) -> FloatArray:
+    """The diagonal of the joint-space inertia: the last entry of each row of MuJoCo's lower-triangular
+    sparse ``M`` (``mj_fullM`` would fill an ``(nv, nv)`` array)."""
+    last = np.asarray(model.M_rowadr, np.int64) + np.asarray(model.M_rownnz, np.int64) - 1
+    out: FloatArray = np.asarray(data.M, float)[last]
     return out
+
+
+def _loop_motions(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[FloatArray, float]:
+    """Orthonormal closed-loop motions ``(nv, r)`` (the null space of the equality Jacobian, leg by leg:
+    :class:`storm_sim.model._blocks.Arrow`, each dof's leg the root body under the world), and the rank
+    tolerance used (:data:`RANK_TOL` times ``max(|J|₂, 1)``)."""
+    jeq = _equality_entries(model, data)
+    tol = RANK_TOL * max(jeq.spectral_norm(), 1.0)
+    if not jeq.n_rows:
+        return np.eye(model.nv), tol
+    roots = np.asarray(model.body_rootid, np.int64)[np.asarray(model.dof_bodyid, np.int64)]
+    return Arrow.of(jeq, roots).null_space(tol), tol
 
 
 def _unit_motions(rows: FloatArray, mass: FloatArray, tol: float) -> list[FloatArray | None]:
@@ -98,7 +131,8 @@ def _unit_motions(rows: FloatArray, mass: FloatArray, tol: float) -> list[FloatA
     n_act, r = rows.shape
     if n_act == 0 or r == 0:
         return [None] * n_act
-    u, sv, vt = np.linalg.svd(rows)
+    # thin U (an (n_act, n_act) one would grow with the square of the legs); V whole: n_act >= r gives it
+    u, sv, vt = np.linalg.svd(rows, full_matrices=n_act < r)
     rank = int(np.sum(sv > tol))
     z = vt[rank:].T
     to_null = np.linalg.solve(z.T @ mass @ z, z.T @ mass) if z.shape[1] else np.zeros((0, r))
@@ -117,14 +151,12 @@ def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequenc
     """Joint damping from each joint's own inertia; for each actuated joint the inertia and the gravity
     load it sees through the closed loops with the other actuators locked.
 
-    Closed-loop motions are the null space ``L`` of the equality Jacobian (one decomposition); of those
+    Closed-loop motions are the null space ``L`` of the equality Jacobian (:func:`_loop_motions`); of those
     with the other actuators held, the least kinetic-energy motion at unit speed of the actuated dof
     (:func:`_unit_motions`, one decomposition for all actuators) has the inertia the servo drives, and
     feels the generalized gravity force along it. A dof the others hold gets its own inertia, no load.
     """
-    full = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, data, full)
-    diag = np.diag(full)
+    diag = _mass_diagonal(model, data)
     damping: dict[str, float] = {}
     own: dict[str, float] = {}
     for jid in range(model.njnt):
@@ -133,10 +165,12 @@ def _measure_gains(model: mujoco.MjModel, data: mujoco.MjData, actuated: Sequenc
         ndof = 3 if int(model.jnt_type[jid]) == int(mujoco.mjtJoint.mjJNT_BALL) else 1
         own[jname] = float(diag[dof:dof + ndof].mean())
         damping[jname] = own[jname] / DAMPING_TIME
-    jeq = _equality_jacobian(model, data)
-    tol = RANK_TOL * max(float(np.linalg.norm(jeq, 2)) if jeq.size else 0.0, 1.0)
-    loops = _null_space(jeq, tol)  # (nv, r)
-    mass = loops.T @ full @ loops
+    loops, tol = _loop_motions(model, data)  # (nv, r)
+    columns = np.ascontiguousarray(loops.T)
+    moved = np.zeros_like(columns)
+    for k in range(columns.shape[0]):  # M L, a column at a time through MuJoCo's sparse M
+        mujoco.mj_mulM(model, data, moved[k], columns[k])
+    mass = columns @ moved.T
     bias = loops.T @ np.asarray(data.qfrc_bias)
     dofs = [int(model.jnt_dofadr[_jid(model, n)]) for n in actuated]
     kp: dict[str, float] = {}
@@ -176,25 +210,38 @@ def servo_attributes(gains: _Gains, name: str, timestep: float) -> dict[str, str
             "forcerange": f"{_f(-fmax, 4)} {_f(fmax, 4)}"}
 
 
+def _coordinate_legs(mech: Mechanism) -> IntArray:
+    """The leg of each coordinate (the carried chain: the first leg's, which carries the platform)."""
+    leg = {j.name: i for i, lg in enumerate(mech.legs) for j in lg.joints}
+    return np.array([leg.get(c.joint, 0) for c in mech.coordinates], np.int64)
+
+
+def _closure_entries(mech: Mechanism, q0: FloatArray) -> Entries:
+    """The closure Jacobian at ``q0`` as entries (``Program.linearize_terms``: rows ``6 p + i`` of closure
+    ``p``, no dense ``(rows, nq)`` array)."""
+    prog = mech.program
+    _, vals = prog.linearize_terms(prog.poses(q0[None, :]))
+    p, k, _ = prog.closure_terms.T
+    row = (6 * p[:, None] + np.arange(6)[None, :]).ravel()
+    col = np.repeat(prog.coord[k], 6)
+    return Entries(row, col, np.asarray(vals[0], float).ravel(), 6 * prog.closures.shape[0], mech.nq)
+
+
 def _rigid_coordinates(mech: Mechanism, q0: FloatArray) -> set[int]:
     """Actuated coordinates that cannot move even to first order with the other actuated ones held: their
     column of the closure Jacobian at ``q0`` is not in the span of the passive columns (by more than
-    :data:`RIGID_TOL` of its norm). Infinitesimal rigidity implies rigidity, so no band around ``q0``
-    closes for them (a redundantly actuated mechanism: every actuator)."""
-    prog = mech.program
+    :data:`RIGID_TOL` of its norm; singular values up to :data:`RANK_TOL` times the passive columns' norm
+    count as zero). Infinitesimal rigidity implies rigidity, so no band around ``q0`` closes for them (a
+    redundantly actuated mechanism: every actuator). Leg by leg (:meth:`Arrow.outside_span`): linear in
+    the legs."""
     act = np.asarray(mech.actuated_indices, np.int64)
-    if prog.closures.shape[0] == 0 or act.size == 0:
+    if mech.program.closures.shape[0] == 0 or act.size == 0:
         return set()
-    _, jac = prog.linearize(prog.poses(q0[None, :]))
-    j = jac.reshape(-1, mech.nq)
-    ja = j[:, act]
-    passive = np.setdiff1d(np.arange(mech.nq), act)
-    off = ja
-    if passive.size:
-        u, sv, _ = np.linalg.svd(j[:, passive], full_matrices=False)
-        span = u[:, : int(np.sum(sv > RANK_TOL * sv[0]))] if sv.size and sv[0] > 0 else u[:, :0]
-        off = ja - span @ (span.T @ ja)
-    rigid = np.linalg.norm(off, axis=0) > RIGID_TOL * np.maximum(np.linalg.norm(ja, axis=0), 1e-300)
+    jac = _closure_entries(mech, q0)
+    passive = ~np.isin(jac.col, act)
+    scale = Entries(jac.row[passive], jac.col[passive], jac.value[passive], jac.n_rows, jac.n_cols)
+    off, norm = Arrow.of(jac, _coordinate_legs(mech)).outside_span(act, RANK_TOL * scale.spectral_norm())
+    rigid = off > RIGID_TOL * np.maximum(norm, 1e-300)
     return {int(c) for c, r in zip(act, rigid, strict=True) if r}
 
 

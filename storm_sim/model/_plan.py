@@ -207,15 +207,25 @@ def _scale(plan: _Plan) -> tuple[FloatArray, float]:
 
 
 def _unique(points: Sequence[FloatArray]) -> list[FloatArray]:
-    """The points in order, each left out when it is ``np.allclose`` (``atol`` 1e-12) to one kept before
-    (compared with all kept ones at once)."""
+    """The points in order, each left out when it is ``np.allclose`` (``atol`` 1e-12) to one kept before.
+
+    Kept points sit in a grid of cells as large as the largest tolerance (``1e-12 + 1e-5 |x|``), so a
+    point is compared with the kept ones in its own and the neighbouring cells only (linear in the points:
+    the base's points grow with the legs)."""
     out: list[FloatArray] = []
-    kept = np.zeros((len(points), 3))
-    for p in points:
-        a = np.asarray(p, dtype=float)
-        seen = kept[:len(out)]
-        if np.any(np.all(np.abs(a - seen) <= 1e-12 + 1e-5 * np.abs(seen), axis=1)):
-            continue
-        kept[len(out)] = a
-        out.append(a)
+    if not len(points):
+        return out
+    arr = np.array([np.asarray(p, dtype=float) for p in points]).reshape(-1, 3)
+    cell = 1e-12 + 1e-5 * float(np.abs(arr).max())
+    keys = np.floor(arr / cell).astype(np.int64).tolist()
+    grid: dict[tuple[int, int, int], list[int]] = {}
+    around = [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
+    for i, (x, y, z) in enumerate(keys):
+        near = [k for dx, dy, dz in around for k in grid.get((x + dx, y + dy, z + dz), ())]
+        if near:
+            seen = arr[near]
+            if np.any(np.all(np.abs(arr[i] - seen) <= 1e-12 + 1e-5 * np.abs(seen), axis=1)):
+                continue
+        grid.setdefault((x, y, z), []).append(i)
+        out.append(arr[i])
     return out

@@ -118,10 +118,11 @@ def tune(spec: mujoco.MjSpec, model: mujoco.MjModel, plan: _Plan, servos: list[_
          actuator: Actuator, q0: FloatArray, qpos: FloatArray) -> None:
     """Write the joint damping, the servo gains, the cable tension limits and the assembled keyframe
     (``qpos``, the servo set points) into ``spec`` and the compiled ``model``."""
-    for joint in spec.joints:
+    # by name (``spec.joints`` costs the square of the joints in MuJoCo 4.0.1's bindings)
+    for jid in range(model.njnt):
+        joint = spec.joint(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, jid))
         value = rounded(gains.damping.get(joint.name, 0.0), GAIN_DIGITS)
         joint.damping = [value, 0.0, 0.0]  # the linear coefficient of the damping polynomial
-        jid = int(model.joint(joint.name).id)
         ndof = 3 if int(model.jnt_type[jid]) == int(mujoco.mjtJoint.mjJNT_BALL) else 1
         adr = int(model.jnt_dofadr[jid])
         model.dof_damping[adr:adr + ndof] = value
