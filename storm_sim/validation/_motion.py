@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import math
 import weakref
-import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -281,26 +280,30 @@ def excitation_servos(sim: SimMechanism) -> list[dict[str, str]]:
     return [servo_attributes(gains, name, dt) for name in names]
 
 
+_FRAME_SENSORS = (("framepos", mujoco.mjtSensor.mjSENS_FRAMEPOS),
+                  ("framelinvel", mujoco.mjtSensor.mjSENS_FRAMELINVEL),
+                  ("frameangvel", mujoco.mjtSensor.mjSENS_FRAMEANGVEL))
+
+
 def _instrument(sim: SimMechanism) -> mujoco.MjModel:
-    root = ET.fromstring(sim.xml)
+    """``sim``'s spec (:meth:`SimMechanism.spec`, a copy) with the excitation servos (their set points
+    appended to the keyframe's controls) and the frame sensors of :func:`instrumented_model`, compiled."""
+    spec = sim.spec()
     servos = excitation_servos(sim)
-    if servos:
-        act = root.find("actuator")
-        if act is None:
-            act = ET.SubElement(root, "actuator")
-        for attrs in servos:
-            ET.SubElement(act, "position", attrs)
-        key = root.find("keyframe/key")
-        if key is not None:
-            start = [sim.q0[sim.joints.index(a["name"])] for a in servos]
-            key.set("ctrl", " ".join([*(key.get("ctrl") or "").split(), *(repr(float(x)) for x in start)]))
-    sensor = root.find("sensor")
-    if sensor is None:
-        sensor = ET.SubElement(root, "sensor")
+    for attrs in servos:  # the values the MJCF attributes of servo_attributes hold
+        act = spec.add_actuator(name=attrs["name"], target=attrs["joint"], trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=float(attrs["kp"]), kv=float(attrs["kv"]))
+        act.ctrlrange = [float(x) for x in attrs["ctrlrange"].split()]
+        act.forcerange = [float(x) for x in attrs["forcerange"].split()]
+    if servos and spec.keys:
+        key = spec.keys[0]
+        start = [float(sim.q0[sim.joints.index(a["name"])]) for a in servos]
+        key.ctrl = np.concatenate([np.asarray(key.ctrl, float).reshape(-1), start])
     for tag, body in (("p", sim.platform), ("e", sim.end_body)):
-        for kind in ("framepos", "framelinvel", "frameangvel"):
-            ET.SubElement(sensor, kind, {"name": f"storm:{tag}:{kind}", "objtype": "body", "objname": body})
-    return mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+        for kind, sensor in _FRAME_SENSORS:
+            spec.add_sensor(name=f"storm:{tag}:{kind}", type=sensor, objtype=mujoco.mjtObj.mjOBJ_BODY,
+                            objname=body)
+    return spec.compile()
 
 
 @dataclass(frozen=True)
