@@ -95,6 +95,13 @@ ensure_build_tools() {
   fi
 }
 
+ensure_browser() {
+  # The GUI tests (tests/test_gui*.py) drive Debian's chromium headless through Playwright (no browser
+  # download: Playwright is pointed at this binary).
+  command -v chromium >/dev/null 2>&1 && return 0
+  apt_install chromium || log "continuing without chromium: the GUI browser tests will be skipped"
+}
+
 venv_ok() { [[ -x "$VENV/bin/python" ]] && "$VENV/bin/python" -m pip --version >/dev/null 2>&1; }
 
 ensure_venv() {
@@ -176,7 +183,7 @@ main() {
   export PATH="$VENV/bin:$PATH"
   case "$job" in
     main) run_main ;;
-    test) run_tests ;;
+    test) ensure_browser; run_tests ;;
   esac
 }
 

@@ -459,6 +459,20 @@ def _validate(args: argparse.Namespace) -> int:
     return 1 if failed else EXIT_INCONCLUSIVE if unsure else 0
 
 
+def _configure_gui(parser: argparse.ArgumentParser) -> None:
+    from storm_sim.gui._cli import configure_gui  # Lazy: imports neither viser nor MuJoCo.
+
+    configure_gui(parser)
+
+
+@subcommand("gui", help="serve the designer's page in the browser (3D mechanism, screw systems, sliders) on "
+                        "127.0.0.1", configure=_configure_gui)
+def _gui(args: argparse.Namespace) -> int:
+    from storm_sim.gui._cli import run_gui
+
+    return run_gui(args)
+
+
 class _Version(argparse.Action):
     """``--version``: the installed version, looked up only when asked (importlib.metadata is slow)."""
 

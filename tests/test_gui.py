@@ -1,0 +1,215 @@
+"""``storm gui`` in a real headless browser (Debian's chromium driven by Playwright, software WebGL): the
+page loads from 127.0.0.1 only, the mechanism appears with its constraints in red and freedoms in black
+(STORM Table I), a slider re-analyses (DOF and pose change), a bad file is a message and the server stays
+up, Ctrl-C stops it with exit code 0.
+
+The mechanism is a spherical wrist written by the test: yaw about z through (0, 0, -0.3), pitch about x
+through the origin, roll about z through (0, 0, 0.3). By hand: at pitch 0 the roll axis is the yaw axis,
+so the three joint screws span 2 rotations (DOF 2, motion 2R); at any other pitch the three axes meet at
+the origin and are not coplanar (DOF 3, 3R).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+#: Software WebGL in headless chromium (no GPU on CI).
+BROWSER_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox"]
+WRIST = """<?xml version="1.0" encoding="utf-8"?>
+<mechanism version="1" name="wrist" topology="serial">
+  <leg name="chain">
+    <joint type="R" name="yaw" point="0 0 -0.3" axis="0 0 1" actuated="true"/>
+    <joint type="R" name="pitch" point="0 0 0" axis="1 0 0" actuated="true"/>
+    <joint type="R" name="roll" point="0 0 0.3" axis="0 0 1" actuated="true"/>
+  </leg>
+</mechanism>
+"""
+TIMEOUT_MS = 30_000
+
+pytestmark = pytest.mark.skipif(CHROMIUM is None,
+                                reason="needs Debian's chromium (scripts/run.sh installs it)")
+
+
+def start_gui(*args: str, cwd: Path) -> tuple[subprocess.Popen[str], str]:
+    """``storm gui ARGS --port 0`` as a process, and the URL it printed."""
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    proc = subprocess.Popen([sys.executable, "-m", "storm_sim.app.cli", "gui", *args, "--port", "0"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=cwd, env=env)
+    assert proc.stdout is not None
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        if not line:
+            break
+        m = re.search(r"^storm gui: .* at (http://\S+/) \(Ctrl-C to stop\)", line)
+        if m:
+            return proc, m.group(1)
+    proc.kill()
+    raise AssertionError(f"storm gui printed no URL; stderr: {proc.communicate()[1][-2000:]}")
+
+
+@pytest.fixture(scope="module")
+def wrist_server(tmp_path_factory: pytest.TempPathFactory):
+    folder = tmp_path_factory.mktemp("gui")
+    (folder / "wrist.xml").write_text(WRIST)
+    proc, url = start_gui("wrist.xml", cwd=folder)
+    yield proc, url, folder
+    if proc.poll() is None:
+        proc.kill()
+        proc.wait(10)
+
+
+@pytest.fixture(scope="module")
+def page(wrist_server):
+    sync_api = pytest.importorskip("playwright.sync_api")
+    _, url, _ = wrist_server
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=BROWSER_ARGS)
+        pg = browser.new_page(viewport={"width": 900, "height": 620})
+        pg.set_default_timeout(TIMEOUT_MS)
+        pg.goto(url)
+        wait_text(pg, r"DOF 2 · motion 2R")
+        canvas(pg)  # the first frame compiles the shaders (software WebGL: seconds)
+        yield pg
+        browser.close()
+
+
+def wait_text(page, pattern: str, timeout: float = 30.0) -> str:
+    """The page's text once it matches ``pattern`` (a regular expression)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        text = " ".join(page.locator("body").inner_text().split())
+        if re.search(pattern, text) or time.monotonic() > deadline:
+            assert re.search(pattern, text), f"{pattern!r} not on the page: {text[-1500:]}"
+            return text
+        time.sleep(0.1)
+
+
+def row_input(page, label: str):
+    """The input of the panel row labelled ``label``."""
+    return page.locator(f"xpath=//label[normalize-space()='{label}']/ancestor::div"
+                        "[contains(@class, 'mantine-Flex-root')][1]//input").first
+
+
+def canvas(page) -> np.ndarray:
+    from PIL import Image
+
+    png = page.locator("canvas").first.screenshot()
+    if os.environ.get("STORM_GUI_SHOTS"):  # a folder to keep the screenshots in, to look at them
+        Path(os.environ["STORM_GUI_SHOTS"], f"shot{time.monotonic():.3f}.png").write_bytes(png)
+    img = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+    w = img.shape[1]
+    return img[:, int(0.3 * w):int(0.6 * w)]  # the scene: not the notices (left), the axes or the panel
+
+
+def red(img: np.ndarray) -> int:
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return int(np.count_nonzero((r > 170) & (g < 90) & (b < 90)))
+
+
+def dark(img: np.ndarray) -> int:
+    return int(np.count_nonzero(img.max(axis=-1) < 80))
+
+
+def settled(page, read, changed, timeout: float = 20.0):
+    """Screenshots until ``changed(read(shot))`` holds (the scene update is asynchronous)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        img = canvas(page)
+        if changed(read(img)) or time.monotonic() > deadline:
+            return img
+        time.sleep(0.3)
+
+
+def test_serves_on_loopback_only(wrist_server) -> None:
+    _, url, _ = wrist_server
+    host, port = re.match(r"http://([\d.]+):(\d+)/", url).groups()
+    assert host == "127.0.0.1"
+    # the kernel's table of listening TCP sockets: local address 127.0.0.1 (0100007F), never 0.0.0.0
+    listening = [line.split()[1] for line in Path("/proc/net/tcp").read_text().splitlines()[1:]
+                 if line.split()[3] == "0A"]
+    ours = [a for a in listening if int(a.split(":")[1], 16) == int(port)]
+    assert ours == ["0100007F:" + f"{int(port):04X}"]
+    with urllib.request.urlopen(url, timeout=10) as response:
+        assert response.status == 200
+        assert b"<html" in response.read(2000).lower()
+
+
+def test_mechanism_appears_with_red_constraints_and_dark_freedoms(page) -> None:
+    wait_text(page, r"DOF 2 · motion 2R")
+    shot = canvas(page)
+    assert (shot.max(axis=-1) < 235).sum() > 2000  # not blank: links and screws drawn
+    with_red, with_dark = red(shot), dark(shot)
+    row_input(page, "leg constraints (wrenches)").uncheck()
+    no_red = red(settled(page, red, lambda n: n < with_red / 4))
+    assert with_red > 100 and no_red < with_red / 4  # the red pixels are the leg constraints
+    row_input(page, "platform freedoms (twists)").uncheck()
+    no_dark = dark(settled(page, dark, lambda n: n < with_dark - 40))
+    assert with_dark - no_dark > 40  # the dark ones (beside the dark grey base) the platform twists
+    row_input(page, "leg constraints (wrenches)").check()
+    row_input(page, "platform freedoms (twists)").check()
+    settled(page, red, lambda n: n > with_red / 2)
+
+
+def test_slider_changes_the_pose_and_the_dof(page) -> None:
+    row_input(page, "leg constraints (wrenches)").uncheck()
+    row_input(page, "platform freedoms (twists)").uncheck()
+    time.sleep(1.0)
+    before = canvas(page)
+    thumb = page.locator("xpath=//label[normalize-space()='pitch']/ancestor::div"
+                         "[contains(@class, 'mantine-Flex-root')][1]//*[@role='slider']").first
+    thumb.focus()
+    for _ in range(40):  # a drag: 40 slider states, 0.63 rad in all
+        thumb.press("ArrowRight")
+    wait_text(page, r"DOF 3 · motion 3R")
+    after = settled(page, lambda img: np.abs(img - before).sum(axis=-1), lambda d: (d > 60).sum() > 500)
+    assert (np.abs(after - before).sum(axis=-1) > 60).sum() > 500  # the links moved
+    for _ in range(40):
+        thumb.press("ArrowLeft")
+    wait_text(page, r"DOF 2 · motion 2R")
+    row_input(page, "leg constraints (wrenches)").check()
+    row_input(page, "platform freedoms (twists)").check()
+
+
+def test_a_bad_file_is_a_message_and_the_server_stays(page, wrist_server) -> None:
+    proc, url, folder = wrist_server
+    bad = folder / "bad.xml"
+    bad.write_text('<mechanism version="1" name="bad" topology="serial"><leg name="a">'
+                   '<joint type="R" name="j" point="0 0" axis="0 0 1"/></leg></mechanism>')
+    row_input(page, "file").fill(str(bad))
+    page.get_by_role("button", name="open file").click()
+    text = wait_text(page, r"error: .*bad\.xml")
+    assert proc.poll() is None
+    # the previous mechanism stays, and still answers its sliders
+    assert "DOF 2 · motion 2R" in text and "wrist" in text
+    thumb = page.locator("xpath=//label[normalize-space()='pitch']/ancestor::div"
+                         "[contains(@class, 'mantine-Flex-root')][1]//*[@role='slider']").first
+    thumb.focus()
+    for _ in range(10):
+        thumb.press("ArrowRight")
+    wait_text(page, r"DOF 3 · motion 3R")
+    with urllib.request.urlopen(url, timeout=10) as response:
+        assert response.status == 200
+
+
+def test_ctrl_c_stops_the_server_with_exit_code_0(wrist_server) -> None:
+    proc, url, _ = wrist_server
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0, err[-2000:]
+    assert "Traceback" not in err
+    with pytest.raises(OSError):
+        urllib.request.urlopen(url, timeout=5)

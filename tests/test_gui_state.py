@@ -1,0 +1,104 @@
+"""What the page shows, without a browser: the design of a file, a snapshot per slider state (DOF by hand),
+the screw systems in Table I colours, the worker that analyses only the latest slider state, and the
+errors that become the page's message.
+
+The wrist (as in tests/test_gui.py): yaw about z through (0, 0, -0.3), pitch about x through the origin,
+roll about z through (0, 0, 0.3); DOF 2 (2R) at pitch 0, where roll and yaw share an axis, 3 (3R) otherwise.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_gui import WRIST
+
+pytestmark = pytest.mark.mujoco
+
+
+@pytest.fixture(scope="module")
+def design(tmp_path_factory: pytest.TempPathFactory):
+    from storm_sim.gui import Design
+
+    path = tmp_path_factory.mktemp("gui") / "wrist.xml"
+    path.write_text(WRIST)
+    return Design.open(str(path))
+
+
+def test_sliders_are_the_actuated_joints(design) -> None:
+    assert [s.name for s in design.sliders] == ["yaw", "pitch", "roll"]
+    for s in design.sliders:
+        assert s.lower == pytest.approx(-np.pi) and s.upper == pytest.approx(np.pi) and s.value == 0.0
+
+
+def test_snapshot_dof_and_motion_type_follow_the_pitch(design) -> None:
+    at_zero = design.snapshot([0.0, 0.0, 0.0])
+    assert (at_zero.dof, at_zero.motion_type) == (2, "2R")
+    assert at_zero.platform_dropped < 1e-9  # the dropped rotation: a singular pose
+    tilted = design.snapshot([0.0, 0.4, 0.0])
+    assert (tilted.dof, tilted.motion_type) == (3, "3R")
+    assert "DOF 3" in tilted.readout() and "3R" in tilted.readout()
+    # the roll link turns with the pitch: its geoms move, the base's do not
+    moved = np.linalg.norm(tilted.positions - at_zero.positions, axis=1)
+    assert moved.max() > 0.05 and moved.min() < 1e-12
+
+
+def test_systems_are_drawn_in_table_i_colours(design) -> None:
+    from storm_sim.gui import SYSTEMS
+
+    snap = design.snapshot([0.0, 0.4, 0.0])
+    assert set(snap.systems) == set(SYSTEMS)
+
+    def colours(key: str) -> np.ndarray:
+        return np.concatenate([ln.colors.reshape(-1, 3) for ln in snap.systems[key].lines]).astype(int)
+
+    red = colours("leg_constraints")  # three forces through the wrist centre
+    assert np.all(red[:, 0] > 180) and np.all(red[:, 1:] < 60)
+    dark = colours("platform_twists")  # three rotations
+    assert np.all(dark.max(axis=1) < 60)
+    blue = colours("joints")
+    assert np.all(blue[:, 2] > blue[:, 0] + 80)
+
+
+def test_a_bad_file_is_a_one_line_error_naming_it(tmp_path: Path) -> None:
+    from storm_sim.gui import Design
+
+    bad = tmp_path / "bad.xml"
+    bad.write_text('<mechanism version="1" name="bad" topology="serial"><leg name="a">'
+                   '<joint type="R" name="j" point="0 0" axis="0 0 1"/></leg></mechanism>')
+    with pytest.raises(ValueError, match="bad.xml"):
+        Design.open(str(bad))
+    with pytest.raises(FileNotFoundError, match="no-such"):
+        Design.open(str(tmp_path / "no-such.xml"))
+
+
+def test_the_worker_runs_the_latest_request_only() -> None:
+    from storm_sim.gui import LatestWorker
+
+    release = threading.Event()
+    seen: list[int] = []
+    errors: list[str] = []
+
+    def handle(k: int) -> None:
+        if k == 0:
+            release.wait(10)
+        if k == 3:
+            raise ValueError("three")
+        seen.append(k)
+
+    worker = LatestWorker(handle, lambda k, e: errors.append(f"{k}: {e}"))
+    worker.submit(0)
+    time.sleep(0.2)  # 0 is running; 1..5 arrive meanwhile and only 5 is kept
+    for k in range(1, 6):
+        worker.submit(k)
+    release.set()
+    assert worker.idle(10)
+    assert seen == [0, 5] and worker.dropped == 4 and worker.handled == 2
+    worker.submit(3)  # an error goes to on_error and the thread goes on
+    worker.submit(6) if worker.idle(10) else None
+    assert worker.idle(10)
+    assert errors == ["3: three"] and seen[-1] == 6
+    worker.stop()
