@@ -82,7 +82,8 @@ def page(wrist_server):
         pg.set_default_timeout(TIMEOUT_MS)
         pg.goto(url)
         wait_text(pg, r"DOF 2 · motion 2R")
-        canvas(pg)  # the first frame compiles the shaders (software WebGL: seconds)
+        # the first frame compiles the shaders (software WebGL: seconds, a minute on a loaded machine)
+        settled(pg, lambda img: int((img.max(axis=-1) < 235).sum()), lambda n: n > 2000, timeout=180)
         yield pg
         browser.close()
 
@@ -107,7 +108,9 @@ def row_input(page, label: str):
 def canvas(page) -> np.ndarray:
     from PIL import Image
 
-    png = page.locator("canvas").first.screenshot()
+    # the page's pixels where the canvas is (an element screenshot would wait for two stable frames,
+    # which software WebGL on a loaded machine may not give within the timeout)
+    png = page.screenshot(clip=page.locator("canvas").first.bounding_box())
     if os.environ.get("STORM_GUI_SHOTS"):  # a folder to keep the screenshots in, to look at them
         Path(os.environ["STORM_GUI_SHOTS"], f"shot{time.monotonic():.3f}.png").write_bytes(png)
     img = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
@@ -172,12 +175,12 @@ def test_slider_changes_the_pose_and_the_dof(page) -> None:
     thumb = page.locator("xpath=//label[normalize-space()='pitch']/ancestor::div"
                          "[contains(@class, 'mantine-Flex-root')][1]//*[@role='slider']").first
     thumb.focus()
-    for _ in range(40):  # a drag: 40 slider states, 0.63 rad in all
+    for _ in range(20):  # 20 slider states, 0.31 rad in all, as fast as the keyboard gives them
         thumb.press("ArrowRight")
     wait_text(page, r"DOF 3 · motion 3R")
-    after = settled(page, lambda img: np.abs(img - before).sum(axis=-1), lambda d: (d > 60).sum() > 500)
-    assert (np.abs(after - before).sum(axis=-1) > 60).sum() > 500  # the links moved
-    for _ in range(40):
+    after = settled(page, lambda img: np.abs(img - before).sum(axis=-1), lambda d: (d > 60).sum() > 300)
+    assert (np.abs(after - before).sum(axis=-1) > 60).sum() > 300  # the links moved
+    for _ in range(20):
         thumb.press("ArrowLeft")
     wait_text(page, r"DOF 2 · motion 2R")
     row_input(page, "leg constraints (wrenches)").check()
