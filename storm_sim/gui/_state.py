@@ -195,9 +195,12 @@ class Design:
         s = self.scale
         wrench = self.options.line_length * s
         if key == "leg_constraints":
-            overlays: list[Any] = analysis_overlays(a, s, SceneOptions(planes=False, twists=False), self.view)
+            # patterns=False: the GUI draws each system's basis (the renderer's default draws patterns)
+            overlays: list[Any] = analysis_overlays(a, s, SceneOptions(planes=False, twists=False,
+                                                                       patterns=False), self.view)
         elif key == "platform_twists":
-            overlays = analysis_overlays(a, s, SceneOptions(planes=False, constraints=False), self.view)
+            overlays = analysis_overlays(a, s, SceneOptions(planes=False, constraints=False, patterns=False),
+                                         self.view)
         elif key == "platform_constraints":
             overlays = [(_rows(a.platform_constraint_descriptions), a.ref)]
         elif key == "actuation":

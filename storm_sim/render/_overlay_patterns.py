@@ -51,12 +51,21 @@ def _parallel_lines(points: FloatArray, direction: FloatArray, pitch: float) -> 
     return rows
 
 
-def pattern_overlays(kind: SystemType, anchor: FloatArray, line: float, arrow: float) -> Overlays | None:
+def pattern_overlays(kind: SystemType, anchor: FloatArray, line: float, arrow: float,
+                     tint: bool = True) -> Overlays | None:
     """The overlays of the pattern of ``kind`` (None when it has none: draw the basis instead).
 
     ``anchor``: a point near the system's mechanism part (the centre of the patterns that have no point of
-    their own); ``line``: the length of drawn lines (metres); ``arrow``: that of couple / translation arrows.
+    their own); ``line``: the length of drawn lines (metres); ``arrow``: that of couple / translation arrows;
+    ``tint``: also draw the pattern's plane, translucent (a scene of a mechanism has its joint planes).
     """
+    out = _pattern_overlays(kind, anchor, line, arrow)
+    if out is None or tint:
+        return out
+    return [o for o in out if not isinstance(o, PlaneOverlay)]
+
+
+def _pattern_overlays(kind: SystemType, anchor: FloatArray, line: float, arrow: float) -> Overlays | None:
     role = kind.role
     plane_rgba = PATTERN_PLANE_RGBA.get(role, PATTERN_PLANE_RGBA["screw"])
     point = kind.point if np.all(np.isfinite(kind.point)) else np.asarray(anchor, float)

@@ -149,7 +149,7 @@ def _pattern(system: ScrewSystem, anchor: FloatArray, scale: float, options: Sce
     twist = system.role == "twist"
     line = (options.twist_line_length if twist else options.line_length) * scale
     arrow = (options.twist_arrow_length if twist else options.arrow_length) * scale
-    drawn: list[Overlay] | None = pattern_overlays(kind, anchor, line, arrow)
+    drawn: list[Overlay] | None = pattern_overlays(kind, anchor, line, arrow, tint=False)
     return drawn
 
 
