@@ -22,7 +22,9 @@ The script measures the source tree, so the kernel must be built in place first
 (``python setup.py build_ext --inplace``); it says so when it is not.
 
 Prints configs/s, the ratio ``analyze_batch`` time / bare SVD time and PASS/FAIL against the targets
-(>= 100,000 configs/s; ratio <= 3x; single ``analyze`` <= 200 µs). Times are wall times (best of a few
+(>= 300,000 configs/s, issue 12; ratio <= 3x; single ``analyze`` <= 200 µs). ``analyze_batch`` runs the
+compiled kernel's batch (``storm_core/analysis/_kernel_batch.c``: the kinematics and Algorithm 1 per
+configuration in C, one call for all N). Times are wall times (best of a few
 repeats) with the BLAS/OpenMP thread counts set to 1 before numpy is imported. Exit status 0 whatever the
 figures (a benchmark, not a test). The three batch measurements are interleaved repeats: run after the
 large SVD outputs are freed, ``analyze_batch`` is measurably slower (allocator state), so each figure is
@@ -55,7 +57,7 @@ from storm_core.library import load_mechanism  # noqa: E402
 from storm_core.screws import batch_reciprocal  # noqa: E402
 
 MODELS = ("exechon", "3-rps")
-TARGET_RATE = 100_000.0  # configurations per second
+TARGET_RATE = 300_000.0  # configurations per second (issue 12; issue 3 asked for 100,000)
 TARGET_RATIO = 3.0  # analyze_batch time / bare batched SVD time
 TARGET_SINGLE = 200e-6  # seconds per analyze call
 DISTINCT = 2000  # distinct closed configurations, tiled to N

@@ -48,6 +48,7 @@ def test_the_rule(monkeypatch: pytest.MonkeyPatch) -> None:
     assert choose(coupled, "cofactor", "orders") == "reference"
     monkeypatch.setattr(_single, "_HAVE_KERNEL", False)  # no C compiler: the reference path
     assert choose(rps, "svd", "analysis") == "reference"
+    assert choose(rps, "cofactor", "orders") == "reference"
 
 
 def test_the_public_calls_run_the_chosen_path() -> None:

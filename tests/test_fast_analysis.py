@@ -1,4 +1,5 @@
-"""The fast batch path (storm_core.analysis._fast, default of analyze_batch) against the reference path.
+"""The batch path (storm_core.analysis._fast: the compiled kernel's batch, Algorithm 1 in C one configuration
+after another; the default of analyze_batch) against the reference path.
 
 The reference is storm_core.analysis._run._run with method "cofactor" (every system computed, world rows
 restored and re-normalized, one kernel call per system) and, for the orders, method "svd". The fast path

@@ -8,8 +8,9 @@ Three implementations compute the same analysis, all as the one raw result :clas
 * ``"kernel"`` — :func:`storm_core.analysis._single.single`, the compiled kernel: one configuration, method
   "svd", the free systems (the locked ones and a hybrid's end effector are computed on first access by the
   reference path); not with couplings or beyond its fixed buffers.
-* ``"batch"`` — :func:`storm_core.analysis._fast.fast_batch`: many configurations, method "cofactor", the
-  orders and margins only (no bases); not with sub-loops or couplings.
+* ``"batch"`` — :func:`storm_core.analysis._fast.fast_batch`, the compiled kernel's batch: many
+  configurations, method "cofactor", the orders and margins only (no bases); not with sub-loops or
+  couplings.
 
 :func:`choose` is the one place that says which of them runs; :func:`compute` runs it. Forcing a path
 (``path=``, for the tests and benchmarks) that does not apply is an error, never a silent fallback.
@@ -23,7 +24,7 @@ from typing import Literal
 import numpy as np
 
 from storm_core._validate import FloatArray
-from storm_core.analysis._fast import batch_plan, fast_batch
+from storm_core.analysis._fast import batch_available, fast_batch
 from storm_core.analysis._results import _Parts, _RunParts, _SingleParts
 from storm_core.analysis._run import SUMMARY, _Raw, _run
 from storm_core.analysis._single import kernel_available, plan_of, single
@@ -38,7 +39,7 @@ PATHS = ("auto", "reference", "kernel", "batch")
 #: "bases" those and the world-frame systems of :class:`~storm_core.analysis.BatchBases`.
 Want = Literal["analysis", "orders", "bases"]
 
-#: Configurations per block of a batch (the arrays of a block stay in cache).
+#: Configurations per block of a batch on the reference path (the arrays of a block stay in cache).
 BATCH_CHUNK = 4096
 
 #: The systems that ``want="bases"`` keeps besides the orders and margins.
@@ -60,14 +61,14 @@ def choose(mech: Mechanism, method: str, want: Want) -> str:
 
     * one configuration read as an analysis, method "svd": the C kernel when it is installed and takes the
       mechanism (:func:`storm_core.analysis._single.plan_of`);
-    * orders and margins of many configurations, method "cofactor": the batch path when it takes the
-      mechanism (:func:`storm_core.analysis._fast.batch_plan`);
+    * orders and margins of many configurations, method "cofactor": the batch path when the kernel is
+      installed and takes the mechanism (:func:`storm_core.analysis._fast.batch_available`);
     * everything else — other methods, the bases of a batch, sub-loops in a batch, couplings, no compiler —
       the reference path.
     """
     if want == "analysis" and method == "svd" and kernel_available() and plan_of(mech) is not None:
         return "kernel"
-    if want == "orders" and method == "cofactor" and batch_plan(mech) is not None:
+    if want == "orders" and method == "cofactor" and batch_available(mech):
         return "batch"
     return "reference"
 
@@ -86,21 +87,21 @@ def compute(mech: Mechanism, qq: FloatArray, method: str, tol: float, *, want: W
         return _one(mech, qq, method, tol, chosen, forced=path != "auto")
     if chosen == "kernel":
         raise ValueError("path 'kernel' computes one configuration's analysis, not a batch's orders or bases")
-    if chosen == "batch" and (want != "orders" or method != "cofactor" or batch_plan(mech) is None):
+    if chosen == "batch" and (want != "orders" or method != "cofactor" or not batch_available(mech)):
         raise ValueError(f"path 'batch' does not apply: it computes orders and margins (got {want!r}) with "
-                         f"method 'cofactor' (got {method!r}) of mechanisms without sub-loops or couplings")
+                         f"method 'cofactor' (got {method!r}) by the compiled kernel, of mechanisms without "
+                         "sub-loops or couplings")
     n = qq.shape[0]
     work = qq if n else np.zeros((1, mech.nq))  # no configuration: the arrays of one, cut to none
+    fast = fast_batch(mech, work, tol, locked) if chosen == "batch" else None  # one call, all of them
+    if fast is not None:
+        return Computed(chosen, _Raw.summary(*(getattr(fast, name)[:n] for name in SUMMARY)), None)
     keep = SUMMARY + (BASES if want == "bases" else ())
     blocks = []
-    for a in range(0, work.shape[0], BATCH_CHUNK):  # blocks that stay in cache, not a loop over N
+    for a in range(0, work.shape[0], BATCH_CHUNK):  # the reference path by blocks that stay in cache
         block = work[a : a + BATCH_CHUNK]
-        if chosen == "batch":
-            raw = fast_batch(mech, block, tol, locked)
-            assert raw is not None  # batch_plan said it applies
-        else:
-            raw = _run(mech, block, method, tol, points=False, locked=locked, rows=want == "bases",
-                       world=want == "bases")
+        raw = _run(mech, block, method, tol, points=False, locked=locked, rows=want == "bases",
+                   world=want == "bases")
         blocks.append({name: getattr(raw, name) for name in keep})
     arrays = {name: np.concatenate([b[name] for b in blocks])[:n] for name in keep}
     raw = _Raw.summary(*(arrays[name] for name in SUMMARY))

@@ -3,9 +3,7 @@
  * The same computation as the reference path storm_core.analysis._run._run with method "svd" on one
  * configuration (read that first: this file follows it step by step, with the same formulas; the tree
  * products run parent first), sub-loops included. Every tolerance comes from the caller (Rules below).
- *   kinematics   exp(xi^ theta) = [theta, cos, sin, 1] Q per step (Modern Robotics eq. 3.88), the
- *                products along the tree G_k = G_parent(k) E_k, the screws xi_k = Ad(G_parent(k)) xi_k
- *                and the largest closure residual entry (Program.lean, Program._closure_error);
+ *   kinematics   the screws and poses of every step and the closure residual (_kernel_kin.c);
  *   sub-loops    each branch's reciprocal, then the reciprocal of their span: the intersection of
  *                the branch twist systems (storm_core.analysis._run._subloops; the Delta's parallelograms);
  *   legs         the reciprocal of the joint screws and sub-loop twists: normalized (storm_core.screws._rank:
@@ -22,28 +20,7 @@
  * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors.
  * No numpy headers: arrays arrive through the buffer protocol (C-contiguous float64 / int64).
  */
-#define PY_SSIZE_T_CLEAN
-#include <Python.h>
-#include <math.h>
-#include <string.h>
-
-#define MAXR 96     /* most rows of a matrix given to the SVD (legs: padded leg length; platform: C + 3) */
-#define MAXK 512    /* most joint steps */
-#define MAXL 32     /* most legs */
-#define MAXP 64     /* most closures */
-#define MAXS 64     /* most sub-loops, most sub-loop branches */
-#define EPS 2.220446049250313e-16
-
-enum { OK = 0, NOT_CONVERGED = 2, TOO_LARGE = 3 };
-
-/* Every tolerance of the kernel, passed by the caller (storm_core._tolerances.kernel_rules; none is
- * written here): normalized entries below hat_zero are noise; length_noise and absolute_length_noise
- * the length-scale rule (_rank.length_scale); |s|^2 > finite_pitch_ratio |s0|^2 a finite pitch; SVD
- * columns below svd_zero_column |A| zero; |sin| of a rotation below rotation_sine read as is. */
-typedef struct {
-    double hat_zero, length_noise, absolute_length_noise, finite_pitch_ratio, svd_zero_column, rotation_sine;
-} Rules;
-#define N_RULES 6
+#include "_kernel.h"
 
 /* ---------------------------------------------------------------------------------------------- SVD */
 
@@ -202,15 +179,6 @@ static void restore(int rows, const double *null, const double *c, double length
     }
 }
 
-/* storm_core.screws._rank.length_scale of one system. */
-static double length_of(double length2, double own2, const Rules *rules) {
-    if (length2 > own2 * rules->length_noise * rules->length_noise &&
-        length2 > rules->absolute_length_noise * rules->absolute_length_noise)
-        return sqrt(length2);
-    double own = sqrt(own2);
-    return own > 1.0 ? own : 1.0;
-}
-
 /* Normalized rows (halves swapped, unit) of the system rows (n x 6), its centre and length scale
  * (_rank.normalized_columns). */
 static void platform_hat(int n, const double *rows, double *hat, double *centre, double *length,
@@ -289,96 +257,6 @@ static int reciprocal(int n, const double *rows, double tol, const Rules *rules,
     return OK;
 }
 
-/* -------------------------------------------------------------------------------------- kinematics */
-
-static void matmul4(const double *a, const double *b, double *out) {
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++)
-            out[i * 4 + j] = a[i * 4] * b[j] + a[i * 4 + 1] * b[4 + j] + a[i * 4 + 2] * b[8 + j] +
-                             a[i * 4 + 3] * b[12 + j];
-}
-
-/* The rotation vector (axis times angle, angle in [0, pi]) of the rotation d (3 x 3, row-major) into out.
- * From the antisymmetric part v = sin(angle) n, scaled by angle / sin(angle) (below rotation_sine: as
- * is, angle -> 0); past a quarter turn the axis comes from the symmetric part instead,
- * (d + d^T) / 2 - cos I = (1 - cos) n n^T (its largest column), the sign from v: sin(angle) -> 0 at a
- * half turn, where v says nothing (diag(1, -1, -1) is pi about x). */
-static void rotation_vector(const double *d, double rotation_sine, double *out) {
-    double vx = 0.5 * (d[7] - d[5]), vy = 0.5 * (d[2] - d[6]), vz = 0.5 * (d[3] - d[1]);
-    double sn = sqrt(vx * vx + vy * vy + vz * vz);
-    double cs = 0.5 * (d[0] + d[4] + d[8] - 1.0);
-    double angle = atan2(sn, cs);
-    if (cs >= 0.0) {
-        double factor = sn > rotation_sine ? angle / sn : 1.0;
-        out[0] = vx * factor;
-        out[1] = vy * factor;
-        out[2] = vz * factor;
-        return;
-    }
-    double b[9];
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) b[3 * i + j] = 0.5 * (d[3 * i + j] + d[3 * j + i]) - (i == j ? cs : 0.0);
-    int k = 0;
-    for (int i = 1; i < 3; i++)
-        if (b[4 * i] > b[4 * k]) k = i;
-    double norm = sqrt(b[0 + k] * b[0 + k] + b[3 + k] * b[3 + k] + b[6 + k] * b[6 + k]);
-    double n[3] = {b[k] / norm, b[3 + k] / norm, b[6 + k] / norm};
-    double sign = (n[0] * vx + n[1] * vy + n[2] * vz) < 0.0 ? -1.0 : 1.0;
-    for (int i = 0; i < 3; i++) out[i] = sign * angle * n[i];
-}
-
-/* Largest closure residual entry (Program._closure_error): for each closure (a, b), D = G_a G_b^-1,
- * the moved centre D c - c and the rotation vector of R_D. */
-static double closure_error(int p, const long long *ends, const double *g, const double *c, const Rules *rules) {
-    double err = 0.0;
-    for (int k = 0; k < p; k++) {
-        const double *a = g + 16 * ends[2 * k], *b = g + 16 * ends[2 * k + 1];
-        double d[9];
-        for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++)
-                d[3 * i + j] = a[4 * i] * b[4 * j] + a[4 * i + 1] * b[4 * j + 1] + a[4 * i + 2] * b[4 * j + 2];
-        double ux = c[0] - b[3], uy = c[1] - b[7], uz = c[2] - b[11];
-        double m[3];
-        for (int i = 0; i < 3; i++) m[i] = d[3 * i] * ux + d[3 * i + 1] * uy + d[3 * i + 2] * uz + a[4 * i + 3] - c[i];
-        double r[3];
-        rotation_vector(d, rules->rotation_sine, r);
-        double v = fabs(r[0]) > fabs(r[1]) ? fabs(r[0]) : fabs(r[1]);
-        v = fabs(r[2]) > v ? fabs(r[2]) : v;
-        for (int i = 0; i < 3; i++)
-            if (fabs(m[i]) > err) err = fabs(m[i]);
-        if (v > err) err = v;
-    }
-    return err;
-}
-
-/* ----------------------------------------------------------------------------------------- buffers */
-
-typedef struct {
-    Py_buffer view;
-    int held;
-} Buf;
-
-/* The buffer of obj as C-contiguous float64 (real != 0) or int64 items, at least count of them. */
-static int get(PyObject *obj, Buf *b, int writable, int real, Py_ssize_t count, const char *what) {
-    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
-    if (PyObject_GetBuffer(obj, &b->view, flags) != 0) return -1;
-    b->held = 1;
-    const char *f = b->view.format ? b->view.format : "B";
-    if (*f == '<' || *f == '=' || *f == '@') f++;
-    int kind_ok = real ? strcmp(f, "d") == 0 : (strcmp(f, "q") == 0 || strcmp(f, "l") == 0);
-    if (!kind_ok || b->view.itemsize != 8 || b->view.len < count * 8) {
-        PyErr_Format(PyExc_ValueError, "storm_core.analysis._kernel: %s: expected at least %zd %s", what, count,
-                     real ? "float64 items" : "int64 items");
-        return -1;
-    }
-    return 0;
-}
-
-static void release(Buf *bufs, int n) {
-    for (int i = 0; i < n; i++)
-        if (bufs[i].held) PyBuffer_Release(&bufs[i].view);
-}
-
 /* ------------------------------------------------------------------------------------------- entry */
 
 /* run(sizes, ints, reals, q, tol, rules, screws, poses, constraints, twists, subs)
@@ -443,10 +321,8 @@ static PyObject *run(PyObject *self, PyObject *args) {
     double *screws = (double *)b[4].view.buf, *g = (double *)b[5].view.buf;
     double *con = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf, *subs = (double *)b[8].view.buf;
     /* the tables come from storm_core.analysis._single.plan_of; checked anyway, so that no index reads outside */
-    int bad = 0;
-    for (int i = 0; i <= K; i++) bad |= coord[i] < 0 || coord[i] >= (nq > 0 ? nq : 1);
-    for (int i = 0; i < K; i++) bad |= parent[i] < 0 || parent[i] > K || (parent[i] < K && parent[i] >= i);
-    for (int i = 0; i < 2 * P; i++) bad |= ends[i] < 0 || ends[i] > K;
+    Kinematics kin = {K, P, nq, coord, parent, ends, table, screws0, centre0, NULL};
+    int bad = kinematics_bad(&kin);
     for (int i = 0; i < L * kk; i++) bad |= leg_index[i] < 0 || leg_index[i] > K;
     bad |= branch_off[0] != 0 || branch_off[NB] != NBS || sub_off[0] != 0 || sub_off[NS] != NSB || leg_off[0] != 0 ||
            leg_off[L] != NLS;
@@ -461,46 +337,8 @@ static PyObject *run(PyObject *self, PyObject *args) {
         goto done;
     }
 
-    /* kinematics */
-    int reference = 1;
-    for (int i = 0; i < nq; i++)
-        if (q[i] != 0.0) reference = 0;
-    double closure = 0.0;
-    if (reference) { /* the screws as given, the loops closed by construction */
-        memcpy(screws, screws0, sizeof(double) * (size_t)(6 * K));
-        for (int i = 0; i <= K; i++)
-            for (int j = 0; j < 16; j++) g[16 * i + j] = (j % 5 == 0) ? 1.0 : 0.0;
-    } else {
-        for (int i = 0; i <= K; i++) {
-            double th = nq > 0 ? q[coord[i]] : 0.0, z[4] = {th, cos(th), sin(th), 1.0};
-            const double *t = table + 64 * i;
-            double e[16];
-            for (int j = 0; j < 16; j++) e[j] = z[0] * t[j] + z[1] * t[16 + j] + z[2] * t[32 + j] + z[3] * t[48 + j];
-            if (i < K && parent[i] < K) { /* parents come first: G_parent is final */
-                matmul4(g + 16 * parent[i], e, g + 16 * i);
-            } else {
-                memcpy(g + 16 * i, e, sizeof(e));
-            }
-        }
-        for (int i = 0; i < K; i++) {
-            const double *gp = g + 16 * (parent[i] < K ? parent[i] : K), *x = screws0 + 6 * i;
-            double w[3], v[3];
-            for (int r = 0; r < 3; r++) {
-                w[r] = gp[4 * r] * x[0] + gp[4 * r + 1] * x[1] + gp[4 * r + 2] * x[2];
-                v[r] = gp[4 * r] * x[3] + gp[4 * r + 1] * x[4] + gp[4 * r + 2] * x[5];
-            }
-            double px = gp[3], py = gp[7], pz = gp[11];
-            double *out = screws + 6 * i;
-            out[0] = w[0];
-            out[1] = w[1];
-            out[2] = w[2];
-            out[3] = v[0] + (py * w[2] - pz * w[1]);
-            out[4] = v[1] + (pz * w[0] - px * w[2]);
-            out[5] = v[2] + (px * w[1] - py * w[0]);
-        }
-        closure = closure_error(P, ends, g, centre0, &rules);
-    }
-    for (int j = 0; j < 6; j++) screws[6 * K + j] = 0.0;
+    double closure;
+    int reference = kinematics_at(&kin, &rules, q, screws, g, &closure);
 
     /* sub-loops: the intersection of the branch twist systems, the reciprocal of the span of their
      * reciprocals (_run) */
@@ -654,6 +492,7 @@ static PyObject *rotation_log_py(PyObject *self, PyObject *args) {
 
 static PyMethodDef methods[] = {
     {"run", run, METH_VARARGS, "The lean analysis of one configuration (see storm_core.analysis._single)."},
+    {"batch", batch_py, METH_VARARGS, "The orders and margins of N configurations (see storm_core.analysis._fast)."},
     {"svd", svd_py, METH_VARARGS, "The kernel's SVD of a row-major matrix (for the tests)."},
     {"rotation_log", rotation_log_py, METH_VARARGS, "The kernel's rotation vector of a rotation (for the tests)."},
     {NULL, NULL, 0, NULL},

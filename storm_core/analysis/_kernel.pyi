@@ -1,5 +1,5 @@
-"""Type stub of the compiled kernel (storm_core/analysis/_kernel.c):
-the lean single-configuration analysis."""
+"""Type stub of the compiled kernel (storm_core/analysis/_kernel.c, _kernel_kin.c, _kernel_batch.c):
+the lean single-configuration analysis and the batch analysis."""
 
 from typing import Any
 
@@ -32,3 +32,17 @@ def run(
     subs: npt.NDArray[np.float64],
     /,
 ) -> tuple[Any, ...]: ...
+def batch(
+    sizes: npt.NDArray[np.int64],
+    ints: npt.NDArray[np.int64],
+    reals: npt.NDArray[np.float64],
+    qs: npt.NDArray[np.float64],
+    n: int,
+    tol: float,
+    rules: npt.NDArray[np.float64],
+    systems: npt.NDArray[np.int64],
+    locked: bool,
+    out_i: npt.NDArray[np.int64],
+    out_f: npt.NDArray[np.float64],
+    /,
+) -> int: ...

@@ -1,0 +1,58 @@
+/* storm_core.analysis._kernel: what its three files share (_kernel.c: the single-configuration analysis
+ * and the module; _kernel_kin.c: the kinematics and the buffers; _kernel_batch.c: the batch analysis).
+ * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors. */
+#ifndef STORM_KERNEL_H
+#define STORM_KERNEL_H
+
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <string.h>
+
+#define MAXR 96     /* most rows of a matrix given to the SVD (legs: padded leg length; platform: C + 3) */
+#define MAXK 512    /* most joint steps */
+#define MAXL 32     /* most legs */
+#define MAXP 64     /* most closures */
+#define MAXS 64     /* most sub-loops, most sub-loop branches */
+#define EPS 2.220446049250313e-16
+
+enum { OK = 0, NOT_CONVERGED = 2, TOO_LARGE = 3 };
+
+/* Every tolerance of the kernel, passed by the caller (storm_core._tolerances.kernel_rules; none is
+ * written here): normalized entries below hat_zero are noise; length_noise and absolute_length_noise
+ * the length-scale rule (_rank.length_scale); |s|^2 > finite_pitch_ratio |s0|^2 a finite pitch; SVD
+ * columns below svd_zero_column |A| zero; |sin| of a rotation below rotation_sine read as is. */
+typedef struct {
+    double hat_zero, length_noise, absolute_length_noise, finite_pitch_ratio, svd_zero_column, rotation_sine;
+} Rules;
+#define N_RULES 6
+
+/* The kinematics tables of storm_core.analysis._single.plan_of (see run in _kernel.c): K steps, P closures,
+ * nq coordinates; coord (K + 1), parent (K; base = K), ends (2P); Q ((K + 1) 64), the reference screws (6K)
+ * and the closure centre (3). */
+typedef struct {
+    int K, P, nq;
+    const long long *coord, *parent, *ends;
+    const double *table, *screws0, *centre0;
+    const unsigned char *turns; /* per step: 1 when its exponential has cos / sin terms (NULL: every step) */
+} Kinematics;
+
+/* kernel_kin.c */
+int kinematics_bad(const Kinematics *kin);
+void kinematics_turns(const Kinematics *kin, unsigned char *turns);
+int kinematics_at(const Kinematics *kin, const Rules *rules, const double *q, double *screws, double *g,
+                  double *closure);
+void rotation_vector(const double *d, double rotation_sine, double *out);
+double length_of(double length2, double own2, const Rules *rules);
+
+typedef struct {
+    Py_buffer view;
+    int held;
+} Buf;
+int get(PyObject *obj, Buf *b, int writable, int real, Py_ssize_t count, const char *what);
+void release(Buf *bufs, int n);
+
+/* kernel_batch.c */
+PyObject *batch_py(PyObject *self, PyObject *args);
+
+#endif
