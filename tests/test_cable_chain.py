@@ -181,3 +181,32 @@ def test_a_cable_of_zero_length_at_q_is_a_one_line_error() -> None:
     mech = planar_3r([Cable((1.0, 0.0, 0.0), (1.0, 0.0, 0.0), link=2, name="z", anchor_link=1)])
     with pytest.raises(ValueError, match="^mechanism 'planar-3r': cable 'z' has zero length at q$"):
         mech.cable_statics(np.array([0.3, -0.2, 0.0]))
+
+
+@pytest.mark.parametrize("name", ["cable-2r", "cable-3r"])
+def test_one_configuration_statics_by_the_kernel_equal_the_batched_path(name: str) -> None:
+    """One configuration runs the compiled kernel (storm_core/analysis/_kernel_kin.c), a batch the numpy
+    path: the same statics, also for the chain moved 3 km away (a program frame off the world origin) and
+    with a cable anchored on a link."""
+    import mechanism_models as models
+    from scipy.spatial.transform import Rotation
+
+    from storm_core.analysis._single import kernel_available
+
+    base = load_mechanism(name)
+    far = models.moved(base, Rotation.random(random_state=2).as_matrix(), np.array([2400.0, 1800.0, -600.0]))
+    anchored = planar_3r([BETWEEN, Cable((0.5, -1.0, 0.0), (0.5, 0.0, 0.0), link=1, name="base")])
+    assert far.program.origin.any()  # the moved chain computes in a frame off the world origin
+    rng = np.random.default_rng(3)
+    for mech in (base, far, anchored):
+        for q in rng.uniform(-1.0, 1.0, (5, mech.nq)):
+            one, batch = mech.cable_statics(q), mech.cable_statics(q[None])
+            # end points to rounding of their size L; a cable direction from two of them (length ~1) to
+            # L eps, so a moment p x u (and a structure entry) to L^2 eps
+            scale = max(1.0, float(np.abs(batch.attachments).max()))
+            for field, atol in (("twists", 1e-12 * scale), ("anchors", 1e-12 * scale),
+                                ("attachments", 1e-12 * scale), ("wrenches", 1e-14 * scale**2),
+                                ("structure", 1e-14 * scale**2)):
+                np.testing.assert_allclose(getattr(one, field), getattr(batch, field)[0], rtol=1e-12,
+                                           atol=atol, err_msg=field)
+    assert kernel_available()  # (else both ran the numpy path: test_the_compiled_kernel_is_installed fails)

@@ -259,7 +259,7 @@ static int reciprocal(int n, const double *rows, double tol, const Rules *rules,
 
 /* ------------------------------------------------------------------------------------------- entry */
 
-/* run(sizes, ints, reals, q, tol, rules, screws, poses, constraints, twists, subs)
+/* run(sizes, ints, reals, q, tol, rules, screws, poses, constraints, twists, subs, iout, fout)
  *   sizes  int64 [K, P, L, k, nq, NB, NS, NBS, NSB, NLS]
  *   ints   int64 coord (K + 1) | parent (K; base = K) | closure ends (2P; base = K)
  *                | leg joint rows (L k, padded with K) | branch offsets (NB + 1) | branch steps (NBS)
@@ -269,19 +269,23 @@ static int reciprocal(int n, const double *rows, double tol, const Rules *rules,
  *   q      float64 (nq)
  *   tol    the relative tolerance of every rank decision
  *   rules  float64 (N_RULES): the other tolerances, the fields of Rules in order
- *   screws, poses, constraints, twists, subs: float64 outputs ((K + 1) 6, (K + 1) 16, 6 L 6, 36,
- *          36 max(NS, 1): each sub-loop's twist system, the intersection of its branches')
- * Returns (status, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, n_constraints,
- * plat_order, plat_kept, plat_dropped, rotations) with status 0 ok, 2 the SVD did not converge, 3 sizes
- * beyond this kernel's (numpy or the reference path does it). */
+ *   screws, poses, constraints, twists, subs: float64 outputs ((K + 1) 6, (K + 1) 16, L 36: each leg's
+ *          constraint wrenches, then zero rows, 36: the platform twists, then zero rows, 36 max(NS, 1): each
+ *          sub-loop's twist system, the intersection of its branches')
+ *   iout   int64 output (4 + 2 L + NS): plat_order, rotations, 6 - plat_order, reference, leg_order (L),
+ *          leg_idle (L), sub_order (NS)
+ *   fout   float64 output (3 + 2 L): closure, plat_kept, plat_dropped, leg_kept (L), leg_dropped (L)
+ * Returns the status: 0 ok, 2 the SVD did not converge, 3 sizes beyond this kernel's (the reference path
+ * does it). */
 static PyObject *run(PyObject *self, PyObject *args) {
     (void)self;
-    PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_rules, *o_screws, *o_poses, *o_con, *o_tw, *o_subs;
+    PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_rules, *o_screws, *o_poses, *o_con, *o_tw, *o_subs, *o_iout;
+    PyObject *o_fout;
     double tol;
-    if (!PyArg_ParseTuple(args, "OOOOdOOOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_rules, &o_screws,
-                          &o_poses, &o_con, &o_tw, &o_subs))
+    if (!PyArg_ParseTuple(args, "OOOOdOOOOOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_rules, &o_screws,
+                          &o_poses, &o_con, &o_tw, &o_subs, &o_iout, &o_fout))
         return NULL;
-    Buf b[10];
+    Buf b[12];
     memset(b, 0, sizeof(b));
     PyObject *result = NULL;
     if (get(o_sizes, &b[0], 0, 0, 10, "sizes") != 0) goto done;
@@ -291,7 +295,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     if (K < 0 || K > MAXK || P < 0 || P > MAXP || L < 1 || L > MAXL || kk < 1 || kk > MAXR ||
         6 * L + 3 > MAXR || NB < 0 || NB > MAXS || NS < 0 || NS > MAXS || NBS < 0 || NBS > 8 * MAXK || NSB < 0 ||
         NSB > MAXS || NLS < 0 || NLS > MAXS) {
-        result = Py_BuildValue("(i)", TOO_LARGE);
+        result = PyLong_FromLong(TOO_LARGE);
         goto done;
     }
     Py_ssize_t n_ints = (K + 1) + K + 2 * P + L * kk + (NB + 1) + NBS + (NS + 1) + NSB + (L + 1) + NLS;
@@ -304,6 +308,8 @@ static PyObject *run(PyObject *self, PyObject *args) {
     if (get(o_con, &b[6], 1, 1, 36 * L, "constraints") != 0) goto done;
     if (get(o_tw, &b[7], 1, 1, 36, "twists") != 0) goto done;
     if (get(o_subs, &b[8], 1, 1, 36 * (NS > 1 ? NS : 1), "subs") != 0) goto done;
+    if (get(o_iout, &b[10], 1, 0, 4 + 2 * L + NS, "iout") != 0) goto done;
+    if (get(o_fout, &b[11], 1, 1, 3 + 2 * L, "fout") != 0) goto done;
 
     const long long *coord = (const long long *)b[1].view.buf;
     const long long *parent = coord + (K + 1);
@@ -319,7 +325,10 @@ static PyObject *run(PyObject *self, PyObject *args) {
     Rules rules = {rv[0], rv[1], rv[2], rv[3], rv[4], rv[5]};
     const double *q = (const double *)b[3].view.buf;
     double *screws = (double *)b[4].view.buf, *g = (double *)b[5].view.buf;
-    double *con = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf, *subs = (double *)b[8].view.buf;
+    double *blocks = (double *)b[6].view.buf, *tw = (double *)b[7].view.buf, *subs = (double *)b[8].view.buf;
+    double con[MAXR * 6]; /* the leg constraint wrenches stacked */
+    long long *iout = (long long *)b[10].view.buf;
+    double *fout = (double *)b[11].view.buf;
     /* the tables come from storm_core.analysis._single.plan_of; checked anyway, so that no index reads outside */
     Kinematics kin = {K, P, nq, coord, parent, ends, table, screws0, centre0, NULL};
     int bad = kinematics_bad(&kin);
@@ -350,7 +359,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
             memcpy(rows + 6 * j, screws + 6 * branch_steps[branch_off[i] + j], sizeof(double) * 6);
         if ((st = reciprocal(n, rows, tol, &rules, &branch_rank[i], &kept_unused, &dropped_unused, brows + 36 * i)) !=
             OK) {
-            result = Py_BuildValue("(i)", st);
+            result = PyLong_FromLong(st);
             goto done;
         }
     }
@@ -360,7 +369,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
             memcpy(rows + 6 * n, brows + 36 * sub_branches[j], sizeof(double) * 36);
         st = reciprocal(n, rows, tol, &rules, &wrench_order, &kept_unused, &dropped_unused, subs + 36 * i);
         if (st != OK) {
-            result = Py_BuildValue("(i)", st);
+            result = PyLong_FromLong(st);
             goto done;
         }
         sub_order[i] = 6 - wrench_order;
@@ -387,11 +396,12 @@ static PyObject *run(PyObject *self, PyObject *args) {
             }
         }
         if ((st = reciprocal(n, rows, tol, &rules, &leg_order[l], &leg_kept[l], &leg_dropped[l], out6)) != OK) {
-            result = Py_BuildValue("(i)", st);
+            result = PyLong_FromLong(st);
             goto done;
         }
         int nc = 6 - leg_order[l];
         memcpy(con + 6 * n_con, out6, sizeof(double) * (size_t)(6 * nc));
+        memcpy(blocks + 36 * l, out6, sizeof(out6));
         n_con += nc;
         leg_idle[l] = freedoms - leg_order[l];
     }
@@ -405,7 +415,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     int pcount = prows < 6 ? prows : 6;
     if ((st = svd(prows, 6, mat, rules.svd_zero_column, psv, pvh)) != OK ||
         (st = decide(psv, pcount, tol, &p_order, &p_kept, &p_dropped)) != OK) {
-        result = Py_BuildValue("(i)", st);
+        result = PyLong_FromLong(st);
         goto done;
     }
     double mat2[MAXR * 6], sv2[6], vh2[36];
@@ -414,37 +424,34 @@ static PyObject *run(PyObject *self, PyObject *args) {
     for (int i = 0; i < 3; i++) mat2[6 * (n_con + i) + i] = 1.0; /* the couples [0; e_i], halves swapped */
     if ((st = svd(prows, 6, mat2, rules.svd_zero_column, sv2, vh2)) != OK ||
         (st = decide(sv2, pcount, tol, &second, &kept2, &dropped2)) != OK) {
-        result = Py_BuildValue("(i)", st);
+        result = PyLong_FromLong(st);
         goto done;
     }
     int nt = 6 - p_order;
     if ((st = turn(nt, pvh + 6 * p_order, &rules)) != OK) {
-        result = Py_BuildValue("(i)", st);
+        result = PyLong_FromLong(st);
         goto done;
     }
     restore(nt, pvh + 6 * p_order, pc, plength, &rules, tw);
 
-    PyObject *orders = PyTuple_New(L), *kept = PyTuple_New(L), *dropped = PyTuple_New(L), *idle = PyTuple_New(L);
-    PyObject *sub_orders = PyTuple_New(NS);
-    if (orders == NULL || kept == NULL || dropped == NULL || idle == NULL || sub_orders == NULL) {
-        Py_XDECREF(orders);
-        Py_XDECREF(kept);
-        Py_XDECREF(dropped);
-        Py_XDECREF(idle);
-        Py_XDECREF(sub_orders);
-        goto done;
-    }
+    memset(tw + 6 * nt, 0, sizeof(double) * (size_t)(6 * p_order));
+    iout[0] = p_order;
+    iout[1] = second - p_order;
+    iout[2] = nt;
+    iout[3] = reference;
+    fout[0] = closure;
+    fout[1] = p_kept;
+    fout[2] = p_dropped;
     for (int l = 0; l < L; l++) {
-        PyTuple_SET_ITEM(orders, l, PyLong_FromLong(leg_order[l]));
-        PyTuple_SET_ITEM(kept, l, PyFloat_FromDouble(leg_kept[l]));
-        PyTuple_SET_ITEM(dropped, l, PyFloat_FromDouble(leg_dropped[l]));
-        PyTuple_SET_ITEM(idle, l, PyLong_FromLong(leg_idle[l]));
+        iout[4 + l] = leg_order[l];
+        iout[4 + L + l] = leg_idle[l];
+        fout[3 + l] = leg_kept[l];
+        fout[3 + L + l] = leg_dropped[l];
     }
-    for (int i = 0; i < NS; i++) PyTuple_SET_ITEM(sub_orders, i, PyLong_FromLong(sub_order[i]));
-    result = Py_BuildValue("(iOdNNNNNiiddi)", OK, reference ? Py_True : Py_False, closure, orders, kept, dropped, idle,
-                           sub_orders, n_con, p_order, p_kept, p_dropped, second - p_order);
+    for (int i = 0; i < NS; i++) iout[4 + 2 * L + i] = sub_order[i];
+    result = PyLong_FromLong(OK);
 done:
-    release(b, 10);
+    release(b, 12);
     return result;
 }
 
@@ -493,6 +500,7 @@ static PyObject *rotation_log_py(PyObject *self, PyObject *args) {
 static PyMethodDef methods[] = {
     {"run", run, METH_VARARGS, "The lean analysis of one configuration (see storm_core.analysis._single)."},
     {"batch", batch_py, METH_VARARGS, "The orders and margins of N configurations (see storm_core.analysis._fast)."},
+    {"cable_statics", cable_statics_py, METH_VARARGS, "The statics of a cable chain at one configuration."},
     {"svd", svd_py, METH_VARARGS, "The kernel's SVD of a row-major matrix (for the tests)."},
     {"rotation_log", rotation_log_py, METH_VARARGS, "The kernel's rotation vector of a rotation (for the tests)."},
     {NULL, NULL, 0, NULL},

@@ -52,6 +52,8 @@ typedef struct {
 int get(PyObject *obj, Buf *b, int writable, int real, Py_ssize_t count, const char *what);
 void release(Buf *bufs, int n);
 
+PyObject *cable_statics_py(PyObject *self, PyObject *args);
+
 /* kernel_batch.c */
 PyObject *batch_py(PyObject *self, PyObject *args);
 

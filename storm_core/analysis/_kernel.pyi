@@ -1,8 +1,6 @@
 """Type stub of the compiled kernel (storm_core/analysis/_kernel.c, _kernel_kin.c, _kernel_batch.c):
 the lean single-configuration analysis and the batch analysis."""
 
-from typing import Any
-
 import numpy as np
 import numpy.typing as npt
 
@@ -30,8 +28,24 @@ def run(
     constraints: npt.NDArray[np.float64],
     twists: npt.NDArray[np.float64],
     subs: npt.NDArray[np.float64],
+    iout: npt.NDArray[np.int64],
+    fout: npt.NDArray[np.float64],
     /,
-) -> tuple[Any, ...]: ...
+) -> int: ...
+def cable_statics(
+    sizes: npt.NDArray[np.int64],
+    ints: npt.NDArray[np.int64],
+    reals: npt.NDArray[np.float64],
+    q: npt.NDArray[np.float64],
+    rules: npt.NDArray[np.float64],
+    cable_ints: npt.NDArray[np.int64],
+    cable_reals: npt.NDArray[np.float64],
+    twists: npt.NDArray[np.float64],
+    ends: npt.NDArray[np.float64],
+    wrenches: npt.NDArray[np.float64],
+    structure: npt.NDArray[np.float64],
+    /,
+) -> int: ...
 def batch(
     sizes: npt.NDArray[np.int64],
     ints: npt.NDArray[np.int64],

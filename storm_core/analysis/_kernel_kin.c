@@ -182,3 +182,117 @@ void release(Buf *bufs, int n) {
     for (int i = 0; i < n; i++)
         if (bufs[i].held) PyBuffer_Release(&bufs[i].view);
 }
+
+/* ---------------------------------------------------------------------------------- cable statics */
+
+/* cable_statics(sizes, ints, reals, q, rules, cable_ints, cable_reals, twists, ends, wrenches, structure)
+ * The statics of a cable-driven serial chain at one configuration (storm_core.cables._chain.cable_statics,
+ * the same formulas): the joint twists in world coordinates ([s; s0 + o x s], moment entries at the
+ * rounding of the shift, 8 eps (|o| |s| + |s0|), cleared), the cables' end points moved with their links'
+ * world poses (R (p - o) + t + o), the unit cable wrenches [u; p x u] (u from the attachment to the anchor,
+ * p the attachment) and the structure matrix A[j, i] = w_j . m_i + v_j . u_i where cable i acts across
+ * joint j (eq. 3), else 0.
+ *   sizes, ints, reals, rules  the kinematics tables of run (_kernel.c)
+ *   q            float64 (nq)
+ *   cable_ints   int64 [m] | end steps (2 m: the anchors', then the attachments'; K: the base) | acts (K m)
+ *   cable_reals  float64 origin (3) | reference end points (2 m 3) | zero_length
+ *   twists (K 6), ends (2 m 3: anchors, then attachments), wrenches (m 6), structure (K m): float64 outputs
+ * Returns -1, or the index of the first cable of zero length (|anchor - attachment| <= zero_length
+ * max(1, |attachment|_inf)). */
+PyObject *cable_statics_py(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *o[11];
+    if (!PyArg_ParseTuple(args, "OOOOOOOOOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &o[6], &o[7], &o[8],
+                          &o[9], &o[10]))
+        return NULL;
+    Buf b[11];
+    memset(b, 0, sizeof(b));
+    PyObject *result = NULL;
+    if (get(o[0], &b[0], 0, 0, 10, "sizes") != 0 || get(o[5], &b[5], 0, 0, 1, "cable_ints") != 0) goto done;
+    const long long *sizes = (const long long *)b[0].view.buf, *ci = (const long long *)b[5].view.buf;
+    int K = (int)sizes[0], P = (int)sizes[1], nq = (int)sizes[4], m = (int)ci[0];
+    if (K < 0 || K > MAXK || P < 0 || P > MAXP || m < 1 || m > MAXK) {
+        PyErr_SetString(PyExc_ValueError, "storm_core.analysis._kernel.cable_statics: sizes out of range");
+        goto done;
+    }
+    if (get(o[1], &b[1], 0, 0, (K + 1) + K + 2 * P, "ints") != 0 ||
+        get(o[2], &b[2], 0, 1, (K + 1) * 64 + 6 * K + 3, "reals") != 0 || get(o[3], &b[3], 0, 1, nq, "q") != 0 ||
+        get(o[4], &b[4], 0, 1, N_RULES, "rules") != 0) goto done;
+    release(&b[5], 1);
+    b[5].held = 0;
+    if (get(o[5], &b[5], 0, 0, 1 + 2 * m + (Py_ssize_t)K * m, "cable_ints") != 0 ||
+        get(o[6], &b[6], 0, 1, 3 + 6 * m + 1, "cable_reals") != 0 || get(o[7], &b[7], 1, 1, 6 * K, "twists") != 0 ||
+        get(o[8], &b[8], 1, 1, 6 * m, "ends") != 0 || get(o[9], &b[9], 1, 1, 6 * m, "wrenches") != 0 ||
+        get(o[10], &b[10], 1, 1, (Py_ssize_t)K * m, "structure") != 0)
+        goto done;
+    ci = (const long long *)b[5].view.buf;
+    const long long *coord = (const long long *)b[1].view.buf, *end_steps = ci + 1, *acts = ci + 1 + 2 * m;
+    const double *table = (const double *)b[2].view.buf, *cr = (const double *)b[6].view.buf;
+    Kinematics kin = {K, P, nq, coord, coord + K + 1, coord + 2 * K + 1, table, table + (K + 1) * 64,
+                      table + (K + 1) * 64 + 6 * K, NULL};
+    int bad = kinematics_bad(&kin);
+    for (int i = 0; i < 2 * m; i++) bad |= end_steps[i] < 0 || end_steps[i] > K;
+    if (bad) {
+        PyErr_SetString(PyExc_ValueError, "storm_core.analysis._kernel.cable_statics: an index of the tables is out of range");
+        goto done;
+    }
+    const double *rv = (const double *)b[4].view.buf, *origin = cr, *ref = cr + 3, zero_length = cr[3 + 6 * m];
+    Rules rules = {rv[0], rv[1], rv[2], rv[3], rv[4], rv[5]};
+    double *tw = (double *)b[7].view.buf, *ends = (double *)b[8].view.buf, *wr = (double *)b[9].view.buf;
+    double *a = (double *)b[10].view.buf;
+    double *screws = PyMem_RawMalloc(sizeof(double) * (size_t)(22 * (K + 1)));
+    if (screws == NULL) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    double *g = screws + 6 * (K + 1), closure, ox = origin[0], oy = origin[1], oz = origin[2];
+    kinematics_at(&kin, &rules, (const double *)b[3].view.buf, screws, g, &closure);
+    int shifted = ox != 0.0 || oy != 0.0 || oz != 0.0;
+    double onorm = sqrt(ox * ox + oy * oy + oz * oz);
+    for (int k = 0; k < K; k++) {
+        const double *x = screws + 6 * k;
+        double *t = tw + 6 * k;
+        memcpy(t, x, sizeof(double) * 6);
+        if (!shifted) continue;
+        double size = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) * onorm +
+                      sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5]);
+        t[3] = x[3] + (oy * x[2] - oz * x[1]);
+        t[4] = x[4] + (oz * x[0] - ox * x[2]);
+        t[5] = x[5] + (ox * x[1] - oy * x[0]);
+        for (int j = 3; j < 6; j++)
+            if (fabs(t[j]) <= 8 * EPS * size) t[j] = 0.0;
+    }
+    for (int e = 0; e < 2 * m; e++) { /* R (p - o) + t + o */
+        const double *gp = g + 16 * end_steps[e], *p = ref + 3 * e;
+        for (int r = 0; r < 3; r++) {
+            double shift = gp[4 * r + 3] + origin[r] - (gp[4 * r] * ox + gp[4 * r + 1] * oy + gp[4 * r + 2] * oz);
+            ends[3 * e + r] = gp[4 * r] * p[0] + gp[4 * r + 1] * p[1] + gp[4 * r + 2] * p[2] + shift;
+        }
+    }
+    long long short_cable = -1;
+    for (int i = 0; i < m; i++) {
+        const double *an = ends + 3 * i, *p = ends + 3 * (m + i);
+        double d[3] = {an[0] - p[0], an[1] - p[1], an[2] - p[2]};
+        double length = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), big = 1.0;
+        for (int r = 0; r < 3; r++) big = fabs(p[r]) > big ? fabs(p[r]) : big;
+        if (length <= zero_length * big && short_cable < 0) short_cable = i;
+        double *w = wr + 6 * i, ux = d[0] / length, uy = d[1] / length, uz = d[2] / length;
+        w[0] = ux;
+        w[1] = uy;
+        w[2] = uz;
+        w[3] = p[1] * uz - p[2] * uy;
+        w[4] = p[2] * ux - p[0] * uz;
+        w[5] = p[0] * uy - p[1] * ux;
+    }
+    for (int j = 0; j < K; j++)
+        for (int i = 0; i < m; i++) {
+            const double *t = tw + 6 * j, *w = wr + 6 * i;
+            double prod = (t[0] * w[3] + t[1] * w[4] + t[2] * w[5]) + (t[3] * w[0] + t[4] * w[1] + t[5] * w[2]);
+            a[j * m + i] = acts[j * m + i] ? prod : 0.0;
+        }
+    PyMem_RawFree(screws);
+    result = PyLong_FromLongLong(short_cable);
+done:
+    release(b, 11);
+    return result;
+}

@@ -24,15 +24,12 @@ equal singular values of its first halves: a pencil of couples, say), in the cho
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from types import ModuleType
 
 import numpy as np
 
-from storm_core._tolerances import (
-    ROTATION_SINE,
-    SVD_ZERO_COLUMN,
-    kernel_rules,
-)
+from storm_core._tolerances import DEFAULT_RTOL, ROTATION_SINE, SVD_ZERO_COLUMN, kernel_rules
 from storm_core._validate import FloatArray, IntArray
 from storm_core.analysis._run import _Raw
 from storm_core.mechanism._mechanism import Mechanism
@@ -188,47 +185,57 @@ def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
 
 def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
                     ) -> tuple[_Raw, FloatArray | None] | None:
-    """:func:`single` in one call of the compiled kernel."""
+    """:func:`single` in one call of the compiled kernel: it writes every array of the raw result (orders
+    and margins into two arrays whose slices the raw result holds)."""
     k1 = mech.program.n_steps + 1
     n_legs = plan.leg_index.shape[0]
-    screws = np.empty((k1, 6))
-    poses = np.empty((k1, 4, 4))
-    con = np.empty((6 * n_legs, 6))
-    twists = np.zeros((6, 6))
     sizes, ints, reals = plan.kernel_tables
     n_subs = int(sizes[6])
-    subs = np.zeros((max(n_subs, 1), 6, 6))
-    qc = np.ascontiguousarray(q, dtype=float)
-    rules = np.array(kernel_rules(tol))
-    out = _compiled.run(sizes, ints, reals, qc, tol, rules, screws, poses, con, twists, subs)
-    status = out[0]
+    screws = np.empty((k1, 6))
+    poses = np.empty((k1, 4, 4))
+    con = np.empty((1, n_legs, 6, 6))
+    twists = np.empty((1, 6, 6))
+    subs = np.zeros((1, max(n_subs, 1), 6, 6))
+    iout = np.empty(4 + 2 * n_legs + n_subs, np.int64)
+    fout = np.empty(3 + 2 * n_legs)
+    status = _compiled.run(sizes, ints, reals, np.ascontiguousarray(q, dtype=float), tol, _rules(tol), screws,
+                           poses, con, twists, subs, iout, fout)
     if status:
         if status == 2:
             raise np.linalg.LinAlgError("SVD did not converge")
         return None  # more legs, rows or steps than the kernel's fixed buffers
-    (_, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, _, p_order, p_kept,
-     p_dropped, rot) = out
-    twists[6 - p_order :] = 0.0
-    leg_con = np.zeros((1, n_legs, 6, 6))
-    start = 0
-    for i, order in enumerate(leg_order):
-        leg_con[0, i, : 6 - order] = con[start : start + 6 - order]
-        start += 6 - order
+    legs_i, legs_f = iout[4 : 4 + 2 * n_legs].reshape(2, 1, n_legs), fout[3:].reshape(2, 1, n_legs)
+    sub_order = iout[None, 4 + 2 * n_legs :]
     leg_rows = screws[plan.leg_index][None]
     if plan.subloops:  # the joints, then each sub-loop's twist system
-        rows = [np.concatenate([leg_rows[0, i], *(subs[j, : sub_order[j]] for j in plan.leg_subs[i])])
+        rows = [np.concatenate([leg_rows[0, i], *(subs[0, j, : sub_order[0, j]] for j in plan.leg_subs[i])])
                 for i in range(n_legs)]
         leg_rows = np.zeros((1, n_legs, max(r.shape[0] for r in rows), 6))
         for i, r in enumerate(rows):
             leg_rows[0, i, : r.shape[0]] = r
     locked_legs, act, locked, locked_twists, locked_kept, locked_dropped = plan.unused
-    ints = np.array([p_order, rot, 6 - p_order], np.int64)  # one array each, rows as views (fewer calls)
-    reals = np.array([closure, p_kept, p_dropped])
-    legs, legs_f = np.array([leg_order, leg_idle], np.int64), np.array([leg_kept, leg_dropped])
     raw = _Raw(
-        screws[None, :-1], _NO_POINTS, reals[0:1], leg_rows, legs[0:1], leg_con, legs_f[0:1], legs_f[1:2],
-        locked_legs, act, legs[1:2], ints[0:1], twists[None], reals[1:2], reals[2:3], ints[1:2], locked,
-        locked_twists, locked_kept, locked_dropped, twists[None], ints[2:3], ints[1:2],
-        np.array(sub_order, np.int64).reshape(1, -1), subs[None, :n_subs],
+        screws[None, :-1], _NO_POINTS, fout[0:1], leg_rows, legs_i[0], con, legs_f[0], legs_f[1],
+        locked_legs, act, legs_i[1], iout[0:1], twists, fout[1:2], fout[2:3], iout[1:2], locked,
+        locked_twists, locked_kept, locked_dropped, twists, iout[2:3], iout[1:2], sub_order, subs[:, :n_subs],
     )
-    return raw, None if reference else poses
+    return raw, None if iout[3] else poses
+
+
+def cable_statics_compiled(sizes: IntArray, ints: IntArray, reals: FloatArray, q: FloatArray,
+                           cable_ints: IntArray, cable_reals: FloatArray, twists: FloatArray,
+                           ends: FloatArray, wrenches: FloatArray, structure: FloatArray) -> int:
+    """The compiled kernel's cable statics at one configuration (``cable_statics`` in ``_kernel_kin.c``;
+    the caller checks :func:`kernel_available`): fills the four outputs, returns -1 or the index of a cable
+    of zero length."""
+    return int(_compiled.cable_statics(sizes, ints, reals, np.ascontiguousarray(q, dtype=float),
+                                       _rules(DEFAULT_RTOL), cable_ints, cable_reals, twists, ends,
+                                       wrenches, structure))
+
+
+@lru_cache(maxsize=16)
+def _rules(tol: float) -> FloatArray:
+    """The kernel's tolerances at ``tol`` (:func:`storm_core._tolerances.kernel_rules`), read-only."""
+    out = np.array(kernel_rules(tol))
+    out.setflags(write=False)
+    return out

@@ -19,6 +19,7 @@ import numpy.typing as npt
 
 from storm_core._tolerances import CABLE_ZERO_LENGTH
 from storm_core._validate import FloatArray, IntArray, as_float_array, check_tolerance
+from storm_core.analysis._single import cable_statics_compiled, kernel_available, plan_of
 from storm_core.cables._closure import (
     BatchForceClosure,
     ClosureMethod,
@@ -124,6 +125,10 @@ def cable_statics(mech: Mechanism, q: npt.ArrayLike | None = None) -> CableStati
     if qq.ndim == 0 or qq.shape[-1] != mech.nq:
         raise ValueError(f"q: expected shape (..., {mech.nq}) (one entry per coordinate), got {qq.shape}")
     prog = mech.program
+    if qq.ndim == 1:  # one configuration: the compiled kernel, when it takes the chain
+        one = _statics_compiled(mech, layout, qq)
+        if one is not None:
+            return one
     poses = prog.poses(qq)  # one forward-kinematics pass for the twists and the cables' end points
     twists = prog.world_screws(prog.screws_at(poses))
     g = prog.world_poses(poses)
@@ -150,6 +155,43 @@ def cable_statics(mech: Mechanism, q: npt.ArrayLike | None = None) -> CableStati
     wrenches = np.concatenate([u, moment], axis=-1)
     return CableStatics(twists, anchors, attachments, wrenches, structure, layout.links, layout.anchor_links,
                         layout.coordinate_links)
+
+
+def _statics_compiled(mech: Mechanism, layout: CableLayout, q: FloatArray) -> CableStatics | None:
+    """:func:`cable_statics` at one configuration in one call of the compiled kernel (``cable_statics`` in
+    ``storm_core/analysis/_kernel_kin.c``: the same formulas); None without the kernel or its tables."""
+    tables = _kernel_tables(mech, layout)
+    if tables is None:
+        return None
+    sizes, ints, reals, cable_ints, cable_reals = tables
+    n, m = mech.program.n_steps, layout.links.size
+    twists, ends = np.empty((n, 6)), np.empty((2 * m, 3))
+    wrenches, structure = np.empty((m, 6)), np.empty((n, m))
+    short = cable_statics_compiled(sizes, ints, reals, q, cable_ints, cable_reals, twists, ends, wrenches,
+                                   structure)
+    if short >= 0:
+        label = mech.cables[short].name or str(short + 1)
+        raise ValueError(f"mechanism {mech.name!r}: cable {label!r} has zero length at q")
+    return CableStatics(twists, ends[:m], ends[m:], wrenches, structure, layout.links, layout.anchor_links,
+                        layout.coordinate_links)
+
+
+def _kernel_tables(mech: Mechanism, layout: CableLayout
+                   ) -> tuple[IntArray, IntArray, FloatArray, IntArray, FloatArray] | None:
+    """The kernel's kinematics tables of ``mech`` and its cable tables (remembered on the program), or None
+    when the kernel is not installed or does not take the chain."""
+    memo = mech.program.memo
+    if "cables" not in memo:
+        plan = plan_of(mech) if kernel_available() else None
+        prog = mech.program
+        memo["cables"] = None
+        if plan is not None and prog.n_steps == mech.nq:
+            m = layout.links.size
+            cable_ints = np.concatenate([[m], layout.end_steps, layout.acts.ravel()]).astype(np.int64)
+            cable_reals = np.concatenate([prog.origin, layout.ends.ravel(), [CABLE_ZERO_LENGTH]])
+            memo["cables"] = (*plan.kernel_tables, cable_ints, cable_reals)
+    out = memo["cables"]
+    return out if isinstance(out, tuple) else None
 
 
 def chain_force_closure(mech: Mechanism, q: npt.ArrayLike | None = None, *,
