@@ -210,3 +210,35 @@ def test_one_configuration_statics_by_the_kernel_equal_the_batched_path(name: st
                 np.testing.assert_allclose(getattr(one, field), getattr(batch, field)[0], rtol=1e-12,
                                            atol=atol, err_msg=field)
     assert kernel_available()  # (else both ran the numpy path: test_the_compiled_kernel_is_installed fails)
+
+
+@pytest.mark.parametrize("name", ["cable-2r", "cable-3r"])
+def test_one_system_force_closure_and_tensions_by_the_kernel_equal_the_batched_path(name: str) -> None:
+    """One structure matrix runs the compiled kernel (_kernel_cables.c: unit rows, rank, null space, the
+    closed-form positive null vector; the exact least-tension vertex), a batch the numpy path: the same
+    decisions, margins and tensions at random configurations (where the best null vector is not unique
+    the two may pick different ones of the same margin)."""
+    from storm_core import batch_force_closure
+    from storm_core.analysis._single import kernel_available
+
+    mech = load_mechanism(name)
+    rng = np.random.default_rng(11)
+    closed = feasible = 0
+    for q in rng.uniform(-1.5, 1.5, (150, mech.nq)):
+        statics = mech.cable_statics(q)
+        one, batch = force_closure(statics.structure), batch_force_closure(statics.structure[None]).result(0)
+        assert (one.force_closed, one.rank, one.reason) == (batch.force_closed, batch.rank, batch.reason)
+        assert one.margin == pytest.approx(batch.margin, abs=1e-12)
+        assert one.rank_decision.smallest_kept == pytest.approx(batch.rank_decision.smallest_kept, abs=1e-12)
+        np.testing.assert_allclose(statics.structure @ one.null_vector, 0.0, atol=1e-9)
+        closed += one.force_closed
+        tau = statics.torques_for_wrench(0.3 * rng.standard_normal(6), int(rng.integers(1, mech.nq + 1)))
+        single = tensions_for_torque(statics.structure, tau, 0.1, 50.0)
+        stacked = tensions_for_torque(statics.structure[None], tau[None], 0.1, 50.0)
+        assert bool(single.feasible) == bool(stacked.feasible[0])
+        if bool(single.feasible):
+            np.testing.assert_allclose(single.tensions, stacked.tensions[0], atol=1e-9)
+            assert float(single.residual) <= 1e-9
+            feasible += 1
+    assert closed > 10 and feasible > 10  # both outcomes are exercised
+    assert kernel_available()

@@ -34,7 +34,7 @@
  * first min(m, n) are a matrix's singular values, as LAPACK returns them). Jacobi
  * computes the small singular values to high relative accuracy (Demmel & Veselic 1992). Returns OK or
  * NOT_CONVERGED (no convergence in MAX_SWEEPS sweeps, or a non-finite entry). */
-static int svd(int m, int n, const double *a, double zero_column, double *s, double *vh) {
+int svd(int m, int n, const double *a, double zero_column, double *s, double *vh) {
     double col[6 * MAXR], v[36], norm2[6];
     int perm[6];
     double amax = 0.0; /* scaled to entries below 1 (squares neither overflow nor underflow early) */
@@ -501,6 +501,8 @@ static PyMethodDef methods[] = {
     {"run", run, METH_VARARGS, "The lean analysis of one configuration (see storm_core.analysis._single)."},
     {"batch", batch_py, METH_VARARGS, "The orders and margins of N configurations (see storm_core.analysis._fast)."},
     {"cable_statics", cable_statics_py, METH_VARARGS, "The statics of a cable chain at one configuration."},
+    {"force_closure", force_closure_py, METH_VARARGS, "The numbers of one cable chain's force closure."},
+    {"tensions", tensions_py, METH_VARARGS, "The least tensions of one cable chain (small systems)."},
     {"svd", svd_py, METH_VARARGS, "The kernel's SVD of a row-major matrix (for the tests)."},
     {"rotation_log", rotation_log_py, METH_VARARGS, "The kernel's rotation vector of a rotation (for the tests)."},
     {NULL, NULL, 0, NULL},

@@ -1,5 +1,6 @@
 /* storm_core.analysis._kernel: what its three files share (_kernel.c: the single-configuration analysis
- * and the module; _kernel_kin.c: the kinematics and the buffers; _kernel_batch.c: the batch analysis).
+ * and the module; _kernel_kin.c: the kinematics and the buffers; _kernel_batch.c: the batch analysis;
+ * _kernel_cables.c: the statics and force closure of a cable chain at one configuration).
  * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors. */
 #ifndef STORM_KERNEL_H
 #define STORM_KERNEL_H
@@ -52,7 +53,13 @@ typedef struct {
 int get(PyObject *obj, Buf *b, int writable, int real, Py_ssize_t count, const char *what);
 void release(Buf *bufs, int n);
 
+/* kernel.c: the SVD (one-sided Jacobi) of a row-major m x n matrix, n <= 6 */
+int svd(int m, int n, const double *a, double zero_column, double *s, double *vh);
+
+/* kernel_cables.c */
 PyObject *cable_statics_py(PyObject *self, PyObject *args);
+PyObject *force_closure_py(PyObject *self, PyObject *args);
+PyObject *tensions_py(PyObject *self, PyObject *args);
 
 /* kernel_batch.c */
 PyObject *batch_py(PyObject *self, PyObject *args);

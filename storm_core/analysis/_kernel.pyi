@@ -1,5 +1,6 @@
-"""Type stub of the compiled kernel (storm_core/analysis/_kernel.c, _kernel_kin.c, _kernel_batch.c):
-the lean single-configuration analysis and the batch analysis."""
+"""Type stub of the compiled kernel (storm_core/analysis/_kernel.c, _kernel_kin.c, _kernel_batch.c,
+_kernel_cables.c): the lean single-configuration analysis, the batch analysis and a cable chain at one
+configuration."""
 
 import numpy as np
 import numpy.typing as npt
@@ -58,5 +59,31 @@ def batch(
     locked: bool,
     out_i: npt.NDArray[np.int64],
     out_f: npt.NDArray[np.float64],
+    /,
+) -> int: ...
+def force_closure(
+    a: npt.NDArray[np.float64],
+    n: int,
+    m: int,
+    tol: float,
+    vertex_tol: float,
+    zero_column: float,
+    null_vector: npt.NDArray[np.float64],
+    numbers: npt.NDArray[np.float64],
+    zero_rows: npt.NDArray[np.int64],
+    /,
+) -> int: ...
+def tensions(
+    a: npt.NDArray[np.float64],
+    n: int,
+    m: int,
+    tau: npt.NDArray[np.float64],
+    lo: npt.NDArray[np.float64],
+    hi: npt.NDArray[np.float64],
+    row_tol: float,
+    vertex_tol: float,
+    singular_det: float,
+    t: npt.NDArray[np.float64],
+    numbers: npt.NDArray[np.float64],
     /,
 ) -> int: ...

@@ -29,8 +29,15 @@ from types import ModuleType
 
 import numpy as np
 
-from storm_core._tolerances import DEFAULT_RTOL, ROTATION_SINE, SVD_ZERO_COLUMN, kernel_rules
-from storm_core._validate import FloatArray, IntArray
+from storm_core._tolerances import (
+    DEFAULT_RTOL,
+    ROTATION_SINE,
+    SINGULAR_DET,
+    SVD_ZERO_COLUMN,
+    VERTEX_TOL,
+    kernel_rules,
+)
+from storm_core._validate import BoolArray, FloatArray, IntArray
 from storm_core.analysis._run import _Raw
 from storm_core.mechanism._mechanism import Mechanism
 
@@ -231,6 +238,38 @@ def cable_statics_compiled(sizes: IntArray, ints: IntArray, reals: FloatArray, q
     return int(_compiled.cable_statics(sizes, ints, reals, np.ascontiguousarray(q, dtype=float),
                                        _rules(DEFAULT_RTOL), cable_ints, cable_reals, twists, ends,
                                        wrenches, structure))
+
+
+def force_closure_compiled(a: FloatArray, tol: float, vertex_tol: float
+                           ) -> tuple[FloatArray, int, float, float, BoolArray] | None:
+    """The compiled kernel's numbers of the force closure of one structure matrix ``a (n, m)``, ``m <= 6``
+    (``force_closure`` in ``_kernel_cables.c``; the caller checks :func:`kernel_available`): the positive
+    null vector not yet normalized ``(m,)``, the rank, its margins and the zero rows ``(n,)``; None when
+    the null space has more than two dimensions (the linear program does it)."""
+    n, m = a.shape
+    vec, numbers, zero = np.empty(m), np.empty(3), np.empty(n, np.int64)
+    status = _compiled.force_closure(np.ascontiguousarray(a, dtype=float), n, m, tol, vertex_tol,
+                                     SVD_ZERO_COLUMN, vec, numbers, zero)
+    if status == 2:
+        raise np.linalg.LinAlgError("SVD did not converge")
+    if status:
+        return None
+    return vec, int(numbers[0]), float(numbers[1]), float(numbers[2]), zero.astype(bool)
+
+
+def tensions_compiled(a: FloatArray, tau: FloatArray, lo: FloatArray, hi: FloatArray
+                      ) -> tuple[FloatArray, bool, float] | None:
+    """The compiled kernel's least tensions of one small system ``a (n, m) t = tau``, ``lo <= t <= hi``
+    (``tensions`` in ``_kernel_cables.c``, the exact vertex search; the caller checks
+    :func:`kernel_available` and the size): tensions ``(m,)``, whether a vertex was found, the residual;
+    None for rows whose squares may underflow."""
+    n, m = a.shape
+    t, numbers = np.empty(m), np.empty(2)
+    if _compiled.tensions(np.ascontiguousarray(a, dtype=float), n, m, np.ascontiguousarray(tau, dtype=float),
+                          np.ascontiguousarray(lo, dtype=float), np.ascontiguousarray(hi, dtype=float),
+                          DEFAULT_RTOL, VERTEX_TOL, SINGULAR_DET, t, numbers):
+        return None
+    return t, bool(numbers[0]), float(numbers[1])
 
 
 @lru_cache(maxsize=16)

@@ -17,8 +17,9 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from storm_core._tolerances import CLOSURE_MARGIN_TOL, DEFAULT_RTOL, NEAR_SINGULAR_FACTOR
+from storm_core._tolerances import CLOSURE_MARGIN_TOL, DEFAULT_RTOL, NEAR_SINGULAR_FACTOR, VERTEX_TOL
 from storm_core._validate import BoolArray, FloatArray, IntArray, as_float_array, check_tolerance
+from storm_core.analysis._single import force_closure_compiled, kernel_available
 from storm_core.cables._lp import positive_null_lp
 from storm_core.cables._vertex import positive_null_direction
 from storm_core.screws._rank import RankDecision
@@ -309,7 +310,39 @@ def force_closure(
     a = structure_arrays(structure, "A")
     if a.ndim != 2:
         raise ValueError(f"A: expected shape (n, m), got {a.shape}; use batch_force_closure for a batch")
+    if method == "auto" and a.shape[1] <= 6 and kernel_available():
+        one = _one_compiled(a, tol, tension_bounds, margin_tol)
+        if one is not None:
+            return one
     return _batch_force_closure(a[None], tol, tension_bounds, margin_tol, method).result(0)
+
+
+def _one_compiled(a: FloatArray, tol: float, tension_bounds: Sequence[float] | None, margin_tol: float
+                  ) -> ForceClosure | None:
+    """:func:`force_closure` of one checked structure matrix by the compiled kernel (the numbers of
+    :func:`_batch_force_closure` with method "auto" in one C call: unit rows, rank, null space, the
+    closed-form positive null vector); None when its null space has more than two dimensions."""
+    t = check_tolerance(tol)
+    mt = check_tolerance(margin_tol, "margin_tol")
+    bounds = _check_bounds(tension_bounds)
+    out = force_closure_compiled(a, t, VERTEX_TOL)
+    if out is None:
+        return None
+    vec, rank, kept, dropped, zero_rows = out
+    top = float(vec.max())
+    if top > 0.0:
+        vec /= top
+        vec[np.abs(vec) < 4 * np.finfo(float).eps] = 0.0
+        margin = float(vec.min())
+    else:
+        vec[:] = 0.0
+        margin = 0.0
+    fits = np.array([bounds is None or margin > bounds[0] / bounds[1] + mt])
+    vec.setflags(write=False)
+    n, m = a.shape
+    one = BatchForceClosure(n, m, np.array([rank]), np.array([kept]), np.array([dropped]), vec[None],
+                            np.array([margin]), t, mt, bounds, fits, zero_rows[None])
+    return one.result(0)
 
 
 __all__ = ["CLOSURE_MARGIN_TOL", "BatchForceClosure", "ClosureMethod", "ForceClosure", "batch_force_closure",

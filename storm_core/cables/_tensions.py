@@ -18,6 +18,7 @@ import numpy.typing as npt
 
 from storm_core._tolerances import DEFAULT_RTOL, TENSION_FEAS_TOL
 from storm_core._validate import BoolArray, FloatArray, as_float_array, check_tolerance
+from storm_core.analysis._single import kernel_available, tensions_compiled
 from storm_core.cables._closure import structure_arrays, unit_rows
 from storm_core.cables._lp import block_lp
 from storm_core.cables._statics import screw_rows, torques_for_wrench
@@ -163,6 +164,10 @@ def distribute(a: FloatArray, tau: FloatArray, lo: FloatArray, hi: FloatArray, f
     if method not in ("auto", "lp"):
         raise ValueError(f"method: must be 'auto' or 'lp', got {method!r}")
     if a.ndim == 2 and tau.ndim == 1:  # one system
+        if method == "auto" and m <= 6 and 0 < tension_vertex_count(m, n) and kernel_available():
+            one = tensions_compiled(a, tau, lo, hi)  # the exact vertex search in one C call
+            if one is not None and one[1]:
+                return TensionDistribution(one[0], np.array(True), np.array(0.0), np.array(one[2]), lo, hi)
         batch: tuple[int, ...] = ()
         a_b, tq_b = a[None], tau[None]
     else:
