@@ -105,7 +105,8 @@ def test_tables_out_of_range_are_refused_not_read() -> None:
     sizes, ints, reals = plan.kernel_tables
     k1, n_legs = m.program.n_steps + 1, plan.leg_index.shape[0]
     out = (np.empty((k1, 6)), np.empty((k1, 4, 4)), np.empty((6 * n_legs, 6)), np.empty((6, 6)),
-           np.empty((1, 6, 6)), np.empty(4 + 2 * n_legs, np.int64), np.empty(3 + 2 * n_legs))
+           np.empty((1, 6, 6)), np.empty(4 + 2 * n_legs, np.int64), np.empty(3 + 2 * n_legs),
+           np.empty((6 + 6 * n_legs, 6)))
     q = np.zeros(m.nq)
     rules = np.array(kernel_rules(1e-9))
     assert _kernel().run(sizes, ints, reals, q, 1e-9, rules, *out) == 0

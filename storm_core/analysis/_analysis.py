@@ -257,26 +257,26 @@ def _analyze_one(mechanism: Mechanism, qq: FloatArray, method: str, t: float, sp
     each)."""
     one = compute(mechanism, qq, method, t, want="analysis", path=path)
     assert one.parts is not None
-    return _analysis_of_raw(mechanism, qq, method, t, space, one.raw, one.parts)
+    return _analysis_of_raw(mechanism, qq, method, t, space, one.raw, one.parts, one.world)
 
 
 def _assembled(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str, dof: int,
                rotations: int, redundant: int, mobility: int, cgk: int, decision: RankDecision,
                closure: float, twists: FloatArray, constraints: FloatArray, parts: _Parts) -> Analysis:
-    """The :class:`Analysis` of one configuration from its numbers (both paths of :func:`analyze`)."""
+    """The :class:`Analysis` of one configuration from its numbers (both paths of :func:`analyze`; the
+    systems in world coordinates)."""
     rotations = min(max(rotations, dof - 3, 0), dof, 3)  # rotation_count of one configuration
-    w = mechanism.program.world_screws  # computed about the program's origin, reported in world coordinates
     return Analysis(
         mechanism, qq[0], method, t, space, dof, rotations, dof - rotations,
         motion_type(dof - rotations, rotations), redundant, mobility, cgk, cgk != mobility, decision,
-        _Locked(mechanism, qq, method, t), closure, w(twists), w(constraints), parts,
+        _Locked(mechanism, qq, method, t), closure, twists, constraints, parts,
     )
 
 
-
 def _analysis_of_raw(mechanism: Mechanism, qq: FloatArray, method: str, t: float, space: str, raw: _Raw,
-                     parts: _Parts) -> Analysis:
-    """The :class:`Analysis` of the raw result of one configuration (either path)."""
+                     parts: _Parts, world: FloatArray | None = None) -> Analysis:
+    """The :class:`Analysis` of the raw result of one configuration (either path; ``world``: the kernel's
+    platform twists and, from row 6, stacked constraints in world coordinates, else mapped here)."""
     err = float(raw.closure[0])
     if not err <= CLOSURE_TOL:  # NaN too
         _refuse(mechanism, qq[0], err)
@@ -284,13 +284,16 @@ def _analysis_of_raw(mechanism: Mechanism, qq: FloatArray, method: str, t: float
     dof = 6 - p
     orders = raw.leg_order[0].tolist()  # a few numbers: Python arithmetic
     mobility = dof + sum(raw.leg_idle[0].tolist()) + sum(j.dof for j in mechanism.carried)
-    con = np.concatenate([raw.leg_con[0, i, : 6 - o] for i, o in enumerate(orders)])
-    return _assembled(mechanism, qq, method, t, space, dof, int(raw.rotations[0]),
-                      sum(6 - o for o in orders) - p, mobility, _cgk_cached(mechanism, space),
-                      _decision(p, t, raw.plat_kept[0], raw.plat_dropped[0], method),
-                      err, raw.plat_twists[0, :dof], con, parts)
-
-
+    n_con = sum(6 - o for o in orders)
+    if world is not None:
+        twists, con = world[:dof], world[6 : 6 + n_con]
+    else:  # computed about the program's origin, reported in world coordinates
+        w = mechanism.program.world_screws
+        twists = w(raw.plat_twists[0, :dof])
+        con = w(np.concatenate([raw.leg_con[0, i, : 6 - o] for i, o in enumerate(orders)]))
+    return _assembled(mechanism, qq, method, t, space, dof, int(raw.rotations[0]), n_con - p, mobility,
+                      _cgk_cached(mechanism, space),
+                      _decision(p, t, raw.plat_kept[0], raw.plat_dropped[0], method), err, twists, con, parts)
 
 
 def nearby_analyses(analysis: Analysis, samples: int = NEARBY_SAMPLES, step: float = NEARBY_STEP,

@@ -48,12 +48,14 @@ BASES = ("plat_twists", "leg_con", "ee_rows")
 
 @dataclass(frozen=True)
 class Computed:
-    """The result of :func:`compute`: which ``path`` ran, the raw arrays and (``want="analysis"``) the
-    per-leg parts an :class:`~storm_core.analysis.Analysis` reads."""
+    """The result of :func:`compute`: which ``path`` ran, the raw arrays, (``want="analysis"``) the per-leg
+    parts an :class:`~storm_core.analysis.Analysis` reads and (the kernel) the platform systems in world
+    coordinates."""
 
     path: str
     raw: _Raw
     parts: _Parts | None
+    world: FloatArray | None = None  # the kernel's platform twists, then (row 6 on) constraints, world frame
 
 
 def choose(mech: Mechanism, method: str, want: Want) -> str:
@@ -119,7 +121,7 @@ def _one(mech: Mechanism, qq: FloatArray, method: str, tol: float, chosen: str, 
         plan = plan_of(mech) if method == "svd" and kernel_available() else None
         out = single(mech, plan, qq[0], tol) if plan is not None else None
         if out is not None:
-            return Computed("kernel", out[0], _SingleParts(mech, *out))
+            return Computed("kernel", out[0], _SingleParts(mech, out[0], out[1]), out[2])
         if forced:
             raise ValueError("path 'kernel' does not apply: it needs the compiled kernel, method 'svd' and a "
                              "mechanism without couplings within the kernel's buffers")

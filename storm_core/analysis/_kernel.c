@@ -265,7 +265,7 @@ static int reciprocal(int n, const double *rows, double tol, const Rules *rules,
  *                | leg joint rows (L k, padded with K) | branch offsets (NB + 1) | branch steps (NBS)
  *                | sub-loop offsets (NS + 1) | sub-loop branches (NSB) | leg offsets (L + 1)
  *                | leg sub-loops (NLS)
- *   reals  float64 Q ((K + 1) 64) | screws at the reference (6K) | centre (3)
+ *   reals  float64 Q ((K + 1) 64) | screws at the reference (6K) | centre (3) | origin (3)
  *   q      float64 (nq)
  *   tol    the relative tolerance of every rank decision
  *   rules  float64 (N_RULES): the other tolerances, the fields of Rules in order
@@ -275,17 +275,19 @@ static int reciprocal(int n, const double *rows, double tol, const Rules *rules,
  *   iout   int64 output (4 + 2 L + NS): plat_order, rotations, 6 - plat_order, reference, leg_order (L),
  *          leg_idle (L), sub_order (NS)
  *   fout   float64 output (3 + 2 L): closure, plat_kept, plat_dropped, leg_kept (L), leg_dropped (L)
+ *   world  float64 output (6 + 6 L rows of 6): in world coordinates (Program.world_screws) the platform
+ *          twists (6 - plat_order rows), then from row 6 the leg constraint wrenches stacked
  * Returns the status: 0 ok, 2 the SVD did not converge, 3 sizes beyond this kernel's (the reference path
  * does it). */
 static PyObject *run(PyObject *self, PyObject *args) {
     (void)self;
     PyObject *o_sizes, *o_ints, *o_reals, *o_q, *o_rules, *o_screws, *o_poses, *o_con, *o_tw, *o_subs, *o_iout;
-    PyObject *o_fout;
+    PyObject *o_fout, *o_world;
     double tol;
-    if (!PyArg_ParseTuple(args, "OOOOdOOOOOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_rules, &o_screws,
-                          &o_poses, &o_con, &o_tw, &o_subs, &o_iout, &o_fout))
+    if (!PyArg_ParseTuple(args, "OOOOdOOOOOOOOO", &o_sizes, &o_ints, &o_reals, &o_q, &tol, &o_rules, &o_screws,
+                          &o_poses, &o_con, &o_tw, &o_subs, &o_iout, &o_fout, &o_world))
         return NULL;
-    Buf b[12];
+    Buf b[13];
     memset(b, 0, sizeof(b));
     PyObject *result = NULL;
     if (get(o_sizes, &b[0], 0, 0, 10, "sizes") != 0) goto done;
@@ -300,7 +302,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     }
     Py_ssize_t n_ints = (K + 1) + K + 2 * P + L * kk + (NB + 1) + NBS + (NS + 1) + NSB + (L + 1) + NLS;
     if (get(o_ints, &b[1], 0, 0, n_ints, "ints") != 0) goto done;
-    if (get(o_reals, &b[2], 0, 1, (K + 1) * 64 + 6 * K + 3, "reals") != 0) goto done;
+    if (get(o_reals, &b[2], 0, 1, REALS(K), "reals") != 0) goto done;
     if (get(o_rules, &b[9], 0, 1, N_RULES, "rules") != 0) goto done;
     if (get(o_q, &b[3], 0, 1, nq, "q") != 0) goto done;
     if (get(o_screws, &b[4], 1, 1, (K + 1) * 6, "screws") != 0) goto done;
@@ -310,6 +312,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     if (get(o_subs, &b[8], 1, 1, 36 * (NS > 1 ? NS : 1), "subs") != 0) goto done;
     if (get(o_iout, &b[10], 1, 0, 4 + 2 * L + NS, "iout") != 0) goto done;
     if (get(o_fout, &b[11], 1, 1, 3 + 2 * L, "fout") != 0) goto done;
+    if (get(o_world, &b[12], 1, 1, 36 + 36 * L, "world") != 0) goto done;
 
     const long long *coord = (const long long *)b[1].view.buf;
     const long long *parent = coord + (K + 1);
@@ -435,6 +438,9 @@ static PyObject *run(PyObject *self, PyObject *args) {
     restore(nt, pvh + 6 * p_order, pc, plength, &rules, tw);
 
     memset(tw + 6 * nt, 0, sizeof(double) * (size_t)(6 * p_order));
+    double *world = (double *)b[12].view.buf; /* the platform twists, then the stacked leg constraints */
+    world_rows(nt, tw, centre0 + 3, world);
+    world_rows(n_con, con, centre0 + 3, world + 36);
     iout[0] = p_order;
     iout[1] = second - p_order;
     iout[2] = nt;
@@ -451,7 +457,7 @@ static PyObject *run(PyObject *self, PyObject *args) {
     for (int i = 0; i < NS; i++) iout[4 + 2 * L + i] = sub_order[i];
     result = PyLong_FromLong(OK);
 done:
-    release(b, 12);
+    release(b, 13);
     return result;
 }
 

@@ -29,8 +29,9 @@ typedef struct {
 #define N_RULES 6
 
 /* The kinematics tables of storm_core.analysis._single.plan_of (see run in _kernel.c): K steps, P closures,
- * nq coordinates; coord (K + 1), parent (K; base = K), ends (2P); Q ((K + 1) 64), the reference screws (6K)
- * and the closure centre (3). */
+ * nq coordinates; coord (K + 1), parent (K; base = K), ends (2P); Q ((K + 1) 64), the reference screws (6K),
+ * the closure centre (3) and the program's origin in world coordinates (3: reals of REALS(K) items). */
+#define REALS(K) ((K + 1) * 64 + 6 * (K) + 6)
 typedef struct {
     int K, P, nq;
     const long long *coord, *parent, *ends;
@@ -45,6 +46,7 @@ int kinematics_at(const Kinematics *kin, const Rules *rules, const double *q, do
                   double *closure);
 void rotation_vector(const double *d, double rotation_sine, double *out);
 double length_of(double length2, double own2, const Rules *rules);
+void world_rows(int n, const double *rows, const double *origin, double *out);
 
 typedef struct {
     Py_buffer view;

@@ -31,6 +31,7 @@ def run(
     subs: npt.NDArray[np.float64],
     iout: npt.NDArray[np.int64],
     fout: npt.NDArray[np.float64],
+    world: npt.NDArray[np.float64],
     /,
 ) -> int: ...
 def cable_statics(

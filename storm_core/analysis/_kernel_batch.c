@@ -458,7 +458,7 @@ PyObject *batch_py(PyObject *self, PyObject *args) {
     sys.car_steps = sys.leg_act + total;
     sys.car_act = sys.car_steps + sys.n_car;
     if (get(o_ints, &b[2], 0, 0, (K + 1) + K + 2 * P, "ints") != 0) goto done;
-    if (get(o_reals, &b[3], 0, 1, (K + 1) * 64 + 6 * K + 3, "reals") != 0) goto done;
+    if (get(o_reals, &b[3], 0, 1, REALS(K), "reals") != 0) goto done;
     if (get(o_rules, &b[4], 0, 1, N_RULES, "rules") != 0) goto done;
     if (get(o_qs, &b[5], 0, 1, n * nq, "qs") != 0) goto done;
     if (get(o_oi, &b[6], 1, 0, n * (4 + L), "out_i") != 0) goto done;

@@ -37,7 +37,7 @@ PyObject *cable_statics_py(PyObject *self, PyObject *args) {
         goto done;
     }
     if (get(o[1], &b[1], 0, 0, (K + 1) + K + 2 * P, "ints") != 0 ||
-        get(o[2], &b[2], 0, 1, (K + 1) * 64 + 6 * K + 3, "reals") != 0 || get(o[3], &b[3], 0, 1, nq, "q") != 0 ||
+        get(o[2], &b[2], 0, 1, REALS(K), "reals") != 0 || get(o[3], &b[3], 0, 1, nq, "q") != 0 ||
         get(o[4], &b[4], 0, 1, N_RULES, "rules") != 0) goto done;
     release(&b[5], 1);
     b[5].held = 0;
@@ -68,21 +68,7 @@ PyObject *cable_statics_py(PyObject *self, PyObject *args) {
     }
     double *g = screws + 6 * (K + 1), closure, ox = origin[0], oy = origin[1], oz = origin[2];
     kinematics_at(&kin, &rules, (const double *)b[3].view.buf, screws, g, &closure);
-    int shifted = ox != 0.0 || oy != 0.0 || oz != 0.0;
-    double onorm = sqrt(ox * ox + oy * oy + oz * oz);
-    for (int k = 0; k < K; k++) {
-        const double *x = screws + 6 * k;
-        double *t = tw + 6 * k;
-        memcpy(t, x, sizeof(double) * 6);
-        if (!shifted) continue;
-        double size = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) * onorm +
-                      sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5]);
-        t[3] = x[3] + (oy * x[2] - oz * x[1]);
-        t[4] = x[4] + (oz * x[0] - ox * x[2]);
-        t[5] = x[5] + (ox * x[1] - oy * x[0]);
-        for (int j = 3; j < 6; j++)
-            if (fabs(t[j]) <= 8 * EPS * size) t[j] = 0.0;
-    }
+    world_rows(K, screws, origin, tw);
     for (int e = 0; e < 2 * m; e++) { /* R (p - o) + t + o */
         const double *gp = g + 16 * end_steps[e], *p = ref + 3 * e;
         for (int r = 0; r < 3; r++) {

@@ -151,6 +151,28 @@ int kinematics_at(const Kinematics *kin, const Rules *rules, const double *q, do
     return reference;
 }
 
+/* Rows (n x 6) of the program frame (about origin) in world coordinates into out (Program.world_screws):
+ * [s; s0 + origin x s], moment entries at the rounding of the shift (8 eps (|origin| |s| + |s0|)) set to
+ * zero; a copy when origin is zero. */
+void world_rows(int n, const double *rows, const double *origin, double *out) {
+    double ox = origin[0], oy = origin[1], oz = origin[2];
+    int shifted = ox != 0.0 || oy != 0.0 || oz != 0.0;
+    double onorm = sqrt(ox * ox + oy * oy + oz * oz);
+    for (int k = 0; k < n; k++) {
+        const double *x = rows + 6 * k;
+        double *t = out + 6 * k;
+        memcpy(t, x, sizeof(double) * 6);
+        if (!shifted) continue;
+        double size = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) * onorm +
+                      sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5]);
+        t[3] = x[3] + (oy * x[2] - oz * x[1]);
+        t[4] = x[4] + (oz * x[0] - ox * x[2]);
+        t[5] = x[5] + (ox * x[1] - oy * x[0]);
+        for (int j = 3; j < 6; j++)
+            if (fabs(t[j]) <= 8 * EPS * size) t[j] = 0.0;
+    }
+}
+
 /* storm_core.screws._rank.length_scale of one system. */
 double length_of(double length2, double own2, const Rules *rules) {
     if (length2 > own2 * rules->length_noise * rules->length_noise &&

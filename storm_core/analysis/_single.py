@@ -152,8 +152,8 @@ def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, .
     """The tables of ``_kernel.run`` (see ``run`` in ``_kernel.c``): sizes; integers: the coordinate of
     each exponential (base row last), the parents, the closure ends (base: K), the legs' joint rows, the
     sub-loop branches' steps, the sub-loops' branches and the legs' sub-loops (offsets, then values);
-    reals: ``Q``, the reference screws, the closure centre. The tolerances go with each call
-    (:func:`storm_core._tolerances.kernel_rules`)."""
+    reals: ``Q``, the reference screws, the closure centre, the program's origin. The tolerances go with
+    each call (:func:`storm_core._tolerances.kernel_rules`)."""
     prog = mech.program
     table, coord, _, _, par, _ = prog._lean_plan
     ends = prog._closure_ends
@@ -172,12 +172,12 @@ def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, .
     sizes = np.array([prog.n_steps, ends.shape[0], index.shape[0], index.shape[1], mech.nq, len(branches),
                       len(sub_branches), parts[0][1].size, parts[1][1].size, parts[2][1].size], np.int64)
     ints = np.concatenate([coord, par, ends.ravel(), index.ravel(), *(a for pair in parts for a in pair)])
-    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre])
+    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre, prog.origin])
     return sizes, np.ascontiguousarray(ints, dtype=np.int64), np.ascontiguousarray(reals, dtype=float)
 
 
 def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
-           ) -> tuple[_Raw, FloatArray | None] | None:
+           ) -> tuple[_Raw, FloatArray | None, FloatArray] | None:
     """The analysis arrays of ``mech`` at ``q (nq,)`` by the compiled kernel
     (:mod:`storm_core.analysis._kernel`), as the reference path's one raw type
     (:class:`storm_core.analysis._run._Raw`, one configuration, program frame; no locked systems, no hybrid
@@ -191,9 +191,10 @@ def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
 
 
 def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
-                    ) -> tuple[_Raw, FloatArray | None] | None:
+                    ) -> tuple[_Raw, FloatArray | None, FloatArray] | None:
     """:func:`single` in one call of the compiled kernel: it writes every array of the raw result (orders
-    and margins into two arrays whose slices the raw result holds)."""
+    and margins into two arrays whose slices the raw result holds) and, third, the platform twists then
+    (from row 6) the stacked leg constraint wrenches in world coordinates ``(6 + 6 L, 6)``."""
     k1 = mech.program.n_steps + 1
     n_legs = plan.leg_index.shape[0]
     sizes, ints, reals = plan.kernel_tables
@@ -205,8 +206,9 @@ def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
     subs = np.zeros((1, max(n_subs, 1), 6, 6))
     iout = np.empty(4 + 2 * n_legs + n_subs, np.int64)
     fout = np.empty(3 + 2 * n_legs)
+    world = np.empty((6 + 6 * n_legs, 6))
     status = _compiled.run(sizes, ints, reals, np.ascontiguousarray(q, dtype=float), tol, _rules(tol), screws,
-                           poses, con, twists, subs, iout, fout)
+                           poses, con, twists, subs, iout, fout, world)
     if status:
         if status == 2:
             raise np.linalg.LinAlgError("SVD did not converge")
@@ -226,7 +228,7 @@ def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
         locked_legs, act, legs_i[1], iout[0:1], twists, fout[1:2], fout[2:3], iout[1:2], locked,
         locked_twists, locked_kept, locked_dropped, twists, iout[2:3], iout[1:2], sub_order, subs[:, :n_subs],
     )
-    return raw, None if iout[3] else poses
+    return raw, None if iout[3] else poses, world
 
 
 def cable_statics_compiled(sizes: IntArray, ints: IntArray, reals: FloatArray, q: FloatArray,
