@@ -242,3 +242,25 @@ def test_one_system_force_closure_and_tensions_by_the_kernel_equal_the_batched_p
             feasible += 1
     assert closed > 10 and feasible > 10  # both outcomes are exercised
     assert kernel_available()
+
+
+@pytest.mark.parametrize("name", ["cable-2r", "cable-3r"])
+def test_without_the_kernel_one_configuration_takes_the_numpy_path(name: str, monkeypatch: pytest.MonkeyPatch
+                                                                   ) -> None:
+    """An install without a C compiler: the statics, force closure and tensions of one configuration by the
+    numpy code, the same as the kernel's."""
+    from storm_core.analysis import _single
+
+    mech = load_mechanism(name)
+    q = 0.1 * np.arange(1, mech.nq + 1)
+    wrench = np.array([0.3, -0.2, 0.0, 0.0, 0.0, 0.05])
+    fc, statics = mech.force_closure(q), mech.cable_statics(q)
+    dist = mech.tensions(wrench, mech.nq, q, t_min=0.5, t_max=50.0)
+    monkeypatch.setattr(_single, "_HAVE_KERNEL", False)
+    mech = load_mechanism(name)  # a fresh program: nothing remembered from the kernel's run
+    np.testing.assert_allclose(mech.cable_statics(q).structure, statics.structure, atol=1e-12)
+    plain = mech.force_closure(q)
+    assert (plain.force_closed, plain.rank) == (fc.force_closed, fc.rank)
+    assert plain.margin == pytest.approx(fc.margin, abs=1e-12)
+    plain_dist = mech.tensions(wrench, mech.nq, q, t_min=0.5, t_max=50.0)
+    np.testing.assert_allclose(plain_dist.tensions, dist.tensions, atol=1e-9)

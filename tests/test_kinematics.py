@@ -16,7 +16,7 @@ import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from storm_core import Joint, Mechanism, analyze, library_names
+from storm_core import Joint, Mechanism, analyze, analyze_batch, library_names
 from storm_core.library import load_mechanism
 from storm_core.mechanism._poses import exp_twists, rotation_log
 
@@ -237,17 +237,14 @@ def test_column_layout_kinematics_equals_row_layout(build: object) -> None:
     "build", [models.three_rps, models.delta, models.exechon, models.bennett, models.four_bar, models.arm_6r]
 )
 def test_lean_paths_equal_the_row_layout(build: object) -> None:
-    # Program.column_screws (batches, depth order by columns) and Program.single (one configuration)
-    # against poses / screws_at / joint_points / residual, at random (not closed) configurations
+    # Program.single (one configuration) against poses / screws_at / joint_points / residual, at random
+    # (not closed) configurations
     built = build()  # type: ignore[operator]
     m = built[0] if isinstance(built, tuple) else built
     prog = m.program
     q = 0.4 * np.random.default_rng(7).standard_normal((6, m.nq))
     rows = prog.poses(q)
     screws, err = prog.screws_at(rows), np.max(np.abs(prog.residual(rows)), axis=(1, 2), initial=0.0)
-    cols = prog.column_screws(q)
-    np.testing.assert_allclose(cols.screws[:, cols.row].transpose(2, 1, 0), screws, atol=1e-13)
-    np.testing.assert_allclose(cols.closure, err, atol=1e-13)
     for i in range(q.shape[0]):
         one, points, e = prog.single(q[i])
         np.testing.assert_allclose(one, screws[i], atol=1e-13)
@@ -326,5 +323,5 @@ def test_a_loop_opened_by_a_half_turn_is_not_closed() -> None:
         assert err >= angle - 1e-9
         prog = m.program
         assert prog.lean(q)[2] == pytest.approx(err, abs=1e-9)
-        assert prog.column_screws(q[None]).closure[0] == pytest.approx(err, abs=1e-9)
+        assert float(analyze_batch(m, q[None]).closure_error[0]) == pytest.approx(err, abs=1e-9)  # in C
         assert not m.is_closed(q)

@@ -22,7 +22,6 @@ import numpy as np
 
 from storm_core._tolerances import ROTATION_SINE
 from storm_core._validate import FloatArray, IntArray
-from storm_core.mechanism._columns import ColumnPlan, ColumnScrews, column_screws
 from storm_core.mechanism._poses import (
     Poses,
     displace_screws,
@@ -282,18 +281,6 @@ class Program:
         rows.rot[:, ends] = g.rot[:, :, ends].transpose(3, 2, 0, 1)
         rows.pos[:, ends] = g.pos[:, ends].transpose(2, 1, 0)
         return self.residual(rows)
-
-    @cached_property
-    def column_plan(self) -> ColumnPlan:
-        """The depth-ordered plan of :meth:`column_screws` (built once per program)."""
-        order, new_parent, bounds = self._depth_order
-        return ColumnPlan.of(self.screws, self.coord, self.closures, order, new_parent, bounds)
-
-    def column_screws(self, q: FloatArray) -> ColumnScrews:
-        """Screws ``ξ_k(q)`` of every step for ``q (N, nq)``, stored by columns in depth order, with the
-        largest closure residual entry per configuration (see :func:`~storm_core.mechanism._columns.
-        column_screws`)."""
-        return column_screws(self.column_plan, q, self.centre)
 
     @cached_property
     def _lean_plan(self) -> tuple[FloatArray, IntArray, tuple[IntArray, ...], FloatArray, IntArray, IntArray]:
