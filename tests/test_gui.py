@@ -208,6 +208,80 @@ def test_a_bad_file_is_a_message_and_the_server_stays(page, wrist_server) -> Non
         assert response.status == 200
 
 
+def open_path(page, path: Path) -> None:
+    row_input(page, "file").fill(str(path))
+    page.get_by_role("button", name="open file").click()
+
+
+def test_pick_from_the_library(page) -> None:
+    row_input(page, "library").click()
+    page.get_by_role("option", name="four-bar", exact=True).click()
+    wait_text(page, r"four-bar: loop.*DOF 1 · motion 1R")  # the crank-rocker: one rotation
+
+
+def test_edit_a_joint_then_add_and_remove_joints(page, wrist_server) -> None:
+    _, _, folder = wrist_server
+    open_path(page, folder / "wrist.xml")
+    wait_text(page, r"wrist: serial.*DOF 2 · motion 2R · mobility 3")
+    page.get_by_text("Edit joints and legs", exact=True).click()  # the folder opens
+    # roll made a slide along z: at pitch 0 the twists are z and x rotations and a z translation (1T2R)
+    row_input(page, "joint").click()
+    page.get_by_role("option", name="roll", exact=True).click()
+    row_input(page, "type").click()
+    page.get_by_role("option", name="P", exact=True).click()
+    page.get_by_role("button", name="apply").click()
+    wait_text(page, r"DOF 3 · motion 1T2R")
+    # the wrist again; a copy of pitch after pitch: four joints (mobility 4), still DOF 2 at pitch 0
+    open_path(page, folder / "wrist.xml")
+    wait_text(page, r"DOF 2 · motion 2R · mobility 3")
+    row_input(page, "joint").click()
+    page.get_by_role("option", name="pitch", exact=True).click()
+    page.get_by_role("button", name="add joint after").click()
+    wait_text(page, r"4 joints, 3 actuated.*DOF 2 · motion 2R · mobility 4")
+    # and roll removed: two joints, two sliders
+    row_input(page, "joint").click()
+    page.get_by_role("option", name="roll", exact=True).click()
+    page.get_by_role("button", name="remove joint").click()
+    text = wait_text(page, r"3 joints, 2 actuated.*DOF 2 · motion 2R · mobility 3")
+    assert " roll " not in text
+
+
+def test_exports(page, wrist_server) -> None:
+    _, _, folder = wrist_server
+    open_path(page, folder / "wrist.xml")
+    wait_text(page, r"wrist: serial, 1 leg\(s\), 3 joints.*DOF 2 · motion 2R")
+    page.get_by_text("Export", exact=True).click()
+    got = {}
+    for label in ("mechanism XML", "report JSON", "report CSV", "PNG (renderer)"):
+        with page.expect_download(timeout=TIMEOUT_MS) as info:
+            page.get_by_role("button", name=label).click()
+        got[label] = Path(info.value.path()).read_bytes()
+    assert b'name="pitch"' in got["mechanism XML"] and b"<mechanism" in got["mechanism XML"]
+    import json
+
+    report = json.loads(got["report JSON"])
+    assert report["dof"] == 2
+    assert got["report CSV"].count(b"\n") > 3
+    assert got["PNG (renderer)"][:8] == b"\x89PNG\r\n\x1a\n" and len(got["PNG (renderer)"]) > 5000
+
+
+def test_play_the_motion(page) -> None:
+    page.get_by_text("Simulate", exact=True).click()
+    before = canvas(page)
+    page.get_by_role("button", name="play motion (first actuated joint)").click()
+    moved = settled(page, lambda img: (np.abs(img - before).sum(axis=-1) > 60).sum(), lambda n: n > 500)
+    assert (np.abs(moved - before).sum(axis=-1) > 60).sum() > 500  # yaw turns the wrist
+
+
+@pytest.mark.slow
+def test_validate_and_video(page) -> None:
+    page.get_by_role("button", name="validate in MuJoCo").click()
+    wait_text(page, r"validation: (agrees|INCONCLUSIVE)", timeout=120)
+    page.get_by_role("button", name="simulate video with overlays").click()
+    wait_text(page, r"video: 2 s simulated", timeout=120)
+    assert page.locator("video").count() == 1
+
+
 def test_ctrl_c_stops_the_server_with_exit_code_0(wrist_server) -> None:
     proc, url, _ = wrist_server
     proc.send_signal(signal.SIGINT)

@@ -102,3 +102,39 @@ def test_the_worker_runs_the_latest_request_only() -> None:
     assert worker.idle(10)
     assert errors == ["3: three"] and seen[-1] == 6
     worker.stop()
+
+
+def test_edits_of_the_mechanism_xml(tmp_path: Path) -> None:
+    from storm_core import analyze, load
+    from storm_sim.gui import _edit
+
+    names = [e.name for e in _edit.joints_of(WRIST)]
+    assert names == ["yaw", "pitch", "roll"]
+    # roll made a slide along z: at pitch 0 rotations about z and x and a translation along z (1T2R)
+    slid = _edit.edit_joint(WRIST, "roll", type="P", point=(0, 0, 0.3), axis=(0, 0, 1), pitch=0.0,
+                            actuated=True)
+    path = tmp_path / "slid.xml"
+    path.write_text(slid)
+    a = analyze(load(str(path)), np.zeros(3))
+    assert (a.dof, a.motion_type) == (3, "1T2R")
+    # a helix needs its pitch, and gets it
+    helix = _edit.joints_of(_edit.edit_joint(WRIST, "roll", type="H", point=(0, 0, 0.3), axis=(0, 0, 1),
+                                             pitch=0.01, actuated=False))
+    assert (helix[2].type, helix[2].pitch, helix[2].actuated) == ("H", 0.01, "false")
+    added = _edit.joints_of(_edit.add_joint(WRIST, "pitch"))
+    assert [e.name for e in added] == ["yaw", "pitch", "pitch2", "roll"]
+    assert [e.name for e in _edit.joints_of(_edit.remove_joint(WRIST, "roll"))] == ["yaw", "pitch"]
+    with pytest.raises(ValueError, match="no joint named 'elbow'"):
+        _edit.remove_joint(WRIST, "elbow")
+
+
+def test_a_leg_added_and_removed(design) -> None:
+    from storm_sim.gui import Design, _edit
+
+    rps = Design.open("3-rps")
+    four = _edit.add_leg(rps.xml, "leg1.R")
+    legs = {e.leg for e in _edit.joints_of(four)}
+    assert legs == {"leg1", "leg2", "leg3", "leg4"}
+    assert "leg4.P" in [e.name for e in _edit.joints_of(four)]
+    two = _edit.remove_leg(rps.xml, "leg3.S")
+    assert {e.leg for e in _edit.joints_of(two)} == {"leg1", "leg2"}

@@ -13,27 +13,24 @@ import os
 import tempfile
 import threading
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from storm_sim.gui._drawing import Drawing
+from storm_sim.gui._errors import error_text
+from storm_sim.gui._panels import EditPanel, ExportPanel, RunPanel
 from storm_sim.gui._state import SHOWN, SYSTEMS, Design, Snapshot
 from storm_sim.gui._worker import LatestWorker
 
 #: Opacity of the moving links (the base stays opaque), so that screw axes inside them show.
 LINK_OPACITY = 0.5
 #: Camera direction from the model centre, in model extents.
-CAMERA_OFFSET = np.array([0.75, -1.0, 0.55])
+CAMERA_OFFSET = np.array([0.55, -0.75, 0.42])
 #: Placeholder of the library dropdown while a file is shown.
 NO_ENTRY = "(a file)"
-
-
-def error_text(error: BaseException) -> str:
-    """One line for the message panel."""
-    text = " ".join(str(error).split()) or type(error).__name__
-    return text if isinstance(error, (ValueError, OSError)) else f"{type(error).__name__}: {text}"
 
 
 @dataclass
@@ -65,11 +62,14 @@ class GuiApp:
         self.latency = float("nan")
         self._lock = threading.Lock()
         self._geoms: list[Any] = []
-        self._screws: dict[str, list[Any]] = {k: [] for k in SYSTEMS}
+        self._screws: dict[str, list[tuple[str, Any]]] = {k: [] for k in SYSTEMS}
         self._sliders: list[Any] = []
         self._upload_dir = tempfile.mkdtemp(prefix="storm-gui-")
         server.scene.set_up_direction("+z")
         self._build_panel(design)
+        self.edit = EditPanel(self)
+        self.run = RunPanel(self)
+        self.export = ExportPanel(self)
         self.worker: LatestWorker[_Request] = LatestWorker(self._run, self._failed)
         self._show(design)
 
@@ -144,16 +144,36 @@ class GuiApp:
         self.path.value = path
         self.open(path)
 
+    def open_text(self, xml: str, filename: str) -> bool:
+        """Open the mechanism XML text ``xml`` (an edit) as the file ``filename`` in the page's folder."""
+        path = os.path.join(self._upload_dir, os.path.basename(filename))
+        with open(path, "w", encoding="utf-8") as out:
+            out.write(xml)
+        if self.open(path):
+            self.path.value = path
+            return True
+        return False
+
+    def set_slider(self, index: int, value: float) -> None:
+        """Put slider ``index`` of the page at ``value`` (its change re-analyses as a user's would)."""
+        self._sliders[index].value = value
+
     def _show(self, design: Design) -> None:
         with self._lock:
             self.latest = design
         self._rebuild_sliders(design)
+        self.edit.refresh(design)
         self.worker.submit(_Request(design, tuple(s.value for s in design.sliders)))
 
     def move(self, design: Design) -> None:
         """A slider of ``design`` moved: hand the slider state to the worker (the UI thread never waits)."""
         if design is self.latest:
-            self.worker.submit(_Request(design, tuple(float(s.value) for s in self._sliders)))
+            self.request([float(s.value) for s in self._sliders])
+
+    def request(self, values: Sequence[float]) -> None:
+        """Hand the slider state ``values`` of the mechanism on the page to the worker, as a slider change
+        does (only the latest one waiting is analysed)."""
+        self.worker.submit(_Request(self.latest, tuple(float(v) for v in values)))
 
     def _toggle(self, key: str) -> None:
         if self.toggles[key].value:
@@ -162,7 +182,9 @@ class GuiApp:
             self.shown.discard(key)
         with self._lock:
             snap = self.snapshot
-        if snap is not None:
+        if snap is not None and key in self.shown and key not in snap.systems:
+            self.request(snap.values.tolist())  # drawn with the next analysis
+        elif snap is not None:
             with self.server.atomic():
                 self._draw_system(key, snap.systems[key] if key in self.shown else Drawing((), ()))
 
@@ -172,13 +194,14 @@ class GuiApp:
         if design is not self.latest:
             return
         start = self.snapshot.q if (self.snapshot is not None and design is self.design) else None
-        snap = design.snapshot(request.values, start)
+        snap = design.snapshot(request.values, start, frozenset(self.shown))
         with self.server.atomic():
             if design is not self.design:
                 self._place_geoms(design)
             self._pose(snap)
             for key in SYSTEMS:
-                self._draw_system(key, snap.systems[key] if key in self.shown else Drawing((), ()))
+                self._draw_system(key, snap.systems.get(key, Drawing((), ())) if key in self.shown
+                                  else Drawing((), ()))
             self.readout.content = snap.readout()
             self.set_message("")
         self.server.flush()
@@ -214,19 +237,36 @@ class GuiApp:
             h.wxyz = tuple(q)
 
     def _draw_system(self, key: str, d: Drawing) -> None:
-        for h in self._screws[key]:
-            h.remove()
+        """Draw system ``key`` as ``d``: the scene nodes already there get the new shapes (the browser keeps
+        their materials: no shader is compiled again), missing ones are added, extra ones hidden."""
         scene = self.server.scene
-        handles = []
-        for j, ln in enumerate(d.lines):
-            handles.append(scene.add_line_segments(f"/screws/{key}/lines{j}", ln.points, ln.colors,
-                                                   thickness=ln.width, thickness_units="screen"))
-        for j, tri in enumerate(d.triangles):
-            handles.append(scene.add_mesh_simple(f"/screws/{key}/faces{j}", tri.vertices, tri.faces,
-                                                 color=tri.color, opacity=None if tri.opacity >= 1.0 else
-                                                 tri.opacity, side="double", cast_shadow=False,
-                                                 receive_shadow=False))
-        self._screws[key] = handles
+        slots = self._screws[key]
+        used = 0
+        for ln in d.lines:
+            h = slots[used] if used < len(slots) and slots[used][0] == "lines" else None
+            if h is None:
+                node = scene.add_line_segments(f"/screws/{key}/part{len(slots)}", ln.points, ln.colors,
+                                               thickness=ln.width, thickness_units="screen")
+                slots.insert(used, ("lines", node))
+            else:
+                node = h[1]
+                node.points, node.colors, node.thickness, node.visible = ln.points, ln.colors, ln.width, True
+            used += 1
+        for tri in d.triangles:
+            opacity = None if tri.opacity >= 1.0 else tri.opacity
+            h = slots[used] if used < len(slots) and slots[used][0] == "faces" else None
+            if h is None:
+                node = scene.add_mesh_simple(f"/screws/{key}/part{len(slots)}", tri.vertices, tri.faces,
+                                             color=tri.color, opacity=opacity, side="double",
+                                             cast_shadow=False, receive_shadow=False)
+                slots.insert(used, ("faces", node))
+            else:
+                node = h[1]
+                node.vertices, node.faces = tri.vertices, tri.faces
+                node.color, node.opacity, node.visible = tri.color, opacity, True
+            used += 1
+        for _, node in slots[used:]:
+            node.visible = False
 
     def close(self) -> None:
         """Stop the worker (the server is the caller's)."""

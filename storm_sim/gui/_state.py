@@ -7,9 +7,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import tempfile
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -43,7 +46,7 @@ SYSTEMS: dict[str, str] = {
 SHOWN: frozenset[str] = frozenset({"leg_constraints", "platform_twists"})
 #: Slider half-range where a joint has no limits: radians for R and H, model extents for P.
 ROTATION_RANGE = math.pi
-TRANSLATION_RANGE = 0.5
+TRANSLATION_RANGE = 0.25
 #: Slider steps per range.
 SLIDER_STEPS = 400
 #: Line widths in the browser, relative to the renderer's (pixels at 480 image rows).
@@ -86,6 +89,7 @@ class Snapshot:
     positions: FloatArray
     quaternions: FloatArray
     seconds: float = field(compare=False)
+    analysis: Analysis | None = field(default=None, compare=False, repr=False)
 
     def readout(self) -> str:
         """The readout panel (Markdown)."""
@@ -149,6 +153,14 @@ class Design:
             lo, hi = v - half, v + half
         return Slider(c.name, index, lo, hi, v, (hi - lo) / SLIDER_STEPS)
 
+    @cached_property
+    def xml(self) -> str:
+        """The mechanism as mechanism XML text (what the editor changes and the export writes)."""
+        from storm_core import save_mechanism
+
+        with tempfile.TemporaryDirectory() as folder:
+            return save_mechanism(self.mechanism, Path(folder, "mechanism.xml")).read_text(encoding="utf-8")
+
     # ---- one slider state -> what the page shows ------------------------------------------------
     def closed(self, values: Sequence[float], start: FloatArray | None = None) -> FloatArray:
         """The configuration with the actuated coordinates at ``values`` and the loops closed from
@@ -185,7 +197,7 @@ class Design:
                         float(a.platform_decision.smallest_kept), float(a.platform_decision.largest_dropped),
                         float(act.decision.smallest_kept),
                         bool(act.singular), bool(a.near_singular), float(a.closure_error), systems, pos, quat,
-                        time.perf_counter() - t0)
+                        time.perf_counter() - t0, a)
 
     def system(self, a: Analysis, key: str) -> Drawing:
         """The drawing of screw system ``key`` (of :data:`SYSTEMS`) of the analysis ``a``: the leg
