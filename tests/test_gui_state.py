@@ -138,3 +138,52 @@ def test_a_leg_added_and_removed(design) -> None:
     assert "leg4.P" in [e.name for e in _edit.joints_of(four)]
     two = _edit.remove_leg(rps.xml, "leg3.S")
     assert {e.leg for e in _edit.joints_of(two)} == {"leg1", "leg2"}
+
+
+DATA = Path(__file__).resolve().parent / "data"
+
+
+@pytest.mark.parametrize(("name", "topology", "dof", "motion"), [
+    ("planar_2r.urdf", "serial", 2, "1T1R"),  # two parallel hinges: a turn and a slide in their plane
+    ("fourbar_loop.sdf", "loop", 1, "1R"),  # the four-bar's coupler turns about the instant centre
+])
+def test_foreign_files_open(name: str, topology: str, dof: int, motion: str) -> None:
+    from storm_sim.gui import Design
+
+    d = Design.open(str(DATA / name))
+    snap = d.snapshot([s.value for s in d.sliders])
+    assert (d.mechanism.topology, snap.dof, snap.motion_type) == (topology, dof, motion)
+
+
+def test_a_urdf_mesh_is_drawn_as_its_mesh(tmp_path: Path) -> None:
+    import mujoco
+    import trimesh
+
+    from storm_sim.gui import Design
+
+    (tmp_path / "meshes").mkdir()
+    trimesh.creation.box(extents=(0.2, 0.1, 0.05)).export(tmp_path / "meshes" / "box.stl")
+    path = tmp_path / "chain.urdf"
+    path.write_text((DATA / "chain_3link_mesh.urdf").read_text())
+    d = Design.open(str(path))
+    assert d.note == ""
+    kinds = {int(d.sim.model.geom_type[g.geom]) for g in d.geoms}
+    assert int(mujoco.mjtGeom.mjGEOM_MESH) in kinds
+    mesh = next(g for g in d.geoms if int(d.sim.model.geom_type[g.geom]) == int(mujoco.mjtGeom.mjGEOM_MESH))
+    extent = mesh.vertices.max(axis=0) - mesh.vertices.min(axis=0)
+    assert sorted(extent) == pytest.approx(sorted([0.1, 0.05, 0.025]), rel=1e-6)  # the box at scale 0.5
+
+
+def test_the_command_line(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    run = [sys.executable, "-m", "storm_sim.app.cli", "gui"]
+    help_text = subprocess.run([*run, "--help"], capture_output=True, text=True, timeout=60,
+                               check=True).stdout
+    assert "--host" in help_text and "127.0.0.1" in help_text and "--port" in help_text
+    bad = subprocess.run([*run, str(tmp_path / "no-such.xml"), "--port", "0"], capture_output=True, text=True,
+                         timeout=60, check=False)
+    assert bad.returncode == 2
+    lines = bad.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("storm: error: ") and "no-such.xml" in lines[0]

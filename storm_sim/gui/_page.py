@@ -110,6 +110,8 @@ class GuiApp:
         self.title.content = (f"**{design.mechanism.name or design.label}**: {design.mechanism.topology}, "
                               f"{len(design.mechanism.legs)} leg(s), {design.mechanism.n_joints} joints, "
                               f"{len(design.sliders)} actuated")
+        if design.note:
+            self.title.content += f"\n\n{design.note}"
 
     # ---- actions ----------------------------------------------------------------------------
     def set_message(self, text: str) -> None:

@@ -119,7 +119,16 @@ class Design:
         self.label = label
         self.space = space
         self.mechanism = model.mechanism
-        self.sim = build_sim(self.mechanism)
+        visuals = getattr(model, "visuals", None) or None
+        #: Why the file's meshes are not drawn ("" when they are, or there are none): capsules instead.
+        self.note = ""
+        try:
+            self.sim = build_sim(self.mechanism, visuals=visuals)
+        except (ValueError, OSError) as error:  # a mesh the model compiler refuses: the capsules instead
+            if visuals is None:
+                raise
+            self.note = f"meshes not drawn ({' '.join(str(error).split())}): capsules instead"
+            self.sim = build_sim(self.mechanism)
         self.data = self.sim.make_data()
         scene = MechanismScene(self.sim, space=space)
         self.scale = scene.scale
