@@ -38,6 +38,17 @@ WRIST = """<?xml version="1.0" encoding="utf-8"?>
 </mechanism>
 """
 TIMEOUT_MS = 30_000
+#: Requests the page made to anywhere but the server (none: no CDN, no internet); refused when made.
+EXTERNAL: list[str] = []
+LOCAL = ("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:")
+
+
+def _only_local(route) -> None:
+    if route.request.url.startswith(LOCAL):
+        route.continue_()
+    else:
+        EXTERNAL.append(route.request.url)
+        route.abort()
 
 pytestmark = pytest.mark.skipif(CHROMIUM is None,
                                 reason="needs Debian's chromium (scripts/run.sh installs it)")
@@ -80,6 +91,7 @@ def page(wrist_server):
         browser = p.chromium.launch(executable_path=CHROMIUM, args=BROWSER_ARGS)
         pg = browser.new_page(viewport={"width": 900, "height": 620})
         pg.set_default_timeout(TIMEOUT_MS)
+        pg.route("**/*", _only_local)
         pg.goto(url)
         wait_text(pg, r"DOF 2 · motion 2R")
         # the first frame compiles the shaders (software WebGL: seconds, a minute on a loaded machine)
@@ -153,6 +165,7 @@ def test_serves_on_loopback_only(wrist_server) -> None:
 
 def test_mechanism_appears_with_red_constraints_and_dark_freedoms(page) -> None:
     wait_text(page, r"DOF 2 · motion 2R")
+    assert EXTERNAL == []  # the page and its client came from the server alone
     shot = canvas(page)
     assert (shot.max(axis=-1) < 235).sum() > 2000  # not blank: links and screws drawn
     with_red, with_dark = red(shot), dark(shot)

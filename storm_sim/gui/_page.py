@@ -66,6 +66,10 @@ class GuiApp:
         self._sliders: list[Any] = []
         self._upload_dir = tempfile.mkdtemp(prefix="storm-gui-")
         server.scene.set_up_direction("+z")
+        # plain lights, no shadows and no environment map: both costly on software WebGL (no GPU)
+        server.scene.configure_default_lights(True, cast_shadow=False)
+        server.scene.configure_environment_map(None)
+        server.scene.add_light_ambient("/light/ambient", intensity=1.2)
         self._build_panel(design)
         self.edit = EditPanel(self)
         self.run = RunPanel(self)
