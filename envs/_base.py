@@ -2,16 +2,13 @@
 
 An environment owns one :class:`storm_sim.SimMechanism` (``build_sim`` of its mechanism) and one
 ``MjData``. A step maps the normalized action to the actuators' controls, steps MuJoCo ``frame_skip``
-times and reads the mechanism back: its coordinates (``SimMechanism.coordinates``) and their rates (a
-central difference of the coordinates along ``qvel``), the platform pose and its twist ``[ω; v]``
-(:func:`storm_sim.body_twist`: ``v`` the velocity of the body point at the world origin, STORM eq. 1).
+times and reads the mechanism back by index arrays (:class:`storm_sim.readouts.MechanismReader`): its
+coordinates and their rates, the platform pose and its twist ``[ω; v]`` (:func:`storm_sim.body_twist`:
+``v`` the velocity of the body point at the world origin, STORM eq. 1).
 
-:class:`ScrewProbe` is the experiment run at every step: it closes the loops at the read configuration
-(``Mechanism.close`` holding the actuated coordinates as simulated), analyses it
-(:func:`storm_core.analyze`: DOF, motion type, platform freedom system) and measures the relative residual
-of the observed platform twist against the predicted freedoms, in the scaled units of
-:class:`storm_sim.validation.Scale` (twists ``[L ω; v_c]`` about the model's centre), as ``storm validate``
-does (storm_sim/validation/_validation.py, check (a)).
+The screw information of a step (:mod:`storm_envs._probe`) is STORM's analysis of the simulated state
+from MuJoCo's joint screws (DOF, motion type, platform freedoms, margins), every ``analysis_every`` steps,
+and the residual of the observed platform twist against the predicted freedoms at every step.
 
 Rendering is off-screen (``render_mode="rgb_array"``) through :class:`storm_sim.OverlayRenderer`, with the
 screw overlays of :class:`storm_sim.MechanismScene` (constraint wrenches, platform twists, cable tensions)
@@ -34,12 +31,14 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
-from storm_core import Analysis, Mechanism, analyze, library_names  # noqa: E402
+from storm_core import Mechanism, library_names  # noqa: E402
 from storm_core.io import read_mechanism  # noqa: E402
 from storm_core.library import load_mechanism  # noqa: E402
-from storm_sim import Thresholds, body_twist, build_sim  # noqa: E402
-from storm_sim.render import RECLOSE_TOL  # noqa: E402
+from storm_sim import build_sim  # noqa: E402
+from storm_sim.readouts import LiveAnalysis, MechanismReader  # noqa: E402
 from storm_sim.validation import Scale  # noqa: E402
+
+from ._probe import FREEDOM_TOL, ClosedProbe, LiveProbe  # noqa: E402
 
 if TYPE_CHECKING:
     from storm_sim.model import SimMechanism
@@ -53,11 +52,6 @@ degrees, multiples of the model extent) or the name of a model camera."""
 #: Floor of the twist norm in the relative residual, in model lengths per second: a platform slower than
 #: this is at rest, and its twist is measured against the floor (compliance, not motion).
 RESIDUAL_SPEED_FLOOR = 1e-2
-#: The observed twist agrees with the prediction when its relative residual is at most this
-#: (``storm validate``'s freedom tolerance).
-FREEDOM_TOL: float = Thresholds().freedom_tol
-#: Step (in units of the time step) of the central difference that gives the coordinate rates.
-RATE_STEP = 1e-6
 
 
 # ---- constructor arguments ----------------------------------------------------------------------
@@ -127,80 +121,6 @@ def quaternion_angle(a: FloatArray, b: FloatArray) -> float:
     return 2.0 * math.acos(min(1.0, dot))
 
 
-# ---- the screw check ----------------------------------------------------------------------------
-
-class ScrewProbe:
-    """The screw analysis at a simulated configuration and the check of the observed platform twist.
-
-    ``mechanism``; ``scale``: the units of the residual (:class:`storm_sim.validation.Scale`); ``floor``: the
-    twist norm floor (m/s, scaled). :meth:`__call__` closes the loops at the read coordinates ``q (nq,)``
-    (``Mechanism.close`` holding the actuated coordinates at their simulated values, the passive ones
-    absorbing the simulation's loop gap; else with nothing held), analyses that configuration and
-    returns the info entries: ``dof``, ``motion_type``, ``freedoms``
-    ``(dof, 6)`` (world ``[ω; v]`` rows of the platform freedom system), ``twist_residual``
-    ``|t̂ − P t̂| / max(|t̂|, floor)`` (``P`` the orthogonal projection on the scaled freedoms),
-    ``prediction_holds`` (residual <= :data:`FREEDOM_TOL`), ``closure_gap`` (largest coordinate change,
-    rad or m, that closes the loops at the read state) and ``analysis_stale`` (the state could not be
-    closed or analysed: the previous analysis was used).
-    """
-
-    def __init__(self, mechanism: Mechanism, scale: Scale, floor: float) -> None:
-        self.mechanism = mechanism
-        self.scale = scale
-        self.floor = float(floor)
-        self.analysis: Analysis | None = None
-        self._basis = np.zeros((6, 0))  # orthonormal columns spanning the scaled predicted freedoms
-
-    def reset(self, q: FloatArray) -> None:
-        """Start over at the closed configuration ``q``."""
-        self.analysis = None
-        self._analyse(q)
-
-    def _analyse(self, q: FloatArray) -> bool:
-        try:
-            a = analyze(self.mechanism, q)
-        except ValueError:
-            return False
-        self.analysis = a
-        rows = self.scale.twists(np.asarray(a.plat_rows, dtype=float).reshape(-1, 6))
-        if rows.shape[0]:
-            u, s, _ = np.linalg.svd(rows.T, full_matrices=False)
-            self._basis = u[:, s > 1e-12 * max(float(s[0]), 1e-300)]
-        else:
-            self._basis = np.zeros((6, 0))
-        return True
-
-    def __call__(self, q: FloatArray, twist: FloatArray) -> dict[str, Any]:
-        mech = self.mechanism
-        closed = q
-        gap = 0.0
-        ok = bool(np.all(np.isfinite(q)))
-        if ok and float(np.asarray(mech.closure_error(q))) > RECLOSE_TOL:
-            # the actuated coordinates as simulated, the passive ones absorbing the loop gap; if that does
-            # not close (redundant actuation, compliance), the nearest closed configuration
-            res = mech.close(q, tol=1e-12, max_iter=15)
-            if not bool(res.converged):
-                res = mech.close(q, fixed=[], tol=1e-12, max_iter=15)
-            ok = bool(res.converged)
-            closed = np.asarray(res.q, dtype=float)
-            gap = float(np.max(np.abs(closed - q))) if ok else math.inf
-        stale = not (ok and self._analyse(closed))
-        a = self.analysis
-        assert a is not None  # reset() analysed a closed configuration
-        t = self.scale.twists(np.asarray(twist, dtype=float))
-        outside = t - self._basis @ (self._basis.T @ t)
-        residual = float(np.linalg.norm(outside)) / max(float(np.linalg.norm(t)), self.floor)
-        return {
-            "dof": int(a.dof),
-            "motion_type": str(a.motion_type),
-            "freedoms": np.array(a.plat_rows, dtype=float).reshape(-1, 6),  # independent unit screws
-            "twist_residual": residual,
-            "prediction_holds": bool(residual <= FREEDOM_TOL),
-            "closure_gap": gap,
-            "analysis_stale": stale,
-        }
-
-
 # ---- the environment base -----------------------------------------------------------------------
 
 class StormEnv(gym.Env[FloatArray, ActionArray]):
@@ -212,8 +132,10 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 50}
 
     def __init__(self, mechanism: Mechanism, *, frame_skip: int, width: int, height: int, camera: object,
-                 overlays: bool, render_mode: str | None, analysis: bool, gravity: bool = True) -> None:
+                 overlays: bool, render_mode: str | None, analysis: bool, gravity: bool = True,
+                 analysis_every: int = 1) -> None:
         self.frame_skip = positive_int(frame_skip, "frame_skip")
+        self.analysis_every = positive_int(analysis_every, "analysis_every")
         self.width = positive_int(width, "width")
         self.height = positive_int(height, "height")
         self.camera = check_camera(camera)
@@ -255,7 +177,16 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         if mechanism.cables:
             pts.append(np.array([c.anchor for c in mechanism.cables], dtype=float))
         self.scale: Scale = Scale.of_points(np.concatenate(pts))
-        self.probe = ScrewProbe(mechanism, self.scale, RESIDUAL_SPEED_FLOOR * self.scale.length)
+        self.reader = MechanismReader(self.sim)
+        floor = RESIDUAL_SPEED_FLOOR * self.scale.length
+        live = LiveAnalysis(self.sim, self.scale.centre, self.scale.length, reader=self.reader)
+        self.probe: LiveProbe | ClosedProbe = (
+            LiveProbe(live, floor, self.analysis_every) if live.supported
+            else ClosedProbe(mechanism, self.scale, floor, self.analysis_every))
+        self._jacp = np.zeros((3, model.nv))
+        self._jacr = np.zeros((3, model.nv))
+        self._effort = np.zeros(model.nu)
+        self._origin = np.zeros(3)
         self._q_hint = np.array(self.sim.q0, dtype=float)
         #: Configurations ``(k, nq)`` the default camera frames besides the assembled one (subclasses set it).
         self.frame_configurations: FloatArray | None = None
@@ -302,15 +233,18 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         tension)."""
         model, data = self.model, self.data
         data.ctrl[:] = ctrl
-        effort = 0.0
+        total = self._effort
+        total[:] = 0.0
+        force = data.actuator_force  # a view: the forces of each substep in turn
         for _ in range(self.frame_skip):
             mujoco.mj_step(model, data)
-            if model.nu:
-                effort += float(np.mean((data.actuator_force / self.force_scale) ** 2))
+            total += force * force
         # mj_step leaves the position-dependent quantities (xpos, xmat, Jacobians) at the state before its
         # last integration; recompute them for the readouts (this does not change the state)
         mujoco.mj_forward(model, data)
-        return effort / self.frame_skip
+        if not model.nu:
+            return 0.0
+        return float(np.mean(total / (self.force_scale * self.force_scale))) / self.frame_skip
 
     def set_state(self, q: FloatArray) -> None:
         """Put the simulation at the closed configuration ``q`` at rest, the servos holding it."""
@@ -327,25 +261,15 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         return bool(np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel)))
 
     def coordinates(self) -> tuple[FloatArray, FloatArray]:
-        """Mechanism coordinates ``q (nq,)`` and rates ``q̇ (nq,)`` (rad, m; per second) at the current state.
-
-        The rates are a central difference of the coordinates along ``qvel`` (``mj_integratePos``), which
-        serves every joint kind alike (balls and S joints closed by a connect have no coordinate ``qvel``).
-        """
+        """Mechanism coordinates ``q (nq,)`` and rates ``q̇ (nq,)`` (rad, m; per second) at the current state
+        (:meth:`storm_sim.readouts.MechanismReader.read`: hinges and slides from ``qpos``/``qvel``, a
+        spherical joint's angles nearest the previous step's and their rates from its bodies' relative
+        angular velocity)."""
         if not self.finite():
             nan = np.full(self.mechanism.nq, np.nan)
             return nan, nan.copy()
-        q = np.asarray(self.sim.coordinates(self.data, hint=self._q_hint), dtype=float)
+        q, rates = self.reader.read(self.data, self._q_hint)
         self._q_hint = q
-        h = RATE_STEP * float(self.model.opt.timestep)
-        ends = []
-        for sign in (1.0, -1.0):
-            s = self._scratch
-            s.qpos[:] = self.data.qpos
-            mujoco.mj_integratePos(self.model, s.qpos, self.data.qvel, sign * h)
-            mujoco.mj_kinematics(self.model, s)
-            ends.append(np.asarray(self.sim.coordinates(s, hint=q), dtype=float))
-        rates = (ends[0] - ends[1]) / (2.0 * h)
         return q, rates
 
     def body_pose(self, body: int) -> tuple[FloatArray, FloatArray]:
@@ -354,7 +278,10 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
 
     def platform_twist(self) -> FloatArray:
         """The platform's twist ``[ω; v]`` (rad/s, m/s; ``v`` of the body point at the world origin)."""
-        out: FloatArray = np.array(body_twist(self.model, self.data, self.platform_id).coords, dtype=float)
+        jacp, jacr = self._jacp, self._jacr
+        mujoco.mj_jac(self.model, self.data, jacp, jacr, self._origin, self.platform_id)
+        qvel = self.data.qvel
+        out: FloatArray = np.concatenate([jacr @ qvel, jacp @ qvel])  # storm_sim.body_twist, no allocations
         return out
 
     def pose_at(self, q: FloatArray, body: int) -> tuple[FloatArray, FloatArray]:
@@ -364,12 +291,18 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         mujoco.mj_kinematics(self.model, s)
         return np.array(s.xpos[body], dtype=float), np.array(s.xquat[body], dtype=float)
 
+    def reset_probe(self, q: FloatArray) -> None:
+        """Start the screw information over at the (closed) start configuration ``q``."""
+        if self.analysis:
+            self.probe.reset(q, self.data)
+
     def screw_info(self, q: FloatArray, twist: FloatArray | None = None) -> dict[str, Any]:
-        """The :class:`ScrewProbe` entries at the read coordinates ``q`` and the platform twist ``twist``
-        (default: read now; pass it when the observation already has it) (none with ``analysis=False``)."""
+        """The probe's entries (:mod:`storm_envs._probe`) at the read coordinates ``q`` and the platform
+        twist ``twist`` (default: read now; pass it when the observation already has it) (none with
+        ``analysis=False``)."""
         if not self.analysis:
             return {}
-        return self.probe(q, self.platform_twist() if twist is None else twist)
+        return self.probe(q, self.platform_twist() if twist is None else twist, self.data)
 
     # ---- rendering --------------------------------------------------------------------------
     def render(self) -> npt.NDArray[np.uint8] | None:
@@ -400,5 +333,5 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
             self._scene = None
 
 
-__all__ = ["FREEDOM_TOL", "RESIDUAL_SPEED_FLOOR", "ScrewProbe", "StormEnv", "check_camera", "finite_number",
+__all__ = ["FREEDOM_TOL", "RESIDUAL_SPEED_FLOOR", "StormEnv", "check_camera", "finite_number",
            "positive_int", "quaternion_angle", "resolve_mechanism"]

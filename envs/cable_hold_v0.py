@@ -75,7 +75,8 @@ class CableHoldEnv(StormEnv):
 
     ## Arguments
     ``model`` (``"cable-2r"``), ``frame_skip`` (20), ``width``/``height`` (480), ``camera``, ``overlays``
-    (True), ``render_mode`` (None or ``"rgb_array"``), ``analysis`` (True), ``gravity`` (False),
+    (True), ``render_mode`` (None or ``"rgb_array"``), ``analysis`` (True), ``analysis_every`` (1),
+    ``gravity`` (False),
     ``wrench_scale`` (0.1), ``min_tension`` (0.01), ``pose_weight`` (1), ``tension_weight`` (0.1),
     ``give_way`` (0.5 rad).
 
@@ -85,7 +86,8 @@ class CableHoldEnv(StormEnv):
 
     def __init__(self, model: Any = "cable-2r", *, frame_skip: int = 20, width: int = 480, height: int = 480,
                  camera: Any = None, overlays: bool = True, render_mode: str | None = None,
-                 analysis: bool = True, gravity: bool = False, wrench_scale: float = 0.1,
+                 analysis: bool = True, analysis_every: int = 1, gravity: bool = False,
+                 wrench_scale: float = 0.1,
                  min_tension: float = 0.01, pose_weight: float = 1.0, tension_weight: float = 0.1,
                  give_way: float = 0.5) -> None:
         mechanism = resolve_mechanism(model)
@@ -103,7 +105,8 @@ class CableHoldEnv(StormEnv):
         self.tension_weight = finite_number(tension_weight, "tension_weight", low=0.0)
         self.give_way = finite_number(give_way, "give_way", positive=True)
         super().__init__(mechanism, frame_skip=frame_skip, width=width, height=height, camera=camera,
-                         overlays=overlays, render_mode=render_mode, analysis=analysis, gravity=gravity)
+                         overlays=overlays, render_mode=render_mode, analysis=analysis,
+                         analysis_every=analysis_every, gravity=gravity)
         n, m = mechanism.nq, len(mechanism.cables)
         self.t_max = float(self.ctrl_high.min())
         self.q_ref = np.array(self.sim.q0, dtype=float)
@@ -158,8 +161,7 @@ class CableHoldEnv(StormEnv):
         self.set_state(self.q_ref)
         self._draw_wrench()
         self._apply_wrench()
-        if self.analysis:
-            self.probe.reset(self.q_ref)
+        self.reset_probe(self.q_ref)
         obs, info = self._observe(np.zeros(len(self.mechanism.cables)))
         return obs, info
 

@@ -74,13 +74,14 @@ class DeploymentEnv(StormEnv):
     ## Info
     ``deployment`` (``s``), ``elevation`` (crank 1 elevation, rad), ``effort``, ``reward_progress``,
     ``reward_ctrl``, ``is_success``, ``diverged``, and the screw analysis at the state: ``dof``,
-    ``motion_type``, ``freedoms``, ``twist_residual``, ``prediction_holds``, ``closure_gap``,
-    ``analysis_stale``.
+    ``motion_type``, ``freedoms``, ``twist_residual``, ``prediction_holds``, ``constraint_margin``,
+    ``analysis_age``, ``analysis_stale``.
 
     ## Arguments
     ``model`` (``"deployable-four-bar"``, or a mechanism with one actuated coordinate), ``travel``
     (2π/3 rad), ``frame_skip`` (20), ``width``/``height`` (480), ``camera``, ``overlays`` (True),
-    ``render_mode`` (None or ``"rgb_array"``), ``analysis`` (True), ``progress_weight`` (10),
+    ``render_mode`` (None or ``"rgb_array"``), ``analysis`` (True), ``analysis_every`` (1),
+    ``progress_weight`` (10),
     ``ctrl_cost_weight`` (1), ``deploy_tolerance`` (0.04 rad), ``rest_speed`` (0.1 rad/s),
     ``reset_noise_scale`` (0.02 rad).
 
@@ -91,6 +92,7 @@ class DeploymentEnv(StormEnv):
     def __init__(self, model: Any = "deployable-four-bar", *, travel: float = DEPLOY_TRAVEL,
                  frame_skip: int = 20, width: int = 480, height: int = 480, camera: Any = None,
                  overlays: bool = True, render_mode: str | None = None, analysis: bool = True,
+                 analysis_every: int = 1,
                  progress_weight: float = 10.0, ctrl_cost_weight: float = 1.0,
                  deploy_tolerance: float = 0.04, rest_speed: float = 0.1,
                  reset_noise_scale: float = 0.02) -> None:
@@ -106,7 +108,8 @@ class DeploymentEnv(StormEnv):
         self.rest_speed = finite_number(rest_speed, "rest_speed", positive=True)
         self.reset_noise_scale = finite_number(reset_noise_scale, "reset_noise_scale", low=0.0)
         super().__init__(mechanism, frame_skip=frame_skip, width=width, height=height, camera=camera,
-                         overlays=overlays, render_mode=render_mode, analysis=analysis)
+                         overlays=overlays, render_mode=render_mode, analysis=analysis,
+                         analysis_every=analysis_every)
         self.crank = int(mechanism.actuated_indices[0])
         lo, hi = float(self.ctrl_low[0]), float(self.ctrl_high[0])
         q0 = float(self.sim.q0[self.crank])
@@ -141,8 +144,7 @@ class DeploymentEnv(StormEnv):
             closed = self.mechanism.close(np.array(self.sim.q0, dtype=float))
         q = np.asarray(closed.q, dtype=float)
         self.set_state(q)
-        if self.analysis:
-            self.probe.reset(q)
+        self.reset_probe(q)
         obs, info, _ = self._observe(0.0, None)
         return obs, info
 

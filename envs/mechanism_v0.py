@@ -89,14 +89,16 @@ class MechanismEnv(StormEnv):
     ## Info
     ``pose_error``, ``position_error`` (m), ``orientation_error`` (rad), ``effort``, ``reward_pose``,
     ``reward_ctrl``, ``is_success``, ``diverged``, ``target_q (nq,)``; with ``analysis=True`` (default) the
-    screw analysis at the state (``storm_envs._base.ScrewProbe``): ``dof``, ``motion_type``, ``freedoms``
-    ``(dof, 6)``, ``twist_residual``, ``prediction_holds``, ``closure_gap``, ``analysis_stale``.
+    screw analysis at the state from MuJoCo's joint screws (``storm_envs._probe.LiveProbe``): ``dof``,
+    ``motion_type``, ``freedoms`` ``(dof, 6)``, ``twist_residual``, ``prediction_holds``,
+    ``constraint_margin``, ``analysis_age``, ``analysis_stale``.
 
     ## Arguments
     ``model`` (library name, file path or Mechanism; default ``"3-rps"``), ``frame_skip`` (20: 50 steps/s
     at the 1 ms time step), ``width``/``height`` (480), ``camera`` (None, ``(azimuth, elevation[,
     distance])`` or a model camera name), ``overlays`` (True: draw the screw overlays), ``render_mode``
-    (None or ``"rgb_array"``), ``analysis`` (True), ``pose_weight`` (1), ``ctrl_cost_weight`` (0.1),
+    (None or ``"rgb_array"``), ``analysis`` (True), ``analysis_every`` (1: the screw analysis every k steps,
+    the twist residual at every step), ``pose_weight`` (1), ``ctrl_cost_weight`` (0.1),
     ``success_tolerance`` (0.02), ``target_range`` (1: the fraction of each servo range around the
     reference that targets are drawn from).
 
@@ -106,7 +108,8 @@ class MechanismEnv(StormEnv):
 
     def __init__(self, model: Any = "3-rps", *, frame_skip: int = 20, width: int = 480, height: int = 480,
                  camera: Any = None, overlays: bool = True, render_mode: str | None = None,
-                 analysis: bool = True, pose_weight: float = 1.0, ctrl_cost_weight: float = 0.1,
+                 analysis: bool = True, analysis_every: int = 1, pose_weight: float = 1.0,
+                 ctrl_cost_weight: float = 0.1,
                  success_tolerance: float = 0.02, target_range: float = 1.0) -> None:
         mechanism = resolve_mechanism(model)
         self.pose_weight = finite_number(pose_weight, "pose_weight", low=0.0)
@@ -114,7 +117,8 @@ class MechanismEnv(StormEnv):
         self.success_tolerance = finite_number(success_tolerance, "success_tolerance", positive=True)
         self.target_range = finite_number(target_range, "target_range", low=0.0, high=1.0)
         super().__init__(mechanism, frame_skip=frame_skip, width=width, height=height, camera=camera,
-                         overlays=overlays, render_mode=render_mode, analysis=analysis)
+                         overlays=overlays, render_mode=render_mode, analysis=analysis,
+                         analysis_every=analysis_every)
         nu = int(self.model.nu)
         if nu == 0:
             raise ValueError(f"model: {mechanism.name or 'the mechanism'} has no actuated joint and no cable "
@@ -160,8 +164,7 @@ class MechanismEnv(StormEnv):
         self.set_state(np.array(self.sim.q0, dtype=float))
         self.target_q = self._draw_target()
         self.target_position, self.target_quat = self.pose_at(self.target_q, self.tool_id)
-        if self.analysis:
-            self.probe.reset(np.array(self.sim.q0, dtype=float))
+        self.reset_probe(np.array(self.sim.q0, dtype=float))
         obs, info = self._observe(0.0)
         return obs, info
 

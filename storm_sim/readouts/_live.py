@@ -1,0 +1,220 @@
+"""The screw analysis of a simulated state from MuJoCo's joint screws, in a few batched SVDs.
+
+:class:`LiveAnalysis` is STORM's analysis (Sec. II-E, Algorithm 1) on the screws MuJoCo holds at a
+state (:meth:`MechanismReader.step_screws`: ``xanchor``/``xaxis``), with no loop closure by Gauss-Newton:
+the simulation keeps its loops closed to its equality constraints' gap, and the rank decisions are taken
+at :data:`LIVE_RANK_TOL`, far above that gap and far below the margins of a regular configuration.
+
+All in the scaled units of :class:`storm_sim.validation.Scale` (twists ``[L ω; v_c]``, wrenches
+``[m_c / L; f]``, so that ``ŵ · t̂ = w ∘ t``, eq. 3): the constraint wrenches of a twist system ``S`` (rows,
+each scaled to unit length) are the null space of ``S`` (the reciprocal system, one SVD), the twists of a
+wrench system its null space alike. Level by level, batched over legs:
+
+1. a sub-loop's twist system: the reciprocal of its branches' constraint wrenches stacked;
+2. each leg's constraint system: the reciprocal of its joints' screws and its sub-loops' twists;
+3. the platform freedoms: the reciprocal of all leg constraints stacked (DOF ``= 6 −`` its rank); the
+   rotation count: the rank of the freedoms' rotation parts;
+4. with the actuated joints locked, the same two levels: the platform is rigid when the locked
+   constraints have rank 6, and ``σ₆ / σ₁`` of their stack is the distance to an actuation singularity
+   (``singularity_margin``; for a serial chain, ``σ_n / σ₁`` of its twist system).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from storm_core.analysis import motion_type
+from storm_sim.model._mjcf import SimMechanism
+from storm_sim.readouts._reader import FloatArray, IntArray, MechanismReader
+
+#: Relative rank tolerance of the live analysis: singular values of unit-row systems below this are zero.
+#: The simulated loops are closed to their constraints' gap (1e-8 .. 1e-4 of the model size in the
+#: library's models under gravity and servo load); a regular configuration's margins are 1e-2 and more.
+LIVE_RANK_TOL = 1e-3
+
+
+@dataclass(frozen=True)
+class LiveState:
+    """The screw analysis of one simulated state (see :class:`LiveAnalysis`).
+
+    ``dof``, ``rotations``, ``translations``, ``motion_type`` ("nTmR"); ``basis (dof, 6)``: orthonormal rows
+    spanning the platform freedoms in scaled units; ``freedoms (dof, 6)``: the same freedoms as world unit
+    twists ``[ω; v]``; ``constraint_margin``: the smallest kept singular value of the stacked platform
+    constraints over the largest (1 when unconstrained); ``singularity_margin``: see the module.
+    """
+
+    dof: int
+    rotations: int
+    translations: int
+    motion_type: str
+    basis: FloatArray
+    constraint_margin: float
+    singularity_margin: float
+    centre: FloatArray = field(repr=False)
+    length: float = field(repr=False)
+
+    @cached_property
+    def freedoms(self) -> FloatArray:
+        """The freedoms as world unit twists ``[ω; v]`` (``|ω| = 1``, else ``|v| = 1``)."""
+        return world_twists(self.basis, self.centre, self.length)
+
+
+def world_twists(basis: FloatArray, centre: FloatArray, length: float) -> FloatArray:
+    """Scaled twist rows ``(k, 6)`` ``[L ω; v_c]`` as world unit twists ``[ω; v]`` (``v`` at the origin)."""
+    w = basis[:, :3] / length
+    v = basis[:, 3:] - np.cross(w, centre)
+    wn = np.linalg.norm(w, axis=1)
+    scale = np.where(wn * length > LIVE_RANK_TOL, wn, np.linalg.norm(v, axis=1))
+    out: FloatArray = np.concatenate([w, v], axis=1) / np.where(scale > 0, scale, 1.0)[:, None]
+    return out
+
+
+_SIX = np.arange(6)
+
+
+def _null(rows: FloatArray, tol: float) -> tuple[FloatArray, IntArray, FloatArray]:
+    """Batched reciprocal of systems ``rows (n, k, 6)``, ``k >= 6`` (zero rows allowed), each row scaled to
+    unit length: the null-space rows ``(n, 6, 6)`` (rows below the order zeroed), the orders ``(n,)`` and
+    the singular values ``(n, 6)``."""
+    norms = np.sqrt(np.einsum("nki,nki->nk", rows, rows))
+    unit = rows / np.maximum(norms, 1e-300)[..., None]
+    _, s, vh = np.linalg.svd(unit, full_matrices=False)
+    order = np.count_nonzero(s > tol * s[:, :1], axis=1)
+    vh *= (_SIX[None, :] >= order[:, None])[:, :, None]
+    return vh, order, s
+
+
+class LiveAnalysis:
+    """STORM's platform analysis of a :class:`SimMechanism` state from MuJoCo's screws (see the module).
+
+    ``centre``/``length``: the scale (:class:`storm_sim.validation.Scale`); ``tol``: the rank tolerance;
+    ``locked``: also analyse the mechanism with its actuators locked (``singularity_margin``; else nan).
+    :attr:`supported` is False for mechanisms with couplings (then use ``storm_core.analyze`` at a closed
+    configuration).
+
+    Every level is a gather of rows from one growing pool (the scaled step screws, a zero row, the three
+    couples, then each level's reciprocal rows) and one batched SVD: the per-step work is a fixed list of
+    numpy calls whatever the mechanism.
+    """
+
+    def __init__(self, sim: SimMechanism, centre: npt.ArrayLike, length: float,
+                 tol: float = LIVE_RANK_TOL, reader: MechanismReader | None = None,
+                 locked: bool = False) -> None:
+        self.sim = sim
+        self.reader = reader if reader is not None else MechanismReader(sim)
+        self.centre = np.asarray(centre, dtype=float)
+        self.length = float(length)
+        self.tol = float(tol)
+        self.locked = bool(locked)
+        mech = sim.mechanism
+        plans = mech.leg_plans
+        self.supported = not mech.couplings and bool(plans)
+        self.serial = mech.topology == "serial"
+        k = self.reader.n_steps
+        zero, couples = k, [k + 1, k + 2, k + 3]  # pool rows after the step screws
+        variants = [False, True] if self.locked else [False]
+
+        def free(steps: tuple[int, ...], acts: tuple[bool, ...], lock: bool) -> list[int]:
+            return [s for s, a in zip(steps, acts, strict=True) if not (lock and a)]
+
+        # level 1: branches of sub-loops (variant-major), level 2: sub-loops, level 3: legs, level 4: platform
+        branches: list[list[int]] = []
+        subs: list[list[int]] = []  # per sub-loop: indices into the branch list
+        legs: list[tuple[list[int], list[int]]] = []  # per leg: step rows, indices into the sub-loop list
+        for lock in variants:
+            for p in plans:
+                mine = []
+                for sub, acts in zip(p.subloops, p.subloops_actuated, strict=True):
+                    first = len(branches)
+                    branches.extend(free(b, a, lock) for b, a in zip(sub, acts, strict=True))
+                    mine.append(len(subs))
+                    subs.append(list(range(first, len(branches))))
+                legs.append((free(p.joints, p.joints_actuated, lock), mine))
+        self._levels: list[IntArray] = []
+        pool = k + 4
+        if branches:
+            self._levels.append(self._padded(branches, zero))
+            branch_rows = pool
+            pool += 6 * len(branches)
+            stacked = [[branch_rows + 6 * b + r for b in g for r in range(6)] for g in subs]
+            self._levels.append(self._padded(stacked, zero))
+            sub_rows = pool
+            pool += 6 * len(subs)
+        else:
+            sub_rows = pool
+        self._levels.append(self._padded([rows + [sub_rows + 6 * j + r for j in mine for r in range(6)]
+                                          for rows, mine in legs], zero))
+        leg_rows = pool
+        n = len(plans)
+        stacks = [[leg_rows + 6 * i + r for i in range(n) for r in range(6)]]
+        stacks.append(stacks[0] + couples)  # whose reciprocal is the freedoms' pure translations
+        if self.locked:
+            stacks.append([leg_rows + 6 * (n + i) + r for i in range(n) for r in range(6)])
+        self._levels.append(self._padded(stacks, zero))
+        self._n_legs = n
+        self._base = np.zeros((k + 4, 6))
+        self._base[k + 1:, :3] = np.eye(3)  # the couples [e; 0] as scaled wrenches
+
+    @staticmethod
+    def _padded(groups: list[list[int]], zero: int) -> IntArray:
+        """Row indices ``(len(groups), max(6, width))``, padded with the zero row (the full V of each)."""
+        width = max([len(g) for g in groups] + [6])
+        return np.array([g + [zero] * (width - len(g)) for g in groups], np.int64).reshape(len(groups), width)
+
+    # ---- scaled screws ------------------------------------------------------------------------
+    def scaled_screws(self, data: mujoco.MjData) -> FloatArray:
+        """``(K + 4, 6)``: the step screws in scaled units ``[L ω; v_c]``, a zero row, the three couples."""
+        out: FloatArray = self._base.copy()
+        k = self.reader.n_steps
+        out[:k] = self.reader.step_screws(data, self.centre)
+        out[:k, :3] *= self.length
+        return out
+
+    def scaled_twist(self, twist: npt.ArrayLike) -> FloatArray:
+        """A world twist ``[ω; v]`` (``v`` at the origin) in scaled units ``[L ω; v + ω × c]``."""
+        t = np.asarray(twist, dtype=float)
+        w, c = t[:3], self.centre
+        out = np.empty(6)
+        out[:3] = self.length * w
+        out[3:] = t[3:] + (w[1] * c[2] - w[2] * c[1], w[2] * c[0] - w[0] * c[2], w[0] * c[1] - w[1] * c[0])
+        return out
+
+    # ---- the analysis -------------------------------------------------------------------------
+    def __call__(self, data: mujoco.MjData) -> LiveState:
+        """The analysis at the state of ``data`` (``mj_forward`` done)."""
+        pool = self.scaled_screws(data)
+        *inner, last = self._levels
+        s_leg = np.zeros((1, 6))
+        for level in inner:
+            null, order, s_leg = _null(pool[level], self.tol)
+            pool = np.concatenate([pool, null.reshape(-1, 6)])
+        twists, p_order, s_plat = _null(pool[last], self.tol)
+        constraints = int(p_order[0])
+        dof = 6 - constraints
+        rotations = min(max(dof - (6 - int(p_order[1])), dof - 3, 0), dof, 3)  # dof minus translations
+        if not self.locked:
+            margin = math.nan
+        elif self.serial:  # the chain's own twist system
+            k = int(order[0])
+            margin = float(s_leg[0, k - 1] / s_leg[0, 0]) if k else 0.0
+        else:
+            margin = float(s_plat[2, 5] / s_plat[2, 0]) if s_plat[2, 0] > 0 else 0.0
+        kept = float(s_plat[0, constraints - 1] / s_plat[0, 0]) if constraints else 1.0
+        return LiveState(dof, rotations, dof - rotations, motion_type(dof - rotations, rotations),
+                         twists[0, constraints:], kept, margin, self.centre, self.length)
+
+    def residual(self, state: LiveState, twist: npt.ArrayLike, floor: float) -> float:
+        """``|t̂ − P t̂| / max(|t̂|, floor)``: the part of the observed twist outside the freedoms."""
+        t = self.scaled_twist(twist)
+        b = state.basis
+        outside = t - b.T @ (b @ t)
+        return float(np.linalg.norm(outside)) / max(float(np.linalg.norm(t)), floor)
+
+
+__all__ = ["LIVE_RANK_TOL", "LiveAnalysis", "LiveState"]
