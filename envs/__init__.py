@@ -32,6 +32,9 @@ ENVIRONMENTS: dict[str, tuple[str, str, int]] = {
     "storm/Mechanism-v0": ("mechanism_v0", "MechanismEnv", 250),
     "storm/Deployment-v0": ("deployment_v0", "DeploymentEnv", 200),
     "storm/CableHold-v0": ("cable_hold_v0", "CableHoldEnv", 100),
+    "storm/Track-v0": ("track_v0", "TrackEnv", 200),
+    "storm/Singularity-v0": ("singularity_v0", "SingularityEnv", 250),
+    "storm/CableTrack-v0": ("cable_track_v0", "CableTrackEnv", 200),
 }
 ENV_IDS: tuple[str, ...] = tuple(ENVIRONMENTS)
 

@@ -173,6 +173,11 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         half = 0.5 * (self.ctrl_high - self.ctrl_low)
         self.force_scale = np.where(self.is_cable, self.ctrl_high, np.abs(kp) * half)
         self.force_scale = np.where(self.force_scale > 0, self.force_scale, 1.0)
+        # controls = offset + slope · clip(a, low, 1): servos from [-1, 1], cables from [0, 1] of their range
+        self._action_low = np.where(self.is_cable, 0.0, -1.0)
+        self._ctrl_slope = (self.ctrl_high - self.ctrl_low) / (1.0 - self._action_low)
+        self._ctrl_offset = self.ctrl_low - self._action_low * self._ctrl_slope
+        self._force_scale_sq = self.force_scale * self.force_scale
         pts = [np.asarray(mechanism.joint_points(), dtype=float).reshape(-1, 3)]
         if mechanism.cables:
             pts.append(np.array([c.anchor for c in mechanism.cables], dtype=float))
@@ -185,7 +190,8 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
             else ClosedProbe(mechanism, self.scale, floor, self.analysis_every))
         self._jacp = np.zeros((3, model.nv))
         self._jacr = np.zeros((3, model.nv))
-        self._effort = np.zeros(model.nu)
+        self._forces = np.zeros((self.frame_skip, model.nu))
+        self._force_rows = list(self._forces)  # row views, written in place at each substep
         self._origin = np.zeros(3)
         self._q_hint = np.array(self.sim.q0, dtype=float)
         #: Configurations ``(k, nq)`` the default camera frames besides the assembled one (subclasses set it).
@@ -210,13 +216,14 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
     # ---- actions ----------------------------------------------------------------------------
     def controls(self, action: npt.ArrayLike) -> FloatArray:
         """Actuator controls of a normalized action: servos ``[-1, 1]``, cables ``[0, 1]`` of their range."""
-        a = np.asarray(action, dtype=float).reshape(-1)
-        if a.shape != (self.model.nu,):
-            raise ValueError(f"action: expected shape ({self.model.nu},), got {np.shape(action)}")
-        if not np.all(np.isfinite(a)):
+        a = np.asarray(action, dtype=float)
+        if a.shape != self._action_low.shape:
+            a = a.reshape(-1)
+            if a.shape != self._action_low.shape:
+                raise ValueError(f"action: expected shape ({self.model.nu},), got {np.shape(action)}")
+        if not np.isfinite(a).all():
             raise ValueError(f"action: must be finite, got {a}")
-        frac = np.where(self.is_cable, np.clip(a, 0.0, 1.0), 0.5 * (np.clip(a, -1.0, 1.0) + 1.0))
-        out: FloatArray = self.ctrl_low + frac * (self.ctrl_high - self.ctrl_low)
+        out: FloatArray = self._ctrl_offset + self._ctrl_slope * np.clip(a, self._action_low, 1.0)
         return out
 
     def normalized(self, ctrl: npt.ArrayLike) -> FloatArray:
@@ -233,18 +240,49 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         tension)."""
         model, data = self.model, self.data
         data.ctrl[:] = ctrl
-        total = self._effort
-        total[:] = 0.0
-        force = data.actuator_force  # a view: the forces of each substep in turn
-        for _ in range(self.frame_skip):
-            mujoco.mj_step(model, data)
-            total += force * force
+        forces = self._forces  # (frame_skip, nu): the actuator forces of each substep
+        force = data.actuator_force  # a view into MjData
+        step = mujoco.mj_step
+        for row in self._force_rows:
+            step(model, data)
+            row[:] = force
         # mj_step leaves the position-dependent quantities (xpos, xmat, Jacobians) at the state before its
         # last integration; recompute them for the readouts (this does not change the state)
         mujoco.mj_forward(model, data)
         if not model.nu:
             return 0.0
-        return float(np.mean(total / (self.force_scale * self.force_scale))) / self.frame_skip
+        return float(np.einsum("ki,ki,i->", forces, forces, 1.0 / self._force_scale_sq)) / forces.size
+
+    # ---- the step, in three parts (the dm_control tasks run the middle one themselves) --------
+    def step(self, action: ActionArray) -> tuple[FloatArray, float, bool, bool, dict[str, Any]]:
+        ctrl = self.prepare(action)
+        effort = self.do_simulation(ctrl)
+        obs, reward, terminated, info = self.conclude(ctrl, effort)
+        return obs, reward, terminated, False, info
+
+    def prepare(self, action: ActionArray) -> FloatArray:
+        """The actuator controls of ``action`` (and whatever else acts during the step)."""
+        return self.controls(action)
+
+    def conclude(self, ctrl: FloatArray, effort: float) -> tuple[FloatArray, float, bool, dict[str, Any]]:
+        """Observation, reward, termination and info after the simulation has advanced one step."""
+        raise NotImplementedError
+
+    def observation_blocks(self) -> tuple[tuple[str, int], ...]:
+        """The observation's parts in order: (name, size) (the dm_control tasks' observation keys)."""
+        raise NotImplementedError
+
+    def effort_now(self) -> float:
+        """``mean((actuator force / force scale)²)`` at the current state (:meth:`do_simulation`'s effort
+        of one substep)."""
+        if not self.model.nu:
+            return 0.0
+        force = np.asarray(self.data.actuator_force)
+        return float(np.mean(force * force / self._force_scale_sq))
+
+    def adopt_data(self, data: Any) -> None:
+        """Run on ``data``, an ``MjData`` of this environment's model (a dm_control physics' data)."""
+        self.data = data
 
     def set_state(self, q: FloatArray) -> None:
         """Put the simulation at the closed configuration ``q`` at rest, the servos holding it."""
@@ -258,7 +296,7 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
 
     # ---- readouts ---------------------------------------------------------------------------
     def finite(self) -> bool:
-        return bool(np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel)))
+        return bool(np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all())
 
     def coordinates(self) -> tuple[FloatArray, FloatArray]:
         """Mechanism coordinates ``q (nq,)`` and rates ``q̇ (nq,)`` (rad, m; per second) at the current state

@@ -165,14 +165,19 @@ class CableHoldEnv(StormEnv):
         obs, info = self._observe(np.zeros(len(self.mechanism.cables)))
         return obs, info
 
-    def step(self, action: ActionArray) -> tuple[FloatArray, float, bool, bool, dict[str, Any]]:
+    def prepare(self, action: ActionArray) -> FloatArray:
         ctrl = self.controls(action)
         self._apply_wrench()  # the point of application moves with the link
-        self.do_simulation(ctrl)
+        return ctrl
+
+    def conclude(self, ctrl: FloatArray, effort: float) -> tuple[FloatArray, float, bool, dict[str, Any]]:
         obs, info = self._observe(ctrl)
         reward = float(info["reward_pose"] + info["reward_tension"])
-        terminated = bool(info["gave_way"] or info["diverged"])
-        return obs, reward, terminated, False, info
+        return obs, reward, bool(info["gave_way"] or info["diverged"]), info
+
+    def observation_blocks(self) -> tuple[tuple[str, int], ...]:
+        n = self.mechanism.nq
+        return (("joint_angles", n), ("joint_rates", n), ("wrench", 6), ("loaded_link", n))
 
     def _observe(self, ctrl: FloatArray) -> tuple[FloatArray, dict[str, Any]]:
         diverged = not self.finite()

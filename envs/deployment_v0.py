@@ -10,7 +10,7 @@ from gymnasium import spaces
 
 from storm_core.library import DEPLOY_DEPLOYED, DEPLOY_FOLDED
 
-from ._base import ActionArray, StormEnv, finite_number, resolve_mechanism
+from ._base import StormEnv, finite_number, resolve_mechanism
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -148,12 +148,13 @@ class DeploymentEnv(StormEnv):
         obs, info, _ = self._observe(0.0, None)
         return obs, info
 
-    def step(self, action: ActionArray) -> tuple[FloatArray, float, bool, bool, dict[str, Any]]:
-        before = self._fraction
-        effort = self.do_simulation(self.controls(action))
-        obs, info, success = self._observe(effort, before)
+    def conclude(self, ctrl: FloatArray, effort: float) -> tuple[FloatArray, float, bool, dict[str, Any]]:
+        obs, info, success = self._observe(effort, self._fraction)
         reward = float(info["reward_progress"] + info["reward_ctrl"])
-        return obs, reward, bool(success or info["diverged"]), False, info
+        return obs, reward, bool(success or info["diverged"]), info
+
+    def observation_blocks(self) -> tuple[tuple[str, int], ...]:
+        return (("crank", 1), ("crank_rate", 1), ("platform_position", 3), ("platform_twist", 6))
 
     def _observe(self, effort: float, before: float | None) -> tuple[FloatArray, dict[str, Any], bool]:
         diverged = not self.finite()

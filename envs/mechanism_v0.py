@@ -9,7 +9,6 @@ import numpy.typing as npt
 from gymnasium import spaces
 
 from ._base import (
-    ActionArray,
     StormEnv,
     finite_number,
     quaternion_angle,
@@ -168,12 +167,15 @@ class MechanismEnv(StormEnv):
         obs, info = self._observe(0.0)
         return obs, info
 
-    def step(self, action: ActionArray) -> tuple[FloatArray, float, bool, bool, dict[str, Any]]:
-        effort = self.do_simulation(self.controls(action))
+    def conclude(self, ctrl: FloatArray, effort: float) -> tuple[FloatArray, float, bool, dict[str, Any]]:
         obs, info = self._observe(effort)
         reward = float(info["reward_pose"] + info["reward_ctrl"])
-        terminated = bool(info["is_success"] or info["diverged"])
-        return obs, reward, terminated, False, info
+        return obs, reward, bool(info["is_success"] or info["diverged"]), info
+
+    def observation_blocks(self) -> tuple[tuple[str, int], ...]:
+        nq = self.mechanism.nq
+        return (("coordinates", nq), ("rates", nq), ("platform_position", 3), ("platform_quaternion", 4),
+                ("platform_twist", 6), ("target_position", 3), ("target_quaternion", 4))
 
     def _observe(self, effort: float) -> tuple[FloatArray, dict[str, Any]]:
         diverged = not self.finite()

@@ -13,6 +13,7 @@ import math
 import os
 import subprocess
 import sys
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from types import ModuleType
@@ -52,7 +53,8 @@ def _load_storm_envs() -> ModuleType:
     return module
 
 
-ENV_IDS = ("storm/Mechanism-v0", "storm/Deployment-v0", "storm/CableHold-v0")
+ENV_IDS = ("storm/Mechanism-v0", "storm/Deployment-v0", "storm/CableHold-v0", "storm/Track-v0",
+           "storm/Singularity-v0", "storm/CableTrack-v0")
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -111,9 +113,13 @@ def test_import_does_not_import_mujoco(tmp_path: Path, storm_envs: ModuleType) -
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_check_env(env_id: str) -> None:
+    """Gymnasium's checker with every warning an error, except the standard note on unbounded boxes."""
     env = make(env_id, render_mode="rgb_array", width=96, height=64)
     try:
-        check_env(env.unwrapped, skip_render_check=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            warnings.filterwarnings("ignore", message=".*infinity.*", category=UserWarning)
+            check_env(env.unwrapped, skip_render_check=False)
     finally:
         env.close()
 

@@ -67,11 +67,17 @@ class LiveState:
 
 def world_twists(basis: FloatArray, centre: FloatArray, length: float) -> FloatArray:
     """Scaled twist rows ``(k, 6)`` ``[L ω; v_c]`` as world unit twists ``[ω; v]`` (``v`` at the origin)."""
-    w = basis[:, :3] / length
-    v = basis[:, 3:] - np.cross(w, centre)
-    wn = np.linalg.norm(w, axis=1)
-    scale = np.where(wn * length > LIVE_RANK_TOL, wn, np.linalg.norm(v, axis=1))
-    out: FloatArray = np.concatenate([w, v], axis=1) / np.where(scale > 0, scale, 1.0)[:, None]
+    out = np.empty_like(basis)
+    w = out[:, :3]
+    np.divide(basis[:, :3], length, out=w)
+    c = centre
+    out[:, 3] = basis[:, 3] - (w[:, 1] * c[2] - w[:, 2] * c[1])  # v_O = v_c − ω × c
+    out[:, 4] = basis[:, 4] - (w[:, 2] * c[0] - w[:, 0] * c[2])
+    out[:, 5] = basis[:, 5] - (w[:, 0] * c[1] - w[:, 1] * c[0])
+    sq = out * out
+    wn = np.sqrt(sq[:, :3].sum(axis=1))
+    scale = np.where(wn * length > LIVE_RANK_TOL, wn, np.sqrt(sq[:, 3:].sum(axis=1)))
+    out /= np.where(scale > 0, scale, 1.0)[:, None]
     return out
 
 
@@ -83,8 +89,8 @@ def _null(rows: FloatArray, tol: float) -> tuple[FloatArray, IntArray, FloatArra
     unit length: the null-space rows ``(n, 6, 6)`` (rows below the order zeroed), the orders ``(n,)`` and
     the singular values ``(n, 6)``."""
     norms = np.sqrt(np.einsum("nki,nki->nk", rows, rows))
-    unit = rows / np.maximum(norms, 1e-300)[..., None]
-    _, s, vh = np.linalg.svd(unit, full_matrices=False)
+    norms[norms == 0.0] = 1.0  # zero rows (padding) stay zero
+    _, s, vh = np.linalg.svd(rows / norms[..., None], full_matrices=False)
     order = np.count_nonzero(s > tol * s[:, :1], axis=1)
     vh *= (_SIX[None, :] >= order[:, None])[:, :, None]
     return vh, order, s

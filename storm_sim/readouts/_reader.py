@@ -104,6 +104,7 @@ class MechanismReader:
         self._conn_parent = np.maximum(self._s_parent[self._conn_k], 0)
         self._conn_child = np.maximum(self._s_child[self._conn_k], 0)
         self._conn_local = self._s_local[self._conn_k]
+        self._all_connects = bool(n) and not self._ball_k.size
         balls = self._s_ball[self._ball_k]
         self._ball_qpos_rows = np.asarray(self.model.jnt_qposadr, np.int64)[balls, None] + np.arange(4)
         self._ball_qvel_rows = np.asarray(self.model.jnt_dofadr, np.int64)[balls, None] + np.arange(3)
@@ -122,6 +123,9 @@ class MechanismReader:
             basis[i] = b
             basis[i, :, 2] *= flip[i]
         self._s_idx, self._s_axes, self._s_basis, self._s_flip, self._s_ortho = idx, axes, basis, flip, ortho
+        self._s_basis_t = np.ascontiguousarray(np.transpose(basis, (0, 2, 1)))
+        self._s_second_sign = np.array([1.0, -1.0, 1.0])
+        self._s_second_shift = np.array([math.pi, math.pi, math.pi])
         # step order <-> freedom order of all spherical joints at once (flat indices into (n_S, 3) arrays)
         self._s_perm = (3 * np.arange(n)[:, None] + idx).reshape(-1)
         # the rate Jacobian's second column, Rot(a0, θ0) a1 = a1 cos θ0 + (a0 × a1) sin θ0
@@ -132,6 +136,10 @@ class MechanismReader:
     # ---- spherical joints ---------------------------------------------------------------------
     def _relative_rotations(self, data: mujoco.MjData) -> FloatArray:
         """``(n_S, 3, 3)``: each spherical joint's relative rotation (child in parent frame)."""
+        if self._all_connects:  # one gather and one product
+            xmat = np.asarray(data.xmat).reshape(-1, 3, 3)
+            out: FloatArray = np.transpose(xmat[self._conn_parent], (0, 2, 1)) @ xmat[self._conn_child]
+            return out
         out = np.empty((self._s_offset.size, 3, 3))
         if self._ball_k.size:
             m9 = np.empty(9)
@@ -150,15 +158,14 @@ class MechanismReader:
         n = rot.shape[0]
         h = np.zeros((n, 3)) if hint is None else hint[self._s_coord_rows]
         hs = h.reshape(-1)[self._s_perm].reshape(n, 3)  # hint in step order
-        b = self._s_basis
-        m = np.transpose(b, (0, 2, 1)) @ rot @ b
-        t1 = np.arctan2(-m[:, 1, 2], m[:, 2, 2])
-        t2 = np.arctan2(m[:, 0, 2], np.hypot(m[:, 1, 2], m[:, 2, 2]))
-        t3 = np.arctan2(-m[:, 0, 1], m[:, 0, 0])
-        f = self._s_flip
+        m = (self._s_basis_t @ rot @ self._s_basis).reshape(n, 9)
+        # Tait-Bryan x-y-z: the two solutions (t1, t2, f t3) and (t1 + π, π − t2, f (t3 + π))
         sols = np.empty((2, n, 3))
-        sols[0, :, 0], sols[0, :, 1], sols[0, :, 2] = t1, t2, f * t3
-        sols[1, :, 0], sols[1, :, 1], sols[1, :, 2] = t1 + math.pi, math.pi - t2, f * (t3 + math.pi)
+        sols[0, :, 0] = np.arctan2(-m[:, 5], m[:, 8])
+        sols[0, :, 1] = np.arctan2(m[:, 2], np.hypot(m[:, 5], m[:, 8]))
+        sols[0, :, 2] = np.arctan2(-m[:, 1], m[:, 0])
+        sols[1] = sols[0] * self._s_second_sign + self._s_second_shift
+        sols[:, :, 2] *= self._s_flip
         sols = hs + (sols - hs + math.pi) % _TWO_PI - math.pi
         if hint is None:
             steps = sols[0]

@@ -1,0 +1,123 @@
+"""The tasks that use the screw theory (issue 16): tracking a motion pattern inside the predicted freedom
+space (``storm/Track-v0``), keeping away from singularities (``storm/Singularity-v0``) and a cable chain
+holding a moving target with pull-only tensions (``storm/CableTrack-v0``)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+import storm_envs  # noqa: E402, F401
+
+pytestmark = [pytest.mark.mujoco, pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")]
+
+
+# ---- Track-v0 ------------------------------------------------------------------------------------
+
+def test_track_reference_lies_in_the_predicted_freedoms_and_the_outside_part_is_penalized() -> None:
+    env = gym.make("storm/Track-v0")
+    obs, info = env.reset(seed=0)
+    u = env.unwrapped
+    basis = obs[32:68].reshape(6, 6)[:info["dof"]]
+    np.testing.assert_allclose(obs[26:32], u.direction)
+    assert (info["dof"], info["motion_type"]) == (3, "1T2R")  # 3-RPS (Hunt)
+    np.testing.assert_allclose(basis @ basis.T, np.eye(3), atol=1e-9)  # orthonormal rows
+    # the reference twist (scaled) is a combination of the freedoms
+    t = u.probe.live.scaled_twist(u.reference_twist(0.5))
+    assert np.linalg.norm(t) > 0 and np.linalg.norm(t - basis.T @ (basis @ t)) < 1e-9 * np.linalg.norm(t)
+    # a command along the freedoms is executed whole; along a constraint direction (orthogonal to the
+    # freedoms) it is all outside: reported and penalized by its size
+    inside = (basis[0] / np.max(np.abs(basis[0]))).astype(np.float32)
+    _, _, _, _, info = env.step(inside)
+    assert info["outside_share"] < 1e-6 and info["reward_outside"] == pytest.approx(0.0, abs=1e-6)
+    env.reset(seed=0)
+    complement = np.linalg.svd(basis)[2][3]  # a unit row orthogonal to the three freedoms
+    action = (complement / np.max(np.abs(complement))).astype(np.float32)
+    _, _, _, _, info = env.step(action)
+    command = u.command_speed * np.linalg.norm(action.astype(float))
+    assert info["outside_share"] == pytest.approx(1.0, abs=1e-6)
+    assert info["reward_outside"] == pytest.approx(-command / u.command_speed, rel=1e-6)
+
+
+def test_track_controller_follows_the_pattern_better_than_holding_still() -> None:
+    errors = {}
+    for name in ("controller", "still"):
+        env = gym.make("storm/Track-v0", max_episode_steps=100)
+        env.reset(seed=1)
+        err = []
+        for _ in range(100):
+            a = env.unwrapped.tracking_action() if name == "controller" else np.zeros(6, np.float32)
+            _, _, terminated, truncated, info = env.step(a)
+            err.append(info["tracking_error"])
+            assert info["twist_residual"] < 0.05  # the platform moves inside the predicted freedoms
+            if terminated or truncated:
+                break
+        errors[name] = float(np.mean(err))
+    assert errors["controller"] < 0.5 * errors["still"], errors
+
+
+# ---- Singularity-v0 ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("model", ["3-rrr-planar", "3-rps"])
+def test_singularity_margins_are_observed_and_shape_the_reward(model: str) -> None:
+    env = gym.make("storm/Singularity-v0", model=model)
+    obs, info = env.reset(seed=0)
+    nq = env.unwrapped.mechanism.nq
+    assert obs.shape == (2 * nq + 22,)
+    assert obs[-2] == info["singularity_margin"] and obs[-1] == info["constraint_margin"]
+    assert 0.0 < info["singularity_margin"] <= 1.0 and not info["singular"]  # the assembled pose is regular
+    _, reward, _, _, info = env.step(np.zeros(env.action_space.shape, np.float32))
+    smaller = min(info["singularity_margin"], info["constraint_margin"])
+    assert info["reward_margin"] == pytest.approx(-max(0.0, 1.0 - smaller / 0.1))
+    assert reward == pytest.approx(info["reward_pose"] + info["reward_ctrl"] + info["reward_margin"])
+
+
+def test_singularity_entered_ends_the_episode() -> None:
+    env = gym.make("storm/Singularity-v0", singular_margin=0.999)  # every real configuration is "singular"
+    env.reset(seed=0)
+    _, _, terminated, _, info = env.step(np.zeros(3, np.float32))
+    assert terminated and info["singular"]
+
+
+# ---- CableTrack-v0 -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("model", ["cable-2r", "cable-3r"])
+def test_cable_track_force_closure_margin_is_storm_cores_at_the_simulated_state(model: str) -> None:
+    env = gym.make("storm/CableTrack-v0", model=model)
+    obs, info = env.reset(seed=0)
+    u = env.unwrapped
+    n = u.mechanism.nq
+    assert obs.shape == (5 * n + 7,)
+    for _ in range(5):
+        q = u.coordinates()[0]
+        # MuJoCo's tendons and joint axes against storm_core's kinematics of the chain at the same q
+        assert obs[-1] == pytest.approx(u.mechanism.force_closure(q).margin, abs=1e-6)
+        obs, _, terminated, _, info = env.step(info["static_action"])
+        if terminated:
+            break
+    q_t, rate_t = u.target(u.time)
+    np.testing.assert_allclose(obs[3 * n + 6:4 * n + 6], q_t)
+    np.testing.assert_allclose(obs[4 * n + 6:5 * n + 6], rate_t)
+    # the target: amplitude 0.15 rad, period 2 s, joint j phased by 2π j / n
+    t = u.time
+    np.testing.assert_allclose(q_t - u.q_home, [0.15 * math.sin(math.pi * t + 2 * math.pi * j / n)
+                                                for j in range(n)])
+
+
+# ---- the documentation ---------------------------------------------------------------------------
+
+def test_docs_envs_md_is_the_environments_pages() -> None:
+    """docs/envs.md holds every environment's page (its docstring: spaces, rewards, episode end) as
+    ``python -m storm_envs._doc docs/envs.md`` writes it."""
+    from pathlib import Path
+
+    from storm_envs import ENV_IDS
+    from storm_envs._doc import text
+
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "envs.md").read_text(encoding="utf-8")
+    assert doc == text(), "docs/envs.md is stale: run python -m storm_envs._doc docs/envs.md"
+    for env_id in ENV_IDS:
+        assert f"## `{env_id}`" in doc
