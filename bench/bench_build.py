@@ -38,7 +38,7 @@ from storm_core.library import load_mechanism  # noqa: E402
 
 
 def per_call(fn: Callable[[], object], calls: int, repeats: int) -> float:
-    """Best over ``repeats`` of the mean wall time of ``calls`` calls."""
+    """Best over ``repeats`` of the mean CPU time (``time.process_time``) of ``calls`` calls."""
     best = np.inf
     for _ in range(repeats):
         t0 = time.process_time()

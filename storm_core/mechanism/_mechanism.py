@@ -159,6 +159,9 @@ class Mechanism(CableMethods):
         """Couplings name coordinates of joints that lie directly on one leg (the leg analysis replaces
         their screws by the combinations the coupling allows; a graph analysis takes any coupling)."""
         couplings = tuple(self.couplings)
+        if not couplings:
+            object.__setattr__(self, "couplings", couplings)
+            return
         home: dict[str, int] = {}
         for li, leg in enumerate(self.legs):
             for e in leg.elements:

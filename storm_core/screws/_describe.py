@@ -45,6 +45,15 @@ class ScrewDescription:
     def __str__(self) -> str:
         return self.text
 
+    @classmethod
+    def _of(cls, kind: str, point: FloatArray, direction: FloatArray, pitch: float, coords: FloatArray,
+            text: str) -> ScrewDescription:
+        """The same as the constructor, the fields set at once (not one frozen ``__setattr__`` at a time)."""
+        out = object.__new__(cls)
+        out.__dict__.update(kind=kind, point=point, direction=direction, pitch=pitch, coords=coords,
+                            text=text)
+        return out
+
 
 def _num(x: float) -> str:
     """``x`` to 4 significant digits, by way of 12: a value at a rounding boundary (0.39375, -1.0625)
@@ -77,7 +86,7 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
     pitch ``h = s·s0 / s·s`` and a point of its axis (default: the point nearest the origin,
     ``s × s0 / s·s``, eq. 2). On plain floats (six numbers, where a numpy call costs more than the
     arithmetic)."""
-    x = [float(v) for v in np.asarray(coords, dtype=float).reshape(6)]
+    x: list[float] = np.asarray(coords, dtype=float).reshape(6).tolist()
     sx, sy, sz, mx, my, mz = x
     ns = math.sqrt(sx * sx + sy * sy + sz * sz)
     n0 = math.sqrt(mx * mx + my * my + mz * mz)
@@ -86,7 +95,7 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
         d = _cleaned([mx / n0, my / n0, mz / n0]) if n0 > 0 else [0.0, 0.0, 0.0]
         n = max(n0, 1e-300)
         verb = "about" if role == "wrench" else "along"
-        return ScrewDescription(
+        return ScrewDescription._of(
             words[1],
             np.full(3, np.nan),
             np.array(d),
@@ -113,9 +122,9 @@ def describe_screw(coords: FloatArray, role: str, point: FloatArray | None = Non
             text = f"rotation about the axis {where}"
         else:
             text = f"zero-pitch screw on the axis {where}"
-        return ScrewDescription(words[0], np.array(p), np.array(u), 0.0, unit, text)
+        return ScrewDescription._of(words[0], np.array(p), np.array(u), 0.0, unit, text)
     text = f"{words[2]} of pitch {_num(h)} on the axis {where}"
-    return ScrewDescription(words[2], np.array(p), np.array(u), h, unit, text)
+    return ScrewDescription._of(words[2], np.array(p), np.array(u), h, unit, text)
 
 
 def _rref(rows: FloatArray, tol: float = DIRECTION_TOL) -> FloatArray:
