@@ -324,28 +324,19 @@ class Joint:
         """The freedoms' unit twists ``(dof, 6)`` with the joint's point at ``p`` (its axes as they are):
         ``[a; p × a + h a]`` for a rotation (``h`` the pitch of H), ``[0; a]`` for a translation. On plain
         floats: a few 3-vectors, where a numpy call costs more than the arithmetic (the same roundings)."""
-        px, py, pz = (float(x) for x in p)
+        pt = p.tolist()
         axes = self.axes.tolist()
-
-        def turn(a: list[float], h: float | None = None) -> list[float]:
-            x, y, z = a
-            m = [py * z - pz * y, pz * x - px * z, px * y - py * x]
-            return [x, y, z, *(m if h is None else [m[0] + h * x, m[1] + h * y, m[2] + h * z])]
-
-        def slide(a: list[float]) -> list[float]:
-            return [0.0, 0.0, 0.0, *a]
-
         kind = self.kind
         if kind in ("R", "H"):
-            rows = [turn(axes[0], self.pitch)]
+            rows = [_turn(pt, axes[0], self.pitch)]
         elif kind == "P":
-            rows = [slide(axes[0])]
+            rows = [[0.0, 0.0, 0.0, *axes[0]]]
         elif kind == "C":
-            rows = [turn(axes[0]), slide(axes[0])]
+            rows = [_turn(pt, axes[0]), [0.0, 0.0, 0.0, *axes[0]]]
         elif kind in ("U", "S"):
-            rows = [turn(a) for a in axes]
+            rows = [_turn(pt, a) for a in axes]
         else:  # E: slides along u and v, then the turn about the normal
-            rows = [slide(axes[0]), slide(axes[1]), turn(axes[2])]
+            rows = [[0.0, 0.0, 0.0, *axes[0]], [0.0, 0.0, 0.0, *axes[1]], _turn(pt, axes[2])]
         return np.array(rows)
 
     def elementary(self, origin: FloatArray | None = None) -> tuple[tuple[int, ...], FloatArray]:
@@ -357,18 +348,16 @@ class Joint:
         where the world moments would round at ``eps |point|``).
         """
         if origin is None or not (origin[0] or origin[1] or origin[2]):
-            return self._elementary  # read-only: shared, not copied
+            got: tuple[tuple[int, ...], FloatArray] | None = self.__dict__.get("_elementary")
+            if got is None:  # about the world origin: computed once per joint, read-only, shared
+                got = self._traversed(self._reference_screws)
+                got[1].flags.writeable = False
+                self.__dict__["_elementary"] = got  # a cache beside the fields, as a cached_property's
+            return got
         return self._traversed(self._screws_through(self.point - origin))
 
-    @cached_property
-    def _elementary(self) -> tuple[tuple[int, ...], FloatArray]:
-        """:meth:`elementary` about the world origin, computed once (read-only screws)."""
-        idx, s = self._traversed(self._reference_screws)
-        s.flags.writeable = False
-        return idx, s
-
     def _traversed(self, s: FloatArray) -> tuple[tuple[int, ...], FloatArray]:
-        idx = tuple(range(self.dof))
+        idx = _STEPS[len(s)]
         if self.inverted:
             out: FloatArray = -s[::-1]
             return idx[::-1], out
@@ -416,6 +405,17 @@ class Joint:
         act = [f for f, a in zip(self.freedoms, self.actuated, strict=True) if a]
         acts = f", actuated {'+'.join(act)}" if act else ""
         return f"{self.kind} {self.name!r} at ({p}) axes {ax}{extra}{acts}"
+
+
+_STEPS = {n: tuple(range(n)) for n in (1, 2, 3)}
+
+
+def _turn(p: list[float], a: list[float], h: float | None = None) -> list[float]:
+    """The twist ``[a; p × a (+ h a)]`` on plain floats."""
+    px, py, pz = p
+    x, y, z = a
+    m = [py * z - pz * y, pz * x - px * z, px * y - py * x]
+    return [x, y, z, *(m if h is None else [m[0] + h * x, m[1] + h * y, m[2] + h * z])]
 
 
 def _pt(point: npt.ArrayLike | None, name: str, kind: str) -> npt.ArrayLike:
