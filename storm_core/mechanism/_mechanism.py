@@ -159,6 +159,9 @@ class Mechanism(CableMethods):
         """Couplings name coordinates of joints that lie directly on one leg (the leg analysis replaces
         their screws by the combinations the coupling allows; a graph analysis takes any coupling)."""
         couplings = tuple(self.couplings)
+        if not couplings:
+            object.__setattr__(self, "couplings", couplings)
+            return
         home: dict[str, int] = {}
         for li, leg in enumerate(self.legs):
             for e in leg.elements:
@@ -271,14 +274,10 @@ class Mechanism(CableMethods):
         """One :class:`Coordinate` per joint freedom: the layout of a configuration ``q``."""
         out = []
         for j in self.joints:
-            for f, kind in enumerate(j.freedoms):
-                cname = j.name if j.dof == 1 else f"{j.name}[{f}]"
-                lo, hi = j.limits[f]
-                out.append(
-                    Coordinate(
-                        cname, j.name, f, "H" if j.kind == "H" else kind, j.actuated[f], float(lo), float(hi)
-                    )
-                )
+            freedoms, name = j.freedoms, j.name
+            for f, ((lo, hi), act) in enumerate(zip(j.limits.tolist(), j.actuated, strict=True)):
+                cname = name if len(freedoms) == 1 else f"{name}[{f}]"
+                out.append(Coordinate._of(cname, name, f, "H" if j.kind == "H" else freedoms[f], act, lo, hi))
         return tuple(out)
 
     @property
@@ -295,11 +294,15 @@ class Mechanism(CableMethods):
             i += j.dof
         return out
 
+    @cached_property
+    def _dofs(self) -> dict[str, int]:
+        return {j.name: j.dof for j in self.joints}
+
     def index(self, joint: str, freedom: int = 0) -> int:
         """Index in ``q`` of freedom ``freedom`` of the joint named ``joint``."""
         if joint not in self._offsets:
             raise ValueError(f"joint: no joint named {joint!r} in {self.name or 'the mechanism'}")
-        dof = next(j.dof for j in self.joints if j.name == joint)
+        dof = self._dofs[joint]
         if not 0 <= freedom < dof:
             raise ValueError(f"freedom: joint {joint!r} has freedoms 0..{dof - 1}, got {freedom}")
         return self._offsets[joint] + freedom
@@ -371,6 +374,18 @@ class Mechanism(CableMethods):
     def coupling_rank(self) -> int:
         """Freedoms the couplings remove (the rank of their rows)."""
         return sum(m.rank for m in self.leg_mixes)
+
+    @cached_property
+    def leg_layout(self) -> tuple[tuple[str, int, slice | list[int]], ...]:
+        """Per leg: its name, its joint-space freedoms and the index of its joints' points in the program's
+        (a slice when they are consecutive, as :func:`compile_legs` lays them out)."""
+        out = []
+        for leg, plan in zip(self.legs, self.leg_plans, strict=True):
+            freedoms = len(plan.joints) + sum(len(b) for sub in plan.subloops for b in sub)
+            ids = list(plan.joint_ids)
+            consecutive = bool(ids) and ids == list(range(ids[0], ids[0] + len(ids)))
+            out.append((leg.name, freedoms, slice(ids[0], ids[0] + len(ids)) if consecutive else ids))
+        return tuple(out)
 
     @property
     def end_step(self) -> int:
