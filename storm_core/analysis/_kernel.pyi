@@ -1,7 +1,6 @@
-"""Type stub of the compiled kernel (storm_core/analysis/_kernel.c):
-the lean single-configuration analysis."""
-
-from typing import Any
+"""Type stub of the compiled kernel (storm_core/analysis/_kernel.c, _kernel_kin.c, _kernel_batch.c,
+_kernel_cables.c): the lean single-configuration analysis, the batch analysis and a cable chain at one
+configuration."""
 
 import numpy as np
 import numpy.typing as npt
@@ -30,5 +29,62 @@ def run(
     constraints: npt.NDArray[np.float64],
     twists: npt.NDArray[np.float64],
     subs: npt.NDArray[np.float64],
+    iout: npt.NDArray[np.int64],
+    fout: npt.NDArray[np.float64],
+    world: npt.NDArray[np.float64],
     /,
-) -> tuple[Any, ...]: ...
+) -> int: ...
+def cable_statics(
+    sizes: npt.NDArray[np.int64],
+    ints: npt.NDArray[np.int64],
+    reals: npt.NDArray[np.float64],
+    q: npt.NDArray[np.float64],
+    rules: npt.NDArray[np.float64],
+    cable_ints: npt.NDArray[np.int64],
+    cable_reals: npt.NDArray[np.float64],
+    twists: npt.NDArray[np.float64],
+    ends: npt.NDArray[np.float64],
+    wrenches: npt.NDArray[np.float64],
+    structure: npt.NDArray[np.float64],
+    /,
+) -> int: ...
+def batch(
+    sizes: npt.NDArray[np.int64],
+    ints: npt.NDArray[np.int64],
+    reals: npt.NDArray[np.float64],
+    qs: npt.NDArray[np.float64],
+    n: int,
+    tol: float,
+    rules: npt.NDArray[np.float64],
+    systems: npt.NDArray[np.int64],
+    locked: bool,
+    out_i: npt.NDArray[np.int64],
+    out_f: npt.NDArray[np.float64],
+    /,
+) -> int: ...
+def force_closure(
+    a: npt.NDArray[np.float64],
+    n: int,
+    m: int,
+    tol: float,
+    vertex_tol: float,
+    zero_column: float,
+    null_vector: npt.NDArray[np.float64],
+    numbers: npt.NDArray[np.float64],
+    zero_rows: npt.NDArray[np.int64],
+    /,
+) -> int: ...
+def tensions(
+    a: npt.NDArray[np.float64],
+    n: int,
+    m: int,
+    tau: npt.NDArray[np.float64],
+    lo: npt.NDArray[np.float64],
+    hi: npt.NDArray[np.float64],
+    row_tol: float,
+    vertex_tol: float,
+    singular_det: float,
+    t: npt.NDArray[np.float64],
+    numbers: npt.NDArray[np.float64],
+    /,
+) -> int: ...
