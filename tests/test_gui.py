@@ -232,6 +232,13 @@ def test_pick_from_the_library(page) -> None:
     wait_text(page, r"four-bar: loop.*DOF 1 · motion 1R")  # the crank-rocker: one rotation
 
 
+def test_upload_a_urdf_file(page) -> None:
+    urdf = Path(__file__).resolve().parent / "data" / "planar_2r.urdf"
+    page.locator("input[type=file]").first.set_input_files(str(urdf))
+    # two parallel hinges: a turn about their axis and a slide in their plane
+    wait_text(page, r"serial, 1 leg\(s\), 2 joints.*DOF 2 · motion 1T1R")
+
+
 def test_edit_a_joint_then_add_and_remove_joints(page, wrist_server) -> None:
     _, _, folder = wrist_server
     open_path(page, folder / "wrist.xml")

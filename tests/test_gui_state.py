@@ -146,6 +146,7 @@ DATA = Path(__file__).resolve().parent / "data"
 @pytest.mark.parametrize(("name", "topology", "dof", "motion"), [
     ("planar_2r.urdf", "serial", 2, "1T1R"),  # two parallel hinges: a turn and a slide in their plane
     ("fourbar_loop.sdf", "loop", 1, "1R"),  # the four-bar's coupler turns about the instant centre
+    ("../../assets/four-bar/four-bar.xml", "parallel", 1, "1R"),  # the same as MJCF, two legs to the coupler
 ])
 def test_foreign_files_open(name: str, topology: str, dof: int, motion: str) -> None:
     from storm_sim.gui import Design
