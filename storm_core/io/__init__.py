@@ -42,6 +42,7 @@ from storm_core.io._xml import (
     load_mechanism_xml,
     mechanism_from_xml,
     mechanism_to_xml,
+    parametric_from_xml,
     read_mechanism_document,
     read_parametric,
     save_mechanism,
@@ -55,7 +56,8 @@ __all__ = [
     # mechanism XML
     "MECHANISM_XML_VERSION", "MechanismDocument", "load_mechanism_xml", "mechanism_from_xml",
     "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document", "save_mechanism",
-    "write_library", "shown", "ParametricDocument", "read_parametric",
+    "write_library", "shown", "ParametricDocument", "parametric_from_xml",
+    "read_parametric",
     # URDF and SDF
     "FileJoint", "ImportedModel", "PolynomialCoupling", "library_model", "load_sdf", "load_urdf",
     "parse_assignments", "sdf_graph", "urdf_graph",

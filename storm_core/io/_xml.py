@@ -475,7 +475,13 @@ def read_parametric(path: PathLike) -> ParametricDocument:
     """A mechanism XML file with its design parameters (``<parameter>``), parsed once:
     :meth:`~storm_core.io.ParametricDocument.build_design` reads the mechanism for new values."""
     data, name = read_bytes(path, "mechanism XML")
-    return parametric_root(parse_xml(data, name), name, parse_document_root)
+    return parametric_from_xml(data, filename=name)
+
+
+def parametric_from_xml(text: str | bytes, *, filename: str = "<string>") -> ParametricDocument:
+    """:func:`read_parametric` of a document given as text (a sweep's workers get the file's bytes)."""
+    data = text.encode("utf-8") if isinstance(text, str) else text
+    return parametric_root(parse_xml(data, filename), filename, parse_document_root)
 
 
 # ---- the registered models as files -------------------------------------------------------
@@ -492,6 +498,6 @@ def write_library(folder: PathLike) -> list[Path]:
 
 
 __all__ = ["FORMAT_VERSION", "MAX_FILE_BYTES", "MechanismDocument", "ParametricDocument", "document_from_xml",
-           "read_parametric", "load_mechanism_xml",
+           "parametric_from_xml", "read_parametric", "load_mechanism_xml",
            "mechanism_from_xml", "mechanism_to_xml", "parse_xml", "read_bytes", "read_mechanism_document",
            "save_mechanism", "write_library"]

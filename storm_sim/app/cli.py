@@ -191,6 +191,20 @@ def _analyze_graph(args: argparse.Namespace) -> int:
     return 0
 
 
+
+def _configure_sweep(parser: argparse.ArgumentParser) -> None:
+    from storm_sim.app._sweep_cli import configure  # Lazy: keep `storm --help` fast.
+
+    configure(parser)
+
+
+@subcommand("sweep", help="DOF, singularities and transmission indices over a grid or random samples of "
+            "actuated values and design parameters", configure=_configure_sweep)
+def _sweep(args: argparse.Namespace) -> int:
+    from storm_sim.app._sweep_cli import run
+
+    return run(args)
+
 # ---- render, video, demo (issue 5) ----------------------------------------------------------------
 #: Image sizes allowed for ``render`` and ``video``, in pixels per side.
 SIZE_RANGE = (16, 4096)
