@@ -32,7 +32,14 @@ from storm_core.analysis._common import (
     rotation_count,
 )
 from storm_core.analysis._engine import Path, compute
-from storm_core.analysis._results import ActuationAnalysis, LegAnalysis, _Locked, _Parts, _system_of
+from storm_core.analysis._results import (
+    ActuationAnalysis,
+    LegAnalysis,
+    _Locked,
+    _Parts,
+    _system_of,
+    results_equal,
+)
 from storm_core.analysis._run import _end_effector, _Raw
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import ScrewDescription, describe_system
@@ -68,6 +75,9 @@ class Analysis:
     plat_rows: FloatArray  # (dof, 6) platform twists (unit screws)
     plat_con_rows: FloatArray  # (C, 6) the leg constraint wrenches, stacked
     parts: _Parts  # per-leg arrays and joint points, made into objects on first access
+
+    __eq__ = results_equal  # value equality: every field but the lazily made locked and parts, arrays exactly
+    __hash__ = None  # type: ignore[assignment]
 
     @cached_property
     def legs(self) -> tuple[LegAnalysis, ...]:
