@@ -8,12 +8,14 @@ N = 1,000,000 random samples of the three actuated leg lengths within ±0.03 m, 
   ``analyze_batch``, the transmission indices, the table) against its parts on the same samples:
   ``Mechanism.close`` on the same blocks from the same start (``start_guess``), ``analyze_batch`` on
   the closed configurations, and both
-  together (the baseline of the machinery's overhead, target within 1.3x); the ratio to ``analyze_batch``
+  together (the baseline of the machinery's overhead, target within 1.3x; with and without the
+  transmission indices, which the parts do not compute); the ratio to ``analyze_batch``
   alone says how much of a sweep is closing loops;
 * two local worker processes against one (``workers=2`` vs ``workers=1``, M samples; target >= 1.7x on 2
   cores, which needs both cores free);
-* a Dask ``LocalCluster`` (two worker processes, one thread each, loopback) against the two local
-  processes on the same M samples (default M = N / 4, at least 2000).
+* a Dask ``LocalCluster`` (``storm_core.sweep.local_cluster``: two worker processes, one thread each,
+  loopback, the workers' profiler off and no ``MALLOC_TRIM_THRESHOLD_``) against the two local processes
+  on the same M samples (default M = N / 4, at least 2000).
 
 Times are wall times with the BLAS/OpenMP thread counts set to 1 before numpy is imported; the machine is
 whatever runs this (a shared one is noisy: compare ratios in the same run). Exit status 0 whatever the
@@ -95,8 +97,12 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  close (same blocks)   {t_close:8.2f} s  {n / t_close:10,.0f} samples/s")
     print(f"  analyze_batch         {t_batch:8.2f} s  {n / t_batch:10,.0f} samples/s")
     print(f"  transmission indices  {t_trans:8.2f} s  {n / t_trans:10,.0f} samples/s")
+    t_bare, _ = _timed(samples=n, seed=seed, transmission=False)
+    bare = t_bare / (t_close + t_batch)
+    print(f"sweep without indices   {t_bare:8.2f} s  {n / t_bare:10,.0f} samples/s")
     print(f"overhead: sweep / (close + analyze_batch) = {over:.2f}x  "
-          f"{'PASS' if over <= TARGET_OVERHEAD else 'FAIL'} (target <= {TARGET_OVERHEAD}x); "
+          f"{'PASS' if over <= TARGET_OVERHEAD else 'FAIL'} (target <= {TARGET_OVERHEAD}x); without the "
+          f"transmission indices {bare:.2f}x  {'PASS' if bare <= TARGET_OVERHEAD else 'FAIL'}; "
           f"sweep / analyze_batch alone = {t_sweep / t_batch:.1f}x")
     t1, _ = _timed(samples=m_eng, seed=1, workers=1)
     t2, _ = _timed(samples=m_eng, seed=1, workers=2)
@@ -105,12 +111,13 @@ def main(argv: list[str] | None = None) -> int:
           f"({m_eng / t2:,.0f}/s): {speed:.2f}x  {'PASS' if speed >= TARGET_WORKERS else 'FAIL'} "
           f"(target >= {TARGET_WORKERS}x)")
     try:
-        from dask.distributed import Client, LocalCluster
+        from dask.distributed import Client
+
+        from storm_core.sweep import local_cluster
     except ImportError:
         print("dask: not installed, skipped")
         return 0
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None, memory_limit="2GiB") as cluster, Client(cluster) as client:
+    with local_cluster(2) as cluster, Client(cluster) as client:
         _timed(samples=SWEEP_CHUNK, seed=2, dask=client)  # the workers import the package once
         t3, _ = _timed(samples=m_eng, seed=1, dask=client)
     print(f"dask LocalCluster (2 workers): {t3:.2f} s ({m_eng / t3:,.0f}/s): {t2 / t3:.2f}x the 2 local "

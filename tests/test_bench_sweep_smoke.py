@@ -22,7 +22,8 @@ def test_quick_benchmark_exits_0_and_prints_its_lines() -> None:
     # every sample of +-3 cm leg lengths assembles
     assert re.search(r"^sweep, one process\s+[\d.]+ s\s+[\d,]+ samples/s\s+\(2000 of 2000 assembled\)$", out,
                      re.MULTILINE), out
-    assert re.search(r"^overhead: sweep / \(close \+ analyze_batch\) = [\d.]+x\s+(PASS|FAIL)", out,
+    assert re.search(r"^overhead: sweep / \(close \+ analyze_batch\) = [\d.]+x\s+(PASS|FAIL).*without the "
+                     r"transmission indices [\d.]+x\s+(PASS|FAIL)", out,
                      re.MULTILINE), out
     assert re.search(r"^engines, M = 2000: 1 worker .* 2 local workers .*x\s+(PASS|FAIL)", out,
                      re.MULTILINE), out

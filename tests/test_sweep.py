@@ -138,3 +138,11 @@ def test_the_table_round_trips_through_parquet_and_csv(tmp_path: Path) -> None:
     c = pc.read_csv(r.write_csv(tmp_path / "s.csv"))
     assert c.num_rows == 4 and "local_index" in c.column_names
     assert "assembled: 2 of 4" in r.summary()
+
+
+def test_without_the_transmission_indices_the_rest_is_the_same() -> None:
+    over = ["leg1.P=-0.02:0.02:3", "leg2.P=0.0:0.01:2"]
+    a, b = sweep("3-rps", over, transmission=False), sweep("3-rps", over)
+    assert np.isnan(a["local_index"]).all() and np.isfinite(b["local_index"]).all()
+    for name in ("dof", "smallest_kept", "closure_error", "actuation_rank"):
+        np.testing.assert_array_equal(a[name], b[name])

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from storm_core.sweep import SweepResult, sweep
+from storm_core.sweep import SweepResult, local_cluster, sweep
 
 OVER = ["leg1.P=-0.04:0.04:6", "height=0.3:0.5:3"]
 CHUNK = 4
@@ -35,8 +35,7 @@ def single() -> SweepResult:
 @pytest.fixture(scope="module")
 def client() -> Iterator[Any]:
     distributed = pytest.importorskip("dask.distributed")
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                       memory_limit="1GiB", dashboard_address=None)
+    cluster = local_cluster(2, memory_limit="1GiB")  # two processes of one thread on loopback, no dashboard
     c = distributed.Client(cluster)
     try:
         yield c

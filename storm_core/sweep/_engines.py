@@ -54,6 +54,20 @@ def _dask(tasks: Sequence[ChunkTask], client: Any) -> Iterator[tuple[int, Column
         client.cancel(futures)
 
 
+def local_cluster(n_workers: int = 2, *, memory_limit: str = "2GiB") -> Any:
+    """A ``dask.distributed.LocalCluster`` for sweeps: ``n_workers`` processes of one thread on loopback,
+    no dashboard; the workers' statistical profiler off and glibc's default malloc trimming kept (Dask sets
+    ``MALLOC_TRIM_THRESHOLD_`` in its workers, which makes the sweep's many temporary arrays about twice as
+    slow). Close it (a context manager) when done."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    with dask.config.set({"distributed.worker.profile.enabled": False,
+                          "distributed.nanny.pre-spawn-environ": {}}):
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,  # type: ignore[no-untyped-call]
+                            host="127.0.0.1", dashboard_address=None, memory_limit=memory_limit)
+
+
 def connect(address: str) -> Any:
     """A ``dask.distributed.Client`` of the scheduler at ``address`` (``tcp://HOST:PORT``); a scheduler
     that does not answer is a one-line ``ValueError``."""
@@ -94,4 +108,4 @@ def run_chunks(tasks: Sequence[ChunkTask], *, workers: int = 1, client: Any = No
     return [c for c in out if c is not None]
 
 
-__all__ = ["DASK_RETRIES", "OnChunk", "connect", "run_chunks"]
+__all__ = ["DASK_RETRIES", "OnChunk", "connect", "local_cluster", "run_chunks"]

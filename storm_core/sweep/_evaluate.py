@@ -30,13 +30,14 @@ COLUMNS: tuple[str, ...] = (
 @dataclass(frozen=True)
 class ChunkTask:
     """Samples ``values (n, V)`` of ``variables`` starting at sample ``start``; ``nominal_dof``: the DOF
-    that is not a constraint singularity."""
+    that is not a constraint singularity; ``transmission``: compute the transmission indices (else NaN)."""
 
     source: ModelSource
     variables: tuple[Variable, ...]
     start: int
     values: FloatArray
     nominal_dof: int
+    transmission: bool = True
 
     def __len__(self) -> int:
         return int(self.values.shape[0])
@@ -114,7 +115,7 @@ def _one_design(mech: Mechanism, task: ChunkTask, rows: np.ndarray, out: dict[st
     out["smallest_kept"][good] = b.smallest_kept
     out["largest_dropped"][good] = b.largest_dropped
     out["near_singular"][good] = b.near_singular
-    plan = transmission_plan(mech)
+    plan = transmission_plan(mech) if task.transmission else None
     if plan is not None:
         iti, oti, lti = transmission_indices(mech, qs, plan)
         out["input_index"][good] = iti.min(axis=1)

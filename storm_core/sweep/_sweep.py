@@ -35,7 +35,7 @@ def nominal_dof(source: ModelSource) -> int:
 
 def sweep(model: str | PathLike | Mechanism, over: Sequence[str | Axis], *, samples: int | None = None,
           seed: int = 0, workers: int = 1, dask: Any = None, chunk: int = SWEEP_CHUNK, progress: bool = False,
-          on_chunk: OnChunk | None = None) -> SweepResult:
+          transmission: bool = True, on_chunk: OnChunk | None = None) -> SweepResult:
     """Sweep ``model`` (a registered name, a mechanism XML / URDF / SDF file, or a :class:`Mechanism`) over
     the axes ``over`` (``"leg1.P=-0.05:0.05:11"``, ``"height=0.3:0.6:4"``, or :class:`Axis`): a grid (every
     axis with its number of points), or ``samples`` random samples (``seed``; axes ``"name=lo:hi"``).
@@ -43,7 +43,8 @@ def sweep(model: str | PathLike | Mechanism, over: Sequence[str | Axis], *, samp
     Unswept actuated coordinates stay at 0 and unswept design parameters at their defaults. Engines:
     ``workers`` local processes (1: this process), or ``dask``: a ``dask.distributed.Client`` or a
     scheduler address ``"tcp://HOST:PORT"``. ``chunk`` samples per task; ``progress``: a tqdm bar on
-    stderr. The table is the same for every engine (see :class:`SweepResult` for the columns).
+    stderr; ``transmission=False`` skips the transmission indices (NaN; about a fifth of a 3-RPS sweep).
+    The table is the same for every engine (see :class:`SweepResult` for the columns).
     """
     source = ModelSource.of(model)
     axes = tuple(a if isinstance(a, Axis) else Axis.parse(a) for a in over)
@@ -58,7 +59,7 @@ def sweep(model: str | PathLike | Mechanism, over: Sequence[str | Axis], *, samp
     else:
         values, sampling = random_samples(axes, samples, seed), f"random (seed {seed})"
     dof = nominal_dof(source)
-    tasks = [ChunkTask(source, variables, a, values[a : a + chunk], dof)
+    tasks = [ChunkTask(source, variables, a, values[a : a + chunk], dof, transmission)
              for a in range(0, len(values), chunk)]
     client = connect(dask) if isinstance(dask, str) else dask
     try:

@@ -39,9 +39,7 @@ from storm_core.mechanism import Joint, Mechanism
 #: Singular values below this (relative to the largest) count as zero in the ranks of
 #: :func:`transmission_plan`.
 NULL_RTOL = 1e-9
-#: Regularisation of the small normal equations of :func:`transmission_indices` (relative to the trace):
-#: dependent screws at a leg singularity give an answer, not an error.
-GRAM_REG = 1e-12
+
 
 
 @dataclass(frozen=True)
@@ -153,38 +151,20 @@ def pair_index(twist: FloatArray, wrench: FloatArray, point: FloatArray) -> Floa
     return clipped
 
 
-def _residual(rows: FloatArray, x: FloatArray) -> FloatArray:
-    """``x (N, 6)`` minus its least-squares fit by ``rows (N, k, 6)``: its part orthogonal to their span
-    (normal equations, regularised by ``1e-12 · trace`` so that dependent rows are no error)."""
-    gram = rows @ np.swapaxes(rows, 1, 2)
-    eps = GRAM_REG * np.trace(gram, axis1=1, axis2=2)[:, None, None] * np.eye(rows.shape[1])
-    coef = np.linalg.solve(gram + eps, rows @ x[..., None])
-    out: FloatArray = x - (np.swapaxes(rows, 1, 2) @ coef)[..., 0]
-    return out
-
-
-def _complement(rows: FloatArray) -> FloatArray:
-    """``(N, 6, 6)``: the orthogonal projector onto the complement of the span of ``rows (N, k, 6)``."""
-    gram = rows @ np.swapaxes(rows, 1, 2)
-    eps = GRAM_REG * np.trace(gram, axis1=1, axis2=2)[:, None, None] * np.eye(rows.shape[1])
-    coef = np.linalg.solve(gram + eps, rows)  # (N, k, 6)
-    out: FloatArray = np.eye(6) - np.swapaxes(rows, 1, 2) @ coef
-    return out
-
-
 def transmission_indices(mech: Mechanism, qs: FloatArray, plan: TransmissionPlan | None = None
                          ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``(input (N, L), output (N, L), local (N,))`` transmission indices at the configurations
     ``qs (N, nq)`` (closed; module docstring); NaN where they do not apply.
 
-    No null space is computed per leg: in coordinates centred at ``c_i``, the wrenches reciprocal to the
-    passive screws ``P`` are ``W_i = swap(span(P)^⊥)`` and the constraints ``C_i`` their part reciprocal to
-    the actuated screw ``A``, the complement in ``W_i`` of ``swap(A)``'s projection onto ``W_i``; so
-    ``$_Ti = swap(A − fit of A by P)`` (least squares). The constraint wrenches of leg ``j`` are
-    ``swap(span(S_j)^⊥)`` (``S_j``: all its screws); the platform twists ``X`` (``L`` of them) are the null
-    space of the sum of their projectors (one ``eigh`` of a 6 x 6); ``$_Oi = X c`` with ``T_j ∘ X c = 0``
-    for ``j ≠ i``: ``c`` is column ``i`` of the inverse of ``M = [T_j ∘ X_k]`` (the pseudo-inverse if one is
-    exactly singular)."""
+    One QR factorisation per leg: in coordinates centred at ``c_i``, the swapped screws
+    ``swap([P; A])`` (passive first, the actuated one last) have orthonormal columns ``Q``; column ``k`` of
+    ``Q`` (after the ``k`` passive ones) is ``swap(A)``'s part orthogonal to the passive screws, which is
+    ``$_Ti`` (reciprocal to ``P``, Euclidean-orthogonal to the constraints), and the remaining columns are the
+    constraint wrenches ``C_i``. With the constraints and the ``T_j`` stacked as the rows of ``B`` (6 x 6 when
+    the legs' constraints are independent), ``swap($_Oi)`` is column ``6 − L + i`` of ``B⁻¹``: reciprocal to
+    every constraint and to ``T_j``, ``j ≠ i``. With redundant constraints, the platform twists ``X`` (the
+    null space of ``Σ CᵀC``, one ``eigh``) and ``$_Oi = X c`` with ``c`` column ``i`` of
+    ``[T_j ∘ X_k]⁻¹``."""
     plan = plan if plan is not None else transmission_plan(mech)
     n, n_legs = qs.shape[0], len(mech.legs)
     if plan is None or n == 0:
@@ -196,32 +176,39 @@ def transmission_indices(mech: Mechanism, qs: FloatArray, plan: TransmissionPlan
     rot = np.concatenate([g.rot, np.broadcast_to(np.eye(3), (n, 1, 3, 3))], axis=1)
     pos = np.concatenate([g.pos, np.zeros((n, 1, 3))], axis=1)
     pts = np.einsum("nkij,kj->nki", rot[:, plan.point_steps], plan.points) + pos[:, plan.point_steps]
-    wrenches = []
-    constraint = np.zeros((n, 6, 6))
+    wrenches, constraints = [], []
     for i in range(n_legs):
         c = pts[:, 2 * i + 1]
-        a = _shift(s[:, plan.actuated[i] : plan.actuated[i] + 1], c)[:, 0]
-        t = _swap(_residual(_shift(s[:, plan.passive[i]], c), a))
-        t /= np.maximum(np.linalg.norm(t, axis=1), 1e-300)[:, None]
-        wrenches.append(np.concatenate([t[:, :3], t[:, 3:] + np.cross(c, t[:, :3])], axis=1))
-        leg = np.concatenate([s[:, plan.passive[i]], s[:, plan.actuated[i] : plan.actuated[i] + 1]], axis=1)
-        constraint += _complement(_swap(leg))  # projector onto the leg's constraint wrenches
-    _, vec = np.linalg.eigh(constraint)
-    twists = _swap(np.swapaxes(vec[:, :, :n_legs], 1, 2))  # (N, L, 6): twists reciprocal to every constraint
-    m = np.stack(wrenches, axis=1) @ np.swapaxes(_swap(twists), 1, 2)  # T_j ∘ X_k
-    try:
-        coef = np.linalg.inv(m)  # (N, L, L): column i gives O_i
-    except np.linalg.LinAlgError:  # an exactly singular M somewhere in the batch
+        steps = np.append(plan.passive[i], plan.actuated[i])
+        q, _ = np.linalg.qr(np.swapaxes(_swap(_shift(s[:, steps], c)), 1, 2), mode="complete")  # (N, 6, 6)
+        k = plan.passive.shape[1]
+        rows = np.swapaxes(q[:, :, k : k + 1 + int(plan.constraint_dims[i])], 1, 2)  # T, then C (centred)
+        back = _shift(rows, -c)  # moments about the program origin again
+        wrenches.append(back[:, 0])
+        constraints.append(back[:, 1:])
+    every = np.concatenate(constraints, axis=1)
+    tws = np.stack(wrenches, axis=1)
+    if every.shape[1] == 6 - n_legs:  # independent constraints: the dual basis of [C; T]
+        basis = np.concatenate([every, tws], axis=1)
+        try:
+            dual = np.linalg.inv(basis)
+        except np.linalg.LinAlgError:  # exactly singular somewhere in the batch
+            dual = np.linalg.pinv(basis)
+        outs = _swap(np.swapaxes(dual[:, :, 6 - n_legs :], 1, 2))  # (N, L, 6)
+    else:
+        _, vec = np.linalg.eigh(np.swapaxes(every, 1, 2) @ every)
+        twists = _swap(np.swapaxes(vec[:, :, :n_legs], 1, 2))  # reciprocal to every constraint
+        m = tws @ np.swapaxes(_swap(twists), 1, 2)  # T_j ∘ X_k
         coef = np.linalg.pinv(m)
+        outs = np.swapaxes(coef, 1, 2) @ twists  # row i: O_i
     iti = np.empty((n, n_legs))
     oti = np.empty((n, n_legs))
     for i in range(n_legs):
         iti[:, i] = pair_index(s[:, plan.actuated[i]], wrenches[i], pts[:, 2 * i])
-        out = (coef[:, None, :, i] @ twists)[:, 0]
-        oti[:, i] = pair_index(out, wrenches[i], pts[:, 2 * i + 1])
+        oti[:, i] = pair_index(outs[:, i], wrenches[i], pts[:, 2 * i + 1])
     lti: FloatArray = np.minimum(iti.min(axis=1), oti.min(axis=1))
     return iti, oti, lti
 
 
-__all__ = ["GRAM_REG", "NULL_RTOL", "TransmissionPlan", "pair_index", "transmission_indices",
+__all__ = ["NULL_RTOL", "TransmissionPlan", "pair_index", "transmission_indices",
            "transmission_plan"]

@@ -31,6 +31,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="check K samples by simulation, first the nearest to each singularity locus")
     parser.add_argument("--out", metavar="DIR", default="sweep-output",
                         help="folder for samples.parquet, samples.csv, the plots and index.html")
+    parser.add_argument("--no-transmission", action="store_true",
+                        help="skip the transmission indices (faster; their columns are empty)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -59,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
     out = _check(args)
     t0 = time.perf_counter()
     result = sweep(args.model, args.over, samples=args.samples, seed=args.seed, workers=args.workers,
-                   dask=args.dask, chunk=args.chunk or SWEEP_CHUNK, progress=not args.quiet)
+                   dask=args.dask, chunk=args.chunk or SWEEP_CHUNK, progress=not args.quiet,
+                   transmission=not args.no_transmission)
     seconds = time.perf_counter() - t0
     try:
         out.mkdir(exist_ok=True)

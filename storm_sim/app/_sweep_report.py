@@ -43,8 +43,16 @@ def _marker_size(x: np.ndarray, y: np.ndarray) -> float:
     return float(np.clip(min(400.0 / nx, 330.0 / ny) ** 2 * 0.8, 2.0, 900.0))
 
 
-def _legend(ax: Any, size: float) -> None:
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), markerscale=min(1.0, 8.0 / size**0.5))
+def _on_grid(x: np.ndarray, y: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """``(xs, ys, V (len(ys), len(xs)))`` when the samples are a full grid over x and y (one sample per
+    cell), else None (random samples, or more swept variables than the two plotted)."""
+    xs, ix = np.unique(x, return_inverse=True)
+    ys, iy = np.unique(y, return_inverse=True)
+    if xs.size * ys.size != x.size or xs.size < 2 or ys.size < 2 or not np.isfinite(y).all():
+        return None
+    out = np.full((ys.size, xs.size), np.nan)
+    out[iy.reshape(-1), ix.reshape(-1)] = v
+    return xs, ys, out
 
 
 def _motion_map(result: SweepResult, path: Path) -> None:
@@ -55,12 +63,25 @@ def _motion_map(result: SweepResult, path: Path) -> None:
     motions = sorted({str(m) for m in result["motion_type"][ok]})
     colours = plt.get_cmap("tab10")
     size = _marker_size(x, y)
+    code = np.full(len(result), -1.0)
+    for k, m in enumerate(motions):
+        code[ok & (result["motion_type"] == m)] = k
+    grid = _on_grid(x, y, code)
+    if grid is not None:  # cells: one colour per motion type, light grey where it does not assemble
+        from matplotlib.colors import ListedColormap
+
+        cmap = ListedColormap(["0.85"] + [colours(k % 10) for k in range(len(motions))])
+        ax.pcolormesh(grid[0], grid[1], grid[2], shading="nearest", cmap=cmap, vmin=-1.5,
+                      vmax=len(motions) - 0.5)
+        size = min(size, 40.0)
     for k, m in enumerate(motions):
         sel = ok & (result["motion_type"] == m)
         dof = int(result["dof"][sel][0])
-        ax.scatter(x[sel], y[sel], s=size, color=colours(k % 10), marker="s", label=f"{m} (DOF {dof})")
+        ax.scatter(x[sel], y[sel], s=0 if grid is not None else size, color=colours(k % 10), marker="s",
+                   label=f"{m} (DOF {dof})")
     if (~ok).any():
-        ax.scatter(x[~ok], y[~ok], s=size, color="0.8", marker="x", label="does not assemble")
+        ax.scatter(x[~ok], y[~ok], s=0 if grid is not None else size, color="0.6", marker="x",
+                   label="does not assemble")
     for flag, colour, label in (("constraint_singular", "red", "constraint singular"),
                                 ("actuation_singular", "blue", "actuation singular")):
         sel = result[flag]
@@ -69,7 +90,9 @@ def _motion_map(result: SweepResult, path: Path) -> None:
     ax.set_xlabel(xn)
     ax.set_ylabel(yn)
     ax.set_title(f"{result.model}: motion type and singularity loci")
-    _legend(ax, size)
+    legend = ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    for handle in legend.legend_handles:
+        handle.set_sizes([40.0])
     fig.tight_layout()
     fig.savefig(path, dpi=FIG_DPI)
     plt.close(fig)
@@ -83,8 +106,12 @@ def _index_map(result: SweepResult, path: Path) -> bool:
     xn, x, yn, y = _axes_values(result)
     fig, ax = plt.subplots(figsize=FIG_SIZE)
     sel = np.isfinite(lti)
-    size = _marker_size(x, y)
-    pts = ax.scatter(x[sel], y[sel], c=lti[sel], s=size, marker="s", cmap="viridis", vmin=0.0, vmax=1.0)
+    grid = _on_grid(x, y, lti)
+    if grid is not None:
+        pts = ax.pcolormesh(grid[0], grid[1], grid[2], shading="nearest", cmap="viridis", vmin=0.0, vmax=1.0)
+    else:
+        pts = ax.scatter(x[sel], y[sel], c=lti[sel], s=_marker_size(x, y), marker="s", cmap="viridis",
+                         vmin=0.0, vmax=1.0)
     fig.colorbar(pts, ax=ax, label="local transmission index (Wang, Liu et al. 2010)")
     ax.set_xlabel(xn)
     ax.set_ylabel(yn)
