@@ -25,6 +25,6 @@ def test_quick_benchmark_exits_0_and_prints_its_lines() -> None:
     assert re.search(r"^overhead: sweep / \(close \+ analyze_batch\) = [\d.]+x\s+(PASS|FAIL).*without the "
                      r"transmission indices [\d.]+x\s+(PASS|FAIL)", out,
                      re.MULTILINE), out
-    assert re.search(r"^engines, M = 2000: 1 worker .* 2 local workers .*x\s+(PASS|FAIL)", out,
+    assert re.search(r"^engines, M = \d+: 1 worker .* 2 local workers .*x\s+(PASS|FAIL)", out,
                      re.MULTILINE), out
     assert re.search(r"^dask LocalCluster \(2 workers\): [\d.]+ s", out, re.MULTILINE), out

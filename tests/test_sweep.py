@@ -146,3 +146,13 @@ def test_without_the_transmission_indices_the_rest_is_the_same() -> None:
     assert np.isnan(a["local_index"]).all() and np.isfinite(b["local_index"]).all()
     for name in ("dof", "smallest_kept", "closure_error", "actuation_rank"):
         np.testing.assert_array_equal(a[name], b[name])
+
+
+def test_a_design_that_cannot_be_built_is_reported_per_sample() -> None:
+    # four-bar with the crank at 1 rad: ground 0.25 / coupler 0.5 and ground 0.6 / coupler 0.2 leave the
+    # coupler and rocker (0.28) unable to span B-D; every other design is the 1R four-bar (Fig. 4)
+    r = sweep("four-bar", ["ground=0.25:0.6:3", "coupler=0.2:0.5:3"])
+    bad = ~r["assembled"]
+    assert list(np.flatnonzero(bad)) == [2, 6]
+    assert all("design cannot be built" in p and "links cannot close" in p for p in r["problem"][bad])
+    assert set(r["motion_type"][~bad]) == {"1R"} and (r["dof"][bad] == -1).all()

@@ -134,7 +134,12 @@ def evaluate_chunk(task: ChunkTask) -> dict[str, np.ndarray]:
         except ValueError as exc:  # a design that cannot be built: reported per sample
             out["problem"][rows] = f"design cannot be built: {str(exc).splitlines()[0]}"
             continue
-        _one_design(mech, task, rows, out)
+        try:
+            _one_design(mech, task, rows, out)
+        except ValueError as exc:  # numpy's LinAlgError included: reported per sample, the sweep goes on
+            for k, blank in _empty(rows.size).items():  # this design's rows back to empty
+                out[k][rows] = blank
+            out["problem"][rows] = f"analysis failed: {str(exc).splitlines()[0]}"
     return out
 
 
