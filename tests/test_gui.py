@@ -38,6 +38,17 @@ WRIST = """<?xml version="1.0" encoding="utf-8"?>
 </mechanism>
 """
 TIMEOUT_MS = 30_000
+#: Requests the page made to anywhere but the server (none: no CDN, no internet); refused when made.
+EXTERNAL: list[str] = []
+LOCAL = ("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:")
+
+
+def _only_local(route) -> None:
+    if route.request.url.startswith(LOCAL):
+        route.continue_()
+    else:
+        EXTERNAL.append(route.request.url)
+        route.abort()
 
 pytestmark = pytest.mark.skipif(CHROMIUM is None,
                                 reason="needs Debian's chromium (scripts/run.sh installs it)")
@@ -80,6 +91,7 @@ def page(wrist_server):
         browser = p.chromium.launch(executable_path=CHROMIUM, args=BROWSER_ARGS)
         pg = browser.new_page(viewport={"width": 900, "height": 620})
         pg.set_default_timeout(TIMEOUT_MS)
+        pg.route("**/*", _only_local)
         pg.goto(url)
         wait_text(pg, r"DOF 2 · motion 2R")
         # the first frame compiles the shaders (software WebGL: seconds, a minute on a loaded machine)
@@ -153,6 +165,7 @@ def test_serves_on_loopback_only(wrist_server) -> None:
 
 def test_mechanism_appears_with_red_constraints_and_dark_freedoms(page) -> None:
     wait_text(page, r"DOF 2 · motion 2R")
+    assert EXTERNAL == []  # the page and its client came from the server alone
     shot = canvas(page)
     assert (shot.max(axis=-1) < 235).sum() > 2000  # not blank: links and screws drawn
     with_red, with_dark = red(shot), dark(shot)
@@ -206,6 +219,80 @@ def test_a_bad_file_is_a_message_and_the_server_stays(page, wrist_server) -> Non
     wait_text(page, r"DOF 3 · motion 3R")
     with urllib.request.urlopen(url, timeout=10) as response:
         assert response.status == 200
+
+
+def open_path(page, path: Path) -> None:
+    row_input(page, "file").fill(str(path))
+    page.get_by_role("button", name="open file").click()
+
+
+def test_pick_from_the_library(page) -> None:
+    row_input(page, "library").click()
+    page.get_by_role("option", name="four-bar", exact=True).click()
+    wait_text(page, r"four-bar: loop.*DOF 1 · motion 1R")  # the crank-rocker: one rotation
+
+
+def test_edit_a_joint_then_add_and_remove_joints(page, wrist_server) -> None:
+    _, _, folder = wrist_server
+    open_path(page, folder / "wrist.xml")
+    wait_text(page, r"wrist: serial.*DOF 2 · motion 2R · mobility 3")
+    page.get_by_text("Edit joints and legs", exact=True).click()  # the folder opens
+    # roll made a slide along z: at pitch 0 the twists are z and x rotations and a z translation (1T2R)
+    row_input(page, "joint").click()
+    page.get_by_role("option", name="roll", exact=True).click()
+    row_input(page, "type").click()
+    page.get_by_role("option", name="P", exact=True).click()
+    page.get_by_role("button", name="apply").click()
+    wait_text(page, r"DOF 3 · motion 1T2R")
+    # the wrist again; a copy of pitch after pitch: four joints (mobility 4), still DOF 2 at pitch 0
+    open_path(page, folder / "wrist.xml")
+    wait_text(page, r"DOF 2 · motion 2R · mobility 3")
+    row_input(page, "joint").click()
+    page.get_by_role("option", name="pitch", exact=True).click()
+    page.get_by_role("button", name="add joint after").click()
+    wait_text(page, r"4 joints, 3 actuated.*DOF 2 · motion 2R · mobility 4")
+    # and roll removed: two joints, two sliders
+    row_input(page, "joint").click()
+    page.get_by_role("option", name="roll", exact=True).click()
+    page.get_by_role("button", name="remove joint").click()
+    text = wait_text(page, r"3 joints, 2 actuated.*DOF 2 · motion 2R · mobility 3")
+    assert " roll " not in text
+
+
+def test_exports(page, wrist_server) -> None:
+    _, _, folder = wrist_server
+    open_path(page, folder / "wrist.xml")
+    wait_text(page, r"wrist: serial, 1 leg\(s\), 3 joints.*DOF 2 · motion 2R")
+    page.get_by_text("Export", exact=True).click()
+    got = {}
+    for label in ("mechanism XML", "report JSON", "report CSV", "PNG (renderer)"):
+        with page.expect_download(timeout=TIMEOUT_MS) as info:
+            page.get_by_role("button", name=label).click()
+        got[label] = Path(info.value.path()).read_bytes()
+    assert b'name="pitch"' in got["mechanism XML"] and b"<mechanism" in got["mechanism XML"]
+    import json
+
+    report = json.loads(got["report JSON"])
+    assert report["dof"] == 2
+    assert got["report CSV"].count(b"\n") > 3
+    assert got["PNG (renderer)"][:8] == b"\x89PNG\r\n\x1a\n" and len(got["PNG (renderer)"]) > 5000
+
+
+def test_play_the_motion(page) -> None:
+    page.get_by_text("Simulate", exact=True).click()
+    before = canvas(page)
+    page.get_by_role("button", name="play motion (first actuated joint)").click()
+    moved = settled(page, lambda img: (np.abs(img - before).sum(axis=-1) > 60).sum(), lambda n: n > 500)
+    assert (np.abs(moved - before).sum(axis=-1) > 60).sum() > 500  # yaw turns the wrist
+
+
+@pytest.mark.slow
+def test_validate_and_video(page) -> None:
+    page.get_by_role("button", name="validate in MuJoCo").click()
+    wait_text(page, r"validation: (agrees|INCONCLUSIVE)", timeout=120)
+    page.get_by_role("button", name="simulate video with overlays").click()
+    wait_text(page, r"video: 2 s simulated", timeout=120)
+    assert page.locator("video").count() == 1
 
 
 def test_ctrl_c_stops_the_server_with_exit_code_0(wrist_server) -> None:
