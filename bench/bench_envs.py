@@ -14,10 +14,11 @@ measures, in the same run and interleaved round by round:
 * ``screw/k``: the same every ``K`` steps (``analysis_every=K``; the residual still at every step).
 
 Prints µs per step, steps per second, the ratio ``plain / bare`` (target <= 2) and the screw information's
-cost ``screw − plain`` in µs per step (target <= 100 µs on the parallel mechanisms), PASS/FAIL, and the load
-average. Times are wall times with the BLAS/OpenMP thread counts set to 1: the best of many rounds, each a
-batch of ``STEPS`` steps of every variant in turn from the same seeded state (resets between batches are
-not timed). Exit status 0 whatever the figures (a benchmark, not a test).
+cost ``screw − plain`` and ``screw/k − plain`` in µs per step (target <= 100 µs on the parallel mechanisms),
+PASS/FAIL for each of the three, and the load average. Times are wall times with the BLAS/OpenMP thread
+counts set to 1: the best of many rounds, each a batch of ``STEPS`` steps of every variant in turn from the
+same seeded state (resets between batches are not timed). Exit status 0 whatever the figures (a benchmark,
+not a test).
 """
 
 from __future__ import annotations
@@ -124,12 +125,15 @@ def main(argv: list[str] | None = None) -> int:
         t = bench_case(env_id, kwargs, rounds)
         ratio = t["plain"] / t["bare"]
         extra, extra_k = t["screw"] - t["plain"], t["every"] - t["plain"]
-        ok = ratio <= RATIO_TARGET and (not judged or extra <= SCREW_TARGET)
-        mark = "PASS" if ok else "FAIL"
-        mark += "" if judged else " (ratio only)"
+        def verdict(ok: bool) -> str:
+            return "PASS" if ok else "FAIL"
+
+        mark = verdict(ratio <= RATIO_TARGET)  # plain vs bare, then the screw information each / k steps
+        mark += f" {verdict(extra <= SCREW_TARGET)} {verdict(extra_k <= SCREW_TARGET)}" if judged else " - -"
         print(f"{label:<14} {t['bare'] * 1e6:7.0f} µs {t['plain'] * 1e6:6.0f} µs {t['screw'] * 1e6:6.0f} µs "
               f"{t['every'] * 1e6:6.0f} µs {1.0 / t['plain']:9.0f} {ratio:5.2f}x {extra * 1e6:6.0f} µs "
               f"{extra_k * 1e6:7.0f} µs  {mark}")
+    print("target column: plain <= 2x bare; +screw <= 100 µs; +screw/k <= 100 µs (- where not judged)")
     print(f"targets: plain <= {RATIO_TARGET:g}x bare; the screw information adds <= "
           f"{SCREW_TARGET * 1e6:.0f} µs per step on the parallel mechanisms; "
           f"load average now {os.getloadavg()[0]:.2f}")

@@ -65,7 +65,7 @@ class LiveProbe:
         self.age += 1
         stale = False
         if self.age >= self.every or self.state is None:
-            if np.all(np.isfinite(q)):
+            if np.isfinite(q).all():
                 self.state = self.live(data)
                 self.age = 0
             else:

@@ -121,3 +121,19 @@ def test_docs_envs_md_is_the_environments_pages() -> None:
     assert doc == text(), "docs/envs.md is stale: run python -m storm_envs._doc docs/envs.md"
     for env_id in ENV_IDS:
         assert f"## `{env_id}`" in doc
+
+
+# ---- any model by argument -----------------------------------------------------------------------
+
+def test_new_tasks_take_a_mechanism_file(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from storm_core import save_mechanism
+    from storm_core.library import load_mechanism
+
+    path = save_mechanism(load_mechanism("delta"), tmp_path / "delta.xml")
+    env = gym.make("storm/Track-v0", model=path)
+    _, info = env.reset(seed=0)
+    assert (info["dof"], info["motion_type"]) == (3, "3T")  # the Delta translates (Clavel)
+    env = gym.make("storm/Singularity-v0", model=str(path))
+    assert env.observation_space.shape == (2 * 21 + 22,)
+    path = save_mechanism(load_mechanism("cable-3r"), tmp_path / "cable-3r.xml")
+    assert gym.make("storm/CableTrack-v0", model=path).observation_space.shape == (5 * 3 + 7,)

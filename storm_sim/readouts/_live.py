@@ -7,7 +7,8 @@ at :data:`LIVE_RANK_TOL`, far above that gap and far below the margins of a regu
 
 All in the scaled units of :class:`storm_sim.validation.Scale` (twists ``[L ω; v_c]``, wrenches
 ``[m_c / L; f]``, so that ``ŵ · t̂ = w ∘ t``, eq. 3): the constraint wrenches of a twist system ``S`` (rows,
-each scaled to unit length) are the null space of ``S`` (the reciprocal system, one SVD), the twists of a
+each scaled to unit length) are the null space of ``S`` (the reciprocal system, one SVD: storm_core's
+compiled kernel when installed, else numpy's), the twists of a
 wrench system its null space alike. Level by level, batched over legs:
 
 1. a sub-loop's twist system: the reciprocal of its branches' constraint wrenches stacked;
@@ -29,7 +30,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from storm_core.analysis import motion_type
+from storm_core.analysis import kernel_available, kernel_svd, motion_type
 from storm_sim.model._mjcf import SimMechanism
 from storm_sim.readouts._reader import FloatArray, IntArray, MechanismReader
 
@@ -56,32 +57,36 @@ class LiveState:
     basis: FloatArray
     constraint_margin: float
     singularity_margin: float
-    centre: FloatArray = field(repr=False)
+    world_map: FloatArray = field(repr=False)  # (6, 6): scaled twist -> world twist (see world_map)
     length: float = field(repr=False)
 
     @cached_property
     def freedoms(self) -> FloatArray:
         """The freedoms as world unit twists ``[ω; v]`` (``|ω| = 1``, else ``|v| = 1``)."""
-        return world_twists(self.basis, self.centre, self.length)
+        return world_twists(self.basis, self.world_map, self.length)
 
 
-def world_twists(basis: FloatArray, centre: FloatArray, length: float) -> FloatArray:
-    """Scaled twist rows ``(k, 6)`` ``[L ω; v_c]`` as world unit twists ``[ω; v]`` (``v`` at the origin)."""
-    out = np.empty_like(basis)
-    w = out[:, :3]
-    np.divide(basis[:, :3], length, out=w)
-    c = centre
-    out[:, 3] = basis[:, 3] - (w[:, 1] * c[2] - w[:, 2] * c[1])  # v_O = v_c − ω × c
-    out[:, 4] = basis[:, 4] - (w[:, 2] * c[0] - w[:, 0] * c[2])
-    out[:, 5] = basis[:, 5] - (w[:, 0] * c[1] - w[:, 1] * c[0])
-    sq = out * out
-    wn = np.sqrt(sq[:, :3].sum(axis=1))
-    scale = np.where(wn * length > LIVE_RANK_TOL, wn, np.sqrt(sq[:, 3:].sum(axis=1)))
+def world_map(centre: FloatArray, length: float) -> FloatArray:
+    """The ``(6, 6)`` map of a scaled twist ``[L ω; v_c]`` to the world twist ``[ω; v_O]``: ``ω = (L ω) / L``,
+    ``v_O = v_c − ω × c = v_c + [c]× ω``."""
+    m = np.eye(6)
+    m[:3, :3] /= length
+    m[3:, :3] = np.array([[0.0, -centre[2], centre[1]], [centre[2], 0.0, -centre[0]],
+                          [-centre[1], centre[0], 0.0]]) / length
+    return m
+
+
+def world_twists(basis: FloatArray, to_world: FloatArray, length: float) -> FloatArray:
+    """Scaled twist rows ``(k, 6)`` as world unit twists ``[ω; v]`` (``|ω| = 1``, else ``|v| = 1``)."""
+    out: FloatArray = basis @ to_world.T
+    wn = np.sqrt(np.einsum("ki,ki->k", out[:, :3], out[:, :3]))
+    scale = np.where(wn * length > LIVE_RANK_TOL, wn, np.sqrt(np.einsum("ki,ki->k", out[:, 3:], out[:, 3:])))
     out /= np.where(scale > 0, scale, 1.0)[:, None]
     return out
 
 
 _SIX = np.arange(6)
+_KERNEL = kernel_available()
 
 
 def _null(rows: FloatArray, tol: float) -> tuple[FloatArray, IntArray, FloatArray]:
@@ -90,7 +95,14 @@ def _null(rows: FloatArray, tol: float) -> tuple[FloatArray, IntArray, FloatArra
     the singular values ``(n, 6)``."""
     norms = np.sqrt(np.einsum("nki,nki->nk", rows, rows))
     norms[norms == 0.0] = 1.0  # zero rows (padding) stay zero
-    _, s, vh = np.linalg.svd(rows / norms[..., None], full_matrices=False)
+    unit = rows / norms[..., None]
+    if _KERNEL:  # storm_core's compiled one-sided Jacobi SVD: a few µs per small matrix, no LAPACK setup
+        s = np.empty((unit.shape[0], 6))
+        vh = np.empty((unit.shape[0], 6, 6))
+        for i, a in enumerate(unit):
+            s[i], vh[i] = kernel_svd(a)
+    else:
+        _, s, vh = np.linalg.svd(unit, full_matrices=False)
     order = np.count_nonzero(s > tol * s[:, :1], axis=1)
     vh *= (_SIX[None, :] >= order[:, None])[:, :, None]
     return vh, order, s
@@ -118,6 +130,7 @@ class LiveAnalysis:
         self.length = float(length)
         self.tol = float(tol)
         self.locked = bool(locked)
+        self._world_map = world_map(self.centre, self.length)
         mech = sim.mechanism
         plans = mech.leg_plans
         self.supported = not mech.couplings and bool(plans)
@@ -213,14 +226,14 @@ class LiveAnalysis:
             margin = float(s_plat[2, 5] / s_plat[2, 0]) if s_plat[2, 0] > 0 else 0.0
         kept = float(s_plat[0, constraints - 1] / s_plat[0, 0]) if constraints else 1.0
         return LiveState(dof, rotations, dof - rotations, motion_type(dof - rotations, rotations),
-                         twists[0, constraints:], kept, margin, self.centre, self.length)
+                         twists[0, constraints:], kept, margin, self._world_map, self.length)
 
     def residual(self, state: LiveState, twist: npt.ArrayLike, floor: float) -> float:
         """``|t̂ − P t̂| / max(|t̂|, floor)``: the part of the observed twist outside the freedoms."""
         t = self.scaled_twist(twist)
         b = state.basis
-        outside = t - b.T @ (b @ t)
-        return float(np.linalg.norm(outside)) / max(float(np.linalg.norm(t)), floor)
+        outside = t - (b @ t) @ b
+        return math.sqrt(float(outside @ outside)) / max(math.sqrt(float(t @ t)), floor)
 
 
 __all__ = ["LIVE_RANK_TOL", "LiveAnalysis", "LiveState"]

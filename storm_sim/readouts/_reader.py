@@ -27,6 +27,10 @@ FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
 
 _TWO_PI = 2.0 * math.pi
+_YZX, _ZXY = np.array([1, 2, 0]), np.array([2, 0, 1])  # a × b = a[YZX] b[ZXY] − a[ZXY] b[YZX]
+# [p]×ᵀ = [[0, p_z, −p_y], [−p_z, 0, p_x], [p_y, −p_x, 0]]: components and signs
+_SKEW_T = np.array([[0, 2, 1], [2, 0, 0], [1, 0, 0]])
+_SKEW_T_SIGN = np.array([[0.0, 1.0, -1.0], [-1.0, 0.0, 1.0], [1.0, -1.0, 0.0]])
 
 
 class MechanismReader:
@@ -97,6 +101,8 @@ class MechanismReader:
         self._s_local = np.array([s[5] for s in spheres], dtype=float).reshape(n, 3)
         steps = [[step_of[s[0] + f] for f in range(3)] for s in spheres]
         self._s_steps = np.array(steps, np.int64).reshape(n, 3)
+        self._s_steps_flat = self._s_steps.reshape(-1)
+        self._s_unit_rows = np.tile(np.eye(3), (n, 1))
         self._s_is_ball = self._s_ball >= 0
         self._ball_k = np.flatnonzero(self._s_is_ball)
         self._conn_k = np.flatnonzero(~self._s_is_ball)
@@ -104,7 +110,12 @@ class MechanismReader:
         self._conn_parent = np.maximum(self._s_parent[self._conn_k], 0)
         self._conn_child = np.maximum(self._s_child[self._conn_k], 0)
         self._conn_local = self._s_local[self._conn_k]
-        self._all_connects = bool(n) and not self._ball_k.size
+        # a ball whose child body is not turned at the reference (body_quat the identity) turns its child
+        # by its own rotation: then every S reads as R_pᵀ R_c and R_pᵀ (ω_c − ω_p), one gather for all
+        parents, children = np.maximum(self._s_parent, 0), np.maximum(self._s_child, 0)
+        quats = np.asarray(self.model.body_quat)[children[self._s_is_ball]]
+        self._uniform = bool(n) and bool(np.allclose(quats, [1.0, 0.0, 0.0, 0.0], atol=0.0, rtol=0.0))
+        self._all_parents, self._all_children = parents, children
         balls = self._s_ball[self._ball_k]
         self._ball_qpos_rows = np.asarray(self.model.jnt_qposadr, np.int64)[balls, None] + np.arange(4)
         self._ball_qvel_rows = np.asarray(self.model.jnt_dofadr, np.int64)[balls, None] + np.arange(3)
@@ -136,9 +147,9 @@ class MechanismReader:
     # ---- spherical joints ---------------------------------------------------------------------
     def _relative_rotations(self, data: mujoco.MjData) -> FloatArray:
         """``(n_S, 3, 3)``: each spherical joint's relative rotation (child in parent frame)."""
-        if self._all_connects:  # one gather and one product
+        if self._uniform:  # one gather and one product
             xmat = np.asarray(data.xmat).reshape(-1, 3, 3)
-            out: FloatArray = np.transpose(xmat[self._conn_parent], (0, 2, 1)) @ xmat[self._conn_child]
+            out: FloatArray = np.transpose(xmat[self._all_parents], (0, 2, 1)) @ xmat[self._all_children]
             return out
         out = np.empty((self._s_offset.size, 3, 3))
         if self._ball_k.size:
@@ -198,10 +209,15 @@ class MechanismReader:
         angles = self._sphere_angles(rot, None if hint is None else np.asarray(hint, dtype=float))
         q[self._s_coord_rows] = angles
         omega = np.empty((n, 3))
-        if self._ball_k.size:
+        if self._uniform:
+            cvel = np.asarray(data.cvel)  # [ω; v] per body, ω in world axes (the world body's is zero)
+            rp = np.asarray(data.xmat).reshape(-1, 3, 3)[self._all_parents]
+            dw = cvel[self._all_children, :3] - cvel[self._all_parents, :3]
+            omega = (np.transpose(rp, (0, 2, 1)) @ dw[..., None])[..., 0]
+        elif self._ball_k.size:
             w_local = np.asarray(data.qvel)[self._ball_qvel_rows]
             omega[self._ball_k] = (rot[self._ball_k] @ w_local[..., None])[..., 0]
-        if self._conn_k.size:
+        if self._conn_k.size and not self._uniform:
             cvel = np.asarray(data.cvel)  # [ω; v] per body, ω in world axes (the world body's is zero)
             rp = np.asarray(data.xmat).reshape(-1, 3, 3)[self._conn_parent]
             dw = cvel[self._conn_child, :3] - cvel[self._conn_parent, :3]
@@ -224,6 +240,11 @@ class MechanismReader:
 
     def sphere_centres(self, data: mujoco.MjData) -> FloatArray:
         """``(n_S, 3)``: the world centres of the spherical joints at the state of ``data``."""
+        if self._uniform:  # every centre is fixed in its parent body (a ball's too)
+            par = self._all_parents
+            moved: FloatArray = np.asarray(data.xpos)[par] + (
+                np.asarray(data.xmat).reshape(-1, 3, 3)[par] @ self._s_local[..., None])[..., 0]
+            return moved
         out = np.empty((self._s_offset.size, 3))
         if self._ball_k.size:
             out[self._ball_k] = np.asarray(data.xanchor)[self._s_ball[self._ball_k]]
@@ -247,9 +268,7 @@ class MechanismReader:
         if steps.size:
             a, p = axis[joints], anchor[joints] - c
             out[steps, :3] = a
-            out[steps, 3] = p[:, 1] * a[:, 2] - p[:, 2] * a[:, 1]
-            out[steps, 4] = p[:, 2] * a[:, 0] - p[:, 0] * a[:, 2]
-            out[steps, 5] = p[:, 0] * a[:, 1] - p[:, 1] * a[:, 0]
+            out[steps, 3:] = p[:, _YZX] * a[:, _ZXY] - p[:, _ZXY] * a[:, _YZX]  # p × a
         steps, joints = self._slide
         if steps.size:
             out[steps, 3:] = axis[joints]
@@ -258,11 +277,9 @@ class MechanismReader:
             out[steps, 3:] += pitch[:, None] * axis[joints]
         if self._s_offset.size:
             p = self.sphere_centres(data) - c
-            st = self._s_steps  # rotation f about world axis f through p: [e_f; p × e_f]
-            out[st[:, 0], 0], out[st[:, 1], 1], out[st[:, 2], 2] = 1.0, 1.0, 1.0
-            out[st[:, 0], 4], out[st[:, 0], 5] = p[:, 2], -p[:, 1]
-            out[st[:, 1], 3], out[st[:, 1], 5] = -p[:, 2], p[:, 0]
-            out[st[:, 2], 3], out[st[:, 2], 4] = p[:, 1], -p[:, 0]
+            # rotation f about world axis f through p: [e_f; p × e_f], p × e_f the row f of [p]×ᵀ
+            out[self._s_steps_flat, :3] = self._s_unit_rows
+            out[self._s_steps_flat, 3:] = (p[:, _SKEW_T] * _SKEW_T_SIGN).reshape(-1, 3)
         return out
 
 
