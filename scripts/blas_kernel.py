@@ -39,6 +39,45 @@ GENERATION: dict[str, int] = {
     "nehalem": 1, "barcelona": 1, "penryn": 1, "dunnington": 1, "atom": 1, "core2": 1,
 }
 
+#: OpenBLAS's aliases (``driver/others/dynamic.c``): a kernel that a build leaves out runs on the tables
+#: of the next older one (numpy's OpenBLAS builds Prescott, Nehalem, Sandybridge, Haswell and SkylakeX:
+#: ``OPENBLAS_CORETYPE=Zen`` runs Haswell's, Cooperlake SkylakeX's, Core2 Prescott's), and OpenBLAS
+#: reports the tables it runs under the first name of its list that maps to them: Prescott's as
+#: "Katmai" (the 32-bit names are Prescott's tables on x86-64). Per kernel, the next older one.
+OLDER: dict[str, str] = {
+    "sapphirerapids": "skylakex", "cooperlake": "skylakex", "skylakex": "haswell", "zen": "haswell",
+    "haswell": "sandybridge", "excavator": "sandybridge", "steamroller": "sandybridge",
+    "piledriver": "sandybridge", "bulldozer": "sandybridge", "sandybridge": "nehalem",
+    "bobcat": "core2", "barcelona": "nehalem", "atom": "nehalem", "nano": "nehalem", "nehalem": "prescott",
+    "penryn": "core2", "dunnington": "core2", "opteron": "core2", "opteron_sse3": "core2",
+    "core2": "prescott",
+    "katmai": "prescott", "coppermine": "prescott", "northwood": "prescott", "banias": "prescott",
+    "athlon": "prescott",
+}
+#: The names OpenBLAS reports Prescott's tables under (the first of its list that maps to them).
+PRESCOTT_NAMES = frozenset({"katmai", "coppermine", "northwood", "prescott"})
+
+
+def reported_names(kernel: str) -> frozenset[str]:
+    """The names (lower case) threadpoolctl may report while OpenBLAS runs ``OPENBLAS_CORETYPE=kernel``:
+    the kernel's own and those of the older ones it falls back to (:data:`OLDER`), with the aliases of
+    Prescott's tables (:data:`PRESCOTT_NAMES`: ``Prescott`` is reported as ``Katmai``)."""
+    out: set[str] = set()
+    name: str | None = kernel.lower()
+    while name is not None and name not in out:
+        out.add(name)
+        name = OLDER.get(name)
+    if "prescott" in out:
+        out |= PRESCOTT_NAMES
+    return frozenset(out)
+
+
+def runs(kernel: str, libraries: list[dict[str, str]]) -> bool:
+    """Whether every OpenBLAS in ``libraries`` (threadpoolctl's) reports a name of ``kernel``'s tables."""
+    names = reported_names(kernel)
+    return bool(libraries) and all(str(lib.get("architecture")).lower() in names for lib in libraries)
+
+
 #: Run in a fresh interpreter: which OpenBLAS kernels numpy and scipy.linalg load (threadpoolctl).
 _PROBE = """
 import json
@@ -87,13 +126,15 @@ Libraries = list[dict[str, str]]
 
 def alternative(flags: frozenset[str] | None = None) -> tuple[str | None, Libraries, Libraries]:
     """``(name, default, used)``: the first candidate kernel that numpy's and scipy's OpenBLAS then
-    really use (else ``None``), the OpenBLAS libraries as loaded by default and as loaded with it."""
+    really use (:func:`runs`: under one of its names, and not the default's), else ``None``; the OpenBLAS
+    libraries as loaded by default and as loaded with it."""
     default = loaded_kernels(None)
     if not default or not default[0].get("architecture"):
         return None, default, []
     for name in candidates(cpu_flags() if flags is None else flags, str(default[0]["architecture"])):
         used = loaded_kernels(name)
-        if used and all(str(lib.get("architecture")).lower() == name.lower() for lib in used):
+        reported = {str(lib.get("architecture")).lower() for lib in used}
+        if runs(name, used) and not reported & {str(lib.get("architecture")).lower() for lib in default}:
             return name, default, used
     return None, default, []
 

@@ -53,6 +53,24 @@ def test_candidates_are_older_kernels_the_cpu_supports(flags: frozenset[str], de
     assert blas_kernel.candidates(flags, default) == expected
 
 
+@pytest.mark.parametrize(("kernel", "reported", "ran"), [
+    ("Prescott", "Katmai", True),  # numpy's OpenBLAS: Prescott's tables go by the first name, Katmai
+    ("Prescott", "Prescott", True),
+    ("Core2", "Katmai", True),  # a build without Core2's tables runs Prescott's
+    ("Zen", "Haswell", True),
+    ("Cooperlake", "SkylakeX", True),
+    ("SkylakeX", "SkylakeX", True),
+    ("Haswell", "SkylakeX", False),  # a newer kernel: OPENBLAS_CORETYPE was not obeyed
+    ("Haswell", "Zen", False),
+    ("Nehalem", "Sandybridge", False),
+    ("Sandybridge", "Katmai", True),  # falls back all the way
+])
+def test_openblas_aliases(kernel: str, reported: str, ran: bool) -> None:
+    assert blas_kernel.runs(kernel, [{"architecture": reported}]) is ran
+    assert (reported.lower() in blas_kernel.reported_names(kernel)) is ran
+    assert not blas_kernel.runs(kernel, [])
+
+
 def test_cpu_flags_reads_the_flags_line(tmp_path: Path) -> None:
     cpuinfo = tmp_path / "cpuinfo"
     cpuinfo.write_text("processor\t: 0\nmodel name\t: X\nflags\t\t: fpu sse4_2 avx2\n\nprocessor\t: 1\n")
@@ -71,9 +89,10 @@ def test_the_alternative_kernel_is_the_one_numpy_then_uses() -> None:
         pytest.skip("numpy does not use OpenBLAS here")
     if name is None:
         pytest.skip(f"no other OpenBLAS kernel for this CPU (default {default[0]['architecture']})")
-    assert {a.lower() for a in _architectures(None)} != {name.lower()}
-    assert {a.lower() for a in _architectures(name)} == {name.lower()}
-    assert {str(lib["architecture"]).lower() for lib in used} == {name.lower()}
+    names = blas_kernel.reported_names(name)
+    assert not {a.lower() for a in _architectures(None)} & names
+    assert {a.lower() for a in _architectures(name)} <= names
+    assert {str(lib["architecture"]).lower() for lib in used} <= names
     # and the command line run.sh calls prints just that name
     out = subprocess.run([sys.executable, str(SCRIPT), "--alternative"], capture_output=True, text=True,
                          timeout=300, check=False)
@@ -91,4 +110,5 @@ def test_this_run_uses_the_requested_kernel() -> None:
 
     kernels = [i.get("architecture") for i in threadpool_info() if i.get("internal_api") == "openblas"]
     assert kernels, json.dumps(threadpool_info())
-    assert {str(k).lower() for k in kernels} == {requested.lower()}, kernels
+    # under one of its names (OpenBLAS reports Prescott's tables as "Katmai"): blas_kernel.reported_names
+    assert {str(k).lower() for k in kernels} <= blas_kernel.reported_names(requested), kernels
