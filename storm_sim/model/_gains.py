@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core import Mechanism
+from storm_core.tolerances import CLOSE_SOLVE_TOL, DEFAULT_RTOL
 from storm_sim.model._blocks import Arrow, Entries
 from storm_sim.model._numbers import _f
 from storm_sim.model._plan import _Plan
@@ -32,13 +33,13 @@ from storm_sim.model._sim import _jid
 
 _ANGLE_ELEMENTS = ("R", "H")
 #: Relative singular value below which a direction counts as free (the constraint rank decisions).
-RANK_TOL = 1e-9
+RANK_TOL = DEFAULT_RTOL
 #: An actuated coordinate is rigid (others held) when this fraction of its closure-Jacobian column lies
 #: outside the span of the passive columns.
 RIGID_TOL = 1e-6
 #: An actuated dof counts as held by the others when its unit vector lies this far outside the column
 #: space of the actuated rows of the loop motions (squared norm of its projection below 1 − LOCK_TOL).
-LOCK_TOL = 1e-9
+LOCK_TOL = DEFAULT_RTOL
 
 
 @dataclass(frozen=True)
@@ -276,7 +277,7 @@ def _servo_ranges(plan: _Plan, q0: FloatArray, size: float) -> dict[str, tuple[f
         for i, (_, c, band, _, _) in enumerate(tried):
             trial[i, :, 0, c] -= band * scales
             trial[i, :, 1, c] += band * scales
-        ok = np.all(np.asarray(mech.close(trial, tol=1e-10, max_iter=50).converged), axis=2)
+        ok = np.all(np.asarray(mech.close(trial, tol=CLOSE_SOLVE_TOL, max_iter=50).converged), axis=2)
     closes = {r[0]: np.flatnonzero(ok[i]) for i, r in enumerate(tried)}
     for n, c, band, _, _ in free:
         good = closes.get(n, np.zeros(0, np.int64))

@@ -12,10 +12,11 @@ import numpy as np
 
 from storm_core import Coupling, Joint, JointGraph
 from storm_core.mechanism import GAP_TOL, GraphEdge, LoopGap
+from storm_core.tolerances import CLOSE_SOLVE_TOL, DIRECTION_TOL
 from storm_sim.readouts._readouts import joint_screws
 
 #: Two axes count as the same line direction when the sine of their angle is below this.
-PARALLEL_SINE = 1e-9
+PARALLEL_SINE = DIRECTION_TOL
 _HINGE = int(mujoco.mjtJoint.mjJNT_HINGE)
 _SLIDE = int(mujoco.mjtJoint.mjJNT_SLIDE)
 _BALL = int(mujoco.mjtJoint.mjJNT_BALL)
@@ -190,7 +191,8 @@ def loop_gaps(model: mujoco.MjModel, data: mujoco.MjData) -> list[LoopGap]:
     return out
 
 
-def close_loops(model: mujoco.MjModel, data: mujoco.MjData, tol: float = 1e-12, max_iter: int = 50) -> float:
+def close_loops(model: mujoco.MjModel, data: mujoco.MjData, tol: float = CLOSE_SOLVE_TOL,
+                max_iter: int = 50) -> float:
     """Move ``data.qpos`` to the nearest state where every active equality holds (Gauss-Newton on
     MuJoCo's equality rows: ``Δq = −J⁺ r``); returns the largest residual left."""
     err = 0.0

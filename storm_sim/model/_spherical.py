@@ -11,6 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core import Joint
+from storm_core.tolerances import DIRECTION_TOL
 from storm_sim.model._settings import FloatArray
 
 
@@ -73,7 +74,7 @@ def spherical_angles(joint: Joint, rot: npt.ArrayLike, hint: npt.ArrayLike | Non
     h = np.zeros(3) if hint is None else np.asarray(hint, dtype=float)
     hs = h[list(idx)]  # hint in step order
     basis = axes.T
-    if np.allclose(basis.T @ basis, np.eye(3), atol=1e-9):
+    if np.allclose(basis.T @ basis, np.eye(3), atol=DIRECTION_TOL):
         flip = 1.0 if np.linalg.det(basis) > 0 else -1.0
         b = basis.copy()
         b[:, 2] *= flip

@@ -10,6 +10,7 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core import Screw
+from storm_core.tolerances import DEFAULT_RTOL
 from storm_sim.render._glyphs import _AXES_COLUMNS, _classify, _pack_axes, _row_constants, glyph_primitives
 from storm_sim.render._overlay_style import (
     RGBA,
@@ -59,7 +60,7 @@ class PencilOverlay:
             if rows.shape[0] not in (2, 3):
                 raise ValueError(f"screws: a pencil needs 2 screws and a bundle 3, got {rows.shape[0]}")
             unit = rows / np.linalg.norm(rows, axis=1, keepdims=True)
-            if np.linalg.matrix_rank(unit, tol=1e-9) < rows.shape[0]:
+            if np.linalg.matrix_rank(unit, tol=DEFAULT_RTOL) < rows.shape[0]:
                 raise ValueError("screws: the basis rows are linearly dependent")
         object.__setattr__(self, "screws", rows)
         object.__setattr__(self, "role", role)

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from storm_core.tolerances import DIRECTION_TOL
 from storm_sim.render._glyphs import glyph_primitives
 from storm_sim.render._overlay_style import (
     RGBA,
@@ -54,7 +55,7 @@ class PlaneOverlay:
         else:
             u = _point(self.u, "u")
             u = u - float(u @ self.normal) * self.normal
-            if np.linalg.norm(u) <= 1e-9 * max(1.0, float(np.linalg.norm(self.u))):
+            if np.linalg.norm(u) <= DIRECTION_TOL * max(1.0, float(np.linalg.norm(self.u))):
                 raise ValueError("u: must not be parallel to normal")
             unit = _unit3(_vec3(u, "u"), "u")
             object.__setattr__(self, "u", _frozen(unit))

@@ -25,6 +25,7 @@ import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
 from storm_core import analyze  # noqa: E402
+from storm_core.tolerances import CLOSE_SOLVE_TOL, CLOSED_TOL, DEFAULT_RTOL  # noqa: E402
 from storm_sim.model._mjcf import SimMechanism, random_controls  # noqa: E402
 from storm_sim.readouts._readouts import body_twist  # noqa: E402
 
@@ -110,7 +111,7 @@ def _orthonormal_outside(rows: FloatArray, order: npt.NDArray[np.int64], t: Floa
             out[k] = float(np.linalg.norm(t[k]))
             continue
         u, sv, vt = np.linalg.svd(r, full_matrices=False)
-        keep = sv > 1e-9 * max(float(sv[0]), 1e-300)
+        keep = sv > DEFAULT_RTOL * max(float(sv[0]), 1e-300)
         basis = vt[keep]
         out[k] = float(np.linalg.norm(t[k] - basis.T @ (basis @ t[k])))
     return out
@@ -187,8 +188,8 @@ def rollout_plots(sim: SimMechanism, seconds: float, seed: int, name: str, every
         times.append(float(data.time))
         gaps.append(g.max_distance / length + g.max_angle)
         q = sim.coordinates(data, hint=q_hint)
-        if mech.program.closures.shape[0] and float(mech.closure_error(q)) > 1e-9:
-            q = np.array(mech.close(q, fixed=[], tol=1e-12, max_iter=30).q)
+        if mech.program.closures.shape[0] and float(mech.closure_error(q)) > CLOSED_TOL:
+            q = np.array(mech.close(q, fixed=[], tol=CLOSE_SOLVE_TOL, max_iter=30).q)
         try:
             a = analyze(mech, q)
         except ValueError:

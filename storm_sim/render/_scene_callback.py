@@ -41,6 +41,7 @@ import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
 from storm_core import Analysis, analyze  # noqa: E402
+from storm_core.tolerances import CLOSE_SOLVE_TOL, CLOSURE_TOL, DIRECTION_TOL  # noqa: E402
 from storm_sim.model._mjcf import SimMechanism  # noqa: E402
 from storm_sim.render._framing import box_of, geom_points  # noqa: E402
 from storm_sim.render._overlay import (  # noqa: E402
@@ -78,7 +79,7 @@ STILL_SIZE: tuple[int, int] = (960, 720)
 #: Closure error (radians / metres) above which a simulated state is closed again before analysis: well
 #: below the rank tolerance, since a closure error e perturbs the singular values of the systems by ~e
 #: (decisive for mechanisms that are mobile by a geometric coincidence, like the deployable four-bar).
-RECLOSE_TOL = 1e-12
+RECLOSE_TOL = CLOSE_SOLVE_TOL
 
 _GEOM = int(mujoco.mjtObj.mjOBJ_GEOM)
 _DYNAMIC = int(mujoco.mjtCatBit.mjCAT_DYNAMIC)
@@ -219,9 +220,9 @@ class MechanismScene:
             return None
         err = float(mech.closure_error(q))
         if err > RECLOSE_TOL:
-            q = np.array(mech.close(q, fixed=[], tol=1e-12, max_iter=15).q)
+            q = np.array(mech.close(q, fixed=[], tol=RECLOSE_TOL, max_iter=15).q)
             err = float(mech.closure_error(q))
-        if not math.isfinite(err) or err > 1e-7:
+        if not math.isfinite(err) or err > CLOSURE_TOL:
             return None
         self.q_hint = q
         return q
@@ -251,7 +252,7 @@ class MechanismScene:
 
     def _extend_trail(self, analysis: Analysis) -> None:
         rows = np.array([d.coords for d in analysis.platform_twist_descriptions]).reshape(-1, 6)
-        if rows.shape[0] != 1 or np.linalg.norm(rows[0, :3]) < 1e-9:
+        if rows.shape[0] != 1 or np.linalg.norm(rows[0, :3]) < DIRECTION_TOL:
             return
         w, v = rows[0, :3], rows[0, 3:]
         u = w / np.linalg.norm(w)

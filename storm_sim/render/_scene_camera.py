@@ -15,6 +15,7 @@ import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
 from storm_core import Mechanism  # noqa: E402
+from storm_core.tolerances import DIRECTION_TOL  # noqa: E402
 from storm_sim.model._mjcf import SimMechanism  # noqa: E402
 from storm_sim.render._framing import fit_camera, geom_points, primitive_points  # noqa: E402
 from storm_sim.render._render import (  # noqa: E402
@@ -37,7 +38,7 @@ def planar_normal(mechanism: Mechanism, q: npt.ArrayLike | None = None) -> Float
     translation normal to it (a planar mechanism), else ``None``."""
     rows = mechanism.joint_screws(q)
     w, v = rows[:, :3], rows[:, 3:]
-    rot = np.linalg.norm(w, axis=1) > 1e-9
+    rot = np.linalg.norm(w, axis=1) > DIRECTION_TOL
     if not np.any(rot):
         return None
     n = w[rot][0] / np.linalg.norm(w[rot][0])

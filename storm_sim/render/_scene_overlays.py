@@ -11,6 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core import Analysis, Mechanism
+from storm_core.tolerances import DIRECTION_TOL
 from storm_sim.render._framing import clip_axis
 from storm_sim.render._overlay import (
     Overlay,
@@ -88,7 +89,7 @@ class SceneOptions:
 # ---- overlays of an analysis ------------------------------------------------------------------
 def _split(rows: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Rows with an axis (finite pitch) and rows of infinite pitch (couples, translations)."""
-    inf = np.linalg.norm(rows[:, :3], axis=1) <= 1e-9 * np.linalg.norm(rows, axis=1)
+    inf = np.linalg.norm(rows[:, :3], axis=1) <= DIRECTION_TOL * np.linalg.norm(rows, axis=1)
     return rows[~inf], rows[inf]
 
 

@@ -29,6 +29,7 @@ from mujoco import rollout
 from scipy.optimize import linprog
 
 from storm_core import Mechanism
+from storm_core.tolerances import CLOSURE_MARGIN_TOL
 from storm_sim.model._mjcf import SimMechanism, build_sim
 from storm_sim.validation._check import Check
 from storm_sim.validation._motion import _CTRL_XFRC, _FULL
@@ -163,7 +164,7 @@ def unresisted_direction(a: npt.ArrayLike) -> FloatArray | None:
     if res.status != 0 or res.x is None:
         return None
     y = np.asarray(res.x, dtype=float)
-    if float(-(arr.T @ y).sum()) <= 1e-9 * float(np.abs(arr).sum()):
+    if float(-(arr.T @ y).sum()) <= CLOSURE_MARGIN_TOL * float(np.abs(arr).sum()):
         return None
     out: FloatArray = y / np.abs(y).max()
     return out

@@ -37,6 +37,7 @@ import numpy as np
 import numpy.typing as npt
 from mujoco import rollout
 
+from storm_core.tolerances import DEFAULT_RTOL
 from storm_sim.model._gains import _equality_jacobian, _measure_gains, servo_attributes
 from storm_sim.model._gaps import warning_counts
 from storm_sim.model._rollout import random_controls
@@ -434,7 +435,7 @@ def _wrenches(g: FloatArray, noise: FloatArray, a_ref: float, load: float, model
     ``load · a_ref``."""
     u, sv, vt = np.linalg.svd(g)
     top = float(sv[0])
-    keep = sv > 1e-9 * max(top, 1e-300)
+    keep = sv > DEFAULT_RTOL * max(top, 1e-300)
     white = np.zeros((noise.shape[0], 6))
     if keep.any():
         gain = 1.0 / np.maximum(sv[keep], cutoff * top)

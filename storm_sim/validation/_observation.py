@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from storm_core import Mechanism, analyze
+from storm_core.tolerances import CLOSE_SOLVE_TOL
 from storm_sim.model._mjcf import SimMechanism
 from storm_sim.validation._check import FINITE_STEP
 from storm_sim.validation._motion import Excitation, Runs, Scale, mechanism_scale, simulate
@@ -94,7 +95,7 @@ def observe(sim: SimMechanism, excitation: Excitation | None = None, *,
         q = np.tile(sim.q0, (q_sim.shape[0], 1))
         converged = np.ones(q_sim.shape[0], bool)
     else:
-        closed = mech.close(q_sim, fixed=[], tol=1e-12, max_iter=20)
+        closed = mech.close(q_sim, fixed=[], tol=CLOSE_SOLVE_TOL, max_iter=20)
         q, converged = np.asarray(closed.q), np.asarray(closed.converged, bool)
     converged &= np.all(np.isfinite(samples.q), axis=1)
     cs = _coordinate_scale(mech, scale.length)
@@ -116,7 +117,7 @@ def full_cycle(mechanism: Mechanism, q0: npt.ArrayLike | None = None, step: floa
     trial = np.tile(q, (act.size, 1))
     kinds = np.array([mechanism.coordinates[i].kind for i in act])
     trial[np.arange(act.size), act] += np.where(kinds == "P", step * length, step)
-    res = mechanism.close(trial, tol=1e-12, max_iter=30)
+    res = mechanism.close(trial, tol=CLOSE_SOLVE_TOL, max_iter=30)
     return bool(np.all(res.converged)), float(np.max(res.error))
 
 

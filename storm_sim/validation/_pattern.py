@@ -26,6 +26,7 @@ import numpy.typing as npt
 from mujoco import rollout
 
 from storm_core import Mechanism, analyze_batch
+from storm_core.tolerances import CLOSE_SOLVE_TOL
 from storm_sim.model._mjcf import SimMechanism, build_sim
 from storm_sim.validation._motion import _CTRL_XFRC, _FULL, mechanism_scale
 from storm_sim.validation._windows import CoordinateReader
@@ -156,7 +157,7 @@ def sweep_path(mechanism: Mechanism, q0: npt.ArrayLike, lower: npt.ArrayLike, up
 
 
 def follow_path(mechanism: Mechanism, path: npt.ArrayLike, q0: npt.ArrayLike | None = None, *,
-                tol: float = 1e-12) -> tuple[FloatArray, FloatArray, int]:
+                tol: float = CLOSE_SOLVE_TOL) -> tuple[FloatArray, FloatArray, int]:
     """Continuation along ``path (N, n_act)``: ``(q (N, nq) with NaN rows beyond the last point reached,
     closure error (N,), number of points reached)`` (:meth:`storm_core.Mechanism.follow`, stopping instead
     of raising where the loops no longer close)."""
@@ -272,7 +273,7 @@ def _simulate_path(sim: SimMechanism, path: FloatArray, servo: list[int], second
     else:
         gap = np.where(good, 0.0, math.inf)
     if mech.program.closures.shape[0]:
-        closed = mech.close(coords, fixed=[], tol=1e-12, max_iter=50)
+        closed = mech.close(coords, fixed=[], tol=CLOSE_SOLVE_TOL, max_iter=50)
         qc = np.asarray(closed.q)
     else:
         qc = coords

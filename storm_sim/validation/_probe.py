@@ -14,6 +14,7 @@ import numpy as np
 import numpy.typing as npt
 from mujoco import rollout
 
+from storm_core.tolerances import DEFAULT_RTOL
 from storm_sim.model._mjcf import SimMechanism
 from storm_sim.validation._motion import (
     _FULL,
@@ -145,7 +146,7 @@ def probe_forces(model: mujoco.MjModel, data: mujoco.MjData, scale: Scale, body:
         return forces, 0
     u, sv, vt = np.linalg.svd(a_mat, full_matrices=False)
     top = float(sv[0]) if sv.size else 0.0
-    keep = sv > 1e-9 * max(top, 1e-300)
+    keep = sv > DEFAULT_RTOL * max(top, 1e-300)
     if not keep.any():
         return forces, 0
     gain = 1.0 / np.maximum(sv[keep], PROBE_CUTOFF * top)

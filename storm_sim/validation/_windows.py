@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from storm_core.tolerances import DIRECTION_TOL
 from storm_sim.model._mjcf import SimMechanism
 from storm_sim.validation._motion import Excitation, Runs, _body
 
@@ -135,7 +136,7 @@ class CoordinateReader:
             j = m.joint
             idx, axes = _spherical_steps(j)
             basis = np.array(axes).T
-            ortho = np.allclose(basis.T @ basis, np.eye(3), atol=1e-9)
+            ortho = np.allclose(basis.T @ basis, np.eye(3), atol=DIRECTION_TOL)
             flip = 1.0 if np.linalg.det(basis) > 0 else -1.0
             b = basis.copy()
             b[:, 2] *= flip
