@@ -3,7 +3,7 @@ of one run (:class:`_Parts`): the leg systems, their descriptions, the locked sy
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import cached_property
 
 import numpy as np
@@ -23,6 +23,31 @@ def _system_of(descriptions: tuple[ScrewDescription, ...], role: Role, tol: floa
     rows = np.array([d.coords for d in descriptions], dtype=float).reshape(-1, 6)
     return ScrewSystem.from_rows(rows, role, tol, order)
 
+
+
+def _equal_values(a: object, b: object) -> bool:
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return (isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.shape == b.shape
+                and bool(np.array_equal(a, b)))
+    return bool(a == b)
+
+
+def results_equal(a: object, b: object) -> bool:
+    """Value equality of two results of one class (:class:`LegAnalysis`, :class:`ActuationAnalysis`, the
+    ``Analysis``): every field equal, arrays exactly (shape and every number, as ``Screw ==``), floats by
+    ``==``; the lazily made parts (the locked systems, the per-leg arrays of the run) are not compared, being
+    computed from the compared fields (the mechanism, the configuration, the method and the tolerance)."""
+    if type(a) is not type(b):
+        return NotImplemented  # type: ignore[no-any-return]
+    return all(
+        _equal_values(getattr(a, f.name), getattr(b, f.name))
+        for f in fields(a)  # type: ignore[arg-type]
+        if f.name not in _DERIVED
+    )
+
+
+#: Fields of the results computed from the others on first use (not compared by :func:`results_equal`).
+_DERIVED = frozenset({"locked", "parts"})
 
 
 # ---- results -----------------------------------------------------------------------------------
@@ -80,6 +105,9 @@ class LegAnalysis:
     tol: float
     points: FloatArray  # (n_joints_of_leg, 3) at q
     locked: _Locked
+
+    __eq__ = results_equal
+    __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
         return (
@@ -149,6 +177,9 @@ class ActuationAnalysis:
     wrench_rows: FloatArray
     tol: float
 
+    __eq__ = results_equal
+    __hash__ = None  # type: ignore[assignment]
+
     @cached_property
     def locked_twists(self) -> ScrewSystem:
         """Platform (end-effector) twists left with the actuators locked."""
@@ -191,21 +222,19 @@ class _Parts:
         """The :class:`LegAnalysis` of every leg."""
         out = []
         w = mech.program.world_screws
-        for i, (leg, plan) in enumerate(zip(mech.legs, mech.leg_plans, strict=True)):
+        for i, (name, freedoms, ids) in enumerate(mech.leg_layout):
             rows, con, order, kept, dropped, idle = self.leg_arrays(i)
-            rows, con = w(rows), w(con)
-            freedoms = len(plan.joints) + sum(len(b) for sub in plan.subloops for b in sub)
             out.append(
                 LegAnalysis(
                     i,
-                    leg.name,
+                    name,
                     freedoms,
                     idle,
-                    rows,
-                    con,
+                    w(rows),
+                    w(con),
                     _decision(order, tol, kept, dropped, method),
                     tol,
-                    points[list(plan.joint_ids)],
+                    points[ids],
                     locked,
                 )
             )
@@ -224,17 +253,24 @@ class _RunParts(_Parts):
         out: FloatArray = self.raw.points[0]
         return out
 
+    @cached_property
+    def _leg_table(self) -> tuple[list[int], list[float], list[float], list[int], list[list[bool]]]:
+        """Every leg's order, margins, idle freedoms and nonzero generator rows, read at once."""
+        raw = self.raw
+        return (raw.leg_order[0].tolist(), raw.leg_kept[0].tolist(), raw.leg_dropped[0].tolist(),
+                raw.leg_idle[0].tolist(), np.any(raw.leg_rows[0] != 0, axis=2).tolist())
+
     def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
         raw = self.raw
-        rows = raw.leg_rows[0, i]
-        order = int(raw.leg_order[0, i])
+        orders, kept, dropped, idle, nonzero = self._leg_table
+        order = int(orders[i])
         return (
-            rows[np.any(rows != 0, axis=1)],
+            raw.leg_rows[0, i][nonzero[i]],
             raw.leg_con[0, i, : 6 - order],
             order,
-            float(raw.leg_kept[0, i]),
-            float(raw.leg_dropped[0, i]),
-            int(raw.leg_idle[0, i]),
+            float(kept[i]),
+            float(dropped[i]),
+            int(idle[i]),
         )
 
 
