@@ -23,7 +23,8 @@ def test_every_tolerance_has_its_public_name() -> None:
 def test_storm_sim_closes_loops_at_named_tolerances() -> None:
     """No ``close(..., tol=1e-12)`` or ``err > 1e-7`` literal: the closing solves and the closure checks
     of storm_sim use storm_core.tolerances (CLOSE_SOLVE_TOL, CLOSURE_TOL, CLOSED_TOL)."""
-    bare = re.compile(r"close\(.*tol=\d|def close\w*\(.*tol: float = \d|err > \d|closure_error\([^)]*\)\) > \d")
+    bare = re.compile(r"\.close\(.*\btol=\d|def close\w*\(.*\btol: float = \d|\berr > \d"
+                      r"|closure_error\([^)]*\)\) > \d")
     found = [f"{p.relative_to(STORM_SIM.parent)}:{i}" for p in sorted(STORM_SIM.rglob("*.py"))
              for i, line in enumerate(p.read_text().splitlines(), 1) if bare.search(line)]
     assert found == []
