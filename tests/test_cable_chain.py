@@ -181,3 +181,86 @@ def test_a_cable_of_zero_length_at_q_is_a_one_line_error() -> None:
     mech = planar_3r([Cable((1.0, 0.0, 0.0), (1.0, 0.0, 0.0), link=2, name="z", anchor_link=1)])
     with pytest.raises(ValueError, match="^mechanism 'planar-3r': cable 'z' has zero length at q$"):
         mech.cable_statics(np.array([0.3, -0.2, 0.0]))
+
+
+@pytest.mark.parametrize("name", ["cable-2r", "cable-3r"])
+def test_one_configuration_statics_by_the_kernel_equal_the_batched_path(name: str) -> None:
+    """One configuration runs the compiled kernel (storm_core/analysis/_kernel_kin.c), a batch the numpy
+    path: the same statics, also for the chain moved 3 km away (a program frame off the world origin) and
+    with a cable anchored on a link."""
+    import mechanism_models as models
+    from scipy.spatial.transform import Rotation
+
+    from storm_core.analysis._single import kernel_available
+
+    base = load_mechanism(name)
+    far = models.moved(base, Rotation.random(random_state=2).as_matrix(), np.array([2400.0, 1800.0, -600.0]))
+    anchored = planar_3r([BETWEEN, Cable((0.5, -1.0, 0.0), (0.5, 0.0, 0.0), link=1, name="base")])
+    assert far.program.origin.any()  # the moved chain computes in a frame off the world origin
+    rng = np.random.default_rng(3)
+    for mech in (base, far, anchored):
+        for q in rng.uniform(-1.0, 1.0, (5, mech.nq)):
+            one, batch = mech.cable_statics(q), mech.cable_statics(q[None])
+            # end points to rounding of their size L; a cable direction from two of them (length ~1) to
+            # L eps, so a moment p x u (and a structure entry) to L^2 eps
+            scale = max(1.0, float(np.abs(batch.attachments).max()))
+            for field, atol in (("twists", 1e-12 * scale), ("anchors", 1e-12 * scale),
+                                ("attachments", 1e-12 * scale), ("wrenches", 1e-14 * scale**2),
+                                ("structure", 1e-14 * scale**2)):
+                np.testing.assert_allclose(getattr(one, field), getattr(batch, field)[0], rtol=1e-12,
+                                           atol=atol, err_msg=field)
+    assert kernel_available()  # (else both ran the numpy path: test_the_compiled_kernel_is_installed fails)
+
+
+@pytest.mark.parametrize("name", ["cable-2r", "cable-3r"])
+def test_one_system_force_closure_and_tensions_by_the_kernel_equal_the_batched_path(name: str) -> None:
+    """One structure matrix runs the compiled kernel (_kernel_cables.c: unit rows, rank, null space, the
+    closed-form positive null vector; the exact least-tension vertex), a batch the numpy path: the same
+    decisions, margins and tensions at random configurations (where the best null vector is not unique
+    the two may pick different ones of the same margin)."""
+    from storm_core import batch_force_closure
+    from storm_core.analysis._single import kernel_available
+
+    mech = load_mechanism(name)
+    rng = np.random.default_rng(11)
+    closed = feasible = 0
+    for q in rng.uniform(-1.5, 1.5, (150, mech.nq)):
+        statics = mech.cable_statics(q)
+        one, batch = force_closure(statics.structure), batch_force_closure(statics.structure[None]).result(0)
+        assert (one.force_closed, one.rank, one.reason) == (batch.force_closed, batch.rank, batch.reason)
+        assert one.margin == pytest.approx(batch.margin, abs=1e-12)
+        assert one.rank_decision.smallest_kept == pytest.approx(batch.rank_decision.smallest_kept, abs=1e-12)
+        np.testing.assert_allclose(statics.structure @ one.null_vector, 0.0, atol=1e-9)
+        closed += one.force_closed
+        tau = statics.torques_for_wrench(0.3 * rng.standard_normal(6), int(rng.integers(1, mech.nq + 1)))
+        single = tensions_for_torque(statics.structure, tau, 0.1, 50.0)
+        stacked = tensions_for_torque(statics.structure[None], tau[None], 0.1, 50.0)
+        assert bool(single.feasible) == bool(stacked.feasible[0])
+        if bool(single.feasible):
+            np.testing.assert_allclose(single.tensions, stacked.tensions[0], atol=1e-9)
+            assert float(single.residual) <= 1e-9
+            feasible += 1
+    assert closed > 10 and feasible > 10  # both outcomes are exercised
+    assert kernel_available()
+
+
+@pytest.mark.parametrize("name", ["cable-2r", "cable-3r"])
+def test_without_the_kernel_one_configuration_takes_the_numpy_path(name: str, monkeypatch: pytest.MonkeyPatch
+                                                                   ) -> None:
+    """An install without a C compiler: the statics, force closure and tensions of one configuration by the
+    numpy code, the same as the kernel's."""
+    from storm_core.analysis import _single
+
+    mech = load_mechanism(name)
+    q = 0.1 * np.arange(1, mech.nq + 1)
+    wrench = np.array([0.3, -0.2, 0.0, 0.0, 0.0, 0.05])
+    fc, statics = mech.force_closure(q), mech.cable_statics(q)
+    dist = mech.tensions(wrench, mech.nq, q, t_min=0.5, t_max=50.0)
+    monkeypatch.setattr(_single, "_HAVE_KERNEL", False)
+    mech = load_mechanism(name)  # a fresh program: nothing remembered from the kernel's run
+    np.testing.assert_allclose(mech.cable_statics(q).structure, statics.structure, atol=1e-12)
+    plain = mech.force_closure(q)
+    assert (plain.force_closed, plain.rank) == (fc.force_closed, fc.rank)
+    assert plain.margin == pytest.approx(fc.margin, abs=1e-12)
+    plain_dist = mech.tensions(wrench, mech.nq, q, t_min=0.5, t_max=50.0)
+    np.testing.assert_allclose(plain_dist.tensions, dist.tensions, atol=1e-9)

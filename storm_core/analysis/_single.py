@@ -24,16 +24,20 @@ equal singular values of its first halves: a pencil of couples, say), in the cho
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from types import ModuleType
 
 import numpy as np
 
 from storm_core._tolerances import (
+    DEFAULT_RTOL,
     ROTATION_SINE,
+    SINGULAR_DET,
     SVD_ZERO_COLUMN,
+    VERTEX_TOL,
     kernel_rules,
 )
-from storm_core._validate import FloatArray, IntArray
+from storm_core._validate import BoolArray, FloatArray, IntArray
 from storm_core.analysis._run import _Raw
 from storm_core.mechanism._mechanism import Mechanism
 
@@ -148,8 +152,8 @@ def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, .
     """The tables of ``_kernel.run`` (see ``run`` in ``_kernel.c``): sizes; integers: the coordinate of
     each exponential (base row last), the parents, the closure ends (base: K), the legs' joint rows, the
     sub-loop branches' steps, the sub-loops' branches and the legs' sub-loops (offsets, then values);
-    reals: ``Q``, the reference screws, the closure centre. The tolerances go with each call
-    (:func:`storm_core._tolerances.kernel_rules`)."""
+    reals: ``Q``, the reference screws, the closure centre, the program's origin. The tolerances go with
+    each call (:func:`storm_core._tolerances.kernel_rules`)."""
     prog = mech.program
     table, coord, _, _, par, _ = prog._lean_plan
     ends = prog._closure_ends
@@ -168,12 +172,12 @@ def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, .
     sizes = np.array([prog.n_steps, ends.shape[0], index.shape[0], index.shape[1], mech.nq, len(branches),
                       len(sub_branches), parts[0][1].size, parts[1][1].size, parts[2][1].size], np.int64)
     ints = np.concatenate([coord, par, ends.ravel(), index.ravel(), *(a for pair in parts for a in pair)])
-    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre])
+    reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre, prog.origin])
     return sizes, np.ascontiguousarray(ints, dtype=np.int64), np.ascontiguousarray(reals, dtype=float)
 
 
 def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
-           ) -> tuple[_Raw, FloatArray | None] | None:
+           ) -> tuple[_Raw, FloatArray | None, FloatArray] | None:
     """The analysis arrays of ``mech`` at ``q (nq,)`` by the compiled kernel
     (:mod:`storm_core.analysis._kernel`), as the reference path's one raw type
     (:class:`storm_core.analysis._run._Raw`, one configuration, program frame; no locked systems, no hybrid
@@ -187,48 +191,92 @@ def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
 
 
 def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
-                    ) -> tuple[_Raw, FloatArray | None] | None:
-    """:func:`single` in one call of the compiled kernel."""
+                    ) -> tuple[_Raw, FloatArray | None, FloatArray] | None:
+    """:func:`single` in one call of the compiled kernel: it writes every array of the raw result (orders
+    and margins into two arrays whose slices the raw result holds) and, third, the platform twists then
+    (from row 6) the stacked leg constraint wrenches in world coordinates ``(6 + 6 L, 6)``."""
     k1 = mech.program.n_steps + 1
     n_legs = plan.leg_index.shape[0]
-    screws = np.empty((k1, 6))
-    poses = np.empty((k1, 4, 4))
-    con = np.empty((6 * n_legs, 6))
-    twists = np.zeros((6, 6))
     sizes, ints, reals = plan.kernel_tables
     n_subs = int(sizes[6])
-    subs = np.zeros((max(n_subs, 1), 6, 6))
-    qc = np.ascontiguousarray(q, dtype=float)
-    rules = np.array(kernel_rules(tol))
-    out = _compiled.run(sizes, ints, reals, qc, tol, rules, screws, poses, con, twists, subs)
-    status = out[0]
+    screws = np.empty((k1, 6))
+    poses = np.empty((k1, 4, 4))
+    con = np.empty((1, n_legs, 6, 6))
+    twists = np.empty((1, 6, 6))
+    subs = np.zeros((1, max(n_subs, 1), 6, 6))
+    iout = np.empty(4 + 2 * n_legs + n_subs, np.int64)
+    fout = np.empty(3 + 2 * n_legs)
+    world = np.empty((6 + 6 * n_legs, 6))
+    status = _compiled.run(sizes, ints, reals, np.ascontiguousarray(q, dtype=float), tol, _rules(tol), screws,
+                           poses, con, twists, subs, iout, fout, world)
     if status:
         if status == 2:
             raise np.linalg.LinAlgError("SVD did not converge")
         return None  # more legs, rows or steps than the kernel's fixed buffers
-    (_, reference, closure, leg_order, leg_kept, leg_dropped, leg_idle, sub_order, _, p_order, p_kept,
-     p_dropped, rot) = out
-    twists[6 - p_order :] = 0.0
-    leg_con = np.zeros((1, n_legs, 6, 6))
-    start = 0
-    for i, order in enumerate(leg_order):
-        leg_con[0, i, : 6 - order] = con[start : start + 6 - order]
-        start += 6 - order
+    legs_i, legs_f = iout[4 : 4 + 2 * n_legs].reshape(2, 1, n_legs), fout[3:].reshape(2, 1, n_legs)
+    sub_order = iout[None, 4 + 2 * n_legs :]
     leg_rows = screws[plan.leg_index][None]
     if plan.subloops:  # the joints, then each sub-loop's twist system
-        rows = [np.concatenate([leg_rows[0, i], *(subs[j, : sub_order[j]] for j in plan.leg_subs[i])])
+        rows = [np.concatenate([leg_rows[0, i], *(subs[0, j, : sub_order[0, j]] for j in plan.leg_subs[i])])
                 for i in range(n_legs)]
         leg_rows = np.zeros((1, n_legs, max(r.shape[0] for r in rows), 6))
         for i, r in enumerate(rows):
             leg_rows[0, i, : r.shape[0]] = r
     locked_legs, act, locked, locked_twists, locked_kept, locked_dropped = plan.unused
-    ints = np.array([p_order, rot, 6 - p_order], np.int64)  # one array each, rows as views (fewer calls)
-    reals = np.array([closure, p_kept, p_dropped])
-    legs, legs_f = np.array([leg_order, leg_idle], np.int64), np.array([leg_kept, leg_dropped])
     raw = _Raw(
-        screws[None, :-1], _NO_POINTS, reals[0:1], leg_rows, legs[0:1], leg_con, legs_f[0:1], legs_f[1:2],
-        locked_legs, act, legs[1:2], ints[0:1], twists[None], reals[1:2], reals[2:3], ints[1:2], locked,
-        locked_twists, locked_kept, locked_dropped, twists[None], ints[2:3], ints[1:2],
-        np.array(sub_order, np.int64).reshape(1, -1), subs[None, :n_subs],
+        screws[None, :-1], _NO_POINTS, fout[0:1], leg_rows, legs_i[0], con, legs_f[0], legs_f[1],
+        locked_legs, act, legs_i[1], iout[0:1], twists, fout[1:2], fout[2:3], iout[1:2], locked,
+        locked_twists, locked_kept, locked_dropped, twists, iout[2:3], iout[1:2], sub_order, subs[:, :n_subs],
     )
-    return raw, None if reference else poses
+    return raw, None if iout[3] else poses, world
+
+
+def cable_statics_compiled(sizes: IntArray, ints: IntArray, reals: FloatArray, q: FloatArray,
+                           cable_ints: IntArray, cable_reals: FloatArray, twists: FloatArray,
+                           ends: FloatArray, wrenches: FloatArray, structure: FloatArray) -> int:
+    """The compiled kernel's cable statics at one configuration (``cable_statics`` in ``_kernel_kin.c``;
+    the caller checks :func:`kernel_available`): fills the four outputs, returns -1 or the index of a cable
+    of zero length."""
+    return int(_compiled.cable_statics(sizes, ints, reals, np.ascontiguousarray(q, dtype=float),
+                                       _rules(DEFAULT_RTOL), cable_ints, cable_reals, twists, ends,
+                                       wrenches, structure))
+
+
+def force_closure_compiled(a: FloatArray, tol: float, vertex_tol: float
+                           ) -> tuple[FloatArray, int, float, float, BoolArray] | None:
+    """The compiled kernel's numbers of the force closure of one structure matrix ``a (n, m)``, ``m <= 6``
+    (``force_closure`` in ``_kernel_cables.c``; the caller checks :func:`kernel_available`): the positive
+    null vector not yet normalized ``(m,)``, the rank, its margins and the zero rows ``(n,)``; None when
+    the null space has more than two dimensions (the linear program does it)."""
+    n, m = a.shape
+    vec, numbers, zero = np.empty(m), np.empty(3), np.empty(n, np.int64)
+    status = _compiled.force_closure(np.ascontiguousarray(a, dtype=float), n, m, tol, vertex_tol,
+                                     SVD_ZERO_COLUMN, vec, numbers, zero)
+    if status == 2:
+        raise np.linalg.LinAlgError("SVD did not converge")
+    if status:
+        return None
+    return vec, int(numbers[0]), float(numbers[1]), float(numbers[2]), zero.astype(bool)
+
+
+def tensions_compiled(a: FloatArray, tau: FloatArray, lo: FloatArray, hi: FloatArray
+                      ) -> tuple[FloatArray, bool, float] | None:
+    """The compiled kernel's least tensions of one small system ``a (n, m) t = tau``, ``lo <= t <= hi``
+    (``tensions`` in ``_kernel_cables.c``, the exact vertex search; the caller checks
+    :func:`kernel_available` and the size): tensions ``(m,)``, whether a vertex was found, the residual;
+    None for rows whose squares may underflow."""
+    n, m = a.shape
+    t, numbers = np.empty(m), np.empty(2)
+    if _compiled.tensions(np.ascontiguousarray(a, dtype=float), n, m, np.ascontiguousarray(tau, dtype=float),
+                          np.ascontiguousarray(lo, dtype=float), np.ascontiguousarray(hi, dtype=float),
+                          DEFAULT_RTOL, VERTEX_TOL, SINGULAR_DET, t, numbers):
+        return None
+    return t, bool(numbers[0]), float(numbers[1])
+
+
+@lru_cache(maxsize=16)
+def _rules(tol: float) -> FloatArray:
+    """The kernel's tolerances at ``tol`` (:func:`storm_core._tolerances.kernel_rules`), read-only."""
+    out = np.array(kernel_rules(tol))
+    out.setflags(write=False)
+    return out
