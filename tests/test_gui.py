@@ -305,6 +305,8 @@ def test_validate_and_video(page) -> None:
 def test_ctrl_c_stops_the_server_with_exit_code_0(wrist_server) -> None:
     proc, url, _ = wrist_server
     proc.send_signal(signal.SIGINT)
+    time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)  # twice, as an impatient user (or a shell passing it on) does
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 0, err[-2000:]
     assert "Traceback" not in err

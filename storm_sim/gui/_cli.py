@@ -32,4 +32,4 @@ def run_gui(args: argparse.Namespace) -> int:
     from storm_sim.gui._serve import serve
 
     return serve(args.model, args.host, args.port, package_paths=args.package_paths,
-                 allow_outside=args.allow_outside_paths)
+                 allow_outside=args.allow_outside_paths, restore_signals=False)

@@ -53,21 +53,25 @@ class GuiServer:
 
 def serve(source: str = DEFAULT_MODEL, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT, *,
           package_paths: Sequence[str] = (), allow_outside: bool = False,
-          ready: Callable[[GuiServer], Any] | None = None) -> int:
+          ready: Callable[[GuiServer], Any] | None = None, restore_signals: bool = True) -> int:
     """Serve the page of ``source`` (a registered name or a file) at ``host:port`` (port 0: any free one),
     print the URL, and block until SIGINT or SIGTERM; then stop cleanly and return 0. ``ready`` is called
-    with the running server (tests, benchmarks)."""
+    with the running server (tests, benchmarks). ``restore_signals``: put the previous SIGINT and SIGTERM
+    handlers back afterwards (else they are ignored from then on: the command line, which is ending, so
+    that a late second Ctrl-C does not kill it on its way out)."""
     stop = threading.Event()
-    with GuiServer(source, host, port, package_paths=package_paths, allow_outside=allow_outside) as gui:
-        print(f"storm gui: {source} at {gui.url} (Ctrl-C to stop)", flush=True)
-        previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
-        try:
+    # The handlers stay until the server has stopped: a second Ctrl-C (or a shell passing it on twice) must
+    # not interrupt the stopping half-way, which would leave viser's threads running and the process alive.
+    previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        with GuiServer(source, host, port, package_paths=package_paths, allow_outside=allow_outside) as gui:
+            print(f"storm gui: {source} at {gui.url} (Ctrl-C to stop)", flush=True)
             if ready is not None:
                 ready(gui)
             while not stop.wait(0.2):
                 pass
-        finally:
-            for s, handler in previous.items():
-                signal.signal(s, handler)
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler if restore_signals else signal.SIG_IGN)
     print("storm gui: stopped", file=sys.stderr, flush=True)
     return 0
