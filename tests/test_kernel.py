@@ -162,3 +162,29 @@ def test_kernel_closure_residual_of_a_turned_loop(angle: float) -> None:
     out = single_compiled(m, plan, np.array([angle, 0.0]), 1e-9)
     assert out is not None
     assert abs(float(out[0].closure[0]) - angle) <= 1e-12
+
+
+def test_null_stack_of_unit_row_systems() -> None:
+    """``kernel_null_stack``: rows scaled to unit length (zero rows stay zero), the order, the null space.
+
+    System 0: 3 e1, e2, −e3 and three zero rows: unit rows e1, e2, −e3, singular values 1, 1, 1, 0, 0, 0,
+    order 3, null space span(e4, e5, e6). System 1: e1 + e2 (length √2) twice and 5 e6: unit rows
+    (e1 + e2)/√2 twice and e6, singular values √2, 1, 0, ...: order 2, null space ⟂ {e1 + e2, e6}."""
+    from storm_core.analysis import kernel_null_stack
+
+    rows = np.zeros((2, 6, 6))
+    rows[0, 0, 0], rows[0, 1, 1], rows[0, 2, 2] = 3.0, 1.0, -1.0
+    rows[1, 0, :2] = rows[1, 1, :2] = 1.0
+    rows[1, 2, 5] = 5.0
+    vh, order, s = np.empty((2, 6, 6)), np.empty(2, np.int64), np.empty((2, 6))
+    kernel_null_stack(rows, 1e-3, vh, order, s)
+    assert order.tolist() == [3, 2]
+    np.testing.assert_allclose(s[0], [1, 1, 1, 0, 0, 0], atol=1e-14)
+    np.testing.assert_allclose(s[1, :3], [math.sqrt(2.0), 1.0, 0.0], atol=1e-14)
+    np.testing.assert_allclose(vh[0, :3], 0.0, atol=0)  # the kept rows zeroed
+    np.testing.assert_allclose(vh[1, :2], 0.0, atol=0)
+    null0, null1 = vh[0, 3:], vh[1, 2:]
+    np.testing.assert_allclose(null0[:, :3], 0.0, atol=1e-14)  # span(e4, e5, e6)
+    np.testing.assert_allclose(null0 @ null0.T, np.eye(3), atol=1e-14)
+    np.testing.assert_allclose(null1 @ rows[1, [0, 2]].T, 0.0, atol=1e-13)  # ⟂ e1 + e2 and e6
+    np.testing.assert_allclose(null1 @ null1.T, np.eye(4), atol=1e-14)

@@ -484,6 +484,56 @@ static PyObject *svd_py(PyObject *self, PyObject *args) {
     return result;
 }
 
+/* null_stack(rows, count, m, tol, zero_column, vh, order, s): for each of the count row-major m x 6 float64
+ * matrices in rows (C-contiguous), its rows scaled to unit length (zero rows stay zero), the SVD above, its
+ * order (the singular values above tol times the largest) into order (int64, count), the singular values
+ * into s (count x 6) and V^T into vh (count x 6 x 6) with its first `order` rows zeroed: each system's
+ * null space (its reciprocal, eq. 3, in scaled units), in one call. Returns the status (0 ok, 2 not
+ * converged). For storm_sim's live analysis of simulated states. */
+static PyObject *null_stack_py(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *o_a, *o_vh, *o_order, *o_s;
+    int count, m;
+    double tol, zero_column;
+    if (!PyArg_ParseTuple(args, "OiiddOOO", &o_a, &count, &m, &tol, &zero_column, &o_vh, &o_order, &o_s))
+        return NULL;
+    if (count < 0 || m < 1 || m > MAXR) {
+        PyErr_Format(PyExc_ValueError, "storm_core.analysis._kernel.null_stack: %d systems of %d rows outside "
+                     "(0.., 1..%d)", count, m, MAXR);
+        return NULL;
+    }
+    Buf b[4];
+    memset(b, 0, sizeof(b));
+    PyObject *result = NULL;
+    if (get(o_a, &b[0], 0, 1, (Py_ssize_t)count * m * 6, "rows") == 0 &&
+        get(o_vh, &b[1], 1, 1, (Py_ssize_t)count * 36, "vh") == 0 &&
+        get(o_order, &b[2], 1, 0, count, "order") == 0 && get(o_s, &b[3], 1, 1, (Py_ssize_t)count * 6, "s") == 0) {
+        const double *a = (const double *)b[0].view.buf;
+        double *vh = (double *)b[1].view.buf, *sv = (double *)b[3].view.buf;
+        long long *order = (long long *)b[2].view.buf;
+        double unit[6 * MAXR];
+        int st = OK;
+        for (int k = 0; k < count && st == OK; k++) {
+            const double *src = a + (size_t)k * m * 6;
+            for (int r = 0; r < m; r++) {
+                const double *x = src + 6 * r;
+                double nn = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3] + x[4] * x[4] + x[5] * x[5];
+                double inv = nn > 0.0 ? 1.0 / sqrt(nn) : 0.0;
+                for (int j = 0; j < 6; j++) unit[6 * r + j] = x[j] * inv;
+            }
+            double *sk = sv + 6 * k, *vk = vh + 36 * k;
+            st = svd(m, 6, unit, zero_column, sk, vk);
+            int o = 0;
+            for (int j = 0; j < 6; j++) o += sk[j] > tol * sk[0];
+            order[k] = o;
+            memset(vk, 0, sizeof(double) * 6 * (size_t)o);
+        }
+        result = PyLong_FromLong(st);
+    }
+    release(b, 4);
+    return result;
+}
+
 /* rotation_log(rot, rotation_sine, out): the rotation vector of the row-major 3 x 3 float64 buffer rot
  * into out (3), as the closure residual reads it (rotation_vector above). For the tests. */
 static PyObject *rotation_log_py(PyObject *self, PyObject *args) {
@@ -510,6 +560,7 @@ static PyMethodDef methods[] = {
     {"force_closure", force_closure_py, METH_VARARGS, "The numbers of one cable chain's force closure."},
     {"tensions", tensions_py, METH_VARARGS, "The least tensions of one cable chain (small systems)."},
     {"svd", svd_py, METH_VARARGS, "The kernel's SVD of a row-major matrix (for the tests)."},
+    {"null_stack", null_stack_py, METH_VARARGS, "Null spaces of a stack of unit-row systems (storm_sim's live analysis)."},
     {"rotation_log", rotation_log_py, METH_VARARGS, "The kernel's rotation vector of a rotation (for the tests)."},
     {NULL, NULL, 0, NULL},
 };

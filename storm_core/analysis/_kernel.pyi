@@ -14,6 +14,17 @@ def svd(
     vh: npt.NDArray[np.float64],
     /,
 ) -> int: ...
+def null_stack(
+    rows: npt.NDArray[np.float64],
+    count: int,
+    m: int,
+    tol: float,
+    zero_column: float,
+    vh: npt.NDArray[np.float64],
+    order: npt.NDArray[np.int64],
+    s: npt.NDArray[np.float64],
+    /,
+) -> int: ...
 def rotation_log(
     rot: npt.NDArray[np.float64], rotation_sine: float, out: npt.NDArray[np.float64], /
 ) -> None: ...

@@ -73,6 +73,17 @@ def kernel_svd(a: FloatArray) -> tuple[FloatArray, FloatArray]:
     return s, vh
 
 
+def kernel_null_stack(rows: FloatArray, tol: float, vh: FloatArray, order: IntArray, s: FloatArray) -> None:
+    """The null spaces of a stack of systems ``rows (n, m, 6)`` (C-contiguous float64, ``6 <= m``), each row
+    scaled to unit length (zero rows stay zero), in one call of the compiled kernel: the singular values
+    into ``s (n, 6)``, the orders (singular values above ``tol`` times the largest) into ``order (n,)``
+    (int64) and ``Vᵀ`` into ``vh (n, 6, 6)`` with the rows below the order zeroed (the reciprocal systems,
+    eq. 3, of unit-row systems in scaled units). Only when :func:`kernel_available`."""
+    n, m, _ = rows.shape
+    if _compiled.null_stack(rows, n, m, tol, SVD_ZERO_COLUMN, vh, order, s):
+        raise np.linalg.LinAlgError("SVD did not converge")
+
+
 def kernel_rotation_log(rot: FloatArray) -> FloatArray:
     """The compiled kernel's rotation vector ``(3,)`` (axis times angle, angle in ``[0, π]``) of one rotation
     ``rot (3, 3)``: what its closure residual reads (a half turn included)."""

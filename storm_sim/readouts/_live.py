@@ -30,7 +30,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from storm_core.analysis import kernel_available, kernel_svd, motion_type
+from storm_core.analysis import kernel_available, kernel_null_stack, motion_type
 from storm_sim.model._mjcf import SimMechanism
 from storm_sim.readouts._reader import FloatArray, IntArray, MechanismReader
 
@@ -86,26 +86,41 @@ def world_twists(basis: FloatArray, to_world: FloatArray, length: float) -> Floa
 
 
 _SIX = np.arange(6)
+#: ``motion_type(translations, rotations)`` of every count (names built once, not per step)
+_MOTION_TYPES = [[motion_type(t, r) for r in range(4)] for t in range(4)]
 _KERNEL = kernel_available()
 
 
-def _null(rows: FloatArray, tol: float) -> tuple[FloatArray, IntArray, FloatArray]:
+def _null_into(rows: FloatArray, tol: float, vh: FloatArray, order: IntArray, s: FloatArray) -> None:
     """Batched reciprocal of systems ``rows (n, k, 6)``, ``k >= 6`` (zero rows allowed), each row scaled to
-    unit length: the null-space rows ``(n, 6, 6)`` (rows below the order zeroed), the orders ``(n,)`` and
-    the singular values ``(n, 6)``."""
+    unit length, into the buffers: the null-space rows ``vh (n, 6, 6)`` (rows below the order zeroed), the
+    orders ``order (n,)`` and the singular values ``s (n, 6)``. One call of storm_core's compiled kernel
+    (one-sided Jacobi, a few µs per small system, no LAPACK setup) when installed, else numpy's SVD."""
+    if _KERNEL:
+        kernel_null_stack(rows, tol, vh, order, s)
+        return
     norms = np.sqrt(np.einsum("nki,nki->nk", rows, rows))
     norms[norms == 0.0] = 1.0  # zero rows (padding) stay zero
-    unit = rows / norms[..., None]
-    if _KERNEL:  # storm_core's compiled one-sided Jacobi SVD: a few µs per small matrix, no LAPACK setup
-        s = np.empty((unit.shape[0], 6))
-        vh = np.empty((unit.shape[0], 6, 6))
-        for i, a in enumerate(unit):
-            s[i], vh[i] = kernel_svd(a)
-    else:
-        _, s, vh = np.linalg.svd(unit, full_matrices=False)
-    order = np.count_nonzero(s > tol * s[:, :1], axis=1)
+    _, s[...], vh[...] = np.linalg.svd(rows / norms[..., None], full_matrices=False)
+    order[...] = np.count_nonzero(s > tol * s[:, :1], axis=1)
     vh *= (_SIX[None, :] >= order[:, None])[:, :, None]
-    return vh, order, s
+
+
+@dataclass(frozen=True)
+class _Stage:
+    """One level of the analysis: gather ``index (n, w)`` rows of the pool into ``rows (n, w, 6)``, their
+    reciprocals into ``vh (n, 6, 6)`` (a view of the pool's rows from ``start`` when a later level reads
+    them), ``order (n,)``, ``s (n, 6)``."""
+
+    index: IntArray
+    rows: FloatArray
+    vh: FloatArray
+    order: IntArray
+    s: FloatArray
+
+    def run(self, pool: FloatArray, tol: float) -> None:
+        np.take(pool, self.index, axis=0, out=self.rows, mode="clip")  # the indices are in range
+        _null_into(self.rows, tol, self.vh, self.order, self.s)
 
 
 class LiveAnalysis:
@@ -179,6 +194,28 @@ class LiveAnalysis:
         self._n_legs = n
         self._base = np.zeros((k + 4, 6))
         self._base[k + 1:, :3] = np.eye(3)  # the couples [e; 0] as scaled wrenches
+        self._build_stages()
+
+    def _build_stages(self) -> None:
+        """The pool ``(K + 4 + 6 · inner systems, 6)`` (step screws, zero row, couples, each inner level's
+        reciprocal rows in turn) and one :class:`_Stage` per level, its buffers made once: a call writes
+        the step screws and runs the stages, allocating nothing but the result."""
+        k = self.reader.n_steps
+        *inner, last = self._levels
+        self._pool = np.zeros((k + 4 + 6 * sum(len(level) for level in inner), 6))
+        self._pool[:k + 4] = self._base
+        self._stages: list[_Stage] = []
+        start = k + 4
+        for level in inner:
+            n = len(level)
+            vh = self._pool[start:start + 6 * n].reshape(n, 6, 6)  # a view: the next levels gather it
+            self._stages.append(_Stage(level, np.empty(level.shape + (6,)), vh, np.zeros(n, np.int64),
+                                       np.zeros((n, 6))))
+            start += 6 * n
+        n = len(last)
+        self._stages.append(_Stage(last, np.empty(last.shape + (6,)), np.empty((n, 6, 6)),
+                                   np.zeros(n, np.int64), np.zeros((n, 6))))
+        self._to_scaled = np.linalg.inv(self._world_map)  # world twist [ω; v_O] -> scaled [L ω; v_c]
 
     @staticmethod
     def _padded(groups: list[list[int]], zero: int) -> IntArray:
@@ -187,50 +224,51 @@ class LiveAnalysis:
         return np.array([g + [zero] * (width - len(g)) for g in groups], np.int64).reshape(len(groups), width)
 
     # ---- scaled screws ------------------------------------------------------------------------
+    def _write_screws(self, data: mujoco.MjData) -> None:
+        """The step screws in scaled units ``[L ω; v_c]`` into the pool's first ``K`` rows."""
+        k = self.reader.n_steps
+        screws = self._pool[:k]
+        self.reader.step_screws(data, self.centre, out=screws)
+        screws[:, :3] *= self.length
+
     def scaled_screws(self, data: mujoco.MjData) -> FloatArray:
         """``(K + 4, 6)``: the step screws in scaled units ``[L ω; v_c]``, a zero row, the three couples."""
-        out: FloatArray = self._base.copy()
-        k = self.reader.n_steps
-        out[:k] = self.reader.step_screws(data, self.centre)
-        out[:k, :3] *= self.length
+        self._write_screws(data)
+        out: FloatArray = self._pool[:self.reader.n_steps + 4].copy()
         return out
 
     def scaled_twist(self, twist: npt.ArrayLike) -> FloatArray:
         """A world twist ``[ω; v]`` (``v`` at the origin) in scaled units ``[L ω; v + ω × c]``."""
-        t = np.asarray(twist, dtype=float)
-        w, c = t[:3], self.centre
-        out = np.empty(6)
-        out[:3] = self.length * w
-        out[3:] = t[3:] + (w[1] * c[2] - w[2] * c[1], w[2] * c[0] - w[0] * c[2], w[0] * c[1] - w[1] * c[0])
+        out: FloatArray = self._to_scaled @ np.asarray(twist, dtype=float)
         return out
 
     # ---- the analysis -------------------------------------------------------------------------
     def __call__(self, data: mujoco.MjData) -> LiveState:
         """The analysis at the state of ``data`` (``mj_forward`` done)."""
-        pool = self.scaled_screws(data)
-        *inner, last = self._levels
-        s_leg = np.zeros((1, 6))
-        for level in inner:
-            null, order, s_leg = _null(pool[level], self.tol)
-            pool = np.concatenate([pool, null.reshape(-1, 6)])
-        twists, p_order, s_plat = _null(pool[last], self.tol)
+        self._write_screws(data)
+        pool, tol = self._pool, self.tol
+        for stage in self._stages:
+            stage.run(pool, tol)
+        plat = self._stages[-1]
+        p_order, s_plat = plat.order, plat.s
         constraints = int(p_order[0])
         dof = 6 - constraints
         rotations = min(max(dof - (6 - int(p_order[1])), dof - 3, 0), dof, 3)  # dof minus translations
         if not self.locked:
             margin = math.nan
         elif self.serial:  # the chain's own twist system
-            k = int(order[0])
-            margin = float(s_leg[0, k - 1] / s_leg[0, 0]) if k else 0.0
+            legs = self._stages[-2]
+            k = int(legs.order[0])
+            margin = float(legs.s[0, k - 1] / legs.s[0, 0]) if k else 0.0
         else:
             margin = float(s_plat[2, 5] / s_plat[2, 0]) if s_plat[2, 0] > 0 else 0.0
         kept = float(s_plat[0, constraints - 1] / s_plat[0, 0]) if constraints else 1.0
-        return LiveState(dof, rotations, dof - rotations, motion_type(dof - rotations, rotations),
-                         twists[0, constraints:], kept, margin, self._world_map, self.length)
+        return LiveState(dof, rotations, dof - rotations, _MOTION_TYPES[dof - rotations][rotations],
+                         plat.vh[0, constraints:].copy(), kept, margin, self._world_map, self.length)
 
     def residual(self, state: LiveState, twist: npt.ArrayLike, floor: float) -> float:
         """``|t̂ − P t̂| / max(|t̂|, floor)``: the part of the observed twist outside the freedoms."""
-        t = self.scaled_twist(twist)
+        t = self._to_scaled @ np.asarray(twist, dtype=float)
         b = state.basis
         outside = t - (b @ t) @ b
         return math.sqrt(float(outside @ outside)) / max(math.sqrt(float(t @ t)), floor)

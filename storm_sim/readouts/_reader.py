@@ -254,14 +254,19 @@ class MechanismReader:
             out[self._conn_k] = np.asarray(data.xpos)[par] + (xmat @ self._conn_local[..., None])[..., 0]
         return out
 
-    def step_screws(self, data: mujoco.MjData, centre: npt.ArrayLike | None = None) -> FloatArray:
+    def step_screws(self, data: mujoco.MjData, centre: npt.ArrayLike | None = None,
+                    out: FloatArray | None = None) -> FloatArray:
         """``(K, 6)``: every elementary screw at the state, program order (``mechanism.joint_screws``).
 
         Revolute ``[a; (p − c) × a]``, prismatic ``[0; a]``, helical the revolute one plus ``h [0; a]``
         (``a``, ``p``: MuJoCo's ``xaxis``, ``xanchor``); a spherical joint the three rotations about the
-        world axes through its centre. Moments about ``centre`` (default: the world origin, STORM eq. 1)."""
+        world axes through its centre. Moments about ``centre`` (default: the world origin, STORM eq. 1).
+        ``out``: a ``(K, 6)`` float array to write into (and return) instead of a new one."""
         c = np.zeros(3) if centre is None else np.asarray(centre, dtype=float)
-        out = np.zeros((self.n_steps, 6))
+        if out is None:
+            out = np.zeros((self.n_steps, 6))
+        else:
+            out.fill(0.0)
         axis = np.asarray(data.xaxis)
         anchor = np.asarray(data.xanchor)
         steps, joints = self._hinge
