@@ -484,6 +484,31 @@ static PyObject *svd_py(PyObject *self, PyObject *args) {
     return result;
 }
 
+/* The m x 6 row-major a (m > 6) reduced in place to its 6 x 6 triangular factor R (first 6 rows) by Householder
+ * reflections (A = Q R): R has A's singular values and right vectors, and the SVD of R costs as one of 6 rows
+ * whatever m (QR-preconditioned Jacobi; backward stable, errors ~ eps |A|). */
+static void triangular_factor(int m, double *a) {
+    double v[MAXR];
+    for (int j = 0; j < 6; j++) {
+        double nn = 0.0;
+        for (int i = j; i < m; i++) nn += a[6 * i + j] * a[6 * i + j];
+        if (nn == 0.0) continue;
+        double alpha = a[6 * j + j] > 0.0 ? -sqrt(nn) : sqrt(nn), vv = 0.0;
+        for (int i = j; i < m; i++) v[i] = a[6 * i + j];
+        v[j] -= alpha;
+        for (int i = j; i < m; i++) vv += v[i] * v[i];
+        if (vv == 0.0) continue;
+        a[6 * j + j] = alpha;
+        for (int i = j + 1; i < m; i++) a[6 * i + j] = 0.0;
+        for (int k = j + 1; k < 6; k++) {
+            double dot = 0.0;
+            for (int i = j; i < m; i++) dot += v[i] * a[6 * i + k];
+            double f = 2.0 * dot / vv;
+            for (int i = j; i < m; i++) a[6 * i + k] -= f * v[i];
+        }
+    }
+}
+
 /* null_stack(rows, count, m, tol, zero_column, vh, order, s): for each of the count row-major m x 6 float64
  * matrices in rows (C-contiguous), its rows scaled to unit length (zero rows stay zero), the SVD above, its
  * order (the singular values above tol times the largest) into order (int64, count), the singular values
@@ -522,7 +547,8 @@ static PyObject *null_stack_py(PyObject *self, PyObject *args) {
                 for (int j = 0; j < 6; j++) unit[6 * r + j] = x[j] * inv;
             }
             double *sk = sv + 6 * k, *vk = vh + 36 * k;
-            st = svd(m, 6, unit, zero_column, sk, vk);
+            if (m > 6) triangular_factor(m, unit);
+            st = svd(m > 6 ? 6 : m, 6, unit, zero_column, sk, vk);
             int o = 0;
             for (int j = 0; j < 6; j++) o += sk[j] > tol * sk[0];
             order[k] = o;

@@ -28,6 +28,7 @@ IntArray = npt.NDArray[np.int64]
 
 _TWO_PI = 2.0 * math.pi
 _YZX, _ZXY = np.array([1, 2, 0]), np.array([2, 0, 1])  # a × b = a[YZX] b[ZXY] − a[ZXY] b[YZX]
+_CROSS_P, _CROSS_A = np.concatenate([_YZX, _ZXY]), np.concatenate([_ZXY, _YZX])  # both products in one
 # [p]×ᵀ = [[0, p_z, −p_y], [−p_z, 0, p_x], [p_y, −p_x, 0]]: components and signs
 _SKEW_T = np.array([[0, 2, 1], [2, 0, 0], [1, 0, 0]])
 _SKEW_T_SIGN = np.array([[0.0, 1.0, -1.0], [-1.0, 0.0, 1.0], [1.0, -1.0, 0.0]])
@@ -88,7 +89,28 @@ class MechanismReader:
         self._hinge = (np.array(hinge_steps, np.int64), np.array(hinge_joints, np.int64))
         self._slide = (np.array(slide_steps, np.int64), np.array(slide_joints, np.int64))
         self._pitch = (np.array(pitch_steps, np.int64), np.array(pitch_joints, np.int64), np.array(pitches))
+        self._line_setup()
         self._sphere_setup(step_of)
+
+    def _line_setup(self) -> None:
+        """Tables of the hinge and slide steps as one batch: step ``i`` reads joint ``joint[i]``'s axis ``a``
+        and anchor ``p`` and joint ``lin[i]``'s axis ``b``: ``[r a; r (p − c) × a + h b]`` with ``r`` 1 for a
+        hinge (0 for a slide) and ``h`` 1 for a slide, the pitch for a helical joint's hinge, else 0."""
+        hs, hj = self._hinge
+        ss, sj = self._slide
+        steps = np.concatenate([hs, ss])
+        joints = np.concatenate([hj, sj])
+        lin = joints.copy()
+        coef = np.concatenate([np.zeros(hs.size), np.ones(ss.size)])
+        at = {int(st): i for i, st in enumerate(steps)}
+        for st, j, h in zip(*self._pitch, strict=True):
+            lin[at[int(st)]], coef[at[int(st)]] = j, h
+        n = steps.size
+        self._line = (steps, joints, lin, np.concatenate([np.ones(hs.size), np.zeros(ss.size)])[:, None],
+                      coef[:, None])
+        self._line_a, self._line_p, self._line_b = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+        self._line_rows = np.empty((n, 6))
+        self._line_cross = np.empty((n, 6))
 
     def _sphere_setup(self, step_of: IntArray) -> None:
         """Tables of the spherical joints: the orthonormal ones decomposed in closed form, batched."""
@@ -267,19 +289,21 @@ class MechanismReader:
             out = np.zeros((self.n_steps, 6))
         else:
             out.fill(0.0)
-        axis = np.asarray(data.xaxis)
-        anchor = np.asarray(data.xanchor)
-        steps, joints = self._hinge
+        steps, joints, lin, rev, coef = self._line
         if steps.size:
-            a, p = axis[joints], anchor[joints] - c
-            out[steps, :3] = a
-            out[steps, 3:] = p[:, _YZX] * a[:, _ZXY] - p[:, _ZXY] * a[:, _YZX]  # p × a
-        steps, joints = self._slide
-        if steps.size:
-            out[steps, 3:] = axis[joints]
-        steps, joints, pitch = self._pitch
-        if steps.size:
-            out[steps, 3:] += pitch[:, None] * axis[joints]
+            axis, anchor = np.asarray(data.xaxis), np.asarray(data.xanchor)
+            a, p, b, rows, cross = self._line_a, self._line_p, self._line_b, self._line_rows, self._line_cross
+            np.take(axis, joints, axis=0, out=a, mode="clip")  # valid joint ids: no bounds check
+            np.take(anchor, joints, axis=0, out=p, mode="clip")
+            np.take(axis, lin, axis=0, out=b, mode="clip")
+            p -= c
+            np.multiply(p[:, _CROSS_P], a[:, _CROSS_A], out=cross)  # p × a = cross[:3] − cross[3:]
+            np.multiply(a, rev, out=rows[:, :3])
+            np.subtract(cross[:, :3], cross[:, 3:], out=rows[:, 3:])
+            rows[:, 3:] *= rev
+            b *= coef
+            rows[:, 3:] += b
+            out[steps] = rows
         if self._s_offset.size:
             p = self.sphere_centres(data) - c
             # rotation f about world axis f through p: [e_f; p × e_f], p × e_f the row f of [p]×ᵀ
