@@ -188,3 +188,24 @@ def test_null_stack_of_unit_row_systems() -> None:
     np.testing.assert_allclose(null0 @ null0.T, np.eye(3), atol=1e-14)
     np.testing.assert_allclose(null1 @ rows[1, [0, 2]].T, 0.0, atol=1e-13)  # ⟂ e1 + e2 and e6
     np.testing.assert_allclose(null1 @ null1.T, np.eye(4), atol=1e-14)
+
+
+def test_line_screws_of_a_hinge_a_slide_and_a_helical_joint() -> None:
+    """``kernel_line_screws``: a hinge along z through (1, 0, 0): ``[e3; (1, 0, 0) × e3] = [e3; −e2]``; a
+    slide along x: ``[0; e1]``; a helical joint of pitch 0.5 along z through the origin: ``[e3; 0.5 e3]``;
+    moments about the centre (0, 0, 0) and, for the hinge, about (1, 0, 0) (then zero); an index past the
+    axes is a ValueError."""
+    from storm_core.analysis import kernel_line_screws
+
+    axis = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    anchor = np.array([[1.0, 0.0, 0.0], [5.0, 5.0, 5.0], [0.0, 0.0, 0.0]])
+    table = (np.array([2, 0, 1]), np.array([0, 1, 2]), np.array([0, 1, 2]), np.array([1.0, 0.0, 1.0]),
+             np.array([0.0, 1.0, 0.5]))
+    out = np.full((3, 6), np.nan)
+    kernel_line_screws(axis, anchor, table, np.zeros(3), out)
+    np.testing.assert_allclose(out, [[0, 0, 0, 1, 0, 0], [0, 0, 1, 0, 0, 0.5], [0, 0, 1, 0, -1, 0]], atol=0)
+    kernel_line_screws(axis, anchor, table, np.array([1.0, 0.0, 0.0]), out)
+    np.testing.assert_allclose(out[2], [0, 0, 1, 0, 0, 0], atol=0)
+    with pytest.raises(ValueError, match="out of range"):
+        bad = (np.array([0]), np.array([3]), np.array([0]), np.ones(1), np.zeros(1))
+        kernel_line_screws(axis, anchor, bad, np.zeros(3), out)

@@ -13,7 +13,7 @@ from storm_core.analysis._analysis import (
     motion_type,
     rotation_count,
 )
-from storm_core.analysis._single import kernel_available, kernel_null_stack, kernel_svd
+from storm_core.analysis._single import kernel_available, kernel_line_screws, kernel_null_stack, kernel_svd
 from storm_core.analysis._singular import PoseCheck, nearby_analyses, pose_check
 
 __all__ = [
@@ -26,5 +26,5 @@ __all__ = [
     # singular poses
     "PoseCheck", "nearby_analyses", "pose_check",
     # the compiled kernel's SVD of small matrices (readouts of simulated states)
-    "kernel_available", "kernel_null_stack", "kernel_svd",
+    "kernel_available", "kernel_line_screws", "kernel_null_stack", "kernel_svd",
 ]

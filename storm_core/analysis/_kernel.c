@@ -587,6 +587,7 @@ static PyMethodDef methods[] = {
     {"tensions", tensions_py, METH_VARARGS, "The least tensions of one cable chain (small systems)."},
     {"svd", svd_py, METH_VARARGS, "The kernel's SVD of a row-major matrix (for the tests)."},
     {"null_stack", null_stack_py, METH_VARARGS, "Null spaces of a stack of unit-row systems (storm_sim's live analysis)."},
+    {"line_screws", line_screws_py, METH_VARARGS, "Hinge, slide and helical screws from joint axes and anchors."},
     {"rotation_log", rotation_log_py, METH_VARARGS, "The kernel's rotation vector of a rotation (for the tests)."},
     {NULL, NULL, 0, NULL},
 };

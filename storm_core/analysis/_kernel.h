@@ -54,6 +54,7 @@ typedef struct {
 } Buf;
 int get(PyObject *obj, Buf *b, int writable, int real, Py_ssize_t count, const char *what);
 void release(Buf *bufs, int n);
+PyObject *line_screws_py(PyObject *self, PyObject *args);
 
 /* kernel.c: the SVD (one-sided Jacobi) of a row-major m x n matrix, n <= 6 */
 int svd(int m, int n, const double *a, double zero_column, double *s, double *vh);

@@ -25,6 +25,18 @@ def null_stack(
     s: npt.NDArray[np.float64],
     /,
 ) -> int: ...
+def line_screws(
+    axis: npt.NDArray[np.float64],
+    anchor: npt.NDArray[np.float64],
+    steps: npt.NDArray[np.int64],
+    joints: npt.NDArray[np.int64],
+    lin: npt.NDArray[np.int64],
+    rev: npt.NDArray[np.float64],
+    coef: npt.NDArray[np.float64],
+    centre: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+    /,
+) -> None: ...
 def rotation_log(
     rot: npt.NDArray[np.float64], rotation_sine: float, out: npt.NDArray[np.float64], /
 ) -> None: ...

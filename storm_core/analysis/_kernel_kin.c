@@ -204,3 +204,54 @@ void release(Buf *bufs, int n) {
     for (int i = 0; i < n; i++)
         if (bufs[i].held) PyBuffer_Release(&bufs[i].view);
 }
+
+/* ----------------------------------------------------------------------------------- line screws */
+
+/* line_screws(axis, anchor, steps, joints, lin, rev, coef, centre, out): row steps[i] of out (K x 6) set to
+ * [r a; r (p - c) x a + h b] with a, p row joints[i] of axis and anchor (N x 3), b row lin[i] of axis,
+ * r = rev[i], h = coef[i], c = centre (3): the hinge, slide and helical screws (STORM eq. 1) of a simulated
+ * state from its joint axes and anchors, moments about c (storm_sim's MechanismReader). */
+PyObject *line_screws_py(PyObject *self, PyObject *args) {
+    (void)self;
+    PyObject *o[9];
+    if (!PyArg_ParseTuple(args, "OOOOOOOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &o[6], &o[7], &o[8]))
+        return NULL;
+    Buf b[9];
+    memset(b, 0, sizeof(b));
+    PyObject *result = NULL;
+    if (get(o[0], &b[0], 0, 1, 0, "axis") || get(o[1], &b[1], 0, 1, 0, "anchor") || get(o[2], &b[2], 0, 0, 0, "steps"))
+        goto done;
+    Py_ssize_t n = b[2].view.len / 8, njnt = b[0].view.len / 24;
+    if (b[1].view.len / 24 < njnt) njnt = b[1].view.len / 24;
+    if (get(o[3], &b[3], 0, 0, n, "joints") || get(o[4], &b[4], 0, 0, n, "lin") || get(o[5], &b[5], 0, 1, n, "rev") ||
+        get(o[6], &b[6], 0, 1, n, "coef") || get(o[7], &b[7], 0, 1, 3, "centre") || get(o[8], &b[8], 1, 1, 0, "out"))
+        goto done;
+    const double *axis = (const double *)b[0].view.buf, *anchor = (const double *)b[1].view.buf;
+    const long long *steps = (const long long *)b[2].view.buf, *joints = (const long long *)b[3].view.buf,
+                    *lin = (const long long *)b[4].view.buf;
+    const double *rev = (const double *)b[5].view.buf, *coef = (const double *)b[6].view.buf,
+                 *c = (const double *)b[7].view.buf;
+    double *out = (double *)b[8].view.buf;
+    Py_ssize_t rows = b[8].view.len / 48;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        long long j = joints[i], l = lin[i], st = steps[i];
+        if (j < 0 || j >= njnt || l < 0 || l >= njnt || st < 0 || st >= rows) {
+            PyErr_Format(PyExc_ValueError, "storm_core.analysis._kernel.line_screws: entry %zd out of range", i);
+            goto done;
+        }
+        const double *a = axis + 3 * j, *q = anchor + 3 * j, *bb = axis + 3 * l;
+        double p0 = q[0] - c[0], p1 = q[1] - c[1], p2 = q[2] - c[2], r = rev[i], h = coef[i];
+        double *row = out + 6 * st;
+        row[0] = r * a[0];
+        row[1] = r * a[1];
+        row[2] = r * a[2];
+        row[3] = r * (p1 * a[2] - p2 * a[1]) + h * bb[0];
+        row[4] = r * (p2 * a[0] - p0 * a[2]) + h * bb[1];
+        row[5] = r * (p0 * a[1] - p1 * a[0]) + h * bb[2];
+    }
+    result = Py_None;
+    Py_INCREF(result);
+done:
+    release(b, 9);
+    return result;
+}

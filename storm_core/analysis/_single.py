@@ -84,6 +84,17 @@ def kernel_null_stack(rows: FloatArray, tol: float, vh: FloatArray, order: IntAr
         raise np.linalg.LinAlgError("SVD did not converge")
 
 
+def kernel_line_screws(axis: FloatArray, anchor: FloatArray, table: tuple[IntArray, IntArray, IntArray,
+                       FloatArray, FloatArray], centre: FloatArray, out: FloatArray) -> None:
+    """Hinge, slide and helical screws (STORM eq. 1) from joint axes and anchors ``(N, 3)`` (C-contiguous
+    float64: MuJoCo's ``xaxis``, ``xanchor``) in one call: ``table = (steps, joints, lin, rev, coef)``
+    (int64, int64, int64, float64, float64, one entry per row); row ``steps[i]`` of ``out (K, 6)`` becomes
+    ``[r a; r (p − c) × a + h b]`` with ``a``, ``p`` row ``joints[i]`` of the axes and anchors, ``b`` row
+    ``lin[i]`` of the axes, ``r = rev[i]``, ``h = coef[i]``, ``c = centre (3,)``. Only when
+    :func:`kernel_available`; indices out of range raise ValueError."""
+    _compiled.line_screws(axis, anchor, *table, centre, out)
+
+
 def kernel_rotation_log(rot: FloatArray) -> FloatArray:
     """The compiled kernel's rotation vector ``(3,)`` (axis times angle, angle in ``[0, π]``) of one rotation
     ``rot (3, 3)``: what its closure residual reads (a half turn included)."""

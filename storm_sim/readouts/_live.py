@@ -79,9 +79,11 @@ def world_map(centre: FloatArray, length: float) -> FloatArray:
 def world_twists(basis: FloatArray, to_world: FloatArray, length: float) -> FloatArray:
     """Scaled twist rows ``(k, 6)`` as world unit twists ``[ω; v]`` (``|ω| = 1``, else ``|v| = 1``)."""
     out: FloatArray = basis @ to_world.T
-    wn = np.sqrt(np.einsum("ki,ki->k", out[:, :3], out[:, :3]))
-    scale = np.where(wn * length > LIVE_RANK_TOL, wn, np.sqrt(np.einsum("ki,ki->k", out[:, 3:], out[:, 3:])))
-    out /= np.where(scale > 0, scale, 1.0)[:, None]
+    halves = out.reshape(-1, 2, 3)
+    norms = np.sqrt(np.einsum("khi,khi->kh", halves, halves))  # (k, 2): |ω|, |v|
+    scale = np.where(norms[:, 0] * length > LIVE_RANK_TOL, norms[:, 0], norms[:, 1])
+    scale[scale == 0.0] = 1.0
+    out /= scale[:, None]
     return out
 
 

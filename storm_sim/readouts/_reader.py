@@ -20,6 +20,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from storm_core.analysis import kernel_available, kernel_line_screws
 from storm_sim.model._mjcf import SimMechanism
 from storm_sim.model._spherical import _spherical_steps, spherical_angles
 
@@ -27,6 +28,7 @@ FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
 
 _TWO_PI = 2.0 * math.pi
+_KERNEL = kernel_available()
 _YZX, _ZXY = np.array([1, 2, 0]), np.array([2, 0, 1])  # a × b = a[YZX] b[ZXY] − a[ZXY] b[YZX]
 _CROSS_P, _CROSS_A = np.concatenate([_YZX, _ZXY]), np.concatenate([_ZXY, _YZX])  # both products in one
 # [p]×ᵀ = [[0, p_z, −p_y], [−p_z, 0, p_x], [p_y, −p_x, 0]]: components and signs
@@ -109,6 +111,7 @@ class MechanismReader:
         self._line = (steps, joints, lin, np.concatenate([np.ones(hs.size), np.zeros(ss.size)])[:, None],
                       coef[:, None])
         self._line_a, self._line_p, self._line_b = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+        self._line_table = (steps, joints, lin, self._line[3][:, 0].copy(), coef.copy())
         self._line_rows = np.empty((n, 6))
         self._line_cross = np.empty((n, 6))
 
@@ -290,7 +293,9 @@ class MechanismReader:
         else:
             out.fill(0.0)
         steps, joints, lin, rev, coef = self._line
-        if steps.size:
+        if steps.size and _KERNEL:  # one compiled call: [r a; r (p − c) × a + h b] row by row
+            kernel_line_screws(np.asarray(data.xaxis), np.asarray(data.xanchor), self._line_table, c, out)
+        elif steps.size:
             axis, anchor = np.asarray(data.xaxis), np.asarray(data.xanchor)
             a, p, b, rows, cross = self._line_a, self._line_p, self._line_b, self._line_rows, self._line_cross
             np.take(axis, joints, axis=0, out=a, mode="clip")  # valid joint ids: no bounds check
