@@ -61,7 +61,7 @@ def main() -> int:
     for name, table, screws, role, (azimuth, elevation) in STILLS:
         system = ScrewSystem(np.array(screws), role)
         kind = classify_system(system)
-        pattern_still(system, str(HERE / f"{name}.png"), size=(240, 180), azimuth=azimuth,
+        pattern_still(system, str(HERE / f"{name}.png"), size=(480, 360), azimuth=azimuth,
                       elevation=elevation)
         rows.append(f"| ![{name}]({name}.png) | {table} | `{kind.kind}`: {kind.text} |")
         print(f"{name}.png: {kind.text}")
