@@ -261,3 +261,17 @@ def test_replay_video_recomputes_each_frame(tmp_path: Path, fourbar) -> None:  #
         replay_video(sim, out, qs[:, :2])
     with pytest.raises(ValueError, match="even"):
         replay_video(sim, out, qs, size=(161, 120))
+
+
+def test_render_mechanism_takes_a_mechanism_as_validate_does() -> None:
+    """A storm_core Mechanism is built with build_sim (as ``validate`` does): the same image as from the
+    SimMechanism; anything else is a one-line TypeError naming the function."""
+    from storm_sim.render import render_mechanism
+
+    mech = load_mechanism("four-bar")
+    from_mech = render_mechanism(mech, size=(160, 120), legend=False)
+    from_sim = render_mechanism(build_sim(mech), size=(160, 120), legend=False)
+    assert from_mech.shape == (120, 160, 3)
+    assert np.array_equal(from_mech, from_sim)
+    with pytest.raises(TypeError, match=r"^render_mechanism: expected a storm_sim SimMechanism .* got str$"):
+        render_mechanism("four-bar")  # type: ignore[arg-type]

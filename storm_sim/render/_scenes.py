@@ -27,7 +27,7 @@ import numpy.typing as npt  # noqa: E402
 from tqdm import tqdm  # type: ignore[import-untyped]  # noqa: E402
 
 from storm_core import Analysis, Mechanism  # noqa: E402
-from storm_sim.model._mjcf import SimMechanism, random_controls  # noqa: E402
+from storm_sim.model._mjcf import SimMechanism, build_sim, random_controls  # noqa: E402
 from storm_sim.render._legend import composite, draw_legend, legend_entries, legend_fraction, legend_strip  # noqa: E402
 from storm_sim.render._overlay import (  # noqa: E402
     OverlayStyle,
@@ -77,8 +77,19 @@ SCENE_SIZE: tuple[int, int] = (480, 360)
 STILL_SIZE: tuple[int, int] = (960, 720)
 
 
+def _as_sim(target: Mechanism | SimMechanism, caller: str) -> SimMechanism:
+    """``target`` as a :class:`SimMechanism` (a storm_core ``Mechanism`` is built with ``build_sim``, as
+    ``validate`` does); anything else is a one-line ``TypeError`` naming the caller."""
+    if isinstance(target, SimMechanism):
+        return target
+    if isinstance(target, Mechanism):
+        return build_sim(target)
+    raise TypeError(f"{caller}: expected a storm_sim SimMechanism (storm_sim.build_sim(mechanism)) or a "
+                    f"storm_core Mechanism, got {type(target).__name__}")
+
+
 # ---- stills -----------------------------------------------------------------------------------
-def render_mechanism(sim: SimMechanism, path: str | Path | None = None, *, data: Any = None,
+def render_mechanism(sim: Mechanism | SimMechanism, path: str | Path | None = None, *, data: Any = None,
                      q: npt.ArrayLike | None = None, size: tuple[int, int] = STILL_SIZE,
                      camera: CameraArg = None, space: str = "spatial",
                      options: SceneOptions | None = None, style: OverlayStyle | None = None,
@@ -89,6 +100,7 @@ def render_mechanism(sim: SimMechanism, path: str | Path | None = None, *, data:
     ``extra``: a further scene callback run after the overlays (e.g. :class:`GhostStates`); ``legend``: the
     legend strip along the bottom (:mod:`storm_sim.render._legend`); ``frame``: further configurations
     ``(n, nq)`` the default camera frames (the states an ``extra`` callback draws)."""
+    sim = _as_sim(sim, "render_mechanism")
     width, height = check_size(size)
     d = data if data is not None else sim.make_data(q)
     opts = options or SceneOptions()
@@ -154,13 +166,15 @@ def _write_video(sim: SimMechanism, out: Path, n_frames: int, fps: float, size: 
                       time.perf_counter() - t0, tuple(dofs))
 
 
-def simulate_video(sim: SimMechanism, path: str | Path, *, seconds: float = 3.0, fps: float = 20.0,
-                   size: tuple[int, int] = SCENE_SIZE, camera: CameraArg = None, seed: int = 0,
-                   hold: float = 0.5, space: str = "spatial", options: SceneOptions | None = None,
-                   style: OverlayStyle | None = None, progress: bool | None = None) -> SceneVideo:
+def simulate_video(sim: Mechanism | SimMechanism, path: str | Path, *, seconds: float = 3.0,
+                   fps: float = 20.0, size: tuple[int, int] = SCENE_SIZE, camera: CameraArg = None,
+                   seed: int = 0, hold: float = 0.5, space: str = "spatial",
+                   options: SceneOptions | None = None, style: OverlayStyle | None = None,
+                   progress: bool | None = None) -> SceneVideo:
     """An MP4 of ``sim`` simulated for ``seconds`` from the assembled state under random actuation
     (servo set points / cable tensions drawn in the actuator ranges every ``hold`` s, ramped), with the
     overlays recomputed from the simulated state at every frame."""
+    sim = _as_sim(sim, "simulate_video")
     out, fps_value, width, height = check_video_target(path, fps, size)
     secs = float(seconds)
     if not (math.isfinite(secs) and secs > 0.0):
@@ -186,13 +200,14 @@ def simulate_video(sim: SimMechanism, path: str | Path, *, seconds: float = 3.0,
                         progress)
 
 
-def replay_video(sim: SimMechanism, path: str | Path, qs: npt.ArrayLike, *, fps: float = 20.0,
+def replay_video(sim: Mechanism | SimMechanism, path: str | Path, qs: npt.ArrayLike, *, fps: float = 20.0,
                  size: tuple[int, int] = SCENE_SIZE, camera: CameraArg = None, space: str = "spatial",
                  options: SceneOptions | None = None, style: OverlayStyle | None = None,
                  fixed: Analysis | None = None, extra: SceneCallback | None = None,
                  progress: bool | None = None) -> SceneVideo:
     """An MP4 of ``sim`` put at the mechanism configurations ``qs (n_frames, nq)`` one per frame
     (``qpos`` set, ``mj_forward``), with the overlays recomputed from each state (or ``fixed``)."""
+    sim = _as_sim(sim, "replay_video")
     out, fps_value, width, height = check_video_target(path, fps, size)
     q = np.asarray(qs, dtype=float)
     nq = sim.mechanism.nq
