@@ -288,17 +288,17 @@ def test_exports(page, wrist_server) -> None:
 def test_play_the_motion(page) -> None:
     page.get_by_text("Simulate", exact=True).click()
     before = canvas(page)
-    page.get_by_role("button", name="play motion (first actuated joint)").click()
+    page.get_by_role("button", name="play motion (platform freedoms)").click()
     moved = settled(page, lambda img: (np.abs(img - before).sum(axis=-1) > 60).sum(), lambda n: n > 500)
-    assert (np.abs(moved - before).sum(axis=-1) > 60).sum() > 500  # yaw turns the wrist
+    assert (np.abs(moved - before).sum(axis=-1) > 60).sum() > 500  # the three joints turn the wrist
 
 
 @pytest.mark.slow
 def test_validate_and_video(page) -> None:
-    page.get_by_role("button", name="validate in MuJoCo").click()
+    page.get_by_role("button", name="validate in MuJoCo (with its video)").click()
     wait_text(page, r"validation: (agrees|INCONCLUSIVE)", timeout=120)
-    page.get_by_role("button", name="simulate video with overlays").click()
-    wait_text(page, r"video: 2 s simulated", timeout=120)
+    wait_text(page, r"pass\W+freedoms:", timeout=10)  # the verdict per check
+    wait_text(page, r"video: the validation's run \(seed 0, [0-9.]+ s simulated\)", timeout=120)
     assert page.locator("video").count() == 1
 
 

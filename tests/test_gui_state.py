@@ -188,3 +188,52 @@ def test_the_command_line(tmp_path: Path) -> None:
     assert bad.returncode == 2
     lines = bad.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("storm: error: ") and "no-such.xml" in lines[0]
+
+
+def test_the_validation_run_is_replayed_with_its_verdict(design) -> None:
+    """The video is the validation's own run: seed 0 from the assembled keyframe at rest, one frame per
+    1/20 s; the wrist's hinges are MuJoCo hinges, so each frame's coordinates are the recorded qpos."""
+    from storm_sim.gui._simulate import validation_frames, validation_markdown
+    from storm_sim.validation import Excitation, validate
+
+    v = validate(design.sim, Excitation(seconds=0.5, seeds=(0,)))
+    frames = validation_frames(v, 20.0)
+    dt = v.observation.runs.timestep
+    steps, every = round(0.5 / dt), round(0.05 / dt)
+    assert frames.shape == (-(-steps // every), 3)
+    assert np.allclose(frames[0], 0.0)  # the keyframe: the assembled configuration
+    recorded = v.observation.runs.qpos[0, ::every]
+    assert np.allclose(frames, recorded, atol=1e-9)
+    assert np.ptp(frames, axis=0).min() > 1e-3  # every joint moves under the excitation
+    table = validation_markdown(v)
+    assert table.startswith(f"**validation: {v.verdict}**")
+    for c in v.checks:  # one line per check, its verdict first
+        assert f"**{'pass' if c.passed else 'FAIL'}** {c.name}:" in table
+
+
+def test_the_animation_moves_every_actuated_joint_along_the_freedoms(design) -> None:
+    """A serial chain moves in all of joint space: the three joints turn together (rates 1, 1, 1) by a
+    quarter of their 2 pi slider range, up and back, then down and back."""
+    from storm_sim.gui._simulate import freedom_direction, freedom_path
+
+    assert np.allclose(freedom_direction(design.mechanism, design.q0), [1.0, 1.0, 1.0])
+    values, qs = freedom_path(design, design.q0, 60)
+    assert np.allclose(values[:, 0:1], values)
+    assert values.max() == pytest.approx(np.pi / 2) and values.min() == pytest.approx(-np.pi / 2)
+    assert np.allclose(values[[0, -1]], 0.0) and np.allclose(qs, values)
+
+
+def test_the_animation_closes_the_loops_of_a_parallel_mechanism() -> None:
+    """The planar 3-RRR: its three actuated base joints move together, every frame closes its loops, and
+    the platform keeps its three planar freedoms (2T1R) along the way."""
+    from storm_sim.gui import Design
+    from storm_sim.gui._simulate import freedom_path
+
+    d = Design.open("3-rrr-planar")
+    values, qs = freedom_path(d, d.q0, 40)
+    assert np.ptp(values, axis=0).min() > 1e-3
+    assert np.abs(d.mechanism.closure_residual(qs)).max() < 1e-9
+    assert np.allclose(values, qs[:, d.mechanism.actuated_indices])
+    for k in (1, values.shape[0] // 4, values.shape[0] // 2):
+        snap = d.snapshot(values[k], qs[k])
+        assert (snap.dof, snap.motion_type) == (3, "2T1R")

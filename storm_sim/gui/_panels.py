@@ -1,6 +1,7 @@
 """The page's further panels, each acting through :class:`storm_sim.gui.GuiApp`: editing joints and legs
 (:mod:`storm_sim.gui._edit` on the mechanism XML, opened again), the MuJoCo validation and its video with
-the overlays, a motion animation (the first actuated joint swept through its range and back), and the
+the overlays (the validation's own run), a motion animation (every actuated joint along the predicted
+platform freedoms, the loops closed at every frame), and the
 exports (mechanism XML, JSON and CSV reports, a PNG from the renderer). Long jobs run on their own thread;
 their failures are the page's message."""
 
@@ -14,16 +15,15 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from storm_sim.gui import _edit
 from storm_sim.gui._errors import error_text
+from storm_sim.gui._simulate import freedom_path, validation_frames, validation_markdown
 
 #: Frames per second and seconds of the motion animation.
 ANIMATION_FPS = 20.0
 ANIMATION_SECONDS = 3.0
-#: Simulated seconds and size of the validation video.
-VIDEO_SECONDS = 2.0
+#: Frames per simulated second and size of the validation video.
+VIDEO_FPS = 20.0
 VIDEO_SIZE = (480, 360)
 
 
@@ -102,65 +102,58 @@ class EditPanel:
 
 
 class RunPanel:
-    """The MuJoCo validation, its video with the overlays, and the motion animation."""
+    """The MuJoCo validation (its verdict per check and the video of its own simulated run with the
+    overlays) and the motion animation along the predicted platform freedoms."""
 
     def __init__(self, app: Any) -> None:
         gui = app.server.gui
         self.app = app
         with gui.add_folder("Simulate", expand_by_default=False):
-            self.play = gui.add_button("play motion (first actuated joint)")
-            self.validate = gui.add_button("validate in MuJoCo")
-            self.video = gui.add_button("simulate video with overlays")
+            self.play = gui.add_button("play motion (platform freedoms)")
+            self.validate = gui.add_button("validate in MuJoCo (with its video)")
             self.result = gui.add_markdown("")
             self.player = gui.add_html("")
         self.play.on_click(lambda _: _in_thread(app, self.animate))
         self.validate.on_click(lambda _: _in_thread(app, self._validate))
-        self.video.on_click(lambda _: _in_thread(app, self._video))
 
     def animate(self) -> None:
-        """Sweep the first actuated slider from its start to the top of its range, to the bottom and back,
+        """Move every actuated joint along the predicted platform freedoms from the pose on the page, up,
+        down and back (:func:`storm_sim.gui._simulate.freedom_path`, the loops closed at every frame),
         through the worker (frames that arrive faster than the analysis are dropped)."""
-        design = self.app.latest
+        design, snap = self.app.latest, self.app.snapshot
         if not design.sliders:
             raise ValueError(f"{design.label}: no actuated joint to move")
-        s = design.sliders[0]
-        n = max(2, int(ANIMATION_FPS * ANIMATION_SECONDS))
-        path = s.value + np.concatenate([np.linspace(0, s.upper - s.value, n // 4),
-                                         np.linspace(s.upper - s.value, s.lower - s.value, n // 2),
-                                         np.linspace(s.lower - s.value, 0, n // 4)])
-        values = [t.value for t in design.sliders]
-        for v in path:
+        q = snap.q if snap is not None and self.app.design is design else design.q0
+        values, _ = freedom_path(design, q, int(ANIMATION_FPS * ANIMATION_SECONDS))
+        for v in values:
             if self.app.latest is not design:
                 return
-            values[0] = float(v)
-            self.app.request(values)
+            self.app.request(v.tolist())
             time.sleep(1.0 / ANIMATION_FPS)
-        self.app.set_slider(0, float(path[-1]))
+        for i, v in enumerate(values[-1]):
+            self.app.set_slider(i, float(v))
 
     def _validate(self) -> None:
+        from storm_sim.render import replay_video
         from storm_sim.validation import validate
 
         design = self.app.latest
         self.result.content = "validating in MuJoCo ..."
         v = validate(design.sim, name=design.mechanism.name or design.label)
-        lines = [f"**validation: {v.verdict}**"]
-        lines += [f"- {'pass' if c.passed else 'FAIL'} {c.name}: predicted {c.predicted}; "
-                  f"observed {c.observed}" for c in v.checks]
-        self.result.content = "\n".join(lines)
-
-    def _video(self) -> None:
-        from storm_sim.render import simulate_video
-
-        design = self.app.latest
-        self.result.content = "simulating and rendering ..."
+        table = validation_markdown(v)
+        self.result.content = table + "\n\nrendering the validation's run ..."
+        frames = validation_frames(v, VIDEO_FPS)
         with tempfile.TemporaryDirectory() as folder:
             out = Path(folder, "video.mp4")
-            simulate_video(design.sim, out, seconds=VIDEO_SECONDS, size=VIDEO_SIZE, space=design.space,
-                           progress=False)
+            replay_video(design.sim, out, frames, fps=VIDEO_FPS, size=VIDEO_SIZE, space=design.space,
+                         progress=False)
             data = base64.b64encode(out.read_bytes()).decode("ascii")
         self.player.content = (f'<video controls autoplay loop muted width="{VIDEO_SIZE[0]}" '
                                f'src="data:video/mp4;base64,{data}"></video>')
-        self.result.content = f"video: {VIDEO_SECONDS:g} s simulated under random actuation"
+        seconds = (frames.shape[0] - 1) / VIDEO_FPS
+        seed = v.observation.excitation.seeds[0]
+        self.result.content = (table + f"\n\nvideo: the validation's run (seed {seed}, {seconds:.3g} s "
+                               "simulated) with the overlays")
 
 
 class ExportPanel:
