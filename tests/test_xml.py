@@ -359,3 +359,22 @@ def test_library_files_are_up_to_date(tmp_path: Path) -> None:
         # numbers within text_compare.RTOL: the last digit of a float differs across CPUs and BLAS kernels
         assert_same_text(p.read_text(encoding="utf-8"), (folder / p.name).read_text(encoding="utf-8"),
                          f"{p.name} is out of date (run `python -m storm_core.library._write_library`)")
+
+
+@pytest.mark.parametrize("where, text", [("coefficient", "nan"), ("value", "inf"), ("precision", "nan")])
+def test_non_finite_coupling_numbers_and_precision_are_one_line_errors(where: str, text: str) -> None:
+    """A coupling's coefficient and value and the root's precision must be finite numbers (a NaN would
+    make every analysis of the mechanism silently wrong): refused with the element and the text."""
+    numbers = {"coefficient": "1", "value": "0", "precision": "1e-9"} | {where: text}
+    xml = f"""<mechanism version="1" name="pair" topology="serial" precision="{numbers['precision']}">
+  <leg name="chain">
+    <joint type="R" name="a" point="0 0 0" axis="0 0 1"/>
+    <joint type="R" name="b" point="1 0 0" axis="0 0 1"/>
+  </leg>
+  <coupling name="mimic" value="{numbers['value']}">
+    <term coordinate="a" coefficient="{numbers['coefficient']}"/>
+    <term coordinate="b" coefficient="-1"/>
+  </coupling>
+</mechanism>"""
+    with pytest.raises(ValueError, match=rf"{where}: expected a finite number, got '{text}'$"):
+        mechanism_from_xml(xml)

@@ -5,6 +5,7 @@ labels of the one-line messages every reader (mechanism XML, URDF, SDF, MJCF) gi
 from __future__ import annotations
 
 import importlib
+import math
 import os
 import stat
 from pathlib import Path
@@ -18,6 +19,18 @@ Element = Any  # an lxml element (lxml ships no type stubs)
 
 #: XML namespace of the storm extension elements in URDF and SDF files (``xmlns:storm="..."``).
 STORM_NS = "urn:storm-sim:1"
+
+
+def finite_number(text: str, what: str, at: str) -> float:
+    """``text`` as a finite float, else a one-line ``ValueError`` ``"{at}: {what}: ..."`` (the text echoed
+    cut short by :func:`~storm_core._validate.shown`)."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise ValueError(f"{at}: {what}: expected a number, got {shown(text)}") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{at}: {what}: expected a finite number, got {shown(text)}")
+    return x
 
 
 def tag_name(tag: object) -> str:

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from storm_core._validate import FloatArray, shown
-from storm_core.io._reader import MAX_FILE_BYTES, Where, parse_xml, read_bytes
+from storm_core.io._reader import MAX_FILE_BYTES, Where, finite_number, parse_xml, read_bytes
 from storm_core.io._visuals import LinkVisuals, MeshSearch, Visual, resolve_visuals
 from storm_core.io._xml_parameters import ParametricDocument, parametric_root, with_defaults
 from storm_core.io._xml_write import FORMAT_VERSION, mechanism_to_xml, save_mechanism
@@ -267,13 +267,6 @@ class MechanismDocument:
     visuals: LinkVisuals = field(default_factory=dict)
 
 
-def _number(text: str, what: str, at: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        raise ValueError(f"{at}: {what}: expected a number, got {text!r}") from None
-
-
 def _coupling_el(el: Element, where: Where) -> Coupling:
     """``<coupling name value><term coordinate coefficient/>...</coupling>``."""
     at = where.at(el, where.number(el))
@@ -285,9 +278,10 @@ def _coupling_el(el: Element, where: Where) -> Coupling:
         name = t.get("coordinate")
         if name is None:
             raise ValueError(f"{tat}: missing attribute 'coordinate'")
-        terms.append((name, _number(t.get("coefficient", ""), "coefficient", tat)))
+        terms.append((name, finite_number(t.get("coefficient", ""), "coefficient", tat)))
+    value = finite_number(el.get("value", "0"), "value", at)
     try:
-        return Coupling(tuple(terms), _number(el.get("value", "0"), "value", at), el.get("name", ""), at)
+        return Coupling(tuple(terms), value, el.get("name", ""), at)
     except ValueError as exc:
         raise ValueError(f"{at}: {exc}") from None
 
@@ -428,7 +422,7 @@ def parse_document_root(root: Element, filename: str) -> MechanismDocument:
     try:
         mech = Mechanism(tuple(parts.legs), topology, tuple(parts.carried), tuple(parts.cables), mech_name,
                          tuple(parts.order), loop_size, tuple(parts.couplings),
-                         _number(root.get("precision", "0"), "precision", at))
+                         finite_number(root.get("precision", "0"), "precision", at))
     except ValueError as exc:
         msg = str(exc)
         prefix = f"mechanism {mech_name!r}: " if mech_name else "mechanism: "

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from storm_core._validate import shown
-from storm_core.io._reader import Where
+from storm_core.io._reader import Where, finite_number
 from storm_core.library._parameters import DesignParameter
 from storm_core.mechanism._mechanism import Mechanism
 
@@ -109,13 +109,7 @@ def _number_attr(el: Element, attr: str, at: str, default: float | None = None) 
         if default is not None:
             return default
         raise ValueError(f"{at}: missing attribute {attr!r}")
-    try:
-        x = float(text)
-    except ValueError:
-        raise ValueError(f"{at}: {attr}: expected a number, got {shown(text)}") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{at}: {attr}: expected a finite number, got {shown(text)}")
-    return x
+    return finite_number(text, attr, at)
 
 
 def _parameter_el(el: Element, where: Where) -> DesignParameter:
