@@ -251,9 +251,22 @@ def test_edit_a_joint_then_add_and_remove_joints(page, wrist_server) -> None:
     page.get_by_role("option", name="P", exact=True).click()
     page.get_by_role("button", name="apply").click()
     wait_text(page, r"DOF 3 · motion 1T2R")
+    # pitch made a U: its axis x stays the first, the proposed second (-z) shows in its own widget; z is the
+    # line of yaw's turn, so one more joint freedom and no new twist (mobility 4, still 1T2R)
+    row_input(page, "joint").click()
+    page.get_by_role("option", name="pitch", exact=True).click()
+    row_input(page, "type").click()
+    page.get_by_role("option", name="U", exact=True).click()
+    page.get_by_text("axis 2", exact=True).wait_for(state="visible")
+    second = page.locator("xpath=//label[normalize-space()='axis 2']/ancestor::div"
+                          "[contains(@class, 'mantine-Flex-root')][1]//input")
+    assert [float(second.nth(k).input_value()) for k in range(3)] == [0.0, 0.0, -1.0]
+    page.get_by_role("button", name="apply").click()
+    wait_text(page, r"DOF 3 · motion 1T2R · mobility 4")
     # the wrist again; a copy of pitch after pitch: four joints (mobility 4), still DOF 2 at pitch 0
     open_path(page, folder / "wrist.xml")
     wait_text(page, r"DOF 2 · motion 2R · mobility 3")
+    page.get_by_text("axis 2", exact=True).wait_for(state="hidden")  # yaw, an R: one axis
     row_input(page, "joint").click()
     page.get_by_role("option", name="pitch", exact=True).click()
     page.get_by_role("button", name="add joint after").click()

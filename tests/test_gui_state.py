@@ -111,14 +111,14 @@ def test_edits_of_the_mechanism_xml(tmp_path: Path) -> None:
     names = [e.name for e in _edit.joints_of(WRIST)]
     assert names == ["yaw", "pitch", "roll"]
     # roll made a slide along z: at pitch 0 rotations about z and x and a translation along z (1T2R)
-    slid = _edit.edit_joint(WRIST, "roll", type="P", point=(0, 0, 0.3), axis=(0, 0, 1), pitch=0.0,
+    slid = _edit.edit_joint(WRIST, "roll", type="P", point=(0, 0, 0.3), axes=[(0, 0, 1)], pitch=0.0,
                             actuated=True)
     path = tmp_path / "slid.xml"
     path.write_text(slid)
     a = analyze(load(str(path)), np.zeros(3))
     assert (a.dof, a.motion_type) == (3, "1T2R")
     # a helix needs its pitch, and gets it
-    helix = _edit.joints_of(_edit.edit_joint(WRIST, "roll", type="H", point=(0, 0, 0.3), axis=(0, 0, 1),
+    helix = _edit.joints_of(_edit.edit_joint(WRIST, "roll", type="H", point=(0, 0, 0.3), axes=[(0, 0, 1)],
                                              pitch=0.01, actuated=False))
     assert (helix[2].type, helix[2].pitch, helix[2].actuated) == ("H", 0.01, "false")
     added = _edit.joints_of(_edit.add_joint(WRIST, "pitch"))

@@ -39,7 +39,10 @@ def _in_thread(app: Any, job: Any) -> None:
 
 
 class EditPanel:
-    """Joint parameters (type, point, axis, pitch, actuated) and the joint and leg structure."""
+    """Joint parameters (type, point, every direction of the type, pitch, actuated) and the joint and leg
+    structure. The direction widgets follow the type (:data:`storm_sim.gui._edit.AXIS_LABELS`: one for R,
+    P, H, C; two for U; three for S; normal and in-plane u for E); switching the type keeps the user's
+    directions and shows the proposed new ones (:func:`storm_sim.gui._edit.retyped_axes`)."""
 
     def __init__(self, app: Any) -> None:
         gui = app.server.gui
@@ -48,7 +51,7 @@ class EditPanel:
             self.joint = gui.add_dropdown("joint", ["-"])
             self.type = gui.add_dropdown("type", list(_edit.JOINT_TYPES), initial_value="R")
             self.point = gui.add_vector3("point", (0.0, 0.0, 0.0), step=0.001)
-            self.axis = gui.add_vector3("axis / normal", (0.0, 0.0, 1.0), step=0.001)
+            self.axes = [gui.add_vector3(f"direction {k + 1}", (0.0, 0.0, 1.0), step=0.001) for k in range(3)]
             self.pitch = gui.add_number("pitch (H)", 0.0, step=0.001)
             self.actuated = gui.add_checkbox("actuated", False)
             self.apply = gui.add_button("apply")
@@ -56,7 +59,10 @@ class EditPanel:
             self.remove_joint = gui.add_button("remove joint")
             self.add_leg = gui.add_button("add leg (copy)")
             self.remove_leg = gui.add_button("remove leg")
+        self.kind = "R"
+        self._show_kind("R")
         self.joint.on_update(lambda _: self._fill())
+        self.type.on_update(lambda _: self._retype())
         self.apply.on_click(lambda _: self._edit(self._edited))
         self.add_joint.on_click(lambda _: self._edit(lambda x, n: _edit.add_joint(x, n)))
         self.remove_joint.on_click(lambda _: self._edit(lambda x, n: _edit.remove_joint(x, n)))
@@ -76,19 +82,49 @@ class EditPanel:
         self.joint.value = names[0]
         self._fill()
 
+    def _show_kind(self, kind: str) -> None:
+        """The direction widgets of type ``kind``: labelled, shown; the others hidden; pitch for H only."""
+        labels = _edit.AXIS_LABELS[kind]
+        for k, widget in enumerate(self.axes):
+            widget.visible = k < len(labels)
+            if k < len(labels):
+                widget.label = labels[k]
+        self.pitch.visible = kind == "H"
+
+    def _set_axes(self, axes: Any) -> None:
+        for widget, a in zip(self.axes, axes, strict=False):
+            widget.value = tuple(float(x) for x in a)
+
     def _fill(self) -> None:
         e = self.entries.get(str(self.joint.value))
         if e is None:
             return
-        self.type.value = e.type if e.type in _edit.JOINT_TYPES else "R"
+        kind = e.type if e.type in _edit.JOINT_TYPES else "R"
+        self.kind = kind  # first: the type widget's callback sees no switch
+        self.type.value = kind
+        self._show_kind(kind)
         self.point.value = e.point
-        self.axis.value = e.axis or (0.0, 0.0, 1.0)
+        self._set_axes(e.axes)
         self.pitch.value = e.pitch
         self.actuated.value = e.actuated.strip().lower() == "true"
 
+    def _retype(self) -> None:
+        """The type widget changed: keep the directions the user had, propose the missing ones, show them."""
+        kind = str(self.type.value)
+        if kind == self.kind or kind not in _edit.AXIS_LABELS:
+            return
+        shown = [w.value for w in self.axes[:len(_edit.AXIS_LABELS[self.kind])]]
+        self.kind = kind
+        self._set_axes(_edit.retyped_axes(shown, kind))
+        self._show_kind(kind)
+
+    def axes_shown(self) -> list[tuple[float, ...]]:
+        """The directions in the widgets the current type shows."""
+        return [tuple(float(x) for x in w.value) for w in self.axes[:len(_edit.AXIS_LABELS[self.kind])]]
+
     def _edited(self, xml: str, name: str) -> str:
         return _edit.edit_joint(xml, name, type=str(self.type.value), point=self.point.value,
-                                axis=self.axis.value, pitch=float(self.pitch.value),
+                                axes=self.axes_shown(), pitch=float(self.pitch.value),
                                 actuated=bool(self.actuated.value))
 
     def _edit(self, change: Any) -> None:
