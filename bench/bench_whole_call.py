@@ -16,8 +16,12 @@ the times (best of a few repeats of the mean over a batch of calls; CPU time of 
 ``time.process_time``, so that other processes on a shared machine do not move the figures) and the
 ratios whole/bare and whole xml/bare, then PASS/FAIL of the first against the target (whole <= 3x bare);
 for information, the parts of the whole call alone: the build (from the builder, from the XML file) and
-the analysis with every result read, on a mechanism built beforehand. Exit status 0 whatever the figures
-(a benchmark, not a test).
+the analysis with every result read, on a mechanism built beforehand. ``load_mechanism`` and
+``load_mechanism_xml`` give the mechanism built once for the same parameters / file content (a frozen
+value, with the analysis plans it caches); a second table, "cold", measures the build that a new
+parameter set or file pays: the builder called directly and ``read_mechanism_document`` (neither kept), plus
+the first ``analyze`` (its plans), nothing read, and its ratio to the bare analyze. Exit status 0
+whatever the figures (a benchmark, not a test).
 """
 
 from __future__ import annotations
@@ -43,8 +47,8 @@ if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
 from storm_core import Analysis, Mechanism, analyze, library_names  # noqa: E402
-from storm_core.io import load_mechanism_xml, save_mechanism  # noqa: E402
-from storm_core.library import load_mechanism  # noqa: E402
+from storm_core.io import load_mechanism_xml, read_mechanism_document, save_mechanism  # noqa: E402
+from storm_core.library import LIBRARY, load_mechanism  # noqa: E402
 
 TARGET_RATIO = 3.0  # whole call / bare analyze
 
@@ -92,6 +96,8 @@ class Figures(NamedTuple):
     build: float
     build_xml: float
     read: float
+    cold: float = 0.0
+    cold_xml: float = 0.0
 
 
 def bench(name: str, calls: int, repeats: int, rng: np.random.Generator, folder: Path) -> Figures:
@@ -108,9 +114,11 @@ def bench(name: str, calls: int, repeats: int, rng: np.random.Generator, folder:
 
     whole()
     whole_xml()
+    builder = LIBRARY.get(name).builder
     fns: list[Callable[[], object]] = [
         lambda: analyze(m, q), whole, whole_xml, lambda: load_mechanism(name),
         lambda: load_mechanism_xml(path), lambda: read_everything(analyze(m, q)),
+        lambda: analyze(builder(), q), lambda: analyze(read_mechanism_document(path).mechanism, q),
     ]
     return Figures(m.topology, *per_call(fns, calls, repeats))
 
@@ -129,9 +137,11 @@ def main(argv: list[str] | None = None) -> int:
     print(header)
     print("-" * len(header))
     ratios, ratios_xml = [], []
+    figures = []
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
             f = bench(name, calls, repeats, rng, Path(tmp))
+            figures.append((name, f))
             ratio, ratio_xml = f.whole / f.bare, f.whole_xml / f.bare
             ratios.append(ratio)
             ratios_xml.append(ratio_xml)
@@ -142,6 +152,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"target: whole call (build + analyze + read everything) <= {TARGET_RATIO:g}x the bare analyze; "
           f"median ratio {float(np.median(ratios)):.1f}x (from the builder), "
           f"{float(np.median(ratios_xml)):.1f}x (from the XML file)")
+    print("\ncold: a new parameter set or file, built and analyzed once (its plans), nothing read")
+    print(f"{'mechanism':{width}s} {'cold':>9s} {'ratio':>7s} {'cold xml':>9s} {'ratio':>7s}")
+    for name, f in figures:
+        print(f"{name:{width}s} {f.cold * 1e3:6.3f} ms {f.cold / f.bare:6.1f}x "
+              f"{f.cold_xml * 1e3:6.3f} ms {f.cold_xml / f.bare:6.1f}x")
+    print(f"cold median ratio {float(np.median([f.cold / f.bare for _, f in figures])):.1f}x (builder), "
+          f"{float(np.median([f.cold_xml / f.bare for _, f in figures])):.1f}x (XML)")
     return 0
 
 

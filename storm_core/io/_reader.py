@@ -130,9 +130,14 @@ def read_bytes(path: PathLike, what: str) -> tuple[bytes, str]:
     try:
         fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
         with os.fdopen(fd, "rb") as handle:
-            if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):
+            now = os.fstat(handle.fileno())
+            if not stat.S_ISREG(now.st_mode):
                 raise ValueError(f"{p}: is not a regular file, expected a {what} file")
-            data = handle.read(MAX_FILE_BYTES + 1)
+            # its size and one byte more (a buffer of the cap would cost more than the read), then the
+            # rest up to the cap if it grew meanwhile
+            data = handle.read(min(now.st_size, MAX_FILE_BYTES) + 1)
+            if len(data) > now.st_size:
+                data += handle.read(MAX_FILE_BYTES + 1 - len(data))
     except OSError as exc:
         raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
     if len(data) > MAX_FILE_BYTES:

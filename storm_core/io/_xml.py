@@ -437,7 +437,32 @@ def parse_document_root(root: Element, filename: str) -> MechanismDocument:
 
 def mechanism_from_xml(text: str | bytes, *, filename: str = "<string>") -> Mechanism:
     """The mechanism of a version-1 XML document given as text."""
-    return document_from_xml(text, filename=filename).mechanism
+    return _document_of(text.encode("utf-8") if isinstance(text, str) else text, filename).mechanism
+
+
+#: Documents that :func:`_document_of` keeps, and the largest document it keeps (bytes).
+MEMO_SIZE = 32
+MEMO_BYTES = 2**20
+_DOCUMENTS: dict[tuple[str, bytes], MechanismDocument] = {}
+
+
+def _document_of(data: bytes, filename: str) -> MechanismDocument:
+    """The document of the XML bytes ``data`` (its messages naming ``filename``), for the readers that return
+    its mechanism (never handed out: its ``visuals`` dict is not frozen). A mechanism is a frozen value and
+    the reading a function of the bytes and the name: the same document read again gives the same
+    mechanism, read once (with the analysis plans it caches), as :func:`functools.lru_cache` would (the
+    last :data:`MEMO_SIZE` documents of at most :data:`MEMO_BYTES`; a bad document raises every time)."""
+    key = (filename, data)
+    small = len(data) <= MEMO_BYTES
+    hit = _DOCUMENTS.get(key) if small else None
+    if hit is not None:
+        return hit
+    out = _parse_root(parse_xml(data, filename), filename)
+    if small:
+        if len(_DOCUMENTS) >= MEMO_SIZE:
+            _DOCUMENTS.pop(next(iter(_DOCUMENTS)), None)  # the oldest
+        _DOCUMENTS[key] = out
+    return out
 
 
 def document_from_xml(text: str | bytes, *, filename: str = "<string>") -> MechanismDocument:
@@ -448,8 +473,14 @@ def document_from_xml(text: str | bytes, *, filename: str = "<string>") -> Mecha
 
 
 def load_mechanism_xml(path: PathLike) -> Mechanism:
-    """Read a mechanism XML file (version 1)."""
-    return read_mechanism_document(path).mechanism
+    """Read a mechanism XML file (version 1); the same content read again gives the same mechanism, read
+    once (:func:`_document_of`). Its visuals' meshes are looked up as :func:`read_mechanism_document` does
+    (the same warnings and errors), then dropped."""
+    data, name = read_bytes(path, "mechanism XML")
+    doc = _document_of(data, name)
+    if doc.visuals:
+        resolve_visuals(doc.visuals, MeshSearch.for_file(name, (), False), name)
+    return doc.mechanism
 
 
 def read_mechanism_document(path: PathLike, *, package_paths: Iterable[PathLike] = (),

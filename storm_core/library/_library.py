@@ -24,6 +24,7 @@ import inspect
 import re
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from types import MappingProxyType
 from typing import Any
 
@@ -49,6 +50,24 @@ def motion_counts(motion_type: str) -> tuple[int, int]:
 
 def _frozen(params: Mapping[str, Any] | None) -> Mapping[str, Any]:
     return MappingProxyType(dict(params or {}))
+
+
+#: Parameter sets per model whose mechanisms :meth:`MechanismEntry.build` keeps.
+MEMO_SIZE = 16
+
+
+def _memo_key(params: Mapping[str, Any]) -> tuple[tuple[str, str, str], ...] | None:
+    """The key of builder ``params`` whose values are plain (None, bool, int, float, str): per name, the type
+    and the ``repr`` (``1``, ``1.0`` and ``True`` differ, and ``-0.0`` from ``0.0``); None for any other value
+    (an array, a list: built every time)."""
+    if not params:
+        return ()
+    items = []
+    for k, v in params.items():
+        if v is not None and type(v) not in (bool, int, float, str):
+            return None
+        items.append((k, type(v).__name__, repr(v)))
+    return tuple(sorted(items))
 
 
 @dataclass(frozen=True)
@@ -144,21 +163,41 @@ class MechanismEntry:
         """The named geometries where the DOF changes (``expected.singular``)."""
         return self.expected.singular
 
-    @property
+    @cached_property
     def parameters(self) -> Mapping[str, Any]:
-        """The builder's keyword parameters and their defaults."""
+        """The builder's keyword parameters and their defaults (read once: the builder does not change)."""
         sig = inspect.signature(self.builder)
         empty = inspect.Parameter.empty
         return _frozen({k: p.default for k, p in sig.parameters.items() if p.default is not empty})
 
+    @cached_property
+    def _built(self) -> dict[tuple[tuple[str, str, str], ...], Mechanism]:
+        """The mechanisms built so far, by the :func:`_memo_key` of their parameters (the last few)."""
+        return {}
+
     def build(self, **params: Any) -> Mechanism:
-        """The mechanism, with ``params`` replacing builder defaults (unknown names: ``ValueError``)."""
+        """The mechanism, with ``params`` replacing builder defaults (unknown names: ``ValueError``).
+
+        A mechanism is a frozen value and the builder a function of its parameters: the same parameters
+        (plain numbers, strings, booleans) give the same mechanism, built once (with the analysis plans it
+        caches), as :func:`functools.lru_cache` would (the last :data:`MEMO_SIZE` parameter sets)."""
+        key = _memo_key(params)
+        built = self._built
+        if key is not None:
+            hit = built.get(key)
+            if hit is not None:
+                return hit
         unknown = sorted(set(params) - set(self.parameters))
         if unknown:
             known = ", ".join(self.parameters) or "none"
             raise ValueError(f"mechanism {self.name!r}: unknown parameter(s) {', '.join(unknown)} "
                              f"(parameters: {known})")
-        return self.builder(**params)
+        out = self.builder(**params)
+        if key is not None and isinstance(out, Mechanism):
+            if len(built) >= MEMO_SIZE:
+                built.pop(next(iter(built)), None)  # the oldest
+            built[key] = out
+        return out
 
     def build_design(self, **values: Any) -> Mechanism:
         """The mechanism for design-parameter ``values`` (over the defaults), each checked against its
