@@ -1,5 +1,6 @@
 """Smoke run of bench/bench_whole_call.py --quick: it exits 0 and prints a row per library parallel and
-hybrid mechanism, with the figures from the builder and from the XML file (no timing assertions)."""
+hybrid mechanism, with the figures from the builder and from the XML file, and the cold table (no timing
+assertions)."""
 
 from __future__ import annotations
 
@@ -33,3 +34,7 @@ def test_quick_benchmark_exits_0_and_prints_a_row_per_mechanism() -> None:
         assert re.search(row, out, re.MULTILINE), f"no row for {name}:\n{out}"
     assert re.search(r"^target: .* median ratio [\d.]+x \(from the builder\), [\d.]+x \(from the XML file\)$",
                      out, re.MULTILINE), out
+    for name in names:  # the cold table: a new parameter set or file, built and analyzed once
+        cold = rf"^{re.escape(name)}\s+[\d.]+ ms\s+[\d.]+x\s+[\d.]+ ms\s+[\d.]+x$"
+        assert re.search(cold, out, re.MULTILINE), f"no cold row for {name}:\n{out}"
+    assert re.search(r"^cold median ratio [\d.]+x \(builder\), [\d.]+x \(XML\)$", out, re.MULTILINE), out
