@@ -13,22 +13,13 @@ from __future__ import annotations
 import mechanism_models as models
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from storm_core import Mechanism, analyze_batch
 from storm_core.analysis._fast import fast_batch
 from storm_core.analysis._run import _run
 from storm_core.library import load_mechanism
-from storm_core.screws._kernels import (
-    CofactorState,
-    _null_from_minors,
-    cofactor_advance,
-    cofactor_advance_units,
-    cofactor_columns,
-    cofactor_finish,
-)
+from storm_core.screws._kernels import cofactor_columns
 
 pytestmark = pytest.mark.numerics
 
@@ -149,46 +140,12 @@ def _random_systems(k: int, rank: int, n: int, seed: int) -> np.ndarray:
     return np.ascontiguousarray(rows.transpose(1, 2, 0))
 
 
-@settings(max_examples=30, deadline=None)
-@given(st.integers(1, 7), st.integers(0, 6), st.integers(0, 2**31 - 1))
-def test_unit_screw_continuation_equals_feeding_them(k: int, rank: int, seed: int) -> None:
-    b = _random_systems(k, min(rank, k), 16, seed)
-    units = np.zeros((3, 6, 16))
-    for j in range(3):
-        units[j, j] = 1.0
-    fed = cofactor_columns(np.concatenate([b, units]), 1e-9)[1]
-    state = cofactor_advance(CofactorState.start(16), b, 1e-9)
-    np.testing.assert_array_equal(cofactor_advance_units(state, (0, 1, 2), 1e-9).order, fed)
-
-
-@settings(max_examples=30, deadline=None)
-@given(st.integers(2, 7), st.integers(0, 6), st.integers(0, 2**31 - 1), st.integers(0, 6))
-def test_branched_state_equals_separate_runs(k: int, rank: int, seed: int, cut: int) -> None:
-    b = _random_systems(k, min(rank, k), 12, seed)
-    cut = min(cut, k - 1)
-    state = cofactor_advance(CofactorState.start(12), b[:cut], 1e-9)
-    branch = cofactor_advance(state.copy(), b[cut + 1 :], 1e-9)  # row `cut` left out
-    whole = cofactor_advance(state, b[cut:], 1e-9)
-    ref_whole = cofactor_columns(b, 1e-9)
-    ref_branch = cofactor_columns(np.delete(b, cut, axis=0), 1e-9)
-    for got, ref in ((cofactor_finish(whole), ref_whole), (cofactor_finish(branch), ref_branch)):
-        np.testing.assert_array_equal(got[1], ref[1])
-        np.testing.assert_array_equal(got[2], ref[2])
-        np.testing.assert_array_equal(got[3], ref[3])
-        for g1, g2 in zip(got[0], ref[0], strict=True):
-            np.testing.assert_array_equal(g1.null, g2.null)
-
-
 @pytest.mark.parametrize("grade", [1, 2, 3, 4])
-def test_null_vectors_by_runs_equal_the_whole(grade: int) -> None:
+def test_null_vectors_of_two_structures_are_reciprocal(grade: int) -> None:
     b = np.concatenate([_random_systems(grade, grade, 8, 1), _random_systems(grade, grade, 8, 2)], axis=2)
     groups = cofactor_columns(b, 1e-9)[0]
     (group,) = groups
     assert group.grade == grade
-    state = cofactor_advance(CofactorState.start(16), b, 1e-9)
-    (span,) = state.spans.values()
-    w = span.w
-    np.testing.assert_array_equal(_null_from_minors(w, span.norm, grade, 2), group.null)
     # the null vectors are reciprocal: B y = 0 for every system
     for i in range(16):
         assert np.abs(b[:, :, i] @ group.null[:, :, i].T).max() < 1e-12

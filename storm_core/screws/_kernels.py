@@ -200,7 +200,7 @@ class CofactorState:
     """The greedy recursion of :func:`cofactor_columns` part-way through: the spans by grade, the
     margins so far (``kept``, ``dropped`` ``(n,)``) and ``mask`` (which screws were kept, one list entry
     ``(n,)`` per screw fed so far). :func:`cofactor_advance` feeds more screws, :func:`cofactor_finish`
-    reads the orders and null vectors; :meth:`copy` branches it (two continuations of one prefix)."""
+    reads the orders and null vectors."""
 
     n: int
     spans: dict[int, _Span]
@@ -212,10 +212,6 @@ class CofactorState:
     def start(cls, n: int) -> CofactorState:
         """The 0-system for ``n`` systems (nothing fed yet)."""
         return cls(n, {0: _Span(None, np.ones((1, n)), np.ones(n))}, np.full(n, np.inf), np.zeros(n), [])
-
-    def copy(self) -> CofactorState:
-        """An independent continuation (spans are never written in place, margins are copied)."""
-        return CofactorState(self.n, dict(self.spans), self.kept.copy(), self.dropped.copy(), list(self.mask))
 
     @property
     def order(self) -> IntArray:
@@ -245,11 +241,8 @@ def _promote(after: dict[int, _Span], grade: int, up: _Span, n: int) -> None:
     _merge(after, grade + 1, up, n)
 
 
-def cofactor_advance(state: CofactorState, b: FloatArray, tol: float, track: bool = True) -> CofactorState:
-    """Feed the screws ``b (k, 6, n)`` (by columns, in order) to ``state`` (Algorithm 1, line 4).
-
-    ``track`` False: the margins (``kept``, ``dropped``) and the mask are not updated (decisions only).
-    """
+def cofactor_advance(state: CofactorState, b: FloatArray, tol: float) -> CofactorState:
+    """Feed the screws ``b (k, 6, n)`` (by columns, in order) to ``state`` (Algorithm 1, line 4)."""
     n = state.n
     kept, dropped = state.kept, state.dropped
     spans = state.spans
@@ -268,20 +261,18 @@ def cofactor_advance(state: CofactorState, b: FloatArray, tol: float, track: boo
             keep = dist > tol
             n_keep = int(np.count_nonzero(keep))
             if n_keep == keep.shape[0]:  # the generic case: every system keeps the screw
-                if track:
-                    if idx is None:
-                        row[:] = True
-                        np.minimum(kept, dist, out=kept)
-                    else:
-                        row[idx] = True
-                        kept[idx] = np.minimum(kept[idx], dist)
+                if idx is None:
+                    row[:] = True
+                    np.minimum(kept, dist, out=kept)
+                else:
+                    row[idx] = True
+                    kept[idx] = np.minimum(kept[idx], dist)
                 up = _Span(idx, cand, cnorm)
             else:
                 pos = span.positions(n)
-                if track:
-                    row[pos] = keep
-                    kept[pos] = np.minimum(kept[pos], np.where(keep, dist, np.inf))
-                    dropped[pos] = np.maximum(dropped[pos], np.where(keep, 0.0, dist))
+                row[pos] = keep
+                kept[pos] = np.minimum(kept[pos], np.where(keep, dist, np.inf))
+                dropped[pos] = np.maximum(dropped[pos], np.where(keep, 0.0, dist))
                 split = _split(after, grade, span, pos, keep, cand, cnorm, n)
                 if split is None:
                     continue
@@ -293,68 +284,15 @@ def cofactor_advance(state: CofactorState, b: FloatArray, tol: float, track: boo
     return state
 
 
-def cofactor_advance_units(state: CofactorState, axes: Sequence[int], tol: float) -> CofactorState:
-    """:func:`cofactor_advance` with the unit screws ``e_j`` for ``j`` in ``axes`` (decisions only).
-
-    ``W ∧ e_j`` is a signed selection of the minors of ``W`` (no products): the couples of the
-    rotation count in normalized, swapped coordinates.
-    """
-    n = state.n
-    spans = state.spans
-    for j in axes:
-        after: dict[int, _Span] = {}
-        for grade, span in spans.items():
-            if grade == 6:
-                _merge(after, grade, span, n)
-                continue
-            sel, sgn = _unit_wedge_table(grade, j)
-            cand = span.w[sel] * sgn[:, None]
-            cnorm = np.sqrt(np.einsum("ij,ij->j", cand, cand))
-            dist = cnorm / span.norm
-            keep = dist > tol
-            n_keep = int(np.count_nonzero(keep))
-            if n_keep == keep.shape[0]:
-                up = _Span(span.index, cand, cnorm)
-            else:
-                split = _split(after, grade, span, span.positions(n), keep, cand, cnorm, n)
-                if split is None:
-                    continue
-                up = split
-            _promote(after, grade, up, n)
-        spans = after
-    state.spans = spans
-    return state
-
-
-@cache
-def _unit_wedge_table(m: int, j: int) -> tuple[IntArray, FloatArray]:
-    """``(W ∧ e_j)_S = sign · W_{S∖j}`` (``j ∈ S``, else 0): indices into ``[W; 0]`` and signs."""
-    iw, iv, sg = _wedge_tables(m)
-    zero = len(_combos(m))
-    sel = np.full(iw.shape[0], zero, np.int64)
-    sgn = np.zeros(iw.shape[0])
-    for s in range(iw.shape[0]):
-        for i in range(m + 1):
-            if int(iv[s, i]) == j:
-                sel[s], sgn[s] = iw[s, i], sg[s, i]
-    # a row of zeros at index ``zero``: select from w padded lazily (indices < zero only)
-    keep = sel < zero
-    sel = np.where(keep, sel, 0)
-    sgn = np.where(keep, sgn, 0.0)
-    return sel, sgn
-
-
 def cofactor_finish(
-    state: CofactorState, nulls: bool = True, blocks: int = 1
+    state: CofactorState,
 ) -> tuple[list[NullGroup], IntArray, FloatArray, FloatArray, BoolArray]:
-    """Orders, margins, mask ``(k, n)`` and (``nulls``) the null vectors of a fed ``state``
-    (see :func:`cofactor_columns`); without ``nulls`` the groups hold empty null arrays. ``blocks``:
-    the systems are that many equal runs of different structures (the pivot is chosen run by run)."""
+    """Orders, margins, mask ``(k, n)`` and the null vectors of a fed ``state`` (see
+    :func:`cofactor_columns`)."""
     n = state.n
     groups = []
     for grade, span in sorted(state.spans.items()):
-        runs = blocks if span.index is None else 1
-        null = _null_from_minors(span.w, span.norm, grade, runs) if nulls else np.zeros((0, 6, 0))
+        null = _null_from_minors(span.w, span.norm, grade)
         groups.append(NullGroup(grade, span.index, null))
     mask = np.array(state.mask, bool).reshape(len(state.mask), n)
     return groups, state.order, state.kept, state.dropped, mask
@@ -373,20 +311,13 @@ def cofactor_columns(
     return cofactor_finish(state)
 
 
-def _null_from_minors(w: FloatArray, norm: FloatArray, grade: int, runs: int = 1) -> FloatArray:
+def _null_from_minors(w: FloatArray, norm: FloatArray, grade: int) -> FloatArray:
     """Unit null vectors ``(6 - grade, 6, n)`` from the minors ``w (C(6,grade), n)`` (eqs. 10-14).
 
     The pivot column set ``P`` is the grade-subset with the largest minor; for a 5-system the
     one vector is the six signed 5 × 5 minors (the generalized cross product), whatever ``P``.
-    ``runs``: ``n`` is that many equal runs, each likely to share one pivot (a cheaper gather).
     """
     n = w.shape[1]
-    if runs > 1 and n % runs == 0 and 0 < grade < 5:
-        step = n // runs
-        out = np.empty((6 - grade, 6, n))
-        for a in range(0, n, step):
-            out[:, :, a : a + step] = _null_from_minors(w[:, a : a + step], norm[a : a + step], grade)
-        return out
     if grade == 0:
         eye: FloatArray = np.broadcast_to(np.eye(6)[:, :, None], (6, 6, n)).copy()
         return eye
