@@ -5,8 +5,9 @@
   (:meth:`GuiApp.request`) once the previous one is on the page. The figure is the time from the hand-over
   to the scene update sent (loops closed, analysed, the systems shown drawn with the renderer's glyphs,
   link poses and readouts, flushed to the websocket). Baselines in the same run, same states:
-  :meth:`Design.snapshot` alone (closing, analysis and all five systems drawn, nothing sent) and the bare
-  ``storm_core.analyze`` of the closed configurations.
+  :meth:`Design.snapshot` alone (closing, analysis and all five systems drawn, nothing sent), the same
+  with every system drawn as its basis (``patterns=False``: no classification, the page's default is the
+  Table III patterns) and the bare ``storm_core.analyze`` of the closed configurations.
 * ``drag``: ``--drag`` slider states handed over back to back, faster than they can be analysed (a fast
   drag): how many were analysed and dropped (the worker keeps only the latest), and the time until the last
   one is on the page.
@@ -65,7 +66,7 @@ def server_side(model: str, n: int, drag: int) -> None:
         assert app.worker.idle(60)
         design = app.latest
         states = _path(gui, n)
-        latencies, snaps, bare = [], [], []
+        latencies, snaps, bases, bare = [], [], [], []
         q = None
         for v in states:
             app.request(v)
@@ -77,6 +78,9 @@ def server_side(model: str, n: int, drag: int) -> None:
             t0 = time.perf_counter()
             snap = design.snapshot(v, q)
             snaps.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            design.snapshot(v, q, patterns=False)
+            bases.append(time.perf_counter() - t0)
             q = snap.q
             t0 = time.perf_counter()
             analyze(design.mechanism, snap.q, space=design.space)  # type: ignore[arg-type]
@@ -85,6 +89,8 @@ def server_side(model: str, n: int, drag: int) -> None:
         print(f"server   {model}: slider change -> scene update sent: {_ms(latencies)} (n={n})")
         print(f"         baselines: Design.snapshot {_ms(snaps)}; bare analyze {_ms(bare)}; "
               f"update / bare analyze = {med / base:.0f}x")
+        print(f"         Design.snapshot with bases (patterns off) {_ms(bases)}; with patterns / bases = "
+              f"{np.median(snaps) / np.median(bases):.2f}x")
         handled, dropped = app.worker.handled, app.worker.dropped
         t0 = time.perf_counter()
         for v in _path(gui, drag):

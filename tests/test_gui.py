@@ -1,7 +1,7 @@
 """``storm gui`` in a real headless browser (Debian's chromium driven by Playwright, software WebGL): the
 page loads from 127.0.0.1 only, the mechanism appears with its constraints in red and freedoms in black
-(STORM Table I), a slider re-analyses (DOF and pose change), a bad file is a message and the server stays
-up, Ctrl-C stops it with exit code 0.
+(STORM Table I; as their Table III patterns, or as bases), a slider re-analyses (DOF and pose change), a
+bad file is a message and the server stays up, Ctrl-C stops it with exit code 0.
 
 The mechanism is a spherical wrist written by the test: yaw about z through (0, 0, -0.3), pitch about x
 through the origin, roll about z through (0, 0, 0.3). By hand: at pitch 0 the roll axis is the yaw axis,
@@ -135,10 +135,6 @@ def red(img: np.ndarray) -> int:
     return int(np.count_nonzero((r > 170) & (g < 90) & (b < 90)))
 
 
-def dark(img: np.ndarray) -> int:
-    return int(np.count_nonzero(img.max(axis=-1) < 80))
-
-
 def settled(page, read, changed, timeout: float = 20.0):
     """Screenshots until ``changed(read(shot))`` holds (the scene update is asynchronous)."""
     deadline = time.monotonic() + timeout
@@ -163,18 +159,31 @@ def test_serves_on_loopback_only(wrist_server) -> None:
         assert b"<html" in response.read(2000).lower()
 
 
+def black(img: np.ndarray) -> int:
+    """Pixels as dark as Table I's twists (sRGB 26; grey, e.g. 88, is not)."""
+    return int(np.count_nonzero(img.max(axis=-1) < 45))
+
+
 def test_mechanism_appears_with_red_constraints_and_dark_freedoms(page) -> None:
+    """At pitch 0 the platform freedoms are the planar pencil of rotations about the lines through the
+    wrist centre in the plane of yaw and pitch (Table III): drawn as its pattern, a fan of black lines; as
+    its basis (the pattern toggle off), the two lines x and z only."""
     wait_text(page, r"DOF 2 · motion 2R")
     assert EXTERNAL == []  # the page and its client came from the server alone
     shot = canvas(page)
     assert (shot.max(axis=-1) < 235).sum() > 2000  # not blank: links and screws drawn
-    with_red, with_dark = red(shot), dark(shot)
+    with_red = red(shot)
     row_input(page, "leg constraints (wrenches)").uncheck()
-    no_red = red(settled(page, red, lambda n: n < with_red / 4))
-    assert with_red > 100 and no_red < with_red / 4  # the red pixels are the leg constraints
+    freedoms = settled(page, red, lambda n: n < with_red / 4)
+    assert with_red > 100 and red(freedoms) < with_red / 4  # the red pixels are the leg constraints
+    fan = black(freedoms)
+    row_input(page, "as patterns (Table III)").uncheck()
+    basis = black(settled(page, black, lambda n: n < fan - 500))
+    assert fan - basis > 500  # the fan's seven members against the basis's two lines
     row_input(page, "platform freedoms (twists)").uncheck()
-    no_dark = dark(settled(page, dark, lambda n: n < with_dark - 40))
-    assert with_dark - no_dark > 40  # the dark ones (beside the dark grey base) the platform twists
+    none = black(settled(page, black, lambda n: n < basis - 300))
+    assert basis - none > 300  # the black ones (beside the dark base) are the platform twists
+    row_input(page, "as patterns (Table III)").check()
     row_input(page, "leg constraints (wrenches)").check()
     row_input(page, "platform freedoms (twists)").check()
     settled(page, red, lambda n: n > with_red / 2)

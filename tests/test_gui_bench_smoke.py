@@ -23,5 +23,7 @@ def test_quick_benchmark_exits_0_and_prints_its_lines(tmp_path: Path) -> None:
     assert re.search(rf"^server   3-rps: slider change -> scene update sent: {ms} \(n=5\)$", out, re.M), out
     assert re.search(rf"^         baselines: Design.snapshot {ms}; bare analyze {ms}; "
                      r"update / bare analyze = \d+x$", out, re.M), out
+    assert re.search(rf"^         Design.snapshot with bases \(patterns off\) {ms}; with patterns / bases = "
+                     r"[\d.]+x$", out, re.M), out
     m = re.search(r"^drag     3-rps: 10 states back to back: (\d+) analysed, (\d+) dropped", out, re.M)
     assert m and int(m.group(1)) + int(m.group(2)) == 10 and int(m.group(1)) >= 1, out

@@ -237,3 +237,36 @@ def test_the_animation_closes_the_loops_of_a_parallel_mechanism() -> None:
     for k in (1, values.shape[0] // 4, values.shape[0] // 2):
         snap = d.snapshot(values[k], qs[k])
         assert (snap.dof, snap.motion_type) == (3, "2T1R")
+
+
+def _segments(d) -> np.ndarray:
+    return np.concatenate([ln.points for ln in d.lines])
+
+
+def test_systems_are_drawn_as_their_patterns(design) -> None:
+    """Table III: at pitch 0 the platform freedoms are the planar pencil of lines through the wrist centre
+    in the plane of z and x (normal y), drawn as a fan of the style's ``pencil_count`` member lines; at
+    pitch 0.4 the leg constraints are the bundle of forces through the centre, a star of ``bundle_count``
+    lines. Without patterns, the bases: two twists, three wrenches, each with its glyph."""
+    from storm_sim.render import OverlayStyle
+
+    style = OverlayStyle()
+    fan = design.snapshot([0.0, 0.0, 0.0], patterns=True).systems["platform_twists"]
+    assert fan.triangles == () and fan.count == style.pencil_count
+    ends = _segments(fan)
+    assert np.allclose(np.cross(ends[:, 0], ends[:, 1] - ends[:, 0]), 0.0, atol=1e-12)  # through the origin
+    assert np.allclose(ends[..., 1], 0.0, atol=1e-12)  # in the plane y = 0
+    star = _segments(design.snapshot([0.0, 0.4, 0.0], patterns=True).systems["leg_constraints"])
+    assert star.shape[0] == style.bundle_count
+    assert np.allclose(np.cross(star[:, 0], star[:, 1] - star[:, 0]), 0.0, atol=1e-12)
+    basis = design.snapshot([0.0, 0.4, 0.0], patterns=False).systems
+    assert len(basis["leg_constraints"].triangles) == 1 and len(basis["platform_twists"].triangles) == 1
+
+
+def test_vertex_colours_show_the_srgb_colours() -> None:
+    """three.js takes vertex colours as linear and writes sRGB: the page sends the linear values (IEC
+    61966-2-1 by hand: sRGB 26 -> 0.0103 -> 3; 188 -> 0.503 -> 128)."""
+    from storm_sim.gui._drawing import vertex_colors
+
+    got = vertex_colors(np.array([0, 26, 188, 219, 255], dtype=np.uint8))
+    assert got.tolist() == [0, 3, 128, 181, 255]

@@ -49,6 +49,25 @@ class Drawing:
         return sum(x.points.shape[0] for x in self.lines) + sum(x.faces.shape[0] for x in self.triangles)
 
 
+def _srgb_to_linear(c: FloatArray) -> FloatArray:
+    """The sRGB transfer function undone (IEC 61966-2-1), ``c`` in [0, 1]."""
+    out: FloatArray = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    return out
+
+
+#: uint8 sRGB -> the uint8 linear value a WebGL vertex colour needs to show it (three.js takes vertex
+#: colours as linear and encodes its output as sRGB: sent as they are, black 26 shows as 88, grey).
+_LINEAR8: npt.NDArray[np.uint8] = np.clip(np.rint(255.0 * _srgb_to_linear(np.arange(256) / 255.0)), 0,
+                                          255).astype(np.uint8)
+
+
+def vertex_colors(colors: npt.NDArray[np.uint8]) -> npt.NDArray[np.uint8]:
+    """The vertex colours to send to the browser for sRGB ``colors`` (uint8): their linear values, which
+    the browser's sRGB output turns back into ``colors`` (a mesh's single colour is converted by viser)."""
+    out: npt.NDArray[np.uint8] = _LINEAR8[colors]
+    return out
+
+
 def _rgb8(rgba: FloatArray) -> npt.NDArray[np.uint8]:
     """Colours ``(n, 4)`` in [0, 1] as opaque uint8 RGB, blended towards :data:`BACKGROUND` by alpha."""
     a = rgba[:, 3:4]

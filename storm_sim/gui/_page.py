@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from storm_sim.gui._drawing import Drawing
+from storm_sim.gui._drawing import Drawing, vertex_colors
 from storm_sim.gui._errors import error_text
 from storm_sim.gui._panels import EditPanel, ExportPanel, RunPanel
 from storm_sim.gui._state import SHOWN, SYSTEMS, Design, Snapshot
@@ -92,6 +92,9 @@ class GuiApp:
             self.title = gui.add_markdown("")
         with gui.add_folder("Screw systems"):
             self.toggles = {k: gui.add_checkbox(label, k in self.shown) for k, label in SYSTEMS.items()}
+            self.patterns = gui.add_checkbox("as patterns (Table III)", True,
+                                             hint="a classified system as its pattern (a fan in its plane, "
+                                                  "a star through its point ...); off: its basis")
         self.joints_folder = gui.add_folder("Actuated joints")
         self.readout = gui.add_markdown("")
         self.status = gui.add_markdown("")
@@ -100,6 +103,7 @@ class GuiApp:
         self.upload.on_upload(lambda _: self._uploaded())
         for key, box in self.toggles.items():
             box.on_update(lambda _, k=key: self._toggle(k))
+        self.patterns.on_update(lambda _: self._redraw())
 
     def _rebuild_sliders(self, design: Design) -> None:
         for s in self._sliders:
@@ -194,13 +198,20 @@ class GuiApp:
             with self.server.atomic():
                 self._draw_system(key, snap.systems[key] if key in self.shown else Drawing((), ()))
 
+    def _redraw(self) -> None:
+        """Draw the state on the page again (the pattern toggle changed): with the next analysis."""
+        with self._lock:
+            snap, design = self.snapshot, self.design
+        if snap is not None and design is self.latest:
+            self.request(snap.values.tolist())
+
     # ---- the worker's side ------------------------------------------------------------------
     def _run(self, request: _Request) -> None:
         design = request.design
         if design is not self.latest:
             return
         start = self.snapshot.q if (self.snapshot is not None and design is self.design) else None
-        snap = design.snapshot(request.values, start, frozenset(self.shown))
+        snap = design.snapshot(request.values, start, frozenset(self.shown), bool(self.patterns.value))
         with self.server.atomic():
             if design is not self.design:
                 self._place_geoms(design)
@@ -251,12 +262,14 @@ class GuiApp:
         for ln in d.lines:
             h = slots[used] if used < len(slots) and slots[used][0] == "lines" else None
             if h is None:
-                node = scene.add_line_segments(f"/screws/{key}/part{len(slots)}", ln.points, ln.colors,
-                                               thickness=ln.width, thickness_units="screen")
+                node = scene.add_line_segments(f"/screws/{key}/part{len(slots)}", ln.points,
+                                               vertex_colors(ln.colors), thickness=ln.width,
+                                               thickness_units="screen")
                 slots.insert(used, ("lines", node))
             else:
                 node = h[1]
-                node.points, node.colors, node.thickness, node.visible = ln.points, ln.colors, ln.width, True
+                node.points, node.colors = ln.points, vertex_colors(ln.colors)
+                node.thickness, node.visible = ln.width, True
             used += 1
         for tri in d.triangles:
             opacity = None if tri.opacity >= 1.0 else tri.opacity

@@ -190,14 +190,15 @@ class Design:
         return q
 
     def snapshot(self, values: Sequence[float], start: FloatArray | None = None,
-                 shown: frozenset[str] | None = None) -> Snapshot:
+                 shown: frozenset[str] | None = None, patterns: bool = True) -> Snapshot:
         """The page at the slider ``values``, the loops closed from ``start``; ``shown``: the systems to
-        draw (default all of :data:`SYSTEMS`). A ``ValueError`` when the pose does not close or cannot be
-        analysed."""
+        draw (default all of :data:`SYSTEMS`); ``patterns``: the leg constraints and platform freedoms as
+        their Table III patterns where they have one (as :meth:`system`). A ``ValueError`` when the pose
+        does not close or cannot be analysed."""
         t0 = time.perf_counter()
         q = self.closed(values, start)
         a = analyze(self.model.mechanism_at(q), q, space=self.space)  # type: ignore[arg-type]
-        systems = {k: self.system(a, k) for k in (shown if shown is not None else SYSTEMS)}
+        systems = {k: self.system(a, k, patterns) for k in (shown if shown is not None else SYSTEMS)}
         self.data.qpos[:] = self.sim.qpos(q)
         mujoco.mj_kinematics(self.sim.model, self.data)
         pos, quat = geom_poses(self.sim.model, self.data, [g.geom for g in self.geoms])
@@ -208,20 +209,20 @@ class Design:
                         bool(act.singular), bool(a.near_singular), float(a.closure_error), systems, pos, quat,
                         time.perf_counter() - t0, a)
 
-    def system(self, a: Analysis, key: str) -> Drawing:
+    def system(self, a: Analysis, key: str, patterns: bool = True) -> Drawing:
         """The drawing of screw system ``key`` (of :data:`SYSTEMS`) of the analysis ``a``: the leg
         constraints and platform twists as the renderer draws them (clipped to the view,
-        :func:`storm_sim.render.analysis_overlays`), the others as :class:`storm_sim.render.ScrewOverlay`
-        near their legs."""
+        :func:`storm_sim.render.analysis_overlays`; with ``patterns`` a classified 2- or 3-system as its
+        Table III pattern, a fan of lines in its plane, a star through its point ..., else its basis), the
+        others as :class:`storm_sim.render.ScrewOverlay` near their legs."""
         s = self.scale
         wrench = self.options.line_length * s
         if key == "leg_constraints":
-            # patterns=False: the GUI draws each system's basis (the renderer's default draws patterns)
             overlays: list[Any] = analysis_overlays(a, s, SceneOptions(planes=False, twists=False,
-                                                                       patterns=False), self.view)
+                                                                       patterns=patterns), self.view)
         elif key == "platform_twists":
-            overlays = analysis_overlays(a, s, SceneOptions(planes=False, constraints=False, patterns=False),
-                                         self.view)
+            overlays = analysis_overlays(a, s, SceneOptions(planes=False, constraints=False,
+                                                            patterns=patterns), self.view)
         elif key == "platform_constraints":
             overlays = [(_rows(a.platform_constraint_descriptions), a.ref)]
         elif key == "actuation":
