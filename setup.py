@@ -18,6 +18,8 @@ setup(
                 "storm_core/analysis/_kernel_kin.c",
                 "storm_core/analysis/_kernel_batch.c",
                 "storm_core/analysis/_kernel_cables.c",
+                "storm_core/analysis/_kernel_describe.c",
+                "storm_core/analysis/_kernel_text.c",
             ],
             depends=["storm_core/analysis/_kernel.h"],
             extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],

@@ -32,6 +32,7 @@ from storm_core.analysis._common import (
     rotation_count,
 )
 from storm_core.analysis._engine import Path, compute
+from storm_core.analysis._reading import Reading, describe_one
 from storm_core.analysis._results import (
     ActuationAnalysis,
     LegAnalysis,
@@ -42,7 +43,7 @@ from storm_core.analysis._results import (
 )
 from storm_core.analysis._run import _end_effector, _Raw
 from storm_core.mechanism._mechanism import Mechanism
-from storm_core.screws._describe import ScrewDescription, describe_system
+from storm_core.screws._describe import ScrewDescription
 from storm_core.screws._rank import RankDecision
 from storm_core.screws._system import ScrewSystem
 
@@ -82,7 +83,15 @@ class Analysis:
     @cached_property
     def legs(self) -> tuple[LegAnalysis, ...]:
         """Each leg's systems (built on first access)."""
-        return self.parts.legs(self.mechanism, self.method, self.tol, self.locked, self.points)
+        return self.parts.legs(self.mechanism, self.method, self.tol, self.locked, self.points,
+                               self.plat_con_rows, self._reading)
+
+    @cached_property
+    def _reading(self) -> Reading:
+        """Every leg's constraints and the platform's constraints and freedoms, described in one pass on the
+        first read of any of them (about each leg's centroid of joint points, and :attr:`ref`)."""
+        return Reading(self.plat_rows, self.plat_con_rows, self.parts.constraint_counts(), _refs(self),
+                       self.tol)
 
     @cached_property
     def points(self) -> FloatArray:
@@ -156,19 +165,19 @@ class Analysis:
     @cached_property
     def platform_twist_descriptions(self) -> tuple[ScrewDescription, ...]:
         """The platform freedoms in words and numbers."""
-        return describe_system(self.plat_rows, "twist", self.ref)
+        return self._reading.platform_twists
 
     @cached_property
     def platform_constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
         """The platform constraint wrenches in words and numbers."""
-        return describe_system(self.plat_con_rows, "wrench", self.ref)
+        return self._reading.platform_constraints
 
     @cached_property
     def end_effector_twists(self) -> ScrewSystem:
         """Hybrid: platform twists spanned with the carried chain's twists; else the platform twists."""
         if not self.mechanism.carried:
             return self.platform_twists
-        return _system_of(describe_system(self.ee_rows, "twist", self.ref), "twist", self.tol)
+        return _system_of(describe_one(self.ee_rows, "twist", self.ref), "twist", self.tol)
 
     @property
     def near_singular(self) -> bool:
@@ -231,6 +240,25 @@ class Analysis:
         lines.append(f"actuators locked ({a.n_actuated} actuated): {state}")
         return "\n".join(lines)
 
+
+
+def _refs(a: Analysis) -> FloatArray:
+    """``(L + 1, 3)``: the centroid of each leg's joint points at ``q`` (:attr:`LegAnalysis.ref`), then of all
+    of them (:attr:`Analysis.ref`): one product with the mechanism's averaging matrix (cached on its
+    program)."""
+    memo = a.mechanism.program.memo
+    weights = memo.get("centroids")
+    if not isinstance(weights, np.ndarray):
+        layout = a.mechanism.leg_layout
+        n = a.points.shape[0]
+        weights = np.zeros((len(layout) + 1, n))
+        for i, (_, _, ids) in enumerate(layout):
+            chosen = np.arange(n)[ids]
+            weights[i, chosen] = 1.0 / max(chosen.size, 1)
+        weights[-1] = 1.0 / max(n, 1)
+        memo["centroids"] = weights
+    out: FloatArray = weights @ a.points
+    return out
 
 
 def analyze(

@@ -589,6 +589,9 @@ static PyMethodDef methods[] = {
     {"null_stack", null_stack_py, METH_VARARGS, "Null spaces of a stack of unit-row systems (storm_sim's live analysis)."},
     {"line_screws", line_screws_py, METH_VARARGS, "Hinge, slide and helical screws from joint axes and anchors."},
     {"rotation_log", rotation_log_py, METH_VARARGS, "The kernel's rotation vector of a rotation (for the tests)."},
+    {"describe", describe_py, METH_VARARGS, "The readable bases of many screw systems (see storm_core.analysis._reading)."},
+    {"format_numbers", format_numbers_py, METH_VARARGS, "Numbers as the descriptions print them (for the tests)."},
+    {"generators", generators_py, METH_VARARGS, "The legs' twist generators in world coordinates, nonzero rows first."},
     {NULL, NULL, 0, NULL},
 };
 

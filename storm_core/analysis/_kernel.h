@@ -67,4 +67,19 @@ PyObject *tensions_py(PyObject *self, PyObject *args);
 /* kernel_batch.c */
 PyObject *batch_py(PyObject *self, PyObject *args);
 
+/* kernel_describe.c: the readable bases of many screw systems (storm_core.analysis._reading) */
+PyObject *describe_py(PyObject *self, PyObject *args);
+PyObject *generators_py(PyObject *self, PyObject *args);
+
+/* kernel_text.c: a described screw's sentence (put: append s; num: append x as _describe._num prints it;
+ * vec3: "(x, y, z)"; num and vec3 return -1 with a Python error set, rarely: Python's dtoa failed) */
+typedef struct {
+    char s[512];
+    int n;
+} Text;
+void put(Text *t, const char *s);
+int num(Text *t, double x);
+int vec3(Text *t, const double *v);
+PyObject *format_numbers_py(PyObject *self, PyObject *args);
+
 #endif

@@ -1,6 +1,8 @@
 """Type stub of the compiled kernel (storm_core/analysis/_kernel.c, _kernel_kin.c, _kernel_batch.c,
-_kernel_cables.c): the lean single-configuration analysis, the batch analysis and a cable chain at one
-configuration."""
+_kernel_cables.c, _kernel_describe.c): the lean single-configuration analysis, the batch analysis, a cable
+chain at one configuration and the readable bases of screw systems."""
+
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -111,3 +113,25 @@ def tensions(
     numbers: npt.NDArray[np.float64],
     /,
 ) -> int: ...
+def describe(
+    rows: npt.NDArray[np.float64],
+    systems: npt.NDArray[np.int64],
+    refs: npt.NDArray[np.float64],
+    rules: npt.NDArray[np.float64],
+    numbers: npt.NDArray[np.float64],
+    coords: npt.NDArray[np.float64],
+    views: tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]],
+    cls: type,
+    words: tuple[str, ...],
+    /,
+) -> list[tuple[Any, ...]] | None: ...
+def format_numbers(values: npt.NDArray[np.float64], /) -> list[str]: ...
+def generators(
+    rows: npt.NDArray[np.float64],
+    count: int,
+    k: int,
+    origin: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+    counts: npt.NDArray[np.int64],
+    /,
+) -> None: ...

@@ -10,9 +10,10 @@ import numpy as np
 
 from storm_core._validate import FloatArray
 from storm_core.analysis._common import _decision, _named_failures
+from storm_core.analysis._reading import Reading, describe_one, leg_generators
 from storm_core.analysis._run import _Raw, _run
 from storm_core.mechanism._mechanism import Mechanism
-from storm_core.screws._describe import ScrewDescription, describe_quotient, describe_system
+from storm_core.screws._describe import ScrewDescription
 from storm_core.screws._rank import RankDecision
 from storm_core.screws._system import Role, ScrewSystem
 
@@ -47,7 +48,7 @@ def results_equal(a: object, b: object) -> bool:
 
 
 #: Fields of the results computed from the others on first use (not compared by :func:`results_equal`).
-_DERIVED = frozenset({"locked", "parts"})
+_DERIVED = frozenset({"locked", "parts", "reading"})
 
 
 # ---- results -----------------------------------------------------------------------------------
@@ -92,7 +93,8 @@ class LegAnalysis:
 
     ``freedoms``: joint-space coordinates of the leg; ``idle``: leg motions not seen by the platform.
     Systems are built on first access; descriptions use the readable basis of
-    :mod:`storm_core.screws._describe`.
+    :mod:`storm_core.screws._describe` (the constraints' made with every other leg's and the platform's in
+    one pass, ``reading``).
     """
 
     index: int
@@ -105,9 +107,17 @@ class LegAnalysis:
     tol: float
     points: FloatArray  # (n_joints_of_leg, 3) at q
     locked: _Locked
+    reading: Reading  # the analysis' descriptions, made on first read
 
     __eq__ = results_equal
     __hash__ = None  # type: ignore[assignment]
+
+    @classmethod
+    def _of(cls, *values: object) -> LegAnalysis:
+        """The same as the constructor, the fields set at once (not one frozen ``__setattr__`` at a time)."""
+        out = object.__new__(cls)
+        out.__dict__.update(zip(_LEG_FIELDS, values, strict=True))
+        return out
 
     def __repr__(self) -> str:
         return (
@@ -135,28 +145,39 @@ class LegAnalysis:
     @cached_property
     def constraints(self) -> ScrewSystem:
         """The leg constraint wrench system (reciprocal of :attr:`twists`), in the readable basis."""
-        return _system_of(self.constraint_descriptions, "wrench", self.tol, 6 - self.decision.rank)
+        return self.reading.leg_system(self.index, 6 - self.decision.rank)
 
     @cached_property
     def constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
         """Each constraint wrench in words and numbers ("force through … along …", "couple about …")."""
-        return describe_system(self.constraint_rows, "wrench", self.ref)
+        return self.reading.leg(self.index)
 
     @cached_property
     def twist_descriptions(self) -> tuple[ScrewDescription, ...]:
         """A readable basis of the leg twist system, described."""
-        return describe_system(self.twist_rows, "twist", self.ref)
+        return describe_one(self.twist_rows, "twist", self.ref)
 
     @cached_property
     def actuation_descriptions(self) -> tuple[ScrewDescription, ...]:
         """Actuation wrenches (Fig. 8): reciprocal to the leg's unactuated screws, not to the actuated ones
         (a readable basis of that system modulo the constraint system)."""
-        return describe_quotient(self.actuation_rows, self.constraint_rows, "wrench", self.ref)
+        return describe_one(self.actuation_rows, "wrench", self.ref, self.constraint_rows)
 
     @cached_property
     def actuation_wrenches(self) -> ScrewSystem:
         """The actuation wrenches as a system (empty when the leg has no actuated joint)."""
         return _system_of(self.actuation_descriptions, "wrench", self.tol)
+
+
+_LEG_FIELDS = tuple(f.name for f in fields(LegAnalysis))
+_DECISION_FIELDS = tuple(f.name for f in fields(RankDecision))
+
+
+def _decision_of(order: int, tol: float, kept: float, dropped: float, method: str) -> RankDecision:
+    """:func:`storm_core.analysis._common._decision` of Python numbers, the fields set at once."""
+    out = object.__new__(RankDecision)
+    out.__dict__.update(zip(_DECISION_FIELDS, (order, tol, kept, dropped, 1.0, method), strict=True))
+    return out
 
 
 @dataclass(frozen=True)
@@ -195,9 +216,9 @@ class ActuationAnalysis:
 class _Parts:
     """Per-leg arrays and joint points of one analysed configuration, made into objects on request.
 
-    ``screws (K, 6)`` and ``plat_twists (6, 6)`` (first dof rows valid) feed the end-effector systems; they
-    and the arrays of :meth:`leg_arrays` and :meth:`points` are in the frame of the mechanism's program
-    (:meth:`legs` and :meth:`world_points` map them to world coordinates).
+    ``screws (K, 6)`` and ``plat_twists (6, 6)`` (first dof rows valid) feed the end-effector systems; they,
+    the legs' generators and :meth:`points` are in the frame of the mechanism's program (:meth:`legs` and
+    :meth:`world_points` map them to world coordinates).
     """
 
     screws: FloatArray
@@ -211,34 +232,15 @@ class _Parts:
         """``(J, 3)``: the joint points in world coordinates."""
         return mech.program.world_points(self.points())
 
-    def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
-        """Leg ``i``: twist generators ``(k, 6)``, constraint wrenches ``(6 − order, 6)``, order, the margins
-        of its decision and its idle freedoms."""
+    def constraint_counts(self) -> list[int]:
+        """Each leg's number of constraint wrenches (``6 − order``)."""
         raise NotImplementedError
 
-    def legs(
-        self, mech: Mechanism, method: str, tol: float, locked: _Locked, points: FloatArray
-    ) -> tuple[LegAnalysis, ...]:
-        """The :class:`LegAnalysis` of every leg."""
-        out = []
-        w = mech.program.world_screws
-        for i, (name, freedoms, ids) in enumerate(mech.leg_layout):
-            rows, con, order, kept, dropped, idle = self.leg_arrays(i)
-            out.append(
-                LegAnalysis(
-                    i,
-                    name,
-                    freedoms,
-                    idle,
-                    w(rows),
-                    w(con),
-                    _decision(order, tol, kept, dropped, method),
-                    tol,
-                    points[ids],
-                    locked,
-                )
-            )
-        return tuple(out)
+    def legs(self, mech: Mechanism, method: str, tol: float, locked: _Locked, points: FloatArray,
+             constraints: FloatArray, reading: Reading) -> tuple[LegAnalysis, ...]:
+        """The :class:`LegAnalysis` of every leg (``constraints``: every leg's constraint wrenches stacked;
+        ``points``: the joint points; world coordinates)."""
+        raise NotImplementedError
 
 
 class _RunParts(_Parts):
@@ -254,24 +256,28 @@ class _RunParts(_Parts):
         return out
 
     @cached_property
-    def _leg_table(self) -> tuple[list[int], list[float], list[float], list[int], list[list[bool]]]:
-        """Every leg's order, margins, idle freedoms and nonzero generator rows, read at once."""
+    def _leg_table(self) -> tuple[list[int], list[float], list[float], list[int]]:
+        """Every leg's order, margins and idle freedoms, read at once."""
         raw = self.raw
         return (raw.leg_order[0].tolist(), raw.leg_kept[0].tolist(), raw.leg_dropped[0].tolist(),
-                raw.leg_idle[0].tolist(), np.any(raw.leg_rows[0] != 0, axis=2).tolist())
+                raw.leg_idle[0].tolist())
 
-    def leg_arrays(self, i: int) -> tuple[FloatArray, FloatArray, int, float, float, int]:
-        raw = self.raw
-        orders, kept, dropped, idle, nonzero = self._leg_table
-        order = int(orders[i])
-        return (
-            raw.leg_rows[0, i][nonzero[i]],
-            raw.leg_con[0, i, : 6 - order],
-            order,
-            float(kept[i]),
-            float(dropped[i]),
-            int(idle[i]),
-        )
+    def constraint_counts(self) -> list[int]:
+        return [6 - o for o in self._leg_table[0]]
+
+    def legs(self, mech: Mechanism, method: str, tol: float, locked: _Locked, points: FloatArray,
+             constraints: FloatArray, reading: Reading) -> tuple[LegAnalysis, ...]:
+        orders, kept, dropped, idle = self._leg_table
+        generators = leg_generators(self.raw.leg_rows[0], mech.program)
+        out = []
+        at = 0
+        for i, (name, freedoms, ids) in enumerate(mech.leg_layout):
+            n = 6 - orders[i]
+            out.append(LegAnalysis._of(i, name, freedoms, idle[i], generators[i], constraints[at : at + n],
+                                       _decision_of(orders[i], tol, kept[i], dropped[i], method), tol,
+                                       points[ids], locked, reading))
+            at += n
+        return tuple(out)
 
 
 class _SingleParts(_RunParts):
