@@ -117,7 +117,8 @@ def check_camera(camera: object) -> Camera:
 
 def quaternion_angle(a: FloatArray, b: FloatArray) -> float:
     """Rotation angle (rad, in [0, π]) between the orientations of the unit quaternions ``a`` and ``b``."""
-    dot = abs(float(np.dot(a, b)) / max(float(np.linalg.norm(a) * np.linalg.norm(b)), 1e-300))
+    norms = math.sqrt(a.dot(a)) * math.sqrt(b.dot(b))  # np.linalg.norm's sqrt(x · x), without its checks
+    dot = abs(float(a.dot(b)) / max(norms, 1e-300))
     return 2.0 * math.acos(min(1.0, dot))
 
 
@@ -190,6 +191,9 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
             else ClosedProbe(mechanism, self.scale, floor, self.analysis_every))
         self._jacp = np.zeros((3, model.nv))
         self._jacr = np.zeros((3, model.nv))
+        self._nu = int(model.nu)
+        self._finite_qpos, self._finite_qvel = np.empty(model.nq, bool), np.empty(model.nv, bool)
+        self._inv_force_scale_sq = 1.0 / self._force_scale_sq
         self._forces = np.zeros((self.frame_skip, model.nu))
         self._force_rows = list(self._forces)  # row views, written in place at each substep
         self._origin = np.zeros(3)
@@ -223,7 +227,9 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
                 raise ValueError(f"action: expected shape ({self.model.nu},), got {np.shape(action)}")
         if not np.isfinite(a).all():
             raise ValueError(f"action: must be finite, got {a}")
-        out: FloatArray = self._ctrl_offset + self._ctrl_slope * np.clip(a, self._action_low, 1.0)
+        out: FloatArray = a.clip(self._action_low, 1.0)  # a new array: scaled in place
+        out *= self._ctrl_slope
+        out += self._ctrl_offset
         return out
 
     def normalized(self, ctrl: npt.ArrayLike) -> FloatArray:
@@ -239,7 +245,7 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         actuators of ``(actuator force / force scale)²`` (servo: ``kp`` times half its range; cable: its top
         tension)."""
         model, data = self.model, self.data
-        data.ctrl[:] = ctrl
+        np.copyto(data.ctrl, ctrl)
         forces = self._forces  # (frame_skip, nu): the actuator forces of each substep
         force = data.actuator_force  # a view into MjData
         step = mujoco.mj_step
@@ -249,9 +255,9 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
         # mj_step leaves the position-dependent quantities (xpos, xmat, Jacobians) at the state before its
         # last integration; recompute them for the readouts (this does not change the state)
         mujoco.mj_forward(model, data)
-        if not model.nu:
+        if not self._nu:
             return 0.0
-        return float(np.einsum("ki,ki,i->", forces, forces, 1.0 / self._force_scale_sq)) / forces.size
+        return float(np.einsum("ki,ki,i->", forces, forces, self._inv_force_scale_sq)) / forces.size
 
     # ---- the step, in three parts (the dm_control tasks run the middle one themselves) --------
     def step(self, action: ActionArray) -> tuple[FloatArray, float, bool, bool, dict[str, Any]]:
@@ -275,7 +281,7 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
     def effort_now(self) -> float:
         """``mean((actuator force / force scale)²)`` at the current state (:meth:`do_simulation`'s effort
         of one substep)."""
-        if not self.model.nu:
+        if not self._nu:
             return 0.0
         force = np.asarray(self.data.actuator_force)
         return float(np.mean(force * force / self._force_scale_sq))
@@ -296,14 +302,22 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
 
     # ---- readouts ---------------------------------------------------------------------------
     def finite(self) -> bool:
-        return bool(np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all())
+        """Whether the state (``qpos``, ``qvel``) is all finite numbers."""
+        data = self.data
+        return bool(np.isfinite(data.qpos, out=self._finite_qpos).all()
+                    and np.isfinite(data.qvel, out=self._finite_qvel).all())
 
     def coordinates(self) -> tuple[FloatArray, FloatArray]:
         """Mechanism coordinates ``q (nq,)`` and rates ``q̇ (nq,)`` (rad, m; per second) at the current state
         (:meth:`storm_sim.readouts.MechanismReader.read`: hinges and slides from ``qpos``/``qvel``, a
         spherical joint's angles nearest the previous step's and their rates from its bodies' relative
-        angular velocity)."""
-        if not self.finite():
+        angular velocity); nan when the state is not finite."""
+        return self.read_coordinates(not self.finite())
+
+    def read_coordinates(self, diverged: bool) -> tuple[FloatArray, FloatArray]:
+        """:meth:`coordinates` when the caller has already checked :meth:`finite` (``diverged`` its
+        negation): nan when diverged."""
+        if diverged:
             nan = np.full(self.mechanism.nq, np.nan)
             return nan, nan.copy()
         q, rates = self.reader.read(self.data, self._q_hint)
@@ -316,10 +330,12 @@ class StormEnv(gym.Env[FloatArray, ActionArray]):
 
     def platform_twist(self) -> FloatArray:
         """The platform's twist ``[ω; v]`` (rad/s, m/s; ``v`` of the body point at the world origin)."""
-        jacp, jacr = self._jacp, self._jacr
-        mujoco.mj_jac(self.model, self.data, jacp, jacr, self._origin, self.platform_id)
-        qvel = self.data.qvel
-        out: FloatArray = np.concatenate([jacr @ qvel, jacp @ qvel])  # storm_sim.body_twist, no allocations
+        data = self.data
+        mujoco.mj_jac(self.model, data, self._jacp, self._jacr, self._origin, self.platform_id)
+        qvel = data.qvel
+        out: FloatArray = np.empty(6)  # storm_sim.body_twist: [jacr qvel; jacp qvel], no temporaries
+        np.dot(self._jacr, qvel, out=out[:3])
+        np.dot(self._jacp, qvel, out=out[3:])
         return out
 
     def pose_at(self, q: FloatArray, body: int) -> tuple[FloatArray, FloatArray]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -121,6 +122,11 @@ class CableHoldEnv(StormEnv):
         self.link = 1
         self.static_tensions = np.zeros(m)
         self.static_feasible = True
+        self._static_action = self.static_action
+        self._loaded = np.zeros(n)  # the one-hot loaded link of the observation
+        # the cables' tension sensors (storm_sim.SimMechanism.tensions) by sensordata address
+        self._tension_rows = np.array([self.model.sensor_adr[self.model.sensor(name).id]
+                                       for name in self.sim.tension_sensors], np.int64)
 
     # ---- the load ---------------------------------------------------------------------------
     def _draw_wrench(self) -> None:
@@ -139,14 +145,20 @@ class CableHoldEnv(StormEnv):
         self.static_feasible = bool(dist.feasible)
         t = np.asarray(dist.tensions, dtype=float)
         self.static_tensions = np.where(np.isfinite(t), t, 0.0)
+        self._static_action = self.static_action
+        self._loaded = np.zeros(self.mechanism.nq)
+        self._loaded[link - 1] = 1.0
 
     def _apply_wrench(self) -> None:
         body = self.link_bodies[self.link - 1]
-        f, m_o = self.wrench[:3], self.wrench[3:]
-        self.data.xfrc_applied[:] = 0.0
-        # xfrc_applied: a force at the body's centre of mass and a torque; the wrench's moment is about 0
-        self.data.xfrc_applied[body, :3] = f
-        self.data.xfrc_applied[body, 3:] = m_o - np.cross(np.array(self.data.xipos[body]), f)
+        f0, f1, f2, m0, m1, m2 = self.wrench.tolist()
+        x0, x1, x2 = self.data.xipos[body].tolist()
+        xfrc = self.data.xfrc_applied
+        xfrc.fill(0.0)
+        # xfrc_applied: a force at the body's centre of mass and a torque; the wrench's moment is about 0,
+        # so the torque is m_O − c × f (c the centre of mass)
+        xfrc[body] = (f0, f1, f2,
+                      m0 - (x1 * f2 - x2 * f1), m1 - (x2 * f0 - x0 * f2), m2 - (x0 * f1 - x1 * f0))
 
     @property
     def static_action(self) -> FloatArray:
@@ -181,26 +193,25 @@ class CableHoldEnv(StormEnv):
 
     def _observe(self, ctrl: FloatArray) -> tuple[FloatArray, dict[str, Any]]:
         diverged = not self.finite()
-        q, rates = self.coordinates()
-        onehot = np.zeros(self.mechanism.nq)
-        onehot[self.link - 1] = 1.0
-        obs = np.concatenate([q, rates, self.wrench, onehot])
+        q, rates = self.read_coordinates(diverged)
+        obs = np.concatenate([q, rates, self.wrench, self._loaded])
         dev = q - self.q_ref
         if diverged:
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
             dev = np.full_like(dev, np.inf)
-        error = float(np.linalg.norm(dev))
+        error = math.sqrt(dev.dot(dev))  # np.linalg.norm's sqrt(dev · dev)
+        share = ctrl / self.t_max
         info: dict[str, Any] = {
             "pose_error": error,
-            "tensions": np.asarray(self.sim.tensions(self.data), dtype=float),
+            "tensions": self.data.sensordata[self._tension_rows],
             "static_tensions": self.static_tensions.copy(),
-            "static_action": self.static_action,
+            "static_action": self._static_action.copy(),
             "static_feasible": self.static_feasible,
             "wrench": self.wrench.copy(),
             "link": self.link,
             "reward_pose": -self.pose_weight * (error if not diverged else 1e3),
-            "reward_tension": -self.tension_weight * float(np.mean((ctrl / self.t_max) ** 2)),
-            "gave_way": bool(diverged or float(np.max(np.abs(dev))) > self.give_way),
+            "reward_tension": -self.tension_weight * (float((share * share).sum()) / share.size),
+            "gave_way": bool(diverged or float(np.abs(dev).max()) > self.give_way),
             "diverged": diverged,
         }
         if not diverged:

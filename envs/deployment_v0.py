@@ -111,6 +111,7 @@ class DeploymentEnv(StormEnv):
                          overlays=overlays, render_mode=render_mode, analysis=analysis,
                          analysis_every=analysis_every)
         self.crank = int(mechanism.actuated_indices[0])
+        self._crank_home = float(self.sim.q0[self.crank])
         lo, hi = float(self.ctrl_low[0]), float(self.ctrl_high[0])
         q0 = float(self.sim.q0[self.crank])
         if not lo <= q0 + self.travel <= hi:
@@ -158,12 +159,11 @@ class DeploymentEnv(StormEnv):
 
     def _observe(self, effort: float, before: float | None) -> tuple[FloatArray, dict[str, Any], bool]:
         diverged = not self.finite()
-        q, rates = self.coordinates()
-        pos, _ = self.body_pose(self.platform_id)
+        q, rates = self.read_coordinates(diverged)
         twist = self.platform_twist()
-        angle = float(q[self.crank] - self.sim.q0[self.crank])
+        angle = float(q[self.crank]) - self._crank_home
         rate = float(rates[self.crank])
-        obs = np.concatenate([[angle, rate], pos, twist])
+        obs = np.concatenate([(angle, rate), self.data.xpos[self.platform_id], twist])
         if diverged:
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
             angle, rate = 0.0, 0.0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -179,17 +180,19 @@ class MechanismEnv(StormEnv):
 
     def _observe(self, effort: float) -> tuple[FloatArray, dict[str, Any]]:
         diverged = not self.finite()
-        q, rates = self.coordinates()
-        pos, quat = self.body_pose(self.platform_id)
+        q, rates = self.read_coordinates(diverged)
+        xpos, xquat = self.data.xpos, self.data.xquat
         twist = self.platform_twist()
-        tool_pos, tool_quat = self.body_pose(self.tool_id)
-        obs = np.concatenate([q, rates, pos, quat, twist, self.target_position, self.target_quat])
+        platform, tool = self.platform_id, self.tool_id
+        obs = np.concatenate([q, rates, xpos[platform], xquat[platform], twist, self.target_position,
+                              self.target_quat])
         if diverged:
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
             dist, angle = float("inf"), float("inf")
         else:
-            dist = float(np.linalg.norm(tool_pos - self.target_position))
-            angle = quaternion_angle(tool_quat, self.target_quat)
+            d = xpos[tool] - self.target_position
+            dist = math.sqrt(d.dot(d))  # np.linalg.norm's sqrt(d · d)
+            angle = quaternion_angle(xquat[tool], self.target_quat)
         error = dist / self.scale.length + angle
         info: dict[str, Any] = {
             "pose_error": error,

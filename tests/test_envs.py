@@ -354,3 +354,40 @@ def test_bad_constructor_input_is_a_value_error_naming_the_argument(env_id: str,
                                                                      message: str) -> None:
     with pytest.raises(ValueError, match=message):
         make(env_id, **kwargs)
+
+
+# ---- the step's checks: actions and diverged states -----------------------------------------------
+
+@pytest.mark.parametrize("env_id", ["storm/Mechanism-v0", "storm/Deployment-v0", "storm/CableHold-v0"])
+def test_actions_must_be_finite_and_are_clipped_to_their_box(env_id: str) -> None:
+    env = make(env_id, analysis=False)
+    env.reset(seed=0)
+    u = env.unwrapped
+    n = env.action_space.shape[0]
+    for bad in (np.nan, np.inf, -np.inf):
+        action = np.zeros(n)
+        action[-1] = bad
+        with pytest.raises(ValueError, match="action: must be finite"):
+            u.controls(action)
+    with pytest.raises(ValueError, match=r"action: expected shape"):
+        u.controls(np.zeros(n + 1))
+    # finite but far outside the box: every control at an end of its range
+    np.testing.assert_array_equal(u.controls(np.full(n, 1e308)), u.ctrl_high)
+    np.testing.assert_array_equal(u.controls(np.full(n, -1e308)), u.ctrl_low)
+
+
+@pytest.mark.parametrize("env_id", ["storm/Mechanism-v0", "storm/Deployment-v0", "storm/CableHold-v0"])
+def test_a_diverged_state_ends_the_episode_with_a_finite_observation(env_id: str) -> None:
+    env = make(env_id, analysis=False)
+    env.reset(seed=0)
+    u = env.unwrapped
+    assert u.finite()
+    u.data.qvel[0] = 1e200  # finite, however large
+    assert u.finite()
+    u.data.qpos[0] = np.nan
+    assert not u.finite()
+    q, rates = u.coordinates()
+    assert np.all(np.isnan(q)) and np.all(np.isnan(rates))
+    obs, reward, terminated, info = u.conclude(u.controls(np.zeros(env.action_space.shape)), 0.0)
+    assert info["diverged"] and terminated
+    assert np.all(np.isfinite(obs)) and math.isfinite(reward)

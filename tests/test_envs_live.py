@@ -49,6 +49,29 @@ def test_reader_matches_the_coordinates_and_their_central_difference(model: str)
         np.testing.assert_allclose(rates, rates_ref, atol=1e-5 * max(1.0, float(np.max(np.abs(rates_ref)))))
 
 
+@pytest.mark.parametrize("model", ["3-rps", "gough-stewart"])
+def test_closed_form_spherical_reads_match_the_general_path(model: str) -> None:
+    """The library's S joints read in closed form (OrthoSpheres) and by the general path (relative
+    rotations, batched decomposition, rates by solving the angle Jacobian): the same angles (nearest the
+    hint and principal) and rates."""
+    from storm_sim.readouts import MechanismReader
+
+    env = gym.make("storm/Mechanism-v0", model=model, analysis=False)
+    env.reset(seed=5)
+    env.action_space.seed(5)
+    u = env.unwrapped
+    general = MechanismReader(u.sim, closed_form=False)
+    assert u.reader._fast is not None and general._fast is None
+    for _ in range(4):
+        env.step(env.action_space.sample())
+        for hint in (u._q_hint, None):
+            q, rates = u.reader.read(u.data, hint)
+            q_ref, rates_ref = general.read(u.data, hint)
+            np.testing.assert_allclose(q, q_ref, rtol=0.0, atol=1e-12)
+            np.testing.assert_allclose(rates, rates_ref, rtol=0.0,
+                                       atol=1e-12 * max(1.0, float(np.max(np.abs(rates_ref)))))
+
+
 def test_step_screws_are_storm_cores_at_the_reference_up_to_spherical_bases() -> None:
     """Hinges and slides equal storm_core's elementary screws at the assembled configuration; the three
     rows of an S span the three rotations through its centre."""

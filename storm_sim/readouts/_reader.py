@@ -23,6 +23,7 @@ import numpy.typing as npt
 from storm_core.analysis import kernel_available, kernel_line_screws
 from storm_sim.model._mjcf import SimMechanism
 from storm_sim.model._spherical import _spherical_steps, spherical_angles
+from storm_sim.readouts._spheres import OrthoSpheres
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -43,10 +44,16 @@ class MechanismReader:
     the coordinates: ``qvel`` entries for hinges and slides, the relative angular velocity of a spherical
     joint's bodies through its angle Jacobian) and :meth:`step_screws` (every elementary screw at the state,
     in the program order of ``mechanism.joint_screws``, from ``xanchor``/``xaxis``).
+
+    Spherical joints with orthonormal step axes whose child bodies are not turned at the reference (the
+    library's) are read in closed form (:class:`storm_sim.readouts._spheres.OrthoSpheres`); the others,
+    or all with ``closed_form=False``, by the general path (relative rotations, batched Tait-Bryan angles
+    or Gauss-Newton for other axes, rates by solving the angle Jacobian).
     """
 
-    def __init__(self, sim: SimMechanism) -> None:
+    def __init__(self, sim: SimMechanism, closed_form: bool = True) -> None:
         self.sim = sim
+        self.closed_form = bool(closed_form)
         model = sim.model
         self.model = model
         mech = sim.mechanism
@@ -168,6 +175,9 @@ class MechanismReader:
         # + a0 (a0·a1)(1 − cos θ0) (Rodrigues)
         self._s_a0xa1 = np.cross(axes[:, 0], axes[:, 1]).reshape(n, 3)
         self._s_a0a1 = np.einsum("ni,ni->n", axes[:, 0], axes[:, 1])[:, None] * axes[:, 0]
+        # the library's S joints (orthonormal axes, children unturned): closed form, preallocated buffers
+        self._fast = (OrthoSpheres(parents, children, basis, flip, self._s_offset[:, None] + idx)
+                      if self.closed_form and self._uniform and bool(ortho.all()) else None)
 
     # ---- spherical joints ---------------------------------------------------------------------
     def _relative_rotations(self, data: mujoco.MjData) -> FloatArray:
@@ -230,8 +240,12 @@ class MechanismReader:
         n = self._s_offset.size
         if not n:
             return q, qd
+        h = None if hint is None else np.asarray(hint, dtype=float)
+        if self._fast is not None:
+            self._fast.read(np.asarray(data.xmat), np.asarray(data.cvel), h, q, qd)
+            return q, qd
         rot = self._relative_rotations(data)
-        angles = self._sphere_angles(rot, None if hint is None else np.asarray(hint, dtype=float))
+        angles = self._sphere_angles(rot, h)
         q[self._s_coord_rows] = angles
         omega = np.empty((n, 3))
         if self._uniform:
