@@ -317,10 +317,14 @@ def test_play_the_motion(page) -> None:
 
 @pytest.mark.slow
 def test_validate_and_video(page) -> None:
+    for label, value in (("run length (s)", "0.6"), ("excitation seed", "3"), ("runs", "1")):
+        row_input(page, label).fill(value)
+        row_input(page, label).press("Tab")
     page.get_by_role("button", name="validate in MuJoCo (with its video)").click()
-    wait_text(page, r"validation: (agrees|INCONCLUSIVE)", timeout=120)
+    wait_text(page, r"validation: (agrees|INCONCLUSIVE)\W+\(1 run\(s\), seed\(s\) 3, 0.6 s = \d+ steps",
+              timeout=120)
     wait_text(page, r"pass\W+freedoms:", timeout=10)  # the verdict per check
-    wait_text(page, r"video: the validation's run \(seed 0, [0-9.]+ s simulated\)", timeout=120)
+    wait_text(page, r"video: the validation's run \(seed 3, [0-9.]+ s simulated\)", timeout=120)
     assert page.locator("video").count() == 1
 
 

@@ -270,3 +270,33 @@ def test_vertex_colours_show_the_srgb_colours() -> None:
 
     got = vertex_colors(np.array([0, 26, 188, 219, 255], dtype=np.uint8))
     assert got.tolist() == [0, 3, 128, 181, 255]
+
+
+def test_the_validation_widgets_make_its_excitation() -> None:
+    from storm_sim.gui._simulate import page_excitation
+
+    ex = page_excitation(0.75, 3, 2)
+    assert (ex.seconds, ex.seeds) == (0.75, (3, 4))
+    bad = [((0.0, 0, 1), "run length"), ((31.0, 0, 1), "run length"), ((float("nan"), 0, 1), "run length"),
+           ((1.0, -1, 1), "excitation seed"), ((1.0, 0.5, 1), "excitation seed"), ((1.0, 0, 0), "runs"),
+           ((1.0, 0, 9), "runs")]
+    for args, widget in bad:
+        with pytest.raises(ValueError, match=f"^validation: {widget}: expected"):
+            page_excitation(*args)
+
+
+def test_the_page_validates_with_its_run_length_and_seed(tmp_path: Path) -> None:
+    """The page's validation in a server in this process: one run of 0.3 s from seed 4 (the widgets set as
+    a browser sets them), its steps counted from the model's time step, its video of that seed's run."""
+    from storm_sim.gui import GuiServer
+
+    path = tmp_path / "wrist.xml"
+    path.write_text(WRIST)
+    with GuiServer(str(path), port=0) as gui:
+        panel = gui.app.run
+        panel.seconds.value, panel.seed.value, panel.runs.value = 0.3, 4, 1
+        panel._validate()  # what the button runs on its own thread
+        steps = round(0.3 / gui.app.latest.sim.model.opt.timestep)
+        assert f"(1 run(s), seed(s) 4, 0.3 s = {steps} steps of " in panel.result.content
+        assert "video: the validation's run (seed 4, " in panel.result.content
+        assert panel.player.content.startswith("<video ")

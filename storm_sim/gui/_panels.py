@@ -17,7 +17,14 @@ from typing import Any
 
 from storm_sim.gui import _edit
 from storm_sim.gui._errors import error_text
-from storm_sim.gui._simulate import freedom_path, validation_frames, validation_markdown
+from storm_sim.gui._simulate import (
+    MAX_RUN_SECONDS,
+    MAX_RUNS,
+    freedom_path,
+    page_excitation,
+    validation_frames,
+    validation_markdown,
+)
 
 #: Frames per second and seconds of the motion animation.
 ANIMATION_FPS = 20.0
@@ -138,14 +145,21 @@ class EditPanel:
 
 
 class RunPanel:
-    """The MuJoCo validation (its verdict per check and the video of its own simulated run with the
-    overlays) and the motion animation along the predicted platform freedoms."""
+    """The MuJoCo validation (run length, excitation seed and runs as widgets; its verdict per check and
+    the video of its first simulated run with the overlays) and the motion animation along the predicted
+    platform freedoms."""
 
     def __init__(self, app: Any) -> None:
         gui = app.server.gui
         self.app = app
         with gui.add_folder("Simulate", expand_by_default=False):
             self.play = gui.add_button("play motion (platform freedoms)")
+            self.seconds = gui.add_number("run length (s)", 2.0, min=0.05, max=MAX_RUN_SECONDS, step=0.05,
+                                          hint="simulated seconds of each validation run")
+            self.seed = gui.add_number("excitation seed", 0, min=0, step=1,
+                                       hint="seed of the first run's random excitation (the video's run)")
+            self.runs = gui.add_number("runs", 2, min=1, max=MAX_RUNS, step=1,
+                                       hint="validation runs, seeds counted up from the excitation seed")
             self.validate = gui.add_button("validate in MuJoCo (with its video)")
             self.result = gui.add_markdown("")
             self.player = gui.add_html("")
@@ -174,8 +188,9 @@ class RunPanel:
         from storm_sim.validation import validate
 
         design = self.app.latest
+        excitation = page_excitation(self.seconds.value, self.seed.value, self.runs.value)
         self.result.content = "validating in MuJoCo ..."
-        v = validate(design.sim, name=design.mechanism.name or design.label)
+        v = validate(design.sim, excitation, name=design.mechanism.name or design.label)
         table = validation_markdown(v)
         self.result.content = table + "\n\nrendering the validation's run ..."
         frames = validation_frames(v, VIDEO_FPS)

@@ -1,11 +1,12 @@
-"""The page's simulated motions, computed away from the browser: the MuJoCo validation's own run as
-mechanism configurations to replay (:func:`validation_frames`) with its verdict per check
-(:func:`validation_markdown`), and a path of the actuated coordinates along the predicted platform
-freedoms (:func:`freedom_path`: a first-order motion of the closed loops, continued with
-:meth:`storm_core.Mechanism.close` at every frame)."""
+"""The page's simulated motions, computed away from the browser: the MuJoCo validation's excitation from
+the page's widgets (:func:`page_excitation`), its own run as mechanism configurations to replay
+(:func:`validation_frames`) with its verdict per check (:func:`validation_markdown`), and a path of the
+actuated coordinates along the predicted platform freedoms (:func:`freedom_path`: a first-order motion of
+the closed loops, continued with :meth:`storm_core.Mechanism.close` at every frame)."""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import mujoco
@@ -16,6 +17,27 @@ FloatArray = npt.NDArray[np.float64]
 
 #: Fraction of each slider's range the freedom animation travels either side of the start.
 FREEDOM_FRACTION = 0.25
+#: The page's validation runs at most this many simulated seconds each and this many runs (a video is
+#: rendered of the first: the page waits for it).
+MAX_RUN_SECONDS = 30.0
+MAX_RUNS = 8
+
+
+def page_excitation(seconds: float, seed: float, runs: float) -> Any:
+    """The :class:`storm_sim.validation.Excitation` of the page's widgets: ``runs`` runs of ``seconds``
+    simulated seconds each, seeds ``seed, seed + 1, ...``; a ``ValueError`` naming the widget otherwise."""
+    from storm_sim.validation import Excitation
+
+    s = float(seconds)
+    if not (math.isfinite(s) and 0.0 < s <= MAX_RUN_SECONDS):
+        raise ValueError(f"validation: run length: expected seconds in (0, {MAX_RUN_SECONDS:g}], "
+                         f"got {seconds!r}")
+    first, count = float(seed), float(runs)
+    if not (math.isfinite(first) and first.is_integer() and first >= 0):
+        raise ValueError(f"validation: excitation seed: expected an integer >= 0, got {seed!r}")
+    if not (math.isfinite(count) and count.is_integer() and 1 <= count <= MAX_RUNS):
+        raise ValueError(f"validation: runs: expected an integer in 1..{MAX_RUNS}, got {runs!r}")
+    return Excitation(seconds=s, seeds=tuple(range(int(first), int(first) + int(count))))
 
 
 def validation_frames(validation: Any, fps: float) -> FloatArray:
@@ -46,7 +68,10 @@ def validation_markdown(validation: Any) -> str:
     """The validation's verdict and one line per check: passed / FAIL / not decided, prediction against
     simulation, the figure against its threshold."""
     ex = validation.observation.excitation
-    lines = [f"**validation: {validation.verdict}** ({len(ex.seeds)} seed(s) x {ex.seconds:g} s)", ""]
+    dt = float(validation.observation.runs.timestep)
+    seeds = ", ".join(str(k) for k in ex.seeds)
+    lines = [f"**validation: {validation.verdict}** ({len(ex.seeds)} run(s), seed(s) {seeds}, "
+             f"{ex.seconds:g} s = {round(ex.seconds / dt)} steps of {1e3 * dt:g} ms each)", ""]
     for c in validation.checks:
         mark = ("pass" if c.passed else "FAIL") if c.decided else "not decided"
         lines.append(f"- **{mark}** {c.name}: predicted {c.predicted}; observed {c.observed} "
