@@ -19,6 +19,7 @@ setup(
                 "storm_core/analysis/_kernel_batch.c",
                 "storm_core/analysis/_kernel_cables.c",
                 "storm_core/analysis/_kernel_describe.c",
+                "storm_core/analysis/_kernel_read.c",
                 "storm_core/analysis/_kernel_text.c",
             ],
             depends=["storm_core/analysis/_kernel.h"],

@@ -6,15 +6,18 @@ kernel the same as with it."""
 from __future__ import annotations
 
 import pickle
+from dataclasses import fields
 
 import numpy as np
 import pytest
 
-from storm_core import analyze, library_names
+from storm_core import LegAnalysis, analyze, library_names
 from storm_core.analysis import _single
 from storm_core.analysis._reading import describe_blocks, describe_many
 from storm_core.library import load_mechanism
+from storm_core.screws import ScrewSystem
 from storm_core.screws._describe import ScrewDescription, _num
+from storm_core.screws._rank import RankDecision
 
 pytestmark = pytest.mark.numerics
 
@@ -127,6 +130,20 @@ def test_bad_tables_are_a_clear_error() -> None:
         describe_blocks(rows, np.array([[0, 3, 0, 0, 0, 0]], np.int64), np.zeros((1, 3)), "kernel")
     with pytest.raises(ValueError, match="system 0 out of range"):
         describe_blocks(rows, np.array([[0, 1, 0, 0, 5, 0]], np.int64), np.zeros((1, 3)), "kernel")
+
+
+def test_values_made_at_once_have_every_field() -> None:
+    # the legs, their decisions and the systems of an analysis are made with their fields set at once (not
+    # through the frozen constructors): every field is there, and the values equal those of the constructors
+    a = analyze(load_mechanism("delta"))
+    leg = a.legs[1]
+    assert set(vars(leg)) >= {f.name for f in fields(LegAnalysis)}
+    d = leg.decision
+    assert set(vars(d)) >= {f.name for f in fields(RankDecision)}
+    assert d == RankDecision(d.rank, d.tol, d.smallest_kept, d.largest_dropped, 1.0, d.method)
+    system = leg.constraints
+    assert system == ScrewSystem(system.coords, "wrench", a.tol) and system.order == 6 - d.rank
+    assert leg == LegAnalysis(*(getattr(leg, f.name) for f in fields(LegAnalysis)))
 
 
 def test_an_analysis_reads_the_same_without_the_kernel(monkeypatch: pytest.MonkeyPatch) -> None:

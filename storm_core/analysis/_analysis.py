@@ -90,13 +90,19 @@ class Analysis:
     def _reading(self) -> Reading:
         """Every leg's constraints and the platform's constraints and freedoms, described in one pass on the
         first read of any of them (about each leg's centroid of joint points, and :attr:`ref`)."""
-        return Reading(self.plat_rows, self.plat_con_rows, self.parts.constraint_counts(), _refs(self),
+        return Reading(self.plat_rows, self.plat_con_rows, self.parts.constraint_counts(), self._located[1],
                        self.tol)
+
+    @cached_property
+    def _located(self) -> tuple[FloatArray, FloatArray]:
+        """The joint points at ``q`` (world coordinates) and the centroids of each leg's and of all
+        (:func:`storm_core.analysis._reading.centroid_weights`), computed together."""
+        return self.parts.world_points_and_refs(self.mechanism)
 
     @cached_property
     def points(self) -> FloatArray:
         """``(J, 3)``: the joint points at ``q``."""
-        return self.parts.world_points(self.mechanism)
+        return self._located[0]
 
     @cached_property
     def _end_effector(self) -> tuple[FloatArray, int, int]:
@@ -240,25 +246,6 @@ class Analysis:
         lines.append(f"actuators locked ({a.n_actuated} actuated): {state}")
         return "\n".join(lines)
 
-
-
-def _refs(a: Analysis) -> FloatArray:
-    """``(L + 1, 3)``: the centroid of each leg's joint points at ``q`` (:attr:`LegAnalysis.ref`), then of all
-    of them (:attr:`Analysis.ref`): one product with the mechanism's averaging matrix (cached on its
-    program)."""
-    memo = a.mechanism.program.memo
-    weights = memo.get("centroids")
-    if not isinstance(weights, np.ndarray):
-        layout = a.mechanism.leg_layout
-        n = a.points.shape[0]
-        weights = np.zeros((len(layout) + 1, n))
-        for i, (_, _, ids) in enumerate(layout):
-            chosen = np.arange(n)[ids]
-            weights[i, chosen] = 1.0 / max(chosen.size, 1)
-        weights[-1] = 1.0 / max(n, 1)
-        memo["centroids"] = weights
-    out: FloatArray = weights @ a.points
-    return out
 
 
 def analyze(

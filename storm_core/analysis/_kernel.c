@@ -592,6 +592,7 @@ static PyMethodDef methods[] = {
     {"describe", describe_py, METH_VARARGS, "The readable bases of many screw systems (see storm_core.analysis._reading)."},
     {"format_numbers", format_numbers_py, METH_VARARGS, "Numbers as the descriptions print them (for the tests)."},
     {"generators", generators_py, METH_VARARGS, "The legs' twist generators in world coordinates, nonzero rows first."},
+    {"joint_points", joint_points_py, METH_VARARGS, "The joint points in world coordinates and their centroids."},
     {NULL, NULL, 0, NULL},
 };
 

@@ -69,7 +69,10 @@ PyObject *batch_py(PyObject *self, PyObject *args);
 
 /* kernel_describe.c: the readable bases of many screw systems (storm_core.analysis._reading) */
 PyObject *describe_py(PyObject *self, PyObject *args);
+
+/* kernel_read.c: the legs' generators and the joint points in world coordinates */
 PyObject *generators_py(PyObject *self, PyObject *args);
+PyObject *joint_points_py(PyObject *self, PyObject *args);
 
 /* kernel_text.c: a described screw's sentence (put: append s; num: append x as _describe._num prints it;
  * vec3: "(x, y, z)"; num and vec3 return -1 with a Python error set, rarely: Python's dtoa failed) */

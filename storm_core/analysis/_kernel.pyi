@@ -1,6 +1,6 @@
 """Type stub of the compiled kernel (storm_core/analysis/_kernel.c, _kernel_kin.c, _kernel_batch.c,
-_kernel_cables.c, _kernel_describe.c): the lean single-configuration analysis, the batch analysis, a cable
-chain at one configuration and the readable bases of screw systems."""
+_kernel_cables.c, _kernel_describe.c, _kernel_read.c, _kernel_text.c): the lean single-configuration
+analysis, the batch analysis, a cable chain at one configuration and the readable bases of screw systems."""
 
 from typing import Any
 
@@ -133,5 +133,17 @@ def generators(
     origin: npt.NDArray[np.float64],
     out: npt.NDArray[np.float64],
     counts: npt.NDArray[np.int64],
+    /,
+) -> None: ...
+def joint_points(
+    poses: npt.NDArray[np.float64],
+    count: int,
+    index: npt.NDArray[np.int64],
+    local: npt.NDArray[np.float64],
+    origin: npt.NDArray[np.float64],
+    weights: npt.NDArray[np.float64],
+    n_refs: int,
+    points: npt.NDArray[np.float64],
+    refs: npt.NDArray[np.float64],
     /,
 ) -> None: ...

@@ -9,7 +9,8 @@
  * (describe_screw): kind, point, unit direction, pitch, unit coordinates and its sentence. The readable
  * basis does not depend on the basis the SVDs happen to return, only on the span: the results are those
  * of the reference to rounding (tests/test_reading.py holds them together).
- * The SVDs are the kernel's one-sided Jacobi (svd in _kernel.c): U Sigma = A V is all that is needed
+ * The SVDs are the kernel's one-sided Jacobi (svd in _kernel.c, for three columns): U Sigma = A V is all that
+ * is needed
  * (u_j / sigma_j = A v_j / sigma_j^2). The sentences and their numbers: _kernel_text.c.
  * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors. */
 #include "_kernel.h"
@@ -121,7 +122,76 @@ static void cross3(const double *a, const double *b, double *out) {
 
 /* The SVD of the row-major k x 3 matrix a: singular values s (3, descending) and the rows of vh (3 x 3). */
 static int svd3(int k, const double *a, const Reading *r, double *s, double *vh) {
-    return svd(k, 3, a, r->zero_column, s, vh);
+    /* svd in _kernel.c for n = 3 (the same one-sided Jacobi sweeps and tests), scaled only when the entries'
+     * squares could leave the normal range (by a power of two: exact) */
+    double col[3 * MAXR], v[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}, norm2[3], amax = 0.0;
+    for (int i = 0; i < 3 * k; i++) {
+        if (!isfinite(a[i])) return NOT_CONVERGED;
+        if (fabs(a[i]) > amax) amax = fabs(a[i]);
+    }
+    double scale = 1.0, unscale = 1.0;
+    if (amax > 0.0 && (amax < 1e-100 || amax > 1e100)) {
+        int e;
+        frexp(amax, &e);
+        scale = ldexp(1.0, -e), unscale = ldexp(1.0, e);
+    }
+    double frob2 = 0.0;
+    for (int i = 0; i < k; i++)
+        for (int j = 0; j < 3; j++) {
+            double x = a[3 * i + j] * scale;
+            col[j * k + i] = x;
+            frob2 += x * x;
+        }
+    double floor2 = frob2 * r->zero_column * r->zero_column, orthogonal = EPS * (double)k;
+    int converged = 0;
+    for (int sweep = 0; sweep < 60 && !converged; sweep++) { /* 60: svd's MAX_SWEEPS */
+        converged = 1;
+        for (int p = 0; p < 2; p++)
+            for (int q = p + 1; q < 3; q++) {
+                double *x = col + p * k, *y = col + q * k, alpha = 0.0, beta = 0.0, gamma = 0.0;
+                for (int i = 0; i < k; i++) {
+                    alpha += x[i] * x[i];
+                    beta += y[i] * y[i];
+                    gamma += x[i] * y[i];
+                }
+                if (alpha <= floor2 || beta <= floor2 || !(fabs(gamma) > orthogonal * sqrt(alpha) * sqrt(beta)))
+                    continue;
+                converged = 0;
+                double zeta = (beta - alpha) / (2.0 * gamma);
+                double t = (zeta >= 0.0 ? 1.0 : -1.0) / (fabs(zeta) + hypot(1.0, zeta));
+                double c = 1.0 / sqrt(1.0 + t * t), sn = c * t;
+                for (int i = 0; i < k; i++) {
+                    double xi = x[i], yi = y[i];
+                    x[i] = c * xi - sn * yi;
+                    y[i] = sn * xi + c * yi;
+                }
+                for (int i = 0; i < 3; i++) {
+                    double xi = v[3 * p + i], yi = v[3 * q + i];
+                    v[3 * p + i] = c * xi - sn * yi;
+                    v[3 * q + i] = sn * xi + c * yi;
+                }
+            }
+    }
+    if (!converged) return NOT_CONVERGED;
+    int perm[3] = {0, 1, 2};
+    for (int j = 0; j < 3; j++) {
+        double acc = 0.0;
+        for (int i = 0; i < k; i++) acc += col[j * k + i] * col[j * k + i];
+        norm2[j] = acc;
+    }
+    for (int j = 1; j < 3; j++) { /* insertion sort, descending (stable) */
+        int m = perm[j], i = j - 1;
+        while (i >= 0 && norm2[perm[i]] < norm2[m]) {
+            perm[i + 1] = perm[i];
+            i--;
+        }
+        perm[i + 1] = m;
+    }
+    for (int j = 0; j < 3; j++) {
+        s[j] = sqrt(norm2[perm[j]]) * unscale;
+        memcpy(vh + 3 * j, v + 3 * perm[j], sizeof(double) * 3);
+    }
+    return OK;
 }
 
 /* The number of singular values above tol max(1, s[0]) (_orth, _split). */
@@ -533,44 +603,5 @@ PyObject *describe_py(PyObject *self, PyObject *args) {
 done:
     Py_XDECREF(list);
     release(b, 6);
-    return result;
-}
-
-/* generators(rows, count, k, origin, out, counts): the legs' twist generators in world coordinates, the
- * nonzero rows first: rows (count x k x 6, program frame, zero rows padding), each leg's nonzero rows mapped
- * by world_rows (origin: the program's, world coordinates) into the first counts[i] rows of leg i of out
- * (count x k x 6; the rest zero). As storm_core.mechanism's world_screws of the rows that are not zero. */
-PyObject *generators_py(PyObject *self, PyObject *args) {
-    (void)self;
-    PyObject *o[4];
-    int count, k;
-    if (!PyArg_ParseTuple(args, "OiiOOO", &o[0], &count, &k, &o[1], &o[2], &o[3])) return NULL;
-    if (count < 0 || k < 0) {
-        PyErr_SetString(PyExc_ValueError, "storm_core.analysis._kernel.generators: negative size");
-        return NULL;
-    }
-    Py_ssize_t n = (Py_ssize_t)count * k * 6;
-    Buf b[4];
-    memset(b, 0, sizeof(b));
-    PyObject *result = NULL;
-    if (get(o[0], &b[0], 0, 1, n, "rows") == 0 && get(o[1], &b[1], 0, 1, 3, "origin") == 0 &&
-        get(o[2], &b[2], 1, 1, n, "out") == 0 && get(o[3], &b[3], 1, 0, count, "counts") == 0) {
-        const double *rows = (const double *)b[0].view.buf, *origin = (const double *)b[1].view.buf;
-        double *out = (double *)b[2].view.buf;
-        long long *counts = (long long *)b[3].view.buf;
-        memset(out, 0, sizeof(double) * (size_t)n);
-        for (int i = 0; i < count; i++) {
-            int kept = 0;
-            for (int j = 0; j < k; j++) {
-                const double *x = rows + 6 * ((size_t)i * k + j);
-                if (x[0] == 0.0 && x[1] == 0.0 && x[2] == 0.0 && x[3] == 0.0 && x[4] == 0.0 && x[5] == 0.0) continue;
-                world_rows(1, x, origin, out + 6 * ((size_t)i * k + kept++));
-            }
-            counts[i] = kept;
-        }
-        result = Py_None;
-        Py_INCREF(result);
-    }
-    release(b, 4);
     return result;
 }

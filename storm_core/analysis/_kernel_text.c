@@ -5,7 +5,10 @@
 #include "_kernel.h"
 
 void put(Text *t, const char *s) {
-    while (*s && t->n < (int)sizeof(t->s) - 1) t->s[t->n++] = *s++;
+    size_t n = strlen(s), room = sizeof(t->s) - 1 - (size_t)t->n;
+    if (n > room) n = room;
+    memcpy(t->s + t->n, s, n);
+    t->n += (int)n;
     t->s[t->n] = 0;
 }
 
@@ -35,8 +38,8 @@ static double scaled(double a, int s) { return s >= 0 ? a * P10[s] : a / P10[-s]
  * 1e-12: it rounds alike, except at the tie itself, where the double decides: Python's dtoa), printed as
  * Python's format '.4g' (fixed notation for exponents -4..3, trailing zeros dropped). */
 int num(Text *t, double x) {
-    if (x == 0.0) {
-        put(t, "0");
+    if (x == 0.0 || x == 1.0 || x == -1.0) { /* the most frequent numbers of unit directions */
+        put(t, x == 0.0 ? "0" : x > 0.0 ? "1" : "-1");
         return 0;
     }
     double a = fabs(x);

@@ -13,7 +13,7 @@ on the first read of any of them.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Literal
 
 import numpy as np
@@ -33,6 +33,7 @@ try:  # the compiled kernel (setup.py: optional); used only when _single.kernel_
 except ImportError:  # pragma: no cover - an install without a C compiler
     pass
 from storm_core.mechanism._kinematics import Program
+from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import _SCREW_WORDS, _WORDS, ScrewDescription, describe_quotient
 from storm_core.screws._system import ScrewSystem
 
@@ -135,6 +136,61 @@ def leg_generators(rows: FloatArray, program: Program) -> list[FloatArray]:
     return [out[i, :n] for i, n in enumerate(counts.tolist())]
 
 
+def centroid_weights(mech: Mechanism) -> FloatArray:
+    """``(L + 1, J)``: the weights of each leg's joint points in their centroid (the reference point of the
+    leg's descriptions, :attr:`LegAnalysis.ref`), then of all joint points (:attr:`Analysis.ref`); cached
+    on the mechanism's program."""
+    memo = mech.program.memo
+    weights = memo.get("centroids")
+    if not isinstance(weights, np.ndarray):
+        layout = mech.leg_layout
+        n = mech.program.points.shape[0]
+        weights = np.zeros((len(layout) + 1, n))
+        for i, (_, _, ids) in enumerate(layout):
+            chosen = np.arange(n)[ids]
+            weights[i, chosen] = 1.0 / max(chosen.size, 1)
+        weights[-1] = 1.0 / max(n, 1)
+        memo["centroids"] = weights
+    return weights
+
+
+def joint_points(poses: FloatArray, mech: Mechanism) -> tuple[FloatArray, FloatArray]:
+    """The joint points ``(J, 3)`` in world coordinates moved by the kernel's poses ``(K + 1, 4, 4)``
+    (program frame; as ``Program.lean_points`` and ``world_points``) and their centroids
+    (:func:`centroid_weights`), in one call of the compiled kernel (only after a kernel run)."""
+    prog = mech.program
+    memo = prog.memo
+    tables = memo.get("joint_points")
+    if not isinstance(tables, tuple):
+        parent = np.asarray(prog.point_parent)
+        index = np.ascontiguousarray(np.where(parent < 0, prog.n_steps, parent), dtype=np.int64)
+        tables = (index, np.ascontiguousarray(prog.points, dtype=float),
+                  np.ascontiguousarray(prog.origin, dtype=float), centroid_weights(mech))
+        memo["joint_points"] = tables
+    index, local, origin, weights = tables
+    points, refs = np.empty((index.size, 3)), np.empty((weights.shape[0], 3))
+    _compiled.joint_points(np.ascontiguousarray(poses, dtype=float), index.size, index, local, origin,
+                           weights, weights.shape[0], points, refs)
+    return points, refs
+
+
+@lru_cache(maxsize=256)
+def _table(counts: tuple[int, ...], n_twists: int) -> IntArray:
+    """The systems of :class:`Reading` (as :func:`describe_blocks` reads them, read-only): each leg's
+    ``counts[i]`` constraint wrenches, all of them, then the ``n_twists`` freedoms after them."""
+    n_con, n_legs = sum(counts), len(counts)
+    wrench = ROLE_CODE["wrench"]
+    table = []
+    at = 0
+    for i, count in enumerate(counts):
+        table.append((at, count, 0, 0, wrench, i))
+        at += count
+    table += [(0, n_con, 0, 0, wrench, n_legs), (n_con, n_twists, 0, 0, ROLE_CODE["twist"], n_legs)]
+    out = np.array(table, np.int64)
+    out.setflags(write=False)
+    return out
+
+
 class Reading:
     """The descriptions an analysis reads, made in one pass on first use: each leg's constraint wrenches
     (``counts``: how many of the stacked ``constraints (C, 6)`` are each leg's, about the leg's ``refs`` row),
@@ -148,17 +204,8 @@ class Reading:
 
     @cached_property
     def _all(self) -> tuple[list[Described], list[FloatArray]]:
-        n_con, n_legs = self.constraints.shape[0], len(self.counts)
-        wrench = ROLE_CODE["wrench"]
-        table = []
-        at = 0
-        for i, count in enumerate(self.counts):
-            table.append((at, count, 0, 0, wrench, i))
-            at += count
-        table += [(0, n_con, 0, 0, wrench, n_legs),
-                  (n_con, self.twists.shape[0], 0, 0, ROLE_CODE["twist"], n_legs)]
         rows = np.concatenate([self.constraints, self.twists])
-        return describe_blocks(rows, np.array(table, np.int64), self.refs)
+        return describe_blocks(rows, _table(tuple(self.counts), self.twists.shape[0]), self.refs)
 
     def leg(self, i: int) -> Described:
         """Leg ``i``'s constraint wrenches, described."""

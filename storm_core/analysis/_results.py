@@ -10,7 +10,7 @@ import numpy as np
 
 from storm_core._validate import FloatArray
 from storm_core.analysis._common import _decision, _named_failures
-from storm_core.analysis._reading import Reading, describe_one, leg_generators
+from storm_core.analysis._reading import Reading, centroid_weights, describe_one, joint_points, leg_generators
 from storm_core.analysis._run import _Raw, _run
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.screws._describe import ScrewDescription
@@ -112,13 +112,6 @@ class LegAnalysis:
     __eq__ = results_equal
     __hash__ = None  # type: ignore[assignment]
 
-    @classmethod
-    def _of(cls, *values: object) -> LegAnalysis:
-        """The same as the constructor, the fields set at once (not one frozen ``__setattr__`` at a time)."""
-        out = object.__new__(cls)
-        out.__dict__.update(zip(_LEG_FIELDS, values, strict=True))
-        return out
-
     def __repr__(self) -> str:
         return (
             f"LegAnalysis({self.name!r}: {self.twist_rows.shape[0]} generators, "
@@ -169,15 +162,6 @@ class LegAnalysis:
         return _system_of(self.actuation_descriptions, "wrench", self.tol)
 
 
-_LEG_FIELDS = tuple(f.name for f in fields(LegAnalysis))
-_DECISION_FIELDS = tuple(f.name for f in fields(RankDecision))
-
-
-def _decision_of(order: int, tol: float, kept: float, dropped: float, method: str) -> RankDecision:
-    """:func:`storm_core.analysis._common._decision` of Python numbers, the fields set at once."""
-    out = object.__new__(RankDecision)
-    out.__dict__.update(zip(_DECISION_FIELDS, (order, tol, kept, dropped, 1.0, method), strict=True))
-    return out
 
 
 @dataclass(frozen=True)
@@ -232,6 +216,13 @@ class _Parts:
         """``(J, 3)``: the joint points in world coordinates."""
         return mech.program.world_points(self.points())
 
+    def world_points_and_refs(self, mech: Mechanism) -> tuple[FloatArray, FloatArray]:
+        """:meth:`world_points` and the centroids ``(L + 1, 3)`` of each leg's and of all of them
+        (:func:`storm_core.analysis._reading.centroid_weights`)."""
+        points = self.world_points(mech)
+        refs: FloatArray = centroid_weights(mech) @ points
+        return points, refs
+
     def constraint_counts(self) -> list[int]:
         """Each leg's number of constraint wrenches (``6 − order``)."""
         raise NotImplementedError
@@ -271,11 +262,19 @@ class _RunParts(_Parts):
         generators = leg_generators(self.raw.leg_rows[0], mech.program)
         out = []
         at = 0
+        new = object.__new__
         for i, (name, freedoms, ids) in enumerate(mech.leg_layout):
             n = 6 - orders[i]
-            out.append(LegAnalysis._of(i, name, freedoms, idle[i], generators[i], constraints[at : at + n],
-                                       _decision_of(orders[i], tol, kept[i], dropped[i], method), tol,
-                                       points[ids], locked, reading))
+            # the frozen values' fields set at once (not one frozen __setattr__ at a time; every field:
+            # tests/test_reading.py), as _decision(...) and LegAnalysis(...) would
+            decision = new(RankDecision)
+            decision.__dict__.update(rank=orders[i], tol=tol, smallest_kept=kept[i],
+                                     largest_dropped=dropped[i], length_scale=1.0, method=method)
+            leg = new(LegAnalysis)
+            leg.__dict__.update(index=i, name=name, freedoms=freedoms, idle=idle[i], twist_rows=generators[i],
+                                constraint_rows=constraints[at : at + n], decision=decision, tol=tol,
+                                points=points[ids], locked=locked, reading=reading)
+            out.append(leg)
             at += n
         return tuple(out)
 
@@ -294,3 +293,8 @@ class _SingleParts(_RunParts):
             out: FloatArray = prog.points
             return out
         return prog.lean_points(self.poses)
+
+    def world_points_and_refs(self, mech: Mechanism) -> tuple[FloatArray, FloatArray]:
+        if self.poses is None:
+            return super().world_points_and_refs(mech)
+        return joint_points(self.poses, mech)

@@ -136,13 +136,13 @@ class ScrewSystem:
         the checks and the copy of the constructor: for results built inside the package. ``order``: the
         order already decided (an analysis' decision at ``tol``), so that :attr:`order` needs no SVD."""
         out = cls.__new__(cls)
-        rows = rows.view()
-        rows.setflags(write=False)
-        object.__setattr__(out, "coords", rows)
-        object.__setattr__(out, "role", role)
-        object.__setattr__(out, "tol", tol)
+        if rows.flags.writeable:  # a read-only view (read-only rows are taken as they are)
+            rows = rows.view()
+            rows.setflags(write=False)
+        fields = out.__dict__  # the frozen fields set at once, as object.__setattr__ would
+        fields.update(coords=rows, role=role, tol=tol)
         if order is not None:
-            object.__setattr__(out, "_order", int(order))
+            fields["_order"] = int(order)
         return out
 
     @classmethod
