@@ -150,3 +150,52 @@ def test_analysis_every_k_steps_keeps_the_analysis_between() -> None:
 def test_analysis_every_must_be_a_positive_integer() -> None:
     with pytest.raises(ValueError, match="analysis_every: must be a positive integer"):
         gym.make("storm/Mechanism-v0", analysis_every=0)
+
+
+def _orthonormal_rows(rows: np.ndarray) -> np.ndarray:
+    q: np.ndarray = np.linalg.qr(rows.T)[0].T
+    return q
+
+
+@pytest.mark.parametrize(("model", "dof", "motion"), LITERATURE)
+def test_numpy_fallback_gives_storm_cores_mobility_freedoms_and_residuals(model: str, dof: int,
+                                                                           motion: str) -> None:
+    """LiveAnalysis(kernel=False): the SVDs and the step screws by numpy, as without a compiled kernel.
+    At the closed reference: the literature's DOF and motion type, storm_core.analyze's freedom space and
+    the residuals of twists against it; after steps: the same analysis as the kernel's."""
+    from storm_core import analyze
+    from storm_sim.readouts import LiveAnalysis
+
+    env = gym.make("storm/Mechanism-v0", model=model, analysis=False)
+    env.reset(seed=0)
+    u = env.unwrapped
+    fallback = LiveAnalysis(u.sim, u.scale.centre, u.scale.length, locked=True, kernel=False)
+    assert not fallback.kernel
+    state = fallback(u.data)
+    assert (state.dof, state.motion_type) == (dof, motion)
+    theirs = _orthonormal_rows(u.scale.twists(np.asarray(analyze(u.mechanism, u.sim.q0).plat_rows)
+                                              .reshape(-1, 6)))
+    np.testing.assert_allclose(np.linalg.svd(theirs @ state.basis.T, compute_uv=False), 1.0, atol=1e-6)
+    floor = 1e-2 * u.scale.length
+    rng = np.random.default_rng(7)
+    for twist in [*rng.standard_normal((3, 6)), *(rng.standard_normal((2, dof)) @ state.freedoms)]:
+        t = u.scale.twists(twist)
+        outside = t - (theirs @ t) @ theirs
+        expected = float(np.linalg.norm(outside)) / max(float(np.linalg.norm(t)), floor)
+        assert fallback.residual(state, twist, floor) == pytest.approx(expected, abs=1e-6)
+    compiled = LiveAnalysis(u.sim, u.scale.centre, u.scale.length, locked=True)
+    if not compiled.kernel:
+        return
+    env.action_space.seed(0)
+    for _ in range(3):
+        env.step(env.action_space.sample())
+        mine, ref = fallback(u.data), compiled(u.data)
+        assert (mine.dof, mine.motion_type) == (ref.dof, ref.motion_type)
+        assert mine.constraint_margin == pytest.approx(ref.constraint_margin, abs=1e-9)
+        assert mine.singularity_margin == pytest.approx(ref.singularity_margin, abs=1e-9)
+        twist = u.platform_twist()
+        floor = 1e-2 * u.scale.length
+        assert fallback.residual(mine, twist, floor) == pytest.approx(compiled.residual(ref, twist, floor),
+                                                                      abs=1e-9)
+        np.testing.assert_allclose(u.reader.step_screws(u.data, kernel=False),
+                                   u.reader.step_screws(u.data, kernel=True), rtol=0.0, atol=1e-12)

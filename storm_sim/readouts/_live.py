@@ -93,12 +93,13 @@ _MOTION_TYPES = [[motion_type(t, r) for r in range(4)] for t in range(4)]
 _KERNEL = kernel_available()
 
 
-def _null_into(rows: FloatArray, tol: float, vh: FloatArray, order: IntArray, s: FloatArray) -> None:
+def _null_into(rows: FloatArray, tol: float, vh: FloatArray, order: IntArray, s: FloatArray,
+               kernel: bool) -> None:
     """Batched reciprocal of systems ``rows (n, k, 6)``, ``k >= 6`` (zero rows allowed), each row scaled to
     unit length, into the buffers: the null-space rows ``vh (n, 6, 6)`` (rows below the order zeroed), the
     orders ``order (n,)`` and the singular values ``s (n, 6)``. One call of storm_core's compiled kernel
-    (one-sided Jacobi, a few µs per small system, no LAPACK setup) when installed, else numpy's SVD."""
-    if _KERNEL:
+    (one-sided Jacobi, a few µs per small system, no LAPACK setup) with ``kernel``, else numpy's SVD."""
+    if kernel:
         kernel_null_stack(rows, tol, vh, order, s)
         return
     norms = np.sqrt(np.einsum("nki,nki->nk", rows, rows))
@@ -120,9 +121,9 @@ class _Stage:
     order: IntArray
     s: FloatArray
 
-    def run(self, pool: FloatArray, tol: float) -> None:
+    def run(self, pool: FloatArray, tol: float, kernel: bool) -> None:
         np.take(pool, self.index, axis=0, out=self.rows, mode="clip")  # the indices are in range
-        _null_into(self.rows, tol, self.vh, self.order, self.s)
+        _null_into(self.rows, tol, self.vh, self.order, self.s, kernel)
 
 
 class LiveAnalysis:
@@ -131,7 +132,9 @@ class LiveAnalysis:
     ``centre``/``length``: the scale (:class:`storm_sim.validation.Scale`); ``tol``: the rank tolerance;
     ``locked``: also analyse the mechanism with its actuators locked (``singularity_margin``; else nan).
     :attr:`supported` is False for mechanisms with couplings (then use ``storm_core.analyze`` at a closed
-    configuration).
+    configuration). ``kernel``: the SVDs and the step screws by storm_core's compiled kernel (default: when
+    installed, ``storm_core.analysis.kernel_available()``) or, with False, by numpy (the fallback of an
+    installation without a compiler; True without the kernel is a ValueError).
 
     Every level is a gather of rows from one growing pool (the scaled step screws, a zero row, the three
     couples, then each level's reciprocal rows) and one batched SVD: the per-step work is a fixed list of
@@ -140,7 +143,11 @@ class LiveAnalysis:
 
     def __init__(self, sim: SimMechanism, centre: npt.ArrayLike, length: float,
                  tol: float = LIVE_RANK_TOL, reader: MechanismReader | None = None,
-                 locked: bool = False) -> None:
+                 locked: bool = False, kernel: bool | None = None) -> None:
+        if kernel and not _KERNEL:
+            raise ValueError("kernel: storm_core's compiled kernel is not installed (kernel_available() is "
+                             "False); use kernel=None or False")
+        self.kernel = _KERNEL if kernel is None else bool(kernel)
         self.sim = sim
         self.reader = reader if reader is not None else MechanismReader(sim)
         self.centre = np.asarray(centre, dtype=float)
@@ -230,7 +237,7 @@ class LiveAnalysis:
         """The step screws in scaled units ``[L ω; v_c]`` into the pool's first ``K`` rows."""
         k = self.reader.n_steps
         screws = self._pool[:k]
-        self.reader.step_screws(data, self.centre, out=screws)
+        self.reader.step_screws(data, self.centre, out=screws, kernel=self.kernel)
         screws[:, :3] *= self.length
 
     def scaled_screws(self, data: mujoco.MjData) -> FloatArray:
@@ -248,9 +255,9 @@ class LiveAnalysis:
     def __call__(self, data: mujoco.MjData) -> LiveState:
         """The analysis at the state of ``data`` (``mj_forward`` done)."""
         self._write_screws(data)
-        pool, tol = self._pool, self.tol
+        pool, tol, kernel = self._pool, self.tol, self.kernel
         for stage in self._stages:
-            stage.run(pool, tol)
+            stage.run(pool, tol, kernel)
         plat = self._stages[-1]
         p_order, s_plat = plat.order, plat.s
         constraints = int(p_order[0])

@@ -294,20 +294,23 @@ class MechanismReader:
         return out
 
     def step_screws(self, data: mujoco.MjData, centre: npt.ArrayLike | None = None,
-                    out: FloatArray | None = None) -> FloatArray:
+                    out: FloatArray | None = None, kernel: bool | None = None) -> FloatArray:
         """``(K, 6)``: every elementary screw at the state, program order (``mechanism.joint_screws``).
 
         Revolute ``[a; (p − c) × a]``, prismatic ``[0; a]``, helical the revolute one plus ``h [0; a]``
         (``a``, ``p``: MuJoCo's ``xaxis``, ``xanchor``); a spherical joint the three rotations about the
         world axes through its centre. Moments about ``centre`` (default: the world origin, STORM eq. 1).
-        ``out``: a ``(K, 6)`` float array to write into (and return) instead of a new one."""
+        ``out``: a ``(K, 6)`` float array to write into (and return) instead of a new one. ``kernel``: the
+        hinge, slide and helical rows by storm_core's compiled kernel (``kernel_line_screws``; default:
+        when installed) or, with False, by numpy."""
         c = np.zeros(3) if centre is None else np.asarray(centre, dtype=float)
         if out is None:
             out = np.zeros((self.n_steps, 6))
         else:
             out.fill(0.0)
         steps, joints, lin, rev, coef = self._line
-        if steps.size and _KERNEL:  # one compiled call: [r a; r (p − c) × a + h b] row by row
+        use_kernel = _KERNEL if kernel is None else kernel
+        if steps.size and use_kernel:  # one compiled call: [r a; r (p − c) × a + h b] row by row
             kernel_line_screws(np.asarray(data.xaxis), np.asarray(data.xanchor), self._line_table, c, out)
         elif steps.size:
             axis, anchor = np.asarray(data.xaxis), np.asarray(data.xanchor)
