@@ -3,7 +3,8 @@
 :class:`storm_sim.readouts.MechanismReader` against :meth:`SimMechanism.coordinates` and a central
 difference of it along ``qvel`` (the path it replaces); :class:`storm_sim.readouts.LiveAnalysis` (MuJoCo's
 joint screws, no loop closure) against the literature's mobility of the library mechanisms and against
-``storm_core.analyze`` at the closed reference configuration; ``analysis_every``.
+``storm_core.analyze`` at the closed reference configuration; ``analysis_every``; the numpy fallback of
+the live analysis (``LiveAnalysis(kernel=False)``, as without the compiled kernel).
 """
 
 from __future__ import annotations
