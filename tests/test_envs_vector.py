@@ -21,6 +21,9 @@ CASES: list[tuple[str, dict[str, Any]]] = [
     ("storm/Mechanism-v0", {"model": "four-bar"}),
     ("storm/Deployment-v0", {}),
     ("storm/CableHold-v0", {}),
+    ("storm/Track-v0", {}),
+    ("storm/Singularity-v0", {}),
+    ("storm/CableTrack-v0", {}),
 ]
 
 
@@ -97,7 +100,7 @@ def test_async_vector_env_matches_single_rollouts(env_id: str, kwargs: dict[str,
 
 
 @pytest.mark.parametrize("mode", ["sync", "async"])
-def test_make_vec_runs_the_registered_ids(mode: str) -> None:
+def test_make_vec_runs_a_registered_id(mode: str) -> None:
     env_id, kwargs = CASES[0]
     actions = actions_for(env_id, kwargs)
     venv = gym.make_vec(env_id, num_envs=4, vectorization_mode=mode, **kwargs)
