@@ -79,11 +79,13 @@ def world_map(centre: FloatArray, length: float) -> FloatArray:
 def world_twists(basis: FloatArray, to_world: FloatArray, length: float) -> FloatArray:
     """Scaled twist rows ``(k, 6)`` as world unit twists ``[ω; v]`` (``|ω| = 1``, else ``|v| = 1``)."""
     out: FloatArray = basis @ to_world.T
-    halves = out.reshape(-1, 2, 3)
-    norms = np.sqrt(np.einsum("khi,khi->kh", halves, halves))  # (k, 2): |ω|, |v|
-    scale = np.where(norms[:, 0] * length > LIVE_RANK_TOL, norms[:, 0], norms[:, 1])
-    scale[scale == 0.0] = 1.0
-    out /= scale[:, None]
+    scale = []  # |ω| of each row, or |v| when it has (nearly) no rotation; 1 for a zero row
+    for w0, w1, w2, v0, v1, v2 in out.tolist():  # a few rows: float arithmetic beats numpy calls
+        s = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+        if not s * length > LIVE_RANK_TOL:  # (nan too, as a comparison of arrays would)
+            s = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
+        scale.append(s if s != 0.0 else 1.0)
+    out /= np.array(scale).reshape(-1, 1)
     return out
 
 
