@@ -62,7 +62,7 @@ simulated loop gap and far below a regular configuration's margins). Mechanisms 
 | `analysis_age` | steps since the analysis (`analysis_every=k`; the residual every step) | steps |
 
 Speed (`python bench/bench_envs.py`, the bare `mj_step` loop with the same frame skip as the baseline in
-the same run): see the README's benchmark section.
+the same run): bench/README.md (what is measured, before/after lines) and the README's benchmarks.
 
 ## Vector environments
 
