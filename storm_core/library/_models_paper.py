@@ -13,11 +13,9 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-import numpy as np
-
 from storm_core._validate import FloatArray
 from storm_core.library._library import LIBRARY, Expected, SingularCase
-from storm_core.library._shapes import X, Y, Z, circle_point, positive, radial, unit_vector, vec
+from storm_core.library._shapes import X, Y, Z, circle_point, cross, positive, radial, unit_vector, vec
 from storm_core.mechanism._joint import Joint
 from storm_core.mechanism._mechanism import Mechanism
 from storm_core.mechanism._parts import Cable, Element, SubLoop
@@ -78,7 +76,7 @@ def _crank_unit(prefix: str, centre: FloatArray, deploy: FloatArray, elevation: 
     the horizontal, crank axes along ``y_i = z × deploy``. Returns the sub-loop (the coupler translates:
     instantaneously along ``sin φ · deploy − cos φ · z``) and the coupler midpoint.
     """
-    axis = np.cross(Z, deploy)
+    axis = cross(Z, deploy)
     arm = crank * (math.cos(elevation) * deploy + math.sin(elevation) * Z)
     e1, e2 = centre - 0.5 * width * deploy, centre + 0.5 * width * deploy
     pa = SubLoop.of(
@@ -168,7 +166,7 @@ def deployable_four_bar(*, elevations: Sequence[float] = (DEPLOY_FOLDED,) * 3, r
         unit, _ = _crank_unit(f"crank{i + 1}", centre, x_i, phi, c_i, w, actuated=i == 0, limits=limits)
         if i < 2:
             legs.append([unit, Joint.revolute(b_i, Z, name=f"crank{i + 1}.R"),
-                         Joint.cylindrical(b_i, np.cross(Z, x_i), name=f"crank{i + 1}.C")])
+                         Joint.cylindrical(b_i, cross(Z, x_i), name=f"crank{i + 1}.C")])
         else:
             legs.append([unit, Joint.prismatic(b_i, Z, name=f"crank{i + 1}.P")])
     return Mechanism.parallel(legs, name="deployable-four-bar", leg_names=["crank1", "crank2", "crank3"])
@@ -236,7 +234,7 @@ def deployable_four_bar_first_order(*, elevations: Sequence[float] = (math.pi / 
     deploy = (X, Y, -X)
     legs: list[list[Element]] = []
     for i, (x_i, phi) in enumerate(zip(deploy, phis, strict=True)):
-        b_i = h * Z - r * np.cross(Z, x_i)
+        b_i = h * Z - r * cross(Z, x_i)
         centre = b_i - c * (math.cos(phi) * x_i + math.sin(phi) * Z)
         pa, _ = _crank_unit(f"crank{i + 1}", centre, x_i, phi, c, w, actuated=i == 0)
         last = (Joint.spherical(b_i, name=f"crank{i + 1}.S") if i == 2

@@ -22,6 +22,7 @@ from storm_core.library._shapes import (
     Y,
     Z,
     circle_point,
+    cross,
     positive,
     radial,
     rotation,
@@ -117,7 +118,7 @@ def three_upu(*, base_radius: float = 0.30, platform_radius: float = 0.15, heigh
         b, p = rb * radial(t), rp * radial(t) + h * Z
         d = unit_vector(p - b)
         a = tangent(t)
-        c = unit_vector(np.cross(a, d))
+        c = unit_vector(cross(a, d))
         n = f"leg{i + 1}"
         legs.append([Joint.universal(b, a, c, name=f"{n}.U1"),
                      Joint.prismatic(b, d, name=f"{n}.P", actuated=True),
@@ -161,7 +162,7 @@ def delta(*, base_radius: float = 0.20, platform_radius: float = 0.05, upper_arm
         e = a + la * (math.cos(alpha) * r - math.sin(alpha) * Z)
         f = rp * r - h * Z
         w = unit_vector(f - e)
-        nrm = unit_vector(np.cross(u, w))
+        nrm = unit_vector(cross(u, w))
         n = f"leg{i + 1}"
         pa = SubLoop.of([Joint.revolute(e - 0.5 * c * u, nrm, name=f"{n}.Pa.E1"),
                          Joint.revolute(f - 0.5 * c * u, nrm, name=f"{n}.Pa.F1")],
@@ -196,16 +197,16 @@ def spherical_3rrr(*, tilt: float = 0.3, radius: float = 0.20, centre_height: fl
     rho = positive(radius, "radius")
     o = float(centre_height) * Z
     a = unit_vector(vec(1.0, 1.0, 1.0))
-    r0 = rotation(unit_vector(np.cross(a, -Z)), math.acos(float(a @ -Z)))
+    r0 = rotation(unit_vector(cross(a, -Z)), math.acos(float(a @ -Z)))
     rp = rotation(r0 @ unit_vector(vec(1.0, -1.0, 0.0)), float(tilt))
     legs: list[list[Element]] = []
     for i in range(3):
         u = r0 @ np.eye(3)[i]
         w = rp @ r0 @ np.eye(3)[(i + 1) % 3]
-        cross = np.cross(u, w)
-        if np.linalg.norm(cross) < 1e-6:
+        normal = cross(u, w)
+        if np.linalg.norm(normal) < 1e-6:
             raise ValueError(f"tilt: {tilt!r} puts platform axis {i + 1} on a base axis (serial singularity)")
-        v = unit_vector(cross)
+        v = unit_vector(normal)
         n = f"leg{i + 1}"
         legs.append([Joint.revolute(o + rho * u, u, name=f"{n}.base", actuated=True),
                      Joint.revolute(o + rho * v, v, name=f"{n}.middle"),
@@ -265,7 +266,7 @@ def bennett(*, a: Sequence[float] = (0.20, 0.0, 0.10), b: Sequence[float] = (0.0
     joints = []
     for k, name in enumerate(("A", "B", "C", "D")):
         p, nxt, prv = pts[k], pts[(k + 1) % 4], pts[(k - 1) % 4]
-        axis = np.cross(nxt - p, prv - p)
+        axis = cross(nxt - p, prv - p)
         if np.linalg.norm(axis) < 1e-9:
             raise ValueError(f"a, b: the isogram is flat at {name} (a planar linkage, not a Bennett linkage)")
         joints.append(Joint.revolute(p, unit_vector(axis), name=name, actuated=k == 0))
@@ -320,8 +321,8 @@ def gough_stewart(*, base_radius: float = 0.50, platform_radius: float = 0.30,
         b = rb * radial(math.radians(bd))
         p = rp * radial(math.radians(pd)) + h * Z
         d = unit_vector(p - b)
-        a1 = unit_vector(np.cross(Z, d))
-        a2 = unit_vector(np.cross(d, a1))
+        a1 = unit_vector(cross(Z, d))
+        a2 = unit_vector(cross(d, a1))
         n = f"leg{k + 1}"
         legs.append([Joint.universal(b, a1, a2, name=f"{n}.U"),
                      Joint.prismatic(b, d, name=f"{n}.P", actuated=True),

@@ -16,9 +16,21 @@ Z = np.array([0.0, 0.0, 1.0])
 
 
 def unit_vector(v: FloatArray) -> FloatArray:
-    """``v / |v|``."""
-    out: FloatArray = v / np.linalg.norm(v)
-    return out
+    """``v / |v|`` (a 3-vector on plain floats, the roundings of ``v / np.linalg.norm(v)``)."""
+    x, y, z = v.tolist()
+    n = math.sqrt(x * x + y * y + z * z)
+    if not 0.0 < n < math.inf:  # zero, overflowing or not finite: as numpy says it
+        out: FloatArray = v / np.linalg.norm(v)
+        return out
+    return np.array([x / n, y / n, z / n])
+
+
+def cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """``a × b`` of two 3-vectors on plain floats (the roundings of ``np.cross``: each entry a difference of
+    two products), where a numpy call costs more than the arithmetic."""
+    ax, ay, az = a.tolist()
+    bx, by, bz = b.tolist()
+    return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
 
 
 def vec(*xs: float) -> FloatArray:
@@ -61,6 +73,6 @@ def circle_point(a: FloatArray, ra: float, b: FloatArray, rb: float, left: bool,
     e = d / dist
     along = (ra * ra - rb * rb + dist * dist) / (2.0 * dist)
     h = math.sqrt(max(ra * ra - along * along, 0.0))
-    side = np.cross(Z, e)
+    side = cross(Z, e)
     out: FloatArray = a + along * e + (h if left else -h) * side
     return out

@@ -10,6 +10,7 @@ elementary screws taken in a fixed order (product of exponentials inside the joi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -18,17 +19,21 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from storm_core._validate import FloatArray, as_float_array
+from storm_core._validate import MAX_COORDINATE, FloatArray, as_float_array
 from storm_core.mechanism._joint_checks import (
     FREE_LIMITS,
     FREEDOMS,
     KINDS,
+    N_AXES,
     PARALLEL_SINE,
+    check_axes_of_kind,
     checked_axes,
     checked_limits,
     checked_pitch,
     checked_point,
+    floats3,
     label,
+    read_only,
     unit_axis,
 )
 from storm_core.mechanism._poses import chain_screws
@@ -127,14 +132,22 @@ class Joint:
     ) -> Joint:
         dof = len(FREEDOMS[kind])
         label = _label(name, kind)
+        flags = _actuated_flags(actuated, kind, label)
+        lim = _limits_array(limits, dof, label)
+        if cls is Joint:
+            fields = _plain_fields(kind, point, axes, pitch, name, flags, lim)
+            if fields is not None:  # the common case, checked on plain floats
+                out = object.__new__(cls)
+                out.__dict__.update(fields)
+                return out
         return cls(
             kind,
             point,  # type: ignore[arg-type]  # checked and made an array by __post_init__
             axes,  # type: ignore[arg-type]
             pitch,
             name,
-            _actuated_flags(actuated, kind, label),
-            _limits_array(limits, dof, label),
+            flags,
+            lim,
         )
 
     @classmethod
@@ -324,20 +337,7 @@ class Joint:
         """The freedoms' unit twists ``(dof, 6)`` with the joint's point at ``p`` (its axes as they are):
         ``[a; p × a + h a]`` for a rotation (``h`` the pitch of H), ``[0; a]`` for a translation. On plain
         floats: a few 3-vectors, where a numpy call costs more than the arithmetic (the same roundings)."""
-        pt = p.tolist()
-        axes = self.axes.tolist()
-        kind = self.kind
-        if kind in ("R", "H"):
-            rows = [_turn(pt, axes[0], self.pitch)]
-        elif kind == "P":
-            rows = [[0.0, 0.0, 0.0, *axes[0]]]
-        elif kind == "C":
-            rows = [_turn(pt, axes[0]), [0.0, 0.0, 0.0, *axes[0]]]
-        elif kind in ("U", "S"):
-            rows = [_turn(pt, a) for a in axes]
-        else:  # E: slides along u and v, then the turn about the normal
-            rows = [[0.0, 0.0, 0.0, *axes[0]], [0.0, 0.0, 0.0, *axes[1]], _turn(pt, axes[2])]
-        return np.array(rows)
+        return np.array(_rows_through(self.kind, p.tolist(), self.axes.tolist(), self.pitch))
 
     def elementary(self, origin: FloatArray | None = None) -> tuple[tuple[int, ...], FloatArray]:
         """Elementary steps in traversal order: ``(freedom index per step, screws (dof, 6))``.
@@ -410,12 +410,66 @@ class Joint:
 _STEPS = {n: tuple(range(n)) for n in (1, 2, 3)}
 
 
+def _rows_through(kind: str, pt: list[float], axes: list[list[float]], pitch: float) -> list[list[float]]:
+    """The rows of :meth:`Joint._screws_through` on plain floats: the point ``pt``, the unit ``axes``."""
+    if kind in ("R", "H"):
+        return [_turn(pt, axes[0], pitch)]
+    if kind == "P":
+        return [[0.0, 0.0, 0.0, *axes[0]]]
+    if kind == "C":
+        return [_turn(pt, axes[0]), [0.0, 0.0, 0.0, *axes[0]]]
+    if kind in ("U", "S"):
+        return [_turn(pt, a) for a in axes]
+    # E: slides along u and v, then the turn about the normal
+    return [[0.0, 0.0, 0.0, *axes[0]], [0.0, 0.0, 0.0, *axes[1]], _turn(pt, axes[2])]
+
+
 def _turn(p: list[float], a: list[float], h: float | None = None) -> list[float]:
     """The twist ``[a; p × a (+ h a)]`` on plain floats."""
     px, py, pz = p
     x, y, z = a
     m = [py * z - pz * y, pz * x - px * z, px * y - py * x]
     return [x, y, z, *(m if h is None else [m[0] + h * x, m[1] + h * y, m[2] + h * z])]
+
+
+def _plain_fields(kind: str, point: object, axes: object, pitch: float, name: str, actuated: tuple[bool, ...],
+                  limits: FloatArray) -> dict[str, object] | None:
+    """The fields of a new joint (and its reference screws) when its point and axes are finite 3-vectors of
+    numbers in the range of safe squares and its pitch a plain number: the checks of
+    :meth:`Joint.__post_init__` (:func:`~storm_core.mechanism._joint_checks.checked_point`, ``checked_axes``,
+    ``checked_pitch``, ``checked_limits``, the same messages) on plain floats, where a numpy call costs more
+    than the arithmetic (the same roundings); None for anything else (``__post_init__`` then checks it and
+    says why)."""
+    pt = floats3(point)
+    if pt is None or max(abs(pt[0]), abs(pt[1]), abs(pt[2])) > MAX_COORDINATE:
+        return None
+    if not isinstance(axes, (list, np.ndarray)) or len(axes) != N_AXES[kind]:
+        return None
+    if type(pitch) not in (float, int):
+        return None
+    units = []
+    for a in axes:
+        xyz = floats3(a)
+        if xyz is None:
+            return None
+        x, y, z = xyz
+        if not 1e-150 < max(abs(x), abs(y), abs(z)) < 1e150:
+            return None
+        n = math.sqrt(x * x + y * y + z * z)  # the roundings of row / np.linalg.norm(row)
+        units.append([x / n, y / n, z / n])
+    if kind in ("U", "S", "E"):
+        check_axes_of_kind(units, name, kind)
+    h = checked_pitch(pitch, name, kind)
+    fields: dict[str, object] = {
+        "kind": kind, "point": read_only(np.array(pt)), "axes": read_only(np.array(units)), "pitch": h,
+        "name": name, "actuated": actuated, "limits": checked_limits(limits, len(actuated), name, kind),
+        "inverted": False,
+    }
+    rows = _rows_through(kind, pt, units, h)
+    screws = read_only(np.array(rows))  # about the world origin, as the joint would cache them on first use
+    fields["_reference_screws"] = screws
+    fields["_elementary"] = (_STEPS[len(rows)], screws)
+    return fields
 
 
 def _pt(point: npt.ArrayLike | None, name: str, kind: str) -> npt.ArrayLike:

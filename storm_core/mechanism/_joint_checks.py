@@ -38,14 +38,14 @@ N_AXES = {"R": 1, "P": 1, "H": 1, "C": 1, "U": 2, "S": 3, "E": 3}
 PARALLEL_SINE = 1e-9
 
 
-def _read_only(arr: FloatArray) -> FloatArray:
+def read_only(arr: FloatArray) -> FloatArray:
     arr.setflags(write=False)
     return arr
 
 
 #: The limits of a joint given none: ``(-inf, inf)`` per freedom (shared, read-only).
 FREE_LIMITS: dict[int, FloatArray] = {
-    dof: _read_only(np.tile([-np.inf, np.inf], (dof, 1))) for dof in (1, 2, 3)
+    dof: read_only(np.tile([-np.inf, np.inf], (dof, 1))) for dof in (1, 2, 3)
 }
 
 
@@ -54,20 +54,20 @@ def label(name: str, kind: str) -> str:
     return f"joint {name!r} ({kind})" if name else f"joint ({kind})"
 
 
-def _floats3(value: object) -> list[float] | None:
+def floats3(value: object) -> list[float] | None:
     """The three entries of a finite 3-vector (a float array of shape (3,), or a list/tuple of three
     numbers) as floats; ``None`` for anything else (the general path then checks it and says why)."""
     if isinstance(value, np.ndarray):
         if value.shape != (3,) or value.dtype.kind not in "fiu":
             return None
-        xs = value.tolist()
-    elif isinstance(value, (list, tuple)) and len(value) == 3 and all(
-        type(x) in (float, int) for x in value
-    ):
-        xs = list(value)
+        a, b, c = value.tolist()
+    elif isinstance(value, (list, tuple)) and len(value) == 3:
+        a, b, c = value
+        if type(a) not in (float, int) or type(b) not in (float, int) or type(c) not in (float, int):
+            return None
     else:
         return None
-    x, y, z = (float(v) for v in xs)
+    x, y, z = float(a), float(b), float(c)
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
         return None
     return [x, y, z]
@@ -75,16 +75,16 @@ def _floats3(value: object) -> list[float] | None:
 
 def checked_point(value: object, name: str, kind: str) -> FloatArray:
     """A joint's point: a finite 3-vector within ``±MAX_COORDINATE`` (a read-only copy)."""
-    xs = _floats3(value)
+    xs = floats3(value)
     if xs is not None and max(abs(xs[0]), abs(xs[1]), abs(xs[2])) <= MAX_COORDINATE:
-        return _read_only(np.array(xs))
+        return read_only(np.array(xs))
     try:
         point = check_coordinates(as_float_array(value, "point", last_dim=3), "point")
     except ValueError as exc:
         raise ValueError(f"{label(name, kind)}: {exc}") from None
     if point.shape != (3,):
         raise ValueError(f"{label(name, kind)}: point: expected a 3-vector, got shape {point.shape}")
-    return _read_only(np.array(point))
+    return read_only(np.array(point))
 
 
 def unit_axis(value: object, what: str, where: str) -> FloatArray:
@@ -125,11 +125,11 @@ def checked_axes(value: object, name: str, kind: str) -> FloatArray:
     axes = _unit_rows(raw, name, kind)
     if kind in ("U", "S", "E"):
         a = axes.tolist()
-        _check_axes_of_kind(a, name, kind)
-    return _read_only(axes)
+        check_axes_of_kind(a, name, kind)
+    return read_only(axes)
 
 
-def _check_axes_of_kind(a: list[list[float]], name: str, kind: str) -> None:
+def check_axes_of_kind(a: list[list[float]], name: str, kind: str) -> None:
     (x0, y0, z0), (x1, y1, z1) = a[0], a[1]
     cx, cy, cz = y0 * z1 - z0 * y1, z0 * x1 - x0 * z1, x0 * y1 - y0 * x1  # axis1 × axis2
     if kind == "U" and math.sqrt(cx * cx + cy * cy + cz * cz) < PARALLEL_SINE:
@@ -178,4 +178,4 @@ def checked_limits(value: object, dof: int, name: str, kind: str) -> FloatArray:
         raise ValueError(
             f"{label(name, kind)}: limits: each range must be (lower, upper) with lower <= upper"
         )
-    return _read_only(np.array(lim))
+    return read_only(np.array(lim))

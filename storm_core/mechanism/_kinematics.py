@@ -85,15 +85,17 @@ class Program:
         """From the steps in topological order (parents before children), in the frame of ``origin``
         (default: the world's)."""
         k = len(coord)
-        par = np.array(parent, np.int64).reshape(k)
-        depth = np.zeros(k, np.int64)
-        for i in range(k):
-            depth[i] = 0 if par[i] < 0 else depth[par[i]] + 1
-        order = np.argsort(depth, kind="stable")
-        bounds = np.searchsorted(depth[order], np.arange(int(depth.max()) + 2 if k else 1))
-        levels = tuple(order[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True))
+        plist = [int(x) for x in parent]  # a few dozen steps: plain lists, then one array each
+        if len(plist) != k:
+            raise ValueError(f"parent: expected {k} entries (one per step), got {len(plist)}")
+        depth = [0] * k
+        for i, pi in enumerate(plist):
+            depth[i] = 0 if pi < 0 else depth[pi] + 1
+        by_depth: list[list[int]] = [[] for _ in range(max(depth) + 1 if k else 0)]
+        for i, d in enumerate(depth):  # each level in step order (a stable sort by depth)
+            by_depth[d].append(i)
+        levels = tuple(np.array(lvl, np.int64) for lvl in by_depth)
         pairs = np.array(closures, np.int64).reshape(-1, 2)
-        plist = par.tolist()
 
         def path(step: int) -> list[int]:
             out = []
@@ -113,7 +115,7 @@ class Program:
         return cls(
             np.array(screws, float).reshape(k, 6),
             np.array(coord, np.int64).reshape(k),
-            par,
+            np.array(plist, np.int64),
             levels,
             pairs,
             np.array(terms, np.int64).reshape(-1, 3),

@@ -280,10 +280,10 @@ class Mechanism(CableMethods):
                 out.append(Coordinate._of(cname, name, f, "H" if j.kind == "H" else freedoms[f], act, lo, hi))
         return tuple(out)
 
-    @property
+    @cached_property
     def nq(self) -> int:
         """Number of coordinates (joint freedoms)."""
-        return len(self.coordinates)
+        return sum(j.dof for j in self.joints)
 
     @cached_property
     def _offsets(self) -> dict[str, int]:

@@ -140,11 +140,20 @@ def reference_point(points: FloatArray) -> FloatArray:
     """
     if not points.size:
         return np.zeros(3)
-    if np.all(points == points[0]):  # one point: computed about it (its moments are then exact zeros)
-        one: FloatArray = points[0] + 0.0
+    rows = points.tolist()  # a few dozen points: the centroid on plain floats (numpy's row-by-row sums)
+    first = rows[0]
+    if all(r == first for r in rows):  # one point: computed about it (its moments are then exact zeros)
+        one: FloatArray = np.array(first) + 0.0
         return one
-    c = points.mean(axis=0)
-    extent = float(np.sqrt(np.max(np.einsum("ij,ij->i", points - c, points - c))))
+    sx = sy = sz = 0.0
+    for x, y, z in rows:
+        sx += x
+        sy += y
+        sz += z
+    n = len(rows)
+    c = np.array([sx / n, sy / n, sz / n])  # points.mean(axis=0)
+    d = points - c
+    extent = math.sqrt(float(np.max(np.einsum("ij,ij->i", d, d))))
     g = 2.0 ** math.ceil(math.log2(4.0 * extent))
-    out: FloatArray = np.round(c / g) * g + 0.0  # + 0.0: no negative zeros
-    return out
+    # np.round(c / g) * g + 0.0 (+ 0.0: no negative zeros); round() rounds half to even as np.round does
+    return np.array([round(sx / n / g) * g + 0.0, round(sy / n / g) * g + 0.0, round(sz / n / g) * g + 0.0])
