@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from itertools import accumulate
 from types import ModuleType
 
 import numpy as np
@@ -185,17 +186,18 @@ def _kernel_tables(mech: Mechanism, index: IntArray, leg_subs: list[tuple[int, .
         for sub in p.subloops:
             sub_branches.append(tuple(range(len(branches), len(branches) + len(sub))))
             branches.extend(sub)
-
-    def csr(groups: list[tuple[int, ...]]) -> tuple[IntArray, IntArray]:
-        offsets = np.cumsum([0] + [len(g) for g in groups]).astype(np.int64)
-        return offsets, np.array([x for g in groups for x in g], np.int64)
-
-    parts = [csr(branches), csr(sub_branches), csr(leg_subs)]
+    # the integers on plain lists (a few hundred), then one array
+    ints: list[int] = coord.tolist() + par.tolist() + ends.ravel().tolist() + index.ravel().tolist()
+    values: list[int] = []
+    for groups in (branches, sub_branches, leg_subs):  # each as offsets, then values
+        ints.extend(accumulate((len(g) for g in groups), initial=0))
+        flat = [x for g in groups for x in g]
+        ints.extend(flat)
+        values.append(len(flat))
     sizes = np.array([prog.n_steps, ends.shape[0], index.shape[0], index.shape[1], mech.nq, len(branches),
-                      len(sub_branches), parts[0][1].size, parts[1][1].size, parts[2][1].size], np.int64)
-    ints = np.concatenate([coord, par, ends.ravel(), index.ravel(), *(a for pair in parts for a in pair)])
+                      len(sub_branches), *values], np.int64)
     reals = np.concatenate([table.ravel(), prog.screws.ravel(), prog.centre, prog.origin])
-    return sizes, np.ascontiguousarray(ints, dtype=np.int64), np.ascontiguousarray(reals, dtype=float)
+    return sizes, np.array(ints, np.int64), np.ascontiguousarray(reals, dtype=float)
 
 
 def single(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float

@@ -29,12 +29,13 @@ from typing import Any
 
 import numpy as np
 
-from storm_core._validate import FloatArray, shown
+from storm_core._validate import shown
 from storm_core.io._reader import MAX_FILE_BYTES, Where, finite_number, parse_xml, read_bytes
 from storm_core.io._visuals import LinkVisuals, MeshSearch, Visual, resolve_visuals
+from storm_core.io._xml_joint import matrix, opt_vector, parse_joint, vector
 from storm_core.io._xml_parameters import ParametricDocument, parametric_root, with_defaults
 from storm_core.io._xml_write import FORMAT_VERSION, mechanism_to_xml, save_mechanism
-from storm_core.mechanism._joint import FREEDOMS, KINDS, Joint
+from storm_core.mechanism._joint import Joint
 from storm_core.mechanism._mechanism import TOPOLOGIES, Mechanism
 from storm_core.mechanism._parts import Cable, Coupling, Leg, SubLoop
 
@@ -46,152 +47,6 @@ Element = Any  # an lxml element (lxml ships no type stubs)
 
 
 # ---- reading ------------------------------------------------------------------------------
-
-def _floats(text: str, what: str) -> FloatArray:
-    try:
-        values = [float(t) for t in text.replace(",", " ").split()]
-    except ValueError:
-        raise ValueError(f"{what}: cannot read {shown(text)} as numbers") from None
-    return np.array(values, dtype=float)
-
-
-def _vector(el: Element, attr: str, where: str, *, unit: bool = False) -> FloatArray:
-    """A required ``x y z`` attribute (finite; ``unit``: non-zero, an axis)."""
-    v = _opt_vector(el, attr, where, unit=unit)
-    if v is None:
-        raise ValueError(f"{where}: missing attribute {attr!r}")
-    return v
-
-
-def _opt_vector(el: Element, attr: str, where: str, *, unit: bool = False) -> FloatArray | None:
-    """An optional ``x y z`` attribute (``None`` when absent)."""
-    text = el.get(attr)
-    if text is None:
-        return None
-    v = _floats(text, f"{where}: {attr}")
-    if v.shape != (3,):
-        raise ValueError(f"{where}: {attr}: expected 3 numbers 'x y z', got {shown(text)}")
-    if not np.all(np.isfinite(v)):
-        raise ValueError(f"{where}: {attr}: contains a non-finite number ({shown(text)})")
-    if unit and float(np.linalg.norm(v)) == 0.0:
-        raise ValueError(f"{where}: {attr}: zero-length axis ({shown(text)})")
-    return v
-
-
-def _matrix(el: Element, attr: str, where: str, cols: int, rows: int | None = None) -> FloatArray | None:
-    text = el.get(attr)
-    if text is None:
-        return None
-    out = [_floats(p, f"{where}: {attr}") for p in text.split(";")]
-    if any(r.shape != (cols,) for r in out) or (rows is not None and len(out) != rows):
-        shape = f"{rows} rows of {cols}" if rows is not None else f"rows of {cols}"
-        raise ValueError(f"{where}: {attr}: expected {shape} numbers separated by ';', got {shown(text)}")
-    return np.array(out, dtype=float)
-
-
-def _bool(text: str, what: str) -> bool:
-    t = text.strip().lower()
-    if t in ("true", "1"):
-        return True
-    if t in ("false", "0"):
-        return False
-    raise ValueError(f"{what}: expected 'true' or 'false', got {shown(text)}")
-
-
-_JOINT_ATTRS = {"type", "name", "point", "axis", "axis2", "axes", "normal", "u", "pitch", "actuated",
-                "limits", "inverted"}
-
-
-def _parse_joint(el: Element, where: str) -> Joint:
-    unknown = sorted(set(el.keys()) - _JOINT_ATTRS)
-    if unknown:
-        raise ValueError(f"{where}: unknown attribute {shown(unknown[0])}")
-    kind = el.get("type")
-    if kind is None:
-        raise ValueError(f"{where}: missing attribute 'type' (one of {', '.join(KINDS)})")
-    if kind not in FREEDOMS:
-        raise ValueError(f"{where}: unknown joint type {shown(kind)} (expected one of {', '.join(KINDS)})")
-    dof = len(FREEDOMS[kind])
-    name = el.get("name", "")
-    point = _vector(el, "point", where) if kind != "P" else _opt_vector(el, "point", where)
-    if point is None:
-        point = np.zeros(3)
-    if kind in ("R", "P", "H", "C"):
-        axes = np.array([_vector(el, "axis", where, unit=True)])
-    elif kind == "U":
-        axes = np.array([_vector(el, "axis", where, unit=True), _vector(el, "axis2", where, unit=True)])
-    elif kind == "S":
-        m = _matrix(el, "axes", where, 3, 3)
-        axes = np.eye(3) if m is None else m
-    else:  # E: axes (u; v; normal) or normal [+ u]
-        m = _matrix(el, "axes", where, 3, 3)
-        if m is None:
-            normal = _vector(el, "normal", where, unit=True)
-            u = _opt_vector(el, "u", where, unit=True)
-            try:
-                axes = Joint.planar(point, normal, u, name=name or "").axes
-            except ValueError as exc:
-                raise ValueError(f"{where}: {_strip_label(str(exc))}") from None
-        else:
-            axes = m
-    for i, a in enumerate(np.atleast_2d(axes)):
-        if float(np.linalg.norm(a)) == 0.0:
-            raise ValueError(f"{where}: axes: row {i + 1} is a zero-length axis")
-    pitch_text = el.get("pitch")
-    if kind == "H" and pitch_text is None:
-        raise ValueError(f"{where}: missing attribute 'pitch' (required for a helical joint)")
-    pitch = 0.0
-    if pitch_text is not None:
-        p = _floats(pitch_text, f"{where}: pitch")
-        if p.shape != (1,):
-            raise ValueError(f"{where}: pitch: expected one number, got {shown(pitch_text)}")
-        pitch = float(p[0])
-    act_text = el.get("actuated")
-    actuated: tuple[bool, ...] = (False,) * dof
-    if act_text is not None:
-        flags = [_bool(t, f"{where}: actuated") for t in act_text.split()]
-        if len(flags) == 1:
-            flags = flags * dof
-        if len(flags) != dof:
-            raise ValueError(f"{where}: actuated: expected 1 or {dof} flags, got {len(flags)} "
-                             f"({shown(act_text)})")
-        actuated = tuple(flags)
-    lim = _matrix(el, "limits", where, 2)
-    if lim is None:
-        lim = np.tile([-np.inf, np.inf], (dof, 1))
-    elif lim.shape[0] == 1 and dof > 1:
-        lim = np.tile(lim, (dof, 1))
-    inv_text = el.get("inverted")
-    inverted = _bool(inv_text, f"{where}: inverted") if inv_text is not None else False
-    try:
-        joint = Joint(kind, point, axes, pitch, name, actuated, lim, inverted)
-    except ValueError as exc:
-        raise ValueError(f"{where}: {_strip_label(str(exc))}") from None
-    return _with_exact_axes(joint, axes)
-
-
-def _strip_label(message: str) -> str:
-    """Drop the leading ``joint 'x' (R): `` of a Joint error (the location already names the joint)."""
-    if message.startswith("joint"):
-        head, sep, rest = message.partition("): ")
-        if sep and "(" in head:
-            return rest
-    return message
-
-
-def _with_exact_axes(joint: Joint, axes: FloatArray) -> Joint:
-    """Keep the file's axes bit for bit when they are already unit (Joint re-normalizes, which can
-    move the last bit of an already unit vector; the file stores the joint's own unit axes)."""
-    if joint.axes.shape == axes.shape and np.array_equal(joint.axes, axes):
-        return joint
-    norms = np.linalg.norm(axes, axis=1)
-    if np.all(np.abs(norms - 1.0) <= 4 * np.finfo(float).eps) and np.allclose(joint.axes, axes, rtol=0,
-                                                                               atol=8 * np.finfo(float).eps):
-        exact = np.array(axes, dtype=float)
-        exact.setflags(write=False)
-        object.__setattr__(joint, "axes", exact)
-    return joint
-
 
 def _children(el: Element, where: Where, allowed: Sequence[str]) -> Iterator[Element]:
     for child in el:
@@ -206,7 +61,7 @@ def _children(el: Element, where: Where, allowed: Sequence[str]) -> Iterator[Ele
 
 def _joint_el(el: Element, where: Where) -> Joint:
     n = where.number(el)
-    return _parse_joint(el, where.at(el, n))
+    return parse_joint(el, where.at(el, n))
 
 
 def _leg_el(el: Element, where: Where) -> Leg:
@@ -326,7 +181,7 @@ def _cable_el(el: Element, where: Where) -> Cable:
         except ValueError:
             raise ValueError(f"{cat}: {what}: expected a link index, got {shown(text)}") from None
     try:
-        return Cable(_vector(el, "anchor", cat), _vector(el, "attachment", cat), links[0], el.get("name", ""),
+        return Cable(vector(el, "anchor", cat), vector(el, "attachment", cat), links[0], el.get("name", ""),
                      links[1])
     except ValueError as exc:
         raise ValueError(f"{cat}: {exc}") from None
@@ -339,8 +194,8 @@ def _visual_el(el: Element, where: Where) -> tuple[str, Visual]:
     link_name, mesh = el.get("link"), el.get("mesh")
     if link_name is None or mesh is None:
         raise ValueError(f"{vat}: missing attribute {'link' if link_name is None else 'mesh'!r}")
-    scale = _opt_vector(el, "scale", vat)
-    pose3 = _matrix(el, "pose", vat, 4, 3)
+    scale = opt_vector(el, "scale", vat)
+    pose3 = matrix(el, "pose", vat, 4, 3)
     pose = np.eye(4)
     if pose3 is not None:
         pose[:3] = pose3
@@ -427,8 +282,8 @@ def parse_document_root(root: Element, filename: str) -> MechanismDocument:
         msg = str(exc)
         prefix = f"mechanism {mech_name!r}: " if mech_name else "mechanism: "
         raise ValueError(f"{at}: {msg[len(prefix):] if msg.startswith(prefix) else msg}") from None
-    unknown_links = sorted(set(parts.visuals) - set(mech.link_names))
-    if unknown_links:
+    unknown_links = sorted(set(parts.visuals) - set(mech.link_names)) if parts.visuals else []
+    if unknown_links:  # (the link names compile the mechanism: only with visuals)
         raise ValueError(f"{at}: <visual> link {shown(unknown_links[0])} is not a link of the mechanism "
                          f"(links: {', '.join(mech.link_names)})")
     return MechanismDocument(mech, parts.description, parts.source,

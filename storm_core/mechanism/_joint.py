@@ -41,7 +41,7 @@ from storm_core.mechanism._poses import chain_screws
 ActuatedSpec = bool | int | str | Sequence[int] | Sequence[bool]
 LimitsSpec = Sequence[float] | Sequence[Sequence[float]] | npt.ArrayLike | None
 
-__all__ = ["FREEDOMS", "KINDS", "PARALLEL_SINE", "ActuatedSpec", "Joint", "LimitsSpec"]
+__all__ = ["FREEDOMS", "KINDS", "PARALLEL_SINE", "ActuatedSpec", "Joint", "LimitsSpec", "plain_joint"]
 
 
 def _label(name: str, kind: str) -> str:
@@ -135,10 +135,8 @@ class Joint:
         flags = _actuated_flags(actuated, kind, label)
         lim = _limits_array(limits, dof, label)
         if cls is Joint:
-            fields = _plain_fields(kind, point, axes, pitch, name, flags, lim)
-            if fields is not None:  # the common case, checked on plain floats
-                out = object.__new__(cls)
-                out.__dict__.update(fields)
+            out = plain_joint(kind, point, axes, pitch, name, flags, lim)
+            if out is not None:  # the common case, checked on plain floats
                 return out
         return cls(
             kind,
@@ -432,14 +430,15 @@ def _turn(p: list[float], a: list[float], h: float | None = None) -> list[float]
     return [x, y, z, *(m if h is None else [m[0] + h * x, m[1] + h * y, m[2] + h * z])]
 
 
-def _plain_fields(kind: str, point: object, axes: object, pitch: float, name: str, actuated: tuple[bool, ...],
-                  limits: FloatArray) -> dict[str, object] | None:
-    """The fields of a new joint (and its reference screws) when its point and axes are finite 3-vectors of
-    numbers in the range of safe squares and its pitch a plain number: the checks of
-    :meth:`Joint.__post_init__` (:func:`~storm_core.mechanism._joint_checks.checked_point`, ``checked_axes``,
-    ``checked_pitch``, ``checked_limits``, the same messages) on plain floats, where a numpy call costs more
-    than the arithmetic (the same roundings); None for anything else (``__post_init__`` then checks it and
-    says why)."""
+def plain_joint(kind: str, point: object, axes: object, pitch: float, name: str, actuated: tuple[bool, ...],
+                limits: FloatArray, inverted: bool = False, *, file_axes: bool = False) -> Joint | None:
+    """A new joint (with its reference screws) when its point and axes are finite 3-vectors of numbers in
+    the range of safe squares and its pitch a plain number: the checks of :meth:`Joint.__post_init__`
+    (:func:`~storm_core.mechanism._joint_checks.checked_point`, ``checked_axes``, ``checked_pitch``,
+    ``checked_limits``, the same messages) on plain floats, where a numpy call costs more than the arithmetic
+    (the same roundings); None for anything else (``Joint(...)`` then checks it and says why). ``kind`` is a
+    known type and ``actuated`` holds one flag per freedom. ``file_axes``: axes already unit (within 4 eps
+    of length 1, within 8 eps of the unit rows) are kept bit for bit, as a file stores a joint's own axes."""
     pt = floats3(point)
     if pt is None or max(abs(pt[0]), abs(pt[1]), abs(pt[2])) > MAX_COORDINATE:
         return None
@@ -447,7 +446,7 @@ def _plain_fields(kind: str, point: object, axes: object, pitch: float, name: st
         return None
     if type(pitch) not in (float, int):
         return None
-    units = []
+    raw, units = [], []
     for a in axes:
         xyz = floats3(a)
         if xyz is None:
@@ -456,20 +455,36 @@ def _plain_fields(kind: str, point: object, axes: object, pitch: float, name: st
         if not 1e-150 < max(abs(x), abs(y), abs(z)) < 1e150:
             return None
         n = math.sqrt(x * x + y * y + z * z)  # the roundings of row / np.linalg.norm(row)
+        raw.append(xyz)
         units.append([x / n, y / n, z / n])
     if kind in ("U", "S", "E"):
         check_axes_of_kind(units, name, kind)
     h = checked_pitch(pitch, name, kind)
-    fields: dict[str, object] = {
-        "kind": kind, "point": read_only(np.array(pt)), "axes": read_only(np.array(units)), "pitch": h,
-        "name": name, "actuated": actuated, "limits": checked_limits(limits, len(actuated), name, kind),
-        "inverted": False,
-    }
+    lim = checked_limits(limits, len(actuated), name, kind)
+    if file_axes and raw != units and _unit_within(raw, units):
+        units = raw
     rows = _rows_through(kind, pt, units, h)
     screws = read_only(np.array(rows))  # about the world origin, as the joint would cache them on first use
-    fields["_reference_screws"] = screws
-    fields["_elementary"] = (_STEPS[len(rows)], screws)
-    return fields
+    out = object.__new__(Joint)
+    out.__dict__.update(kind=kind, point=read_only(np.array(pt)), axes=read_only(np.array(units)), pitch=h,
+                        name=name, actuated=actuated, limits=lim, inverted=bool(inverted),
+                        _reference_screws=screws)
+    if not inverted:  # in traversal order: an inverted joint's on first use
+        out.__dict__["_elementary"] = (_STEPS[len(rows)], screws)
+    return out
+
+
+_EPS = float(np.finfo(float).eps)
+
+
+def _unit_within(raw: list[list[float]], units: list[list[float]]) -> bool:
+    """Every row of ``raw`` within 4 eps of unit length and within 8 eps of its unit row (``units``)."""
+    for (x, y, z), u in zip(raw, units, strict=True):
+        if not abs(math.sqrt(x * x + y * y + z * z) - 1.0) <= 4 * _EPS:
+            return False
+        if not (abs(u[0] - x) <= 8 * _EPS and abs(u[1] - y) <= 8 * _EPS and abs(u[2] - z) <= 8 * _EPS):
+            return False
+    return True
 
 
 def _pt(point: npt.ArrayLike | None, name: str, kind: str) -> npt.ArrayLike:

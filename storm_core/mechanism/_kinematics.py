@@ -34,6 +34,15 @@ from storm_core.screws._convention import CROSS9
 from storm_core.screws._convention import cross as _cross
 from storm_core.screws._screw import skew
 
+#: ξ̂ (4 × 4, row-major) from a unit twist ``[ω; v]``: entry ``_HAT_AT[i]`` is ``_HAT_SIGN[i]`` times
+#: coordinate ``_HAT_FROM[i]`` (``[ω]×`` above the diagonal and below it, then ``v`` in the last column).
+_HAT_AT = np.array([1, 2, 4, 6, 8, 9, 3, 7, 11], np.int64)
+_HAT_FROM = np.array([2, 1, 2, 0, 1, 0, 3, 4, 5], np.int64)
+_HAT_SIGN = np.array([-1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0])
+_EYE4 = np.eye(4)
+for _table in (_HAT_AT, _HAT_FROM, _HAT_SIGN, _EYE4):
+    _table.setflags(write=False)
+
 
 @dataclass(frozen=True)
 class Program:
@@ -132,8 +141,8 @@ class Program:
         point from the world origin (world units)."""
         if not self.points.size:
             return 0.0, 0.0
-        d = self.points - self.points.mean(axis=0)
-        far = self.points + self.origin
+        d = self.points - self.centre  # the centroid, as build computed it
+        far = self.points + self.origin if self.origin.any() else self.points
         return (float(np.sqrt(np.max(np.einsum("ij,ij->i", d, d)))),
                 float(np.sqrt(np.max(np.einsum("ij,ij->i", far, far)))))
 
@@ -214,9 +223,11 @@ class Program:
         sizes = np.cumsum([0] + [lvl.size for lvl in self.levels])
         return order, new_parent, [(int(a), int(b)) for a, b in zip(sizes[:-1], sizes[1:], strict=True)]
 
-    @property
+    @cached_property
     def _par(self) -> IntArray:
+        """The parent of each step, the base as row K (read-only: computed once, shared)."""
         out: IntArray = np.where(self.parent < 0, self.n_steps, self.parent)
+        out.setflags(write=False)
         return out
 
     def poses_by_columns(self, q: FloatArray) -> Poses:
@@ -290,20 +301,21 @@ class Program:
         the base, identity), the coordinate of each row, the ancestor tables of the doubling scan,
         ``[ω v] (K, 4, 2)`` (zero last row), and the parents of the steps and of the points (base: K)."""
         k = self.n_steps
-        hat = np.zeros((k, 4, 4))
-        hat[:, :3, :3] = skew(self.screws[:, :3])
-        hat[:, :3, 3] = self.screws[:, 3:]
+        flat = np.zeros((k, 16))  # ξ̂ = [[ω]× v; 0 0] row-major, in one gather (a sign is a product by ±1)
+        flat[:, _HAT_AT] = self.screws[:, _HAT_FROM] * _HAT_SIGN
+        hat = flat.reshape(k, 4, 4)
         h2 = hat @ hat
         h3 = h2 @ hat
         # I + θ ξ̂ + (1 − cos θ) ξ̂² + (θ − sin θ) ξ̂³ = θ (ξ̂ + ξ̂³) − cos θ ξ̂² − sin θ ξ̂³ + (I + ξ̂²)
         q = np.zeros((k + 1, 4, 16))
         q[:k, 0] = (hat + h3).reshape(k, 16)
-        q[:k, 1] = -h2.reshape(k, 16)
-        q[:k, 2] = -h3.reshape(k, 16)
-        q[:k, 3] = (np.eye(4) + h2).reshape(k, 16)
-        q[k, 3] = np.eye(4).reshape(16)
+        np.negative(h2.reshape(k, 16), out=q[:k, 1])
+        np.negative(h3.reshape(k, 16), out=q[:k, 2])
+        q[:k, 3] = (_EYE4 + h2).reshape(k, 16)
+        q[k, 3] = _EYE4.reshape(16)
         coord = np.append(self.coord, 0) if k else np.zeros(1, np.int64)
-        anc = np.append(self._par, k)  # the base (row K) is its own parent
+        par = self._par
+        anc = np.append(par, k)  # the base (row K) is its own parent
         tables = []
         reach = 1
         while reach < max(len(self.levels), 1):
@@ -311,10 +323,9 @@ class Program:
             anc = anc[anc]
             reach *= 2
         wv = np.zeros((k, 4, 2))
-        wv[:, :3, 0] = self.screws[:, :3]
-        wv[:, :3, 1] = self.screws[:, 3:]
+        wv[:, :3, :] = self.screws.reshape(k, 2, 3).transpose(0, 2, 1)
         pp = np.where(self.point_parent < 0, k, self.point_parent)
-        return q, coord, tuple(tables), wv, self._par, pp
+        return q, coord, tuple(tables), wv, par, pp
 
     def lean(self, q: FloatArray) -> tuple[FloatArray, FloatArray, float]:
         """One configuration ``q (nq,)`` with few numpy calls: the screws ``(K + 1, 6)`` (last row zero, a
