@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
 
+from storm_core._once import once
 from storm_core._tolerances import CLOSE_SOLVE_TOL, DEFAULT_RTOL
 from storm_core._validate import FloatArray
 from storm_core.analysis._batch import BatchAnalysis, BatchBases, analyze_batch
@@ -80,31 +80,31 @@ class Analysis:
     __eq__ = results_equal  # value equality: every field but the lazily made locked and parts, arrays exactly
     __hash__ = None  # type: ignore[assignment]
 
-    @cached_property
+    @once
     def legs(self) -> tuple[LegAnalysis, ...]:
         """Each leg's systems (built on first access)."""
         return self.parts.legs(self.mechanism, self.method, self.tol, self.locked, self.points,
                                self.plat_con_rows, self._reading)
 
-    @cached_property
+    @once
     def _reading(self) -> Reading:
         """Every leg's constraints and the platform's constraints and freedoms, described in one pass on the
         first read of any of them (about each leg's centroid of joint points, and :attr:`ref`)."""
         return Reading(self.plat_rows, self.plat_con_rows, self.parts.constraint_counts(), self._located[1],
                        self.tol)
 
-    @cached_property
+    @once
     def _located(self) -> tuple[FloatArray, FloatArray]:
         """The joint points at ``q`` (world coordinates) and the centroids of each leg's and of all
         (:func:`storm_core.analysis._reading.centroid_weights`), computed together."""
         return self.parts.world_points_and_refs(self.mechanism)
 
-    @cached_property
+    @once
     def points(self) -> FloatArray:
         """``(J, 3)``: the joint points at ``q``."""
         return self._located[0]
 
-    @cached_property
+    @once
     def _end_effector(self) -> tuple[FloatArray, int, int]:
         if not self.mechanism.carried:
             return self.plat_rows, self.dof, self.rotations
@@ -149,36 +149,36 @@ class Analysis:
     def __str__(self) -> str:
         return self.report()
 
-    @cached_property
+    @once
     def actuation(self) -> ActuationAnalysis:
         """The mechanism with its actuated joints locked (computed on first access)."""
         return self.locked.actuation()
 
-    @cached_property
+    @once
     def platform_twists(self) -> ScrewSystem:
         """The platform freedom system (reciprocal of the platform constraints), spanned by :attr:`plat_rows`
         (unit screws; translations as translations). The readable basis is
         :attr:`platform_twist_descriptions`."""
         return ScrewSystem.from_rows(self.plat_rows, "twist", self.tol, self.dof)
 
-    @cached_property
+    @once
     def platform_constraints(self) -> ScrewSystem:
         """Span of the leg constraint systems: the leg constraint wrenches stacked (:attr:`plat_con_rows`,
         dependent when constraints are redundant). The readable basis is
         :attr:`platform_constraint_descriptions`."""
         return ScrewSystem.from_rows(self.plat_con_rows, "wrench", self.tol, 6 - self.dof)
 
-    @cached_property
+    @once
     def platform_twist_descriptions(self) -> tuple[ScrewDescription, ...]:
         """The platform freedoms in words and numbers."""
         return self._reading.platform_twists
 
-    @cached_property
+    @once
     def platform_constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
         """The platform constraint wrenches in words and numbers."""
         return self._reading.platform_constraints
 
-    @cached_property
+    @once
     def end_effector_twists(self) -> ScrewSystem:
         """Hybrid: platform twists spanned with the carried chain's twists; else the platform twists."""
         if not self.mechanism.carried:
@@ -190,14 +190,14 @@ class Analysis:
         """True when the platform or a leg order decision is within ``NEAR_SINGULAR_FACTOR`` of ``tol``."""
         return self.platform_decision.near_singular or any(leg.decision.near_singular for leg in self.legs)
 
-    @cached_property
+    @once
     def nearby(self) -> tuple[Analysis, ...]:
         """Analyses at a few nearby closed configurations: seeded random perturbations of ``q``, closed
         again (:func:`nearby_analyses`, the one sampler of every generic-DOF
         answer)."""
         return nearby_analyses(self)
 
-    @cached_property
+    @once
     def generic_dof(self) -> int:
         """DOF at nearby closed configurations (:attr:`nearby`): the value most of them give (ties: the
         larger); this DOF when none closes."""

@@ -13,11 +13,12 @@ on the first read of any of them.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from functools import cached_property, lru_cache
+from functools import lru_cache
 from typing import Literal
 
 import numpy as np
 
+from storm_core._once import once
 from storm_core._tolerances import (
     COMMON_POINT_TOL,
     DIRECTION_TOL,
@@ -202,7 +203,7 @@ class Reading:
         self.twists, self.constraints, self.counts = twists, constraints, counts
         self.refs, self.tol = refs, tol
 
-    @cached_property
+    @once
     def _all(self) -> tuple[list[Described], list[FloatArray]]:
         rows = np.concatenate([self.constraints, self.twists])
         return describe_blocks(rows, _table(tuple(self.counts), self.twists.shape[0]), self.refs)

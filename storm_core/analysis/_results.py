@@ -4,10 +4,10 @@ of one run (:class:`_Parts`): the leg systems, their descriptions, the locked sy
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from functools import cached_property
 
 import numpy as np
 
+from storm_core._once import once
 from storm_core._validate import FloatArray
 from storm_core.analysis._common import _decision, _named_failures
 from storm_core.analysis._reading import Reading, centroid_weights, describe_one, joint_points, leg_generators
@@ -58,7 +58,7 @@ class _Locked:
     def __init__(self, mech: Mechanism, q: FloatArray, method: str, tol: float) -> None:
         self.mech, self.q, self.method, self.tol = mech, q, method, tol
 
-    @cached_property
+    @once
     def raw(self) -> _Raw:
         with _named_failures(self.mech):  # world coordinates: only reported, nothing is built on them
             return _run(self.mech, self.q, self.method, self.tol, points=False, locked=True)
@@ -129,34 +129,34 @@ class LegAnalysis:
         out: FloatArray = self.points.mean(axis=0)
         return out
 
-    @cached_property
+    @once
     def twists(self) -> ScrewSystem:
         """The leg twist system (span of its joint screws; sub-loops by intersection)."""
         rows = self.twist_rows[np.any(self.twist_rows != 0, axis=1)]
         return ScrewSystem.from_rows(rows, "twist", self.tol, self.decision.rank)
 
-    @cached_property
+    @once
     def constraints(self) -> ScrewSystem:
         """The leg constraint wrench system (reciprocal of :attr:`twists`), in the readable basis."""
         return self.reading.leg_system(self.index, 6 - self.decision.rank)
 
-    @cached_property
+    @once
     def constraint_descriptions(self) -> tuple[ScrewDescription, ...]:
         """Each constraint wrench in words and numbers ("force through … along …", "couple about …")."""
         return self.reading.leg(self.index)
 
-    @cached_property
+    @once
     def twist_descriptions(self) -> tuple[ScrewDescription, ...]:
         """A readable basis of the leg twist system, described."""
         return describe_one(self.twist_rows, "twist", self.ref)
 
-    @cached_property
+    @once
     def actuation_descriptions(self) -> tuple[ScrewDescription, ...]:
         """Actuation wrenches (Fig. 8): reciprocal to the leg's unactuated screws, not to the actuated ones
         (a readable basis of that system modulo the constraint system)."""
         return describe_one(self.actuation_rows, "wrench", self.ref, self.constraint_rows)
 
-    @cached_property
+    @once
     def actuation_wrenches(self) -> ScrewSystem:
         """The actuation wrenches as a system (empty when the leg has no actuated joint)."""
         return _system_of(self.actuation_descriptions, "wrench", self.tol)
@@ -185,12 +185,12 @@ class ActuationAnalysis:
     __eq__ = results_equal
     __hash__ = None  # type: ignore[assignment]
 
-    @cached_property
+    @once
     def locked_twists(self) -> ScrewSystem:
         """Platform (end-effector) twists left with the actuators locked."""
         return ScrewSystem.from_rows(self.locked_rows, "twist", self.tol)
 
-    @cached_property
+    @once
     def wrenches(self) -> ScrewSystem:
         """All legs' actuation wrenches together."""
         return ScrewSystem.from_rows(self.wrench_rows, "wrench", self.tol)
@@ -246,7 +246,7 @@ class _RunParts(_Parts):
         out: FloatArray = self.raw.points[0]
         return out
 
-    @cached_property
+    @once
     def _leg_table(self) -> tuple[list[int], list[float], list[float], list[int]]:
         """Every leg's order, margins and idle freedoms, read at once."""
         raw = self.raw
