@@ -16,7 +16,8 @@ the times (best of a few repeats of the mean over a batch of calls; CPU time of 
 ``time.process_time``, so that other processes on a shared machine do not move the figures) and the
 ratios whole/bare and whole xml/bare, then PASS/FAIL of the first against the target (whole <= 3x bare);
 for information, the parts of the whole call alone: the build (from the builder, from the XML file) and
-the analysis with every result read, on a mechanism built beforehand. ``load_mechanism`` and
+the analysis with every result read, on a mechanism built beforehand, with its ratio to the bare analyze
+(target: 2x; the descriptions are made in one pass of the compiled kernel). ``load_mechanism`` and
 ``load_mechanism_xml`` give the mechanism built once for the same parameters / file content (a frozen
 value, with the analysis plans it caches); a second table, "cold", measures the build that a new
 parameter set or file pays: the builder called directly and ``read_mechanism_document`` (neither kept), plus
@@ -51,6 +52,7 @@ from storm_core.io import load_mechanism_xml, read_mechanism_document, save_mech
 from storm_core.library import LIBRARY, load_mechanism  # noqa: E402
 
 TARGET_RATIO = 3.0  # whole call / bare analyze
+READ_TARGET_RATIO = 2.0  # analyze + read everything / bare analyze, on a mechanism built beforehand
 
 
 def configuration(m: Mechanism, rng: np.random.Generator) -> np.ndarray:
@@ -133,7 +135,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"issue-12 whole-call benchmark: {calls} calls x best of {repeats}, one core, CPU time")
     width = max(len(n) for n in names)
     header = (f"{'mechanism':{width}s} {'topology':9s} {'bare':>9s} {'whole':>9s} {'ratio':>7s}  target "
-              f"{'whole xml':>9s} {'ratio':>7s} {'build':>9s} {'build xml':>9s} {'analyze+read':>12s}")
+              f"{'whole xml':>9s} {'ratio':>7s} {'build':>9s} {'build xml':>9s} {'analyze+read':>12s} "
+              f"{'ratio':>7s}")
     print(header)
     print("-" * len(header))
     ratios, ratios_xml = [], []
@@ -148,10 +151,14 @@ def main(argv: list[str] | None = None) -> int:
             verdict = "PASS" if ratio <= TARGET_RATIO else "FAIL"
             print(f"{name:{width}s} {f.topology:9s} {f.bare * 1e3:6.3f} ms {f.whole * 1e3:6.3f} ms "
                   f"{ratio:6.1f}x  {verdict}   {f.whole_xml * 1e3:6.3f} ms {ratio_xml:6.1f}x "
-                  f"{f.build * 1e3:6.3f} ms {f.build_xml * 1e3:6.3f} ms {f.read * 1e3:9.3f} ms")
+                  f"{f.build * 1e3:6.3f} ms {f.build_xml * 1e3:6.3f} ms {f.read * 1e3:9.3f} ms "
+                  f"{f.read / f.bare:6.1f}x")
     print(f"target: whole call (build + analyze + read everything) <= {TARGET_RATIO:g}x the bare analyze; "
           f"median ratio {float(np.median(ratios)):.1f}x (from the builder), "
           f"{float(np.median(ratios_xml)):.1f}x (from the XML file)")
+    reads = [f.read / f.bare for _, f in figures]
+    print(f"target: analyze + read everything (a built mechanism) <= {READ_TARGET_RATIO:g}x the bare "
+          f"analyze; median ratio {float(np.median(reads)):.1f}x, worst {max(reads):.1f}x")
     print("\ncold: a new parameter set or file, built and analyzed once (its plans), nothing read")
     print(f"{'mechanism':{width}s} {'cold':>9s} {'ratio':>7s} {'cold xml':>9s} {'ratio':>7s}")
     for name, f in figures:

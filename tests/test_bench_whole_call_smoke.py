@@ -30,10 +30,12 @@ def test_quick_benchmark_exits_0_and_prints_a_row_per_mechanism() -> None:
     assert names
     for name in names:
         row = (rf"^{re.escape(name)}\s+(parallel|hybrid)\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+x\s+(PASS|FAIL)"
-               r"\s+[\d.]+ ms\s+[\d.]+x\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+ ms$")
+               r"\s+[\d.]+ ms\s+[\d.]+x\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+ ms\s+[\d.]+x$")
         assert re.search(row, out, re.MULTILINE), f"no row for {name}:\n{out}"
     assert re.search(r"^target: .* median ratio [\d.]+x \(from the builder\), [\d.]+x \(from the XML file\)$",
                      out, re.MULTILINE), out
+    assert re.search(r"^target: analyze \+ read everything .* median ratio [\d.]+x, worst [\d.]+x$", out,
+                     re.MULTILINE), out
     for name in names:  # the cold table: a new parameter set or file, built and analyzed once
         cold = rf"^{re.escape(name)}\s+[\d.]+ ms\s+[\d.]+x\s+[\d.]+ ms\s+[\d.]+x$"
         assert re.search(cold, out, re.MULTILINE), f"no cold row for {name}:\n{out}"
