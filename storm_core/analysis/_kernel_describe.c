@@ -530,7 +530,7 @@ static void drop_texts(Out *o) {
  * numbers (x 6) and its unit coordinates into coords (x 6) (at least 6 S rows each); views: a tuple of
  * three read-only arrays whose rows the descriptions hold (points, directions, coords: views of those);
  * cls: ScrewDescription; words: the 9 kind words (3 per role). Returns the list of S tuples of
- * ScrewDescription, or None when an SVD did not converge or a system has more than MAXR rows (the caller
+ * ScrewDescription and the list of their bases (views of coords: the rows of each system's), or None when an SVD did not converge or a system has more than MAXR rows (the caller
  * then takes the reference path). */
 PyObject *describe_py(PyObject *self, PyObject *args) {
     (void)self;
@@ -547,7 +547,7 @@ PyObject *describe_py(PyObject *self, PyObject *args) {
         if (!KEYS[i] && !(KEYS[i] = PyUnicode_InternFromString(KEY_NAMES[i]))) return NULL;
     Buf b[6];
     memset(b, 0, sizeof(b));
-    PyObject *list = NULL, *result = NULL;
+    PyObject *list = NULL, *bases = NULL, *result = NULL;
     if (get(ob[0], &b[0], 0, 1, 0, "rows") || get(ob[1], &b[1], 0, 0, 0, "systems") ||
         get(ob[2], &b[2], 0, 1, 0, "refs") || get(ob[3], &b[3], 0, 1, N_READING, "rules"))
         goto done;
@@ -571,7 +571,8 @@ PyObject *describe_py(PyObject *self, PyObject *args) {
         goto done;
     }
     list = PyList_New(n_sys);
-    if (!list) goto done;
+    bases = PyList_New(n_sys);
+    if (!list || !bases) goto done;
     Reading rd;
     memcpy(&rd, b[3].view.buf, sizeof(rd));
     Out o;
@@ -597,11 +598,14 @@ PyObject *describe_py(PyObject *self, PyObject *args) {
             goto done;
         }
         PyList_SET_ITEM(list, i, t);
+        PyObject *basis = PySequence_GetSlice(views[2], o.first, o.count); /* its rows of coords */
+        if (!basis) goto done;
+        PyList_SET_ITEM(bases, i, basis);
     }
-    result = list;
-    list = NULL;
+    result = PyTuple_Pack(2, list, bases);
 done:
     Py_XDECREF(list);
+    Py_XDECREF(bases);
     release(b, 6);
     return result;
 }

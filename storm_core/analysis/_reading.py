@@ -87,17 +87,9 @@ def _kernel_blocks(rows: FloatArray, blocks: IntArray, refs: FloatArray
     shown, basis = numbers.view(), coords.view()
     shown.setflags(write=False)
     basis.setflags(write=False)
-    described: list[Described] | None = _compiled.describe(
-        rows, blocks, refs, _RULES, numbers, coords, (shown[:, :3], shown[:, 3:], basis),
-        ScrewDescription, _WORD_TUPLE)
-    if described is None:
-        return None
-    bases = []
-    at = 0
-    for d in described:
-        bases.append(basis[at : at + len(d)])
-        at += len(d)
-    return described, bases
+    views = (shown[:, :3], shown[:, 3:], basis)
+    return _compiled.describe(rows, blocks, refs, _RULES, numbers, coords, views, ScrewDescription,
+                              _WORD_TUPLE)
 
 
 def describe_many(systems: Sequence[tuple[FloatArray, FloatArray | None, str, FloatArray]],

@@ -244,6 +244,7 @@ def single_compiled(mech: Mechanism, plan: SinglePlan, q: FloatArray, tol: float
         leg_rows = np.zeros((1, n_legs, max(r.shape[0] for r in rows), 6))
         for i, r in enumerate(rows):
             leg_rows[0, i, : r.shape[0]] = r
+    world.setflags(write=False)  # the analysis' platform systems and leg constraints are views of it
     locked_legs, act, locked, locked_twists, locked_kept, locked_dropped = plan.unused
     raw = _Raw(
         screws[None, :-1], _NO_POINTS, fout[0:1], leg_rows, legs_i[0], con, legs_f[0], legs_f[1],
