@@ -13,11 +13,12 @@ on the first read of any of them.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from functools import cached_property, lru_cache
+from functools import lru_cache
 from typing import Literal
 
 import numpy as np
 
+from storm_core._once import once
 from storm_core._tolerances import (
     COMMON_POINT_TOL,
     DIRECTION_TOL,
@@ -86,17 +87,9 @@ def _kernel_blocks(rows: FloatArray, blocks: IntArray, refs: FloatArray
     shown, basis = numbers.view(), coords.view()
     shown.setflags(write=False)
     basis.setflags(write=False)
-    described: list[Described] | None = _compiled.describe(
-        rows, blocks, refs, _RULES, numbers, coords, (shown[:, :3], shown[:, 3:], basis),
-        ScrewDescription, _WORD_TUPLE)
-    if described is None:
-        return None
-    bases = []
-    at = 0
-    for d in described:
-        bases.append(basis[at : at + len(d)])
-        at += len(d)
-    return described, bases
+    views = (shown[:, :3], shown[:, 3:], basis)
+    return _compiled.describe(rows, blocks, refs, _RULES, numbers, coords, views, ScrewDescription,
+                              _WORD_TUPLE)
 
 
 def describe_many(systems: Sequence[tuple[FloatArray, FloatArray | None, str, FloatArray]],
@@ -202,7 +195,7 @@ class Reading:
         self.twists, self.constraints, self.counts = twists, constraints, counts
         self.refs, self.tol = refs, tol
 
-    @cached_property
+    @once
     def _all(self) -> tuple[list[Described], list[FloatArray]]:
         rows = np.concatenate([self.constraints, self.twists])
         return describe_blocks(rows, _table(tuple(self.counts), self.twists.shape[0]), self.refs)
