@@ -51,10 +51,20 @@ def _ms(xs: list[float]) -> str:
 
 
 def _path(gui, n: int) -> list[list[float]]:
-    """``n`` slider states: every slider together over the middle half of its range."""
-    sliders = gui.app.latest.sliders
-    return [[0.5 * (s.lower + s.upper) + 0.25 * t * (s.upper - s.lower) for s in sliders]
-            for t in np.linspace(-1.0, 1.0, n)]
+    """``n`` slider states: every slider together from its start value over a quarter of its range each
+    way (clipped to the range), or an eighth, a sixteenth, when a state of the wider path does not
+    assemble (the Delta's hips at a quarter of theirs reach a pose where the loops do not close)."""
+    design = gui.app.latest
+    for frac in (0.25, 0.125, 0.0625):
+        states = [[min(s.upper, max(s.lower, s.value + frac * t * (s.upper - s.lower)))
+                   for s in design.sliders] for t in np.linspace(-1.0, 1.0, n)]
+        try:
+            for v in states:
+                design.closed(v)
+        except ValueError:
+            continue
+        return states
+    raise SystemExit("bench_gui: no slider path around the start values assembles")
 
 
 def server_side(model: str, n: int, drag: int) -> None:
