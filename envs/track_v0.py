@@ -35,10 +35,13 @@ class TrackEnv(StormEnv):
     pattern: a reference twist ``t_ref(t) = speed · sin(2π t / period) · b`` with ``b`` a random unit twist
     *inside the predicted freedom space* at the start (the live screw analysis of the simulated state,
     :class:`storm_sim.readouts.LiveAnalysis`: STORM Algorithm 1 on MuJoCo's joint screws), integrated
-    into a reference pose. The agent commands a platform twist; the part of it inside the current
+    into a reference pose: ``b = P g / |P g|``, ``g`` a standard normal 6-vector and ``P`` the orthogonal
+    projector onto the freedoms (uniform on the space's unit sphere, and the same whatever basis of the
+    space the analysis returns). The agent commands a platform twist; the part of it inside the current
     predicted freedoms is executed (turned into servo set-point rates through the mechanism's velocity
     closure), the part outside them (the constraint directions: motion the mechanism cannot make) is
-    reported and penalized.
+    reported and penalized. The freedoms enter the observation as their orthogonal projector, which is
+    one value per freedom space whatever basis the analysis returns.
 
     Twists are in the scaled units of :class:`storm_sim.validation.Scale`: ``t̂ = [L ω; v_c]`` (m/s; ``L``
     the model's RMS size, ``v_c`` the velocity of the point at the model centre ``c``).
@@ -63,7 +66,7 @@ class TrackEnv(StormEnv):
     | 16 … 19 | reference orientation quaternion | — |
     | 20 … 25 | reference twist ``[ω; v]`` | rad/s, m/s |
     | 26 … 31 | the pattern's direction ``b`` (scaled unit twist) | — |
-    | 32 … 67 | the predicted freedoms: 6 rows of 6, orthonormal in scaled units, zero rows past the DOF | — |
+    | 32 … 67 | the predicted freedoms' projector ``P`` (scaled; 6 × 6 row-major, ``P² = P``, trace DOF) | — |
     | 68 … 73 | the last commanded twist's part outside the freedoms (scaled) | m/s |
     | 74 … | servo set points (MuJoCo actuators, coordinate order) | rad, m |
 
@@ -173,8 +176,8 @@ class TrackEnv(StormEnv):
         self.reset_probe(q0)
         assert isinstance(self.probe, LiveProbe) and self.probe.state is not None
         basis = self.probe.state.basis
-        c = self.np_random.standard_normal(basis.shape[0])
-        self.direction = (c @ basis) / max(float(np.linalg.norm(c @ basis)), 1e-300)
+        d = basis.T @ (basis @ self.np_random.standard_normal(6))  # the basis-free projection P g
+        self.direction = d / max(float(np.linalg.norm(d)), 1e-300)
         self.setpoint = q0[self.mechanism.actuated_indices].copy()
         self.outside = np.zeros(6)
         self.time = 0.0
@@ -222,12 +225,12 @@ class TrackEnv(StormEnv):
         ref_quat = np.zeros(4)
         mujoco.mju_mat2Quat(ref_quat, self.ref_rotation.reshape(9))
         info = self.screw_info(self.coordinates()[0], twist) if not diverged else {}
-        basis = np.zeros((6, 6))
+        projector = np.zeros((6, 6))
         if isinstance(self.probe, LiveProbe) and self.probe.state is not None:
             b = self.probe.state.basis
-            basis[:b.shape[0]] = b
+            np.matmul(b.T, b, out=projector)
         obs = np.concatenate([pos, quat, twist, self.ref_position, ref_quat, self.reference_twist(self.time),
-                              self.direction, basis.reshape(-1), self.outside, self.setpoint])
+                              self.direction, projector.reshape(-1), self.outside, self.setpoint])
         if diverged:
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
             error = math.inf
@@ -250,7 +253,7 @@ class TrackEnv(StormEnv):
     def observation_blocks(self) -> tuple[tuple[str, int], ...]:
         return (("platform_position", 3), ("platform_quaternion", 4), ("platform_twist", 6),
                 ("reference_position", 3), ("reference_quaternion", 4), ("reference_twist", 6),
-                ("reference_direction", 6), ("freedoms", 36), ("outside", 6),
+                ("reference_direction", 6), ("freedom_projector", 36), ("outside", 6),
                 ("setpoints", int(self.mechanism.actuated_indices.size)))
 
     def tracking_action(self, gain: float = 2.0) -> ActionArray:

@@ -11,6 +11,7 @@ import pytest
 
 gym = pytest.importorskip("gymnasium")
 import storm_envs  # noqa: E402, F401
+from gymnasium.utils import seeding  # noqa: E402
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")]
 
@@ -21,10 +22,19 @@ def test_track_reference_lies_in_the_predicted_freedoms_and_the_outside_part_is_
     env = gym.make("storm/Track-v0")
     obs, info = env.reset(seed=0)
     u = env.unwrapped
-    basis = obs[32:68].reshape(6, 6)[:info["dof"]]
+    projector = obs[32:68].reshape(6, 6)
     np.testing.assert_allclose(obs[26:32], u.direction)
     assert (info["dof"], info["motion_type"]) == (3, "1T2R")  # 3-RPS (Hunt)
-    np.testing.assert_allclose(basis @ basis.T, np.eye(3), atol=1e-9)  # orthonormal rows
+    # the freedoms' projector: symmetric, idempotent, trace = DOF, the same as from any other basis
+    np.testing.assert_allclose(projector, projector.T, atol=1e-12)
+    np.testing.assert_allclose(projector @ projector, projector, atol=1e-9)
+    assert np.trace(projector) == pytest.approx(3.0, abs=1e-9)
+    basis = u.probe.state.basis
+    mixed = np.linalg.qr((np.array([[2.0, 1.0, 0.0], [0.0, -1.0, 3.0], [1.0, 0.0, 1.0]]) @ basis).T)[0].T
+    np.testing.assert_allclose(mixed.T @ mixed, projector, atol=1e-9)
+    # the pattern's direction: P g / |P g|, g the seed's first standard normal 6-vector (basis-free)
+    g = seeding.np_random(0)[0].standard_normal(6)
+    np.testing.assert_allclose(u.direction, projector @ g / np.linalg.norm(projector @ g), atol=1e-9)
     # the reference twist (scaled) is a combination of the freedoms
     t = u.probe.live.scaled_twist(u.reference_twist(0.5))
     assert np.linalg.norm(t) > 0 and np.linalg.norm(t - basis.T @ (basis @ t)) < 1e-9 * np.linalg.norm(t)
