@@ -124,6 +124,24 @@ def test_the_kernel_descriptions_are_read_only_values() -> None:
 
 
 @needs_kernel
+def test_a_system_beyond_the_kernels_buffers_takes_the_reference() -> None:
+    # 100 wrenches (a platform of many legs): more rows than the kernel's SVD takes; the reference describes
+    # it, and forcing the kernel says so
+    rng = np.random.default_rng(7)
+    p = np.array([0.1, -0.2, 0.3])
+    d = rng.standard_normal((100, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    rows = np.concatenate([d, np.cross(p, d)], axis=1)  # forces through p: a 3-system
+    (auto,) = describe_many([(rows, None, "wrench", np.zeros(3))])
+    assert [x.text for x in auto] == ["force through (0.1, -0.2, 0.3) along (1, 0, 0)",
+                                      "force through (0.1, -0.2, 0.3) along (0, 1, 0)",
+                                      "force through (0.1, -0.2, 0.3) along (0, 0, 1)"]
+    _same(auto, describe_many([(rows, None, "wrench", np.zeros(3))], "reference")[0])
+    with pytest.raises(ValueError, match="exceeds the kernel's buffers"):
+        describe_many([(rows, None, "wrench", np.zeros(3))], "kernel")
+
+
+@needs_kernel
 def test_bad_tables_are_a_clear_error() -> None:
     rows = np.zeros((2, 6))
     with pytest.raises(ValueError, match="system 0 out of range"):

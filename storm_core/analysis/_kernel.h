@@ -68,9 +68,30 @@ PyObject *tensions_py(PyObject *self, PyObject *args);
 PyObject *batch_py(PyObject *self, PyObject *args);
 
 /* kernel_describe.c: the readable bases of many screw systems (storm_core.analysis._reading) */
-PyObject *describe_py(PyObject *self, PyObject *args);
+/* The tolerances of the readable bases, passed by the caller (storm_core.analysis._reading._RULES:
+ * DIRECTION_TOL, ZERO_PITCH_TOL, COMMON_POINT_TOL, PRINT_ZERO and SVD_ZERO_COLUMN of storm_core._tolerances). */
+typedef struct {
+    double direction, zero_pitch, common_point, print_zero, zero_column;
+} Reading;
+#define N_READING 5
 
-/* kernel_read.c: the legs' generators and the joint points in world coordinates */
+#define MAXD 6 /* most described screws of one system */
+
+typedef struct {
+    const Reading *r;
+    int role, count, first; /* described so far (all systems), the first of this system */
+    double *numbers, *coords;  /* per described screw: point, direction (6); unit coordinates (6) */
+    int kinds[MAXD];           /* this system's: kind (the role's words), pitch, text */
+    double pitches[MAXD];
+    PyObject *texts[MAXD];
+} Out;
+
+/* describe_one: the described screws of span(a) (na rows) modulo span(c) (nc rows), about ref, appended to o
+ * (0, or -1: an SVD did not converge, or a Python error is set) */
+int describe_one(Out *o, int na, const double *a, int nc, const double *c, const double *ref);
+
+/* kernel_read.c: the legs' generators and the joint points in world coordinates; the entry of describe */
+PyObject *describe_py(PyObject *self, PyObject *args);
 PyObject *generators_py(PyObject *self, PyObject *args);
 PyObject *joint_points_py(PyObject *self, PyObject *args);
 

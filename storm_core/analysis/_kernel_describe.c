@@ -15,29 +15,12 @@
  * Screws are [s; s0] with s0 = r x s + h s (the paper's eq. 1); rows are row-major 6-vectors. */
 #include "_kernel.h"
 
-/* The tolerances of storm_core._tolerances (describe_rules there: passed by the caller). */
-typedef struct {
-    double direction, zero_pitch, common_point, print_zero, zero_column;
-} Reading;
-#define N_READING 5
-
-#define MAXD 6 /* most described screws of one system */
-
 static const char *WORDS[3][3] = {
     {"force", "couple", "wrench"}, {"rotation", "translation", "twist"},
     {"zero-pitch screw", "infinite-pitch screw", "screw"}};
 enum { WRENCH = 0, TWIST = 1 };
 
 /* --------------------------------------------------------------------------------- described screws */
-
-typedef struct {
-    const Reading *r;
-    int role, count, first; /* described so far (all systems), the first of this system */
-    double *numbers, *coords;  /* per described screw: point, direction (6); unit coordinates (6) */
-    int kinds[MAXD];           /* this system's: kind (the role's words), pitch, text */
-    double pitches[MAXD];
-    PyObject *texts[MAXD];
-} Out;
 
 /* _clean: entries below print_zero max(scale, 1) are zero. */
 static void clean(double *v, int n, double scale, const Reading *r) {
@@ -423,7 +406,7 @@ static int lines(Out *o, int n, const double *dirs, const double *moments, const
 }
 
 /* describe_quotient: readable screws of span(a) (na rows) that with span(c) (nc rows) span it. */
-static int describe_one(Out *o, int na, const double *a, int nc, const double *c, const double *ref) {
+int describe_one(Out *o, int na, const double *a, int nc, const double *c, const double *ref) {
     const Reading *r = o->r;
     double pure_a[9], dirs_a[9], line_a[18], pure_c[9], dirs_c[9], line_c[18], ext[9];
     int npa, nda, npc, ndc;
@@ -485,127 +468,4 @@ static int describe_one(Out *o, int na, const double *a, int nc, const double *c
         if (emit(o, m, pj)) return -1;
     }
     return 0;
-}
-
-static PyObject *KEYS[6]; /* the fields of ScrewDescription, interned */
-static const char *KEY_NAMES[6] = {"kind", "point", "direction", "pitch", "coords", "text"};
-
-/* The ScrewDescription objects of this system's described screws (as ScrewDescription._of: the fields set
- * by object.__setattr__), as a tuple; views: the read-only points, directions and coords arrays. */
-static PyObject *objects(Out *o, PyObject *cls, PyObject *words, PyObject **views) {
-    int n = o->count - o->first;
-    PyObject *out = PyTuple_New(n), *none = PyTuple_New(0);
-    for (int i = 0; out && none && i < n; i++) {
-        int at = o->first + i;
-        PyObject *obj = PyBaseObject_Type.tp_new((PyTypeObject *)cls, none, NULL);
-        PyObject *v[6] = {PyTuple_GetItem(words, 3 * o->role + o->kinds[i]), PySequence_GetItem(views[0], at),
-                          PySequence_GetItem(views[1], at), PyFloat_FromDouble(o->pitches[i]),
-                          PySequence_GetItem(views[2], at), o->texts[i]};
-        Py_XINCREF(v[0]);
-        o->texts[i] = NULL; /* v[5] owns it now */
-        int bad = !obj;
-        for (int k = 0; k < 6; k++) {
-            if (!bad && (!v[k] || PyObject_GenericSetAttr(obj, KEYS[k], v[k]))) bad = 1;
-            Py_XDECREF(v[k]);
-        }
-        if (bad) {
-            Py_XDECREF(obj);
-            Py_CLEAR(out);
-            break;
-        }
-        PyTuple_SET_ITEM(out, i, obj);
-    }
-    Py_XDECREF(none);
-    return out;
-}
-
-static void drop_texts(Out *o) {
-    for (int i = 0; i < o->count - o->first; i++) Py_CLEAR(o->texts[i]);
-}
-
-/* describe(rows, systems, refs, rules, numbers, coords, views, cls, words): the readable bases of S systems
- * in one call. rows (N x 6) holds every system's rows; systems (S x 6, int64): a_start, a_count, c_start,
- * c_count (the subsystem; 0 rows: none), role (0 wrench, 1 twist, 2 screw), the row of refs (R x 3) it is
- * described about; rules: Reading above. Writes each described screw's point and direction into a row of
- * numbers (x 6) and its unit coordinates into coords (x 6) (at least 6 S rows each); views: a tuple of
- * three read-only arrays whose rows the descriptions hold (points, directions, coords: views of those);
- * cls: ScrewDescription; words: the 9 kind words (3 per role). Returns the list of S tuples of
- * ScrewDescription and the list of their bases (views of coords: the rows of each system's), or None when an SVD did not converge or a system has more than MAXR rows (the caller
- * then takes the reference path). */
-PyObject *describe_py(PyObject *self, PyObject *args) {
-    (void)self;
-    PyObject *ob[6], *views_tuple, *cls, *words, *views[3];
-    if (!PyArg_ParseTuple(args, "OOOOOOO!O!O!", &ob[0], &ob[1], &ob[2], &ob[3], &ob[4], &ob[5], &PyTuple_Type,
-                          &views_tuple, &PyType_Type, &cls, &PyTuple_Type, &words))
-        return NULL;
-    if (PyTuple_GET_SIZE(views_tuple) != 3 || PyTuple_GET_SIZE(words) != 9) {
-        PyErr_SetString(PyExc_ValueError, "storm_core.analysis._kernel.describe: 3 views and 9 words expected");
-        return NULL;
-    }
-    for (int i = 0; i < 3; i++) views[i] = PyTuple_GET_ITEM(views_tuple, i);
-    for (int i = 0; i < 6; i++)
-        if (!KEYS[i] && !(KEYS[i] = PyUnicode_InternFromString(KEY_NAMES[i]))) return NULL;
-    Buf b[6];
-    memset(b, 0, sizeof(b));
-    PyObject *list = NULL, *bases = NULL, *result = NULL;
-    if (get(ob[0], &b[0], 0, 1, 0, "rows") || get(ob[1], &b[1], 0, 0, 0, "systems") ||
-        get(ob[2], &b[2], 0, 1, 0, "refs") || get(ob[3], &b[3], 0, 1, N_READING, "rules"))
-        goto done;
-    Py_ssize_t n_rows = b[0].view.len / 48, n_sys = b[1].view.len / 48, n_refs = b[2].view.len / 24;
-    if (get(ob[4], &b[4], 1, 1, 36 * n_sys, "numbers") || get(ob[5], &b[5], 1, 1, 36 * n_sys, "coords"))
-        goto done;
-    const long long *sys = (const long long *)b[1].view.buf;
-    int fits = 1;
-    for (Py_ssize_t i = 0; i < n_sys; i++) {
-        const long long *x = sys + 6 * i;
-        if (x[0] < 0 || x[1] < 0 || x[2] < 0 || x[3] < 0 || x[0] + x[1] > n_rows || x[2] + x[3] > n_rows ||
-            x[4] < 0 || x[4] > 2 || x[5] < 0 || x[5] >= n_refs) {
-            PyErr_Format(PyExc_ValueError, "storm_core.analysis._kernel.describe: system %zd out of range", i);
-            goto done;
-        }
-        if (x[1] > MAXR || x[3] > MAXR) fits = 0;
-    }
-    if (!fits) {
-        result = Py_None;
-        Py_INCREF(result);
-        goto done;
-    }
-    list = PyList_New(n_sys);
-    bases = PyList_New(n_sys);
-    if (!list || !bases) goto done;
-    Reading rd;
-    memcpy(&rd, b[3].view.buf, sizeof(rd));
-    Out o;
-    memset(&o, 0, sizeof(o));
-    o.r = &rd;
-    o.numbers = (double *)b[4].view.buf;
-    o.coords = (double *)b[5].view.buf;
-    const double *rows = (const double *)b[0].view.buf, *refs = (const double *)b[2].view.buf;
-    for (Py_ssize_t i = 0; i < n_sys; i++) {
-        const long long *x = sys + 6 * i;
-        o.role = (int)x[4];
-        o.first = o.count;
-        if (describe_one(&o, (int)x[1], rows + 6 * x[0], (int)x[3], rows + 6 * x[2], refs + 3 * x[5])) {
-            drop_texts(&o);
-            if (PyErr_Occurred()) goto done;
-            result = Py_None; /* an SVD did not converge */
-            Py_INCREF(result);
-            goto done;
-        }
-        PyObject *t = objects(&o, cls, words, views);
-        if (!t) {
-            drop_texts(&o);
-            goto done;
-        }
-        PyList_SET_ITEM(list, i, t);
-        PyObject *basis = PySequence_GetSlice(views[2], o.first, o.count); /* its rows of coords */
-        if (!basis) goto done;
-        PyList_SET_ITEM(bases, i, basis);
-    }
-    result = PyTuple_Pack(2, list, bases);
-done:
-    Py_XDECREF(list);
-    Py_XDECREF(bases);
-    release(b, 6);
-    return result;
 }
