@@ -82,6 +82,30 @@ def test_singularity_entered_ends_the_episode() -> None:
     assert terminated and info["singular"]
 
 
+@pytest.mark.parametrize("q5", [math.pi / 2, -math.pi / 2])
+def test_singularity_margin_vanishes_at_the_6r_arms_wrist_singularity(q5: float) -> None:
+    """Hand-derived: the 6R arm's wrist is spherical (joint 4 along x, joint 5 along y, joint 6 along −z,
+    all through the wrist centre (0.432, 0, 1.092) m at the reference). Joint 5 at ±π/2 turns joint 6's axis
+    to Rot_y(±π/2)(−z) = ∓x through the same centre: joints 4 and 6 on one line, the six joint twists of
+    rank 5, σ₆ / σ₁ = 0 and DOF 5. Joint 5 at ±π/2 ∓ 0.3 rad is regular; a step from the singular pose (the
+    servos sag it about 0.03 rad) stays within a 0.05 margin of it, and the episode ends there."""
+    env = gym.make("storm/Singularity-v0", model="6r-arm", singular_margin=0.05)
+    env.reset(seed=0)
+    u = env.unwrapped
+    q = np.array(u.sim.q0, dtype=float)
+    for angle, singular in ((q5 - math.copysign(0.3, q5), False), (q5, True)):
+        q[4] = angle
+        u.set_state(q)
+        state = u.probe.live(u.data)
+        if singular:
+            assert state.singularity_margin < 1e-9 and state.dof == 5
+        else:
+            assert state.singularity_margin > 0.05 and state.dof == 6
+    hold = u.normalized(u.data.ctrl).astype(np.float32)  # the servos' set points at the singular pose
+    _, _, terminated, _, info = env.step(hold)
+    assert info["singularity_margin"] < 0.05 and info["singular"] and terminated
+
+
 # ---- CableTrack-v0 -------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("model", ["cable-2r", "cable-3r"])

@@ -203,6 +203,9 @@ class LiveAnalysis:
             stacks.append([leg_rows + 6 * (n + i) + r for i in range(n) for r in range(6)])
         self._levels.append(self._padded(stacks, zero))
         self._n_legs = n
+        # a serial chain's singularity margin is σ_n / σ₁ of its n joint screws (n <= 6), which vanishes
+        # when they lose rank; with sub-loops the chain's own order stands in for n
+        self._chain_width = min(len(legs[0][0]), 6) if self.serial and legs and not legs[0][1] else 0
         self._base = np.zeros((k + 4, 6))
         self._base[k + 1:, :3] = np.eye(3)  # the couples [e; 0] as scaled wrenches
         self._build_stages()
@@ -269,8 +272,8 @@ class LiveAnalysis:
             margin = math.nan
         elif self.serial:  # the chain's own twist system
             legs = self._stages[-2]
-            k = int(legs.order[0])
-            margin = float(legs.s[0, k - 1] / legs.s[0, 0]) if k else 0.0
+            k = self._chain_width or int(legs.order[0])
+            margin = float(legs.s[0, k - 1] / legs.s[0, 0]) if k and legs.s[0, 0] > 0 else 0.0
         else:
             margin = float(s_plat[2, 5] / s_plat[2, 0]) if s_plat[2, 0] > 0 else 0.0
         kept = float(s_plat[0, constraints - 1] / s_plat[0, 0]) if constraints else 1.0
