@@ -54,6 +54,10 @@ class Where:
         self.counts[tag] = self.counts.get(tag, 0) + 1
         return self.counts[tag]
 
+    def later(self, el: Element, n: int | None = None) -> Label:
+        """:meth:`at`, made when a message shows it (``str``, an f-string): most elements have no error."""
+        return Label(self, el, n)
+
     def at(self, el: Element, n: int | None = None) -> str:
         line = getattr(el, "sourceline", None)
         loc = f"{self.filename}:{line}" if line else self.filename
@@ -62,6 +66,22 @@ class Where:
         if name:
             label += f" {shown(name)}"
         return f"{loc}: {label}"
+
+
+class Label:
+    """:meth:`Where.at` of an element, made on first ``str`` (what a message shows)."""
+
+    __slots__ = ("_el", "_n", "_text", "_where")
+
+    def __init__(self, where: Where, el: Element, n: int | None) -> None:
+        self._where, self._el, self._n, self._text = where, el, n, ""
+
+    def __str__(self) -> str:
+        if not self._text:
+            self._text = self._where.at(self._el, self._n)
+        return self._text
+
+    __format__ = object.__format__  # format(label, "") is str(label)
 
 
 #: Largest model file read, in bytes (64 MiB); a bigger file is refused with one line (the models of

@@ -61,7 +61,7 @@ def _children(el: Element, where: Where, allowed: Sequence[str]) -> Iterator[Ele
 
 def _joint_el(el: Element, where: Where) -> Joint:
     n = where.number(el)
-    return parse_joint(el, where.at(el, n))
+    return parse_joint(el, where.later(el, n))
 
 
 def _leg_el(el: Element, where: Where) -> Leg:

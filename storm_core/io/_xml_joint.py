@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from storm_core._validate import FloatArray, shown
+from storm_core.io._reader import Label
 from storm_core.mechanism._joint import FREEDOMS, KINDS, Joint, plain_joint
 from storm_core.mechanism._joint_checks import FREE_LIMITS
 
@@ -33,7 +34,7 @@ def numbers(text: str, what: str) -> list[float]:
         raise ValueError(f"{what}: cannot read {shown(text)} as numbers") from None
 
 
-def opt_xyz(el: Element, attr: str, where: str, *, unit: bool = False) -> list[float] | None:
+def opt_xyz(el: Element, attr: str, where: str | Label, *, unit: bool = False) -> list[float] | None:
     """An optional ``x y z`` attribute (finite; ``unit``: non-zero, an axis); ``None`` when absent."""
     text = el.get(attr)
     if text is None:
@@ -49,7 +50,7 @@ def opt_xyz(el: Element, attr: str, where: str, *, unit: bool = False) -> list[f
     return v
 
 
-def xyz(el: Element, attr: str, where: str, *, unit: bool = False) -> list[float]:
+def xyz(el: Element, attr: str, where: str | Label, *, unit: bool = False) -> list[float]:
     """A required ``x y z`` attribute (see :func:`opt_xyz`)."""
     v = opt_xyz(el, attr, where, unit=unit)
     if v is None:
@@ -57,18 +58,18 @@ def xyz(el: Element, attr: str, where: str, *, unit: bool = False) -> list[float
     return v
 
 
-def vector(el: Element, attr: str, where: str, *, unit: bool = False) -> FloatArray:
+def vector(el: Element, attr: str, where: str | Label, *, unit: bool = False) -> FloatArray:
     """:func:`xyz` as an array."""
     return np.array(xyz(el, attr, where, unit=unit))
 
 
-def opt_vector(el: Element, attr: str, where: str, *, unit: bool = False) -> FloatArray | None:
+def opt_vector(el: Element, attr: str, where: str | Label, *, unit: bool = False) -> FloatArray | None:
     """:func:`opt_xyz` as an array."""
     v = opt_xyz(el, attr, where, unit=unit)
     return None if v is None else np.array(v)
 
 
-def rows_of(el: Element, attr: str, where: str, cols: int,
+def rows_of(el: Element, attr: str, where: str | Label, cols: int,
             rows: int | None = None) -> list[list[float]] | None:
     """An optional attribute of rows of ``cols`` numbers separated by ';' (``rows`` of them if given)."""
     text = el.get(attr)
@@ -81,7 +82,8 @@ def rows_of(el: Element, attr: str, where: str, cols: int,
     return out
 
 
-def matrix(el: Element, attr: str, where: str, cols: int, rows: int | None = None) -> FloatArray | None:
+def matrix(el: Element, attr: str, where: str | Label, cols: int,
+           rows: int | None = None) -> FloatArray | None:
     """:func:`rows_of` as an array."""
     out = rows_of(el, attr, where, cols, rows)
     return None if out is None else np.array(out, dtype=float)
@@ -97,7 +99,7 @@ def boolean(text: str, what: str) -> bool:
     raise ValueError(f"{what}: expected 'true' or 'false', got {shown(text)}")
 
 
-def _axes(el: Element, kind: str, name: str, point: list[float], where: str) -> list[list[float]]:
+def _axes(el: Element, kind: str, name: str, point: list[float], where: str | Label) -> list[list[float]]:
     """The axes of a joint of ``kind`` as written (R P H C: ``axis``; U: ``axis``, ``axis2``; S: ``axes`` or
     x, y, z; E: ``axes`` or ``normal`` and ``u``)."""
     if kind in ("R", "P", "H", "C"):
@@ -125,8 +127,8 @@ def _axes(el: Element, kind: str, name: str, point: list[float], where: str) -> 
     return axes
 
 
-def parse_joint(el: Element, where: str) -> Joint:
-    """The joint of a ``<joint>`` element; ``where`` names it in messages."""
+def parse_joint(el: Element, where: str | Label) -> Joint:
+    """The joint of a ``<joint>`` element; ``where`` names it in messages (made when one is shown)."""
     unknown = sorted(set(el.keys()) - JOINT_ATTRS)
     if unknown:
         raise ValueError(f"{where}: unknown attribute {shown(unknown[0])}")

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import ast
 import copy
+import importlib
 import math
 import re
 from collections.abc import Callable
@@ -224,10 +225,22 @@ def parametric_root(root: Element, filename: str,
                               read)
 
 
+def _braced(root: Element) -> bool:
+    """Whether an attribute of the document holds a brace (an expression): one XPath (compiled once), in
+    lxml's C, not a Python loop over every attribute."""
+    global _BRACED_XPATH
+    if _BRACED_XPATH is None:
+        etree = importlib.import_module("lxml.etree")  # lazy, as the parser (lxml ships no type stubs)
+        _BRACED_XPATH = etree.XPath('boolean(//@*[contains(., "{") or contains(., "}")])')
+    return bool(_BRACED_XPATH(root))
+
+
+_BRACED_XPATH: Any = None
+
+
 def with_defaults(root: Element, filename: str) -> Element:
     """``root`` with its expressions filled with the defaults (``root`` itself when it has none)."""
-    if not any("{" in v or "}" in v for el in root.iter() if isinstance(el.tag, str) for v in el.values()) \
-            and root.find("parameter") is None:
+    if not _braced(root) and root.find("parameter") is None:
         return root
     return parametric_root(root, filename).filled()
 

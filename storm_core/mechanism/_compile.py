@@ -216,10 +216,15 @@ class _Compiler:
         steps = list(range(first, first + len(idx)))
         offset = self.offsets[joint.name]
         self.screws.append(rows)
+        act = joint.actuated
+        if len(idx) == 1:  # most joints: one step
+            self.coord.append(offset)
+            self.parent.append(par)
+            return first, steps, [act[0]]
         self.coord.extend([offset + f for f in idx])
         self.parent.append(par)  # each step's parent is the step before it
         self.parent.extend(steps[:-1])
-        return steps[-1], steps, [joint.actuated[f] for f in idx]
+        return steps[-1], steps, [act[f] for f in idx]
 
     def link(self, name: str, step: int) -> None:
         self.link_names.append(name)

@@ -228,7 +228,7 @@ class Joint:
     ) -> Joint:
         """S = three concurrent R through ``point`` (about ``axes``, default world x, y, z)."""
         return cls._make(
-            "S", _pt(point, name, "S"), np.eye(3) if axes is None else axes, 0.0, name, actuated, limits
+            "S", _pt(point, name, "S"), _WORLD_AXES if axes is None else axes, 0.0, name, actuated, limits
         )
 
     @classmethod
@@ -406,6 +406,7 @@ class Joint:
 
 
 _STEPS = {n: tuple(range(n)) for n in (1, 2, 3)}
+_WORLD_AXES = read_only(np.eye(3))  # a spherical joint's default axes x, y, z (read, never written)
 
 
 def _rows_through(kind: str, pt: list[float], axes: list[list[float]], pitch: float) -> list[list[float]]:

@@ -151,6 +151,10 @@ def check_axes_of_kind(a: list[list[float]], name: str, kind: str) -> None:
 
 def checked_pitch(value: float, name: str, kind: str) -> float:
     """A joint's pitch: finite and within ``±MAX_COORDINATE`` for H, zero for every other kind."""
+    if type(value) is float or type(value) is int:  # the common case: no message made
+        h = float(value)
+        if (h == 0.0 and kind != "H") or (kind == "H" and abs(h) <= MAX_COORDINATE):
+            return h
     where = label(name, kind)
     pitch = check_pitch(value, f"{where}: pitch")
     if kind == "H" and not math.isfinite(pitch):
