@@ -128,41 +128,64 @@ def parse_xml(data: bytes, filename: str) -> Element:
     return root
 
 
+def _kind_checked(p: Path, mode: int, size: int, what: str) -> None:
+    """A regular file of at most :data:`MAX_FILE_BYTES`, else a one-line ``ValueError`` saying what it is."""
+    if stat.S_ISDIR(mode):
+        raise ValueError(f"{p}: is a folder, expected a {what} file")
+    if not stat.S_ISREG(mode):
+        raise ValueError(f"{p}: is not a regular file (a device, FIFO or socket), expected a {what} file")
+    if size > MAX_FILE_BYTES:
+        raise ValueError(f"{p}: larger than {MAX_FILE_BYTES // 2**20} MiB, the most a {what} file may have")
+
+
+def _refused(p: Path, what: str, opening: OSError) -> ValueError:
+    """Why ``p`` could not be opened: what it is (:func:`_kind_checked`), else the error of the opening."""
+    try:
+        st = p.stat()
+    except OSError as exc:
+        return ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})")
+    try:
+        _kind_checked(p, st.st_mode, st.st_size, what)
+    except ValueError as exc:
+        return exc
+    return ValueError(f"{p}: cannot read the {what} file ({opening.strerror or opening})")
+
+
 def read_bytes(path: PathLike, what: str) -> tuple[bytes, str]:
     """The file's bytes and its name for messages; ``FileNotFoundError`` names the missing path.
 
     Only a regular file is read (a folder, device, FIFO or socket is a ``ValueError``; ``/dev/zero`` and a
-    FIFO would read for ever or block), and at most :data:`MAX_FILE_BYTES` of it."""
+    FIFO would read for ever or block), and at most :data:`MAX_FILE_BYTES` of it. Opened first (without
+    blocking) and asked what it is: one stat and one read for a model file, the folder or device refused
+    before anything is read."""
     p = Path(path)
     try:
-        st = p.stat()
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except FileNotFoundError:
         raise FileNotFoundError(f"{p}: no such {what} file") from None
     except OSError as exc:
-        raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
-    if stat.S_ISDIR(st.st_mode):
-        raise ValueError(f"{p}: is a folder, expected a {what} file")
-    if not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"{p}: is not a regular file (a device, FIFO or socket), expected a {what} file")
-    too_big = f"{p}: larger than {MAX_FILE_BYTES // 2**20} MiB, the most a {what} file may have"
-    if st.st_size > MAX_FILE_BYTES:
-        raise ValueError(too_big)
+        raise _refused(p, what, exc) from None
     try:
-        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-        with os.fdopen(fd, "rb") as handle:
-            now = os.fstat(handle.fileno())
-            if not stat.S_ISREG(now.st_mode):
-                raise ValueError(f"{p}: is not a regular file, expected a {what} file")
-            # its size and one byte more (a buffer of the cap would cost more than the read), then the
-            # rest up to the cap if it grew meanwhile
-            data = handle.read(min(now.st_size, MAX_FILE_BYTES) + 1)
-            if len(data) > now.st_size:
-                data += handle.read(MAX_FILE_BYTES + 1 - len(data))
+        st = os.fstat(fd)
+        _kind_checked(p, st.st_mode, st.st_size, what)
+        # its size and one byte more (a buffer of the cap would cost more than the read), then the rest up
+        # to the cap if it grew meanwhile
+        parts: list[bytes] = []
+        total = 0
+        while total <= MAX_FILE_BYTES:
+            want = (st.st_size + 1 if total <= st.st_size else MAX_FILE_BYTES + 1) - total
+            chunk = os.read(fd, min(want, MAX_FILE_BYTES + 1 - total))
+            if not chunk:
+                break
+            parts.append(chunk)
+            total += len(chunk)
     except OSError as exc:
         raise ValueError(f"{p}: cannot read the {what} file ({exc.strerror or exc})") from None
-    if len(data) > MAX_FILE_BYTES:
-        raise ValueError(too_big)
-    return data, str(p)
+    finally:
+        os.close(fd)
+    if total > MAX_FILE_BYTES:
+        raise ValueError(f"{p}: larger than {MAX_FILE_BYTES // 2**20} MiB, the most a {what} file may have")
+    return parts[0] if len(parts) == 1 else b"".join(parts), str(p)
 
 
 __all__ = ["MAX_FILE_BYTES", "STORM_NS", "Where", "parse_xml", "read_bytes", "shown", "tag_name",
