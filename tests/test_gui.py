@@ -317,9 +317,22 @@ def test_play_the_motion(page) -> None:
 
 @pytest.mark.slow
 def test_validate_and_video(page) -> None:
-    for label, value in (("run length (s)", "0.6"), ("excitation seed", "3"), ("runs", "1")):
-        row_input(page, label).fill(value)
-        row_input(page, label).press("Tab")
+    # each widget typed into until the page's echo of the server's values shows it (the browser's number
+    # input may drop a value typed while the page redraws: the echo is what a user checks too)
+    typed = (("run length (s)", "0.6", r"of 0\.6 s,"), ("excitation seed", "3", r"seed\(s\) 3\b"),
+             ("runs", "1", r"to run: 1 run\(s\)"))
+    for label, value, echo in typed:
+        for attempt in range(3):
+            row_input(page, label).fill(value)
+            row_input(page, label).press("Tab")
+            try:
+                wait_text(page, echo, timeout=10)
+                break
+            except AssertionError:
+                print(f"{label}: typed {value!r}, not held by the server: typing it again")
+                if attempt == 2:
+                    raise
+    wait_text(page, r"to run: 1 run\(s\) of 0.6 s, seed\(s\) 3\b")
     page.get_by_role("button", name="validate in MuJoCo (with its video)").click()
     wait_text(page, r"validation: (agrees|INCONCLUSIVE)\W+\(1 run\(s\), seed\(s\) 3, 0.6 s = \d+ steps",
               timeout=120)

@@ -295,6 +295,12 @@ def test_the_page_validates_with_its_run_length_and_seed(tmp_path: Path) -> None
     with GuiServer(str(path), port=0) as gui:
         panel = gui.app.run
         panel.seconds.value, panel.seed.value, panel.runs.value = 0.3, 4, 1
+        assert panel.plan_text() == "to run: 1 run(s) of 0.3 s, seed(s) 4"
+        panel.runs.value = 3
+        assert panel.plan_text() == "to run: 3 run(s) of 0.3 s, seed(s) 4, 5, 6"
+        panel.seconds.value = 0.0
+        assert panel.plan_text().startswith("validation: run length: expected seconds in (0, ")
+        panel.seconds.value, panel.runs.value = 0.3, 1
         panel._validate()  # what the button runs on its own thread
         steps = round(0.3 / gui.app.latest.sim.model.opt.timestep)
         assert f"(1 run(s), seed(s) 4, 0.3 s = {steps} steps of " in panel.result.content

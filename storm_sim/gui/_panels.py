@@ -160,11 +160,23 @@ class RunPanel:
                                        hint="seed of the first run's random excitation (the video's run)")
             self.runs = gui.add_number("runs", 2, min=1, max=MAX_RUNS, step=1,
                                        hint="validation runs, seeds counted up from the excitation seed")
+            self.plan = gui.add_markdown(self.plan_text())
             self.validate = gui.add_button("validate in MuJoCo (with its video)")
             self.result = gui.add_markdown("")
             self.player = gui.add_html("")
+        for widget in (self.seconds, self.seed, self.runs):
+            widget.on_update(lambda _: setattr(self.plan, "content", self.plan_text()))
         self.play.on_click(lambda _: _in_thread(app, self.animate))
         self.validate.on_click(lambda _: _in_thread(app, self._validate))
+
+    def plan_text(self) -> str:
+        """The validation the widgets ask for, as the server holds it (or what is wrong with them)."""
+        try:
+            ex = page_excitation(self.seconds.value, self.seed.value, self.runs.value)
+        except ValueError as error:
+            return str(error)
+        seeds = ", ".join(str(s) for s in ex.seeds)
+        return f"to run: {len(ex.seeds)} run(s) of {ex.seconds:g} s, seed(s) {seeds}"
 
     def animate(self) -> None:
         """Move every actuated joint along the predicted platform freedoms from the pose on the page, up,
