@@ -3,8 +3,9 @@
 Usage: ``python bench/bench_build.py [--quick]`` from the repository root. For each registered mechanism it
 measures, in the same run, on one core:
 
-* ``build``: ``load_mechanism(name)``, the model's builder: its joints, legs and the ``Mechanism`` (joint
-  names given to the unnamed joints, names and couplings checked);
+* ``build``: the model's builder (``LIBRARY.get(name).builder()``, what ``load_mechanism(name)`` runs for
+  a parameter set it has not built yet; it keeps the mechanisms it built): its joints, legs and the
+  ``Mechanism`` (joint names given to the unnamed joints, names and couplings checked);
 * ``+compile``: the build and the compiled kinematic program (``m.program``, which the first analysis of a
   mechanism needs: elementary screws, link names, leg plans);
 * ``analyze``: the bare ``analyze(m)`` on a mechanism built beforehand (the baseline);
@@ -34,7 +35,7 @@ if (_REPO / "storm_core" / "__init__.py").exists():
     sys.path.insert(0, str(_REPO))
 
 from storm_core import analyze, library_names  # noqa: E402
-from storm_core.library import load_mechanism  # noqa: E402
+from storm_core.library import LIBRARY, load_mechanism  # noqa: E402
 
 
 def per_call(fn: Callable[[], object], calls: int, repeats: int) -> float:
@@ -52,8 +53,9 @@ def bench(name: str, calls: int, repeats: int) -> tuple[float, float, float]:
     """``(build, build + compile, analyze)`` seconds per call for the registered mechanism ``name``."""
     m = load_mechanism(name)
     analyze(m)  # warm: the mechanism's cached plans, as a user's second call
-    build = per_call(lambda: load_mechanism(name), calls, repeats)
-    compiled = per_call(lambda: load_mechanism(name).program, calls, repeats)
+    builder = LIBRARY.get(name).builder  # a new build each call (load_mechanism would return the kept one)
+    build = per_call(builder, calls, repeats)
+    compiled = per_call(lambda: builder().program, calls, repeats)
     bare = per_call(lambda: analyze(m), calls, repeats)
     return build, compiled, bare
 
