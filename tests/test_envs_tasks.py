@@ -11,6 +11,7 @@ import pytest
 
 gym = pytest.importorskip("gymnasium")
 import storm_envs  # noqa: E402, F401
+from gymnasium.utils import seeding  # noqa: E402
 
 pytestmark = [pytest.mark.mujoco, pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")]
 
@@ -21,10 +22,19 @@ def test_track_reference_lies_in_the_predicted_freedoms_and_the_outside_part_is_
     env = gym.make("storm/Track-v0")
     obs, info = env.reset(seed=0)
     u = env.unwrapped
-    basis = obs[32:68].reshape(6, 6)[:info["dof"]]
+    projector = obs[32:68].reshape(6, 6)
     np.testing.assert_allclose(obs[26:32], u.direction)
     assert (info["dof"], info["motion_type"]) == (3, "1T2R")  # 3-RPS (Hunt)
-    np.testing.assert_allclose(basis @ basis.T, np.eye(3), atol=1e-9)  # orthonormal rows
+    # the freedoms' projector: symmetric, idempotent, trace = DOF, the same as from any other basis
+    np.testing.assert_allclose(projector, projector.T, atol=1e-12)
+    np.testing.assert_allclose(projector @ projector, projector, atol=1e-9)
+    assert np.trace(projector) == pytest.approx(3.0, abs=1e-9)
+    basis = u.probe.state.basis
+    mixed = np.linalg.qr((np.array([[2.0, 1.0, 0.0], [0.0, -1.0, 3.0], [1.0, 0.0, 1.0]]) @ basis).T)[0].T
+    np.testing.assert_allclose(mixed.T @ mixed, projector, atol=1e-9)
+    # the pattern's direction: P g / |P g|, g the seed's first standard normal 6-vector (basis-free)
+    g = seeding.np_random(0)[0].standard_normal(6)
+    np.testing.assert_allclose(u.direction, projector @ g / np.linalg.norm(projector @ g), atol=1e-9)
     # the reference twist (scaled) is a combination of the freedoms
     t = u.probe.live.scaled_twist(u.reference_twist(0.5))
     assert np.linalg.norm(t) > 0 and np.linalg.norm(t - basis.T @ (basis @ t)) < 1e-9 * np.linalg.norm(t)
@@ -80,6 +90,30 @@ def test_singularity_entered_ends_the_episode() -> None:
     env.reset(seed=0)
     _, _, terminated, _, info = env.step(np.zeros(3, np.float32))
     assert terminated and info["singular"]
+
+
+@pytest.mark.parametrize("q5", [math.pi / 2, -math.pi / 2])
+def test_singularity_margin_vanishes_at_the_6r_arms_wrist_singularity(q5: float) -> None:
+    """Hand-derived: the 6R arm's wrist is spherical (joint 4 along x, joint 5 along y, joint 6 along −z,
+    all through the wrist centre (0.432, 0, 1.092) m at the reference). Joint 5 at ±π/2 turns joint 6's axis
+    to Rot_y(±π/2)(−z) = ∓x through the same centre: joints 4 and 6 on one line, the six joint twists of
+    rank 5, σ₆ / σ₁ = 0 and DOF 5. Joint 5 at ±π/2 ∓ 0.3 rad is regular; a step from the singular pose (the
+    servos sag it about 0.03 rad) stays within a 0.05 margin of it, and the episode ends there."""
+    env = gym.make("storm/Singularity-v0", model="6r-arm", singular_margin=0.05)
+    env.reset(seed=0)
+    u = env.unwrapped
+    q = np.array(u.sim.q0, dtype=float)
+    for angle, singular in ((q5 - math.copysign(0.3, q5), False), (q5, True)):
+        q[4] = angle
+        u.set_state(q)
+        state = u.probe.live(u.data)
+        if singular:
+            assert state.singularity_margin < 1e-9 and state.dof == 5
+        else:
+            assert state.singularity_margin > 0.05 and state.dof == 6
+    hold = u.normalized(u.data.ctrl).astype(np.float32)  # the servos' set points at the singular pose
+    _, _, terminated, _, info = env.step(hold)
+    assert info["singularity_margin"] < 0.05 and info["singular"] and terminated
 
 
 # ---- CableTrack-v0 -------------------------------------------------------------------------------
