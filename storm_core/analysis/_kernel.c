@@ -601,4 +601,12 @@ static struct PyModuleDef module = {
     -1, methods, NULL, NULL, NULL, NULL,
 };
 
-PyMODINIT_FUNC PyInit__kernel(void) { return PyModule_Create(&module); }
+#ifndef STORM_KERNEL_SOURCE
+#define STORM_KERNEL_SOURCE "unknown"
+#endif
+
+PyMODINIT_FUNC PyInit__kernel(void) {  /* source_hash: see setup.py's kernel_source_hash */
+    PyObject *m = PyModule_Create(&module);
+    if (m != NULL && PyModule_AddStringConstant(m, "source_hash", STORM_KERNEL_SOURCE) < 0) Py_CLEAR(m);
+    return m;
+}

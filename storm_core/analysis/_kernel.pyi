@@ -7,6 +7,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+source_hash: str
+
 def svd(
     a: npt.NDArray[np.float64],
     m: int,

@@ -23,9 +23,12 @@ equal singular values of its first halves: a pencil of couples, say), in the cho
 
 from __future__ import annotations
 
+import hashlib
+import warnings
 from dataclasses import dataclass
 from functools import lru_cache
 from itertools import accumulate
+from pathlib import Path
 from types import ModuleType
 
 import numpy as np
@@ -47,6 +50,35 @@ try:  # the compiled kernel, built at install time when a C compiler is there (s
 
     _HAVE_KERNEL = True
 except ImportError:  # pragma: no cover - an install without a C compiler: numpy does it
+    _HAVE_KERNEL = False
+
+
+def kernel_source_hash(folder: Path) -> str:
+    """SHA-256 (hex, first 16) of the kernel's C sources and header in ``folder`` by file name order, as
+    setup.py computes it into the module's ``source_hash``."""
+    digest = hashlib.sha256()
+    for path in sorted([*folder.glob("_kernel*.c"), *folder.glob("_kernel*.h")], key=lambda p: p.name):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
+def stale_kernel(module: ModuleType) -> str | None:
+    """Why ``module`` (the compiled kernel) must not be used, or None: when its C sources sit beside it (a
+    source tree with an in-place build) and it was built from other ones, its calls no longer match the
+    Python that calls them. An installed package carries no sources: nothing to compare, None."""
+    folder = Path(str(module.__file__)).parent
+    if not (folder / "_kernel.c").exists():
+        return None
+    built, here = getattr(module, "source_hash", "unknown"), kernel_source_hash(folder)
+    if built == here:
+        return None
+    return (f"storm_core: the compiled kernel {module.__file__} was built from other sources than those "
+            f"beside it (hash {built}, sources {here}): not used, the Python reference computes instead "
+            "(slower); rebuild it with `python setup.py build_ext --inplace` or delete it")
+
+
+if _HAVE_KERNEL and (_why := stale_kernel(_compiled)) is not None:
+    warnings.warn(_why, RuntimeWarning, stacklevel=1)
     _HAVE_KERNEL = False
 
 
