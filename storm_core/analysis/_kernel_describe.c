@@ -103,78 +103,10 @@ static void cross3(const double *a, const double *b, double *out) {
     out[0] = a[1] * b[2] - a[2] * b[1], out[1] = a[2] * b[0] - a[0] * b[2], out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/* The SVD of the row-major k x 3 matrix a: singular values s (3, descending) and the rows of vh (3 x 3). */
+/* The SVD of the row-major k x 3 matrix a: singular values s (3, descending) and the rows of vh (3 x 3):
+ * the kernel's svd (_kernel.c) with the reading's zero-column rule. */
 static int svd3(int k, const double *a, const Reading *r, double *s, double *vh) {
-    /* svd in _kernel.c for n = 3 (the same one-sided Jacobi sweeps and tests), scaled only when the entries'
-     * squares could leave the normal range (by a power of two: exact) */
-    double col[3 * MAXR], v[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}, norm2[3], amax = 0.0;
-    for (int i = 0; i < 3 * k; i++) {
-        if (!isfinite(a[i])) return NOT_CONVERGED;
-        if (fabs(a[i]) > amax) amax = fabs(a[i]);
-    }
-    double scale = 1.0, unscale = 1.0;
-    if (amax > 0.0 && (amax < 1e-100 || amax > 1e100)) {
-        int e;
-        frexp(amax, &e);
-        scale = ldexp(1.0, -e), unscale = ldexp(1.0, e);
-    }
-    double frob2 = 0.0;
-    for (int i = 0; i < k; i++)
-        for (int j = 0; j < 3; j++) {
-            double x = a[3 * i + j] * scale;
-            col[j * k + i] = x;
-            frob2 += x * x;
-        }
-    double floor2 = frob2 * r->zero_column * r->zero_column, orthogonal = EPS * (double)k;
-    int converged = 0;
-    for (int sweep = 0; sweep < 60 && !converged; sweep++) { /* 60: svd's MAX_SWEEPS */
-        converged = 1;
-        for (int p = 0; p < 2; p++)
-            for (int q = p + 1; q < 3; q++) {
-                double *x = col + p * k, *y = col + q * k, alpha = 0.0, beta = 0.0, gamma = 0.0;
-                for (int i = 0; i < k; i++) {
-                    alpha += x[i] * x[i];
-                    beta += y[i] * y[i];
-                    gamma += x[i] * y[i];
-                }
-                if (alpha <= floor2 || beta <= floor2 || !(fabs(gamma) > orthogonal * sqrt(alpha) * sqrt(beta)))
-                    continue;
-                converged = 0;
-                double zeta = (beta - alpha) / (2.0 * gamma);
-                double t = (zeta >= 0.0 ? 1.0 : -1.0) / (fabs(zeta) + hypot(1.0, zeta));
-                double c = 1.0 / sqrt(1.0 + t * t), sn = c * t;
-                for (int i = 0; i < k; i++) {
-                    double xi = x[i], yi = y[i];
-                    x[i] = c * xi - sn * yi;
-                    y[i] = sn * xi + c * yi;
-                }
-                for (int i = 0; i < 3; i++) {
-                    double xi = v[3 * p + i], yi = v[3 * q + i];
-                    v[3 * p + i] = c * xi - sn * yi;
-                    v[3 * q + i] = sn * xi + c * yi;
-                }
-            }
-    }
-    if (!converged) return NOT_CONVERGED;
-    int perm[3] = {0, 1, 2};
-    for (int j = 0; j < 3; j++) {
-        double acc = 0.0;
-        for (int i = 0; i < k; i++) acc += col[j * k + i] * col[j * k + i];
-        norm2[j] = acc;
-    }
-    for (int j = 1; j < 3; j++) { /* insertion sort, descending (stable) */
-        int m = perm[j], i = j - 1;
-        while (i >= 0 && norm2[perm[i]] < norm2[m]) {
-            perm[i + 1] = perm[i];
-            i--;
-        }
-        perm[i + 1] = m;
-    }
-    for (int j = 0; j < 3; j++) {
-        s[j] = sqrt(norm2[perm[j]]) * unscale;
-        memcpy(vh + 3 * j, v + 3 * perm[j], sizeof(double) * 3);
-    }
-    return OK;
+    return svd(k, 3, a, r->zero_column, s, vh);
 }
 
 /* The number of singular values above tol max(1, s[0]) (_orth, _split). */
