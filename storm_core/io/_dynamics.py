@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from storm_core._validate import FloatArray, shown
-from storm_core.io._reader import Where, parse_xml, read_bytes
+from storm_core._validate import FloatArray
+from storm_core.io._reader import Where, finite_number, parse_xml, read_bytes
 from storm_core.io._urdf import _numbers, _origin
 
 Element = Any
@@ -153,14 +153,7 @@ def _sdf_number(el: Element, tag: str, at: str, default: float) -> float:
     child = el.find(tag)
     if child is None or not (child.text or "").strip():
         return default
-    text = str(child.text).strip()
-    try:
-        v = float(text)
-    except ValueError:
-        raise ValueError(f"{at}: <{tag}>: cannot read {shown(text)} as a number") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{at}: <{tag}>: expected a finite number, got {shown(text)}")
-    return v
+    return finite_number(str(child.text).strip(), f"<{tag}>", at)
 
 
 def _sdf_inertia(link: Element, at: str) -> tuple[float, FloatArray, FloatArray] | None:
